@@ -1,0 +1,55 @@
+/* chain: a planar serial chain of n revolute joints.
+ *
+ * Link i (0-based) runs from joint i to joint i+1; joint angles are relative
+ * (theta[i] is the angle of link i from link i-1, theta[0] from the x axis),
+ * radians throughout the core.  Units: metres, kilograms, kg m^2. */
+#ifndef FTANALYZE_CHAIN_H
+#define FTANALYZE_CHAIN_H
+
+#include <stdbool.h>
+
+#define FT_MIN_LINKS 2
+#define FT_MAX_LINKS 32
+#define FT_NAME_MAX 64
+
+typedef struct {
+	int n;                          /* number of links and joints */
+	char name[FT_NAME_MAX];         /* preset or file name, for headers */
+	double length[FT_MAX_LINKS];    /* > 0 */
+	double mass[FT_MAX_LINKS];      /* >= 0 */
+	double com[FT_MAX_LINKS];       /* distance of the centre of mass from joint i along link i */
+	double inertia[FT_MAX_LINKS];   /* moment of inertia about the centre of mass, >= 0 */
+	bool com_given;                 /* com[] came from the robot file, not the thin-rod default */
+	bool inertia_given;             /* likewise inertia[] */
+} ft_chain;
+
+/* The chain's problems, as ft_chain_check() reports them. */
+typedef enum {
+	FT_CHAIN_OK = 0,
+	FT_CHAIN_BAD_N,         /* n outside [FT_MIN_LINKS, FT_MAX_LINKS] */
+	FT_CHAIN_BAD_LENGTH,    /* a length not finite or <= 0 */
+	FT_CHAIN_BAD_MASS,      /* a mass not finite or < 0 */
+	FT_CHAIN_BAD_COM,       /* a centre-of-mass offset not finite */
+	FT_CHAIN_BAD_INERTIA,   /* an inertia not finite or < 0 */
+} ft_chain_status;
+
+/* Fill com[] and inertia[] for those not given explicitly: thin uniform rods,
+ * com = l/2 and I = m l^2 / 12 (section IV of the paper). */
+void ft_chain_default_rods(ft_chain *c);
+
+/* Validate every field; on failure *link is the offending link (0-based). */
+ft_chain_status ft_chain_check(const ft_chain *c, int *link);
+
+/* The last link whose mass or inertia is non-zero, or -1 if none.  If it is
+ * not n-1, the inertia matrix is singular at every configuration. */
+int ft_chain_last_massive(const ft_chain *c);
+
+/* Forward kinematics.  pos receives the n+1 joint positions as x,y pairs:
+ * pos[0..1] is the base (origin), pos[2n..2n+1] the end effector.  phi
+ * (may be NULL) receives the n absolute link angles. */
+void ft_chain_positions(const ft_chain *c, const double *theta, double *pos, double *phi);
+
+/* The end-effector position (x[0], x[1]). */
+void ft_chain_end(const ft_chain *c, const double *theta, double x[2]);
+
+#endif

@@ -1,0 +1,46 @@
+/* io: number parsing with exact error reports, and the robot file format
+ * (ftanalyze-robot(5)).  Errors are printed by diag as
+ * "ftanalyze: FILE:LINE: what" and returned as -1. */
+#ifndef FTANALYZE_IO_H
+#define FTANALYZE_IO_H
+
+#include <stdio.h>
+#include "ftanalyze/chain.h"
+
+/* Parse a whole token as a finite double: a C decimal number, or a fraction
+ * "a/b" of two such numbers (b != 0), which is correctly rounded.
+ * Returns 0, or -1 without printing if it is not one. */
+int ft_parse_number(const char *tok, double *out);
+
+/* Split s (modified in place) at runs of blanks and commas into at most max
+ * tokens.  Returns the count, -1 for an empty field between commas, -2 if
+ * there are more than max. */
+int ft_split_fields(char *s, char **tok, int max);
+
+/* Parse a list "a,b,c" of numbers into out (at most max). Returns the count,
+ * or -1 (message printed, prefixed by what) on any malformed entry. */
+int ft_parse_list(const char *s, double *out, int max, const char *what);
+
+/* Read a robot description from f (named name in messages) into c: thin-rod
+ * defaults filled in and every field checked.  Returns 0 or -1. */
+int ft_robot_read(FILE *f, const char *name, ft_chain *c);
+
+/* Print c in the robot file format, every number exact (%.17g). */
+int ft_robot_write(FILE *f, const ft_chain *c);
+
+/* Check c and print what is wrong, prefixed by where ("FILE" or "--lengths").
+ * Returns 0 or -1. */
+int ft_robot_check(const ft_chain *c, const char *where);
+
+/* The robots shipped in data/robots/, compiled in: name and file text. */
+typedef struct {
+	const char *name;
+	const char *text;
+} ft_preset;
+extern const ft_preset ft_presets[];
+extern const int ft_npresets;
+
+/* Load a preset by name.  Returns 0, or -1 with a message if unknown. */
+int ft_robot_preset(const char *name, ft_chain *c);
+
+#endif

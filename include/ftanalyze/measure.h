@@ -1,0 +1,71 @@
+/* measure: the paper's dexterity and fault-tolerance measures.
+ *
+ *   km   = sigma_min(J)                          eq. (3)
+ *   dm   = sigma_min(J M^-1)                     eq. (7)
+ *   kfm  = min_F sigma_min(FJ)                   eq. (9)
+ *   dfm  = min_F sigma_min(FJ FM^-1)             eq. (11)
+ *
+ * F runs over the k-subsets of locked joints (the paper's k = 1): FJ drops
+ * the columns in F, FM the rows and columns in F.  Also the manipulability
+ * (product of the singular values) and the condition number
+ * (sigma_max / sigma_min, +inf at a singularity) of J and of J M^-1.
+ * sigma_min is the second singular value: the workspace is the plane. */
+#ifndef FTANALYZE_MEASURE_H
+#define FTANALYZE_MEASURE_H
+
+#include <stdbool.h>
+#include "ftanalyze/chain.h"
+
+typedef enum {
+	FT_KM, FT_DM, FT_KFM, FT_DFM,
+	FT_MANIP, FT_DMANIP, FT_COND, FT_DCOND,
+	FT_NMEASURES
+} ft_measure_id;
+
+/* The largest number of locked-joint subsets one evaluation may enumerate. */
+#define FT_MAX_SUBSETS 100000L
+
+const char *ft_measure_name(ft_measure_id id);
+const char *ft_measure_title(ft_measure_id id);   /* one line, for help */
+int ft_measure_lookup(const char *name);           /* id, or -1 */
+bool ft_measure_dynamic(ft_measure_id id);         /* needs M */
+bool ft_measure_fault(ft_measure_id id);           /* kfm or dfm */
+
+/* Number of k-subsets of n joints, or -1 if it exceeds FT_MAX_SUBSETS. */
+long ft_subset_count(int n, int k);
+
+typedef enum {
+	FT_OK = 0,
+	FT_ENOMEM,      /* allocation failed */
+	FT_EINERTIA,    /* M (or a reduced FM) is not positive definite */
+	FT_ELAPACK,     /* dgesvd did not converge */
+} ft_status;
+
+typedef struct ft_eval ft_eval;
+
+/* The outcome of one evaluation.  value[id] is set for every requested
+ * measure.  For kfm and dfm, each[] points into the evaluator (valid until
+ * the next run) and holds the value for every subset in subset order, and
+ * worst is the first subset attaining the minimum. */
+typedef struct {
+	double value[FT_NMEASURES];
+	const double *kfm_each, *dfm_each;
+	int kfm_worst, dfm_worst;
+	int bad_joint;          /* on FT_EINERTIA: 1-based order of the failing leading minor */
+} ft_result;
+
+/* An evaluator for chain c (copied), k simultaneously locked joints
+ * (1 <= k <= n-2; ignored unless kfm or dfm is wanted) and the measures whose bits (1u << id) are set in want.
+ * Returns NULL if out of memory or the arguments are out of range. */
+ft_eval *ft_eval_alloc(const ft_chain *c, int k, unsigned want);
+void ft_eval_free(ft_eval *e);
+
+/* Number of locked-joint subsets, and subset s's k locked joints (0-based,
+ * ascending). Subsets are in lexicographic order. */
+int ft_eval_nsubsets(const ft_eval *e);
+const int *ft_eval_subset(const ft_eval *e, int s);
+
+/* Evaluate at theta (radians). */
+ft_status ft_eval_run(ft_eval *e, const double *theta, ft_result *r);
+
+#endif

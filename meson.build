@@ -1,0 +1,45 @@
+project('ftanalyze', 'c',
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>= 1.0',
+  default_options : ['c_std=c11', 'warning_level=2', 'buildtype=debugoptimized'])
+
+cc = meson.get_compiler('c')
+m_dep = cc.find_library('m', required : false)
+lapacke_dep = dependency('lapacke')
+lapack_dep = dependency('lapack')
+gsl_dep = dependency('gsl')
+deps = [lapacke_dep, lapack_dep, gsl_dep, m_dep]
+
+add_project_arguments('-DFTANALYZE_VERSION="@0@"'.format(meson.project_version()),
+  language : 'c')
+inc = include_directories('include')
+
+presets = custom_target('presets',
+  input : files('data/robots/paper.robot', 'data/robots/paper-heavy.robot'),
+  output : 'presets.c',
+  command : [find_program('python3'), files('scripts/embed-presets.py'), '@OUTPUT@', '@INPUT@'])
+
+core = static_library('ftcore',
+  'src/chain.c', 'src/jacobian.c', 'src/inertia.c', 'src/linalg.c',
+  'src/measure.c', 'src/io.c', 'src/diag.c', presets,
+  include_directories : inc,
+  dependencies : deps)
+core_dep = declare_dependency(link_with : core, include_directories : inc, dependencies : deps)
+
+ftanalyze = executable('ftanalyze',
+  'src/cli/main.c', 'src/cli/cli.c', 'src/cli/cmd_measure.c', 'src/cli/cmd_robot.c',
+  dependencies : core_dep,
+  install : true)
+
+install_man('man/ftanalyze.1', 'man/ftanalyze-robot.5')
+install_data('data/robots/paper.robot', 'data/robots/paper-heavy.robot',
+  install_dir : get_option('datadir') / 'ftanalyze' / 'robots')
+
+subdir('tests')
+
+summary({
+  'LAPACK' : lapack_dep.name() + ' ' + lapack_dep.version(),
+  'GSL' : gsl_dep.version(),
+  'tests' : cmocka_dep.found(),
+}, section : 'ftanalyze')

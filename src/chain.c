@@ -1,0 +1,66 @@
+#include <stddef.h>
+#include <math.h>
+#include "ftanalyze/chain.h"
+
+void ft_chain_default_rods(ft_chain *c)
+{
+	for (int i = 0; i < c->n; i++) {
+		if (!c->com_given)
+			c->com[i] = c->length[i] / 2;
+		if (!c->inertia_given)
+			c->inertia[i] = c->mass[i] * c->length[i] * c->length[i] / 12;
+	}
+}
+
+ft_chain_status ft_chain_check(const ft_chain *c, int *link)
+{
+	*link = -1;
+	if (c->n < FT_MIN_LINKS || c->n > FT_MAX_LINKS)
+		return FT_CHAIN_BAD_N;
+	for (int i = 0; i < c->n; i++) {
+		*link = i;
+		if (!isfinite(c->length[i]) || c->length[i] <= 0)
+			return FT_CHAIN_BAD_LENGTH;
+		if (!isfinite(c->mass[i]) || c->mass[i] < 0)
+			return FT_CHAIN_BAD_MASS;
+		if (!isfinite(c->com[i]))
+			return FT_CHAIN_BAD_COM;
+		if (!isfinite(c->inertia[i]) || c->inertia[i] < 0)
+			return FT_CHAIN_BAD_INERTIA;
+	}
+	*link = -1;
+	return FT_CHAIN_OK;
+}
+
+int ft_chain_last_massive(const ft_chain *c)
+{
+	for (int i = c->n - 1; i >= 0; i--)
+		if (c->mass[i] > 0 || c->inertia[i] > 0)
+			return i;
+	return -1;
+}
+
+void ft_chain_positions(const ft_chain *c, const double *theta, double *pos, double *phi)
+{
+	double a = 0, x = 0, y = 0;
+
+	pos[0] = pos[1] = 0;
+	for (int i = 0; i < c->n; i++) {
+		a += theta[i];
+		x += c->length[i] * cos(a);
+		y += c->length[i] * sin(a);
+		pos[2 * i + 2] = x;
+		pos[2 * i + 3] = y;
+		if (phi)
+			phi[i] = a;
+	}
+}
+
+void ft_chain_end(const ft_chain *c, const double *theta, double x[2])
+{
+	double pos[2 * FT_MAX_LINKS + 2];
+
+	ft_chain_positions(c, theta, pos, NULL);
+	x[0] = pos[2 * c->n];
+	x[1] = pos[2 * c->n + 1];
+}

@@ -1,0 +1,194 @@
+#define _POSIX_C_SOURCE 200809L
+#include <ctype.h>
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+#include "ftanalyze/diag.h"
+#include "ftanalyze/io.h"
+
+bool cli_robot_option(cli_robot *r, int opt, const char *arg)
+{
+	switch (opt) {
+	case OPT_ROBOT: r->robot = arg; return true;
+	case OPT_PRESET: r->preset = arg; return true;
+	case OPT_LENGTHS: r->lengths = arg; return true;
+	case OPT_MASSES: r->masses = arg; return true;
+	}
+	return false;
+}
+
+/* Replace lengths or masses from a command-line list; offsets and inertias
+ * the robot file left to the thin-rod default follow the new values. */
+static int override(const char *opt, const char *list, ft_chain *c, double *dest, bool lengths)
+{
+	double v[FT_MAX_LINKS + 1];
+	int n = ft_parse_list(list, v, FT_MAX_LINKS + 1, opt);
+
+	if (n < 0)
+		return EXIT_USAGE;
+	if (n > FT_MAX_LINKS || n < FT_MIN_LINKS) {
+		ft_error("%s: %d link%s: a chain needs %d to %d", opt, n, n == 1 ? "" : "s",
+		         FT_MIN_LINKS, FT_MAX_LINKS);
+		return EXIT_USAGE;
+	}
+	if (n != c->n && !lengths) {
+		ft_error("%s: %d values but the robot has %d links", opt, n, c->n);
+		return EXIT_USAGE;
+	}
+	for (int i = 0; i < n; i++) {
+		if (lengths && v[i] <= 0) {
+			ft_error("%s: link %d: length %g is not positive", opt, i + 1, v[i]);
+			return EXIT_USAGE;
+		}
+		if (!lengths && v[i] < 0) {
+			ft_error("%s: link %d: mass %g is negative", opt, i + 1, v[i]);
+			return EXIT_USAGE;
+		}
+		dest[i] = v[i];
+	}
+	c->n = n;
+	return 0;
+}
+
+int cli_load_robot(const cli_robot *r, ft_chain *c)
+{
+	int n0, rc;
+
+	if (r->robot && r->preset) {
+		ft_error("--robot and --preset exclude each other");
+		return EXIT_USAGE;
+	}
+	if (r->robot) {
+		bool is_stdin = strcmp(r->robot, "-") == 0;
+		FILE *f = is_stdin ? stdin : fopen(r->robot, "r");
+		if (!f) {
+			ft_error_at(r->robot, 0, "cannot open robot file: %s", strerror(errno));
+			return EXIT_DATA;
+		}
+		rc = ft_robot_read(f, is_stdin ? "<stdin>" : r->robot, c);
+		if (!is_stdin)
+			fclose(f);
+		if (rc)
+			return EXIT_DATA;
+	} else if (ft_robot_preset(r->preset ? r->preset : "paper", c)) {
+		return r->preset ? EXIT_USAGE : EXIT_DATA;
+	}
+	n0 = c->n;
+	if (r->lengths && (rc = override("--lengths", r->lengths, c, c->length, true)))
+		return rc;
+	if (r->masses && (rc = override("--masses", r->masses, c, c->mass, false)))
+		return rc;
+	if (c->n != n0 && !r->masses) {
+		ft_error("--lengths: %d links but the robot has %d masses: give --masses too", c->n, n0);
+		return EXIT_USAGE;
+	}
+	if (c->n != n0)
+		c->com_given = c->inertia_given = false;
+	ft_chain_default_rods(c);
+	if (ft_robot_check(c, r->lengths || r->masses ? "--lengths/--masses" : c->name))
+		return r->lengths || r->masses ? EXIT_USAGE : EXIT_DATA;
+	return 0;
+}
+
+static void print_row(FILE *f, const char *key, const double *v, int n)
+{
+	fprintf(f, "; %s", key);
+	for (int i = 0; i < n; i++)
+		fprintf(f, " %.17g", v[i]);
+}
+
+void cli_print_robot_header(FILE *f, const ft_chain *c)
+{
+	fprintf(f, "# robot %s: %d links", c->name, c->n);
+	print_row(f, "length", c->length, c->n);
+	print_row(f, "mass", c->mass, c->n);
+	print_row(f, "com", c->com, c->n);
+	print_row(f, "inertia", c->inertia, c->n);
+	fputc('\n', f);
+}
+
+static bool looks_negative_number(const char *a)
+{
+	return a[0] == '-' && (isdigit((unsigned char)a[1]) || (a[1] == '.' && isdigit((unsigned char)a[2])));
+}
+
+static int takes_argument(const struct option *lo, const char *so, const char *a)
+{
+	if (a[1] == '-') {
+		size_t len = strcspn(a + 2, "=");
+		if (a[2 + len] == '=')
+			return 0;
+		for (; lo->name; lo++)
+			if (strlen(lo->name) >= len && strncmp(lo->name, a + 2, len) == 0)
+				return lo->has_arg == required_argument;
+		return 0;
+	}
+	for (const char *p = a + 1; *p; p++) {
+		const char *s = strchr(so, *p);
+		if (s && s[1] == ':')
+			return p[1] == '\0';    /* the value is the next argument */
+	}
+	return 0;
+}
+
+int cli_protect_numbers(int argc, char **argv, const struct option *lo,
+                        const char *so, char ***out)
+{
+	char **v = malloc(sizeof(char *) * (argc + 2));
+	char **ops = malloc(sizeof(char *) * (argc + 1));
+	int n = 0, nops = 0, i;
+
+	if (!v || !ops) {
+		free(v);
+		free(ops);
+		*out = NULL;
+		return -1;
+	}
+	v[n++] = argv[0];
+	for (i = 1; i < argc; i++) {
+		char *a = argv[i];
+		if (strcmp(a, "--") == 0) {
+			i++;
+			break;
+		}
+		if (a[0] != '-' || a[1] == '\0' || looks_negative_number(a)) {
+			ops[nops++] = a;
+			continue;
+		}
+		v[n++] = a;
+		if (takes_argument(lo, so, a) && i + 1 < argc)
+			v[n++] = argv[++i];
+	}
+	for (; i < argc; i++)
+		ops[nops++] = argv[i];
+	v[n++] = "--";
+	for (int j = 0; j < nops; j++)
+		v[n++] = ops[j];
+	v[n] = NULL;
+	free(ops);
+	*out = v;
+	return n;
+}
+
+int cli_parse_int(const char *opt, const char *s, long lo, long hi, long *out)
+{
+	char *end;
+
+	errno = 0;
+	*out = strtol(s, &end, 10);
+	if (end == s || *end || errno || isspace((unsigned char)*s))
+		return ft_error("%s: '%s' is not an integer", opt, s);
+	if (*out < lo || *out > hi)
+		return ft_error("%s: %ld is out of range [%ld, %ld]", opt, *out, lo, hi);
+	return 0;
+}
+
+int cli_finish_stdout(void)
+{
+	if (fflush(stdout) != 0 || ferror(stdout)) {
+		ft_error("write error on standard output: %s", strerror(errno ? errno : EIO));
+		return EXIT_DATA;
+	}
+	return 0;
+}

@@ -1,0 +1,61 @@
+/* The command layer: option parsing, robot selection and output helpers
+ * shared by the subcommands.  Exit codes: 0 success, 1 data, numeric or I/O
+ * failure, 2 usage. */
+#ifndef FTANALYZE_CLI_H
+#define FTANALYZE_CLI_H
+
+#include <getopt.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include "ftanalyze/chain.h"
+
+#define EXIT_DATA 1
+#define EXIT_USAGE 2
+
+#define FT_PI 3.14159265358979323846
+
+/* The robot options, accepted before the command and by every command. */
+typedef struct {
+	const char *robot;      /* --robot FILE */
+	const char *preset;     /* --preset NAME */
+	const char *lengths;    /* --lengths L,.. */
+	const char *masses;     /* --masses M,.. */
+} cli_robot;
+
+enum { OPT_ROBOT = 0x100, OPT_PRESET, OPT_LENGTHS, OPT_MASSES, OPT_FIRST_FREE };
+
+#define CLI_ROBOT_OPTIONS \
+	{"robot", required_argument, NULL, OPT_ROBOT}, \
+	{"preset", required_argument, NULL, OPT_PRESET}, \
+	{"lengths", required_argument, NULL, OPT_LENGTHS}, \
+	{"masses", required_argument, NULL, OPT_MASSES}
+
+/* Take a robot option returned by getopt_long; false if opt is not one. */
+bool cli_robot_option(cli_robot *r, int opt, const char *arg);
+
+/* Resolve the options into a checked chain.  Returns 0, or the exit code
+ * after printing why. */
+int cli_load_robot(const cli_robot *r, ft_chain *c);
+
+/* One line describing the chain for '#' headers, every number exact. */
+void cli_print_robot_header(FILE *f, const ft_chain *c);
+
+/* getopt_long would take "-60" for options -6 -0: rebuild argv so that
+ * arguments that look like negative numbers follow a "--".  Returns the new
+ * argc; *out is allocated (free it) and keeps argv's strings. */
+int cli_protect_numbers(int argc, char **argv, const struct option *lo,
+                        const char *so, char ***out);
+
+/* Parse an integer option value in [lo, hi].  Returns 0 or -1 with a message. */
+int cli_parse_int(const char *opt, const char *s, long lo, long hi, long *out);
+
+/* Flush stdout and report a write failure.  Returns 0 or EXIT_DATA. */
+int cli_finish_stdout(void);
+
+/* The commands. */
+int cmd_measure(int argc, char **argv, cli_robot *robot);
+int cmd_robot(int argc, char **argv, cli_robot *robot);
+void cmd_measure_usage(FILE *f);
+void cmd_robot_usage(FILE *f);
+
+#endif

@@ -1,0 +1,61 @@
+/* ftanalyze robot: print the robot in effect, exactly, in the robot file
+ * format, or list the shipped presets. */
+#include <string.h>
+#include "cli.h"
+#include "ftanalyze/diag.h"
+#include "ftanalyze/io.h"
+
+void cmd_robot_usage(FILE *f)
+{
+	fputs("usage: ftanalyze [ROBOT OPTIONS] robot [--list]\n\n"
+	      "Print the robot that the robot options select, every value exact, in the\n"
+	      "format of ftanalyze-robot(5): the file can be edited and read back with --robot.\n\n"
+	      "  -l, --list    list the presets instead\n"
+	      "  -h, --help    this help\n", f);
+}
+
+int cmd_robot(int argc, char **argv, cli_robot *robot)
+{
+	static const struct option lo[] = {
+		CLI_ROBOT_OPTIONS,
+		{"list", no_argument, NULL, 'l'},
+		{"help", no_argument, NULL, 'h'},
+		{NULL, 0, NULL, 0},
+	};
+	bool list = false;
+	ft_chain c;
+	int opt, rc;
+
+	while ((opt = getopt_long(argc, argv, "lh", lo, NULL)) != -1) {
+		if (cli_robot_option(robot, opt, optarg))
+			continue;
+		switch (opt) {
+		case 'l': list = true; break;
+		case 'h':
+			cmd_robot_usage(stdout);
+			return cli_finish_stdout();
+		default:
+			ft_error("robot: unknown or incomplete option '%s' (ftanalyze help robot)",
+			         argv[optind - 1]);
+			return EXIT_USAGE;
+		}
+	}
+	if (optind < argc) {
+		ft_error("robot: unexpected argument '%s'", argv[optind]);
+		return EXIT_USAGE;
+	}
+	if (list) {
+		for (int i = 0; i < ft_npresets; i++) {
+			const char *t = ft_presets[i].text, *nl = strchr(t, '\n');
+			/* The first comment line of the file is its description. */
+			printf("%-12s %.*s\n", ft_presets[i].name,
+			       t[0] == '#' && nl ? (int)(nl - t - 2) : 0, t + 2);
+		}
+		return cli_finish_stdout();
+	}
+	if ((rc = cli_load_robot(robot, &c)))
+		return rc;
+	printf("# ftanalyze %s robot\n", FTANALYZE_VERSION);
+	ft_robot_write(stdout, &c);
+	return cli_finish_stdout();
+}

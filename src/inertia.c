@@ -1,0 +1,29 @@
+#include <math.h>
+#include "ftanalyze/inertia.h"
+
+void ft_inertia(const ft_chain *c, const double *theta, double *M)
+{
+	double pos[2 * FT_MAX_LINKS + 2], phi[FT_MAX_LINKS];
+	double cx[FT_MAX_LINKS], cy[FT_MAX_LINKS];
+	int n = c->n;
+
+	ft_chain_positions(c, theta, pos, phi);
+	for (int i = 0; i < n; i++) {
+		cx[i] = pos[2 * i] + c->com[i] * cos(phi[i]);
+		cy[i] = pos[2 * i + 1] + c->com[i] * sin(phi[i]);
+	}
+	/* Joint j moves link i >= j's centre of mass with velocity
+	 * perp(c_i - p_j) per unit rate and turns it at unit rate, so
+	 *   M_jk = sum_{i >= max(j,k)} m_i (c_i - p_j).(c_i - p_k) + I_i. */
+	for (int j = 0; j < n; j++) {
+		for (int k = j; k < n; k++) {
+			double s = 0;
+			for (int i = k; i < n; i++) {
+				double dxj = cx[i] - pos[2 * j], dyj = cy[i] - pos[2 * j + 1];
+				double dxk = cx[i] - pos[2 * k], dyk = cy[i] - pos[2 * k + 1];
+				s += c->mass[i] * (dxj * dxk + dyj * dyk) + c->inertia[i];
+			}
+			M[j + n * k] = M[k + n * j] = s;
+		}
+	}
+}

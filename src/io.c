@@ -1,0 +1,271 @@
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "ftanalyze/io.h"
+#include "ftanalyze/diag.h"
+
+/* One decimal number filling [s, end): strtod checked through its end
+ * pointer and errno; "nan", "inf" and out-of-range values refused. */
+static int parse_plain(const char *s, const char *end, double *out)
+{
+	char buf[128], *e;
+	size_t len = (size_t)(end - s);
+
+	if (len == 0 || len >= sizeof buf)
+		return -1;
+	memcpy(buf, s, len);
+	buf[len] = '\0';
+	if (buf[0] == ' ' || buf[0] == '\t' || buf[0] == '\n')
+		return -1;      /* strtod would skip leading blanks */
+	errno = 0;
+	*out = strtod(buf, &e);
+	if (e != buf + len || errno == ERANGE || !isfinite(*out))
+		return -1;
+	return 0;
+}
+
+int ft_parse_number(const char *tok, double *out)
+{
+	const char *slash = strchr(tok, '/'), *end = tok + strlen(tok);
+	double a, b;
+
+	if (!slash)
+		return parse_plain(tok, end, out);
+	if (parse_plain(tok, slash, &a) || parse_plain(slash + 1, end, &b) || b == 0)
+		return -1;
+	*out = a / b;   /* IEEE division: the correctly rounded fraction */
+	return isfinite(*out) ? 0 : -1;
+}
+
+static int is_blank(char ch)
+{
+	return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n';
+}
+
+int ft_split_fields(char *s, char **tok, int max)
+{
+	int n = 0;
+	char *p = s;
+
+	while (is_blank(*p))
+		p++;
+	if (*p == ',')
+		return -1;
+	while (*p) {
+		int commas = 0;
+		if (n == max)
+			return -2;
+		tok[n++] = p;
+		while (*p && *p != ',' && !is_blank(*p))
+			p++;
+		while (*p == ',' || is_blank(*p)) {
+			commas += *p == ',';
+			*p++ = '\0';
+		}
+		if (commas > 1 || (commas == 1 && !*p))
+			return -1;      /* a doubled or trailing comma: an empty field */
+	}
+	return n;
+}
+
+int ft_parse_list(const char *s, double *out, int max, const char *what)
+{
+	char buf[4096], *tok[FT_MAX_LINKS + 1];
+	int n;
+
+	if (strlen(s) >= sizeof buf)
+		return ft_error("%s: list too long", what);
+	strcpy(buf, s);
+	n = ft_split_fields(buf, tok, max < FT_MAX_LINKS + 1 ? max : FT_MAX_LINKS + 1);
+	if (n == -1)
+		return ft_error("%s: empty entry in '%s'", what, s);
+	if (n == -2)
+		return ft_error("%s: more than %d values in '%s'", what, max, s);
+	if (n == 0)
+		return ft_error("%s: no values given", what);
+	for (int i = 0; i < n; i++)
+		if (ft_parse_number(tok[i], &out[i]))
+			return ft_error("%s: '%s' is not a finite number", what, tok[i]);
+	return n;
+}
+
+/* The robot file format: see ftanalyze-robot(5). */
+
+enum { K_NAME, K_LENGTH, K_MASS, K_COM, K_INERTIA, NKEYS };
+static const char *const keys[NKEYS] = {"name", "length", "mass", "com", "inertia"};
+
+static int check_values(const char *file, long line, int key, const double *v, int n)
+{
+	for (int i = 0; i < n; i++) {
+		if (key == K_LENGTH && v[i] <= 0)
+			return ft_error_at(file, line, "link %d: length %g is not positive", i + 1, v[i]);
+		if ((key == K_MASS || key == K_INERTIA) && v[i] < 0)
+			return ft_error_at(file, line, "link %d: %s %g is negative", i + 1, keys[key], v[i]);
+	}
+	return 0;
+}
+
+int ft_robot_read(FILE *f, const char *file, ft_chain *c)
+{
+	char *line = NULL;
+	size_t cap = 0;
+	ssize_t len;
+	long lineno = 0, seen[NKEYS] = {0};
+	int count[NKEYS] = {0}, rc = -1;
+	double *dest[NKEYS] = {NULL, c->length, c->mass, c->com, c->inertia};
+
+	memset(c, 0, sizeof *c);
+	snprintf(c->name, sizeof c->name, "%s", file);
+	errno = 0;
+	while ((len = getline(&line, &cap, f)) != -1) {
+		char *tok[FT_MAX_LINKS + 2], *hash;
+		int nt, key;
+
+		lineno++;
+		if (strlen(line) != (size_t)len) {
+			ft_error_at(file, lineno, "NUL byte in line: not a robot file");
+			goto out;
+		}
+		hash = strchr(line, '#');
+		if (hash)
+			*hash = '\0';
+		nt = ft_split_fields(line, tok, FT_MAX_LINKS + 2);
+		if (nt == 0)
+			continue;
+		if (nt == -1) {
+			ft_error_at(file, lineno, "empty value between commas");
+			goto out;
+		}
+		for (key = 0; key < NKEYS; key++)
+			if (strcmp(tok[0], keys[key]) == 0)
+				break;
+		if (key == NKEYS) {
+			ft_error_at(file, lineno, "unknown key '%s'", tok[0]);
+			goto out;
+		}
+		if (seen[key]) {
+			ft_error_at(file, lineno, "'%s' given twice (first on line %ld)", keys[key], seen[key]);
+			goto out;
+		}
+		seen[key] = lineno;
+		if (nt == 1) {
+			ft_error_at(file, lineno, "'%s' needs a value", keys[key]);
+			goto out;
+		}
+		if (key == K_NAME) {
+			if (nt > 2) {
+				ft_error_at(file, lineno, "'name' takes one word");
+				goto out;
+			}
+			snprintf(c->name, sizeof c->name, "%s", tok[1]);
+			continue;
+		}
+		if (nt == -2 || nt - 1 > FT_MAX_LINKS) {
+			ft_error_at(file, lineno, "'%s' has more than %d values: a chain has at most %d links",
+			            keys[key], FT_MAX_LINKS, FT_MAX_LINKS);
+			goto out;
+		}
+		for (int i = 1; i < nt; i++) {
+			if (ft_parse_number(tok[i], &dest[key][i - 1])) {
+				ft_error_at(file, lineno, "'%s' value %d: '%s' is not a finite number",
+				            keys[key], i, tok[i]);
+				goto out;
+			}
+		}
+		count[key] = nt - 1;
+		if (check_values(file, lineno, key, dest[key], count[key]))
+			goto out;
+	}
+	if (ferror(f)) {
+		ft_error_at(file, 0, "read error: %s", strerror(errno));
+		goto out;
+	}
+	for (int key = K_LENGTH; key <= K_MASS; key++) {
+		if (!seen[key]) {
+			ft_error_at(file, 0, "no '%s' line", keys[key]);
+			goto out;
+		}
+	}
+	c->n = count[K_LENGTH];
+	if (c->n < FT_MIN_LINKS) {
+		ft_error_at(file, seen[K_LENGTH], "%d link: a chain needs %d to %d", c->n,
+		            FT_MIN_LINKS, FT_MAX_LINKS);
+		goto out;
+	}
+	for (int key = K_MASS; key < NKEYS; key++) {
+		if (seen[key] && count[key] != c->n) {
+			ft_error_at(file, seen[key], "'%s' has %d values but 'length' has %d",
+			            keys[key], count[key], c->n);
+			goto out;
+		}
+	}
+	c->com_given = seen[K_COM] != 0;
+	c->inertia_given = seen[K_INERTIA] != 0;
+	ft_chain_default_rods(c);
+	rc = ft_robot_check(c, file);
+out:
+	free(line);
+	return rc;
+}
+
+int ft_robot_check(const ft_chain *c, const char *where)
+{
+	int i;
+
+	switch (ft_chain_check(c, &i)) {
+	case FT_CHAIN_OK:
+		return 0;
+	case FT_CHAIN_BAD_N:
+		return ft_error_at(where, 0, "%d link%s: a chain needs %d to %d", c->n,
+		                   c->n == 1 ? "" : "s", FT_MIN_LINKS, FT_MAX_LINKS);
+	case FT_CHAIN_BAD_LENGTH:
+		return ft_error_at(where, 0, "link %d: length %g is not positive", i + 1, c->length[i]);
+	case FT_CHAIN_BAD_MASS:
+		return ft_error_at(where, 0, "link %d: mass %g is negative", i + 1, c->mass[i]);
+	case FT_CHAIN_BAD_COM:
+		return ft_error_at(where, 0, "link %d: centre-of-mass offset is not finite", i + 1);
+	case FT_CHAIN_BAD_INERTIA:
+		return ft_error_at(where, 0, "link %d: inertia %g is negative", i + 1, c->inertia[i]);
+	}
+	return -1;
+}
+
+static int write_row(FILE *f, const char *key, const double *v, int n)
+{
+	fprintf(f, "%-8s", key);
+	for (int i = 0; i < n; i++)
+		fprintf(f, " %.17g", v[i]);
+	return fputc('\n', f) == EOF ? -1 : 0;
+}
+
+int ft_robot_write(FILE *f, const ft_chain *c)
+{
+	fprintf(f, "name     %s\n", c->name);
+	write_row(f, "length", c->length, c->n);
+	write_row(f, "mass", c->mass, c->n);
+	write_row(f, "com", c->com, c->n);
+	return write_row(f, "inertia", c->inertia, c->n);
+}
+
+int ft_robot_preset(const char *name, ft_chain *c)
+{
+	for (int i = 0; i < ft_npresets; i++) {
+		if (strcmp(name, ft_presets[i].name) == 0) {
+			const char *t = ft_presets[i].text;
+			char where[FT_NAME_MAX + 16];
+			FILE *f = fmemopen((void *)t, strlen(t), "r");
+			int rc;
+
+			if (!f)
+				return ft_error("preset '%s': %s", name, strerror(errno));
+			snprintf(where, sizeof where, "preset %s", name);
+			rc = ft_robot_read(f, where, c);
+			fclose(f);
+			snprintf(c->name, sizeof c->name, "%s", name);
+			return rc;
+		}
+	}
+	return ft_error("unknown preset '%s' (ftanalyze robot --list shows them)", name);
+}

@@ -1,0 +1,16 @@
+#include <stddef.h>
+#include "ftanalyze/jacobian.h"
+
+void ft_jacobian(const ft_chain *c, const double *theta, double *J)
+{
+	double pos[2 * FT_MAX_LINKS + 2];
+	int n = c->n;
+
+	ft_chain_positions(c, theta, pos, NULL);
+	/* Joint j turns everything beyond it about pos[j]: d x / d theta_j is
+	 * the end effector's offset from joint j turned by 90 degrees. */
+	for (int j = 0; j < n; j++) {
+		J[2 * j] = -(pos[2 * n + 1] - pos[2 * j + 1]);
+		J[2 * j + 1] = pos[2 * n] - pos[2 * j];
+	}
+}

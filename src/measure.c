@@ -1,0 +1,249 @@
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "ftanalyze/measure.h"
+#include "ftanalyze/jacobian.h"
+#include "ftanalyze/inertia.h"
+#include "ftanalyze/linalg.h"
+
+static const struct {
+	const char *name, *title;
+	bool dynamic, fault;
+} measures[FT_NMEASURES] = {
+	[FT_KM] = {"km", "worst-case kinematic dexterity sigma_min(J), eq. (3)", false, false},
+	[FT_DM] = {"dm", "worst-case dynamic dexterity sigma_min(J M^-1), eq. (7)", true, false},
+	[FT_KFM] = {"kfm", "kinematic fault tolerance min_F sigma_min(FJ), eq. (9)", false, true},
+	[FT_DFM] = {"dfm", "dynamic fault tolerance min_F sigma_min(FJ FM^-1), eq. (11)", true, true},
+	[FT_MANIP] = {"manip", "manipulability of J, sigma_1 sigma_2", false, false},
+	[FT_DMANIP] = {"dmanip", "manipulability of J M^-1", true, false},
+	[FT_COND] = {"cond", "condition number of J, sigma_1 / sigma_2", false, false},
+	[FT_DCOND] = {"dcond", "condition number of J M^-1", true, false},
+};
+
+const char *ft_measure_name(ft_measure_id id) { return measures[id].name; }
+const char *ft_measure_title(ft_measure_id id) { return measures[id].title; }
+bool ft_measure_dynamic(ft_measure_id id) { return measures[id].dynamic; }
+bool ft_measure_fault(ft_measure_id id) { return measures[id].fault; }
+
+int ft_measure_lookup(const char *name)
+{
+	for (int i = 0; i < FT_NMEASURES; i++)
+		if (strcmp(name, measures[i].name) == 0)
+			return i;
+	return -1;
+}
+
+long ft_subset_count(int n, int k)
+{
+	long c = 1;
+
+	if (k < 0 || k > n)
+		return 0;
+	if (k > n - k)
+		k = n - k;
+	for (int i = 1; i <= k; i++) {
+		c = c * (n - k + i) / i;        /* exact: c * (n-k+i) is divisible by i */
+		if (c > FT_MAX_SUBSETS)
+			return -1;
+	}
+	return c;
+}
+
+#define MAXN FT_MAX_LINKS
+
+struct ft_eval {
+	ft_chain c;
+	int k;
+	unsigned want;
+	int nsub;
+	int *locked;            /* nsub rows of k locked joints */
+	int *keep;              /* nsub rows of n-k working joints */
+	double *kfm_each, *dfm_each;
+	double J[2 * MAXN], M[MAXN * MAXN];
+	double A[MAXN * MAXN], X[2 * MAXN];
+	double *work;
+	int lwork;
+};
+
+ft_eval *ft_eval_alloc(const ft_chain *c, int k, unsigned want)
+{
+	int n = c->n;
+	bool fault = want & (1u << FT_KFM | 1u << FT_DFM);
+	long nsub = fault ? ft_subset_count(n, k) : 0;
+	ft_eval *e;
+
+	if (n < FT_MIN_LINKS || n > FT_MAX_LINKS || (fault && (k < 1 || k > n - 2 || nsub < 0)))
+		return NULL;
+	if (!fault)
+		k = 0;
+	e = calloc(1, sizeof *e);
+	if (!e)
+		return NULL;
+	e->c = *c;
+	e->k = k;
+	e->want = want;
+	e->nsub = (int)nsub;
+	e->locked = malloc(sizeof(int) * (nsub * k + 1));
+	e->keep = malloc(sizeof(int) * (nsub * (n - k) + 1));
+	e->kfm_each = malloc(sizeof(double) * (nsub + 1));
+	e->dfm_each = malloc(sizeof(double) * (nsub + 1));
+	e->lwork = ft_svd_lwork(n, 2) > ft_svd_lwork(2, n) ? ft_svd_lwork(n, 2) : ft_svd_lwork(2, n);
+	e->work = malloc(sizeof(double) * e->lwork);
+	if (!e->locked || !e->keep || !e->kfm_each || !e->dfm_each || !e->work) {
+		ft_eval_free(e);
+		return NULL;
+	}
+	/* The k-subsets of {0..n-1} in lexicographic order, and their complements. */
+	int sub[MAXN];
+	for (int i = 0; i < k; i++)
+		sub[i] = i;
+	for (int s = 0; s < e->nsub && k > 0; s++) {
+		int p = 0, q = 0;
+		for (int j = 0; j < n; j++) {
+			if (q < k && sub[q] == j)
+				e->locked[s * k + q++] = j;
+			else
+				e->keep[s * (n - k) + p++] = j;
+		}
+		int i = k - 1;
+		while (i >= 0 && sub[i] == n - k + i)
+			i--;
+		if (i < 0)
+			break;
+		sub[i]++;
+		for (int j = i + 1; j < k; j++)
+			sub[j] = sub[j - 1] + 1;
+	}
+	return e;
+}
+
+void ft_eval_free(ft_eval *e)
+{
+	if (!e)
+		return;
+	free(e->locked);
+	free(e->keep);
+	free(e->kfm_each);
+	free(e->dfm_each);
+	free(e->work);
+	free(e);
+}
+
+int ft_eval_nsubsets(const ft_eval *e) { return e->nsub; }
+const int *ft_eval_subset(const ft_eval *e, int s) { return e->locked + s * e->k; }
+
+/* Singular values s[0] >= s[1] of the 2 x p matrix in e->A (destroyed). */
+static int svals_2xp(ft_eval *e, int p, double s[2])
+{
+	double sv[MAXN];
+	int info = ft_svd_values(2, p, e->A, 2, sv, e->work, e->lwork);
+
+	s[0] = sv[0];
+	s[1] = sv[1];
+	return info;
+}
+
+/* Singular values of (A M^-1)^T = M^-1 A^T for the 2 x p matrix A and the
+ * p x p s.p.d. matrix M, both copied: a Cholesky solve, never an inverse.
+ * On a failed factorization *minor is its order. */
+static ft_status svals_dyn(ft_eval *e, const double *A, const double *M, int p,
+                           double s[2], int *minor)
+{
+	double sv[MAXN];
+	int info;
+
+	memcpy(e->A, M, sizeof(double) * p * p);
+	for (int j = 0; j < p; j++) {
+		e->X[j] = A[2 * j];
+		e->X[j + p] = A[2 * j + 1];
+	}
+	info = ft_chol_solve(p, e->A, 2, e->X);
+	if (info > 0) {
+		*minor = info;
+		return FT_EINERTIA;
+	}
+	if (info < 0 || ft_svd_values(p, 2, e->X, p, sv, e->work, e->lwork) != 0)
+		return FT_ELAPACK;
+	s[0] = sv[0];
+	s[1] = sv[1];
+	return FT_OK;
+}
+
+static void set_whole(ft_result *r, unsigned want, ft_measure_id sm, ft_measure_id manip,
+                      ft_measure_id cond, const double s[2])
+{
+	if (want & (1u << sm))
+		r->value[sm] = s[1];
+	if (want & (1u << manip))
+		r->value[manip] = s[0] * s[1];
+	if (want & (1u << cond))
+		r->value[cond] = s[1] > 0 ? s[0] / s[1] : INFINITY;
+}
+
+static int argmin(const double *v, int n)
+{
+	int best = 0;
+
+	for (int i = 1; i < n; i++)
+		if (v[i] < v[best])
+			best = i;
+	return best;
+}
+
+ft_status ft_eval_run(ft_eval *e, const double *theta, ft_result *r)
+{
+	const unsigned kin = 1u << FT_KM | 1u << FT_MANIP | 1u << FT_COND;
+	const unsigned dyn = 1u << FT_DM | 1u << FT_DMANIP | 1u << FT_DCOND;
+	int n = e->c.n, p = n - e->k;
+	double s[2], Jr[2 * MAXN], Mr[MAXN * MAXN];
+	ft_status st;
+
+	r->kfm_each = r->dfm_each = NULL;
+	r->kfm_worst = r->dfm_worst = -1;
+	r->bad_joint = 0;
+	ft_jacobian(&e->c, theta, e->J);
+	if (e->want & (dyn | 1u << FT_DFM))
+		ft_inertia(&e->c, theta, e->M);
+
+	if (e->want & kin) {
+		memcpy(e->A, e->J, sizeof(double) * 2 * n);
+		if (svals_2xp(e, n, s) != 0)
+			return FT_ELAPACK;
+		set_whole(r, e->want, FT_KM, FT_MANIP, FT_COND, s);
+	}
+	if (e->want & dyn) {
+		st = svals_dyn(e, e->J, e->M, n, s, &r->bad_joint);
+		if (st)
+			return st;
+		set_whole(r, e->want, FT_DM, FT_DMANIP, FT_DCOND, s);
+	}
+	if (e->want & 1u << FT_KFM) {
+		for (int f = 0; f < e->nsub; f++) {
+			ft_select_columns(2, e->J, 2, e->keep + f * p, p, e->A);
+			if (svals_2xp(e, p, s) != 0)
+				return FT_ELAPACK;
+			e->kfm_each[f] = s[1];
+		}
+		r->kfm_worst = argmin(e->kfm_each, e->nsub);
+		r->value[FT_KFM] = e->kfm_each[r->kfm_worst];
+		r->kfm_each = e->kfm_each;
+	}
+	if (e->want & 1u << FT_DFM) {
+		for (int f = 0; f < e->nsub; f++) {
+			const int *keep = e->keep + f * p;
+			int minor = 0;
+			ft_select_columns(2, e->J, 2, keep, p, Jr);
+			ft_principal_submatrix(e->M, n, keep, p, Mr);
+			st = svals_dyn(e, Jr, Mr, p, s, &minor);
+			if (st) {
+				r->bad_joint = st == FT_EINERTIA ? keep[minor - 1] + 1 : 0;
+				return st;
+			}
+			e->dfm_each[f] = s[1];
+		}
+		r->dfm_worst = argmin(e->dfm_each, e->nsub);
+		r->value[FT_DFM] = e->dfm_each[r->dfm_worst];
+		r->dfm_each = e->dfm_each;
+	}
+	return FT_OK;
+}

@@ -1,0 +1,18 @@
+cmocka_dep = dependency('cmocka')
+unit_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP'})
+
+foreach t : ['io', 'linalg', 'kinematics', 'inertia', 'measure']
+  exe = executable('test_' + t, 'unit/test_' + t + '.c',
+    dependencies : [core_dep, cmocka_dep])
+  test(t, exe, env : unit_env, protocol : 'tap', suite : 'unit')
+endforeach
+
+sh = find_program('sh')
+cli_env = environment({
+  'FTANALYZE' : ftanalyze.full_path(),
+  'SRCDIR' : meson.project_source_root(),
+})
+foreach t : ['measure', 'errors', 'robot', 'docs']
+  test('cli-' + t, sh, args : [files('cli/' + t + '.sh')],
+    env : cli_env, depends : ftanalyze, suite : 'cli', protocol : 'tap')
+endforeach

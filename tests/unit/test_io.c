@@ -1,0 +1,138 @@
+/* Number parsing, field splitting and the robot file format. */
+#define _POSIX_C_SOURCE 200809L
+#include <stdio.h>
+#include <string.h>
+#include "testutil.h"
+#include "ftanalyze/io.h"
+
+static void test_numbers_accepted(void **state)
+{
+	static const struct { const char *s; double v; } ok[] = {
+		{"1", 1}, {"-2.5e-3", -2.5e-3}, {"+7", 7}, {".5", 0.5}, {"1/3", 1.0 / 3},
+		{"-1/8", -0.125}, {"2/0.5", 4}, {"1e-300", 1e-300}, {"0", 0},
+		{"0.1", 0.1}, {"180", 180},
+	};
+	(void)state;
+	for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++) {
+		double v = -99;
+		assert_int_equal(ft_parse_number(ok[i].s, &v), 0);
+		/* exact: a fraction is one correctly rounded division */
+		assert_true(v == ok[i].v);
+	}
+}
+
+static void test_numbers_refused(void **state)
+{
+	static const char *bad[] = {
+		"", " 1", "1 ", "1.2.3", "1e", "abc", "1x", "nan", "NaN", "-nan", "inf",
+		"-inf", "infinity", "1e400", "-1e400", "1e-400", "1/0", "1/", "/3", "1//2",
+		"1/2/3", "0/0", "1,5", "--1", "1e+", "0x", "1/nan",
+	};
+	(void)state;
+	for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+		double v;
+		if (ft_parse_number(bad[i], &v) != -1) {
+			print_error("accepted '%s' as %g\n", bad[i], v);
+			fail();
+		}
+	}
+}
+
+static void test_split(void **state)
+{
+	static const struct { const char *s; int n; } cases[] = {
+		{"1 2 3", 3}, {"1,2,3", 3}, {"1, 2 ,3", 3}, {" 1\t2\r\n", 2}, {"", 0},
+		{"  \n", 0}, {"1,,2", -1}, {",1", -1}, {"1,", -1}, {"1 , , 2", -1},
+		{"1 2 3 4 5", -2}, {"1,2,3,4", -2},
+	};
+	(void)state;
+	for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+		char buf[64], *tok[3];
+		strcpy(buf, cases[i].s);
+		int n = ft_split_fields(buf, tok, 3);
+		if (n != cases[i].n) {
+			print_error("'%s': %d fields, expected %d\n", cases[i].s, n, cases[i].n);
+			fail();
+		}
+	}
+	char buf[] = "10, -20\t30.5";
+	char *tok[3];
+	assert_int_equal(ft_split_fields(buf, tok, 3), 3);
+	assert_string_equal(tok[0], "10");
+	assert_string_equal(tok[1], "-20");
+	assert_string_equal(tok[2], "30.5");
+}
+
+static int read_text(const char *text, ft_chain *c)
+{
+	FILE *f = fmemopen((void *)text, strlen(text), "r");
+	int rc = ft_robot_read(f, "test.robot", c);
+	fclose(f);
+	return rc;
+}
+
+static void test_robot_defaults(void **state)
+{
+	ft_chain c;
+	(void)state;
+	assert_int_equal(read_text("# a comment\n\nname x\nlength 1 2, 3 # trailing\nmass 1/3 1/3 1/3\n", &c), 0);
+	assert_int_equal(c.n, 3);
+	assert_string_equal(c.name, "x");
+	assert_true(c.mass[1] == 1.0 / 3);
+	assert_true(c.length[2] == 3);
+	/* thin uniform rods: com at l/2, I = m l^2 / 12 */
+	assert_true(c.com[1] == 1);
+	assert_close(c.inertia[1], (1.0 / 3) * 4 / 12, 1e-17);
+}
+
+static void test_robot_explicit(void **state)
+{
+	ft_chain c;
+	(void)state;
+	assert_int_equal(read_text("length 1 1\nmass 2 0\ncom 0.25 -0.5\ninertia 0.1 0.2\n", &c), 0);
+	assert_true(c.com[0] == 0.25 && c.com[1] == -0.5);
+	assert_true(c.inertia[0] == 0.1 && c.inertia[1] == 0.2);
+	assert_int_equal(ft_chain_last_massive(&c), 1);
+}
+
+static void test_robot_roundtrip(void **state)
+{
+	ft_chain a, b;
+	char buf[4096];
+	(void)state;
+	assert_int_equal(ft_robot_preset("paper-heavy", &a), 0);
+	FILE *f = fmemopen(buf, sizeof buf, "w");
+	ft_robot_write(f, &a);
+	fclose(f);
+	assert_int_equal(read_text(buf, &b), 0);
+	for (int i = 0; i < a.n; i++) {
+		assert_true(a.length[i] == b.length[i] && a.mass[i] == b.mass[i]);
+		assert_true(a.com[i] == b.com[i] && a.inertia[i] == b.inertia[i]);
+	}
+}
+
+static void test_presets(void **state)
+{
+	ft_chain c;
+	(void)state;
+	assert_int_equal(ft_robot_preset("paper", &c), 0);
+	assert_int_equal(c.n, 3);
+	for (int i = 0; i < 3; i++)
+		assert_true(c.length[i] == 1 && c.mass[i] == 1.0 / 3);
+	assert_int_equal(ft_robot_preset("paper-heavy", &c), 0);
+	assert_true(c.mass[0] == 0.8 && c.mass[1] == 0.1 && c.mass[2] == 0.1);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_numbers_accepted),
+		cmocka_unit_test(test_numbers_refused),
+		cmocka_unit_test(test_split),
+		cmocka_unit_test(test_robot_defaults),
+		cmocka_unit_test(test_robot_explicit),
+		cmocka_unit_test(test_robot_roundtrip),
+		cmocka_unit_test(test_presets),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,155 @@
+/* The LAPACK wrappers against closed forms and against GSL's own SVD and LU. */
+#include <string.h>
+#include <gsl/gsl_linalg.h>
+#include "testutil.h"
+#include "ftanalyze/linalg.h"
+
+/* dgesvd on a 2 x 2 against the closed form, on random matrices over twelve
+ * decades of scale and on nearly singular ones (rank one plus 1e-16..1e-4). */
+static void test_svd_2x2_closed_form(void **state)
+{
+	gsl_rng *r = test_rng(1);
+	double work[256];
+	int lwork = ft_svd_lwork(2, 2);
+	(void)state;
+	assert_true(lwork <= 256);
+	for (int t = 0; t < 200000; t++) {
+		double A[4], s[2], ref[2], scale = pow(10, uniform(r, -6, 6));
+		if (t % 2) {
+			double u0 = uniform(r, -1, 1), u1 = uniform(r, -1, 1);
+			double v0 = uniform(r, -1, 1), v1 = uniform(r, -1, 1);
+			double eps = pow(10, uniform(r, -16, -4));
+			A[0] = u0 * v0 + eps * uniform(r, -1, 1);
+			A[1] = u1 * v0 + eps * uniform(r, -1, 1);
+			A[2] = u0 * v1 + eps * uniform(r, -1, 1);
+			A[3] = u1 * v1 + eps * uniform(r, -1, 1);
+		} else {
+			for (int i = 0; i < 4; i++)
+				A[i] = uniform(r, -1, 1);
+		}
+		for (int i = 0; i < 4; i++)
+			A[i] *= scale;
+		/* column-major [A0 A2; A1 A3] */
+		svd2_closed(A[0], A[2], A[1], A[3], ref);
+		double norm = sqrt(A[0] * A[0] + A[1] * A[1] + A[2] * A[2] + A[3] * A[3]);
+		assert_int_equal(ft_svd_values(2, 2, A, 2, s, work, lwork), 0);
+		assert_close(s[0], ref[0], 1e-14 * norm);
+		assert_close(s[1], ref[1], 1e-14 * norm);
+		assert_true(s[0] >= s[1] && s[1] >= 0);
+	}
+	gsl_rng_free(r);
+}
+
+/* 2 x n and n x 2 against GSL's one-sided Jacobi SVD, a second algorithm. */
+static void test_svd_wide_vs_gsl(void **state)
+{
+	gsl_rng *r = test_rng(2);
+	double work[256];
+	(void)state;
+	for (int n = 2; n <= 12; n++) {
+		for (int t = 0; t < 200; t++) {
+			double A[24], B[24], s[2], s2[2];
+			gsl_matrix *G = gsl_matrix_alloc(n, 2);
+			gsl_matrix *V = gsl_matrix_alloc(2, 2);
+			gsl_vector *S = gsl_vector_alloc(2);
+			for (int i = 0; i < 2 * n; i++)
+				A[i] = uniform(r, -2, 2);
+			memcpy(B, A, sizeof A);
+			for (int j = 0; j < n; j++)     /* G = A^T */
+				for (int i = 0; i < 2; i++)
+					gsl_matrix_set(G, j, i, A[i + 2 * j]);
+			assert_int_equal(gsl_linalg_SV_decomp_jacobi(G, V, S), 0);
+			assert_int_equal(ft_svd_values(2, n, A, 2, s, work, ft_svd_lwork(2, n)), 0);
+			assert_close(s[0], gsl_vector_get(S, 0), 1e-13);
+			assert_close(s[1], gsl_vector_get(S, 1), 1e-13);
+			/* the transpose, n x 2, has the same singular values */
+			double T[24];
+			for (int j = 0; j < n; j++)
+				for (int i = 0; i < 2; i++)
+					T[j + n * i] = B[i + 2 * j];
+			assert_int_equal(ft_svd_values(n, 2, T, n, s2, work, ft_svd_lwork(n, 2)), 0);
+			assert_close(s2[0], s[0], 1e-13);
+			assert_close(s2[1], s[1], 1e-13);
+			gsl_matrix_free(G);
+			gsl_matrix_free(V);
+			gsl_vector_free(S);
+		}
+	}
+	gsl_rng_free(r);
+}
+
+/* dpotrf/dpotrs against GSL's LU solve on random s.p.d. matrices. */
+static void test_chol_solve(void **state)
+{
+	gsl_rng *r = test_rng(3);
+	(void)state;
+	for (int n = 1; n <= 12; n++) {
+		double A[144], B[144], X[24], rhs[24];
+		for (int i = 0; i < n * n; i++)
+			B[i] = uniform(r, -1, 1);
+		for (int i = 0; i < n; i++)     /* A = B B^T + I/10 */
+			for (int j = 0; j < n; j++) {
+				double s = i == j ? 0.1 : 0;
+				for (int k = 0; k < n; k++)
+					s += B[i + n * k] * B[j + n * k];
+				A[i + n * j] = s;
+			}
+		for (int i = 0; i < 2 * n; i++)
+			X[i] = rhs[i] = uniform(r, -1, 1);
+		gsl_matrix *G = gsl_matrix_alloc(n, n);
+		gsl_permutation *p = gsl_permutation_alloc(n);
+		gsl_vector *b = gsl_vector_alloc(n), *x = gsl_vector_alloc(n);
+		int sign;
+		for (int i = 0; i < n; i++)
+			for (int j = 0; j < n; j++)
+				gsl_matrix_set(G, i, j, A[i + n * j]);
+		gsl_linalg_LU_decomp(G, p, &sign);
+		double Acopy[144];
+		memcpy(Acopy, A, sizeof A);
+		assert_int_equal(ft_chol_solve(n, Acopy, 2, X), 0);
+		for (int col = 0; col < 2; col++) {
+			for (int i = 0; i < n; i++)
+				gsl_vector_set(b, i, rhs[i + n * col]);
+			gsl_linalg_LU_solve(G, p, b, x);
+			for (int i = 0; i < n; i++)
+				assert_rel(X[i + n * col], gsl_vector_get(x, i), 1e-9, 1);
+		}
+		gsl_matrix_free(G);
+		gsl_permutation_free(p);
+		gsl_vector_free(b);
+		gsl_vector_free(x);
+	}
+	gsl_rng_free(r);
+}
+
+static void test_chol_not_spd(void **state)
+{
+	double A[9] = {1, 0, 0, 0, 2, 0, 0, 0, 0};  /* diag(1, 2, 0) */
+	double X[6] = {1, 1, 1, 1, 1, 1};
+	(void)state;
+	assert_int_equal(ft_chol_solve(3, A, 2, X), 3);
+}
+
+static void test_select(void **state)
+{
+	double A[8] = {1, 2, 3, 4, 5, 6, 7, 8}, B[4];   /* 2 x 4 */
+	double M[9] = {1, 2, 3, 4, 5, 6, 7, 8, 9}, P[4];
+	int keep[2] = {1, 3}, keep3[2] = {0, 2};
+	(void)state;
+	ft_select_columns(2, A, 2, keep, 2, B);
+	assert_true(B[0] == 3 && B[1] == 4 && B[2] == 7 && B[3] == 8);
+	ft_principal_submatrix(M, 3, keep3, 2, P);
+	assert_true(P[0] == 1 && P[1] == 3 && P[2] == 7 && P[3] == 9);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_svd_2x2_closed_form),
+		cmocka_unit_test(test_svd_wide_vs_gsl),
+		cmocka_unit_test(test_chol_solve),
+		cmocka_unit_test(test_chol_not_spd),
+		cmocka_unit_test(test_select),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}

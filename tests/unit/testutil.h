@@ -1,0 +1,88 @@
+/* Shared by the unit tests: cmocka, a seeded generator, tolerance checks that
+ * treat NaN as a failure, random chains, and the closed-form singular values
+ * of a 2 x 2 matrix (the independent reference for LAPACK). */
+#ifndef FTANALYZE_TESTUTIL_H
+#define FTANALYZE_TESTUTIL_H
+
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <gsl/gsl_rng.h>
+#include "ftanalyze/chain.h"
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180)
+
+/* |a - b| <= tol; NaN never passes. */
+#define assert_close(a, b, tol) do { \
+	double a_ = (a), b_ = (b), t_ = (tol); \
+	if (!(fabs(a_ - b_) <= t_)) { \
+		print_error("%s = %.17g\n%s = %.17g\n|diff| = %.3g > %.3g\n", #a, a_, #b, b_, \
+		            fabs(a_ - b_), t_); \
+		fail(); \
+	} \
+} while (0)
+
+/* |a - b| <= rel * max(|a|, |b|, floor). */
+#define assert_rel(a, b, rel, floor) do { \
+	double ar_ = (a), br_ = (b); \
+	double sc_ = fmax(fmax(fabs(ar_), fabs(br_)), (floor)); \
+	assert_close(ar_, br_, (rel) * sc_); \
+} while (0)
+
+static inline gsl_rng *test_rng(unsigned long seed)
+{
+	gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+	gsl_rng_set(r, seed);
+	return r;
+}
+
+static inline double uniform(gsl_rng *r, double lo, double hi)
+{
+	return lo + (hi - lo) * gsl_rng_uniform(r);
+}
+
+/* The paper's arm: unit lengths, thin rods of mass m each. */
+static inline ft_chain paper_arm(double m)
+{
+	ft_chain c = {.n = 3};
+	for (int i = 0; i < 3; i++) {
+		c.length[i] = 1;
+		c.mass[i] = m;
+	}
+	ft_chain_default_rods(&c);
+	return c;
+}
+
+/* A random chain of n links: lengths in [0.2, 2], masses in [0.1, 3], and,
+ * unless rods, centre-of-mass offsets anywhere in [-0.5 l, 1.5 l] and
+ * inertias in [0, m l^2 / 4]. */
+static inline ft_chain random_chain(gsl_rng *r, int n, int rods)
+{
+	ft_chain c = {.n = n};
+	for (int i = 0; i < n; i++) {
+		c.length[i] = uniform(r, 0.2, 2);
+		c.mass[i] = uniform(r, 0.1, 3);
+		if (!rods) {
+			c.com[i] = uniform(r, -0.5, 1.5) * c.length[i];
+			c.inertia[i] = uniform(r, 0, 0.25) * c.mass[i] * c.length[i] * c.length[i];
+		}
+	}
+	c.com_given = c.inertia_given = !rods;
+	ft_chain_default_rods(&c);
+	return c;
+}
+
+/* Singular values of [a b; c d] (row-major) in closed form:
+ * s1,2 = (sqrt((a+d)^2 + (c-b)^2) +- sqrt((a-d)^2 + (b+c)^2)) / 2. */
+static inline void svd2_closed(double a, double b, double c, double d, double s[2])
+{
+	double p = hypot(a + d, c - b), q = hypot(a - d, b + c);
+	s[0] = (p + q) / 2;
+	s[1] = fabs(p - q) / 2;
+}
+
+#endif
