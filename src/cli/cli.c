@@ -85,6 +85,12 @@ int cli_load_robot(const cli_robot *r, ft_chain *c)
 	}
 	if (c->n != n0)
 		c->com_given = c->inertia_given = false;
+	if (r->lengths || r->masses) {
+		char base[FT_NAME_MAX];
+		snprintf(base, sizeof base, "%s", c->name);
+		snprintf(c->name, sizeof c->name, "%.40s%s%s", base, r->lengths ? "+lengths" : "",
+		         r->masses ? "+masses" : "");
+	}
 	ft_chain_default_rods(c);
 	if (ft_robot_check(c, r->lengths || r->masses ? "--lengths/--masses" : c->name))
 		return r->lengths || r->masses ? EXIT_USAGE : EXIT_DATA;
@@ -157,8 +163,16 @@ int cli_protect_numbers(int argc, char **argv, const struct option *lo,
 			continue;
 		}
 		v[n++] = a;
-		if (takes_argument(lo, so, a) && i + 1 < argc)
+		if (takes_argument(lo, so, a)) {
+			if (i + 1 == argc) {    /* no value: let getopt say so */
+				memcpy(v, argv, sizeof(char *) * argc);
+				v[argc] = NULL;
+				free(ops);
+				*out = v;
+				return argc;
+			}
 			v[n++] = argv[++i];
+		}
 	}
 	for (; i < argc; i++)
 		ops[nops++] = argv[i];
@@ -182,6 +196,18 @@ int cli_parse_int(const char *opt, const char *s, long lo, long hi, long *out)
 	if (*out < lo || *out > hi)
 		return ft_error("%s: %ld is out of range [%ld, %ld]", opt, *out, lo, hi);
 	return 0;
+}
+
+int cli_bad_option(const char *cmd, int opt, char **argv)
+{
+	const char *arg = argv[optind - 1];
+
+	if (opt == ':')
+		ft_error("%s%soption '%s' needs a value", cmd ? cmd : "", cmd ? ": " : "", arg);
+	else
+		ft_error("%s%sunknown option '%s' (ftanalyze help%s%s)", cmd ? cmd : "", cmd ? ": " : "",
+		         arg, cmd ? " " : "", cmd ? cmd : "");
+	return EXIT_USAGE;
 }
 
 int cli_finish_stdout(void)

@@ -49,6 +49,10 @@ int cli_protect_numbers(int argc, char **argv, const struct option *lo,
 /* Parse an integer option value in [lo, hi].  Returns 0 or -1 with a message. */
 int cli_parse_int(const char *opt, const char *s, long lo, long hi, long *out);
 
+/* Report the option error getopt_long returned as opt (':' for a missing
+ * value, '?' otherwise; optstrings start with ':').  Returns EXIT_USAGE. */
+int cli_bad_option(const char *cmd, int opt, char **argv);
+
 /* Flush stdout and report a write failure.  Returns 0 or EXIT_DATA. */
 int cli_finish_stdout(void);
 

@@ -145,9 +145,12 @@ static int evaluate(ft_eval *e, const struct opts *o, int n, const double *angle
 		theta[i] = o->radians ? angles[i] : angles[i] * (FT_PI / 180);
 	st = ft_eval_run(e, theta, &r);
 	if (st == FT_EINERTIA) {
+		char links[32];
+		snprintf(links, sizeof links, r.bad_joint < n ? "links %d to %d" : "link %d",
+		         r.bad_joint, n);
 		ft_error_at(where, line, "inertia matrix not positive definite at this configuration "
-		            "(leading minor of joint %d): check the masses and inertias of links %d to %d",
-		            r.bad_joint, r.bad_joint, n);
+		            "(leading minor of joint %d): check the masses and inertias of %s",
+		            r.bad_joint, links);
 		return EXIT_DATA;
 	}
 	if (st != FT_OK) {
@@ -260,7 +263,7 @@ static int run_operands(ft_eval *e, const struct opts *o, int n, int argc, char 
 
 int cmd_measure(int argc, char **argv, cli_robot *robot)
 {
-	static const char so[] = "m:k:pri:f:P:h";
+	static const char so[] = ":m:k:pri:f:P:h";
 	static const struct option lo[] = {
 		CLI_ROBOT_OPTIONS,
 		{"measures", required_argument, NULL, 'm'},
@@ -319,9 +322,7 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 			free(av);
 			return cli_finish_stdout();
 		default:
-			ft_error("measure: unknown or incomplete option '%s' (ftanalyze help measure)",
-			         av[optind - 1]);
-			rc = EXIT_USAGE;
+			rc = cli_bad_option("measure", opt, av);
 		}
 	}
 	if (rc || (rc = cli_load_robot(robot, &chain))) {

@@ -26,7 +26,7 @@ int cmd_robot(int argc, char **argv, cli_robot *robot)
 	ft_chain c;
 	int opt, rc;
 
-	while ((opt = getopt_long(argc, argv, "lh", lo, NULL)) != -1) {
+	while ((opt = getopt_long(argc, argv, ":lh", lo, NULL)) != -1) {
 		if (cli_robot_option(robot, opt, optarg))
 			continue;
 		switch (opt) {
@@ -35,9 +35,7 @@ int cmd_robot(int argc, char **argv, cli_robot *robot)
 			cmd_robot_usage(stdout);
 			return cli_finish_stdout();
 		default:
-			ft_error("robot: unknown or incomplete option '%s' (ftanalyze help robot)",
-			         argv[optind - 1]);
-			return EXIT_USAGE;
+			return cli_bad_option("robot", opt, argv);
 		}
 	}
 	if (optind < argc) {

@@ -84,7 +84,7 @@ int main(int argc, char **argv)
 
 	gsl_set_error_handler_off();
 	opterr = 0;
-	while ((opt = getopt_long(argc, argv, "+hV", lo, NULL)) != -1) {
+	while ((opt = getopt_long(argc, argv, "+:hV", lo, NULL)) != -1) {
 		if (cli_robot_option(&robot, opt, optarg))
 			continue;
 		switch (opt) {
@@ -94,9 +94,7 @@ int main(int argc, char **argv)
 		case 'V':
 			return version();
 		default:
-			ft_error("unknown or incomplete option '%s' (ftanalyze --help lists them)",
-			         argv[optind - 1]);
-			return EXIT_USAGE;
+			return cli_bad_option(NULL, opt, argv);
 		}
 	}
 	if (optind >= argc) {

@@ -1,1 +1,134 @@
-echo "1..0 # SKIP not written"
+# Every kind of bad input: the exact message on stderr and the exit status
+# (1 data, numeric or I/O failure; 2 usage), as ftanalyze(1) documents.
+. "$(dirname "$0")/lib.sh"
+P="ftanalyze:"
+no_input
+
+# usage errors: exit 2
+fails 2 "$P unknown command 'frob' (ftanalyze --help lists them)" "unknown command" "$FT" frob
+fails 2 "$P unknown option '--bogus' (ftanalyze help)" "unknown global option" "$FT" --bogus measure
+fails 2 "$P measure: unknown option '--bogus' (ftanalyze help measure)" "unknown command option" "$FT" measure --bogus
+fails 2 "$P measure: option '--failures' needs a value" "option without its value" "$FT" measure --failures
+fails 2 "$P option '--robot' needs a value" "global option without its value" "$FT" --robot
+fails 2 "$P help: unknown command 'frob'" "help for an unknown command" "$FT" help frob
+fails 2 "$P --measures: unknown measure 'xyz' (km, dm, kfm, dfm, manip, dmanip, cond, dcond or all)" \
+	"unknown measure" "$FT" measure -m km,xyz 0 0 0
+fails 2 "$P --measures: 'km' given twice" "measure given twice" "$FT" measure -m km,km 0 0 0
+fails 2 "$P --measures: '' is not a list of measures" "empty measure list" "$FT" measure -m '' 0 0 0
+fails 2 "$P unknown preset 'nope' (ftanalyze robot --list shows them)" "unknown preset" "$FT" --preset nope measure 0 0 0
+fails 2 "$P --robot and --preset exclude each other" "--robot with --preset" "$FT" --robot x --preset paper measure 0 0 0
+fails 2 "$P --lengths: 'x' is not a finite number" "malformed length" "$FT" --lengths 1,x,1 measure 0 0 0
+fails 2 "$P --lengths: '1e' is not a finite number" "partial number in a length" "$FT" --lengths 1,1e,1 measure 0 0 0
+fails 2 "$P --lengths: 'nan' is not a finite number" "NaN length" "$FT" --lengths 1,nan,1 measure 0 0 0
+fails 2 "$P --lengths: 'inf' is not a finite number" "infinite length" "$FT" --lengths 1,1,inf measure 0 0 0
+fails 2 "$P --lengths: empty entry in '1,,1'" "empty entry in a list" "$FT" --lengths 1,,1 measure 0 0
+fails 2 "$P --lengths: link 2: length 0 is not positive" "zero length" "$FT" --lengths 1,0,1 measure 0 0 0
+fails 2 "$P --lengths: link 2: length -1 is not positive" "negative length" "$FT" measure --lengths 1,-1,1 0 0 0
+fails 2 "$P --masses: link 2: mass -1 is negative" "negative mass" "$FT" --masses 1,-1,1 measure 0 0 0
+fails 2 "$P --masses: 2 values but the robot has 3 links" "wrong number of masses" "$FT" --masses 1,1 measure 0 0 0
+fails 2 "$P --lengths: 4 links but the robot has 3 masses: give --masses too" \
+	"more lengths without masses" "$FT" --lengths 1,1,1,1 measure 0 0 0 0
+fails 2 "$P --lengths: 1 link: a chain needs 2 to 32" "a robot with one link" "$FT" --lengths 1 measure 0
+fails 2 "$P --lengths: 33 links: a chain needs 2 to 32" "a robot with 33 links" \
+	"$FT" --lengths "$(seq -s, 1 33)" measure 0
+fails 2 "$P --failures: 0 is out of range [1, 30]" "--failures 0" "$FT" measure -k 0 0 0 0
+fails 2 "$P --failures: 'x' is not an integer" "--failures x" "$FT" measure -k x 0 0 0
+fails 2 "$P --failures: 2 locked joints leave fewer than 2 of the 3 joints (at most 1 for this robot)" \
+	"too many locked joints" "$FT" measure -k 2 0 0 0
+fails 2 "$P --failures: C(32, 16) locked-joint subsets exceed the limit of 100000" \
+	"too many locked-joint subsets" "$FT" --lengths "$(seq -s, 1 32)" --masses "$(seq -s, 1 32)" measure -k 16 0
+fails 2 "$P kfm and dfm need a redundant arm of 3 or more joints; this robot has 2 (--measures km,dm,manip,dmanip,cond,dcond work)" \
+	"fault tolerance of a 2-link arm" "$FT" --lengths 1,1 --masses 1,1 measure 0 0
+fails 2 "$P --precision: 18 is out of range [1, 17]" "--precision 18" "$FT" measure -P 18 0 0 0
+fails 2 "$P --format: unknown format 'xml' (text or csv)" "unknown format" "$FT" measure -f xml 0 0 0
+fails 2 "$P arguments: expected 3 angles, found 2" "too few angles as arguments" "$FT" measure 0 60
+fails 2 "$P arguments: expected 3 angles, found more than 3" "too many angles as arguments" "$FT" measure 0 1 2 3
+fails 2 "$P arguments: angle 3: '1.2.3' is not a finite number" "malformed argument" "$FT" measure 0 60 1.2.3
+fails 2 "$P arguments: angle 3: 'nan' is not a finite number" "NaN argument" "$FT" measure 0 60 nan
+fails 2 "$P argument 2: expected 3 angles, found 2" "short comma-separated argument" "$FT" measure 0,60,120 0,0
+fails 2 "$P robot: unexpected argument 'x'" "robot takes no arguments" "$FT" robot x
+check "usage errors print nothing on stdout" test ! -s "$tmp/out"
+
+# bad lines on the input: exit 1, after every earlier line
+input '0 60 120\n0 1 2e\n'
+fails 1 "$P <stdin>:2: angle 3: '2e' is not a finite number" "partial number on a line" "$FT" measure
+check "the good line before it was written" test "$(grep -vc '^#' "$tmp/out")" -eq 1
+input '0 nan 1\n'
+fails 1 "$P <stdin>:1: angle 2: 'nan' is not a finite number" "NaN on a line" "$FT" measure
+input '0 1 -inf\n'
+fails 1 "$P <stdin>:1: angle 3: '-inf' is not a finite number" "infinity on a line" "$FT" measure
+input '0 1 1e999\n'
+fails 1 "$P <stdin>:1: angle 3: '1e999' is not a finite number" "out-of-range number on a line" "$FT" measure
+input '# c\n\n0 1\n'
+fails 1 "$P <stdin>:3: expected 3 angles, found 2" "too few angles on a line" "$FT" measure
+input '0 1 2 3\n'
+fails 1 "$P <stdin>:1: expected 3 angles, found more than 3" "too many angles on a line" "$FT" measure
+input '0,,1,2\n'
+fails 1 "$P <stdin>:1: empty field between commas" "empty field on a line" "$FT" measure
+input '0 1 2\0003\n'
+fails 1 "$P <stdin>:1: NUL byte in line: not a text file" "binary input" "$FT" measure
+no_input
+fails 1 "$P /nonexistent/configs: cannot open: No such file or directory" "missing input file" \
+	"$FT" measure -i /nonexistent/configs
+fails 1 "$P /: read error: Is a directory" "unreadable input" "$FT" measure -i /
+if [ -w /dev/full ]; then
+	fails 1 "$P write error on standard output: No space left on device" "write failure on stdout" \
+		sh -c '"$0" measure 0 60 120 >/dev/full' "$FT"
+fi
+
+# robot files: exit 1 with FILE:LINE
+R=$tmp/x.robot
+robot() { printf "$1" >"$R"; }
+fails 1 "$P /nonexistent.robot: cannot open robot file: No such file or directory" "missing robot file" \
+	"$FT" --robot /nonexistent.robot measure 0 0 0
+fails 1 "$P /: read error: Is a directory" "unreadable robot file" "$FT" --robot / measure 0 0 0
+robot 'length 1 1 1\nmass 1 1 1\nlenght 2\n'
+fails 1 "$P $R:3: unknown key 'lenght'" "unknown key" "$FT" --robot "$R" measure 0 0 0
+robot '# arm\nlength\nmass 1 1 1\n'
+fails 1 "$P $R:2: 'length' needs a value" "key without a value" "$FT" --robot "$R" measure 0 0 0
+robot 'length 1 0 1\nmass 1 1 1\n'
+fails 1 "$P $R:1: link 2: length 0 is not positive" "zero length in a file" "$FT" --robot "$R" measure 0 0 0
+robot 'length 1 1 1\nmass 1 -1 1\n'
+fails 1 "$P $R:2: link 2: mass -1 is negative" "negative mass in a file" "$FT" --robot "$R" measure 0 0 0
+robot 'length 1 1 1\nmass 1 1 1\ninertia 1 -1 1\n'
+fails 1 "$P $R:3: link 2: inertia -1 is negative" "negative inertia" "$FT" --robot "$R" measure 0 0 0
+robot 'length 1 1 1\nmass 1 1\n'
+fails 1 "$P $R:2: 'mass' has 2 values but 'length' has 3" "wrong count in a file" "$FT" --robot "$R" measure 0 0 0
+robot 'length 1 1 1\nmass 1 1 1\nlength 1 1 1\n'
+fails 1 "$P $R:3: 'length' given twice (first on line 1)" "key given twice" "$FT" --robot "$R" measure 0 0 0
+robot 'length 1 1 1\n'
+fails 1 "$P $R: no 'mass' line" "missing key" "$FT" --robot "$R" measure 0 0 0
+robot ''
+fails 1 "$P $R: no 'length' line" "empty robot file" "$FT" --robot "$R" measure 0 0 0
+robot 'length 1\nmass 1\n'
+fails 1 "$P $R:1: 1 link: a chain needs 2 to 32" "one link in a file" "$FT" --robot "$R" measure 0
+robot "length $(seq -s' ' 1 33)\nmass 1\n"
+fails 1 "$P $R:1: 'length' has more than 32 values: a chain has at most 32 links" "33 links in a file" \
+	"$FT" --robot "$R" measure 0
+robot 'length 1 1.2.3 1\nmass 1 1 1\n'
+fails 1 "$P $R:1: 'length' value 2: '1.2.3' is not a finite number" "malformed number in a file" \
+	"$FT" --robot "$R" measure 0 0 0
+robot 'length 1 1 1\nmass 1 nan 1\n'
+fails 1 "$P $R:2: 'mass' value 2: 'nan' is not a finite number" "NaN in a file" "$FT" --robot "$R" measure 0 0 0
+robot 'length 1 1 1\nmass 1/0 1 1\n'
+fails 1 "$P $R:2: 'mass' value 1: '1/0' is not a finite number" "division by zero in a file" \
+	"$FT" --robot "$R" measure 0 0 0
+robot 'name a b\nlength 1 1 1\nmass 1 1 1\n'
+fails 1 "$P $R:1: 'name' takes one word" "name of two words" "$FT" --robot "$R" measure 0 0 0
+robot '\177ELF\001\000\000garbage\n'
+fails 1 "$P $R:1: NUL byte in line: not a robot file" "binary robot file" "$FT" --robot "$R" measure 0 0 0
+robot 'length 1 1 1\nmass 1,,1 1\n'
+fails 1 "$P $R:2: empty value between commas" "empty value in a file" "$FT" --robot "$R" measure 0 0 0
+
+# masses that make M singular
+robot 'length 1 1 1\nmass 1 1 0\n'
+fails 1 "$P $R: link 3 has neither mass nor inertia, so the inertia matrix is singular and dm is undefined" \
+	"massless last link with a dynamic measure" "$FT" --robot "$R" measure 0 0 0
+"$FT" --robot "$R" measure -m km,kfm 0 60 120 >"$tmp/out" 2>&1
+check "kinematic measures need no masses" test $? -eq 0
+robot 'length 1 1 1\nmass 0 0 1\ncom 0 0 0\ninertia 0 0 0\n'
+input '0 60 120\n0 0 0\n'
+fails 1 "$P <stdin>:1: inertia matrix not positive definite at this configuration (leading minor of joint 3): check the masses and inertias of link 3" \
+	"a point mass: M singular at every configuration" "$FT" --robot "$R" measure
+
+done_testing
