@@ -129,6 +129,7 @@ void ft_eval_free(ft_eval *e)
 	free(e);
 }
 
+const ft_chain *ft_eval_chain(const ft_eval *e) { return &e->c; }
 int ft_eval_nsubsets(const ft_eval *e) { return e->nsub; }
 const int *ft_eval_subset(const ft_eval *e, int s) { return e->locked + s * e->k; }
 

@@ -60,6 +60,9 @@ typedef struct {
 ft_eval *ft_eval_alloc(const ft_chain *c, int k, unsigned want);
 void ft_eval_free(ft_eval *e);
 
+/* The evaluator's chain. */
+const ft_chain *ft_eval_chain(const ft_eval *e);
+
 /* Number of locked-joint subsets, and subset s's k locked joints (0-based,
  * ascending). Subsets are in lexicographic order. */
 int ft_eval_nsubsets(const ft_eval *e);

@@ -2,6 +2,7 @@
  * one per line on standard input. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "cli.h"
@@ -20,6 +21,7 @@ void cmd_measure_usage(FILE *f)
 		fprintf(f, "                          %-7s %s\n", ft_measure_name(i), ft_measure_title(i));
 	fputs("  -k, --failures K      K joints locked at once for kfm and dfm (default 1)\n"
 	      "  -p, --per-failure     also each locked subset's value and the worst subset\n"
+	      "  -e, --end-effector    also the end-effector position x, y and radius r (m)\n"
 	      "  -r, --radians         angles in radians (default degrees)\n"
 	      "  -i, --input FILE      read configurations from FILE (default standard input)\n"
 	      "  -f, --format FMT      text (default, gnuplot-ready columns) or csv\n"
@@ -32,7 +34,7 @@ struct opts {
 	int measure[FT_NMEASURES], nmeasures;
 	unsigned want;
 	int k, precision;
-	bool per_failure, radians, csv, header;
+	bool per_failure, radians, csv, header, end;
 	const char *input;
 };
 
@@ -90,6 +92,8 @@ static void print_header(FILE *out, const struct opts *o, const ft_chain *c, con
 		fputs("# ", out);
 	for (int i = 0; i < c->n; i++)
 		fprintf(out, "%stheta%d", i ? (o->csv ? "," : " ") : "", i + 1);
+	if (o->end)
+		fprintf(out, "%cx%cy%cr", sep, sep, sep);
 	for (int i = 0; i < o->nmeasures; i++) {
 		int m = o->measure[i];
 		fprintf(out, "%c%s", sep, ft_measure_name(m));
@@ -105,7 +109,7 @@ static void print_header(FILE *out, const struct opts *o, const ft_chain *c, con
 }
 
 static void print_row(FILE *out, const struct opts *o, const ft_eval *e, int n,
-                      const double *angles, const ft_result *r)
+                      const double *angles, const double *x, const ft_result *r)
 {
 	char sep = o->csv ? ',' : ' ';
 	int p = o->precision;
@@ -115,6 +119,8 @@ static void print_row(FILE *out, const struct opts *o, const ft_eval *e, int n,
 			fputc(sep, out);
 		fprintf(out, "%.*g", p, angles[i]);
 	}
+	if (o->end)
+		fprintf(out, "%c%.*g%c%.*g%c%.*g", sep, p, x[0], sep, p, x[1], sep, p, hypot(x[0], x[1]));
 	for (int i = 0; i < o->nmeasures; i++) {
 		int m = o->measure[i];
 		fprintf(out, "%c%.*g", sep, p, r->value[m]);
@@ -137,7 +143,7 @@ static void print_row(FILE *out, const struct opts *o, const ft_eval *e, int n,
 static int evaluate(ft_eval *e, const struct opts *o, int n, const double *angles,
                     const char *where, long line)
 {
-	double theta[FT_MAX_LINKS];
+	double theta[FT_MAX_LINKS], x[2];
 	ft_result r;
 	ft_status st;
 
@@ -157,7 +163,8 @@ static int evaluate(ft_eval *e, const struct opts *o, int n, const double *angle
 		ft_error_at(where, line, "singular value decomposition failed to converge");
 		return EXIT_DATA;
 	}
-	print_row(stdout, o, e, n, angles, &r);
+	ft_chain_end(ft_eval_chain(e), theta, x);
+	print_row(stdout, o, e, n, angles, x, &r);
 	if (ferror(stdout))
 		return cli_finish_stdout();
 	return 0;
@@ -263,12 +270,13 @@ static int run_operands(ft_eval *e, const struct opts *o, int n, int argc, char 
 
 int cmd_measure(int argc, char **argv, cli_robot *robot)
 {
-	static const char so[] = ":m:k:pri:f:P:h";
+	static const char so[] = ":m:k:peri:f:P:h";
 	static const struct option lo[] = {
 		CLI_ROBOT_OPTIONS,
 		{"measures", required_argument, NULL, 'm'},
 		{"failures", required_argument, NULL, 'k'},
 		{"per-failure", no_argument, NULL, 'p'},
+		{"end-effector", no_argument, NULL, 'e'},
 		{"radians", no_argument, NULL, 'r'},
 		{"input", required_argument, NULL, 'i'},
 		{"format", required_argument, NULL, 'f'},
@@ -302,6 +310,7 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 			o.k = (int)v;
 			break;
 		case 'p': o.per_failure = true; break;
+		case 'e': o.end = true; break;
 		case 'r': o.radians = true; break;
 		case 'i': o.input = optarg; break;
 		case 'H': o.header = false; break;

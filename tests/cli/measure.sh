@@ -48,6 +48,14 @@ awk '{ printf "%.17g %.17g %.17g\n", $1 * atan2(0, -1) / 180, $2 * atan2(0, -1) 
 paste "$tmp/m" "$tmp/rad" | awk '!/^#/ { for (i = 4; i <= 7; i++) if ((($i - $(i+7)) / (1 + $i))^2 > 1e-24) { print NR ": " $0; bad = 1 } } END { exit bad }' >"$tmp/d"
 check "--radians gives the same measures as degrees" test ! -s "$tmp/d"
 
+# the end effector: x = sum_i cos(theta1 + .. + thetai) for unit links
+"$FT" measure -e -P 15 -m km <"$tmp/rand" | awk '!/^#/ { pi = atan2(0, -1)
+	a = $1 * pi / 180; b = a + $2 * pi / 180; c = b + $3 * pi / 180
+	x = cos(a) + cos(b) + cos(c); y = sin(a) + sin(b) + sin(c)
+	if (($4 - x)^2 + ($5 - y)^2 > 1e-26 || ($6 - sqrt(x * x + y * y))^2 > 1e-26) bad = 1; n++ }
+	END { exit bad || n != 2000 }'
+check "--end-effector: x, y, r by the closed form" test $? -eq 0
+
 # negative operands are angles, not options
 "$FT" measure -60 0 -120 >"$tmp/neg" 2>&1
 check "negative numbers as arguments are angles" grep -q '^-60 0 -120 ' "$tmp/neg"
