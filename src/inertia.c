@@ -4,10 +4,16 @@
 void ft_inertia(const ft_chain *c, const double *theta, double *M)
 {
 	double pos[2 * FT_MAX_LINKS + 2], phi[FT_MAX_LINKS];
+
+	ft_chain_positions(c, theta, pos, phi);
+	ft_inertia_from(c, pos, phi, M);
+}
+
+void ft_inertia_from(const ft_chain *c, const double *pos, const double *phi, double *M)
+{
 	double cx[FT_MAX_LINKS], cy[FT_MAX_LINKS];
 	int n = c->n;
 
-	ft_chain_positions(c, theta, pos, phi);
 	for (int i = 0; i < n; i++) {
 		cx[i] = pos[2 * i] + c->com[i] * cos(phi[i]);
 		cy[i] = pos[2 * i + 1] + c->com[i] * sin(phi[i]);

@@ -41,3 +41,78 @@ void ft_principal_submatrix(const double *A, int lda, const int *keep, int p, do
 		for (int i = 0; i < p; i++)
 			B[i + p * j] = A[keep[i] + lda * keep[j]];
 }
+
+#include <math.h>
+
+static double dot(int p, const double *a, const double *b, int stride)
+{
+	double s = 0;
+
+	for (int j = 0; j < p; j++)
+		s += a[j * stride] * b[j * stride];
+	return s;
+}
+
+void ft_sv2(int p, const double *r0, const double *r1, int stride, double s[2])
+{
+	double q0 = dot(p, r0, r0, stride), q1 = dot(p, r1, r1, stride);
+	double n0, n1 = 0, d, c, hp, hq;
+
+	if (q1 > q0) {          /* the larger row first */
+		const double *t = r0;
+		r0 = r1;
+		r1 = t;
+		q0 = q1;
+	}
+	if (q0 == 0) {
+		s[0] = s[1] = 0;
+		return;
+	}
+	n0 = sqrt(q0);
+	c = dot(p, r0, r1, stride) / q0;        /* r1 = c r0 + residual */
+	d = c * n0;
+	for (int j = 0; j < p; j++) {
+		double e = r1[j * stride] - c * r0[j * stride];
+		n1 += e * e;
+	}
+	n1 = sqrt(n1);
+	hp = hypot(n0 + n1, d);
+	hq = hypot(n0 - n1, d);
+	s[0] = (hp + hq) / 2;
+	s[1] = n0 * n1 / s[0];
+}
+
+int ft_chol_solve2_small(int p, double *A, double *B)
+{
+	for (int j = 0; j < p; j++) {
+		double djj = A[j + p * j];
+		for (int k = 0; k < j; k++)
+			djj -= A[j + p * k] * A[j + p * k];
+		if (!(djj > 0))
+			return j + 1;
+		djj = sqrt(djj);
+		A[j + p * j] = djj;
+		for (int i = j + 1; i < p; i++) {
+			double v = A[i + p * j];
+			for (int k = 0; k < j; k++)
+				v -= A[i + p * k] * A[j + p * k];
+			A[i + p * j] = v / djj;
+		}
+	}
+	for (int c = 0; c < 2; c++) {   /* L y = b, then L^T x = y */
+		double *b = B + p * c;
+		for (int i = 0; i < p; i++) {
+			double v = b[i];
+			for (int k = 0; k < i; k++)
+				v -= A[i + p * k] * b[k];
+			b[i] = v / A[i + p * i];
+		}
+		for (int i = p - 1; i >= 0; i--) {
+			double v = b[i];
+			for (int k = i + 1; k < p; k++)
+				v -= A[k + p * i] * b[k];
+			b[i] = v / A[i + p * i];
+		}
+	}
+	return 0;
+}

@@ -63,6 +63,7 @@ struct ft_eval {
 	double A[MAXN * MAXN], X[2 * MAXN];
 	double *work;
 	int lwork;
+	bool lapack;            /* the general LAPACK path instead of the fast one */
 };
 
 ft_eval *ft_eval_alloc(const ft_chain *c, int k, unsigned want)
@@ -133,12 +134,20 @@ const ft_chain *ft_eval_chain(const ft_eval *e) { return &e->c; }
 int ft_eval_nsubsets(const ft_eval *e) { return e->nsub; }
 const int *ft_eval_subset(const ft_eval *e, int s) { return e->locked + s * e->k; }
 
-/* Singular values s[0] >= s[1] of the 2 x p matrix in e->A (destroyed). */
-static int svals_2xp(ft_eval *e, int p, double s[2])
+void ft_eval_set_lapack(ft_eval *e, bool lapack) { e->lapack = lapack; }
+
+/* Singular values s[0] >= s[1] of the 2 x p matrix A (column-major, lda 2). */
+static int svals_2xp(ft_eval *e, const double *A, int p, double s[2])
 {
 	double sv[MAXN];
-	int info = ft_svd_values(2, p, e->A, 2, sv, e->work, e->lwork);
+	int info;
 
+	if (!e->lapack) {
+		ft_sv2(p, A, A + 1, 2, s);
+		return 0;
+	}
+	memcpy(e->A, A, sizeof(double) * 2 * p);
+	info = ft_svd_values(2, p, e->A, 2, sv, e->work, e->lwork);
 	s[0] = sv[0];
 	s[1] = sv[1];
 	return info;
@@ -158,10 +167,14 @@ static ft_status svals_dyn(ft_eval *e, const double *A, const double *M, int p,
 		e->X[j] = A[2 * j];
 		e->X[j + p] = A[2 * j + 1];
 	}
-	info = ft_chol_solve(p, e->A, 2, e->X);
+	info = e->lapack ? ft_chol_solve(p, e->A, 2, e->X) : ft_chol_solve2_small(p, e->A, e->X);
 	if (info > 0) {
 		*minor = info;
 		return FT_EINERTIA;
+	}
+	if (!e->lapack) {
+		ft_sv2(p, e->X, e->X + p, 1, s);
+		return FT_OK;
 	}
 	if (info < 0 || ft_svd_values(p, 2, e->X, p, sv, e->work, e->lwork) != 0)
 		return FT_ELAPACK;
@@ -202,13 +215,14 @@ ft_status ft_eval_run(ft_eval *e, const double *theta, ft_result *r)
 	r->kfm_each = r->dfm_each = NULL;
 	r->kfm_worst = r->dfm_worst = -1;
 	r->bad_joint = 0;
-	ft_jacobian(&e->c, theta, e->J);
+	double pos[2 * MAXN + 2], phi[MAXN];
+	ft_chain_positions(&e->c, theta, pos, phi);
+	ft_jacobian_from(&e->c, pos, e->J);
 	if (e->want & (dyn | 1u << FT_DFM))
-		ft_inertia(&e->c, theta, e->M);
+		ft_inertia_from(&e->c, pos, phi, e->M);
 
 	if (e->want & kin) {
-		memcpy(e->A, e->J, sizeof(double) * 2 * n);
-		if (svals_2xp(e, n, s) != 0)
+		if (svals_2xp(e, e->J, n, s) != 0)
 			return FT_ELAPACK;
 		set_whole(r, e->want, FT_KM, FT_MANIP, FT_COND, s);
 	}
@@ -220,8 +234,8 @@ ft_status ft_eval_run(ft_eval *e, const double *theta, ft_result *r)
 	}
 	if (e->want & 1u << FT_KFM) {
 		for (int f = 0; f < e->nsub; f++) {
-			ft_select_columns(2, e->J, 2, e->keep + f * p, p, e->A);
-			if (svals_2xp(e, p, s) != 0)
+			ft_select_columns(2, e->J, 2, e->keep + f * p, p, Jr);
+			if (svals_2xp(e, Jr, p, s) != 0)
 				return FT_ELAPACK;
 			e->kfm_each[f] = s[1];
 		}

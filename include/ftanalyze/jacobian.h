@@ -8,4 +8,7 @@
  * column j is the perpendicular of (end effector - joint j). */
 void ft_jacobian(const ft_chain *c, const double *theta, double *J);
 
+/* The same from the joint positions of ft_chain_positions. */
+void ft_jacobian_from(const ft_chain *c, const double *pos, double *J);
+
 #endif

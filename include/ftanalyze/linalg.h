@@ -25,3 +25,19 @@ void ft_select_columns(int m, const double *A, int lda, const int *keep, int p, 
 void ft_principal_submatrix(const double *A, int lda, const int *keep, int p, double *B);
 
 #endif
+
+/* The fast path for the 2-row matrices of planar arms (LAPACK's call
+ * overhead dominates at this size).  Singular values s[0] >= s[1] of the
+ * 2 x p matrix whose rows are r0[0], r0[stride], ... and r1[0], r1[stride],
+ * ...: the larger row is taken first, Gram-Schmidt gives the 2 x 2 lower
+ * triangle L = [n0 0; d n1] of an LQ factorization, and its singular values
+ * are s0 = (hypot(n0 + n1, d) + hypot(n0 - n1, d)) / 2 and s1 = n0 n1 / s0,
+ * with no cancellation: absolute errors of a few ulps of ||A||.  Checked
+ * against dgesvd in tests/unit/test_linalg.c. */
+void ft_sv2(int p, const double *r0, const double *r1, int stride, double s[2]);
+
+/* Solve A X = B for s.p.d. A (p x p, p <= 32, column-major, lower triangle
+ * read, destroyed) and B (p x 2, overwritten), by Cholesky.  Returns 0 or
+ * the order k of the first leading minor that is not positive definite, as
+ * dpotrf does.  Written by hand for the same reason as ft_sv2. */
+int ft_chol_solve2_small(int p, double *A, double *B);

@@ -60,6 +60,11 @@ typedef struct {
 ft_eval *ft_eval_alloc(const ft_chain *c, int k, unsigned want);
 void ft_eval_free(ft_eval *e);
 
+/* Use LAPACK (dgesvd, dpotrf/dpotrs) for every singular value and solve
+ * instead of the default fast path (ft_sv2, ft_chol_solve2_small), for
+ * cross-checking.  The two agree to a few ulps of the matrix norms. */
+void ft_eval_set_lapack(ft_eval *e, bool lapack);
+
 /* The evaluator's chain. */
 const ft_chain *ft_eval_chain(const ft_eval *e);
 

@@ -23,6 +23,7 @@ void cmd_measure_usage(FILE *f)
 	      "  -p, --per-failure     also each locked subset's value and the worst subset\n"
 	      "  -e, --end-effector    also the end-effector position x, y and radius r (m)\n"
 	      "  -r, --radians         angles in radians (default degrees)\n"
+	      "      --lapack          LAPACK (dgesvd, dpotrf) for every matrix instead of the fast path\n"
 	      "  -i, --input FILE      read configurations from FILE (default standard input)\n"
 	      "  -f, --format FMT      text (default, gnuplot-ready columns) or csv\n"
 	      "  -P, --precision N     significant digits, 1 to 17 (default 10)\n"
@@ -34,7 +35,7 @@ struct opts {
 	int measure[FT_NMEASURES], nmeasures;
 	unsigned want;
 	int k, precision;
-	bool per_failure, radians, csv, header, end;
+	bool per_failure, radians, csv, header, end, lapack;
 	const char *input;
 };
 
@@ -86,8 +87,9 @@ static void print_header(FILE *out, const struct opts *o, const ft_chain *c, con
 		return;
 	fprintf(out, "# ftanalyze %s measure\n", FTANALYZE_VERSION);
 	cli_print_robot_header(out, c);
-	fprintf(out, "# angles in %s; %d joint%s locked at once for fault-tolerance measures\n",
-	        o->radians ? "radians" : "degrees", o->k, o->k == 1 ? "" : "s");
+	fprintf(out, "# angles in %s; %d joint%s locked at once for fault-tolerance measures; %s\n",
+	        o->radians ? "radians" : "degrees", o->k, o->k == 1 ? "" : "s",
+	        o->lapack ? "LAPACK path" : "fast path");
 	if (!o->csv)
 		fputs("# ", out);
 	for (int i = 0; i < c->n; i++)
@@ -282,6 +284,7 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 		{"format", required_argument, NULL, 'f'},
 		{"precision", required_argument, NULL, 'P'},
 		{"no-header", no_argument, NULL, 'H'},
+		{"lapack", no_argument, NULL, 'L'},
 		{"help", no_argument, NULL, 'h'},
 		{NULL, 0, NULL, 0},
 	};
@@ -314,6 +317,7 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 		case 'r': o.radians = true; break;
 		case 'i': o.input = optarg; break;
 		case 'H': o.header = false; break;
+		case 'L': o.lapack = true; break;
 		case 'f':
 			if (strcmp(optarg, "csv") == 0 || strcmp(optarg, "text") == 0) {
 				o.csv = optarg[0] == 'c';
@@ -368,6 +372,7 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 		free(av);
 		return EXIT_DATA;
 	}
+	ft_eval_set_lapack(e, o.lapack);
 	print_header(stdout, &o, &chain, e);
 	if (optind < ac)
 		rc = run_operands(e, &o, chain.n, ac - optind, av + optind);

@@ -56,6 +56,14 @@ check "--radians gives the same measures as degrees" test ! -s "$tmp/d"
 	END { exit bad || n != 2000 }'
 check "--end-effector: x, y, r by the closed form" test $? -eq 0
 
+# --lapack: LAPACK's dgesvd and dpotrf give the same numbers to round-off
+"$FT" measure --lapack -P 17 -m all <"$tmp/rand" >"$tmp/lap"
+"$FT" measure -P 17 -m all <"$tmp/rand" >"$tmp/fast"
+paste "$tmp/lap" "$tmp/fast" | awk '!/^#/ { for (i = 4; i <= 9; i++) if (($i - $(i+11))^2 > 1e-26 * (1 + $i^2)) bad = 1; n++ }
+	END { exit bad || n != 2000 }'
+check "--lapack agrees with the fast path to 1e-13" test $? -eq 0
+check "the header says which path" grep -q '; LAPACK path$' "$tmp/lap"
+
 # negative operands are angles, not options
 "$FT" measure -60 0 -120 >"$tmp/neg" 2>&1
 check "negative numbers as arguments are angles" grep -q '^-60 0 -120 ' "$tmp/neg"

@@ -78,6 +78,73 @@ static void test_svd_wide_vs_gsl(void **state)
 	gsl_rng_free(r);
 }
 
+/* The fast path against dgesvd on a million 2 x p matrices, p = 2..8, half
+ * of them nearly singular (rank one plus a perturbation of 1e-16..1e-2),
+ * over twelve decades of scale: within 1e-12 ||A||_F (they agree far
+ * closer, which the tighter second bound records). */
+static void test_sv2_vs_lapack(void **state)
+{
+	gsl_rng *r = test_rng(4);
+	double work[512], worst = 0;
+	(void)state;
+	for (int t = 0; t < 1000000; t++) {
+		int p = 2 + t % 7;
+		double A[16], B[16], s[2], ref[2], norm = 0, scale = pow(10, uniform(r, -6, 6));
+		double u0 = uniform(r, -1, 1), u1 = uniform(r, -1, 1);
+		double eps = t % 2 ? pow(10, uniform(r, -16, -2)) : 1;
+		for (int j = 0; j < p; j++) {
+			double v = uniform(r, -1, 1);
+			A[2 * j] = (t % 2 ? u0 * v : 0) + eps * uniform(r, -1, 1);
+			A[2 * j + 1] = (t % 2 ? u1 * v : 0) + eps * uniform(r, -1, 1);
+		}
+		if (t % 1000 == 7)      /* exactly rank one, and a zero row */
+			for (int j = 0; j < p; j++)
+				A[2 * j + 1] = t % 2000 == 7 ? 2 * A[2 * j] : 0;
+		for (int j = 0; j < 2 * p; j++) {
+			A[j] *= scale;
+			B[j] = A[j];
+			norm += A[j] * A[j];
+		}
+		norm = sqrt(norm);
+		ft_sv2(p, A, A + 1, 2, s);
+		assert_int_equal(ft_svd_values(2, p, B, 2, ref, work, ft_svd_lwork(2, p)), 0);
+		assert_close(s[0], ref[0], 1e-12 * norm);
+		assert_close(s[1], ref[1], 1e-12 * norm);
+		worst = fmax(worst, fmax(fabs(s[0] - ref[0]), fabs(s[1] - ref[1])) / norm);
+	}
+	assert_true(worst < 1e-14);
+	gsl_rng_free(r);
+}
+
+/* The small Cholesky solve against dpotrf/dpotrs, and its failure order. */
+static void test_chol_small(void **state)
+{
+	gsl_rng *r = test_rng(5);
+	(void)state;
+	for (int t = 0; t < 20000; t++) {
+		int p = 1 + t % 12;
+		double Bm[144], A[144], A2[144], X[24], X2[24];
+		for (int i = 0; i < p * p; i++)
+			Bm[i] = uniform(r, -1, 1);
+		for (int i = 0; i < p; i++)
+			for (int j = 0; j < p; j++) {
+				double s = i == j ? 1e-3 : 0;
+				for (int k = 0; k < p; k++)
+					s += Bm[i + p * k] * Bm[j + p * k];
+				A[i + p * j] = A2[i + p * j] = s;
+			}
+		for (int i = 0; i < 2 * p; i++)
+			X[i] = X2[i] = uniform(r, -1, 1);
+		assert_int_equal(ft_chol_solve2_small(p, A, X), 0);
+		assert_int_equal(ft_chol_solve(p, A2, 2, X2), 0);
+		for (int i = 0; i < 2 * p; i++)
+			assert_rel(X[i], X2[i], 1e-8, 1);
+	}
+	double D[9] = {1, 0, 0, 0, 2, 0, 0, 0, -1}, Y[6] = {0};
+	assert_int_equal(ft_chol_solve2_small(3, D, Y), 3);
+	gsl_rng_free(r);
+}
+
 /* dpotrf/dpotrs against GSL's LU solve on random s.p.d. matrices. */
 static void test_chol_solve(void **state)
 {
@@ -147,6 +214,8 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_svd_2x2_closed_form),
 		cmocka_unit_test(test_svd_wide_vs_gsl),
+		cmocka_unit_test(test_sv2_vs_lapack),
+		cmocka_unit_test(test_chol_small),
 		cmocka_unit_test(test_chol_solve),
 		cmocka_unit_test(test_chol_not_spd),
 		cmocka_unit_test(test_select),

@@ -11,6 +11,17 @@
 #define ALL ((1u << FT_NMEASURES) - 1)
 #define MAXN FT_MAX_LINKS
 
+/* Every test runs twice: on the fast path and on the LAPACK path. */
+static bool use_lapack;
+
+static ft_eval *new_eval(const ft_chain *c, int k, unsigned want)
+{
+	ft_eval *e = ft_eval_alloc(c, k, want);
+	assert_non_null(e);
+	ft_eval_set_lapack(e, use_lapack);
+	return e;
+}
+
 static ft_result run(ft_eval *e, const double *theta)
 {
 	ft_result r;
@@ -62,7 +73,7 @@ static void test_second_algorithm(void **state)
 	for (int t = 0; t < 3000; t++) {
 		int n = 3 + t % 8;
 		ft_chain c = random_chain(r, n, t % 2);
-		ft_eval *e = ft_eval_alloc(&c, 1, ALL);
+		ft_eval *e = new_eval(&c, 1, ALL);
 		double theta[MAXN], J[2 * MAXN], M[MAXN * MAXN], s[2], d[2];
 		for (int i = 0; i < n; i++)
 			theta[i] = uniform(r, -PI, PI);
@@ -115,7 +126,7 @@ static void test_theta1_independent(void **state)
 	for (int t = 0; t < 500; t++) {
 		int n = 3 + t % 10;
 		ft_chain c = random_chain(r, n, t % 2);
-		ft_eval *e = ft_eval_alloc(&c, 1, ALL);
+		ft_eval *e = new_eval(&c, 1, ALL);
 		double theta[MAXN];
 		for (int i = 0; i < n; i++)
 			theta[i] = uniform(r, -PI, PI);
@@ -154,7 +165,7 @@ static void paper_failure_svals(double t2, double t3, double out[3])
 static void test_paper_failure_closed_form(void **state)
 {
 	ft_chain c = paper_arm(1.0 / 3);
-	ft_eval *e = ft_eval_alloc(&c, 1, 1u << FT_KFM);
+	ft_eval *e = new_eval(&c, 1, 1u << FT_KFM);
 	gsl_rng *r = test_rng(32);
 	(void)state;
 	for (int t = 0; t < 100000; t++) {
@@ -175,7 +186,7 @@ static void test_paper_failure_closed_form(void **state)
 static void test_zero_lines(void **state)
 {
 	ft_chain c = paper_arm(1.0 / 3);
-	ft_eval *e = ft_eval_alloc(&c, 1, 1u << FT_KFM | 1u << FT_DFM);
+	ft_eval *e = new_eval(&c, 1, 1u << FT_KFM | 1u << FT_DFM);
 	(void)state;
 	for (double u = -179; u <= 179; u += 0.5) {
 		struct { double t2, t3; int f; } on[] = {
@@ -209,7 +220,7 @@ static void test_zero_lines(void **state)
 static void test_reach_singularity(void **state)
 {
 	ft_chain c = paper_arm(1.0 / 3);
-	ft_eval *e = ft_eval_alloc(&c, 1, ALL);
+	ft_eval *e = new_eval(&c, 1, ALL);
 	(void)state;
 	for (double t1 = -PI; t1 <= PI; t1 += 0.1) {
 		double th[3] = {t1, 0, 0};
@@ -233,7 +244,7 @@ static void test_reach_singularity(void **state)
 static void test_isotropic(void **state)
 {
 	ft_chain c = paper_arm(1.0 / 3);
-	ft_eval *e = ft_eval_alloc(&c, 1, ALL);
+	ft_eval *e = new_eval(&c, 1, ALL);
 	(void)state;
 	for (int sign = -1; sign <= 1; sign += 2) {
 		double th[3] = {0.4, sign * 60 * DEG, sign * 120 * DEG}, x[2];
@@ -275,7 +286,7 @@ static void test_mass_scaling(void **state)
 			th[i] = uniform(r, -PI, PI);
 		}
 		ft_chain_default_rods(&cs);
-		ft_eval *a = ft_eval_alloc(&c, 1, ALL), *b = ft_eval_alloc(&cs, 1, ALL);
+		ft_eval *a = new_eval(&c, 1, ALL), *b = new_eval(&cs, 1, ALL);
 		ft_result ra = run(a, th), rb = run(b, th);
 		assert_rel(rb.value[FT_DM], ra.value[FT_DM] / k, 1e-10, 1e-14);
 		assert_rel(rb.value[FT_DFM], ra.value[FT_DFM] / k, 1e-10, 1e-14);
@@ -298,7 +309,7 @@ static void test_two_failures_brute_force(void **state)
 	(void)state;
 	for (int t = 0; t < 20000; t++) {
 		ft_chain c = random_chain(r, 4, t % 2);
-		ft_eval *e = ft_eval_alloc(&c, 2, ALL);
+		ft_eval *e = new_eval(&c, 2, ALL);
 		double th[4], J[8], M[16];
 		for (int i = 0; i < 4; i++)
 			th[i] = uniform(r, -PI, PI);
@@ -348,12 +359,12 @@ static void test_singular_inertia(void **state)
 	(void)state;
 	ft_chain_default_rods(&c);
 	assert_int_equal(ft_chain_last_massive(&c), 1);
-	ft_eval *e = ft_eval_alloc(&c, 1, ALL);
+	ft_eval *e = new_eval(&c, 1, ALL);
 	assert_int_equal(ft_eval_run(e, th, &res), FT_EINERTIA);
 	assert_int_equal(res.bad_joint, 3);
 	ft_eval_free(e);
 	/* the kinematic measures need no masses */
-	e = ft_eval_alloc(&c, 1, 1u << FT_KM | 1u << FT_KFM);
+	e = new_eval(&c, 1, 1u << FT_KM | 1u << FT_KFM);
 	assert_int_equal(ft_eval_run(e, th, &res), FT_OK);
 	ft_eval_free(e);
 }
@@ -370,19 +381,24 @@ static void test_subset_count(void **state)
 	assert_int_equal(ft_measure_lookup("DFM"), -1);
 }
 
+static int set_fast(void **state) { (void)state; use_lapack = false; return 0; }
+static int set_lapack(void **state) { (void)state; use_lapack = true; return 0; }
+#define BOTH(f) {#f " (fast path)", f, set_fast, NULL, NULL}, \
+	{#f " (LAPACK path)", f, set_lapack, NULL, NULL}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
-		cmocka_unit_test(test_second_algorithm),
-		cmocka_unit_test(test_theta1_independent),
-		cmocka_unit_test(test_paper_failure_closed_form),
-		cmocka_unit_test(test_zero_lines),
-		cmocka_unit_test(test_reach_singularity),
-		cmocka_unit_test(test_isotropic),
-		cmocka_unit_test(test_mass_scaling),
-		cmocka_unit_test(test_two_failures_brute_force),
-		cmocka_unit_test(test_singular_inertia),
-		cmocka_unit_test(test_subset_count),
+		BOTH(test_second_algorithm),
+		BOTH(test_theta1_independent),
+		BOTH(test_paper_failure_closed_form),
+		BOTH(test_zero_lines),
+		BOTH(test_reach_singularity),
+		BOTH(test_isotropic),
+		BOTH(test_mass_scaling),
+		BOTH(test_two_failures_brute_force),
+		BOTH(test_singular_inertia),
+		BOTH(test_subset_count),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
