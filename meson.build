@@ -2,13 +2,14 @@ project('ftanalyze', 'c',
   version : '0.1.0',
   license : 'MIT',
   meson_version : '>= 1.0',
-  default_options : ['c_std=c11', 'warning_level=2', 'buildtype=debugoptimized'])
+  default_options : ['c_std=c11', 'warning_level=2', 'buildtype=debugoptimized', 'b_lto=true'])
 
 cc = meson.get_compiler('c')
 m_dep = cc.find_library('m', required : false)
 lapacke_dep = dependency('lapacke')
 lapack_dep = dependency('lapack')
 gsl_dep = dependency('gsl')
+omp_dep = dependency('openmp', required : false)
 deps = [lapacke_dep, lapack_dep, gsl_dep, m_dep]
 
 add_project_arguments('-DFTANALYZE_VERSION="@0@"'.format(meson.project_version()),
@@ -22,14 +23,15 @@ presets = custom_target('presets',
 
 core = static_library('ftcore',
   'src/chain.c', 'src/jacobian.c', 'src/inertia.c', 'src/linalg.c',
-  'src/measure.c', 'src/io.c', 'src/diag.c', presets,
+  'src/measure.c', 'src/sweep.c', 'src/io.c', 'src/diag.c', presets,
   include_directories : inc,
   dependencies : deps)
 core_dep = declare_dependency(link_with : core, include_directories : inc, dependencies : deps)
 
 ftanalyze = executable('ftanalyze',
-  'src/cli/main.c', 'src/cli/cli.c', 'src/cli/cmd_measure.c', 'src/cli/cmd_robot.c',
-  dependencies : core_dep,
+  'src/cli/main.c', 'src/cli/cli.c', 'src/cli/columns.c',
+  'src/cli/cmd_measure.c', 'src/cli/cmd_sweep.c', 'src/cli/cmd_robot.c',
+  dependencies : [core_dep, omp_dep],
   install : true)
 
 install_man('man/ftanalyze.1', 'man/ftanalyze-robot.5')
@@ -41,5 +43,6 @@ subdir('tests')
 summary({
   'LAPACK' : lapack_dep.name() + ' ' + lapack_dep.version(),
   'GSL' : gsl_dep.version(),
+  'OpenMP' : omp_dep.found(),
   'tests' : cmocka_dep.found(),
 }, section : 'ftanalyze')

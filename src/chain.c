@@ -40,19 +40,24 @@ int ft_chain_last_massive(const ft_chain *c)
 	return -1;
 }
 
-void ft_chain_positions(const ft_chain *c, const double *theta, double *pos, double *phi)
+void ft_chain_positions(const ft_chain *c, const double *theta, double *pos, double *dir)
 {
 	double a = 0, x = 0, y = 0;
 
 	pos[0] = pos[1] = 0;
 	for (int i = 0; i < c->n; i++) {
+		double ca, sa;
 		a += theta[i];
-		x += c->length[i] * cos(a);
-		y += c->length[i] * sin(a);
+		ca = cos(a);
+		sa = sin(a);
+		x += c->length[i] * ca;
+		y += c->length[i] * sa;
 		pos[2 * i + 2] = x;
 		pos[2 * i + 3] = y;
-		if (phi)
-			phi[i] = a;
+		if (dir) {
+			dir[2 * i] = ca;
+			dir[2 * i + 1] = sa;
+		}
 	}
 }
 

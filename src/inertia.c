@@ -1,22 +1,21 @@
-#include <math.h>
 #include "ftanalyze/inertia.h"
 
 void ft_inertia(const ft_chain *c, const double *theta, double *M)
 {
-	double pos[2 * FT_MAX_LINKS + 2], phi[FT_MAX_LINKS];
+	double pos[2 * FT_MAX_LINKS + 2], dir[2 * FT_MAX_LINKS];
 
-	ft_chain_positions(c, theta, pos, phi);
-	ft_inertia_from(c, pos, phi, M);
+	ft_chain_positions(c, theta, pos, dir);
+	ft_inertia_from(c, pos, dir, M);
 }
 
-void ft_inertia_from(const ft_chain *c, const double *pos, const double *phi, double *M)
+void ft_inertia_from(const ft_chain *c, const double *pos, const double *dir, double *M)
 {
 	double cx[FT_MAX_LINKS], cy[FT_MAX_LINKS];
 	int n = c->n;
 
 	for (int i = 0; i < n; i++) {
-		cx[i] = pos[2 * i] + c->com[i] * cos(phi[i]);
-		cy[i] = pos[2 * i + 1] + c->com[i] * sin(phi[i]);
+		cx[i] = pos[2 * i] + c->com[i] * dir[2 * i];
+		cy[i] = pos[2 * i + 1] + c->com[i] * dir[2 * i + 1];
 	}
 	/* Joint j moves link i >= j's centre of mass with velocity
 	 * perp(c_i - p_j) per unit rate and turns it at unit rate, so

@@ -1,3 +1,4 @@
+#include <math.h>
 #include <lapacke.h>
 #include "ftanalyze/linalg.h"
 
@@ -35,16 +36,18 @@ void ft_select_columns(int m, const double *A, int lda, const int *keep, int p, 
 			B[i + m * j] = A[i + lda * keep[j]];
 }
 
-void ft_principal_submatrix(const double *A, int lda, const int *keep, int p, double *B)
-{
-	for (int j = 0; j < p; j++)
-		for (int i = 0; i < p; i++)
-			B[i + p * j] = A[keep[i] + lda * keep[j]];
-}
 
-#include <math.h>
 
-static double dot(int p, const double *a, const double *b, int stride)
+/* The fast path below is specialized by the compiler for the sizes of
+ * small arms: each kernel is an always-inline function of p, called with
+ * constant p = 2, 3, 4 and once more for any other p. */
+#if defined(__GNUC__)
+#define FT_INLINE static inline __attribute__((always_inline))
+#else
+#define FT_INLINE static inline
+#endif
+
+FT_INLINE double dot(int p, const double *a, const double *b, int stride)
 {
 	double s = 0;
 
@@ -53,7 +56,9 @@ static double dot(int p, const double *a, const double *b, int stride)
 	return s;
 }
 
-void ft_sv2(int p, const double *r0, const double *r1, int stride, double s[2])
+/* Squares are formed directly (not by hypot): entries must lie within about
+ * 1e-150..1e150 in magnitude, which ft_chain_check's limits on robots ensure. */
+FT_INLINE void sv2(int p, const double *r0, const double *r1, int stride, double s[2])
 {
 	double q0 = dot(p, r0, r0, stride), q1 = dot(p, r1, r1, stride);
 	double n0, n1 = 0, d, c, hp, hq;
@@ -76,13 +81,23 @@ void ft_sv2(int p, const double *r0, const double *r1, int stride, double s[2])
 		n1 += e * e;
 	}
 	n1 = sqrt(n1);
-	hp = hypot(n0 + n1, d);
-	hq = hypot(n0 - n1, d);
+	hp = sqrt((n0 + n1) * (n0 + n1) + d * d);
+	hq = sqrt((n0 - n1) * (n0 - n1) + d * d);
 	s[0] = (hp + hq) / 2;
 	s[1] = n0 * n1 / s[0];
 }
 
-int ft_chol_solve2_small(int p, double *A, double *B)
+void ft_sv2(int p, const double *r0, const double *r1, int stride, double s[2])
+{
+	switch (p) {
+	case 2: sv2(2, r0, r1, stride, s); break;
+	case 3: sv2(3, r0, r1, stride, s); break;
+	case 4: sv2(4, r0, r1, stride, s); break;
+	default: sv2(p, r0, r1, stride, s);
+	}
+}
+
+FT_INLINE int chol_solve2(int p, double *A, double *B)
 {
 	for (int j = 0; j < p; j++) {
 		double djj = A[j + p * j];
@@ -115,4 +130,14 @@ int ft_chol_solve2_small(int p, double *A, double *B)
 		}
 	}
 	return 0;
+}
+
+int ft_chol_solve2_small(int p, double *A, double *B)
+{
+	switch (p) {
+	case 2: return chol_solve2(2, A, B);
+	case 3: return chol_solve2(3, A, B);
+	case 4: return chol_solve2(4, A, B);
+	default: return chol_solve2(p, A, B);
+	}
 }

@@ -18,6 +18,7 @@ static const struct {
 	[FT_DMANIP] = {"dmanip", "manipulability of J M^-1", true, false},
 	[FT_COND] = {"cond", "condition number of J, sigma_1 / sigma_2", false, false},
 	[FT_DCOND] = {"dcond", "condition number of J M^-1", true, false},
+	[FT_KDET] = {"kdet", "min_F |det FJ| for square failure Jacobians (n - k = 2)", false, true},
 };
 
 const char *ft_measure_name(ft_measure_id id) { return measures[id].name; }
@@ -58,7 +59,8 @@ struct ft_eval {
 	int nsub;
 	int *locked;            /* nsub rows of k locked joints */
 	int *keep;              /* nsub rows of n-k working joints */
-	double *kfm_each, *dfm_each;
+	int all[MAXN];          /* 0 .. n-1 */
+	double *each[FT_NMEASURES];
 	double J[2 * MAXN], M[MAXN * MAXN];
 	double A[MAXN * MAXN], X[2 * MAXN];
 	double *work;
@@ -69,11 +71,13 @@ struct ft_eval {
 ft_eval *ft_eval_alloc(const ft_chain *c, int k, unsigned want)
 {
 	int n = c->n;
-	bool fault = want & (1u << FT_KFM | 1u << FT_DFM);
+	bool fault = want & (1u << FT_KFM | 1u << FT_DFM | 1u << FT_KDET);
 	long nsub = fault ? ft_subset_count(n, k) : 0;
 	ft_eval *e;
 
 	if (n < FT_MIN_LINKS || n > FT_MAX_LINKS || (fault && (k < 1 || k > n - 2 || nsub < 0)))
+		return NULL;
+	if ((want & 1u << FT_KDET) && k != n - 2)
 		return NULL;
 	if (!fault)
 		k = 0;
@@ -84,13 +88,16 @@ ft_eval *ft_eval_alloc(const ft_chain *c, int k, unsigned want)
 	e->k = k;
 	e->want = want;
 	e->nsub = (int)nsub;
+	for (int j = 0; j < n; j++)
+		e->all[j] = j;
 	e->locked = malloc(sizeof(int) * (nsub * k + 1));
 	e->keep = malloc(sizeof(int) * (nsub * (n - k) + 1));
-	e->kfm_each = malloc(sizeof(double) * (nsub + 1));
-	e->dfm_each = malloc(sizeof(double) * (nsub + 1));
+	for (int m = 0; m < FT_NMEASURES; m++)
+		if (measures[m].fault && !(e->each[m] = malloc(sizeof(double) * (nsub + 1))))
+			nsub = -1;
 	e->lwork = ft_svd_lwork(n, 2) > ft_svd_lwork(2, n) ? ft_svd_lwork(n, 2) : ft_svd_lwork(2, n);
 	e->work = malloc(sizeof(double) * e->lwork);
-	if (!e->locked || !e->keep || !e->kfm_each || !e->dfm_each || !e->work) {
+	if (!e->locked || !e->keep || nsub < 0 || !e->work) {
 		ft_eval_free(e);
 		return NULL;
 	}
@@ -124,8 +131,8 @@ void ft_eval_free(ft_eval *e)
 		return;
 	free(e->locked);
 	free(e->keep);
-	free(e->kfm_each);
-	free(e->dfm_each);
+	for (int m = 0; m < FT_NMEASURES; m++)
+		free(e->each[m]);
 	free(e->work);
 	free(e);
 }
@@ -153,19 +160,21 @@ static int svals_2xp(ft_eval *e, const double *A, int p, double s[2])
 	return info;
 }
 
-/* Singular values of (A M^-1)^T = M^-1 A^T for the 2 x p matrix A and the
- * p x p s.p.d. matrix M, both copied: a Cholesky solve, never an inverse.
- * On a failed factorization *minor is its order. */
-static ft_status svals_dyn(ft_eval *e, const double *A, const double *M, int p,
-                           double s[2], int *minor)
+/* Singular values of (FJ FM^-1)^T = FM^-1 FJ^T, FJ and FM the columns and
+ * the principal submatrix of e->J and e->M on the p joints keep[]: a
+ * Cholesky solve, never an inverse.  On a failed factorization *minor is
+ * its order. */
+static ft_status svals_dyn(ft_eval *e, const int *keep, int p, double s[2], int *minor)
 {
+	int n = e->c.n, info;
 	double sv[MAXN];
-	int info;
 
-	memcpy(e->A, M, sizeof(double) * p * p);
-	for (int j = 0; j < p; j++) {
-		e->X[j] = A[2 * j];
-		e->X[j + p] = A[2 * j + 1];
+	for (int b = 0; b < p; b++) {
+		int kb = keep[b];
+		e->X[b] = e->J[2 * kb];
+		e->X[b + p] = e->J[2 * kb + 1];
+		for (int a = 0; a < p; a++)
+			e->A[a + p * b] = e->M[keep[a] + n * kb];
 	}
 	info = e->lapack ? ft_chol_solve(p, e->A, 2, e->X) : ft_chol_solve2_small(p, e->A, e->X);
 	if (info > 0) {
@@ -194,14 +203,30 @@ static void set_whole(ft_result *r, unsigned want, ft_measure_id sm, ft_measure_
 		r->value[cond] = s[1] > 0 ? s[0] / s[1] : INFINITY;
 }
 
-static int argmin(const double *v, int n)
+/* The value of fault measure m: the minimum over the subsets, the first
+ * subset attaining it as the worst. */
+static void set_min(ft_result *r, int m, const double *v, int n)
 {
 	int best = 0;
 
 	for (int i = 1; i < n; i++)
 		if (v[i] < v[best])
 			best = i;
-	return best;
+	r->each[m] = v;
+	r->worst[m] = best;
+	r->value[m] = v[best];
+}
+
+static void set_min_abs(ft_result *r, int m, const double *v, int n)
+{
+	int best = 0;
+
+	for (int i = 1; i < n; i++)
+		if (fabs(v[i]) < fabs(v[best]))
+			best = i;
+	r->each[m] = v;
+	r->worst[m] = best;
+	r->value[m] = fabs(v[best]);
 }
 
 ft_status ft_eval_run(ft_eval *e, const double *theta, ft_result *r)
@@ -209,17 +234,19 @@ ft_status ft_eval_run(ft_eval *e, const double *theta, ft_result *r)
 	const unsigned kin = 1u << FT_KM | 1u << FT_MANIP | 1u << FT_COND;
 	const unsigned dyn = 1u << FT_DM | 1u << FT_DMANIP | 1u << FT_DCOND;
 	int n = e->c.n, p = n - e->k;
-	double s[2], Jr[2 * MAXN], Mr[MAXN * MAXN];
+	double s[2], Jr[2 * MAXN];
 	ft_status st;
 
-	r->kfm_each = r->dfm_each = NULL;
-	r->kfm_worst = r->dfm_worst = -1;
+	for (int m = 0; m < FT_NMEASURES; m++) {
+		r->each[m] = NULL;
+		r->worst[m] = -1;
+	}
 	r->bad_joint = 0;
-	double pos[2 * MAXN + 2], phi[MAXN];
-	ft_chain_positions(&e->c, theta, pos, phi);
+	double pos[2 * MAXN + 2], dir[2 * MAXN];
+	ft_chain_positions(&e->c, theta, pos, dir);
 	ft_jacobian_from(&e->c, pos, e->J);
 	if (e->want & (dyn | 1u << FT_DFM))
-		ft_inertia_from(&e->c, pos, phi, e->M);
+		ft_inertia_from(&e->c, pos, dir, e->M);
 
 	if (e->want & kin) {
 		if (svals_2xp(e, e->J, n, s) != 0)
@@ -227,7 +254,7 @@ ft_status ft_eval_run(ft_eval *e, const double *theta, ft_result *r)
 		set_whole(r, e->want, FT_KM, FT_MANIP, FT_COND, s);
 	}
 	if (e->want & dyn) {
-		st = svals_dyn(e, e->J, e->M, n, s, &r->bad_joint);
+		st = svals_dyn(e, e->all, n, s, &r->bad_joint);
 		if (st)
 			return st;
 		set_whole(r, e->want, FT_DM, FT_DMANIP, FT_DCOND, s);
@@ -237,28 +264,30 @@ ft_status ft_eval_run(ft_eval *e, const double *theta, ft_result *r)
 			ft_select_columns(2, e->J, 2, e->keep + f * p, p, Jr);
 			if (svals_2xp(e, Jr, p, s) != 0)
 				return FT_ELAPACK;
-			e->kfm_each[f] = s[1];
+			e->each[FT_KFM][f] = s[1];
 		}
-		r->kfm_worst = argmin(e->kfm_each, e->nsub);
-		r->value[FT_KFM] = e->kfm_each[r->kfm_worst];
-		r->kfm_each = e->kfm_each;
+		set_min(r, FT_KFM, e->each[FT_KFM], e->nsub);
+	}
+	if (e->want & 1u << FT_KDET) {
+		for (int f = 0; f < e->nsub; f++) {
+			const int *keep = e->keep + f * p;
+			const double *u = e->J + 2 * keep[0], *v = e->J + 2 * keep[1];
+			e->each[FT_KDET][f] = u[0] * v[1] - v[0] * u[1];
+		}
+		set_min_abs(r, FT_KDET, e->each[FT_KDET], e->nsub);
 	}
 	if (e->want & 1u << FT_DFM) {
 		for (int f = 0; f < e->nsub; f++) {
 			const int *keep = e->keep + f * p;
 			int minor = 0;
-			ft_select_columns(2, e->J, 2, keep, p, Jr);
-			ft_principal_submatrix(e->M, n, keep, p, Mr);
-			st = svals_dyn(e, Jr, Mr, p, s, &minor);
+			st = svals_dyn(e, keep, p, s, &minor);
 			if (st) {
 				r->bad_joint = st == FT_EINERTIA ? keep[minor - 1] + 1 : 0;
 				return st;
 			}
-			e->dfm_each[f] = s[1];
+			e->each[FT_DFM][f] = s[1];
 		}
-		r->dfm_worst = argmin(e->dfm_each, e->nsub);
-		r->value[FT_DFM] = e->dfm_each[r->dfm_worst];
-		r->dfm_each = e->dfm_each;
+		set_min(r, FT_DFM, e->each[FT_DFM], e->nsub);
 	}
 	return FT_OK;
 }

@@ -45,9 +45,10 @@ ft_chain_status ft_chain_check(const ft_chain *c, int *link);
 int ft_chain_last_massive(const ft_chain *c);
 
 /* Forward kinematics.  pos receives the n+1 joint positions as x,y pairs:
- * pos[0..1] is the base (origin), pos[2n..2n+1] the end effector.  phi
- * (may be NULL) receives the n absolute link angles. */
-void ft_chain_positions(const ft_chain *c, const double *theta, double *pos, double *phi);
+ * pos[0..1] is the base (origin), pos[2n..2n+1] the end effector.  dir
+ * (may be NULL) receives the n unit link directions (cos phi_i, sin phi_i),
+ * phi_i = theta_0 + .. + theta_i the absolute link angles. */
+void ft_chain_positions(const ft_chain *c, const double *theta, double *pos, double *dir);
 
 /* The end-effector position (x[0], x[1]). */
 void ft_chain_end(const ft_chain *c, const double *theta, double x[2]);

@@ -10,7 +10,7 @@
  * (i+1 ones) maps joint rates to link i's angular velocity. */
 void ft_inertia(const ft_chain *c, const double *theta, double *M);
 
-/* The same from the joint positions and link angles of ft_chain_positions. */
-void ft_inertia_from(const ft_chain *c, const double *pos, const double *phi, double *M);
+/* The same from the joint positions and link directions of ft_chain_positions. */
+void ft_inertia_from(const ft_chain *c, const double *pos, const double *dir, double *M);
 
 #endif

@@ -20,9 +20,6 @@ int ft_chol_solve(int n, double *A, int nrhs, double *B);
 /* Copy the columns keep[0..p-1] of the m x n matrix A into the m x p matrix B. */
 void ft_select_columns(int m, const double *A, int lda, const int *keep, int p, double *B);
 
-/* Copy the principal submatrix of the n x n matrix A on rows and columns
- * keep[0..p-1] into the p x p matrix B. */
-void ft_principal_submatrix(const double *A, int lda, const int *keep, int p, double *B);
 
 #endif
 

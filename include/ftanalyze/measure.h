@@ -8,7 +8,9 @@
  * F runs over the k-subsets of locked joints (the paper's k = 1): FJ drops
  * the columns in F, FM the rows and columns in F.  Also the manipulability
  * (product of the singular values) and the condition number
- * (sigma_max / sigma_min, +inf at a singularity) of J and of J M^-1.
+ * (sigma_max / sigma_min, +inf at a singularity) of J and of J M^-1, and,
+ * when the failure Jacobians are square (n - k = 2), kdet = min_F |det FJ|
+ * with the signed determinants per subset: their zero lines are kfm's.
  * sigma_min is the second singular value: the workspace is the plane. */
 #ifndef FTANALYZE_MEASURE_H
 #define FTANALYZE_MEASURE_H
@@ -18,7 +20,7 @@
 
 typedef enum {
 	FT_KM, FT_DM, FT_KFM, FT_DFM,
-	FT_MANIP, FT_DMANIP, FT_COND, FT_DCOND,
+	FT_MANIP, FT_DMANIP, FT_COND, FT_DCOND, FT_KDET,
 	FT_NMEASURES
 } ft_measure_id;
 
@@ -29,7 +31,7 @@ const char *ft_measure_name(ft_measure_id id);
 const char *ft_measure_title(ft_measure_id id);   /* one line, for help */
 int ft_measure_lookup(const char *name);           /* id, or -1 */
 bool ft_measure_dynamic(ft_measure_id id);         /* needs M */
-bool ft_measure_fault(ft_measure_id id);           /* kfm or dfm */
+bool ft_measure_fault(ft_measure_id id);           /* a minimum over locked subsets */
 
 /* Number of k-subsets of n joints, or -1 if it exceeds FT_MAX_SUBSETS. */
 long ft_subset_count(int n, int k);
@@ -44,18 +46,20 @@ typedef enum {
 typedef struct ft_eval ft_eval;
 
 /* The outcome of one evaluation.  value[id] is set for every requested
- * measure.  For kfm and dfm, each[] points into the evaluator (valid until
- * the next run) and holds the value for every subset in subset order, and
- * worst is the first subset attaining the minimum. */
+ * measure.  For the fault measures (kfm, dfm, kdet), each[id] points into
+ * the evaluator (valid until the next run) and holds the value for every
+ * subset in subset order (kdet: the signed determinant), and worst[id] is
+ * the first subset attaining the minimum. */
 typedef struct {
 	double value[FT_NMEASURES];
-	const double *kfm_each, *dfm_each;
-	int kfm_worst, dfm_worst;
+	const double *each[FT_NMEASURES];
+	int worst[FT_NMEASURES];
 	int bad_joint;          /* on FT_EINERTIA: 1-based order of the failing leading minor */
 } ft_result;
 
 /* An evaluator for chain c (copied), k simultaneously locked joints
- * (1 <= k <= n-2; ignored unless kfm or dfm is wanted) and the measures whose bits (1u << id) are set in want.
+ * (1 <= k <= n-2; ignored unless a fault measure is wanted; kdet needs
+ * k = n-2) and the measures whose bits (1u << id) are set in want.
  * Returns NULL if out of memory or the arguments are out of range. */
 ft_eval *ft_eval_alloc(const ft_chain *c, int k, unsigned want);
 void ft_eval_free(ft_eval *e);

@@ -3,6 +3,9 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include "cli.h"
 #include "ftanalyze/diag.h"
 #include "ftanalyze/io.h"
@@ -217,4 +220,63 @@ int cli_finish_stdout(void)
 		return EXIT_DATA;
 	}
 	return 0;
+}
+
+static mode_t current_umask(void)
+{
+	mode_t m = umask(0);
+
+	umask(m);
+	return m;
+}
+
+FILE *cli_out_open(cli_out *o, const char *path)
+{
+	int fd;
+
+	o->path = path;
+	o->tmp = NULL;
+	if (!path || strcmp(path, "-") == 0) {
+		o->path = NULL;
+		return o->f = stdout;
+	}
+	if (!(o->tmp = malloc(strlen(path) + 16))) {
+		ft_error("out of memory");
+		return NULL;
+	}
+	sprintf(o->tmp, "%s.tmp.XXXXXX", path);
+	if ((fd = mkstemp(o->tmp)) < 0 || !(o->f = fdopen(fd, "w"))) {
+		ft_error_at(path, 0, "cannot create: %s", strerror(errno));
+		if (fd >= 0) {
+			close(fd);
+			unlink(o->tmp);
+		}
+		free(o->tmp);
+		o->tmp = NULL;
+		return NULL;
+	}
+	fchmod(fd, 0666 & ~current_umask());
+	return o->f;
+}
+
+int cli_out_close(cli_out *o, int rc)
+{
+	if (!o->path)
+		return rc ? rc : cli_finish_stdout();
+	if (rc == 0 && (fflush(o->f) != 0 || ferror(o->f))) {
+		ft_error_at(o->path, 0, "write error: %s", strerror(errno ? errno : EIO));
+		rc = EXIT_DATA;
+	}
+	if (fclose(o->f) != 0 && rc == 0) {
+		ft_error_at(o->path, 0, "write error: %s", strerror(errno));
+		rc = EXIT_DATA;
+	}
+	if (rc == 0 && rename(o->tmp, o->path) != 0) {
+		ft_error_at(o->path, 0, "cannot rename the finished output into place: %s", strerror(errno));
+		rc = EXIT_DATA;
+	}
+	if (rc != 0)
+		unlink(o->tmp);
+	free(o->tmp);
+	return rc;
 }

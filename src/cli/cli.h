@@ -56,9 +56,43 @@ int cli_bad_option(const char *cmd, int opt, char **argv);
 /* Flush stdout and report a write failure.  Returns 0 or EXIT_DATA. */
 int cli_finish_stdout(void);
 
+/* The options of the measure columns, shared by measure and sweep:
+ * -m -k -p -e -r -P, --no-header, --lapack. */
+struct cli_cols;
+#define CLI_MEASURE_SHORT "m:k:perP:"
+enum { OPT_NO_HEADER = OPT_FIRST_FREE, OPT_LAPACK, OPT_CMD_FIRST };
+#define CLI_MEASURE_OPTIONS \
+	{"measures", required_argument, NULL, 'm'}, \
+	{"failures", required_argument, NULL, 'k'}, \
+	{"per-failure", no_argument, NULL, 'p'}, \
+	{"end-effector", no_argument, NULL, 'e'}, \
+	{"radians", no_argument, NULL, 'r'}, \
+	{"precision", required_argument, NULL, 'P'}, \
+	{"no-header", no_argument, NULL, OPT_NO_HEADER}, \
+	{"lapack", no_argument, NULL, OPT_LAPACK}
+
+/* Take one of those; returns 0, EXIT_USAGE after a message, or -1 if opt is
+ * not one of them. */
+int cli_measure_option(struct cli_cols *c, int opt, const char *arg);
+void cli_measure_options_usage(FILE *f);
+
+/* An output file that appears whole or not at all: written to a temporary
+ * file beside it and renamed on success.  NULL or "-" is standard output. */
+typedef struct {
+	FILE *f;
+	const char *path;
+	char *tmp;
+} cli_out;
+FILE *cli_out_open(cli_out *o, const char *path);
+/* Finish: with rc == 0 flush, check and rename (stdout: flush and check);
+ * otherwise remove the temporary file.  Returns rc or the write failure. */
+int cli_out_close(cli_out *o, int rc);
+
 /* The commands. */
 int cmd_measure(int argc, char **argv, cli_robot *robot);
 int cmd_robot(int argc, char **argv, cli_robot *robot);
+int cmd_sweep(int argc, char **argv, cli_robot *robot);
+void cmd_sweep_usage(FILE *f);
 void cmd_measure_usage(FILE *f);
 void cmd_robot_usage(FILE *f);
 

@@ -2,174 +2,57 @@
  * one per line on standard input. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
-#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "cli.h"
+#include "columns.h"
 #include "ftanalyze/diag.h"
 #include "ftanalyze/io.h"
-#include "ftanalyze/measure.h"
 
 void cmd_measure_usage(FILE *f)
 {
 	fputs("usage: ftanalyze [ROBOT OPTIONS] measure [OPTIONS] [THETA1 THETA2 ... | T1,T2,.. ...]\n\n"
 	      "Print the measures at each configuration: the arguments (n angles, or one\n"
 	      "comma-separated configuration per argument), else one configuration per line\n"
-	      "of the input (blanks or commas between angles, '#' comments).\n\n"
-	      "  -m, --measures LIST   measures to print (default km,dm,kfm,dfm; 'all' for every one):\n", f);
-	for (int i = 0; i < FT_NMEASURES; i++)
-		fprintf(f, "                          %-7s %s\n", ft_measure_name(i), ft_measure_title(i));
-	fputs("  -k, --failures K      K joints locked at once for kfm and dfm (default 1)\n"
-	      "  -p, --per-failure     also each locked subset's value and the worst subset\n"
-	      "  -e, --end-effector    also the end-effector position x, y and radius r (m)\n"
-	      "  -r, --radians         angles in radians (default degrees)\n"
-	      "      --lapack          LAPACK (dgesvd, dpotrf) for every matrix instead of the fast path\n"
-	      "  -i, --input FILE      read configurations from FILE (default standard input)\n"
+	      "of the input (blanks or commas between angles, '#' comments).\n\n", f);
+	cli_measure_options_usage(f);
+	fputs("  -i, --input FILE      read configurations from FILE (default standard input)\n"
+	      "  -o, --output FILE     write to FILE, whole or not at all (default standard output)\n"
 	      "  -f, --format FMT      text (default, gnuplot-ready columns) or csv\n"
-	      "  -P, --precision N     significant digits, 1 to 17 (default 10)\n"
-	      "      --no-header       omit the '#' header lines (and the csv column names)\n"
 	      "  -h, --help            this help\n", f);
 }
 
-struct opts {
-	int measure[FT_NMEASURES], nmeasures;
-	unsigned want;
-	int k, precision;
-	bool per_failure, radians, csv, header, end, lapack;
-	const char *input;
+struct run {
+	const cli_cols *cols;
+	ft_eval *e;
+	FILE *out;
+	int n;
+	char *buf;
 };
 
-static int parse_measures(const char *list, struct opts *o)
-{
-	char buf[256], *tok[FT_NMEASURES + 1];
-	int n;
-
-	snprintf(buf, sizeof buf, "%s", list);
-	n = ft_split_fields(buf, tok, FT_NMEASURES + 1);
-	if (n <= 0 || n > FT_NMEASURES)
-		return ft_error("--measures: '%s' is not a list of measures", list);
-	o->nmeasures = 0;
-	o->want = 0;
-	for (int i = 0; i < n; i++) {
-		if (strcmp(tok[i], "all") == 0 && n == 1) {
-			for (int m = 0; m < FT_NMEASURES; m++)
-				o->measure[o->nmeasures++] = m;
-			o->want = (1u << FT_NMEASURES) - 1;
-			return 0;
-		}
-		int m = ft_measure_lookup(tok[i]);
-		if (m < 0)
-			return ft_error("--measures: unknown measure '%s' (km, dm, kfm, dfm, manip, "
-			                "dmanip, cond, dcond or all)", tok[i]);
-		if (o->want & 1u << m)
-			return ft_error("--measures: '%s' given twice", tok[i]);
-		o->want |= 1u << m;
-		o->measure[o->nmeasures++] = m;
-	}
-	return 0;
-}
-
-/* Column name of subset s of a fault measure: kfm_2, or kfm_1_3 for k = 2. */
-static void subset_name(FILE *out, const char *measure, const ft_eval *e, int s, int k)
-{
-	const int *j = ft_eval_subset(e, s);
-
-	fputs(measure, out);
-	for (int i = 0; i < k; i++)
-		fprintf(out, "_%d", j[i] + 1);
-}
-
-static void print_header(FILE *out, const struct opts *o, const ft_chain *c, const ft_eval *e)
-{
-	char sep = o->csv ? ',' : ' ';
-
-	if (!o->header)
-		return;
-	fprintf(out, "# ftanalyze %s measure\n", FTANALYZE_VERSION);
-	cli_print_robot_header(out, c);
-	fprintf(out, "# angles in %s; %d joint%s locked at once for fault-tolerance measures; %s\n",
-	        o->radians ? "radians" : "degrees", o->k, o->k == 1 ? "" : "s",
-	        o->lapack ? "LAPACK path" : "fast path");
-	if (!o->csv)
-		fputs("# ", out);
-	for (int i = 0; i < c->n; i++)
-		fprintf(out, "%stheta%d", i ? (o->csv ? "," : " ") : "", i + 1);
-	if (o->end)
-		fprintf(out, "%cx%cy%cr", sep, sep, sep);
-	for (int i = 0; i < o->nmeasures; i++) {
-		int m = o->measure[i];
-		fprintf(out, "%c%s", sep, ft_measure_name(m));
-		if (o->per_failure && ft_measure_fault(m)) {
-			for (int s = 0; s < ft_eval_nsubsets(e); s++) {
-				fputc(sep, out);
-				subset_name(out, ft_measure_name(m), e, s, o->k);
-			}
-			fprintf(out, "%c%s_worst", sep, ft_measure_name(m));
-		}
-	}
-	fputc('\n', out);
-}
-
-static void print_row(FILE *out, const struct opts *o, const ft_eval *e, int n,
-                      const double *angles, const double *x, const ft_result *r)
-{
-	char sep = o->csv ? ',' : ' ';
-	int p = o->precision;
-
-	for (int i = 0; i < n; i++) {
-		if (i)
-			fputc(sep, out);
-		fprintf(out, "%.*g", p, angles[i]);
-	}
-	if (o->end)
-		fprintf(out, "%c%.*g%c%.*g%c%.*g", sep, p, x[0], sep, p, x[1], sep, p, hypot(x[0], x[1]));
-	for (int i = 0; i < o->nmeasures; i++) {
-		int m = o->measure[i];
-		fprintf(out, "%c%.*g", sep, p, r->value[m]);
-		if (o->per_failure && ft_measure_fault(m)) {
-			const double *each = m == FT_KFM ? r->kfm_each : r->dfm_each;
-			int worst = m == FT_KFM ? r->kfm_worst : r->dfm_worst;
-			const int *j = ft_eval_subset(e, worst);
-			for (int s = 0; s < ft_eval_nsubsets(e); s++)
-				fprintf(out, "%c%.*g", sep, p, each[s]);
-			fputc(sep, out);
-			for (int q = 0; q < o->k; q++)
-				fprintf(out, q ? "+%d" : "%d", j[q] + 1);
-		}
-	}
-	fputc('\n', out);
-}
-
 /* Evaluate one configuration (angles in the user's unit) and print it.
- * where/line locate it in messages.  Returns 0 or EXIT_DATA. */
-static int evaluate(ft_eval *e, const struct opts *o, int n, const double *angles,
-                    const char *where, long line)
+ * Returns 0 or EXIT_DATA. */
+static int evaluate(struct run *u, const double *angles, const char *where, long line)
 {
 	double theta[FT_MAX_LINKS], x[2];
+	char sep = cli_cols_sep(u->cols);
 	ft_result r;
 	ft_status st;
 
-	for (int i = 0; i < n; i++)
-		theta[i] = o->radians ? angles[i] : angles[i] * (FT_PI / 180);
-	st = ft_eval_run(e, theta, &r);
-	if (st == FT_EINERTIA) {
-		char links[32];
-		snprintf(links, sizeof links, r.bad_joint < n ? "links %d to %d" : "link %d",
-		         r.bad_joint, n);
-		ft_error_at(where, line, "inertia matrix not positive definite at this configuration "
-		            "(leading minor of joint %d): check the masses and inertias of %s",
-		            r.bad_joint, links);
-		return EXIT_DATA;
+	for (int i = 0; i < u->n; i++)
+		theta[i] = u->cols->radians ? angles[i] : angles[i] * (FT_PI / 180);
+	if ((st = ft_eval_run(u->e, theta, &r)) != FT_OK)
+		return cli_eval_failed(where, line, "", st, &r, u->n);
+	ft_chain_end(ft_eval_chain(u->e), theta, x);
+	for (int i = 0; i < u->n; i++) {
+		if (i)
+			fputc(sep, u->out);
+		fprintf(u->out, "%.*g", u->cols->precision, angles[i]);
 	}
-	if (st != FT_OK) {
-		ft_error_at(where, line, "singular value decomposition failed to converge");
-		return EXIT_DATA;
-	}
-	ft_chain_end(ft_eval_chain(e), theta, x);
-	print_row(stdout, o, e, n, angles, x, &r);
-	if (ferror(stdout))
-		return cli_finish_stdout();
-	return 0;
+	cli_cols_text(u->buf, u->cols, u->e, x, &r);
+	fputs(u->buf, u->out);
+	fputc('\n', u->out);
+	return ferror(u->out) ? EXIT_DATA : 0;
 }
 
 /* Parse the fields of one configuration.  Returns 0 or -1 after a message. */
@@ -186,11 +69,11 @@ static int parse_config(char **tok, int nt, int n, double *angles, const char *w
 	return 0;
 }
 
-static int run_stream(ft_eval *e, const struct opts *o, int n)
+static int run_stream(struct run *u, const char *input)
 {
-	bool is_stdin = !o->input || strcmp(o->input, "-") == 0;
-	const char *where = is_stdin ? "<stdin>" : o->input;
-	FILE *f = is_stdin ? stdin : fopen(o->input, "r");
+	bool is_stdin = !input || strcmp(input, "-") == 0;
+	const char *where = is_stdin ? "<stdin>" : input;
+	FILE *f = is_stdin ? stdin : fopen(input, "r");
 	char *line = NULL, *tok[FT_MAX_LINKS];
 	size_t cap = 0;
 	ssize_t len;
@@ -215,13 +98,13 @@ static int run_stream(ft_eval *e, const struct opts *o, int n)
 		}
 		if ((hash = strchr(line, '#')))
 			*hash = '\0';
-		nt = ft_split_fields(line, tok, n);
+		nt = ft_split_fields(line, tok, u->n);
 		if (nt == 0)
 			continue;
-		if (parse_config(tok, nt, n, angles, where, lineno))
+		if (parse_config(tok, nt, u->n, angles, where, lineno))
 			rc = EXIT_DATA;
 		else
-			rc = evaluate(e, o, n, angles, where, lineno);
+			rc = evaluate(u, angles, where, lineno);
 	}
 	if (rc == 0 && ferror(f)) {
 		ft_error_at(where, 0, "read error: %s", strerror(errno));
@@ -233,22 +116,19 @@ static int run_stream(ft_eval *e, const struct opts *o, int n)
 	return rc;
 }
 
-static int run_operands(ft_eval *e, const struct opts *o, int n, int argc, char **argv)
+/* Every argument is checked before anything is evaluated. */
+static int parse_operands(int n, int argc, char **argv, double **angles, int *nconf)
 {
 	bool commas = false;
-	int nconf, rc = 0;
-	double *angles;
 
 	for (int i = 0; i < argc; i++)
 		commas |= strchr(argv[i], ',') != NULL;
-	nconf = commas ? argc : 1;
-	angles = malloc(sizeof(double) * n * nconf);
-	if (!angles) {
+	*nconf = commas ? argc : 1;
+	if (!(*angles = malloc(sizeof(double) * n * *nconf))) {
 		ft_error("out of memory");
 		return EXIT_DATA;
 	}
-	/* Every argument is checked before anything is printed. */
-	for (int c = 0; c < nconf && rc == 0; c++) {
+	for (int c = 0; c < *nconf; c++) {
 		char *tok[FT_MAX_LINKS], buf[4096], where[32];
 		int nt;
 		if (commas) {
@@ -261,126 +141,90 @@ static int run_operands(ft_eval *e, const struct opts *o, int n, int argc, char 
 				tok[i] = argv[i];
 			snprintf(where, sizeof where, "arguments");
 		}
-		if (parse_config(tok, nt, n, angles + c * n, where, 0))
-			rc = EXIT_USAGE;
+		if (parse_config(tok, nt, n, *angles + c * n, where, 0))
+			return EXIT_USAGE;
 	}
-	for (int c = 0; c < nconf && rc == 0; c++)
-		rc = evaluate(e, o, n, angles + c * n, commas ? "argument" : "arguments", 0);
-	free(angles);
-	return rc;
+	return 0;
 }
 
 int cmd_measure(int argc, char **argv, cli_robot *robot)
 {
-	static const char so[] = ":m:k:peri:f:P:h";
+	static const char so[] = ":" CLI_MEASURE_SHORT "i:o:f:h";
 	static const struct option lo[] = {
 		CLI_ROBOT_OPTIONS,
-		{"measures", required_argument, NULL, 'm'},
-		{"failures", required_argument, NULL, 'k'},
-		{"per-failure", no_argument, NULL, 'p'},
-		{"end-effector", no_argument, NULL, 'e'},
-		{"radians", no_argument, NULL, 'r'},
+		CLI_MEASURE_OPTIONS,
 		{"input", required_argument, NULL, 'i'},
+		{"output", required_argument, NULL, 'o'},
 		{"format", required_argument, NULL, 'f'},
-		{"precision", required_argument, NULL, 'P'},
-		{"no-header", no_argument, NULL, 'H'},
-		{"lapack", no_argument, NULL, 'L'},
 		{"help", no_argument, NULL, 'h'},
 		{NULL, 0, NULL, 0},
 	};
-	struct opts o = {.k = 1, .precision = 10, .header = true};
-	char **av;
-	int ac, opt, rc;
-	long v;
+	cli_cols cols;
+	const char *input = NULL, *output = NULL;
+	char **av = NULL;
+	double *angles = NULL;
+	int ac, opt, rc = 0, nconf = 0;
 	ft_chain chain;
-	ft_eval *e;
+	ft_eval *e = NULL;
+	cli_out out;
 
-	parse_measures("km,dm,kfm,dfm", &o);
+	cli_cols_init(&cols);
 	if ((ac = cli_protect_numbers(argc, argv, lo, so, &av)) < 0) {
 		ft_error("out of memory");
 		return EXIT_DATA;
 	}
-	rc = 0;
 	while (rc == 0 && (opt = getopt_long(ac, av, so, lo, NULL)) != -1) {
 		if (cli_robot_option(robot, opt, optarg))
 			continue;
 		switch (opt) {
-		case 'm':
-			rc = parse_measures(optarg, &o) ? EXIT_USAGE : 0;
-			break;
-		case 'k':
-			rc = cli_parse_int("--failures", optarg, 1, FT_MAX_LINKS - 2, &v) ? EXIT_USAGE : 0;
-			o.k = (int)v;
-			break;
-		case 'p': o.per_failure = true; break;
-		case 'e': o.end = true; break;
-		case 'r': o.radians = true; break;
-		case 'i': o.input = optarg; break;
-		case 'H': o.header = false; break;
-		case 'L': o.lapack = true; break;
+		case 'i': input = optarg; break;
+		case 'o': output = optarg; break;
 		case 'f':
-			if (strcmp(optarg, "csv") == 0 || strcmp(optarg, "text") == 0) {
-				o.csv = optarg[0] == 'c';
-			} else {
-				ft_error("--format: unknown format '%s' (text or csv)", optarg);
-				rc = EXIT_USAGE;
-			}
-			break;
-		case 'P':
-			rc = cli_parse_int("--precision", optarg, 1, 17, &v) ? EXIT_USAGE : 0;
-			o.precision = (int)v;
+			rc = cli_cols_format_name(&cols, optarg, false) ? EXIT_USAGE : 0;
 			break;
 		case 'h':
 			cmd_measure_usage(stdout);
 			free(av);
 			return cli_finish_stdout();
 		default:
-			rc = cli_bad_option("measure", opt, av);
+			rc = cli_measure_option(&cols, opt, optarg);
+			if (rc < 0)
+				rc = cli_bad_option("measure", opt, av);
 		}
 	}
-	if (rc || (rc = cli_load_robot(robot, &chain))) {
-		free(av);
-		return rc;
+	if (rc || (rc = cli_load_robot(robot, &chain)) || (rc = cli_cols_check(&cols, &chain)))
+		goto done;
+	if (optind < ac && (rc = parse_operands(chain.n, ac - optind, av + optind, &angles, &nconf)))
+		goto done;
+	if (!(e = cli_cols_eval(&cols, &chain))) {
+		rc = EXIT_DATA;
+		goto done;
 	}
-	if ((o.want & (1u << FT_KFM | 1u << FT_DFM)) && o.k > chain.n - 2) {
-		if (chain.n == 2)
-			ft_error("kfm and dfm need a redundant arm of 3 or more joints; this robot has 2 "
-			         "(--measures km,dm,manip,dmanip,cond,dcond work)");
-		else
-			ft_error("--failures: %d locked joints leave fewer than 2 of the %d joints "
-			         "(at most %d for this robot)", o.k, chain.n, chain.n - 2);
-		free(av);
-		return EXIT_USAGE;
+	struct run u = {&cols, e, NULL, chain.n, malloc(cli_cols_text_max(&cols, e))};
+	if (!u.buf || !(u.out = cli_out_open(&out, output))) {
+		free(u.buf);
+		rc = EXIT_DATA;
+		goto done;
 	}
-	if ((o.want & (1u << FT_KFM | 1u << FT_DFM)) && ft_subset_count(chain.n, o.k) < 0) {
-		ft_error("--failures: C(%d, %d) locked-joint subsets exceed the limit of %ld",
-		         chain.n, o.k, FT_MAX_SUBSETS);
-		free(av);
-		return EXIT_USAGE;
+	if (cols.header) {
+		cli_cols_provenance(u.out, "measure", &cols, &chain);
+		if (cols.format == CLI_TEXT)
+			fputs("# ", u.out);
+		for (int i = 0; i < chain.n; i++)
+			fprintf(u.out, "%stheta%d", i ? (cols.format == CLI_CSV ? "," : " ") : "", i + 1);
+		cli_cols_names(u.out, &cols, e);
+		fputc('\n', u.out);
 	}
-	for (int i = 0; i < o.nmeasures; i++) {
-		int last = ft_chain_last_massive(&chain);
-		if (ft_measure_dynamic(o.measure[i]) && last < chain.n - 1) {
-			ft_error_at(chain.name, 0, "link %d has neither mass nor inertia, so the inertia "
-			            "matrix is singular and %s is undefined", chain.n, ft_measure_name(o.measure[i]));
-			free(av);
-			return EXIT_DATA;
-		}
-	}
-	if (!(e = ft_eval_alloc(&chain, o.k, o.want))) {
-		ft_error("out of memory");
-		free(av);
-		return EXIT_DATA;
-	}
-	ft_eval_set_lapack(e, o.lapack);
-	print_header(stdout, &o, &chain, e);
-	if (optind < ac)
-		rc = run_operands(e, &o, chain.n, ac - optind, av + optind);
+	if (angles)
+		for (int c = 0; c < nconf && rc == 0; c++)
+			rc = evaluate(&u, angles + c * chain.n, nconf > 1 ? "argument" : "arguments", 0);
 	else
-		rc = run_stream(e, &o, chain.n);
+		rc = run_stream(&u, input);
+	rc = cli_out_close(&out, rc);
+	free(u.buf);
+done:
 	ft_eval_free(e);
+	free(angles);
 	free(av);
-	if (rc == 0)
-		rc = cli_finish_stdout();
 	return rc;
 }

@@ -14,6 +14,7 @@ static const struct command {
 	const char *summary;
 } commands[] = {
 	{"measure", cmd_measure, cmd_measure_usage, "dexterity and fault-tolerance measures at given configurations"},
+	{"sweep", cmd_sweep, cmd_sweep_usage, "a measure over a grid of two joints (Figs. 1-3)"},
 	{"robot", cmd_robot, cmd_robot_usage, "print the robot in effect, or list the presets"},
 };
 #define NCOMMANDS (int)(sizeof commands / sizeof commands[0])

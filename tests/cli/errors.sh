@@ -11,7 +11,7 @@ fails 2 "$P measure: unknown option '--bogus' (ftanalyze help measure)" "unknown
 fails 2 "$P measure: option '--failures' needs a value" "option without its value" "$FT" measure --failures
 fails 2 "$P option '--robot' needs a value" "global option without its value" "$FT" --robot
 fails 2 "$P help: unknown command 'frob'" "help for an unknown command" "$FT" help frob
-fails 2 "$P --measures: unknown measure 'xyz' (km, dm, kfm, dfm, manip, dmanip, cond, dcond or all)" \
+fails 2 "$P --measures: unknown measure 'xyz' (km, dm, kfm, dfm, manip, dmanip, cond, dcond, kdet or all)" \
 	"unknown measure" "$FT" measure -m km,xyz 0 0 0
 fails 2 "$P --measures: 'km' given twice" "measure given twice" "$FT" measure -m km,km 0 0 0
 fails 2 "$P --measures: '' is not a list of measures" "empty measure list" "$FT" measure -m '' 0 0 0

@@ -23,16 +23,18 @@ static void test_positions(void **state)
 	for (int t = 0; t < 2000; t++) {
 		int n = 2 + t % 31;
 		ft_chain c = random_chain(r, n, 1);
-		double theta[FT_MAX_LINKS], pos[2 * FT_MAX_LINKS + 2], phi[FT_MAX_LINKS], x[2];
+		double theta[FT_MAX_LINKS], pos[2 * FT_MAX_LINKS + 2], dir[2 * FT_MAX_LINKS], x[2];
 		double complex z[FT_MAX_LINKS + 1];
 		for (int i = 0; i < n; i++)
 			theta[i] = uniform(r, -PI, PI);
-		ft_chain_positions(&c, theta, pos, phi);
+		ft_chain_positions(&c, theta, pos, dir);
 		positions_complex(&c, theta, z);
 		for (int i = 0; i <= n; i++) {
 			assert_close(pos[2 * i], creal(z[i]), 1e-12 * n);
 			assert_close(pos[2 * i + 1], cimag(z[i]), 1e-12 * n);
 		}
+		for (int i = 0; i < n; i++)   /* link directions are unit vectors along the links */
+			assert_close(dir[2 * i] * c.length[i], pos[2 * i + 2] - pos[2 * i], 1e-12 * n);
 		for (int i = 0; i < n; i++)   /* each link keeps its length */
 			assert_close(hypot(pos[2 * i + 2] - pos[2 * i], pos[2 * i + 3] - pos[2 * i + 1]),
 			             c.length[i], 1e-12 * n);

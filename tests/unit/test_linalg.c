@@ -200,13 +200,10 @@ static void test_chol_not_spd(void **state)
 static void test_select(void **state)
 {
 	double A[8] = {1, 2, 3, 4, 5, 6, 7, 8}, B[4];   /* 2 x 4 */
-	double M[9] = {1, 2, 3, 4, 5, 6, 7, 8, 9}, P[4];
-	int keep[2] = {1, 3}, keep3[2] = {0, 2};
+	int keep[2] = {1, 3};
 	(void)state;
 	ft_select_columns(2, A, 2, keep, 2, B);
 	assert_true(B[0] == 3 && B[1] == 4 && B[2] == 7 && B[3] == 8);
-	ft_principal_submatrix(M, 3, keep3, 2, P);
-	assert_true(P[0] == 1 && P[1] == 3 && P[2] == 7 && P[3] == 9);
 }
 
 int main(void)

@@ -8,7 +8,7 @@
 #include "ftanalyze/inertia.h"
 #include "ftanalyze/measure.h"
 
-#define ALL ((1u << FT_NMEASURES) - 1)
+#define ALL (((1u << FT_NMEASURES) - 1) & ~(1u << FT_KDET))
 #define MAXN FT_MAX_LINKS
 
 /* Every test runs twice: on the fast path and on the LAPACK path. */
@@ -105,15 +105,15 @@ static void test_second_algorithm(void **state)
 			gsl_svals(Jr, NULL, p, s);
 			gsl_svals(Jr, Mr, p, d);
 			assert_int_equal(ft_eval_subset(e, f)[0], f);
-			assert_rel(res.kfm_each[f], s[1], 1e-12, s[0]);
-			assert_rel(res.dfm_each[f], d[1], 1e-9, d[0]);
+			assert_rel(res.each[FT_KFM][f], s[1], 1e-12, s[0]);
+			assert_rel(res.each[FT_DFM][f], d[1], 1e-9, d[0]);
 			kmin = fmin(kmin, s[1]);
 			dmin = fmin(dmin, d[1]);
 		}
 		assert_rel(res.value[FT_KFM], kmin, 1e-10, 1e-12);
 		assert_rel(res.value[FT_DFM], dmin, 1e-9, 1e-12);
-		assert_true(res.value[FT_KFM] == res.kfm_each[res.kfm_worst]);
-		assert_true(res.value[FT_DFM] == res.dfm_each[res.dfm_worst]);
+		assert_true(res.value[FT_KFM] == res.each[FT_KFM][res.worst[FT_KFM]]);
+		assert_true(res.value[FT_DFM] == res.each[FT_DFM][res.worst[FT_DFM]]);
 		ft_eval_free(e);
 	}
 	gsl_rng_free(r);
@@ -173,7 +173,7 @@ static void test_paper_failure_closed_form(void **state)
 		ft_result res = run(e, th);
 		paper_failure_svals(th[1], th[2], ref);
 		for (int f = 0; f < 3; f++)
-			assert_close(res.kfm_each[f], ref[f], 1e-13);
+			assert_close(res.each[FT_KFM][f], ref[f], 1e-13);
 	}
 	ft_eval_free(e);
 	gsl_rng_free(r);
@@ -197,8 +197,8 @@ static void test_zero_lines(void **state)
 		for (size_t i = 0; i < sizeof on / sizeof on[0]; i++) {
 			double th[3] = {0.3, on[i].t2 * DEG, on[i].t3 * DEG};
 			ft_result res = run(e, th);
-			assert_close(res.kfm_each[on[i].f], 0, 1e-13);
-			assert_close(res.dfm_each[on[i].f], 0, 1e-12);
+			assert_close(res.each[FT_KFM][on[i].f], 0, 1e-13);
+			assert_close(res.each[FT_DFM][on[i].f], 0, 1e-12);
 			assert_close(res.value[FT_KFM], 0, 1e-13);
 			/* 0.7 degrees off the line (never onto another zero line of
 			 * the same joint, since u is a multiple of 0.5) it is regular;
@@ -210,8 +210,8 @@ static void test_zero_lines(void **state)
 			res = run(e, off);
 			paper_failure_svals(off[1], off[2], ref);
 			assert_true(ref[on[i].f] > 1e-6);
-			assert_close(res.kfm_each[on[i].f], ref[on[i].f], 1e-13);
-			assert_true(res.dfm_each[on[i].f] > 1e-7);
+			assert_close(res.each[FT_KFM][on[i].f], ref[on[i].f], 1e-13);
+			assert_true(res.each[FT_DFM][on[i].f] > 1e-7);
 		}
 	}
 	ft_eval_free(e);
@@ -254,7 +254,7 @@ static void test_isotropic(void **state)
 		assert_close(res.value[FT_MANIP], 1.5, 1e-14);
 		assert_close(res.value[FT_KFM], sqrt(0.5), 1e-14);
 		for (int f = 0; f < 3; f++)
-			assert_close(res.kfm_each[f], sqrt(0.5), 1e-14);
+			assert_close(res.each[FT_KFM][f], sqrt(0.5), 1e-14);
 		ft_chain_end(&c, th, x);
 		assert_close(hypot(x[0], x[1]), 1, 1e-15);
 	}
@@ -330,7 +330,7 @@ static void test_two_failures_brute_force(void **state)
 				double sv[2];
 				/* fJ = [J_p J_q] */
 				svd2_closed(J[2 * p], J[2 * q], J[2 * p + 1], J[2 * q + 1], sv);
-				assert_close(res.kfm_each[s], sv[1], 1e-12);
+				assert_close(res.each[FT_KFM][s], sv[1], 1e-12);
 				kmin = fmin(kmin, sv[1]);
 				/* fM^-1 = [Mqq -Mpq; -Mpq Mpp] / det */
 				double mpp = M[p + 4 * p], mqq = M[q + 4 * q], mpq = M[p + 4 * q];
@@ -339,12 +339,12 @@ static void test_two_failures_brute_force(void **state)
 				double a00 = J[2 * p] * i00 + J[2 * q] * i01, a01 = J[2 * p] * i01 + J[2 * q] * i11;
 				double a10 = J[2 * p + 1] * i00 + J[2 * q + 1] * i01, a11 = J[2 * p + 1] * i01 + J[2 * q + 1] * i11;
 				svd2_closed(a00, a01, a10, a11, sv);
-				assert_rel(res.dfm_each[s], sv[1], 1e-10, sv[0]);
+				assert_rel(res.each[FT_DFM][s], sv[1], 1e-10, sv[0]);
 				dmin = fmin(dmin, sv[1]);
 			}
 		assert_close(res.value[FT_KFM], kmin, 1e-12);
-		assert_true(res.value[FT_KFM] == res.kfm_each[res.kfm_worst]);
-		assert_true(res.value[FT_DFM] == res.dfm_each[res.dfm_worst]);
+		assert_true(res.value[FT_KFM] == res.each[FT_KFM][res.worst[FT_KFM]]);
+		assert_true(res.value[FT_DFM] == res.each[FT_DFM][res.worst[FT_DFM]]);
 		assert_rel(res.value[FT_DFM], dmin, 1e-9, 1e-5);
 		ft_eval_free(e);
 	}

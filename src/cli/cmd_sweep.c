@@ -1,0 +1,507 @@
+/* ftanalyze sweep: the measures over a grid of two joints (Figs. 1-3),
+ * streamed row by row in order, rows computed in parallel, the output the
+ * same byte for byte whatever the number of threads. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+#include "cli.h"
+#include "columns.h"
+#include "ftanalyze/diag.h"
+#include "ftanalyze/io.h"
+#include "ftanalyze/sweep.h"
+
+#define BINARY_BLOCK 4096
+
+void cmd_sweep_usage(FILE *f)
+{
+	fputs("usage: ftanalyze [ROBOT OPTIONS] sweep [OPTIONS]\n\n"
+	      "Print the measures over a grid of two joints: one block per value of the\n"
+	      "first axis, a blank line between blocks (gnuplot's grid layout).\n\n"
+	      "  -a, --axes I,J        the two joints swept, I the outer (default 2,3)\n"
+	      "  -t, --at J=V,..       fixed angles of the other joints (default 0)\n"
+	      "  -R, --range LO:HI[,LO:HI]  range of both axes, or of each (default -180:180)\n"
+	      "  -s, --step S[,S]      spacing (default 1 degree); the last point does not pass HI\n"
+	      "  -n, --points N[,N]    number of points instead, both ends included\n", f);
+	cli_measure_options_usage(f);
+	fputs("  -f, --format FMT      text (default), csv, or binary (float64, see ftanalyze(1))\n"
+	      "  -o, --output FILE     write to FILE, whole or not at all (default standard output)\n"
+	      "  -T, --threads N       threads computing rows (default: every processor)\n"
+	      "  -h, --help            this help\n", f);
+}
+
+struct grid {
+	int axis[2];                    /* 0-based joints */
+	ft_axis ax[2];
+	double at[FT_MAX_LINKS];        /* fixed angles, the user's unit */
+};
+
+static const char *axis_error(ft_axis_status st)
+{
+	switch (st) {
+	case FT_AXIS_EMPTY: return "is empty: HI must exceed LO";
+	case FT_AXIS_BAD_STEP: return "needs a step that is positive and finite";
+	case FT_AXIS_BAD_POINTS: return "needs at least 2 points";
+	case FT_AXIS_TOO_MANY: return "has more points than the limit";
+	default: return "is invalid";
+	}
+}
+
+/* Split "a,b" into one or two values for the two axes. */
+static int pair(const char *opt, const char *s, char out[2][128])
+{
+	const char *comma = strchr(s, ',');
+	size_t len = comma ? (size_t)(comma - s) : strlen(s);
+
+	if (len >= 128 || (comma && strlen(comma + 1) >= 128) || (comma && strchr(comma + 1, ',')))
+		return ft_error("%s: '%s' is not one value or two separated by a comma", opt, s);
+	memcpy(out[0], s, len);
+	out[0][len] = '\0';
+	snprintf(out[1], 128, "%s", comma ? comma + 1 : out[0]);
+	return 0;
+}
+
+static int parse_range(const char *s, double lohi[2][2])
+{
+	char v[2][128];
+
+	if (pair("--range", s, v))
+		return -1;
+	for (int a = 0; a < 2; a++) {
+		char *colon = strchr(v[a], ':');
+		if (!colon)
+			return ft_error("--range: '%s' is not LO:HI", v[a]);
+		*colon = '\0';
+		if (ft_parse_number(v[a], &lohi[a][0]) || ft_parse_number(colon + 1, &lohi[a][1]))
+			return ft_error("--range: '%s:%s' is not LO:HI with finite numbers", v[a], colon + 1);
+	}
+	return 0;
+}
+
+static int parse_steps(const char *s, double step[2])
+{
+	char v[2][128];
+
+	if (pair("--step", s, v))
+		return -1;
+	for (int a = 0; a < 2; a++)
+		if (ft_parse_number(v[a], &step[a]))
+			return ft_error("--step: '%s' is not a finite number", v[a]);
+	return 0;
+}
+
+static int parse_points(const char *s, long points[2])
+{
+	char v[2][128];
+
+	if (pair("--points", s, v))
+		return -1;
+	for (int a = 0; a < 2; a++)
+		if (cli_parse_int("--points", v[a], 2, FT_AXIS_MAX_POINTS, &points[a]))
+			return -1;
+	return 0;
+}
+
+static int parse_axes(const char *s, int axis[2])
+{
+	char v[2][128];
+	long j;
+
+	if (pair("--axes", s, v) || !strchr(s, ','))
+		return ft_error("--axes: '%s' is not two joints I,J", s);
+	for (int a = 0; a < 2; a++) {
+		if (cli_parse_int("--axes", v[a], 1, FT_MAX_LINKS, &j))
+			return -1;
+		axis[a] = (int)j - 1;
+	}
+	if (axis[0] == axis[1])
+		return ft_error("--axes: the two axes are the same joint %d", axis[0] + 1);
+	return 0;
+}
+
+/* --at J=V,..; checked against the robot later. */
+static int parse_at(const char *s, double *at, bool *given)
+{
+	char buf[4096], *tok[FT_MAX_LINKS + 1];
+	int n;
+
+	snprintf(buf, sizeof buf, "%s", s);
+	n = ft_split_fields(buf, tok, FT_MAX_LINKS + 1);
+	if (n <= 0)
+		return ft_error("--at: '%s' is not a list J=V,..", s);
+	for (int i = 0; i < n; i++) {
+		char *eq = strchr(tok[i], '=');
+		long j;
+		if (!eq)
+			return ft_error("--at: '%s' is not J=V", tok[i]);
+		*eq = '\0';
+		if (cli_parse_int("--at", tok[i], 1, FT_MAX_LINKS, &j))
+			return -1;
+		if (ft_parse_number(eq + 1, &at[j - 1]))
+			return ft_error("--at: joint %ld: '%s' is not a finite number", j, eq + 1);
+		given[j - 1] = true;
+	}
+	return 0;
+}
+
+static void describe_axis(FILE *f, const struct grid *g, int a, const char *role)
+{
+	const ft_axis *x = &g->ax[a];
+
+	fprintf(f, "theta%d = %.17g:%.17g ", g->axis[a] + 1, x->lo, x->hi);
+	if (x->by_points)
+		fprintf(f, "in %ld points", x->count);
+	else
+		fprintf(f, "step %.17g (%ld points, last %.17g)", x->step, x->count,
+		        ft_axis_value(x, x->count - 1));
+	fprintf(f, ", %s", role);
+}
+
+/* The '#' header: provenance, the grid, the layout, the columns. */
+static void header(FILE *f, const cli_cols *c, const ft_chain *chain, const struct grid *g,
+                   const ft_eval *e, const char *path, int ncols)
+{
+	char sep = cli_cols_sep(c);
+	bool fixed = false;
+
+	cli_cols_provenance(f, "sweep", c, chain);
+	fputs("# grid: ", f);
+	describe_axis(f, g, 0, "outer; ");
+	describe_axis(f, g, 1, "inner");
+	for (int j = 0; j < chain->n; j++) {
+		if (j == g->axis[0] || j == g->axis[1])
+			continue;
+		fprintf(f, "%s theta%d = %.17g", fixed ? "," : "; fixed:", j + 1, g->at[j]);
+		fixed = true;
+	}
+	fputc('\n', f);
+	if (c->format == CLI_TEXT)
+		fprintf(f, "# layout: one block per theta%d, theta%d varying within it, blank line "
+		        "between blocks\n", g->axis[0] + 1, g->axis[1] + 1);
+	else if (c->format == CLI_CSV)
+		fprintf(f, "# layout: one row per point, theta%d varying fastest\n", g->axis[1] + 1);
+	else {
+		uint16_t one = 1;
+		fprintf(f, "# layout: binary: %ld x %ld records of %d float64 (%s-endian), theta%d "
+		        "varying fastest, after a header of HEADERBYTES bytes\n",
+		        g->ax[0].count, g->ax[1].count, ncols, *(uint8_t *)&one ? "little" : "big",
+		        g->axis[1] + 1);
+		fprintf(f, "# gnuplot: splot '%s' binary skip=HEADERBYTES record=(%ld,%ld) "
+		        "format='%%%dfloat64' using 1:2:3\n", path ? path : "FILE", g->ax[1].count,
+		        g->ax[0].count, ncols);
+	}
+	if (c->format != CLI_CSV)
+		fputs("# ", f);
+	fprintf(f, "theta%d%ctheta%d", g->axis[0] + 1, sep, g->axis[1] + 1);
+	cli_cols_names(f, c, e);
+	fputc('\n', f);
+}
+
+/* The binary header: the text header padded with blanks to a whole number
+ * of 4096-byte blocks, its length written into it. */
+static int binary_header(FILE *out, const cli_cols *c, const ft_chain *chain,
+                         const struct grid *g, const ft_eval *e, const char *path, int ncols)
+{
+	char *text = NULL, *fixed;
+	size_t len = 0, total;
+	FILE *m = open_memstream(&text, &len);
+	int rc = 0;
+
+	if (!m)
+		return ft_error("out of memory");
+	header(m, c, chain, g, e, path, ncols);
+	fclose(m);
+	total = (len + 64 + BINARY_BLOCK - 1) / BINARY_BLOCK * BINARY_BLOCK;
+	if (!(fixed = malloc(total + 1))) {
+		free(text);
+		return ft_error("out of memory");
+	}
+	/* replace each HEADERBYTES by the size, keeping the rest */
+	char *src = text, *dst = fixed, *hit, num[32];
+	int nl = snprintf(num, sizeof num, "%zu", total);
+	while ((hit = strstr(src, "HEADERBYTES"))) {
+		memcpy(dst, src, (size_t)(hit - src));
+		dst += hit - src;
+		memcpy(dst, num, (size_t)nl);
+		dst += nl;
+		src = hit + strlen("HEADERBYTES");
+	}
+	strcpy(dst, src);
+	dst += strlen(src);
+	memset(dst, ' ', total - (size_t)(dst - fixed) - 1);
+	fixed[total - 1] = '\n';
+	if (fwrite(fixed, 1, total, out) != total)
+		rc = -1;
+	free(text);
+	free(fixed);
+	return rc;
+}
+
+struct row {
+	char *buf;
+	size_t len;
+	int error;              /* FT_OK, or the failure at point bad */
+	long bad;
+	ft_result r;
+};
+
+/* Compute row i into rw: text lines or float64 records. */
+static void compute_row(const cli_cols *c, ft_eval *e, const struct grid *g, long i,
+                        char *const *inner, struct row *rw)
+{
+	const ft_chain *chain = ft_eval_chain(e);
+	double theta[FT_MAX_LINKS], x[2] = {0, 0}, scale = c->radians ? 1 : FT_PI / 180;
+	double a = ft_axis_value(&g->ax[0], i);
+	char outer[32], sep = cli_cols_sep(c), *p = rw->buf;
+	int olen = snprintf(outer, sizeof outer, "%.*g", c->precision, a);
+
+	for (int j = 0; j < chain->n; j++)
+		theta[j] = g->at[j] * scale;
+	theta[g->axis[0]] = a * scale;
+	rw->error = FT_OK;
+	for (long j = 0; j < g->ax[1].count; j++) {
+		double b = ft_axis_value(&g->ax[1], j);
+		ft_status st;
+		theta[g->axis[1]] = b * scale;
+		if ((st = ft_eval_run(e, theta, &rw->r)) != FT_OK) {
+			rw->error = st;
+			rw->bad = j;
+			break;
+		}
+		if (c->end)
+			ft_chain_end(chain, theta, x);
+		if (c->format == CLI_BINARY) {
+			double *v = (double *)(void *)p;
+			v[0] = a;
+			v[1] = b;
+			cli_cols_values(v + 2, c, e, x, &rw->r);
+			p += sizeof(double) * (2 + (size_t)cli_cols_count(c, e));
+		} else {
+			memcpy(p, outer, (size_t)olen);
+			p += olen;
+			*p++ = sep;
+			p = stpcpy(p, inner[j]);
+			p += cli_cols_text(p, c, e, x, &rw->r);
+			*p++ = '\n';
+		}
+	}
+	if (c->format == CLI_TEXT && rw->error == FT_OK)
+		*p++ = '\n';
+	rw->len = (size_t)(p - rw->buf);
+}
+
+static int sweep(FILE *out, const cli_cols *c, const ft_chain *chain, const struct grid *g,
+                 int threads)
+{
+	long rows = g->ax[0].count, cols = g->ax[1].count;
+	int chunk = 4 * threads, rc = 0, ncols;
+	size_t rowcap;
+	char **inner;
+	struct row *rw;
+	ft_eval *probe = cli_cols_eval(c, chain);
+
+	if (!probe)
+		return EXIT_DATA;
+	ncols = 2 + cli_cols_count(c, probe);
+	rowcap = (size_t)cols * (c->format == CLI_BINARY ? sizeof(double) * (size_t)ncols
+	                         : 2 * 26 + cli_cols_text_max(c, probe) + 2) + 2;
+	inner = calloc((size_t)cols, sizeof *inner);
+	rw = calloc((size_t)chunk, sizeof *rw);
+	for (long j = 0; inner && j < cols && c->format != CLI_BINARY; j++)
+		if ((inner[j] = malloc(32)))
+			snprintf(inner[j], 32, "%.*g", c->precision, ft_axis_value(&g->ax[1], j));
+	for (int q = 0; rw && q < chunk; q++)
+		rw[q].buf = malloc(rowcap);
+	for (int q = 0; rw && q < chunk; q++)
+		if (!rw[q].buf)
+			rc = EXIT_DATA;
+	for (long j = 0; inner && j < cols && c->format != CLI_BINARY; j++)
+		if (!inner[j])
+			rc = EXIT_DATA;
+	if (!inner || !rw || rc) {
+		ft_error("out of memory for rows of %ld points", cols);
+		rc = EXIT_DATA;
+		goto out;
+	}
+	ft_eval_free(probe);
+	probe = NULL;
+
+#pragma omp parallel num_threads(threads)
+	{
+		ft_eval *e = cli_cols_eval(c, chain);   /* each thread its own workspace */
+		for (long start = 0; start < rows; start += chunk) {
+			long end = start + chunk < rows ? start + chunk : rows;
+#pragma omp for schedule(static, 1)
+			for (long i = start; i < end; i++) {
+				if (e)
+					compute_row(c, e, g, i, inner, &rw[i - start]);
+				else
+					rw[i - start].error = FT_ENOMEM;
+			}
+#pragma omp single
+			{
+				for (long i = start; i < end && rc == 0; i++) {
+					struct row *r = &rw[i - start];
+					if (fwrite(r->buf, 1, r->len, out) != r->len || ferror(out)) {
+						rc = EXIT_DATA;
+					} else if (r->error == FT_ENOMEM) {
+						ft_error("out of memory");
+						rc = EXIT_DATA;
+					} else if (r->error != FT_OK) {
+						char what[128];
+						snprintf(what, sizeof what, "theta%d = %.17g, theta%d = %.17g: ",
+						         g->axis[0] + 1, ft_axis_value(&g->ax[0], i), g->axis[1] + 1,
+						         ft_axis_value(&g->ax[1], r->bad));
+						rc = cli_eval_failed(NULL, 0, what, (ft_status)r->error, &r->r, chain->n);
+					}
+				}
+			}
+			if (rc)
+				break;  /* rc is shared and read after the barrier: all threads agree */
+		}
+		ft_eval_free(e);
+	}
+out:
+	ft_eval_free(probe);
+	for (long j = 0; inner && j < cols; j++)
+		free(inner[j]);
+	free(inner);
+	for (int q = 0; rw && q < chunk; q++)
+		free(rw[q].buf);
+	free(rw);
+	return rc;
+}
+
+int cmd_sweep(int argc, char **argv, cli_robot *robot)
+{
+	static const char so[] = ":" CLI_MEASURE_SHORT "a:t:R:s:n:f:o:T:h";
+	static const struct option lo[] = {
+		CLI_ROBOT_OPTIONS,
+		CLI_MEASURE_OPTIONS,
+		{"axes", required_argument, NULL, 'a'},
+		{"at", required_argument, NULL, 't'},
+		{"range", required_argument, NULL, 'R'},
+		{"step", required_argument, NULL, 's'},
+		{"points", required_argument, NULL, 'n'},
+		{"format", required_argument, NULL, 'f'},
+		{"output", required_argument, NULL, 'o'},
+		{"threads", required_argument, NULL, 'T'},
+		{"help", no_argument, NULL, 'h'},
+		{NULL, 0, NULL, 0},
+	};
+	cli_cols cols;
+	struct grid g = {.axis = {-1, -1}};
+	bool at_given[FT_MAX_LINKS] = {false}, have_range = false, have_step = false, have_points = false;
+	double lohi[2][2], step[2];
+	long points[2], threads = 1;
+	const char *output = NULL;
+	int opt, rc = 0;
+	ft_chain chain;
+	cli_out out;
+	FILE *f;
+
+#ifdef _OPENMP
+	threads = omp_get_num_procs();
+#endif
+	cli_cols_init(&cols);
+	while (rc == 0 && (opt = getopt_long(argc, argv, so, lo, NULL)) != -1) {
+		if (cli_robot_option(robot, opt, optarg))
+			continue;
+		switch (opt) {
+		case 'a': rc = parse_axes(optarg, g.axis) ? EXIT_USAGE : 0; break;
+		case 't': rc = parse_at(optarg, g.at, at_given) ? EXIT_USAGE : 0; break;
+		case 'R': rc = parse_range(optarg, lohi) ? EXIT_USAGE : 0; have_range = true; break;
+		case 's': rc = parse_steps(optarg, step) ? EXIT_USAGE : 0; have_step = true; break;
+		case 'n': rc = parse_points(optarg, points) ? EXIT_USAGE : 0; have_points = true; break;
+		case 'o': output = optarg; break;
+		case 'f': rc = cli_cols_format_name(&cols, optarg, true) ? EXIT_USAGE : 0; break;
+		case 'T': rc = cli_parse_int("--threads", optarg, 1, 256, &threads) ? EXIT_USAGE : 0; break;
+		case 'h':
+			cmd_sweep_usage(stdout);
+			return cli_finish_stdout();
+		default:
+			rc = cli_measure_option(&cols, opt, optarg);
+			if (rc < 0)
+				rc = cli_bad_option("sweep", opt, argv);
+		}
+	}
+	if (rc)
+		return rc;
+	if (optind < argc) {
+		ft_error("sweep: unexpected argument '%s' (the grid is given by options)", argv[optind]);
+		return EXIT_USAGE;
+	}
+	if (have_step && have_points) {
+		ft_error("--step and --points exclude each other");
+		return EXIT_USAGE;
+	}
+	if ((rc = cli_load_robot(robot, &chain)) || (rc = cli_cols_check(&cols, &chain)))
+		return rc;
+	if (g.axis[0] < 0) {
+		g.axis[0] = chain.n >= 3 ? 1 : 0;
+		g.axis[1] = g.axis[0] + 1;
+	}
+	for (int a = 0; a < 2; a++) {
+		if (g.axis[a] >= chain.n) {
+			ft_error("--axes: joint %d is out of range: the robot has %d joints", g.axis[a] + 1, chain.n);
+			return EXIT_USAGE;
+		}
+	}
+	for (int j = 0; j < chain.n; j++) {
+		if (at_given[j] && (j == g.axis[0] || j == g.axis[1])) {
+			ft_error("--at: joint %d is swept, not fixed", j + 1);
+			return EXIT_USAGE;
+		}
+	}
+	for (int j = chain.n; j < FT_MAX_LINKS; j++) {
+		if (at_given[j]) {
+			ft_error("--at: joint %d is out of range: the robot has %d joints", j + 1, chain.n);
+			return EXIT_USAGE;
+		}
+	}
+	double full = cols.radians ? FT_PI : 180;
+	for (int a = 0; a < 2; a++) {
+		double l = have_range ? lohi[a][0] : -full, h = have_range ? lohi[a][1] : full;
+		ft_axis_status st = have_points ? ft_axis_by_points(&g.ax[a], l, h, points[a])
+		                  : ft_axis_by_step(&g.ax[a], l, h, have_step ? step[a] : full / 180);
+		if (st == FT_AXIS_TOO_MANY && !have_points) {
+			ft_error("--step: theta%d from %g to %g in steps of %g asks for %.0f points; the limit "
+			         "is %ld per axis", g.axis[a] + 1, l, h, step[a],
+			         ft_axis_requested(l, h, step[a]), FT_AXIS_MAX_POINTS);
+			return EXIT_USAGE;
+		}
+		if (st != FT_AXIS_OK) {
+			ft_error("%s: the axis of theta%d %s", have_points ? "--points" :
+			         st == FT_AXIS_BAD_STEP ? "--step" : "--range", g.axis[a] + 1, axis_error(st));
+			return EXIT_USAGE;
+		}
+	}
+	double total = (double)g.ax[0].count * (double)g.ax[1].count;
+	if (total > FT_GRID_MAX_POINTS) {
+		ft_error("a grid of %ld x %ld = %.0f points was asked for; the limit is %ld (use a "
+		         "coarser --step or fewer --points)", g.ax[0].count, g.ax[1].count, total,
+		         FT_GRID_MAX_POINTS);
+		return EXIT_USAGE;
+	}
+
+	if (!(f = cli_out_open(&out, output)))
+		return EXIT_DATA;
+	if (cols.header || cols.format == CLI_BINARY) {
+		ft_eval *e = cli_cols_eval(&cols, &chain);
+		if (!e)
+			rc = EXIT_DATA;
+		else if (cols.format == CLI_BINARY)
+			rc = binary_header(f, &cols, &chain, &g, e, output, 2 + cli_cols_count(&cols, e))
+			     ? EXIT_DATA : 0;
+		else
+			header(f, &cols, &chain, &g, e, output, 0);
+		ft_eval_free(e);
+	}
+	if (rc == 0)
+		rc = sweep(f, &cols, &chain, &g, (int)threads);
+	return cli_out_close(&out, rc);
+}

@@ -1,0 +1,271 @@
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "cli.h"
+#include "columns.h"
+#include "ftanalyze/diag.h"
+#include "ftanalyze/io.h"
+
+#define FAULT_MASK (1u << FT_KFM | 1u << FT_DFM | 1u << FT_KDET)
+
+void cli_cols_init(cli_cols *c)
+{
+	memset(c, 0, sizeof *c);
+	c->k = 1;
+	c->precision = 10;
+	c->header = true;
+	cli_cols_measures(c, "km,dm,kfm,dfm");
+}
+
+int cli_cols_measures(cli_cols *c, const char *list)
+{
+	char buf[256], *tok[FT_NMEASURES + 1];
+	int n;
+
+	snprintf(buf, sizeof buf, "%s", list);
+	n = ft_split_fields(buf, tok, FT_NMEASURES + 1);
+	if (n <= 0 || n > FT_NMEASURES)
+		return ft_error("--measures: '%s' is not a list of measures", list);
+	c->nmeasures = 0;
+	c->want = 0;
+	if (n == 1 && strcmp(tok[0], "all") == 0) {
+		for (int m = 0; m < FT_NMEASURES; m++)
+			if (m != FT_KDET) {     /* only defined for square failure Jacobians */
+				c->measure[c->nmeasures++] = m;
+				c->want |= 1u << m;
+			}
+		return 0;
+	}
+	for (int i = 0; i < n; i++) {
+		int m = ft_measure_lookup(tok[i]);
+		if (m < 0)
+			return ft_error("--measures: unknown measure '%s' (km, dm, kfm, dfm, manip, "
+			                "dmanip, cond, dcond, kdet or all)", tok[i]);
+		if (c->want & 1u << m)
+			return ft_error("--measures: '%s' given twice", tok[i]);
+		c->want |= 1u << m;
+		c->measure[c->nmeasures++] = m;
+	}
+	return 0;
+}
+
+int cli_cols_format_name(cli_cols *c, const char *name, bool binary_ok)
+{
+	if (strcmp(name, "text") == 0)
+		c->format = CLI_TEXT;
+	else if (strcmp(name, "csv") == 0)
+		c->format = CLI_CSV;
+	else if (binary_ok && strcmp(name, "binary") == 0)
+		c->format = CLI_BINARY;
+	else
+		return ft_error("--format: unknown format '%s' (%s)", name,
+		                binary_ok ? "text, csv or binary" : "text or csv");
+	return 0;
+}
+
+int cli_cols_check(const cli_cols *c, const ft_chain *chain)
+{
+	int n = chain->n;
+
+	if ((c->want & FAULT_MASK) && c->k > n - 2) {
+		if (n == 2)
+			ft_error("kfm and dfm need a redundant arm of 3 or more joints; this robot has 2 "
+			         "(--measures km,dm,manip,dmanip,cond,dcond work)");
+		else
+			ft_error("--failures: %d locked joints leave fewer than 2 of the %d joints "
+			         "(at most %d for this robot)", c->k, n, n - 2);
+		return EXIT_USAGE;
+	}
+	if ((c->want & 1u << FT_KDET) && c->k != n - 2) {
+		ft_error("kdet needs square failure Jacobians: %d locked joints of %d leave %d, not 2 "
+		         "(use --failures %d)", c->k, n, n - c->k, n - 2);
+		return EXIT_USAGE;
+	}
+	if ((c->want & FAULT_MASK) && ft_subset_count(n, c->k) < 0) {
+		ft_error("--failures: C(%d, %d) locked-joint subsets exceed the limit of %ld",
+		         n, c->k, FT_MAX_SUBSETS);
+		return EXIT_USAGE;
+	}
+	for (int i = 0; i < c->nmeasures; i++) {
+		if (ft_measure_dynamic(c->measure[i]) && ft_chain_last_massive(chain) < n - 1) {
+			ft_error_at(chain->name, 0, "link %d has neither mass nor inertia, so the inertia "
+			            "matrix is singular and %s is undefined", n, ft_measure_name(c->measure[i]));
+			return EXIT_DATA;
+		}
+	}
+	return 0;
+}
+
+ft_eval *cli_cols_eval(const cli_cols *c, const ft_chain *chain)
+{
+	ft_eval *e = ft_eval_alloc(chain, c->k, c->want);
+
+	if (!e) {
+		ft_error("out of memory");
+		return NULL;
+	}
+	ft_eval_set_lapack(e, c->lapack);
+	return e;
+}
+
+char cli_cols_sep(const cli_cols *c)
+{
+	return c->format == CLI_CSV ? ',' : ' ';
+}
+
+void cli_cols_provenance(FILE *f, const char *cmd, const cli_cols *c, const ft_chain *chain)
+{
+	fprintf(f, "# ftanalyze %s %s\n", FTANALYZE_VERSION, cmd);
+	cli_print_robot_header(f, chain);
+	fprintf(f, "# angles in %s; %d joint%s locked at once for fault-tolerance measures; %s\n",
+	        c->radians ? "radians" : "degrees", c->k, c->k == 1 ? "" : "s",
+	        c->lapack ? "LAPACK path" : "fast path");
+}
+
+static void subset_name(FILE *f, const char *measure, const ft_eval *e, int s, int k)
+{
+	const int *j = ft_eval_subset(e, s);
+
+	fputs(measure, f);
+	for (int i = 0; i < k; i++)
+		fprintf(f, "_%d", j[i] + 1);
+}
+
+static bool expanded(const cli_cols *c, int m)
+{
+	return c->per_failure && ft_measure_fault(m);
+}
+
+void cli_cols_names(FILE *f, const cli_cols *c, const ft_eval *e)
+{
+	char sep = cli_cols_sep(c);
+
+	if (c->end)
+		fprintf(f, "%cx%cy%cr", sep, sep, sep);
+	for (int i = 0; i < c->nmeasures; i++) {
+		int m = c->measure[i];
+		fprintf(f, "%c%s", sep, ft_measure_name(m));
+		if (expanded(c, m)) {
+			for (int s = 0; s < ft_eval_nsubsets(e); s++) {
+				fputc(sep, f);
+				subset_name(f, ft_measure_name(m), e, s, c->k);
+			}
+			fprintf(f, "%c%s_worst", sep, ft_measure_name(m));
+		}
+	}
+}
+
+int cli_cols_count(const cli_cols *c, const ft_eval *e)
+{
+	int n = c->end ? 3 : 0;
+
+	for (int i = 0; i < c->nmeasures; i++)
+		n += 1 + (expanded(c, c->measure[i]) ? ft_eval_nsubsets(e) + 1 : 0);
+	return n;
+}
+
+size_t cli_cols_text_max(const cli_cols *c, const ft_eval *e)
+{
+	/* %.17g takes at most 24 characters; a worst subset 3 per joint */
+	return (size_t)cli_cols_count(c, e) * (26 + 3 * (size_t)c->k) + 1;
+}
+
+size_t cli_cols_text(char *buf, const cli_cols *c, const ft_eval *e, const double x[2],
+                     const ft_result *r)
+{
+	char sep = cli_cols_sep(c), *p = buf;
+	int prec = c->precision;
+
+	if (c->end)
+		p += sprintf(p, "%c%.*g%c%.*g%c%.*g", sep, prec, x[0], sep, prec, x[1], sep, prec,
+		             hypot(x[0], x[1]));
+	for (int i = 0; i < c->nmeasures; i++) {
+		int m = c->measure[i];
+		p += sprintf(p, "%c%.*g", sep, prec, r->value[m]);
+		if (expanded(c, m)) {
+			const int *j = ft_eval_subset(e, r->worst[m]);
+			for (int s = 0; s < ft_eval_nsubsets(e); s++)
+				p += sprintf(p, "%c%.*g", sep, prec, r->each[m][s]);
+			*p++ = sep;
+			for (int q = 0; q < c->k; q++)
+				p += sprintf(p, q ? "+%d" : "%d", j[q] + 1);
+		}
+	}
+	*p = '\0';
+	return (size_t)(p - buf);
+}
+
+void cli_cols_values(double *out, const cli_cols *c, const ft_eval *e, const double x[2],
+                     const ft_result *r)
+{
+	if (c->end) {
+		*out++ = x[0];
+		*out++ = x[1];
+		*out++ = hypot(x[0], x[1]);
+	}
+	for (int i = 0; i < c->nmeasures; i++) {
+		int m = c->measure[i];
+		*out++ = r->value[m];
+		if (expanded(c, m)) {
+			for (int s = 0; s < ft_eval_nsubsets(e); s++)
+				*out++ = r->each[m][s];
+			*out++ = r->worst[m] + 1;
+		}
+	}
+}
+
+int cli_eval_failed(const char *where, long line, const char *what, ft_status st,
+                    const ft_result *r, int n)
+{
+	if (st == FT_EINERTIA) {
+		char links[32];
+		snprintf(links, sizeof links, r->bad_joint < n ? "links %d to %d" : "link %d",
+		         r->bad_joint, n);
+		ft_error_at(where, line, "%sinertia matrix not positive definite at this configuration "
+		            "(leading minor of joint %d): check the masses and inertias of %s",
+		            what, r->bad_joint, links);
+	} else {
+		ft_error_at(where, line, "%ssingular value decomposition failed to converge", what);
+	}
+	return EXIT_DATA;
+}
+
+void cli_measure_options_usage(FILE *f)
+{
+	fputs("  -m, --measures LIST   measures to print (default km,dm,kfm,dfm; 'all' for every one\n"
+	      "                        but kdet):\n", f);
+	for (int i = 0; i < FT_NMEASURES; i++)
+		fprintf(f, "                          %-7s %s\n", ft_measure_name(i), ft_measure_title(i));
+	fputs("  -k, --failures K      K joints locked at once for the fault measures (default 1)\n"
+	      "  -p, --per-failure     also each locked subset's value and the worst subset\n"
+	      "  -e, --end-effector    also the end-effector position x, y and radius r (m)\n"
+	      "  -r, --radians         angles in radians (default degrees)\n"
+	      "  -P, --precision N     significant digits, 1 to 17 (default 10)\n"
+	      "      --no-header       omit the '#' header lines (and the csv column names)\n"
+	      "      --lapack          LAPACK (dgesvd, dpotrf) for every matrix instead of the fast path\n", f);
+}
+
+int cli_measure_option(cli_cols *c, int opt, const char *arg)
+{
+	long v;
+
+	switch (opt) {
+	case 'm': return cli_cols_measures(c, arg) ? EXIT_USAGE : 0;
+	case 'k':
+		if (cli_parse_int("--failures", arg, 1, FT_MAX_LINKS - 2, &v))
+			return EXIT_USAGE;
+		c->k = (int)v;
+		return 0;
+	case 'P':
+		if (cli_parse_int("--precision", arg, 1, 17, &v))
+			return EXIT_USAGE;
+		c->precision = (int)v;
+		return 0;
+	case 'p': c->per_failure = true; return 0;
+	case 'e': c->end = true; return 0;
+	case 'r': c->radians = true; return 0;
+	case OPT_NO_HEADER: c->header = false; return 0;
+	case OPT_LAPACK: c->lapack = true; return 0;
+	}
+	return -1;
+}

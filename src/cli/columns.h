@@ -1,0 +1,58 @@
+/* The measure columns shared by measure and sweep: option parsing, checks
+ * against the robot, the '#' provenance header, column names, and each
+ * point's values as text or as doubles. */
+#ifndef FTANALYZE_COLUMNS_H
+#define FTANALYZE_COLUMNS_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdio.h>
+#include "ftanalyze/measure.h"
+
+enum cli_format { CLI_TEXT, CLI_CSV, CLI_BINARY };
+
+typedef struct cli_cols {
+	int measure[FT_NMEASURES], nmeasures;
+	unsigned want;
+	int k, precision;
+	bool per_failure, end, radians, lapack, header;
+	enum cli_format format;
+} cli_cols;
+
+/* Defaults: km,dm,kfm,dfm, k = 1, 10 digits, text, with header. */
+void cli_cols_init(cli_cols *c);
+
+/* Parse --measures, --format.  Return 0 or -1 after a message. */
+int cli_cols_measures(cli_cols *c, const char *list);
+int cli_cols_format_name(cli_cols *c, const char *name, bool binary_ok);
+
+/* Check the choice against the robot; returns 0 or the exit code after a
+ * message.  Then allocate the evaluator (NULL after a message). */
+int cli_cols_check(const cli_cols *c, const ft_chain *chain);
+ft_eval *cli_cols_eval(const cli_cols *c, const ft_chain *chain);
+
+char cli_cols_sep(const cli_cols *c);
+
+/* '# ftanalyze VERSION CMD', the robot, the units, k and the numeric path. */
+void cli_cols_provenance(FILE *f, const char *cmd, const cli_cols *c, const ft_chain *chain);
+
+/* The names of the end-effector and measure columns, each after a separator. */
+void cli_cols_names(FILE *f, const cli_cols *c, const ft_eval *e);
+
+/* The number of those columns, and an upper bound on their text length. */
+int cli_cols_count(const cli_cols *c, const ft_eval *e);
+size_t cli_cols_text_max(const cli_cols *c, const ft_eval *e);
+
+/* The columns of one point, x the end-effector position: as text, each after
+ * a separator (returns the length written; buf holds cli_cols_text_max),
+ * or as doubles (the worst subset as its 1-based index). */
+size_t cli_cols_text(char *buf, const cli_cols *c, const ft_eval *e, const double x[2],
+                     const ft_result *r);
+void cli_cols_values(double *out, const cli_cols *c, const ft_eval *e, const double x[2],
+                     const ft_result *r);
+
+/* Report a failed evaluation at where:line ("" what). Returns EXIT_DATA. */
+int cli_eval_failed(const char *where, long line, const char *what, ft_status st,
+                    const ft_result *r, int n);
+
+#endif
