@@ -51,6 +51,7 @@ long ft_subset_count(int n, int k)
 }
 
 #define MAXN FT_MAX_LINKS
+#define FT_PIVOT_MIN 1e-12
 
 struct ft_eval {
 	ft_chain c;
@@ -177,6 +178,12 @@ static ft_status svals_dyn(ft_eval *e, const int *keep, int p, double s[2], int 
 			e->A[a + p * b] = e->M[keep[a] + n * kb];
 	}
 	info = e->lapack ? ft_chol_solve(p, e->A, 2, e->X) : ft_chol_solve2_small(p, e->A, e->X);
+	/* A pivot L_jj^2 below 1e-12 M_jj means column j of M is a combination
+	 * of the earlier ones to working precision: M is singular, whatever the
+	 * sign its round-off took.  Physical arms are far from this. */
+	for (int j = 0; info == 0 && j < p; j++)
+		if (e->A[j + p * j] * e->A[j + p * j] <= FT_PIVOT_MIN * e->M[keep[j] * (n + 1)])
+			info = j + 1;
 	if (info > 0) {
 		*minor = info;
 		return FT_EINERTIA;

@@ -39,7 +39,8 @@ long ft_subset_count(int n, int k);
 typedef enum {
 	FT_OK = 0,
 	FT_ENOMEM,      /* allocation failed */
-	FT_EINERTIA,    /* M (or a reduced FM) is not positive definite */
+	FT_EINERTIA,    /* M (or a reduced FM) is singular to working precision: a
+	                 * Cholesky pivot L_jj^2 <= 1e-12 M_jj, or not positive definite */
 	FT_ELAPACK,     /* dgesvd did not converge */
 } ft_status;
 

@@ -221,9 +221,9 @@ int cli_eval_failed(const char *where, long line, const char *what, ft_status st
 		char links[32];
 		snprintf(links, sizeof links, r->bad_joint < n ? "links %d to %d" : "link %d",
 		         r->bad_joint, n);
-		ft_error_at(where, line, "%sinertia matrix not positive definite at this configuration "
-		            "(leading minor of joint %d): check the masses and inertias of %s",
-		            what, r->bad_joint, links);
+		ft_error_at(where, line, "%sinertia matrix singular at this configuration (its leading "
+		            "minor of order %d vanishes to working precision): check the masses and "
+		            "inertias of %s", what, r->bad_joint, links);
 	} else {
 		ft_error_at(where, line, "%ssingular value decomposition failed to converge", what);
 	}

@@ -128,7 +128,7 @@ fails 1 "$P $R: link 3 has neither mass nor inertia, so the inertia matrix is si
 check "kinematic measures need no masses" test $? -eq 0
 robot 'length 1 1 1\nmass 0 0 1\ncom 0 0 0\ninertia 0 0 0\n'
 input '0 60 120\n0 0 0\n'
-fails 1 "$P <stdin>:1: inertia matrix not positive definite at this configuration (leading minor of joint 3): check the masses and inertias of link 3" \
+fails 1 "$P <stdin>:1: inertia matrix singular at this configuration (its leading minor of order 3 vanishes to working precision): check the masses and inertias of link 3" \
 	"a point mass: M singular at every configuration" "$FT" --robot "$R" measure
 
 done_testing
