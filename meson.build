@@ -39,10 +39,12 @@ install_data('data/robots/paper.robot', 'data/robots/paper-heavy.robot',
   install_dir : get_option('datadir') / 'ftanalyze' / 'robots')
 
 subdir('tests')
+subdir('figures')
 
 summary({
   'LAPACK' : lapack_dep.name() + ' ' + lapack_dep.version(),
   'GSL' : gsl_dep.version(),
   'OpenMP' : omp_dep.found(),
   'tests' : cmocka_dep.found(),
+  'figures (gnuplot)' : gnuplot.found(),
 }, section : 'ftanalyze')
