@@ -16,3 +16,7 @@ foreach t : ['measure', 'sweep', 'errors', 'robot', 'docs', 'figures']
   test('cli-' + t, sh, args : [files('cli/' + t + '.sh')],
     env : cli_env, depends : ftanalyze, suite : 'cli', protocol : 'tap')
 endforeach
+
+bench = executable('bench_measures', 'bench/bench_measures.c',
+  dependencies : [core_dep, omp_dep])
+benchmark('measures', bench, timeout : 300)

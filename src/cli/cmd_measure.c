@@ -44,14 +44,15 @@ static int evaluate(struct run *u, const double *angles, const char *where, long
 	if ((st = ft_eval_run(u->e, theta, &r)) != FT_OK)
 		return cli_eval_failed(where, line, "", st, &r, u->n);
 	ft_chain_end(ft_eval_chain(u->e), theta, x);
+	char *p = u->buf;
 	for (int i = 0; i < u->n; i++) {
 		if (i)
-			fputc(sep, u->out);
-		fprintf(u->out, "%.*g", u->cols->precision, angles[i]);
+			*p++ = sep;
+		p += cli_cols_number(p, u->cols, angles[i]);
 	}
-	cli_cols_text(u->buf, u->cols, u->e, x, &r);
-	fputs(u->buf, u->out);
-	fputc('\n', u->out);
+	p += cli_cols_text(p, u->cols, u->e, x, &r);
+	*p++ = '\n';
+	fwrite(u->buf, 1, (size_t)(p - u->buf), u->out);
 	return ferror(u->out) ? EXIT_DATA : 0;
 }
 
@@ -200,7 +201,7 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 		rc = EXIT_DATA;
 		goto done;
 	}
-	struct run u = {&cols, e, NULL, chain.n, malloc(cli_cols_text_max(&cols, e))};
+	struct run u = {&cols, e, NULL, chain.n, malloc(cli_cols_text_max(&cols, e) + 26 * FT_MAX_LINKS)};
 	if (!u.buf || !(u.out = cli_out_open(&out, output))) {
 		free(u.buf);
 		rc = EXIT_DATA;

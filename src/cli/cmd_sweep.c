@@ -257,7 +257,7 @@ static void compute_row(const cli_cols *c, ft_eval *e, const struct grid *g, lon
 	double theta[FT_MAX_LINKS], x[2] = {0, 0}, scale = c->radians ? 1 : FT_PI / 180;
 	double a = ft_axis_value(&g->ax[0], i);
 	char outer[32], sep = cli_cols_sep(c), *p = rw->buf;
-	int olen = snprintf(outer, sizeof outer, "%.*g", c->precision, a);
+	int olen = (int)cli_cols_number(outer, c, a);
 
 	for (int j = 0; j < chain->n; j++)
 		theta[j] = g->at[j] * scale;
@@ -313,7 +313,7 @@ static int sweep(FILE *out, const cli_cols *c, const ft_chain *chain, const stru
 	rw = calloc((size_t)chunk, sizeof *rw);
 	for (long j = 0; inner && j < cols && c->format != CLI_BINARY; j++)
 		if ((inner[j] = malloc(32)))
-			snprintf(inner[j], 32, "%.*g", c->precision, ft_axis_value(&g->ax[1], j));
+			cli_cols_number(inner[j], c, ft_axis_value(&g->ax[1], j));
 	for (int q = 0; rw && q < chunk; q++)
 		rw[q].buf = malloc(rowcap);
 	for (int q = 0; rw && q < chunk; q++)

@@ -1,5 +1,7 @@
+#define __STDC_WANT_IEC_60559_BFP_EXT__ 1
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "cli.h"
 #include "columns.h"
@@ -170,22 +172,39 @@ size_t cli_cols_text_max(const cli_cols *c, const ft_eval *e)
 	return (size_t)cli_cols_count(c, e) * (26 + 3 * (size_t)c->k) + 1;
 }
 
+size_t cli_cols_number(char *buf, const cli_cols *c, double v)
+{
+	/* strfromd (ISO/IEC TS 18661-1) formats one double as "%.10g" does,
+	 * without printf's parsing: a third of the time of a text sweep. */
+	char fmt[8] = {'%', '.', (char)('0' + c->precision / 10), (char)('0' + c->precision % 10), 'g'};
+
+	return (size_t)strfromd(buf, 32, fmt, v);
+}
+
+/* A separator and a number. */
+static char *put(char *p, const cli_cols *c, char sep, double v)
+{
+	*p++ = sep;
+	return p + cli_cols_number(p, c, v);
+}
+
 size_t cli_cols_text(char *buf, const cli_cols *c, const ft_eval *e, const double x[2],
                      const ft_result *r)
 {
 	char sep = cli_cols_sep(c), *p = buf;
-	int prec = c->precision;
 
-	if (c->end)
-		p += sprintf(p, "%c%.*g%c%.*g%c%.*g", sep, prec, x[0], sep, prec, x[1], sep, prec,
-		             hypot(x[0], x[1]));
+	if (c->end) {
+		p = put(p, c, sep, x[0]);
+		p = put(p, c, sep, x[1]);
+		p = put(p, c, sep, hypot(x[0], x[1]));
+	}
 	for (int i = 0; i < c->nmeasures; i++) {
 		int m = c->measure[i];
-		p += sprintf(p, "%c%.*g", sep, prec, r->value[m]);
+		p = put(p, c, sep, r->value[m]);
 		if (expanded(c, m)) {
 			const int *j = ft_eval_subset(e, r->worst[m]);
 			for (int s = 0; s < ft_eval_nsubsets(e); s++)
-				p += sprintf(p, "%c%.*g", sep, prec, r->each[m][s]);
+				p = put(p, c, sep, r->each[m][s]);
 			*p++ = sep;
 			for (int q = 0; q < c->k; q++)
 				p += sprintf(p, q ? "+%d" : "%d", j[q] + 1);

@@ -43,6 +43,9 @@ void cli_cols_names(FILE *f, const cli_cols *c, const ft_eval *e);
 int cli_cols_count(const cli_cols *c, const ft_eval *e);
 size_t cli_cols_text_max(const cli_cols *c, const ft_eval *e);
 
+/* One number in the chosen precision (%.Ng); returns its length. */
+size_t cli_cols_number(char *buf, const cli_cols *c, double v);
+
 /* The columns of one point, x the end-effector position: as text, each after
  * a separator (returns the length written; buf holds cli_cols_text_max),
  * or as doubles (the worst subset as its 1-based index). */

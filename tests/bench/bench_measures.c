@@ -1,0 +1,76 @@
+/* Configurations per second for km, dm, kfm and dfm together on the paper's
+ * arm, over the 721 x 721 grid of 0.5 degrees, output discarded: the fast
+ * path and the LAPACK path, on one thread and on every processor.  Prints
+ * figures; asserts nothing (scripts/bench, meson test --benchmark). */
+#include <stdio.h>
+#include <time.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+#include "ftanalyze/io.h"
+#include "ftanalyze/measure.h"
+
+#define N 721
+
+static double now(void)
+{
+	struct timespec t;
+
+	clock_gettime(CLOCK_MONOTONIC, &t);
+	return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+/* Seconds for one pass over the grid on the given threads; *sink defeats
+ * dead-code elimination. */
+static double pass(const ft_chain *c, bool lapack, int threads, double *sink)
+{
+	const unsigned want = 1u << FT_KM | 1u << FT_DM | 1u << FT_KFM | 1u << FT_DFM;
+	double t0 = now(), total = 0;
+
+#pragma omp parallel num_threads(threads) reduction(+ : total)
+	{
+		ft_eval *e = ft_eval_alloc(c, 1, want);
+		ft_result r;
+		ft_eval_set_lapack(e, lapack);
+#pragma omp for schedule(static, 8)
+		for (int i = 0; i < N; i++) {
+			for (int j = 0; j < N; j++) {
+				double th[3] = {0, (-180 + 0.5 * i) * 0.017453292519943295,
+				                (-180 + 0.5 * j) * 0.017453292519943295};
+				ft_eval_run(e, th, &r);
+				total += r.value[FT_KM] + r.value[FT_DM] + r.value[FT_KFM] + r.value[FT_DFM];
+			}
+		}
+		ft_eval_free(e);
+	}
+	*sink += total;
+	return now() - t0;
+}
+
+int main(void)
+{
+	ft_chain c;
+	double sink = 0;
+	int procs = 1;
+
+#ifdef _OPENMP
+	procs = omp_get_num_procs();
+#endif
+	if (ft_robot_preset("paper", &c))
+		return 1;
+	printf("measures: km, dm, kfm, dfm of the paper's arm on %d x %d configurations\n", N, N);
+	for (int lapack = 0; lapack <= 1; lapack++) {
+		for (int threads = 1; threads <= procs; threads = threads == procs ? procs + 1 : procs) {
+			double best = 1e30;
+			for (int rep = 0; rep < 3; rep++) {
+				double t = pass(&c, lapack, threads, &sink);
+				best = t < best ? t : best;
+			}
+			printf("  %-12s %d thread%s  %10.0f configurations/s  (%.3f s, best of 3)\n",
+			       lapack ? "LAPACK path" : "fast path", threads, threads == 1 ? " " : "s",
+			       (double)N * N / best, best);
+		}
+	}
+	fprintf(stderr, "(checksum %.6g)\n", sink);
+	return 0;
+}
