@@ -15,7 +15,7 @@ else
 	ok "mandoc -T lint # SKIP mandoc is not installed"
 fi
 
-for cmd in "" measure robot; do
+for cmd in "" measure sweep robot; do
 	"$FT" help $cmd | grep -o -- '--[a-z][a-z-]*' | sort -u >"$tmp/opts"
 	missing=
 	while read -r opt; do
@@ -23,7 +23,7 @@ for cmd in "" measure robot; do
 	done <"$tmp/opts"
 	check "every option of 'ftanalyze help $cmd' is in ftanalyze(1)${missing:+ (missing:$missing)}" test -z "$missing"
 done
-for m in km dm kfm dfm manip dmanip cond dcond; do
+for m in km dm kfm dfm manip dmanip cond dcond kdet; do
 	grep -q "^\\.It Cm $m\$" "$MAN1" || missing="$missing $m"
 done
 check "every measure is in ftanalyze(1)${missing:+ (missing:$missing)}" test -z "$missing"
