@@ -15,6 +15,8 @@ static const struct command {
 } commands[] = {
 	{"measure", cmd_measure, cmd_measure_usage, "dexterity and fault-tolerance measures at given configurations"},
 	{"sweep", cmd_sweep, cmd_sweep_usage, "a measure over a grid of two joints (Figs. 1-3)"},
+	{"optimum", cmd_optimum, cmd_optimum_usage, "optimal configurations: global and local maxima (Fig. 4)"},
+	{"regions", cmd_regions, cmd_regions_usage, "the singularity-bounded regions of kfm and dfm"},
 	{"robot", cmd_robot, cmd_robot_usage, "print the robot in effect, or list the presets"},
 };
 #define NCOMMANDS (int)(sizeof commands / sizeof commands[0])

@@ -1,0 +1,60 @@
+/* regions: the singularity-bounded regions of c-space, for chains whose
+ * failure Jacobians are square (n - k = 2), in the plane of two joints with
+ * the others fixed (for the 3-link arm, all of c-space that matters).
+ *
+ * A region is a connected component of the set where no failure Jacobian
+ * is singular, which is where kfm and dfm are positive.  The plane is a
+ * torus, sampled by a periodic grid of P x P points.  Grid points are
+ * joined to their 8 neighbours when no failure determinant vanishes
+ * anywhere on the straight segment between them, which is decided with
+ * certainty by bisection with a Lipschitz bound (|d det/ds| <= 2 R^2 |dtheta|_1,
+ * R the reach): a join is never made across a singular line, not even
+ * through a crossing of two, so two points get the same region only if a
+ * singularity-free path joins them.  A region narrower than the grid
+ * spacing may be split or missed; the caller can refine the grid. */
+#ifndef FTANALYZE_REGIONS_H
+#define FTANALYZE_REGIONS_H
+
+#include "ftanalyze/measure.h"
+
+typedef struct {
+	long points;            /* grid points in it */
+	double fraction;        /* of the grid, i.e. of the area of the torus */
+	signed char sign[FT_MAX_LINKS];   /* sign of each failure determinant */
+	long first;             /* the first of its points in scan order */
+	long deepest;           /* the point farthest from singular: max of min |det| */
+} ft_region;
+
+/* The generic labelling underneath, for any periodic P x P grid: node(ctx,
+ * p) says whether point p = i P + j belongs to the set, join(ctx, p, q, di,
+ * dj) whether the step (di, dj) from p to its neighbour q stays in it.
+ * Components of the 8-connected graph get ids 1.. by decreasing size, ties
+ * by first point in scan order, in id[] (0: not in the set).  Returns the
+ * count, or -1 if out of memory. */
+int ft_torus_components(long P, bool (*node)(void *ctx, long p),
+                        bool (*join)(void *ctx, long p, long q, int di, int dj),
+                        void *ctx, int *id);
+
+typedef struct ft_regions ft_regions;
+
+/* Label the P x P periodic grid over axes a0 (outer) and a1 (inner) of
+ * chain c with k = n - 2 locked joints, the other joints at theta (radians;
+ * theta[a0], theta[a1] ignored).  Grid point (i, j) is at angles
+ * -pi + 2 pi i / P, -pi + 2 pi j / P.  Region ids are 1.. in order of
+ * decreasing size, ties by their first point in scan order; 0 marks a
+ * point on a singular line.  Returns NULL if out of memory. */
+ft_regions *ft_regions_label(const ft_chain *c, int a0, int a1, const double *theta, long P);
+void ft_regions_free(ft_regions *g);
+
+long ft_regions_size(const ft_regions *g);             /* P */
+int ft_regions_count(const ft_regions *g);
+const ft_region *ft_regions_get(const ft_regions *g, int id);   /* id 1..count */
+int ft_regions_id(const ft_regions *g, long i, long j);         /* of a grid point */
+double ft_regions_angle(const ft_regions *g, long i);           /* of grid index i */
+
+/* The region of an arbitrary point (its two angles, radians): that of a
+ * nearby grid point joined to it by a singularity-free segment, or 0 if
+ * none within two grid steps (the point is on or very near a singular line). */
+int ft_regions_locate(const ft_regions *g, double t0, double t1);
+
+#endif

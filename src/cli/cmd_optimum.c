@@ -1,0 +1,236 @@
+/* ftanalyze optimum: the global maximum of a measure, or every local one. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+#include "columns.h"
+#include "ftanalyze/diag.h"
+#include "ftanalyze/optimum.h"
+#include "ftanalyze/regions.h"
+
+void cmd_optimum_usage(FILE *f)
+{
+	fputs("usage: ftanalyze [ROBOT OPTIONS] optimum [OPTIONS]\n\n"
+	      "The global maximum of a measure over c-space, or with --local every local\n"
+	      "maximum: a grid scan, each grid peak refined by Nelder-Mead (GSL), checked to\n"
+	      "be a true maximum, duplicates merged, mirror images (-theta2, ..) paired.\n\n"
+	      "  -m, --measure M       the measure to maximize (default kfm)\n"
+	      "  -k, --failures K      K joints locked at once for fault measures (default 1)\n"
+	      "  -l, --local           every local maximum, best first\n"
+	      "  -S, --scan P          grid points per angle (default 360 for 3 links)\n"
+	      "  -d, --draw FILE       the arm at each maximum printed: joint positions for gnuplot\n"
+	      "  -r, --radians         angles in radians (default degrees)\n"
+	      "  -P, --precision N     significant digits, 1 to 17 (default 15)\n"
+	      "  -f, --format FMT      text (default) or csv\n"
+	      "  -o, --output FILE     write to FILE, whole or not at all\n"
+	      "      --no-header       omit the '#' header lines (and the csv column names)\n"
+	      "      --lapack          LAPACK for every matrix instead of the fast path\n"
+	      "  -h, --help            this help\n", f);
+}
+
+/* The region of a 3-link arm's configuration, on a 1-degree labelling. */
+static ft_regions *label_regions(const ft_chain *c)
+{
+	double theta[FT_MAX_LINKS] = {0};
+
+	return c->n == 3 ? ft_regions_label(c, 1, 2, theta, 360) : NULL;
+}
+
+static void print_ties(FILE *f, const ft_peak *pk, const ft_eval *e, int k, char sep)
+{
+	(void)sep;
+	if (pk->nties == 0) {
+		fputc('-', f);
+		return;
+	}
+	for (int t = 0; t < pk->nties; t++) {
+		const int *j = ft_eval_subset(e, pk->ties[t]);
+		if (t)
+			fputc('/', f);
+		for (int q = 0; q < k; q++)
+			fprintf(f, q ? "+%d" : "%d", j[q] + 1);
+	}
+}
+
+static int draw(const char *path, const ft_chain *c, const ft_peaks *pk, int shown,
+                ft_measure_id m, const cli_cols *cols)
+{
+	cli_out out;
+	FILE *f = cli_out_open(&out, path);
+	double scale = cols->radians ? 1 : 180 / FT_PI;
+
+	if (!f)
+		return EXIT_DATA;
+	fprintf(f, "# ftanalyze %s optimum --draw: the arm at each maximum of %s, joint positions "
+	        "(m) from the base; one block per maximum, two blank lines between\n",
+	        FTANALYZE_VERSION, ft_measure_name(m));
+	for (int q = 0; q < shown; q++) {
+		double pos[2 * FT_MAX_LINKS + 2];
+		ft_chain_positions(c, pk->peak[q].theta, pos, NULL);
+		fprintf(f, "%s# rank %d: %s = %.*g at", q ? "\n\n" : "", q + 1, ft_measure_name(m),
+		        cols->precision, pk->peak[q].value);
+		for (int i = 0; i < c->n; i++)
+			fprintf(f, " %.6g", pk->peak[q].theta[i] * scale);
+		fputc('\n', f);
+		for (int i = 0; i <= c->n; i++)
+			fprintf(f, "%.17g %.17g\n", pos[2 * i], pos[2 * i + 1]);
+	}
+	return cli_out_close(&out, 0);
+}
+
+int cmd_optimum(int argc, char **argv, cli_robot *robot)
+{
+	static const char so[] = ":m:k:lS:d:rP:f:o:h";
+	static const struct option lo[] = {
+		CLI_ROBOT_OPTIONS,
+		{"measure", required_argument, NULL, 'm'},
+		{"failures", required_argument, NULL, 'k'},
+		{"local", no_argument, NULL, 'l'},
+		{"scan", required_argument, NULL, 'S'},
+		{"draw", required_argument, NULL, 'd'},
+		{"radians", no_argument, NULL, 'r'},
+		{"precision", required_argument, NULL, 'P'},
+		{"format", required_argument, NULL, 'f'},
+		{"output", required_argument, NULL, 'o'},
+		{"no-header", no_argument, NULL, OPT_NO_HEADER},
+		{"lapack", no_argument, NULL, OPT_LAPACK},
+		{"help", no_argument, NULL, 'h'},
+		{NULL, 0, NULL, 0},
+	};
+	cli_cols cols;
+	bool local = false;
+	long scan = 0, v;
+	const char *output = NULL, *drawing = NULL;
+	int opt, rc = 0;
+	ft_chain chain;
+	ft_peaks pk;
+	double bad[FT_MAX_LINKS];
+
+	cli_cols_init(&cols);
+	cols.precision = 15;
+	cli_cols_measures(&cols, "kfm");
+	while (rc == 0 && (opt = getopt_long(argc, argv, so, lo, NULL)) != -1) {
+		if (cli_robot_option(robot, opt, optarg))
+			continue;
+		switch (opt) {
+		case 'm':
+			if (strchr(optarg, ',')) {
+				ft_error("--measure: one measure at a time ('%s')", optarg);
+				rc = EXIT_USAGE;
+			} else {
+				rc = cli_cols_measures(&cols, optarg) ? EXIT_USAGE : 0;
+			}
+			break;
+		case 'l': local = true; break;
+		case 'S': rc = cli_parse_int("--scan", optarg, 4, 100000, &scan) ? EXIT_USAGE : 0; break;
+		case 'd': drawing = optarg; break;
+		case 'o': output = optarg; break;
+		case 'f': rc = cli_cols_format_name(&cols, optarg, false) ? EXIT_USAGE : 0; break;
+		case 'h':
+			cmd_optimum_usage(stdout);
+			return cli_finish_stdout();
+		default:
+			rc = cli_measure_option(&cols, opt, optarg);
+			if (rc < 0)
+				rc = cli_bad_option("optimum", opt, argv);
+		}
+	}
+	(void)v;
+	if (rc)
+		return rc;
+	if (optind < argc) {
+		ft_error("optimum: unexpected argument '%s'", argv[optind]);
+		return EXIT_USAGE;
+	}
+	if (cols.nmeasures != 1 || !strcmp(ft_measure_name(cols.measure[0]), "all")) {
+		ft_error("--measure: one measure at a time");
+		return EXIT_USAGE;
+	}
+	if ((rc = cli_load_robot(robot, &chain)) || (rc = cli_cols_check(&cols, &chain)))
+		return rc;
+	int d = chain.n - 1;
+	long P = scan ? scan : ft_optimum_scan_default(d);
+	if (pow((double)P, d) > 2e8) {
+		ft_error("--scan: %ld points per angle over %d angles is %.3g grid points; the limit is 2e8",
+		         P, d, pow((double)P, d));
+		return EXIT_USAGE;
+	}
+	ft_measure_id m = cols.measure[0];
+	ft_status st = ft_optimum_find(&chain, m, cols.k, P, cols.lapack, &pk, bad);
+	if (st != FT_OK) {
+		ft_result r = {.bad_joint = 0};
+		if (st == FT_ENOMEM)
+			return ft_error("out of memory"), EXIT_DATA;
+		return cli_eval_failed(NULL, 0, "", st, &r, chain.n);
+	}
+	if (pk.count == 0) {
+		ft_peaks_free(&pk);
+		ft_error("%s has no maximum above zero on a grid of %ld points per angle",
+		         ft_measure_name(m), P);
+		return EXIT_DATA;
+	}
+	ft_regions *reg = cols.k == 1 ? label_regions(&chain) : NULL;
+	ft_eval *e = cli_cols_eval(&cols, &chain);
+	cli_out out;
+	FILE *f = e ? cli_out_open(&out, output) : NULL;
+	if (!f) {
+		ft_regions_free(reg);
+		ft_eval_free(e);
+		ft_peaks_free(&pk);
+		return EXIT_DATA;
+	}
+	int shown = local ? pk.count : 1;
+	double scale = cols.radians ? 1 : 180 / FT_PI;
+	char sep = cli_cols_sep(&cols), num[32];
+	if (cols.header) {
+		cli_cols_provenance(f, "optimum", &cols, &chain);
+		fprintf(f, "# maxima of %s: grid of %ld points per angle over theta2..theta%d, %d grid "
+		        "peaks refined by Nelder-Mead, %d true local maxima%s", ft_measure_name(m), P,
+		        chain.n, pk.candidates, pk.count, pk.dropped ? "" : "\n");
+		if (pk.dropped)
+			fprintf(f, " (%d refinements dropped: no true maximum reached)\n", pk.dropped);
+		fprintf(f, "# %s; theta1 = 0 (no measure depends on it); ties: the locked joints within "
+		        "1e-7 of the minimum; mirror: the rank of (-theta2, ..); region: kfm/dfm region "
+		        "(ftanalyze regions)\n", local ? "every local maximum, best first" : "the global maximum");
+		if (cols.format != CLI_CSV)
+			fputs("# ", f);
+		fprintf(f, "rank%c%s", sep, ft_measure_name(m));
+		for (int i = 0; i < chain.n; i++)
+			fprintf(f, "%ctheta%d", sep, i + 1);
+		fprintf(f, "%cr%cties%cmirror%cregion\n", sep, sep, sep, sep);
+	}
+	for (int q = 0; q < shown; q++) {
+		const ft_peak *p = &pk.peak[q];
+		double x[2];
+		fprintf(f, "%d", q + 1);
+		cli_cols_number(num, &cols, p->value);
+		fprintf(f, "%c%s", sep, num);
+		for (int i = 0; i < chain.n; i++) {
+			cli_cols_number(num, &cols, p->theta[i] * scale);
+			fprintf(f, "%c%s", sep, num);
+		}
+		ft_chain_end(&chain, p->theta, x);
+		cli_cols_number(num, &cols, hypot(x[0], x[1]));
+		fprintf(f, "%c%s%c", sep, num, sep);
+		print_ties(f, p, e, cols.k, sep);
+		if (p->mirror == q)
+			fprintf(f, "%cself", sep);
+		else if (p->mirror >= 0)
+			fprintf(f, "%c%d", sep, p->mirror + 1);
+		else
+			fprintf(f, "%c-", sep);
+		int id = reg ? ft_regions_locate(reg, p->theta[1], p->theta[2]) : 0;
+		if (id)
+			fprintf(f, "%c%d\n", sep, id);
+		else
+			fprintf(f, "%c-\n", sep);
+	}
+	rc = cli_out_close(&out, 0);
+	if (rc == 0 && drawing)
+		rc = draw(drawing, &chain, &pk, shown, m, &cols);
+	ft_regions_free(reg);
+	ft_eval_free(e);
+	ft_peaks_free(&pk);
+	return rc;
+}

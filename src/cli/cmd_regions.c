@@ -1,0 +1,257 @@
+/* ftanalyze regions: the singularity-bounded regions of c-space, for chains
+ * whose failure Jacobians are square (n - k = 2). */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+#include "columns.h"
+#include "ftanalyze/diag.h"
+#include "ftanalyze/io.h"
+#include "ftanalyze/regions.h"
+
+void cmd_regions_usage(FILE *f)
+{
+	fputs("usage: ftanalyze [ROBOT OPTIONS] regions [OPTIONS]\n\n"
+	      "Label the regions of the plane of two joints that the singular lines of the\n"
+	      "failure Jacobians bound (where kfm and dfm are positive), on the torus, for\n"
+	      "robots with n - 2 joints locked (square failure Jacobians: the 3-link arm).\n"
+	      "Ids are 1.. by decreasing area, ties by the first point in scan order.\n\n"
+	      "  -m, --measure M       the measure whose maximum each region reports (default kfm)\n"
+	      "  -a, --axes I,J        the two joints of the plane (default 2,3)\n"
+	      "  -t, --at J=V,..       the angles of the other joints (default 0)\n"
+	      "  -s, --step S          grid spacing in degrees, dividing 360 (default 1)\n"
+	      "  -g, --grid FILE       also write the region id of every grid point (0: singular)\n"
+	      "  -P, --precision N     significant digits, 1 to 17 (default 10)\n"
+	      "  -f, --format FMT      text (default) or csv\n"
+	      "  -o, --output FILE     write the table to FILE, whole or not at all\n"
+	      "      --no-header       omit the '#' header lines (and the csv column names)\n"
+	      "  -h, --help            this help\n", f);
+}
+
+static int parse_axes(const char *s, int axis[2])
+{
+	long a, b;
+	char *comma = strchr(s, ',');
+
+	if (!comma || strchr(comma + 1, ','))
+		return ft_error("--axes: '%s' is not two joints I,J", s);
+	*comma = '\0';
+	if (cli_parse_int("--axes", s, 1, FT_MAX_LINKS, &a) || cli_parse_int("--axes", comma + 1, 1, FT_MAX_LINKS, &b))
+		return -1;
+	if (a == b)
+		return ft_error("--axes: the two axes are the same joint %ld", a);
+	axis[0] = (int)a - 1;
+	axis[1] = (int)b - 1;
+	return 0;
+}
+
+static int parse_at(const char *s, double *at, bool *given)
+{
+	char buf[4096], *tok[FT_MAX_LINKS + 1];
+	int n;
+
+	snprintf(buf, sizeof buf, "%s", s);
+	n = ft_split_fields(buf, tok, FT_MAX_LINKS + 1);
+	if (n <= 0)
+		return ft_error("--at: '%s' is not a list J=V,..", s);
+	for (int i = 0; i < n; i++) {
+		char *eq = strchr(tok[i], '=');
+		long j;
+		if (!eq)
+			return ft_error("--at: '%s' is not J=V", tok[i]);
+		*eq = '\0';
+		if (cli_parse_int("--at", tok[i], 1, FT_MAX_LINKS, &j))
+			return -1;
+		if (ft_parse_number(eq + 1, &at[j - 1]))
+			return ft_error("--at: joint %ld: '%s' is not a finite number", j, eq + 1);
+		given[j - 1] = true;
+	}
+	return 0;
+}
+
+int cmd_regions(int argc, char **argv, cli_robot *robot)
+{
+	static const char so[] = ":m:a:t:s:g:P:f:o:h";
+	static const struct option lo[] = {
+		CLI_ROBOT_OPTIONS,
+		{"measure", required_argument, NULL, 'm'},
+		{"axes", required_argument, NULL, 'a'},
+		{"at", required_argument, NULL, 't'},
+		{"step", required_argument, NULL, 's'},
+		{"grid", required_argument, NULL, 'g'},
+		{"precision", required_argument, NULL, 'P'},
+		{"format", required_argument, NULL, 'f'},
+		{"output", required_argument, NULL, 'o'},
+		{"no-header", no_argument, NULL, OPT_NO_HEADER},
+		{"help", no_argument, NULL, 'h'},
+		{NULL, 0, NULL, 0},
+	};
+	cli_cols cols;
+	int axis[2] = {1, 2}, opt, rc = 0;
+	bool given[FT_MAX_LINKS] = {false}, axes_given = false;
+	double at[FT_MAX_LINKS] = {0}, step = 1;
+	const char *output = NULL, *gridfile = NULL;
+	ft_chain chain;
+
+	cli_cols_init(&cols);
+	cli_cols_measures(&cols, "kfm");
+	while (rc == 0 && (opt = getopt_long(argc, argv, so, lo, NULL)) != -1) {
+		if (cli_robot_option(robot, opt, optarg))
+			continue;
+		switch (opt) {
+		case 'm':
+			rc = strchr(optarg, ',') ? (ft_error("--measure: one measure at a time ('%s')", optarg), EXIT_USAGE)
+			     : cli_cols_measures(&cols, optarg) ? EXIT_USAGE : 0;
+			break;
+		case 'a': rc = parse_axes(optarg, axis) ? EXIT_USAGE : 0; axes_given = true; break;
+		case 't': rc = parse_at(optarg, at, given) ? EXIT_USAGE : 0; break;
+		case 's':
+			if (ft_parse_number(optarg, &step) || !(step > 0) || fabs(360 / step - nearbyint(360 / step)) > 1e-9 * (360 / step)) {
+				ft_error("--step: '%s' is not a positive step that divides 360", optarg);
+				rc = EXIT_USAGE;
+			} else if (360 / step > 20000) {
+				ft_error("--step: %s asks for %.0f x %.0f points; the limit is 20000 per axis", optarg,
+				         360 / step, 360 / step);
+				rc = EXIT_USAGE;
+			}
+			break;
+		case 'g': gridfile = optarg; break;
+		case 'o': output = optarg; break;
+		case 'f': rc = cli_cols_format_name(&cols, optarg, false) ? EXIT_USAGE : 0; break;
+		case 'h':
+			cmd_regions_usage(stdout);
+			return cli_finish_stdout();
+		default:
+			rc = cli_measure_option(&cols, opt, optarg);
+			if (rc < 0 || opt == 'k' || opt == 'p' || opt == 'e' || opt == 'r' || opt == OPT_LAPACK)
+				rc = cli_bad_option("regions", opt == 'k' || opt == 'p' || opt == 'e' || opt == 'r' ||
+				                    opt == OPT_LAPACK ? '?' : opt, argv);
+		}
+	}
+	if (rc)
+		return rc;
+	if (optind < argc) {
+		ft_error("regions: unexpected argument '%s'", argv[optind]);
+		return EXIT_USAGE;
+	}
+	if ((rc = cli_load_robot(robot, &chain)))
+		return rc;
+	if (chain.n < 3) {
+		ft_error("regions need a redundant arm of 3 or more joints; this robot has %d", chain.n);
+		return EXIT_USAGE;
+	}
+	if (!axes_given && chain.n != 3) {
+		ft_error("regions: give --axes for a robot of %d joints (the regions lie in a plane of two)", chain.n);
+		return EXIT_USAGE;
+	}
+	for (int a = 0; a < 2; a++)
+		if (axis[a] >= chain.n) {
+			ft_error("--axes: joint %d is out of range: the robot has %d joints", axis[a] + 1, chain.n);
+			return EXIT_USAGE;
+		}
+	for (int j = 0; j < FT_MAX_LINKS; j++)
+		if (given[j] && (j >= chain.n || j == axis[0] || j == axis[1])) {
+			ft_error(j >= chain.n ? "--at: joint %d is out of range" : "--at: joint %d is swept, not fixed", j + 1);
+			return EXIT_USAGE;
+		}
+	cols.k = chain.n - 2;           /* square failure Jacobians */
+	if ((rc = cli_cols_check(&cols, &chain)))
+		return rc;
+	double theta[FT_MAX_LINKS];
+	for (int j = 0; j < chain.n; j++)
+		theta[j] = at[j] * FT_PI / 180;
+	long P = (long)nearbyint(360 / step);
+	ft_regions *g = ft_regions_label(&chain, axis[0], axis[1], theta, P);
+	ft_eval *e = cli_cols_eval(&cols, &chain);
+	int count = g ? ft_regions_count(g) : 0;
+	double *best = calloc((size_t)count + 1, sizeof *best);
+	long *where = calloc((size_t)count + 1, sizeof *where);
+	if (!g || !e || !best || !where) {
+		ft_error("out of memory");
+		rc = EXIT_DATA;
+		goto done;
+	}
+	/* each region's maximum of the measure on the grid */
+	for (int r = 0; r <= count; r++)
+		best[r] = -INFINITY;
+	ft_measure_id m = cols.measure[0];
+	for (long p = 0; p < P * P; p++) {
+		int id = ft_regions_id(g, p / P, p % P);
+		ft_result res;
+		if (!id)
+			continue;
+		theta[axis[0]] = ft_regions_angle(g, p / P);
+		theta[axis[1]] = ft_regions_angle(g, p % P);
+		ft_status st = ft_eval_run(e, theta, &res);
+		if (st != FT_OK) {
+			char what[96];
+			snprintf(what, sizeof what, "theta%d = %g, theta%d = %g: ", axis[0] + 1,
+			         theta[axis[0]] * 180 / FT_PI, axis[1] + 1, theta[axis[1]] * 180 / FT_PI);
+			rc = cli_eval_failed(NULL, 0, what, st, &res, chain.n);
+			goto done;
+		}
+		if (res.value[m] > best[id]) {
+			best[id] = res.value[m];
+			where[id] = p;
+		}
+	}
+	cli_out out;
+	FILE *f = cli_out_open(&out, output);
+	char sep = cli_cols_sep(&cols), num[32];
+	if (!f) {
+		rc = EXIT_DATA;
+		goto done;
+	}
+	if (cols.header) {
+		cli_cols_provenance(f, "regions", &cols, &chain);
+		fprintf(f, "# %d regions bounded by the singular lines of the %d failure Jacobians, in the "
+		        "plane of theta%d and theta%d on a periodic grid of %ld x %ld points (step %g degrees)\n",
+		        count, ft_eval_nsubsets(e), axis[0] + 1, axis[1] + 1, P, P, step);
+		fprintf(f, "# id by decreasing area; signs: of det FJ for each locked set in order; max of %s "
+		        "on the grid and where; rep: the point farthest from singular\n", ft_measure_name(m));
+		if (cols.format != CLI_CSV)
+			fputs("# ", f);
+		fprintf(f, "id%cpoints%cfraction%csigns%cmax%ctheta%d%ctheta%d%crep_theta%d%crep_theta%d\n",
+		        sep, sep, sep, sep, sep, axis[0] + 1, sep, axis[1] + 1, sep, axis[0] + 1, sep, axis[1] + 1);
+	}
+	for (int r = 1; r <= count; r++) {
+		const ft_region *rg = ft_regions_get(g, r);
+		fprintf(f, "%d%c%ld%c", r, sep, rg->points, sep);
+		cli_cols_number(num, &cols, rg->fraction);
+		fprintf(f, "%s%c", num, sep);
+		for (int s = 0; s < ft_eval_nsubsets(e); s++)
+			fputc(rg->sign[s] > 0 ? '+' : '-', f);
+		cli_cols_number(num, &cols, best[r]);
+		fprintf(f, "%c%s", sep, num);
+		long pts[2] = {where[r], rg->deepest};
+		for (int q = 0; q < 2; q++)
+			for (int a = 0; a < 2; a++) {
+				cli_cols_number(num, &cols, ft_regions_angle(g, a ? pts[q] % P : pts[q] / P) * 180 / FT_PI);
+				fprintf(f, "%c%s", sep, num);
+			}
+		fputc('\n', f);
+	}
+	if ((rc = cli_out_close(&out, 0)) || !gridfile)
+		goto done;
+	if (!(f = cli_out_open(&out, gridfile))) {
+		rc = EXIT_DATA;
+		goto done;
+	}
+	fprintf(f, "# ftanalyze %s regions --grid: the region id of every point (0 on a singular line), "
+	        "one block per theta%d; the row and column at +180 repeat -180\n# theta%d theta%d id\n",
+	        FTANALYZE_VERSION, axis[0] + 1, axis[0] + 1, axis[1] + 1);
+	for (long i = 0; i <= P; i++) {
+		for (long j = 0; j <= P; j++)
+			fprintf(f, "%.10g %.10g %d\n", -180 + step * (double)i, -180 + step * (double)j,
+			        ft_regions_id(g, i % P, j % P));
+		fputc('\n', f);
+	}
+	rc = cli_out_close(&out, 0);
+done:
+	free(best);
+	free(where);
+	ft_eval_free(e);
+	ft_regions_free(g);
+	return rc;
+}

@@ -1,0 +1,286 @@
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "ftanalyze/regions.h"
+
+#define TWO_PI 6.283185307179586476925286766559
+
+struct ft_regions {
+	ft_chain c;
+	int a0, a1, nf;
+	double theta[FT_MAX_LINKS];
+	long P;
+	int *id;                /* P * P */
+	int count;
+	ft_region *reg;         /* count + 1, [0] unused */
+	ft_eval *e;
+	double lip;             /* 2 R^2 */
+};
+
+static double wrap(double t)
+{
+	t = fmod(t + TWO_PI / 2, TWO_PI);
+	return (t < 0 ? t + TWO_PI : t) - TWO_PI / 2;
+}
+
+double ft_regions_angle(const ft_regions *g, long i)
+{
+	return -TWO_PI / 2 + TWO_PI * (double)i / (double)g->P;
+}
+
+/* The failure determinants at angles (t0, t1). */
+static const double *dets(ft_regions *g, double t0, double t1)
+{
+	ft_result r;
+
+	g->theta[g->a0] = t0;
+	g->theta[g->a1] = t1;
+	ft_eval_run(g->e, g->theta, &r);
+	return r.each[FT_KDET];
+}
+
+/* True when no determinant vanishes on the segment from (u0, u1) to
+ * (v0, v1), the angle differences given exactly: certified by bisection. */
+static bool clear(ft_regions *g, double u0, double u1, double d0, double d1)
+{
+	double stack[64][2];    /* intervals of s in [0, 1] */
+	int top = 0;
+	double lip = g->lip * (fabs(d0) + fabs(d1));
+	/* round-off in a determinant is far below this margin */
+	double margin = 1e-12 * g->lip;
+
+	stack[top][0] = 0;
+	stack[top][1] = 1;
+	top++;
+	while (top > 0) {
+		top--;
+		double s0 = stack[top][0], s1 = stack[top][1], m = (s0 + s1) / 2;
+		const double *d = dets(g, u0 + m * d0, u1 + m * d1);
+		bool ok = true;
+		for (int f = 0; f < g->nf; f++) {
+			if (fabs(d[f]) <= lip * (s1 - s0) / 2 + margin) {
+				ok = false;
+				break;
+			}
+		}
+		if (ok)
+			continue;
+		if (s1 - s0 < 1e-14 || top + 2 > 64)
+			return false;   /* a determinant comes within round-off of 0 */
+		for (int f = 0; f < g->nf; f++) {
+			if (fabs(d[f]) <= margin)
+				return false;
+		}
+		stack[top][0] = s0;
+		stack[top][1] = m;
+		top++;
+		stack[top][0] = m;
+		stack[top][1] = s1;
+		top++;
+	}
+	return true;
+}
+
+static long find(long *parent, long x)
+{
+	while (parent[x] != x) {
+		parent[x] = parent[parent[x]];
+		x = parent[x];
+	}
+	return x;
+}
+
+
+int ft_torus_components(long P, bool (*node)(void *ctx, long p),
+                        bool (*join)(void *ctx, long p, long q, int di, int dj),
+                        void *ctx, int *id)
+{
+	static const int step[4][2] = {{0, 1}, {1, 0}, {1, 1}, {1, -1}};
+	long N = P * P, *parent = malloc(sizeof(long) * (size_t)N), *size = NULL, *first = NULL;
+	int count = 0, *renum = NULL;
+
+	if (!parent)
+		return -1;
+	for (long p = 0; p < N; p++)
+		parent[p] = node(ctx, p) ? p : -1;
+	/* joins to the neighbours east, north, north-east and north-west */
+	for (long p = 0; p < N; p++) {
+		long i = p / P, j = p % P;
+		if (parent[p] < 0)
+			continue;
+		for (int s = 0; s < 4; s++) {
+			long q = ((i + step[s][0]) % P) * P + (j + step[s][1] + P) % P;
+			if (parent[q] < 0)
+				continue;
+			long rp = find(parent, p), rq = find(parent, q);
+			if (rp != rq && join(ctx, p, q, step[s][0], step[s][1]))
+				parent[rp > rq ? rp : rq] = rp < rq ? rp : rq;
+		}
+	}
+	/* roots are the first points of their components (unions keep the smaller) */
+	size = calloc((size_t)N, sizeof *size);
+	if (!size)
+		goto out;
+	for (long p = 0; p < N; p++) {
+		id[p] = 0;
+		if (parent[p] >= 0)
+			size[find(parent, p)]++;
+	}
+	for (long p = 0; p < N; p++)
+		count += parent[p] == p;
+	first = malloc(sizeof *first * (size_t)(count + 1));
+	renum = malloc(sizeof *renum * (size_t)N);
+	if (!first || !renum) {
+		count = -1;
+		goto out;
+	}
+	int c = 0;
+	for (long p = 0; p < N; p++)
+		if (parent[p] == p)
+			first[c++] = p;
+	/* order by size, then first point: insertion sort is fine for few regions,
+	 * a shell sort keeps it fast for many */
+	for (int gap = count / 2; gap > 0; gap /= 2)
+		for (int a = gap; a < count; a++)
+			for (int b = a; b >= gap && (size[first[b - gap]] < size[first[b]] ||
+			     (size[first[b - gap]] == size[first[b]] && first[b - gap] > first[b])); b -= gap) {
+				long t = first[b];
+				first[b] = first[b - gap];
+				first[b - gap] = t;
+			}
+	for (int r = 0; r < count; r++)
+		renum[first[r]] = r + 1;
+	for (long p = 0; p < N; p++)
+		if (parent[p] >= 0)
+			id[p] = renum[find(parent, p)];
+out:
+	free(parent);
+	free(size);
+	free(first);
+	free(renum);
+	return count;
+}
+
+struct label_ctx {
+	ft_regions *g;
+	signed char *sign;
+	double h;
+};
+
+static bool robot_node(void *ctx, long p)
+{
+	struct label_ctx *x = ctx;
+
+	for (int f = 0; f < x->g->nf; f++)
+		if (!x->sign[p * x->g->nf + f])
+			return false;
+	return true;
+}
+
+static bool robot_join(void *ctx, long p, long q, int di, int dj)
+{
+	struct label_ctx *x = ctx;
+	ft_regions *g = x->g;
+
+	if (memcmp(x->sign + p * g->nf, x->sign + q * g->nf, (size_t)g->nf))
+		return false;   /* a determinant changes sign on the way */
+	return clear(g, ft_regions_angle(g, p / g->P), ft_regions_angle(g, p % g->P), di * x->h, dj * x->h);
+}
+
+ft_regions *ft_regions_label(const ft_chain *c, int a0, int a1, const double *theta, long P)
+{
+	ft_regions *g = calloc(1, sizeof *g);
+	long N = P * P;
+	double *depth = NULL, reach = 0;
+	struct label_ctx x = {g, NULL, TWO_PI / (double)P};
+
+	if (!g)
+		return NULL;
+	g->c = *c;
+	g->a0 = a0;
+	g->a1 = a1;
+	g->P = P;
+	memcpy(g->theta, theta, sizeof(double) * c->n);
+	for (int i = 0; i < c->n; i++)
+		reach += c->length[i];
+	g->lip = 2 * reach * reach;
+	g->e = ft_eval_alloc(c, c->n - 2, 1u << FT_KDET);
+	g->id = calloc((size_t)N, sizeof *g->id);
+	depth = malloc(sizeof *depth * (size_t)N);
+	if (!g->e || !g->id || !depth)
+		goto fail;
+	g->nf = ft_eval_nsubsets(g->e);
+	if (!(x.sign = malloc((size_t)N * (size_t)g->nf)))
+		goto fail;
+	/* the signs at the points: 0 where a determinant is round-off */
+	for (long p = 0; p < N; p++) {
+		const double *d = dets(g, ft_regions_angle(g, p / P), ft_regions_angle(g, p % P));
+		depth[p] = INFINITY;
+		for (int f = 0; f < g->nf; f++) {
+			x.sign[p * g->nf + f] = fabs(d[f]) <= 1e-12 * g->lip ? 0 : d[f] > 0 ? 1 : -1;
+			depth[p] = fmin(depth[p], fabs(d[f]));
+		}
+	}
+	if ((g->count = ft_torus_components(P, robot_node, robot_join, &x, g->id)) < 0)
+		goto fail;
+	if (!(g->reg = calloc((size_t)g->count + 1, sizeof *g->reg)))
+		goto fail;
+	for (long p = N - 1; p >= 0; p--) {
+		ft_region *rg = &g->reg[g->id[p]];
+		if (!g->id[p])
+			continue;
+		if (!rg->points || depth[p] >= depth[rg->deepest])
+			rg->deepest = p;
+		rg->points++;
+		rg->first = p;
+		for (int f = 0; f < g->nf; f++)
+			rg->sign[f] = x.sign[p * g->nf + f];
+	}
+	for (int r = 1; r <= g->count; r++)
+		g->reg[r].fraction = (double)g->reg[r].points / (double)N;
+	free(x.sign);
+	free(depth);
+	return g;
+fail:
+	free(x.sign);
+	free(depth);
+	ft_regions_free(g);
+	return NULL;
+}
+
+void ft_regions_free(ft_regions *g)
+{
+	if (!g)
+		return;
+	ft_eval_free(g->e);
+	free(g->id);
+	free(g->reg);
+	free(g);
+}
+
+long ft_regions_size(const ft_regions *g) { return g->P; }
+int ft_regions_count(const ft_regions *g) { return g->count; }
+const ft_region *ft_regions_get(const ft_regions *g, int id) { return &g->reg[id]; }
+int ft_regions_id(const ft_regions *g, long i, long j) { return g->id[i * g->P + j]; }
+
+int ft_regions_locate(const ft_regions *g, double t0, double t1)
+{
+	ft_regions *m = (ft_regions *)g;       /* the evaluator's workspace changes */
+	double h = TWO_PI / (double)g->P;
+	long i0 = (long)floor((wrap(t0) + TWO_PI / 2) / h), j0 = (long)floor((wrap(t1) + TWO_PI / 2) / h);
+
+	for (int ring = 0; ring <= 2; ring++) {
+		for (long di = -ring; di <= ring + 1; di++) {
+			for (long dj = -ring; dj <= ring + 1; dj++) {
+				long i = ((i0 + di) % g->P + g->P) % g->P, j = ((j0 + dj) % g->P + g->P) % g->P;
+				int id = g->id[i * g->P + j];
+				if (!id)
+					continue;
+				double d0 = wrap(ft_regions_angle(g, i) - t0), d1 = wrap(ft_regions_angle(g, j) - t1);
+				if (clear(m, t0, t1, d0, d1))
+					return id;
+			}
+		}
+	}
+	return 0;
+}

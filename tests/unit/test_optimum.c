@@ -1,0 +1,228 @@
+/* Maxima and regions against independent facts: a fine scan, first-order
+ * conditions, the derived isotropic optimum, mirror symmetry, constructed
+ * grids with known components, and the region count of the unit arm derived
+ * from its singular lines. */
+#include <stdlib.h>
+#include <string.h>
+#include "testutil.h"
+#include "ftanalyze/optimum.h"
+#include "ftanalyze/regions.h"
+
+/* The measure at theta; each (may be NULL) receives the per-failure values. */
+static double eval1(const ft_chain *c, ft_measure_id m, const double *theta, double *each)
+{
+	ft_eval *e = ft_eval_alloc(c, 1, 1u << m);
+	ft_result r;
+	assert_int_equal(ft_eval_run(e, theta, &r), FT_OK);
+	double v = r.value[m];
+	if (each && r.each[m])
+		memcpy(each, r.each[m], sizeof(double) * (size_t)ft_eval_nsubsets(e));
+	ft_eval_free(e);
+	return v;
+}
+
+static const ft_measure_id four[4] = {FT_KM, FT_DM, FT_KFM, FT_DFM};
+
+/* The global optimum is at least as high as every point of a 0.25-degree scan,
+ * for all four measures on both arms. */
+static void test_beats_fine_scan(void **state)
+{
+	(void)state;
+	for (int arm = 0; arm < 2; arm++) {
+		ft_chain c = paper_arm(1.0 / 3);
+		if (arm) {
+			c.mass[0] = 0.8;
+			c.mass[1] = c.mass[2] = 0.1;
+			ft_chain_default_rods(&c);
+		}
+		for (int q = 0; q < 4; q++) {
+			ft_peaks pk;
+			double bad[FT_MAX_LINKS], best = 0;
+			assert_int_equal(ft_optimum_find(&c, four[q], 1, 0, false, &pk, bad), FT_OK);
+			assert_true(pk.count >= 2);
+			ft_eval *e = ft_eval_alloc(&c, 1, 1u << four[q]);
+			for (int i = 0; i < 1440; i++)
+				for (int j = 0; j < 1440; j++) {
+					double th[3] = {0, -PI + i * PI / 720, -PI + j * PI / 720};
+					ft_result r;
+					ft_eval_run(e, th, &r);
+					best = fmax(best, r.value[four[q]]);
+				}
+			ft_eval_free(e);
+			if (!(pk.peak[0].value >= best - 1e-13)) {
+				print_error("%s: optimum %.17g below the scan's %.17g\n", ft_measure_name(four[q]),
+				            pk.peak[0].value, best);
+				fail();
+			}
+			ft_peaks_free(&pk);
+		}
+	}
+}
+
+/* Every local maximum: no step of 1e-5 rad along an axis improves it, ties
+ * agree, and its mirror image is a maximum of the same value. */
+static void test_first_order_and_mirror(void **state)
+{
+	ft_chain c = paper_arm(1.0 / 3);
+	(void)state;
+	for (int q = 0; q < 4; q++) {
+		ft_peaks pk;
+		double bad[FT_MAX_LINKS];
+		assert_int_equal(ft_optimum_find(&c, four[q], 1, 0, false, &pk, bad), FT_OK);
+		for (int p = 0; p < pk.count; p++) {
+			const ft_peak *k = &pk.peak[p];
+			double each[FT_MAX_LINKS];
+			double f = eval1(&c, four[q], k->theta, each);
+			assert_close(f, k->value, 1e-15);
+			for (int i = 1; i < 3; i++)
+				for (int s = -1; s <= 1; s += 2) {
+					double th[3] = {0, k->theta[1], k->theta[2]};
+					th[i] += s * 1e-5;
+					assert_true(eval1(&c, four[q], th, NULL) <= f + 1e-13);
+				}
+			for (int t = 0; t < k->nties; t++)
+				assert_rel(fabs(each[k->ties[t]]), f, 1e-7, 1e-12);
+			assert_true(k->mirror >= 0);
+			assert_int_equal(pk.peak[k->mirror].mirror, p);
+			assert_rel(pk.peak[k->mirror].value, k->value, 1e-12, 1e-12);
+			double mth[3] = {0, -k->theta[1], -k->theta[2]};
+			assert_rel(eval1(&c, four[q], mth, NULL), f, 1e-14, 1e-14);
+		}
+		ft_peaks_free(&pk);
+	}
+}
+
+/* The derived optimum (test_measure.c): km = sqrt(3/2) and kfm = sqrt(1/2),
+ * with all three failures tied, at theta2, theta3 = +-(60, 120). */
+static void test_isotropic_optimum(void **state)
+{
+	ft_chain c = paper_arm(1.0 / 3);
+	ft_peaks pk;
+	double bad[FT_MAX_LINKS];
+	(void)state;
+	assert_int_equal(ft_optimum_find(&c, FT_KM, 1, 0, false, &pk, bad), FT_OK);
+	assert_close(pk.peak[0].value, sqrt(1.5), 1e-14);
+	assert_close(pk.peak[0].theta[1], 60 * DEG, 1e-10);
+	assert_close(pk.peak[0].theta[2], 120 * DEG, 1e-10);
+	assert_close(pk.peak[1].theta[1], -60 * DEG, 1e-10);
+	ft_peaks_free(&pk);
+	assert_int_equal(ft_optimum_find(&c, FT_KFM, 1, 0, false, &pk, bad), FT_OK);
+	assert_close(pk.peak[0].value, sqrt(0.5), 1e-15);
+	/* the maximum is flat to second order there: the angles are determined
+	 * only to about the square root of machine precision */
+	assert_close(pk.peak[0].theta[1], 60 * DEG, 1e-7);
+	assert_close(pk.peak[0].theta[2], 120 * DEG, 1e-7);
+	assert_int_equal(pk.peak[0].nties, 3);
+	/* one local maximum of kfm in each of the 12 regions */
+	assert_int_equal(pk.count, 12);
+	ft_peaks_free(&pk);
+}
+
+/* Constructed grids: blocked lines on the torus and joins that may not
+ * cross them, so that diagonal joins cannot leak through. */
+struct lines { long P; int kind; };
+
+static bool on_line(const struct lines *l, long i, long j)
+{
+	long P = l->P;
+	switch (l->kind) {
+	case 0: return i == P / 4 || i == 3 * P / 4 || j == P / 4 || j == 3 * P / 4;   /* 4 squares */
+	case 1: return i == P / 3;                                       /* one band, wrapping */
+	default: return (i - j + P) % P == 0 || (i - j + P) % P == P / 2; /* two diagonals */
+	}
+}
+
+static bool node(void *ctx, long p)
+{
+	const struct lines *l = ctx;
+	return !on_line(l, p / l->P, p % l->P);
+}
+
+/* Crossing a diagonal line i - j = c: the sign of (i - j - c) changes. */
+static bool join(void *ctx, long p, long q, int di, int dj)
+{
+	const struct lines *l = ctx;
+	long P = l->P, i = p / P, j = p % P;
+	(void)q;
+	if (l->kind != 2)
+		return true;
+	for (long c = 0; c < P; c += P / 2) {
+		/* unwrapped coordinates along the step */
+		long a = ((i - j - c) % P + P) % P, b = a + di - dj;
+		if (a > P / 2)
+			a -= P, b -= P;
+		if ((a < 0 && b > 0) || (a > 0 && b < 0))
+			return false;
+	}
+	return true;
+}
+
+static void test_torus_components(void **state)
+{
+	long P = 40;
+	int *id = malloc(sizeof(int) * P * P);
+	(void)state;
+	struct lines sq = {P, 0}, band = {P, 1}, diag = {P, 2};
+	assert_int_equal(ft_torus_components(P, node, join, &sq, id), 4);
+	/* the square around (0, 0) wraps across both edges */
+	assert_true(id[0] > 0);
+	assert_int_equal(id[(P - 1) * P + (P - 1)], id[0]);
+	assert_int_equal(id[1 * P + (P - 1)], id[0]);
+	assert_true(id[(P / 2) * P] != id[0] && id[(P / 2) * P] > 0);
+	assert_int_equal(id[(P / 4) * P + 3], 0);
+	/* one line around the torus leaves one component: an annulus */
+	assert_int_equal(ft_torus_components(P, node, join, &band, id), 1);
+	assert_int_equal(id[0], 1);
+	assert_int_equal(id[(P - 1) * P], 1);
+	/* two diagonal lines: two components, though diagonal neighbours
+	 * straddle the lines everywhere */
+	assert_int_equal(ft_torus_components(P, node, join, &diag, id), 2);
+	assert_true(id[1 * P + 0] != id[0 * P + 1]);
+	free(id);
+}
+
+/* The unit arm's singular lines on the torus (x = theta2, y = theta3 in
+ * turns): y = 0, y = 1/2, x = 1/2, y = -2x, x = -2y, of homology classes
+ * (1,0), (1,0), (0,1), (1,-2), (-2,1).  They meet in 10 points (two of them
+ * triple: (0,0) and (1/2,0)); the points divide the lines into 2 + 4 + 4 +
+ * 6 + 6 = 22 edges, and Euler's formula on the torus, V - E + F = 0, gives
+ * F = 12 regions.  Mirror images pair them, so areas come in equal pairs. */
+static void test_unit_arm_regions(void **state)
+{
+	ft_chain c = paper_arm(1.0 / 3);
+	double th[3] = {0, 0, 0};
+	(void)state;
+	for (long P = 90; P <= 720; P *= 2) {
+		ft_regions *g = ft_regions_label(&c, 1, 2, th, P);
+		assert_non_null(g);
+		assert_int_equal(ft_regions_count(g), 12);
+		double total = 0;
+		for (int r = 1; r <= 12; r++)
+			total += ft_regions_get(g, r)->fraction;
+		assert_true(total < 1 && total > 1 - 6.0 / P);    /* 5 lines of grid points at most */
+		for (int r = 1; r <= 12; r += 2)
+			assert_int_equal(ft_regions_get(g, r)->points, ft_regions_get(g, r + 1)->points);
+		/* the isotropic optimum and its mirror lie in the two largest */
+		int a = ft_regions_locate(g, 60 * DEG, 120 * DEG), b = ft_regions_locate(g, -60 * DEG, -120 * DEG);
+		assert_true((a == 1 && b == 2) || (a == 2 && b == 1));
+		/* kfm is positive inside every region: at its farthest point */
+		for (int r = 1; r <= 12; r++) {
+			long p = ft_regions_get(g, r)->deepest;
+			double t[3] = {0, ft_regions_angle(g, p / P), ft_regions_angle(g, p % P)};
+			assert_true(eval1(&c, FT_KFM, t, NULL) > 1e-3);
+		}
+		ft_regions_free(g);
+	}
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_beats_fine_scan),
+		cmocka_unit_test(test_first_order_and_mirror),
+		cmocka_unit_test(test_isotropic_optimum),
+		cmocka_unit_test(test_torus_components),
+		cmocka_unit_test(test_unit_arm_regions),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
