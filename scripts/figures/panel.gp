@@ -1,6 +1,6 @@
 # One c-space panel: the colour map of a measure, its labelled contours and,
 # for fault-tolerance measures, the singular lines of the failure Jacobians.
-#   call 'panel.gp' DATA NCOLS COLUMN TITLE LEVELS ZERO
+#   call 'panel.gp' DATA NCOLS COLUMN TITLE LEVELS ZERO [REGIONS]
 # DATA: a binary sweep of grid x grid points and NCOLS columns (ftanalyze(1));
 # COLUMN: the measure's column; LEVELS: gnuplot 'cntrparam levels' words;
 # ZERO: a binary sweep of kdet per failure (zgrid x zgrid points over a range
@@ -43,6 +43,10 @@ if (has_zero) {
 	plots = plots . ", panel_zero index 0 using 1:2 with lines ls 11 title 'joint 1', " . \
 	        "panel_zero index 1 using 1:2 with lines ls 12 title 'joint 2', " . \
 	        "panel_zero index 2 using 1:2 with lines ls 13 title 'joint 3'"
+}
+if (ARGC >= 7 && strlen(ARG7) > 0) {
+	plots = plots . ", ARG7 using 6:7:(sprintf('%d', $1)) with labels boxed font ',' . " . \
+	        "'bold' tc rgb '#1a5276' notitle"
 }
 if (has_zero) { set key } else { unset key }
 eval "plot " . plots
