@@ -49,10 +49,14 @@ static bool clear(ft_regions *g, double u0, double u1, double d0, double d1)
 	/* round-off in a determinant is far below this margin */
 	double margin = 1e-12 * g->lip;
 
+	long budget = 4096;     /* a segment along a singular line would need 2^depth */
+
 	stack[top][0] = 0;
 	stack[top][1] = 1;
 	top++;
 	while (top > 0) {
+		if (--budget < 0)
+			return false;   /* so close to a singular line for so long: not joined */
 		top--;
 		double s0 = stack[top][0], s1 = stack[top][1], m = (s0 + s1) / 2;
 		const double *d = dets(g, u0 + m * d0, u1 + m * d1);

@@ -10,7 +10,9 @@
  * certainty by bisection with a Lipschitz bound (|d det/ds| <= 2 R^2 |dtheta|_1,
  * R the reach): a join is never made across a singular line, not even
  * through a crossing of two, so two points get the same region only if a
- * singularity-free path joins them.  A region narrower than the grid
+ * singularity-free path joins them (a segment that cannot be certified in
+ * 4096 bisections, running within round-off of a singular line, is not
+ * joined).  A region narrower than the grid
  * spacing may be split or missed; the caller can refine the grid. */
 #ifndef FTANALYZE_REGIONS_H
 #define FTANALYZE_REGIONS_H

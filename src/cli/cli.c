@@ -1,5 +1,7 @@
+#define _DEFAULT_SOURCE
 #define _POSIX_C_SOURCE 200809L
 #include <ctype.h>
+#include <math.h>
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -279,4 +281,56 @@ int cli_out_close(cli_out *o, int rc)
 		unlink(o->tmp);
 	free(o->tmp);
 	return rc;
+}
+
+int cli_parse_radii(const char *opt, const char *s, double **out, int *n)
+{
+	double v[3];
+	char *colon = strchr(s, ':');
+
+	*out = NULL;
+	*n = 0;
+	if (colon) {            /* LO:HI:STEP */
+		char buf[256], *f[3];
+		int k = 0;
+		snprintf(buf, sizeof buf, "%s", s);
+		for (char *p = strtok(buf, ":"); p && k < 3; p = strtok(NULL, ":"))
+			f[k++] = p;
+		if (k != 3 || strchr(strchr(colon + 1, ':') ? strchr(colon + 1, ':') + 1 : "", ':') ||
+		    ft_parse_number(f[0], &v[0]) || ft_parse_number(f[1], &v[1]) || ft_parse_number(f[2], &v[2]))
+			return ft_error("%s: '%s' is not LO:HI:STEP", opt, s);
+		if (!(v[2] > 0) || v[1] < v[0])
+			return ft_error("%s: '%s' needs LO <= HI and a positive STEP", opt, s);
+		double q = (v[1] - v[0]) / v[2];
+		if (q > 1e6)
+			return ft_error("%s: '%s' asks for %.0f radii; the limit is 1000000", opt, s, q + 1);
+		long cnt = (long)floor(q * (1 + 1e-12)) + 1;
+		if (!(*out = malloc(sizeof(double) * (size_t)cnt)))
+			return ft_error("out of memory");
+		for (long i = 0; i < cnt; i++)
+			(*out)[i] = fmin(v[0] + (double)i * v[2], v[1]);
+		*n = (int)cnt;
+		return 0;
+	}
+	int cap = 1;
+	for (const char *p = s; *p; p++)
+		cap += *p == ',';
+	if (!(*out = malloc(sizeof(double) * (size_t)cap)))
+		return ft_error("out of memory");
+	char *buf = strdup(s), *tok;
+	if (!buf)
+		return ft_error("out of memory");
+	char *rest = buf;
+	while ((tok = strsep(&rest, ","))) {
+		if (ft_parse_number(tok, &(*out)[*n])) {
+			ft_error("%s: '%s' is not a finite number", opt, tok);
+			free(buf);
+			free(*out);
+			*out = NULL;
+			return -1;
+		}
+		(*n)++;
+	}
+	free(buf);
+	return 0;
 }

@@ -53,6 +53,10 @@ int cli_parse_int(const char *opt, const char *s, long lo, long hi, long *out);
  * value, '?' otherwise; optstrings start with ':').  Returns EXIT_USAGE. */
 int cli_bad_option(const char *cmd, int opt, char **argv);
 
+/* A list of radii: "a,b,c" or "LO:HI:STEP".  *out is allocated.  Returns
+ * 0, or -1 after a message. */
+int cli_parse_radii(const char *opt, const char *s, double **out, int *n);
+
 /* Flush stdout and report a write failure.  Returns 0 or EXIT_DATA. */
 int cli_finish_stdout(void);
 
@@ -95,6 +99,10 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot);
 int cmd_optimum(int argc, char **argv, cli_robot *robot);
 void cmd_optimum_usage(FILE *f);
 int cmd_regions(int argc, char **argv, cli_robot *robot);
+int cmd_selfmotion(int argc, char **argv, cli_robot *robot);
+void cmd_selfmotion_usage(FILE *f);
+int cmd_inverse(int argc, char **argv, cli_robot *robot);
+void cmd_inverse_usage(FILE *f);
 void cmd_regions_usage(FILE *f);
 void cmd_sweep_usage(FILE *f);
 void cmd_measure_usage(FILE *f);

@@ -178,7 +178,7 @@ size_t cli_cols_number(char *buf, const cli_cols *c, double v)
 	 * without printf's parsing: a third of the time of a text sweep. */
 	char fmt[8] = {'%', '.', (char)('0' + c->precision / 10), (char)('0' + c->precision % 10), 'g'};
 
-	return (size_t)strfromd(buf, 32, fmt, v);
+	return (size_t)strfromd(buf, 32, fmt, v + 0.0);        /* + 0.0: no "-0" */
 }
 
 /* A separator and a number. */

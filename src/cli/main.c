@@ -17,6 +17,8 @@ static const struct command {
 	{"sweep", cmd_sweep, cmd_sweep_usage, "a measure over a grid of two joints (Figs. 1-3)"},
 	{"optimum", cmd_optimum, cmd_optimum_usage, "optimal configurations: global and local maxima (Fig. 4)"},
 	{"regions", cmd_regions, cmd_regions_usage, "the singularity-bounded regions of kfm and dfm"},
+	{"selfmotion", cmd_selfmotion, cmd_selfmotion_usage, "self-motion curves of a given end-effector radius (Fig. 5)"},
+	{"inverse", cmd_inverse, cmd_inverse_usage, "optimal fault-tolerant inverse functions r -> (theta2, theta3) (Figs. 6-7)"},
 	{"robot", cmd_robot, cmd_robot_usage, "print the robot in effect, or list the presets"},
 };
 #define NCOMMANDS (int)(sizeof commands / sizeof commands[0])

@@ -1,0 +1,22 @@
+/* inverse: inverse-function tables r -> (theta2, theta3) of a 3-link arm, as
+ * 'ftanalyze inverse' writes them (ftanalyze(1), INVERSE TABLES), read back
+ * and interpolated with GSL's Steffen interpolation (monotone between the
+ * rows, so no overshoot), the angles unwrapped to be continuous in r. */
+#ifndef FTANALYZE_INVERSE_H
+#define FTANALYZE_INVERSE_H
+
+#include <stdio.h>
+
+typedef struct ft_inverse ft_inverse;
+
+/* Read a table from f (named name in messages: "FILE:LINE: what").  At least
+ * two rows, r strictly increasing.  Returns NULL after a message. */
+ft_inverse *ft_inverse_read(FILE *f, const char *name);
+void ft_inverse_free(ft_inverse *inv);
+
+/* theta2, theta3 (radians, in (-pi, pi]) at radius r; -1 if r is outside
+ * the table's range. */
+int ft_inverse_eval(const ft_inverse *inv, double r, double *t2, double *t3);
+void ft_inverse_range(const ft_inverse *inv, double *rmin, double *rmax);
+
+#endif

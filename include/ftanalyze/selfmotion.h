@@ -1,0 +1,54 @@
+/* selfmotion: the self-motion curves of a 3-link planar arm, the
+ * configurations that put the end effector at a distance r from the base,
+ * and the optimal inverse functions along them (section V of the paper).
+ *
+ * With the end effector placed at (r, 0), a configuration is fixed by the
+ * absolute angle psi of link 1 and the elbow sign sigma of the 2-link chain
+ * from joint 2 to the end effector: with p1 = l1 (cos psi, sin psi) and
+ * D = |(r, 0) - p1|, cos theta3 = (D^2 - l2^2 - l3^2) / (2 l2 l3) and theta2
+ * follows, for every psi where |l2 - l3| <= D <= l2 + l3.  The allowed psi
+ * form at most two intervals; on each, the branches sigma = +1 and -1 join
+ * where D reaches a bound (theta3 = 0 or pi) into closed curves, unless the
+ * interval is the whole circle, when each branch is a closed curve alone.
+ * (theta2, theta3) do not depend on where the end effector points: the
+ * curves in that plane are those of the paper's Fig. 5. */
+#ifndef FTANALYZE_SELFMOTION_H
+#define FTANALYZE_SELFMOTION_H
+
+#include <stdbool.h>
+#include "ftanalyze/measure.h"
+
+typedef struct {
+	double lo, hi;          /* the interval of psi, lo < hi, radians */
+	bool whole;             /* lo .. hi is the whole circle: each sigma closes alone */
+} ft_psi_interval;
+
+/* The psi intervals of radius r (0 <= r): returns their number (0, 1 or 2),
+ * 0 if r is out of reach. */
+int ft_selfmotion_intervals(const ft_chain *c, double r, ft_psi_interval out[2]);
+
+/* The configuration at psi on branch sigma (+1 or -1), end effector at
+ * (r, 0): theta[0] = psi.  False if psi is out of the allowed set. */
+bool ft_selfmotion_config(const ft_chain *c, double r, double psi, int sigma, double theta[3]);
+
+/* One maximum of a measure along a self-motion curve. */
+typedef struct {
+	double theta[3];        /* end effector at (r, 0) */
+	double value;
+	int sigma;
+	int ties[FT_MAX_LINKS], nties;  /* locked joints within 1e-7 of the minimum */
+} ft_curve_max;
+
+/* Every local maximum of measure m along the self-motion set of radius r,
+ * best first: scanned at 'scan' points of psi on each branch, each
+ * bracketed maximum refined by GSL's golden-section minimizer to 1e-12 rad
+ * in psi.  Returns the count (at most max), 0 if none or r out of reach,
+ * -1 on a failed evaluation (singular inertia). */
+int ft_selfmotion_maxima(ft_eval *e, ft_measure_id m, double r, int scan,
+                         ft_curve_max *out, int max);
+
+/* theta1 for an end effector at angle phi given theta2, theta3: eq. (17),
+ * theta1 = phi - atan2(y, x) of the end effector with theta1 = 0. */
+double ft_theta1(const ft_chain *c, double phi, double t2, double t3);
+
+#endif

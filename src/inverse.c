@@ -1,0 +1,145 @@
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_interp.h>
+#include "ftanalyze/inverse.h"
+#include "ftanalyze/diag.h"
+#include "ftanalyze/io.h"
+
+#define PI 3.14159265358979323846
+
+struct ft_inverse {
+	size_t n;
+	double *r, *t[2];
+	gsl_interp *in[2];
+};
+
+void ft_inverse_free(ft_inverse *v)
+{
+	if (!v)
+		return;
+	free(v->r);
+	for (int a = 0; a < 2; a++) {
+		free(v->t[a]);
+		if (v->in[a])
+			gsl_interp_free(v->in[a]);
+	}
+	free(v);
+}
+
+ft_inverse *ft_inverse_read(FILE *f, const char *name)
+{
+	ft_inverse *v = calloc(1, sizeof *v);
+	char *line = NULL;
+	size_t cap = 0, room = 0;
+	ssize_t len;
+	long lineno = 0;
+	double scale = PI / 180;
+
+	if (!v) {
+		ft_error("out of memory");
+		return NULL;
+	}
+	while ((len = getline(&line, &cap, f)) != -1) {
+		char *tok[8], *hash;
+		int nt;
+		double x[3];
+
+		lineno++;
+		if (strlen(line) != (size_t)len) {
+			ft_error_at(name, lineno, "NUL byte in line: not an inverse table");
+			goto fail;
+		}
+		if (line[0] == '#' && strstr(line, "angles in radians"))
+			scale = 1;
+		if ((hash = strchr(line, '#')))
+			*hash = '\0';
+		nt = ft_split_fields(line, tok, 8);
+		if (nt == 0)
+			continue;
+		if (nt < 3 && nt != -2) {
+			ft_error_at(name, lineno, "expected r theta2 theta3 first, found %d field%s", nt < 0 ? 0 : nt,
+			            nt == 1 ? "" : "s");
+			goto fail;
+		}
+		for (int i = 0; i < 3; i++) {
+			if (ft_parse_number(tok[i], &x[i])) {
+				ft_error_at(name, lineno, "column %d: '%s' is not a finite number", i + 1, tok[i]);
+				goto fail;
+			}
+		}
+		if (x[0] < 0) {
+			ft_error_at(name, lineno, "radius %g is negative", x[0]);
+			goto fail;
+		}
+		if (v->n && !(x[0] > v->r[v->n - 1])) {
+			ft_error_at(name, lineno, "radius %.17g does not exceed the previous row's %.17g", x[0],
+			            v->r[v->n - 1]);
+			goto fail;
+		}
+		if (v->n == room) {
+			room = room ? 2 * room : 256;
+			double *nr = realloc(v->r, room * sizeof *nr), *n2 = realloc(v->t[0], room * sizeof *n2),
+			       *n3 = realloc(v->t[1], room * sizeof *n3);
+			if (nr) v->r = nr;
+			if (n2) v->t[0] = n2;
+			if (n3) v->t[1] = n3;
+			if (!nr || !n2 || !n3) {
+				ft_error("out of memory");
+				goto fail;
+			}
+		}
+		v->r[v->n] = x[0];
+		for (int a = 0; a < 2; a++) {
+			double t = x[a + 1] * scale;
+			if (v->n)       /* unwrap: continuous in r */
+				t = v->t[a][v->n - 1] + remainder(t - v->t[a][v->n - 1], 2 * PI);
+			v->t[a][v->n] = t;
+		}
+		v->n++;
+	}
+	if (ferror(f)) {
+		ft_error_at(name, 0, "read error: %s", strerror(errno));
+		goto fail;
+	}
+	if (v->n < 2) {
+		ft_error_at(name, 0, "an inverse table needs at least 2 rows, found %zu", v->n);
+		goto fail;
+	}
+	for (int a = 0; a < 2; a++) {
+		if (!(v->in[a] = gsl_interp_alloc(v->n >= 3 ? gsl_interp_steffen : gsl_interp_linear, v->n)) ||
+		    gsl_interp_init(v->in[a], v->r, v->t[a], v->n) != GSL_SUCCESS) {
+			ft_error_at(name, 0, "cannot interpolate the table");
+			goto fail;
+		}
+	}
+	free(line);
+	return v;
+fail:
+	free(line);
+	ft_inverse_free(v);
+	return NULL;
+}
+
+void ft_inverse_range(const ft_inverse *v, double *rmin, double *rmax)
+{
+	*rmin = v->r[0];
+	*rmax = v->r[v->n - 1];
+}
+
+int ft_inverse_eval(const ft_inverse *v, double r, double *t2, double *t3)
+{
+	double y[2];
+
+	if (!(r >= v->r[0] && r <= v->r[v->n - 1]))
+		return -1;
+	for (int a = 0; a < 2; a++)
+		if (gsl_interp_eval_e(v->in[a], v->r, v->t[a], r, NULL, &y[a]) != GSL_SUCCESS)
+			return -1;
+	*t2 = remainder(y[0], 2 * PI);
+	*t3 = remainder(y[1], 2 * PI);
+	return 0;
+}
