@@ -52,13 +52,16 @@ static int curves(const ft_chain *c, double r, curve *out)
 				}
 			}
 		} else {
+			/* theta3 goes as the square root of the distance to an end of
+			 * the interval: samples clustered there as (1 - cos) keep the
+			 * curve's length between samples even */
 			out[nc].n = 0;
 			for (int i = 0; i <= DENSE; i++) {
-				out[nc].psi[out[nc].n] = lo + (hi - lo) * i / DENSE;
+				out[nc].psi[out[nc].n] = lo + (hi - lo) * (1 - cos(FT_PI * i / DENSE)) / 2;
 				out[nc].sigma[out[nc].n++] = 1;
 			}
 			for (int i = DENSE; i >= 0; i--) {
-				out[nc].psi[out[nc].n] = lo + (hi - lo) * i / DENSE;
+				out[nc].psi[out[nc].n] = lo + (hi - lo) * (1 - cos(FT_PI * i / DENSE)) / 2;
 				out[nc].sigma[out[nc].n++] = -1;
 			}
 			nc++;

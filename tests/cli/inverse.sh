@@ -1,0 +1,101 @@
+# ftanalyze selfmotion and inverse: curves at their radius and of the right
+# length, the kfm inverse that section V describes, eq. (17), inverse tables.
+. "$(dirname "$0")/lib.sh"
+P="ftanalyze:"
+no_input
+
+# every point of a self-motion curve is at its radius (forward kinematics by measure -e)
+"$FT" selfmotion --radii 0.3,1.5,2.7 -n 200 -P 17 --no-header >"$tmp/sm"
+awk '!/^#/ && NF { print $2, $3, $4 }' "$tmp/sm" | "$FT" measure -e -m km -P 17 --no-header >"$tmp/smr"
+awk '!/^#/ && NF { print $1 }' "$tmp/sm" | paste -d' ' "$tmp/smr" - >"$tmp/both"
+awk '{ if (($6 - $8)^2 > 1e-24 || ($5)^2 > 1e-24) bad = 1; n++ } END { exit bad || n != 800 }' "$tmp/both"
+check "every point of the four self-motion curves of three radii is at its radius to 1e-12, the end effector at (r, 0)" test $? -eq 0
+
+# the length against an independent integration: the implicit curve
+# F = 3 + 2 cos a + 2 cos b + 2 cos(a + b) - r^2 = 0 of the unit arm traced by
+# steps of 1e-4 along its tangent, each projected back onto F = 0 by Newton
+"$FT" selfmotion --radius 2 -n 2001 -P 17 >"$tmp/s2"
+len=$(awk '/^# r = 2: curve 1 of 1, length/ { print $10 }' "$tmp/s2")
+awk -v L="$len" 'function F(a, b) { return 3 + 2 * cos(a) + 2 * cos(b) + 2 * cos(a + b) - 4 }
+	BEGIN { a0 = atan2(sqrt(15), -1); a = a0; b = 0; h = 1e-4; total = 0
+	for (i = 0; i < 1000000; i++) {
+		ga = -2 * sin(a) - 2 * sin(a + b); gb = -2 * sin(b) - 2 * sin(a + b); g = sqrt(ga * ga + gb * gb)
+		na = a - h * gb / g; nb = b + h * ga / g          # along the tangent
+		for (k = 0; k < 3; k++) {                          # back onto the curve
+			ga = -2 * sin(na) - 2 * sin(na + nb); gb = -2 * sin(nb) - 2 * sin(na + nb)
+			f = F(na, nb) / (ga * ga + gb * gb); na -= f * ga; nb -= f * gb
+		}
+		total += sqrt((na - a)^2 + (nb - b)^2); a = na; b = nb
+		if (i > 100 && (a - a0)^2 + b^2 < h * h) break
+	}
+	total += sqrt((a - a0)^2 + b^2)
+	exit !((total - L)^2 < (1e-6 * L)^2) }'
+check "r = 2: the curve's length ($len rad) matches an independent tracing of the implicit curve to 1e-6" test $? -eq 0
+awk '!/^#/ && NF { if (n) { d = sqrt(($3 - a)^2 + ($4 - b)^2); if (d < 50) { s[n] = d; if (d > mx) mx = d; if (!mn || d < mn) mn = d } } a = $3; b = $4; n++ }
+	END { exit !(mx / mn < 1.01) }' "$tmp/s2"
+check "the points are evenly spaced along the curve (to 1%)" test $? -eq 0
+
+# the kfm inverse of section V
+"$FT" inverse --radii 0:3:0.01 -P 17 --no-header >"$tmp/inv"
+awk 'NR == 1 { exit !($1 == 0 && ($2 - 120)^2 < 1e-12 && ($3 - 120)^2 < 1e-12) }' "$tmp/inv"
+check "r = 0: theta2 = theta3 = 120 degrees" test $? -eq 0
+awk '$1 == 1 { exit !(($2 - 60)^2 < 1e-8 && ($3 - 120)^2 < 1e-8 && ($4 - sqrt(0.5))^2 < 1e-28 && $6 == "1/2/3") }' "$tmp/inv"
+check "r = 1: the kfm optimum (60, 120), sqrt(1/2), all three failures tied" test $? -eq 0
+awk 'END { exit !($1 == 3 && ($2)^2 < 1e-12 && ($3)^2 < 1e-12) }' "$tmp/inv"
+check "r = 3: stretched out, theta2 = theta3 = 0" test $? -eq 0
+awk 'NR > 1 && $1 < 2.955 { if (($2 - a)^2 + ($3 - b)^2 > 3^2) bad = 1 } { a = $2; b = $3 } END { exit bad }' "$tmp/inv"
+check "the kfm inverse is continuous: under 3 degrees per 0.01 m (but near r = 3, where it goes as sqrt(3 - r))" test $? -eq 0
+awk '$1 > 0 && $1 < 3 && $5 != 2 { bad = 1 } END { exit bad }' "$tmp/inv"
+check "it stays in one region (2) for 0 < r < 3" test $? -eq 0
+awk '$1 > 1.005 && $1 < 2.995 && $6 != "1/3" { bad = 1 } $1 > 0.005 && $1 < 0.995 && $6 != "2/3" { bad = 1 } END { exit bad }' "$tmp/inv"
+check "it follows the ridge sigma2(1J) = sigma2(3J) for r > 1 and sigma2(2J) = sigma2(3J) for r < 1" test $? -eq 0
+
+# eq. (17): --point puts the end effector where asked
+awk 'BEGIN { srand(11); for (i = 0; i < 40; i++) { r = 0.05 + 2.9 * rand(); a = 6.283185307 * rand(); printf "%.17g,%.17g\n", r * cos(a), r * sin(a) } }' >"$tmp/pts"
+: >"$tmp/cfg"
+while read -r p; do "$FT" inverse --point "$p" -P 17 --no-header >>"$tmp/cfg"; done <"$tmp/pts"
+awk '{ print $3, $4, $5 }' "$tmp/cfg" | "$FT" measure -e -m km -P 17 --no-header | paste -d' ' "$tmp/cfg" - |
+	awk '{ if (($1 - $10)^2 + ($2 - $11)^2 > 1e-22) bad = 1; n++ } END { exit bad || n != 40 }'
+check "--point X,Y: eq. (17) puts the end effector at (X, Y) to 1e-11, 40 random points" test $? -eq 0
+
+# inverse tables: written by inverse, read by --table
+"$FT" inverse --radii 0:3:0.01 -o "$tmp/table"
+"$FT" inverse --point 1,0 --table "$tmp/table" -P 17 --no-header >"$tmp/tp"
+awk '{ exit !(($4 - 60)^2 < 1e-8 && ($5 - 120)^2 < 1e-8) }' "$tmp/tp"
+check "--table: a row's radius gives the row" test $? -eq 0
+"$FT" inverse --point 1.234,0.5 --table "$tmp/table" -P 17 --no-header | awk '{ print $4, $5 }' >"$tmp/a"
+"$FT" inverse --point 1.234,0.5 -P 17 --no-header | awk '{ print $4, $5 }' >"$tmp/b"
+paste -d' ' "$tmp/a" "$tmp/b" | awk '{ exit !(($1 - $3)^2 + ($2 - $4)^2 < 0.05^2) }'
+check "--table: between rows, interpolation within 0.05 degrees of the direct optimum" test $? -eq 0
+"$FT" inverse -m dfm --region 2 --radii 0.5,1.5,2.5 --no-header | awk '{ if ($5 != 2) bad = 1; n++ } END { exit bad || n != 3 }'
+check "--region 2: the dfm inverse confined to region 2" test $? -eq 0
+
+# bad input
+fails 2 "$P selfmotion: give --radius R or --radii LIST" "selfmotion without a radius" "$FT" selfmotion
+fails 2 "$P radius 3.5 is out of the workspace of this arm (out of reach)" "a radius out of reach" "$FT" selfmotion --radius 3.5
+fails 2 "$P radius -1 is out of the workspace of this arm (radii are distances, at least 0)" "a negative radius" \
+	"$FT" selfmotion --radius -1
+fails 2 "$P --radii: '0:3' is not LO:HI:STEP" "a malformed radius range" "$FT" inverse --radii 0:3
+fails 2 "$P --radii: 'x' is not a finite number" "a malformed radius" "$FT" inverse --radii 1,x
+fails 2 "$P --point: (3, 3) is 4.2426406871192848 m from the base, out of the workspace of this arm" \
+	"a point out of reach" "$FT" inverse --point 3,3
+fails 2 "$P --region: there is no region 13: this arm has 12 (ftanalyze regions)" "no such region" "$FT" inverse --region 13
+fails 2 "$P --table goes with --point" "--table without --point" "$FT" inverse --table x
+fails 2 "$P selfmotion: self-motion curves in the theta2-theta3 plane need a 3-link arm; this robot has 4" \
+	"selfmotion of a 4-link arm" "$FT" --lengths 1,1,1,1 --masses 1,1,1,1 selfmotion --radius 1
+printf '# r theta2 theta3\n0 1 2\n0.5 1 x\n' >"$tmp/bad"
+fails 1 "$P $tmp/bad:3: column 3: 'x' is not a finite number" "a malformed inverse table" \
+	"$FT" inverse --point 0.2,0 --table "$tmp/bad"
+printf '0 1 2\n0.5 1 2\n0.5 1 2\n' >"$tmp/bad"
+fails 1 "$P $tmp/bad:3: radius 0.5 does not exceed the previous row's 0.5" "radii not increasing" \
+	"$FT" inverse --point 0.2,0 --table "$tmp/bad"
+printf '0 1 2\n' >"$tmp/bad"
+fails 1 "$P $tmp/bad: an inverse table needs at least 2 rows, found 1" "a table of one row" \
+	"$FT" inverse --point 0.2,0 --table "$tmp/bad"
+printf '0 1 2\n1 1 2\n' >"$tmp/bad"
+fails 1 "$P $tmp/bad: radius 2 is outside the table's 0 to 1" "a point outside the table" \
+	"$FT" inverse --point 2,0 --table "$tmp/bad"
+fails 1 "$P /nonexistent: cannot open: No such file or directory" "a missing table" \
+	"$FT" inverse --point 1,0 --table /nonexistent
+
+done_testing
