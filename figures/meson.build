@@ -2,8 +2,9 @@
 # regenerates a figure when its data, its scripts or ftanalyze changed.  The
 # data are sweeps written by ftanalyze into this build directory.
 gnuplot = find_program('gnuplot', required : false)
+sh_prog = find_program('sh')
 fig_scripts = files('../scripts/figures/style.gp', '../scripts/figures/panel.gp',
-  '../scripts/figures/labels.awk')
+  '../scripts/figures/labels.awk', '../scripts/figures/wrap.awk', '../scripts/figures/workspace.gp')
 
 sweep_args = ['sweep', '--step', '0.5', '--measures', 'km,dm,kfm,dfm', '--format', 'binary']
 zero_args = ['sweep', '--range', '-182:182', '--step', '1', '--measures', 'kdet',
@@ -37,6 +38,48 @@ foreach m : ['kfm', 'dfm']
   data += {'regions-' + m : custom_target('regions-paper-' + m,
     output : 'regions-paper-' + m + '.txt',
     command : [ftanalyze, '--preset', 'paper', 'regions', '--measure', m, '--output', '@OUTPUT@'],
+    build_by_default : false)}
+endforeach
+
+# self-motion curves and inverse functions (Figs. 5-7)
+data += {'ws' : custom_target('ws-paper',
+  output : 'ws-paper.bin',
+  command : [ftanalyze, '--preset', 'paper', 'sweep', '--step', '1', '--end-effector',
+             '--measures', 'kfm,dfm', '--format', 'binary', '--output', '@OUTPUT@'],
+  build_by_default : false)}
+data += {'curves' : custom_target('selfmotion-paper',
+  output : 'selfmotion-paper.txt',
+  command : [ftanalyze, '--preset', 'paper', 'selfmotion', '--radii', '0.25:2.75:0.25',
+             '--points', '721', '--output', '@OUTPUT@'],
+  build_by_default : false)}
+data += {'optima' : custom_target('inverse-paper-kfm-points',
+  output : 'inverse-paper-kfm-points.txt',
+  command : [ftanalyze, '--preset', 'paper', 'inverse', '--radii', '0.25:2.75:0.25', '--output', '@OUTPUT@'],
+  build_by_default : false)}
+map_inverse = files('../scripts/figures/map-inverse.sh')
+# the dfm regions A, B and C of section V: A holds the kfm inverse and a dfm
+# inverse across the whole workspace, B and C the global dfm optima for
+# 1 < r < 2 and r < 1 (checked by the main job)
+foreach spec : [['kfm', 'kfm', []], ['dfm-A', 'dfm', ['--region', '2']], ['dfm-BC', 'dfm', ['--region', '3,8']]]
+  name = 'inverse-paper-' + spec[0]
+  t = custom_target(name,
+    output : name + '.txt',
+    command : [ftanalyze, '--preset', 'paper', 'inverse', '--measure', spec[1], '--radii', '0:3:0.01']
+              + spec[2] + ['--output', '@OUTPUT@'],
+    build_by_default : false)
+  data += {name : t}
+  data += {name + '-ws' : custom_target(name + '-ws',
+    input : t,
+    output : name + '.ws',
+    command : [sh_prog, map_inverse, ftanalyze, '--preset', 'paper', '--', '@INPUT@', '@OUTPUT@'],
+    build_by_default : false)}
+endforeach
+foreach m : ['kfm', 'dfm']
+  data += {'ranges-' + m : custom_target('radius-ranges-paper-' + m,
+    output : 'radius-ranges-paper-' + m + '.txt',
+    command : [sh_prog, files('../scripts/figures/radius-ranges.sh'), ftanalyze, m,
+               m == 'kfm' ? '0.1 0.2 0.3 0.4 0.5 0.6 0.7' : '0.25 0.5 0.75 1 1.25', '@OUTPUT@',
+               '--preset', 'paper'],
     build_by_default : false)}
 endforeach
 
@@ -76,7 +119,32 @@ if gnuplot.found()
     command : [gnuplot, '-e', 'data="@INPUT0@"; zero="@INPUT1@"; rk="@INPUT2@"; rd="@INPUT3@"; ' +
                'out="@OUTDIR@/regions"', files('../scripts/figures/figregions.gp')],
     build_by_default : false)
-  alias_target('figures', fig_targets)
+  fig_targets += custom_target('fig5',
+    input : [data['paper'], data['zero-paper'], data['curves'], data['optima']],
+    output : ['fig5.png', 'fig5.pdf'],
+    depend_files : fig_scripts + files('../scripts/figures/fig5.gp'),
+    command : [gnuplot, '-e', 'data="@INPUT0@"; zero="@INPUT1@"; curves="@INPUT2@"; optima="@INPUT3@"; ' +
+               'out="@OUTDIR@/fig5"', files('../scripts/figures/fig5.gp')],
+    build_by_default : false)
+  fig_targets += custom_target('fig6',
+    input : [data['paper'], data['zero-paper'], data['ws'], data['inverse-paper-kfm'],
+             data['inverse-paper-kfm-ws']],
+    output : ['fig6.png', 'fig6.pdf'],
+    depend_files : fig_scripts + files('../scripts/figures/fig6.gp'),
+    command : [gnuplot, '-e', 'data="@INPUT0@"; zero="@INPUT1@"; ws="@INPUT2@"; inv="@INPUT3@"; ' +
+               'invws="@INPUT4@"; out="@OUTDIR@/fig6"', files('../scripts/figures/fig6.gp')],
+    build_by_default : false)
+  fig_targets += custom_target('fig7',
+    input : [data['paper'], data['zero-paper'], data['ws'], data['inverse-paper-dfm-A'],
+             data['inverse-paper-dfm-A-ws'], data['inverse-paper-dfm-BC'],
+             data['inverse-paper-dfm-BC-ws'], data['regions-dfm']],
+    output : ['fig7.png', 'fig7.pdf'],
+    depend_files : fig_scripts + files('../scripts/figures/fig7.gp'),
+    command : [gnuplot, '-e', 'data="@INPUT0@"; zero="@INPUT1@"; ws="@INPUT2@"; ia="@INPUT3@"; ' +
+               'iaws="@INPUT4@"; ibc="@INPUT5@"; ibcws="@INPUT6@"; regions="@INPUT7@"; A=2; B=3; C=8; ' +
+               'out="@OUTDIR@/fig7"', files('../scripts/figures/fig7.gp')],
+    build_by_default : false)
+  alias_target('figures', fig_targets + [data['ranges-kfm'], data['ranges-dfm']])
 else
   run_target('figures', command : ['sh', '-c',
     'echo "figures: gnuplot was not found when this build was configured; install it ' +

@@ -48,5 +48,9 @@ if (ARGC >= 7 && strlen(ARG7) > 0) {
 	plots = plots . ", ARG7 using 6:7:(sprintf('%d', $1)) with labels boxed font ',' . " . \
 	        "'bold' tc rgb '#1a5276' notitle"
 }
+# overlays a figure script may add: a plot list in 'extra'
+if (exists("extra") && strlen(extra) > 0) {
+	plots = plots . ", " . extra
+}
 if (has_zero) { set key } else { unset key }
 eval "plot " . plots
