@@ -20,6 +20,43 @@ for spec in fig1:paper fig2:paper fig3:paper-heavy; do
 	check "$name.png is a PNG image" sh -c 'head -c 8 "$0" | od -A n -t x1 | grep -q "89 50 4e 47 0d 0a 1a 0a"' "$tmp/$name.png"
 	check "$name.pdf is a PDF document" sh -c 'head -c 5 "$0" | grep -q "%PDF-"' "$tmp/$name.pdf"
 done
+# Figs. 4 to 7 and the region map, from small data
+"$FT" sweep -s 10 -e -m kfm,dfm -f binary -o "$tmp/ws.bin"
+"$FT" selfmotion --radii 0.5,1.5,2.5 -n 60 -o "$tmp/curves"
+"$FT" inverse --radii 0.5,1.5,2.5 -o "$tmp/optima"
+"$FT" inverse --radii 0:3:0.1 --scan 90 -o "$tmp/ik"
+"$FT" inverse -m dfm --region 2 --radii 0:3:0.1 --scan 90 -o "$tmp/ia"
+"$FT" inverse -m dfm --region 3,8 --radii 0:3:0.1 --scan 90 -o "$tmp/ibc"
+for t in ik ia ibc; do sh "$FIG/map-inverse.sh" "$FT" -- "$tmp/$t" "$tmp/$t.ws"; done
+"$FT" regions -s 10 -m kfm -o "$tmp/rk"
+"$FT" regions -s 10 -m dfm -o "$tmp/rd"
+draws=
+for spec in paper:km paper:kfm paper:dm paper:dfm paper-heavy:dm paper-heavy:dfm; do
+	f=$tmp/draw-${spec%%:*}-${spec#*:}
+	"$FT" --preset "${spec%%:*}" optimum -m "${spec#*:}" --scan 36 -o /dev/null --draw "$f"
+	draws="$draws $f"
+done
+set -- $draws
+S="grid=91; zgrid=92; wsgrid=37; data='$tmp/sweep-paper.bin'; zero='$tmp/zero-paper.bin'; ws='$tmp/ws.bin'"
+for spec in \
+	"fig4:a='$1'; b='$2'; c='$3'; d='$4'; e='$5'; f='$6'" \
+	"fig5:curves='$tmp/curves'; optima='$tmp/optima'" \
+	"fig6:inv='$tmp/ik'; invws='$tmp/ik.ws'" \
+	"fig7:ia='$tmp/ia'; iaws='$tmp/ia.ws'; ibc='$tmp/ibc'; ibcws='$tmp/ibc.ws'; regions='$tmp/rd'; A=2; B=3; C=8" \
+	"figregions:rk='$tmp/rk'; rd='$tmp/rd'"; do
+	name=${spec%%:*}
+	gnuplot -e "$S; ${spec#*:}; out='$tmp/$name'" "$FIG/$name.gp" >"$tmp/gp.out" 2>&1
+	check "$name.gp runs without a word from gnuplot" test $? -eq 0 -a ! -s "$tmp/gp.out"
+	[ -s "$tmp/gp.out" ] && sed 's/^/# /' "$tmp/gp.out"
+	check "$name draws a PNG and a PDF" sh -c 'head -c 4 "$0.png" | grep -q PNG && head -c 5 "$0.pdf" | grep -q "%PDF-"' "$tmp/$name"
+done
+
+# map-inverse.sh: the workspace positions by forward kinematics of the unit arm
+awk '{ pi = atan2(0, -1); a = $2 * pi / 180; b = $3 * pi / 180
+	if ((1 + cos(a) + cos(a + b) - $4)^2 + (sin(a) + sin(a + b) - $5)^2 > 1e-24) bad = 1; n++ }
+	END { exit bad || n != 31 }' "$tmp/ik.ws"
+check "map-inverse.sh: x = 1 + cos t2 + cos(t2 + t3), y = sin t2 + sin(t2 + t3)" test $? -eq 0
+
 # the labels of contour lines are spread out: no two closer than 'any'
 printf '# Contour 0, label: 0.1\n0 0 0.1\n1 1 0.1\n100 0 0.1\n\n# Contour 1, label: 0.2\n5 5 0.2\n0 60 0.2\n0 150 0.2\n' >"$tmp/t.dat"
 awk -v same=70 -v any=16 -v margin=0 -f "$FIG/labels.awk" "$tmp/t.dat" >"$tmp/l"

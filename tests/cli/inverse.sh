@@ -70,6 +70,13 @@ check "--table: between rows, interpolation within 0.05 degrees of the direct op
 "$FT" inverse -m dfm --region 2 --radii 0.5,1.5,2.5 --no-header | awk '{ if ($5 != 2) bad = 1; n++ } END { exit bad || n != 3 }'
 check "--region 2: the dfm inverse confined to region 2" test $? -eq 0
 
+# radius-ranges.sh: the radii reachable on a contour nest as the level rises,
+# and the kfm optimum's radius 1 stays inside them
+sh "$SRC/scripts/figures/radius-ranges.sh" "$FT" kfm "0.1 0.4 0.7" "$tmp/rr"
+awk '$1 == 2 { if ($3 > 1 || $4 < 1 || (n && ($3 < lo || $4 > hi))) bad = 1; lo = $3; hi = $4; n++ }
+	END { exit bad || n != 3 }' "$tmp/rr"
+check "radius ranges of kfm contours in region 2 nest and hold r = 1" test $? -eq 0
+
 # bad input
 fails 2 "$P selfmotion: give --radius R or --radii LIST" "selfmotion without a radius" "$FT" selfmotion
 fails 2 "$P radius 3.5 is out of the workspace of this arm (out of reach)" "a radius out of reach" "$FT" selfmotion --radius 3.5
