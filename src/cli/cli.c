@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include "cli.h"
+#include "columns.h"
 #include "ftanalyze/diag.h"
 #include "ftanalyze/io.h"
 
@@ -333,4 +334,55 @@ int cli_parse_radii(const char *opt, const char *s, double **out, int *n)
 	}
 	free(buf);
 	return 0;
+}
+
+int cli_parse_axes(const char *s, int axis[2])
+{
+	const char *comma = strchr(s, ',');
+	char a[64], b[64];
+	long j[2];
+
+	if (!comma || strchr(comma + 1, ',') || (size_t)(comma - s) >= sizeof a || strlen(comma + 1) >= sizeof b)
+		return ft_error("--axes: '%s' is not two joints I,J", s);
+	memcpy(a, s, (size_t)(comma - s));
+	a[comma - s] = '\0';
+	strcpy(b, comma + 1);
+	if (cli_parse_int("--axes", a, 1, FT_MAX_LINKS, &j[0]) || cli_parse_int("--axes", b, 1, FT_MAX_LINKS, &j[1]))
+		return -1;
+	if (j[0] == j[1])
+		return ft_error("--axes: the two axes are the same joint %ld", j[0]);
+	axis[0] = (int)j[0] - 1;
+	axis[1] = (int)j[1] - 1;
+	return 0;
+}
+
+int cli_parse_at(const char *s, double *at, bool *given)
+{
+	char buf[4096], *tok[FT_MAX_LINKS + 1];
+	int n;
+
+	snprintf(buf, sizeof buf, "%s", s);
+	n = ft_split_fields(buf, tok, FT_MAX_LINKS + 1);
+	if (n <= 0)
+		return ft_error("--at: '%s' is not a list J=V,..", s);
+	for (int i = 0; i < n; i++) {
+		char *eq = strchr(tok[i], '=');
+		long j;
+		if (!eq)
+			return ft_error("--at: '%s' is not J=V", tok[i]);
+		*eq = '\0';
+		if (cli_parse_int("--at", tok[i], 1, FT_MAX_LINKS, &j))
+			return -1;
+		if (ft_parse_number(eq + 1, &at[j - 1]))
+			return ft_error("--at: joint %ld: '%s' is not a finite number", j, eq + 1);
+		given[j - 1] = true;
+	}
+	return 0;
+}
+
+int cli_one_measure(struct cli_cols *c, const char *arg)
+{
+	if (strchr(arg, ','))
+		return ft_error("--measure: one measure at a time ('%s')", arg);
+	return cli_cols_measures(c, arg);
 }

@@ -9,6 +9,8 @@
 #include <stdio.h>
 #include "ftanalyze/chain.h"
 
+struct cli_cols;         /* columns.h */
+
 #define EXIT_DATA 1
 #define EXIT_USAGE 2
 
@@ -56,6 +58,15 @@ int cli_bad_option(const char *cmd, int opt, char **argv);
 /* A list of radii: "a,b,c" or "LO:HI:STEP".  *out is allocated.  Returns
  * 0, or -1 after a message. */
 int cli_parse_radii(const char *opt, const char *s, double **out, int *n);
+
+/* --axes I,J (1-based, distinct; range checked against the robot later)
+ * and --at J=V,.. (given[] marks the joints).  Return 0 or -1 after a
+ * message. */
+int cli_parse_axes(const char *s, int axis[2]);
+int cli_parse_at(const char *s, double *at, bool *given);
+
+/* --measure M: exactly one measure.  Returns 0 or -1 after a message. */
+int cli_one_measure(struct cli_cols *c, const char *arg);
 
 /* Flush stdout and report a write failure.  Returns 0 or EXIT_DATA. */
 int cli_finish_stdout(void);

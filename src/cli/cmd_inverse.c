@@ -157,12 +157,7 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 			continue;
 		switch (opt) {
 		case 'm':
-			if (strchr(optarg, ',')) {
-				ft_error("--measure: one measure at a time ('%s')", optarg);
-				rc = EXIT_USAGE;
-			} else {
-				rc = cli_cols_measures(&cols, optarg) ? EXIT_USAGE : 0;
-			}
+			rc = cli_one_measure(&cols, optarg) ? EXIT_USAGE : 0;
 			break;
 		case OPT_RADII:
 			free(radii);

@@ -115,12 +115,7 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 			continue;
 		switch (opt) {
 		case 'm':
-			if (strchr(optarg, ',')) {
-				ft_error("--measure: one measure at a time ('%s')", optarg);
-				rc = EXIT_USAGE;
-			} else {
-				rc = cli_cols_measures(&cols, optarg) ? EXIT_USAGE : 0;
-			}
+			rc = cli_one_measure(&cols, optarg) ? EXIT_USAGE : 0;
 			break;
 		case 'l': local = true; break;
 		case 'S': rc = cli_parse_int("--scan", optarg, 4, 100000, &scan) ? EXIT_USAGE : 0; break;

@@ -29,47 +29,6 @@ void cmd_regions_usage(FILE *f)
 	      "  -h, --help            this help\n", f);
 }
 
-static int parse_axes(const char *s, int axis[2])
-{
-	long a, b;
-	char *comma = strchr(s, ',');
-
-	if (!comma || strchr(comma + 1, ','))
-		return ft_error("--axes: '%s' is not two joints I,J", s);
-	*comma = '\0';
-	if (cli_parse_int("--axes", s, 1, FT_MAX_LINKS, &a) || cli_parse_int("--axes", comma + 1, 1, FT_MAX_LINKS, &b))
-		return -1;
-	if (a == b)
-		return ft_error("--axes: the two axes are the same joint %ld", a);
-	axis[0] = (int)a - 1;
-	axis[1] = (int)b - 1;
-	return 0;
-}
-
-static int parse_at(const char *s, double *at, bool *given)
-{
-	char buf[4096], *tok[FT_MAX_LINKS + 1];
-	int n;
-
-	snprintf(buf, sizeof buf, "%s", s);
-	n = ft_split_fields(buf, tok, FT_MAX_LINKS + 1);
-	if (n <= 0)
-		return ft_error("--at: '%s' is not a list J=V,..", s);
-	for (int i = 0; i < n; i++) {
-		char *eq = strchr(tok[i], '=');
-		long j;
-		if (!eq)
-			return ft_error("--at: '%s' is not J=V", tok[i]);
-		*eq = '\0';
-		if (cli_parse_int("--at", tok[i], 1, FT_MAX_LINKS, &j))
-			return -1;
-		if (ft_parse_number(eq + 1, &at[j - 1]))
-			return ft_error("--at: joint %ld: '%s' is not a finite number", j, eq + 1);
-		given[j - 1] = true;
-	}
-	return 0;
-}
-
 int cmd_regions(int argc, char **argv, cli_robot *robot)
 {
 	static const char so[] = ":m:a:t:s:g:P:f:o:h";
@@ -101,11 +60,10 @@ int cmd_regions(int argc, char **argv, cli_robot *robot)
 			continue;
 		switch (opt) {
 		case 'm':
-			rc = strchr(optarg, ',') ? (ft_error("--measure: one measure at a time ('%s')", optarg), EXIT_USAGE)
-			     : cli_cols_measures(&cols, optarg) ? EXIT_USAGE : 0;
+			rc = cli_one_measure(&cols, optarg) ? EXIT_USAGE : 0;
 			break;
-		case 'a': rc = parse_axes(optarg, axis) ? EXIT_USAGE : 0; axes_given = true; break;
-		case 't': rc = parse_at(optarg, at, given) ? EXIT_USAGE : 0; break;
+		case 'a': rc = cli_parse_axes(optarg, axis) ? EXIT_USAGE : 0; axes_given = true; break;
+		case 't': rc = cli_parse_at(optarg, at, given) ? EXIT_USAGE : 0; break;
 		case 's':
 			if (ft_parse_number(optarg, &step) || !(step > 0) || fabs(360 / step - nearbyint(360 / step)) > 1e-9 * (360 / step)) {
 				ft_error("--step: '%s' is not a positive step that divides 360", optarg);

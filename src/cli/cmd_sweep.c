@@ -106,47 +106,7 @@ static int parse_points(const char *s, long points[2])
 	return 0;
 }
 
-static int parse_axes(const char *s, int axis[2])
-{
-	char v[2][128];
-	long j;
 
-	if (pair("--axes", s, v) || !strchr(s, ','))
-		return ft_error("--axes: '%s' is not two joints I,J", s);
-	for (int a = 0; a < 2; a++) {
-		if (cli_parse_int("--axes", v[a], 1, FT_MAX_LINKS, &j))
-			return -1;
-		axis[a] = (int)j - 1;
-	}
-	if (axis[0] == axis[1])
-		return ft_error("--axes: the two axes are the same joint %d", axis[0] + 1);
-	return 0;
-}
-
-/* --at J=V,..; checked against the robot later. */
-static int parse_at(const char *s, double *at, bool *given)
-{
-	char buf[4096], *tok[FT_MAX_LINKS + 1];
-	int n;
-
-	snprintf(buf, sizeof buf, "%s", s);
-	n = ft_split_fields(buf, tok, FT_MAX_LINKS + 1);
-	if (n <= 0)
-		return ft_error("--at: '%s' is not a list J=V,..", s);
-	for (int i = 0; i < n; i++) {
-		char *eq = strchr(tok[i], '=');
-		long j;
-		if (!eq)
-			return ft_error("--at: '%s' is not J=V", tok[i]);
-		*eq = '\0';
-		if (cli_parse_int("--at", tok[i], 1, FT_MAX_LINKS, &j))
-			return -1;
-		if (ft_parse_number(eq + 1, &at[j - 1]))
-			return ft_error("--at: joint %ld: '%s' is not a finite number", j, eq + 1);
-		given[j - 1] = true;
-	}
-	return 0;
-}
 
 static void describe_axis(FILE *f, const struct grid *g, int a, const char *role)
 {
@@ -412,8 +372,8 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 		if (cli_robot_option(robot, opt, optarg))
 			continue;
 		switch (opt) {
-		case 'a': rc = parse_axes(optarg, g.axis) ? EXIT_USAGE : 0; break;
-		case 't': rc = parse_at(optarg, g.at, at_given) ? EXIT_USAGE : 0; break;
+		case 'a': rc = cli_parse_axes(optarg, g.axis) ? EXIT_USAGE : 0; break;
+		case 't': rc = cli_parse_at(optarg, g.at, at_given) ? EXIT_USAGE : 0; break;
 		case 'R': rc = parse_range(optarg, lohi) ? EXIT_USAGE : 0; have_range = true; break;
 		case 's': rc = parse_steps(optarg, step) ? EXIT_USAGE : 0; have_step = true; break;
 		case 'n': rc = parse_points(optarg, points) ? EXIT_USAGE : 0; have_points = true; break;
