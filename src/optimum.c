@@ -371,12 +371,19 @@ ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, boo
 		bool done = false;
 		for (int i = 0; i < d; i++)
 			x[i] = -TWO_PI / 2 + h * (double)((cand[ci] / stride[i]) % P);
-		for (int attempt = 0; attempt < 4 && !done; attempt++) {
+		for (int attempt = 0; attempt < 6 && !done; attempt++) {
 			f = simplex(&o, d, x, attempt ? 1e-3 : h / 2);
-			if (!improvable(&o, d, x, f, y))
-				done = true;
-			else
+			if (improvable(&o, d, x, f, y)) {
 				memcpy(x, y, sizeof(double) * (size_t)d);
+				continue;
+			}
+			/* a simplex can stall on a ridge that runs obliquely to every
+			 * test direction: a fresh one, 0.02 rad wide, climbs on */
+			memcpy(y, x, sizeof(double) * (size_t)d);
+			if (d > 2 && simplex(&o, d, y, 0.02) > f + 1e-9 * fabs(f))
+				memcpy(x, y, sizeof(double) * (size_t)d);
+			else
+				done = true;
 		}
 		if (!done) {
 			out->dropped++;
@@ -386,10 +393,14 @@ ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, boo
 			polish(&o, x, &f);
 		for (int i = 0; i < d; i++)
 			x[i] = wrap(x[i]);
+		/* one maximum: within 1e-4 rad, or within 0.05 rad at a value equal to
+		 * 1e-6 (a flat ridge along which the simplex stops anywhere) */
 		int dup = -1;
-		for (int q = 0; q < out->count && dup < 0; q++)
-			if (torus_distance(d, x, out->peak[q].theta + 1) < 1e-6)
+		for (int q = 0; q < out->count && dup < 0; q++) {
+			double dist = torus_distance(d, x, out->peak[q].theta + 1);
+			if (dist < 1e-4 || (dist < 0.05 && fabs(f - out->peak[q].value) <= 1e-6 * fabs(f)))
 				dup = q;
+		}
 		if (dup >= 0 && out->peak[dup].value >= f)
 			continue;
 		ft_peak *pk = &out->peak[dup >= 0 ? dup : out->count++];
@@ -414,9 +425,16 @@ ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, boo
 		out->peak[q].mirror = -1;
 		for (int i = 0; i < d; i++)
 			mx[i] = wrap(-out->peak[q].theta[i + 1]);
-		for (int r = 0; r < out->count; r++)
-			if (torus_distance(d, mx, out->peak[r].theta + 1) < 1e-5)
+		double best = 1e9;
+		for (int r = 0; r < out->count; r++) {
+			double dist = torus_distance(d, mx, out->peak[r].theta + 1);
+			bool same = dist < 1e-4 || (dist < 0.05 && fabs(out->peak[r].value - out->peak[q].value) <=
+			                            1e-6 * fabs(out->peak[q].value));
+			if (same && dist < best) {
+				best = dist;
 				out->peak[q].mirror = r;
+			}
+		}
 	}
 	st = FT_OK;
 out:

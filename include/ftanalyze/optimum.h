@@ -10,10 +10,15 @@
  * derivatives: kfm and dfm are minima of smooth functions, with creases
  * where two of them cross, and km has a kink where sigma1 = sigma2.
  * A refined point is kept only if no step of 1e-4 or 1e-6 radians along
- * any axis or along eight fixed oblique directions improves it (else the
- * simplex is restarted there, three times at most): the false peaks that
+ * any axis or along eight fixed oblique directions improves it, and, for
+ * more than two angles, a fresh simplex 0.02 rad wide does not climb more
+ * than 1e-9 from it (else the search goes on from there, six times at
+ * most; a simplex can stall on a ridge oblique to every test direction):
+ * the false peaks that
  * creases and round-off ties make on a grid climb to a true maximum of the
- * continuous function, and the duplicates merge (within 1e-6 rad). */
+ * continuous function, and the duplicates merge: within 1e-4 rad, or within
+ * 0.05 rad at values equal to 1e-6 (on the flat ridges of longer chains the
+ * simplex stops anywhere along the ridge). */
 #ifndef FTANALYZE_OPTIMUM_H
 #define FTANALYZE_OPTIMUM_H
 
