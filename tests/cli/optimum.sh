@@ -38,7 +38,7 @@ R4="--lengths 1,0.8,0.6,0.4 --masses 1,1,1,1"
 "$FT" $R4 optimum -m kfm --local -P 17 --no-header >"$tmp/o4"
 awk 'BEGIN { srand(5); for (i = 0; i < 20000; i++) printf "0 %.6f %.6f %.6f\n", 360*rand()-180, 360*rand()-180, 360*rand()-180 }' |
 	"$FT" $R4 measure -m kfm -P 17 --no-header | awk '$5 > b { b = $5 } END { printf "%.17g\n", b }' >"$tmp/b4"
-awk -v b="$(cat "$tmp/b4")" 'NR == 1 { exit !($2 >= b - 1e-13 && $10 == 2) }' "$tmp/o4"
+awk -v b="$(cat "$tmp/b4")" 'NR == 1 { exit !($2 >= b - 1e-13 && $9 == 2) }' "$tmp/o4"
 check "4 links: the global kfm maximum beats 20000 random configurations and has its mirror ranked 2" test $? -eq 0
 
 # --draw: the arm, links of the robot's lengths, ending where the angles say
