@@ -1,0 +1,30 @@
+/* path: end-effector paths, piecewise straight, as knots (t_i, x_i, y_i)
+ * with the end effector moving at constant velocity between knots.  A path
+ * file (ftanalyze(1), PATH FILES) gives either waypoints and a constant
+ * speed, the knot times following from the lengths, or time-stamped
+ * samples.  Corners are discontinuities of the velocity: at a knot the
+ * velocity is that of the segment that starts there (of the last segment
+ * at the end). */
+#ifndef FTANALYZE_PATH_H
+#define FTANALYZE_PATH_H
+
+#include <stdio.h>
+
+typedef struct {
+	int n;                  /* knots, at least 2 */
+	double *t, *x, *y;
+	double speed;           /* the constant speed given, or 0 for samples */
+} ft_path;
+
+/* Read a path file (named name in messages).  NULL after a message. */
+ft_path *ft_path_read(FILE *f, const char *name);
+void ft_path_free(ft_path *p);
+
+/* The segment holding time t (clamped to the path): knots i and i + 1. */
+int ft_path_segment(const ft_path *p, double t);
+
+/* Position and velocity at time t on segment s (t may lie outside it: the
+ * segment's line extended). */
+void ft_path_on(const ft_path *p, int s, double t, double x[2], double v[2]);
+
+#endif

@@ -1,0 +1,404 @@
+/* ftanalyze simulate: track an end-effector path with the pseudoinverse or
+ * with an inverse function (section VI of the paper, Figs. 8 and 9). */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+#include "columns.h"
+#include "ftanalyze/diag.h"
+#include "ftanalyze/inverse.h"
+#include "ftanalyze/io.h"
+#include "ftanalyze/jacobian.h"
+#include "ftanalyze/path.h"
+#include "ftanalyze/selfmotion.h"
+#include "ftanalyze/simulate.h"
+
+void cmd_simulate_usage(FILE *f)
+{
+	fputs("usage: ftanalyze [ROBOT OPTIONS] simulate --path FILE [OPTIONS]\n\n"
+	      "Track an end-effector path (ftanalyze(1), PATH FILES): with the pseudoinverse,\n"
+	      "theta-dot = J+ x-dot integrated by GSL's odeiv2, or with an inverse function\n"
+	      "(an inverse table of ftanalyze inverse, theta1 by eq. 17).  One row every --dt\n"
+	      "and two at each corner of the path (before and after the turn).\n\n"
+	      "      --path FILE       the path to follow (required)\n"
+	      "      --method M        pinv (default) or inverse\n"
+	      "      --table FILE      the inverse table: needed by --method inverse; for pinv it\n"
+	      "                        gives the initial configuration (default: the kfm inverse)\n"
+	      "      --initial A,..    pinv's initial configuration instead (n angles)\n"
+	      "      --gain K          pinv's closed-loop correction K (x_d - x), 1/s (default 0)\n"
+	      "      --dt DT           output step, s (default 0.1)\n"
+	      "      --tol TOL         odeiv2's absolute and relative tolerance (default 1e-10)\n"
+	      "  -r, --radians         angles in radians (default degrees)\n"
+	      "  -P, --precision N     significant digits, 1 to 17 (default 10)\n"
+	      "  -f, --format FMT      text (default) or csv\n"
+	      "  -o, --output FILE     write to FILE, whole or not at all\n"
+	      "      --no-header       omit the '#' header lines (and the csv column names)\n"
+	      "  -h, --help            this help\n", f);
+}
+
+struct run {
+	const ft_chain *c;
+	const cli_cols *cols;
+	ft_eval *e;
+	FILE *f;
+	double worst;           /* the largest tracking error */
+	double prev[FT_MAX_LINKS];
+	bool have_prev;
+};
+
+/* Put (theta2, theta3) back onto the self-motion set of r: interpolation
+ * between table rows does not keep the radius exactly.  Newton along the
+ * gradient of |x|. */
+static void onto_radius(const ft_chain *c, double r, double *theta)
+{
+	for (int it = 0; it < 8; it++) {
+		double J[2 * FT_MAX_LINKS], x[2], g[2], th[3] = {0, theta[1], theta[2]};
+		ft_chain_end(c, th, x);
+		double rr = hypot(x[0], x[1]);
+		if (rr == 0)
+			return;
+		ft_jacobian(c, th, J);
+		for (int j = 0; j < 2; j++)
+			g[j] = (x[0] * J[2 * (j + 1)] + x[1] * J[2 * (j + 1) + 1]) / rr;
+		double gg = g[0] * g[0] + g[1] * g[1], f = rr - r;
+		if (gg == 0 || fabs(f) < 1e-15)
+			return;
+		theta[1] -= f * g[0] / gg;
+		theta[2] -= f * g[1] / gg;
+	}
+}
+
+/* The inverse function's configuration for the end effector at x: from the
+ * table, or the kfm optimum at r (ties to theta3 > 0). */
+static int inverse_at(const ft_chain *c, ft_eval *kfm, const ft_inverse *inv, const double x[2], double *theta)
+{
+	double r = hypot(x[0], x[1]);
+
+	if (inv) {
+		if (ft_inverse_eval(inv, r, &theta[1], &theta[2]))
+			return -1;
+		onto_radius(c, r, theta);
+	} else {
+		ft_curve_max mx[64];
+		int n = ft_selfmotion_maxima(kfm, FT_KFM, r, 720, mx, 64), best = 0;
+		if (n <= 0)
+			return -1;
+		for (int i = 1; i < n; i++)
+			if (mx[i].value >= mx[best].value - 1e-9 * mx[best].value && mx[i].theta[2] > mx[best].theta[2])
+				best = i;
+		theta[1] = mx[best].theta[1];
+		theta[2] = mx[best].theta[2];
+	}
+	theta[0] = ft_theta1(c, atan2(x[1], x[0]), theta[1], theta[2]);
+	return 0;
+}
+
+static int row_out(void *ctx, const ft_sim_row *row)
+{
+	struct run *u = ctx;
+	const ft_chain *c = u->c;
+	const cli_cols *cols = u->cols;
+	double x[2], theta[FT_MAX_LINKS], scale = cols->radians ? 1 : 180 / FT_PI, q = 0;
+	char sep = cli_cols_sep(cols), num[32];
+	ft_result r;
+
+	/* angles continuous in time, not wrapped */
+	for (int i = 0; i < c->n; i++) {
+		theta[i] = row->theta[i];
+		if (u->have_prev)
+			theta[i] = u->prev[i] + remainder(theta[i] - u->prev[i], 2 * FT_PI);
+		u->prev[i] = theta[i];
+		q += row->thetadot[i] * row->thetadot[i];
+	}
+	u->have_prev = true;
+	ft_chain_end(c, row->theta, x);
+	if (ft_eval_run(u->e, row->theta, &r) != FT_OK)
+		return cli_eval_failed(NULL, 0, "", FT_EINERTIA, &r, c->n);
+	double err = hypot(x[0] - row->xd[0], x[1] - row->xd[1]);
+	u->worst = fmax(u->worst, err);
+	double vals[6] = {row->t, (double)row->segment + 1, row->xd[0], row->xd[1], x[0], x[1]};
+	for (int i = 0; i < 6; i++) {
+		if (i == 1)
+			snprintf(num, sizeof num, "%d", row->segment + 1);
+		else
+			cli_cols_number(num, cols, vals[i]);
+		if (i)
+			fputc(sep, u->f);
+		fputs(num, u->f);
+	}
+	for (int i = 0; i < c->n; i++) {
+		cli_cols_number(num, cols, theta[i] * scale);
+		fprintf(u->f, "%c%s", sep, num);
+	}
+	double tail[4] = {sqrt(q), r.value[FT_KM], r.value[FT_KFM], err};   /* |theta-dot| in rad/s */
+	for (int i = 0; i < 4; i++) {
+		cli_cols_number(num, cols, tail[i]);
+		fprintf(u->f, "%c%s", sep, num);
+	}
+	fputc('\n', u->f);
+	return ferror(u->f) ? EXIT_DATA : 0;
+}
+
+/* The inverse function along the path: one row every dt and two at each
+ * corner, as the pseudoinverse has; joint rates by central differences of
+ * the inverse along the segment's velocity, so that a corner's jump is kept. */
+static int track_inverse(struct run *u, ft_eval *kfm, const ft_inverse *inv, const ft_path *p, double dt,
+                         double *when)
+{
+	long k = 0;
+	double t0 = p->t[0];
+
+	for (int seg = 0; seg < p->n - 1; seg++) {
+		double start = p->t[seg], end = p->t[seg + 1];
+		double t = seg == 0 ? start : start;
+		bool first = true;
+		for (;;) {
+			double next = t0 + (double)k * dt, tt;
+			if (first) {
+				tt = t;
+				first = false;
+				if (seg > 0 && fabs(next - start) <= 1e-9 * dt)
+					k++;
+				else if (seg == 0)
+					k++;
+			} else {
+				tt = next < end - 1e-9 * dt ? next : end;
+				if (tt == next)
+					k++;
+			}
+			ft_sim_row row;
+			double xp[2], xm[2], tp[FT_MAX_LINKS], tm[FT_MAX_LINKS];
+			const double h = 1e-6;
+			memset(&row, 0, sizeof row);
+			row.t = tt;
+			row.segment = seg;
+			ft_path_on(p, seg, tt, row.xd, row.vd);
+			for (int i = 0; i < 2; i++) {
+				xp[i] = row.xd[i] + h * row.vd[i];
+				xm[i] = row.xd[i] - h * row.vd[i];
+			}
+			if (inverse_at(u->c, kfm, inv, row.xd, row.theta) || inverse_at(u->c, kfm, inv, xp, tp) ||
+			    inverse_at(u->c, kfm, inv, xm, tm)) {
+				*when = tt;
+				return -1;
+			}
+			for (int i = 0; i < 3; i++)
+				row.thetadot[i] = remainder(tp[i] - tm[i], 2 * FT_PI) / (2 * h);
+			int rc = row_out(u, &row);
+			if (rc)
+				return rc;
+			if (tt == end) {
+				if (fabs(next - end) <= 1e-9 * dt && tt != next)
+					k++;
+				break;
+			}
+		}
+	}
+	return 0;
+}
+
+int cmd_simulate(int argc, char **argv, cli_robot *robot)
+{
+	static const char so[] = ":rP:f:o:h";
+	enum { OPT_PATH = OPT_CMD_FIRST, OPT_METHOD, OPT_TABLE, OPT_INITIAL, OPT_GAIN, OPT_DT, OPT_TOL };
+	static const struct option lo[] = {
+		CLI_ROBOT_OPTIONS,
+		{"path", required_argument, NULL, OPT_PATH},
+		{"method", required_argument, NULL, OPT_METHOD},
+		{"table", required_argument, NULL, OPT_TABLE},
+		{"initial", required_argument, NULL, OPT_INITIAL},
+		{"gain", required_argument, NULL, OPT_GAIN},
+		{"dt", required_argument, NULL, OPT_DT},
+		{"tol", required_argument, NULL, OPT_TOL},
+		{"radians", no_argument, NULL, 'r'},
+		{"precision", required_argument, NULL, 'P'},
+		{"format", required_argument, NULL, 'f'},
+		{"output", required_argument, NULL, 'o'},
+		{"no-header", no_argument, NULL, OPT_NO_HEADER},
+		{"help", no_argument, NULL, 'h'},
+		{NULL, 0, NULL, 0},
+	};
+	cli_cols cols;
+	const char *pathfile = NULL, *table = NULL, *output = NULL, *initial = NULL;
+	bool pinv = true;
+	double gain = 0, dt = 0.1, tol = 1e-10, init[FT_MAX_LINKS + 1];
+	int opt, rc = 0, ninit = 0;
+	ft_chain chain;
+	ft_path *path = NULL;
+	ft_inverse *inv = NULL;
+	ft_eval *kfm = NULL;
+	struct run u = {0};
+
+	cli_cols_init(&cols);
+	cli_cols_measures(&cols, "km,kfm");
+	while (rc == 0 && (opt = getopt_long(argc, argv, so, lo, NULL)) != -1) {
+		if (cli_robot_option(robot, opt, optarg))
+			continue;
+		switch (opt) {
+		case OPT_PATH: pathfile = optarg; break;
+		case OPT_METHOD:
+			if (strcmp(optarg, "pinv") && strcmp(optarg, "inverse")) {
+				ft_error("--method: unknown method '%s' (pinv or inverse)", optarg);
+				rc = EXIT_USAGE;
+			}
+			pinv = !strcmp(optarg, "pinv");
+			break;
+		case OPT_TABLE: table = optarg; break;
+		case OPT_INITIAL: initial = optarg; break;
+		case OPT_GAIN:
+			if (ft_parse_number(optarg, &gain) || gain < 0) {
+				ft_error("--gain: '%s' is not a number at least 0", optarg);
+				rc = EXIT_USAGE;
+			}
+			break;
+		case OPT_DT:
+			if (ft_parse_number(optarg, &dt) || !(dt > 0)) {
+				ft_error("--dt: '%s' is not a positive number", optarg);
+				rc = EXIT_USAGE;
+			}
+			break;
+		case OPT_TOL:
+			if (ft_parse_number(optarg, &tol) || !(tol > 0) || tol > 1e-2) {
+				ft_error("--tol: '%s' is not a tolerance between 0 and 1e-2", optarg);
+				rc = EXIT_USAGE;
+			}
+			break;
+		case 'o': output = optarg; break;
+		case 'f': rc = cli_cols_format_name(&cols, optarg, false) ? EXIT_USAGE : 0; break;
+		case 'h':
+			cmd_simulate_usage(stdout);
+			return cli_finish_stdout();
+		default:
+			rc = cli_measure_option(&cols, opt, optarg);
+			if (rc < 0)
+				rc = cli_bad_option("simulate", opt, argv);
+		}
+	}
+	if (rc == 0 && optind < argc) {
+		ft_error("simulate: unexpected argument '%s'", argv[optind]);
+		rc = EXIT_USAGE;
+	}
+	if (rc == 0 && !pathfile) {
+		ft_error("simulate: give the path to follow with --path FILE");
+		rc = EXIT_USAGE;
+	}
+	if (rc == 0 && !pinv && !table) {
+		ft_error("--method inverse needs an inverse table (--table FILE, from ftanalyze inverse)");
+		rc = EXIT_USAGE;
+	}
+	if (rc == 0 && !pinv && initial) {
+		ft_error("--initial goes with --method pinv: the inverse function fixes every configuration");
+		rc = EXIT_USAGE;
+	}
+	if (rc || (rc = cli_load_robot(robot, &chain)) || (rc = cli_cols_check(&cols, &chain)))
+		goto done;
+	if (initial) {
+		if ((ninit = ft_parse_list(initial, init, FT_MAX_LINKS + 1, "--initial")) < 0) {
+			rc = EXIT_USAGE;
+			goto done;
+		}
+		if (ninit != chain.n) {
+			ft_error("--initial: %d angles for a robot of %d joints", ninit, chain.n);
+			rc = EXIT_USAGE;
+			goto done;
+		}
+	}
+	if (chain.n != 3 && !initial) {
+		ft_error("simulate: a robot of %d joints needs --initial (inverse functions are for 3-link arms)", chain.n);
+		rc = EXIT_USAGE;
+		goto done;
+	}
+	FILE *pf = fopen(pathfile, "r");
+	if (!pf) {
+		ft_error_at(pathfile, 0, "cannot open: %s", strerror(errno));
+		rc = EXIT_DATA;
+		goto done;
+	}
+	path = ft_path_read(pf, pathfile);
+	fclose(pf);
+	if (!path) {
+		rc = EXIT_DATA;
+		goto done;
+	}
+	double reach = 0;
+	for (int i = 0; i < chain.n; i++)
+		reach += chain.length[i];
+	for (int i = 0; i < path->n; i++)
+		if (hypot(path->x[i], path->y[i]) > reach) {
+			ft_error_at(pathfile, 0, "point %d, (%g, %g), is %g m from the base, beyond the reach of %g m", i + 1,
+			            path->x[i], path->y[i], hypot(path->x[i], path->y[i]), reach);
+			rc = EXIT_DATA;
+			goto done;
+		}
+	if (table) {
+		FILE *tf = fopen(table, "r");
+		if (!tf) {
+			ft_error_at(table, 0, "cannot open: %s", strerror(errno));
+			rc = EXIT_DATA;
+			goto done;
+		}
+		inv = ft_inverse_read(tf, table);
+		fclose(tf);
+		if (!inv) {
+			rc = EXIT_DATA;
+			goto done;
+		}
+	}
+	kfm = chain.n == 3 ? ft_eval_alloc(&chain, 1, 1u << FT_KFM) : NULL;
+	double theta0[FT_MAX_LINKS], x0[2] = {path->x[0], path->y[0]};
+	if (initial) {
+		for (int i = 0; i < chain.n; i++)
+			theta0[i] = cols.radians ? init[i] : init[i] * FT_PI / 180;
+	} else if (inverse_at(&chain, kfm, inv, x0, theta0)) {
+		ft_error_at(pathfile, 0, "the start of the path is outside the inverse table's radii");
+		rc = EXIT_DATA;
+		goto done;
+	}
+	cli_out out;
+	u.c = &chain;
+	u.cols = &cols;
+	u.e = cli_cols_eval(&cols, &chain);
+	u.f = u.e ? cli_out_open(&out, output) : NULL;
+	if (!u.f) {
+		rc = EXIT_DATA;
+		goto done;
+	}
+	char sep = cli_cols_sep(&cols);
+	if (cols.header) {
+		cli_cols_provenance(u.f, "simulate", &cols, &chain);
+		if (pinv)
+			fprintf(u.f, "# path %s: the pseudoinverse, theta-dot = J+ (x-dot_d + %g (x_d - x)), GSL odeiv2 "
+			        "rk8pd, tolerance %g; from %s\n", pathfile, gain, tol,
+			        initial ? "the configuration given" : table ? "the inverse table's configuration" :
+			        "the kfm inverse's configuration");
+		else
+			fprintf(u.f, "# path %s: the inverse function of the table %s, theta1 by eq. (17), joint rates by "
+			        "central differences along the path\n", pathfile, table);
+		fprintf(u.f, "# one row every %g s and two at each corner; qdot: |theta-dot| in rad/s; err: |x_d - x| in m\n", dt);
+		if (cols.format != CLI_CSV)
+			fputs("# ", u.f);
+		fprintf(u.f, "t%csegment%cxd%cyd%cx%cy", sep, sep, sep, sep, sep);
+		for (int i = 0; i < chain.n; i++)
+			fprintf(u.f, "%ctheta%d", sep, i + 1);
+		fprintf(u.f, "%cqdot%ckm%ckfm%cerr\n", sep, sep, sep, sep);
+	}
+	double when = 0;
+	rc = pinv ? ft_simulate_pinv(&chain, path, theta0, gain, dt, tol, row_out, &u, &when)
+	          : track_inverse(&u, kfm, inv, path, dt, &when);
+	if (rc < 0) {
+		if (pinv)
+			ft_error("simulate: the integration failed at t = %.17g (a singular configuration?)", when);
+		else
+			ft_error("simulate: t = %.17g is outside the inverse table's radii", when);
+		rc = EXIT_DATA;
+	}
+	rc = cli_out_close(&out, rc);
+done:
+	ft_path_free(path);
+	ft_inverse_free(inv);
+	ft_eval_free(kfm);
+	ft_eval_free(u.e);
+	return rc;
+}
