@@ -1,7 +1,7 @@
 cmocka_dep = dependency('cmocka')
 unit_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP'})
 
-foreach t : ['io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion']
+foreach t : ['io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion', 'simulate']
   exe = executable('test_' + t, 'unit/test_' + t + '.c',
     dependencies : [core_dep, cmocka_dep])
   test(t, exe, env : unit_env, protocol : 'tap', suite : 'unit')
@@ -12,7 +12,7 @@ cli_env = environment({
   'FTANALYZE' : ftanalyze.full_path(),
   'SRCDIR' : meson.project_source_root(),
 })
-foreach t : ['measure', 'sweep', 'optimum', 'inverse', 'errors', 'robot', 'docs', 'figures']
+foreach t : ['measure', 'sweep', 'optimum', 'inverse', 'simulate', 'errors', 'robot', 'docs', 'figures']
   test('cli-' + t, sh, args : [files('cli/' + t + '.sh')],
     env : cli_env, depends : ftanalyze, suite : 'cli', protocol : 'tap')
 endforeach

@@ -1,0 +1,87 @@
+# ftanalyze simulate and the path format: the spiral's clues, tracking on the
+# path, the corners, the paper's t = 75 configuration, and bad paths.
+. "$(dirname "$0")/lib.sh"
+P="ftanalyze:"
+SPIRAL=$SRC/data/paths/spiral.path
+no_input
+"$FT" inverse --radii 0:3:0.01 -o "$tmp/inv"
+
+# the reconstruction meets section VI's clues (read back through simulate)
+"$FT" simulate --path "$SPIRAL" --method inverse --table "$tmp/inv" --dt 0.05 -P 17 --no-header >"$tmp/si"
+awk '{ t[NR] = $1; s[NR] = $2; x[NR] = $3; y[NR] = $4 }
+	END { n = 0
+	      for (i = 2; i <= NR; i++) if (t[i] == t[i-1] && s[i] != s[i-1]) c[++n] = t[i]
+	      ok = n == 17 && (c[1] - 20)^2 < 1e-18 && (c[2] - 40)^2 < 1e-18 && (c[3] - 55)^2 < 1e-18
+	      for (i = 1; i <= NR; i++) if ((t[i] - 75)^2 < 1e-18) ok = ok && (x[i]^2 + (y[i] - 1)^2 < 1e-24)
+	      exit !ok }' "$tmp/si"
+check "the spiral turns at t = 20, 40 and 55 (17 corners) and passes x = [0, 1] at t = 75" test $? -eq 0
+awk 'NR > 1 && $1 > p && $2 == s { v = sqrt(($3 - a)^2 + ($4 - b)^2) / ($1 - p); if (!mn || v < mn) mn = v; if (v > mx) mx = v }
+	{ p = $1; s = $2; a = $3; b = $4; r = sqrt($3^2 + $4^2); if (r > rmax) rmax = r; if (!rmin || r < rmin) rmin = r }
+	END { exit !((mx - mn) < 1e-9 && rmin < 0.11 && rmax > 2.89) }' "$tmp/si"
+check "at constant speed, from r = 2.9 to r = 0.1" test $? -eq 0
+
+# the inverse function: on the path exactly, the optimum at t = 75
+awk '$NF > 1e-12 { bad = 1 } END { exit bad }' "$tmp/si"
+check "the inverse function puts the end effector on the path (1e-12)" test $? -eq 0
+awk '($1 - 75)^2 < 1e-18 { if (($8 - 60)^2 > 1e-12 || ($9 - 120)^2 > 1e-12 || ($12 - sqrt(0.5))^2 > 1e-24) bad = 1; n++ } END { exit bad || n != 2 }' "$tmp/si"
+check "at t = 75 the kfm inverse is at the global optimum (60, 120), kfm = sqrt(1/2)" test $? -eq 0
+awk 'NR > 2 && $2 == s2 && s2 == s1 && $1 - p2 > 0.09 {
+	a = ($7 - p7)^2 + ($8 - p8)^2 + ($9 - p9)^2
+	q = sqrt(a) / ($1 - p2) * atan2(0, -1) / 180
+	if ((q - m1)^2 > (0.01 * m1 + 1e-3)^2) bad++; n++ }
+	{ p2 = p1; p1 = $1; s2 = s1; s1 = $2; p7 = q7; p8 = q8; p9 = q9; q7 = $7; q8 = $8; q9 = $9; m1 = $10 }
+	END { exit bad > n / 100 || n < 1000 }' "$tmp/si"
+check "its joint-velocity norm matches central differences of its angles in time (1%, but where the inverse bends at r = 1)" test $? -eq 0
+
+# the pseudoinverse: open loop stays on the path; a corner shows a jump in |theta-dot|
+"$FT" simulate --path "$SPIRAL" --dt 0.05 -P 17 --no-header >"$tmp/sp"
+awk '$NF > 1e-9 { bad = 1 } END { exit bad }' "$tmp/sp"
+check "the pseudoinverse tracks the spiral open loop to 1e-9 m (odeiv2 tolerance 1e-10)" test $? -eq 0
+awk '($1 - 95)^2 < 1e-18 { q[++n] = $10; x[n] = $5 } END { exit !(n == 2 && (q[1] - q[2])^2 > 1e-4 && x[1] == x[2]) }' "$tmp/sp"
+check "at the corner t = 95 one position, two joint-velocity norms" test $? -eq 0
+"$FT" simulate --path "$SPIRAL" --dt 0.05 -P 17 --no-header --table "$tmp/inv" | head -1 | cut -d' ' -f7-9 >"$tmp/a"
+head -1 "$tmp/si" | cut -d' ' -f7-9 >"$tmp/b"
+check "both start from the inverse function's configuration" cmp "$tmp/a" "$tmp/b"
+# closed loop: an initial error of the end effector decays as exp(-K t)
+init=$(head -1 "$tmp/si" | awk '{ printf "%.17g,%.17g,%.17g", $7, $8 + 1, $9 }')
+"$FT" simulate --path "$SPIRAL" --initial "$init" --gain 2 --dt 0.5 -P 17 --no-header >"$tmp/sg"
+awk 'NR == 1 { e0 = $NF } $1 == 2 { e2 = $NF } END { exit !(e0 > 1e-3 && (e2 / (e0 * exp(-4)) - 1)^2 < 0.05^2) }' "$tmp/sg"
+check "--gain 2: an initial tracking error decays as exp(-2 t) (5%)" test $? -eq 0
+
+# bad paths and options
+p() { printf "$1" >"$tmp/bad.path"; }
+p 'speed 0.1\npoint 1 0\npont 1 1\n'
+fails 1 "$P $tmp/bad.path:3: unknown key 'pont'" "unknown key in a path" "$FT" simulate --path "$tmp/bad.path"
+p 'point 1 0\npoint 1 1\n'
+fails 1 "$P $tmp/bad.path: waypoints need a 'speed' line" "waypoints without a speed" "$FT" simulate --path "$tmp/bad.path"
+p 'speed 0.1\npoint 1 0\npoint 1 0\n'
+fails 1 "$P $tmp/bad.path:3: the same point as the line before: a segment of length 0" "a zero-length segment" \
+	"$FT" simulate --path "$tmp/bad.path"
+p 'speed -1\npoint 1 0\npoint 1 1\n'
+fails 1 "$P $tmp/bad.path:1: speed -1 is not positive" "a negative speed" "$FT" simulate --path "$tmp/bad.path"
+p 'sample 0 1 0\nsample 0 1 1\n'
+fails 1 "$P $tmp/bad.path:2: time 0 does not exceed the previous sample's 0" "samples out of order" \
+	"$FT" simulate --path "$tmp/bad.path"
+p 'speed 0.1\npoint 1 0\nsample 1 1 1\n'
+fails 1 "$P $tmp/bad.path:3: 'point' and 'sample' lines do not mix" "points and samples mixed" \
+	"$FT" simulate --path "$tmp/bad.path"
+p 'speed 0.1\npoint 1 nan\n'
+fails 1 "$P $tmp/bad.path:2: 'point' value 2: 'nan' is not a finite number" "NaN in a path" \
+	"$FT" simulate --path "$tmp/bad.path"
+p 'speed 0.1\npoint 1 0\n'
+fails 1 "$P $tmp/bad.path: a path needs at least 2 points, found 1" "a path of one point" \
+	"$FT" simulate --path "$tmp/bad.path"
+p 'speed 0.1\npoint 1 0\npoint 4 0\n'
+fails 1 "$P $tmp/bad.path: point 2, (4, 0), is 4 m from the base, beyond the reach of 3 m" "a path that leaves the workspace" \
+	"$FT" simulate --path "$tmp/bad.path"
+fails 1 "$P /nonexistent.path: cannot open: No such file or directory" "a missing path" \
+	"$FT" simulate --path /nonexistent.path
+fails 2 "$P simulate: give the path to follow with --path FILE" "no path" "$FT" simulate
+fails 2 "$P --method: unknown method 'magic' (pinv or inverse)" "unknown method" "$FT" simulate --path "$SPIRAL" --method magic
+fails 2 "$P --method inverse needs an inverse table (--table FILE, from ftanalyze inverse)" "inverse without a table" \
+	"$FT" simulate --path "$SPIRAL" --method inverse
+fails 2 "$P --initial: 2 angles for a robot of 3 joints" "a short initial configuration" \
+	"$FT" simulate --path "$SPIRAL" --initial 1,2
+fails 2 "$P --dt: '0' is not a positive number" "zero time step" "$FT" simulate --path "$SPIRAL" --dt 0
+
+done_testing
