@@ -83,6 +83,18 @@ foreach m : ['kfm', 'dfm']
     build_by_default : false)}
 endforeach
 
+# the spiral simulation (Figs. 8, 9)
+spiral = files('../data/paths/spiral.path')
+foreach m : ['pinv', 'inverse']
+  extra = m == 'inverse' ? ['--method', 'inverse'] : []
+  data += {'sim-' + m : custom_target('simulate-paper-' + m,
+    input : [spiral, data['inverse-paper-kfm']],
+    output : 'simulate-paper-' + m + '.txt',
+    command : [ftanalyze, '--preset', 'paper', 'simulate', '--path', '@INPUT0@', '--table', '@INPUT1@',
+               '--dt', '0.05', '--output', '@OUTPUT@'] + extra,
+    build_by_default : false)}
+endforeach
+
 figures = {
   'fig1' : ['paper', false],
   'fig2' : ['paper', true],
@@ -143,6 +155,18 @@ if gnuplot.found()
     command : [gnuplot, '-e', 'data="@INPUT0@"; zero="@INPUT1@"; ws="@INPUT2@"; ia="@INPUT3@"; ' +
                'iaws="@INPUT4@"; ibc="@INPUT5@"; ibcws="@INPUT6@"; regions="@INPUT7@"; A=2; B=3; C=8; ' +
                'out="@OUTDIR@/fig7"', files('../scripts/figures/fig7.gp')],
+    build_by_default : false)
+  fig_targets += custom_target('fig8',
+    input : [spiral, data['sim-inverse']],
+    output : ['fig8.png', 'fig8.pdf'],
+    depend_files : fig_scripts + files('../scripts/figures/fig8.gp'),
+    command : [gnuplot, '-e', 'path="@INPUT0@"; sim="@INPUT1@"; out="@OUTDIR@/fig8"', files('../scripts/figures/fig8.gp')],
+    build_by_default : false)
+  fig_targets += custom_target('fig9',
+    input : [data['sim-pinv'], data['sim-inverse']],
+    output : ['fig9.png', 'fig9.pdf'],
+    depend_files : fig_scripts + files('../scripts/figures/fig9.gp'),
+    command : [gnuplot, '-e', 'pinv="@INPUT0@"; inv="@INPUT1@"; out="@OUTDIR@/fig9"', files('../scripts/figures/fig9.gp')],
     build_by_default : false)
   alias_target('figures', fig_targets + [data['ranges-kfm'], data['ranges-dfm']])
 else

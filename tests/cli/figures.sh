@@ -51,6 +51,17 @@ for spec in \
 	check "$name draws a PNG and a PDF" sh -c 'head -c 4 "$0.png" | grep -q PNG && head -c 5 "$0.pdf" | grep -q "%PDF-"' "$tmp/$name"
 done
 
+# Figs. 8 and 9 from a short simulation of the spiral
+"$FT" simulate --path "$SRC/data/paths/spiral.path" --table "$tmp/ik" --dt 1 -o "$tmp/sp"
+"$FT" simulate --path "$SRC/data/paths/spiral.path" --table "$tmp/ik" --method inverse --dt 1 -o "$tmp/si"
+for spec in "fig8:path='$SRC/data/paths/spiral.path'; sim='$tmp/si'" "fig9:pinv='$tmp/sp'; inv='$tmp/si'"; do
+	name=${spec%%:*}
+	gnuplot -e "${spec#*:}; out='$tmp/$name'" "$FIG/$name.gp" >"$tmp/gp.out" 2>&1
+	check "$name.gp runs without a word from gnuplot" test $? -eq 0 -a ! -s "$tmp/gp.out"
+	[ -s "$tmp/gp.out" ] && sed 's/^/# /' "$tmp/gp.out"
+	check "$name draws a PNG and a PDF" sh -c 'head -c 4 "$0.png" | grep -q PNG && head -c 5 "$0.pdf" | grep -q "%PDF-"' "$tmp/$name"
+done
+
 # map-inverse.sh: the workspace positions by forward kinematics of the unit arm
 awk '{ pi = atan2(0, -1); a = $2 * pi / 180; b = $3 * pi / 180
 	if ((1 + cos(a) + cos(a + b) - $4)^2 + (sin(a) + sin(a + b) - $5)^2 > 1e-24) bad = 1; n++ }
