@@ -23,7 +23,7 @@ presets = custom_target('presets',
 
 core = static_library('ftcore',
   'src/chain.c', 'src/jacobian.c', 'src/inertia.c', 'src/linalg.c',
-  'src/measure.c', 'src/sweep.c', 'src/regions.c', 'src/optimum.c', 'src/selfmotion.c', 'src/inverse.c', 'src/path.c', 'src/simulate.c', 'src/io.c', 'src/diag.c', presets,
+  'src/measure.c', 'src/sweep.c', 'src/regions.c', 'src/optimum.c', 'src/selfmotion.c', 'src/inverse.c', 'src/path.c', 'src/simulate.c', 'src/failure.c', 'src/io.c', 'src/diag.c', presets,
   include_directories : inc,
   dependencies : deps)
 core_dep = declare_dependency(link_with : core, include_directories : inc, dependencies : deps)
@@ -32,7 +32,7 @@ ftanalyze = executable('ftanalyze',
   'src/cli/main.c', 'src/cli/cli.c', 'src/cli/columns.c',
   'src/cli/cmd_measure.c', 'src/cli/cmd_sweep.c', 'src/cli/cmd_optimum.c',
   'src/cli/cmd_regions.c', 'src/cli/cmd_selfmotion.c', 'src/cli/cmd_inverse.c',
-  'src/cli/cmd_simulate.c', 'src/cli/cmd_robot.c',
+  'src/cli/cmd_simulate.c', 'src/cli/cmd_failure.c', 'src/cli/cmd_robot.c',
   dependencies : [core_dep, omp_dep],
   install : true)
 

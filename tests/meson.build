@@ -1,7 +1,7 @@
 cmocka_dep = dependency('cmocka')
 unit_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP'})
 
-foreach t : ['io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion', 'simulate']
+foreach t : ['io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion', 'simulate', 'failure']
   exe = executable('test_' + t, 'unit/test_' + t + '.c',
     dependencies : [core_dep, cmocka_dep])
   test(t, exe, env : unit_env, protocol : 'tap', suite : 'unit')

@@ -1,0 +1,389 @@
+/* ftanalyze failure: lock each joint in turn at time T of the simulation of
+ * a path, with the pseudoinverse and with an inverse function: the
+ * reachable workspace afterwards, the guaranteed workspace, and whether the
+ * rest of the path can be tracked (section VI, Fig. 10). */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+#include "columns.h"
+#include "ftanalyze/diag.h"
+#include "ftanalyze/failure.h"
+#include "ftanalyze/inverse.h"
+#include "ftanalyze/io.h"
+#include "ftanalyze/path.h"
+#include "ftanalyze/selfmotion.h"
+#include "ftanalyze/simulate.h"
+
+#define GRID 1201       /* the guaranteed workspace's area on a 1201 x 1201 grid */
+
+void cmd_failure_usage(FILE *f)
+{
+	fputs("usage: ftanalyze [ROBOT OPTIONS] failure --path FILE --table FILE [OPTIONS]\n\n"
+	      "Follow the path with the pseudoinverse and with the inverse function of the\n"
+	      "table (as simulate does) up to time T, then lock each joint in turn: the\n"
+	      "annulus the end effector still reaches, the part of the rest of the path\n"
+	      "outside it, the guaranteed workspace (reachable whichever joint locks), and\n"
+	      "a pseudoinverse simulation of the locked arm along the rest of the path.\n\n"
+	      "      --path FILE       the path (required)\n"
+	      "      --table FILE      the inverse table (required; from ftanalyze inverse)\n"
+	      "      --at T            the time of the failure, s (default 75)\n"
+	      "      --draw FILE       the arms at T, the annuli and the rest of the path, for gnuplot\n"
+	      "      --grid FILE       the guaranteed workspace of each inverse on a grid, for gnuplot\n"
+	      "  -P, --precision N     significant digits, 1 to 17 (default 10)\n"
+	      "  -o, --output FILE     write the table to FILE, whole or not at all\n"
+	      "      --no-header       omit the '#' header lines\n"
+	      "  -h, --help            this help\n", f);
+}
+
+/* The path from a to b in time (a sub-path, shifted by -(cx, cy)). */
+static ft_path *subpath(const ft_path *p, double a, double b, double cx, double cy)
+{
+	ft_path *q = calloc(1, sizeof *q);
+	int sa = ft_path_segment(p, a), sb = ft_path_segment(p, b), n = sb - sa + 2;
+	double x[2], v[2];
+
+	if (!q || !(q->t = malloc(sizeof(double) * (size_t)n)) || !(q->x = malloc(sizeof(double) * (size_t)n)) ||
+	    !(q->y = malloc(sizeof(double) * (size_t)n))) {
+		ft_path_free(q);
+		return NULL;
+	}
+	ft_path_on(p, sa, a, x, v);
+	q->t[0] = a;
+	q->x[0] = x[0] - cx;
+	q->y[0] = x[1] - cy;
+	q->n = 1;
+	for (int k = sa + 1; k <= sb; k++) {
+		if (p->t[k] <= a || p->t[k] >= b)
+			continue;
+		q->t[q->n] = p->t[k];
+		q->x[q->n] = p->x[k] - cx;
+		q->y[q->n] = p->y[k] - cy;
+		q->n++;
+	}
+	ft_path_on(p, sb, b, x, v);
+	q->t[q->n] = b;
+	q->x[q->n] = x[0] - cx;
+	q->y[q->n] = x[1] - cy;
+	q->n++;
+	q->speed = p->speed;
+	return q;
+}
+
+struct last {
+	const ft_chain *c;
+	const ft_locked *lk;
+	double theta[FT_MAX_LINKS];
+	double fail_t, err;
+	int why;                /* 0 fine, 1 out of reach, 2 off the path */
+};
+
+static int keep_last(void *ctx, const ft_sim_row *row)
+{
+	struct last *l = ctx;
+	double x[2];
+
+	memcpy(l->theta, row->theta, sizeof(double) * (size_t)l->c->n);
+	if (!l->lk)
+		return 0;
+	ft_chain_end(l->c, row->theta, x);
+	l->err = fmax(l->err, hypot(x[0] - row->xd[0], x[1] - row->xd[1]));
+	if (!ft_locked_reaches(&(ft_locked){0, 0, l->lk->rmin, l->lk->rmax, {0}, {0}}, row->xd[0], row->xd[1])) {
+		l->fail_t = row->t;
+		l->why = 1;
+		return 1;
+	}
+	if (hypot(x[0] - row->xd[0], x[1] - row->xd[1]) > 1e-6) {
+		l->fail_t = row->t;
+		l->why = 2;
+		return 1;
+	}
+	return 0;
+}
+
+/* theta2, theta3 from the table at |x|, onto its radius, theta1 by eq. (17). */
+static int inverse_config(const ft_chain *c, const ft_inverse *inv, const double x[2], double *theta)
+{
+	double r = hypot(x[0], x[1]);
+
+	if (ft_inverse_eval(inv, r, &theta[1], &theta[2]))
+		return -1;
+	for (int it = 0; it < 8; it++) {        /* Newton onto the radius */
+		double th[3] = {0, theta[1], theta[2]}, e[2], h = 1e-7, g[2];
+		ft_chain_end(c, th, e);
+		double f = hypot(e[0], e[1]) - r;
+		for (int k = 0; k < 2; k++) {
+			double tp[3] = {0, theta[1], theta[2]};
+			tp[k + 1] += h;
+			ft_chain_end(c, tp, e);
+			g[k] = (hypot(e[0], e[1]) - r - f) / h;
+		}
+		double gg = g[0] * g[0] + g[1] * g[1];
+		if (gg == 0 || fabs(f) < 1e-15)
+			break;
+		theta[1] -= f * g[0] / gg;
+		theta[2] -= f * g[1] / gg;
+	}
+	theta[0] = ft_theta1(c, atan2(x[1], x[0]), theta[1], theta[2]);
+	return 0;
+}
+
+int cmd_failure(int argc, char **argv, cli_robot *robot)
+{
+	static const char so[] = ":P:o:h";
+	enum { OPT_PATH = OPT_CMD_FIRST, OPT_TABLE, OPT_AT, OPT_DRAW, OPT_GRID };
+	static const struct option lo[] = {
+		CLI_ROBOT_OPTIONS,
+		{"path", required_argument, NULL, OPT_PATH},
+		{"table", required_argument, NULL, OPT_TABLE},
+		{"at", required_argument, NULL, OPT_AT},
+		{"draw", required_argument, NULL, OPT_DRAW},
+		{"grid", required_argument, NULL, OPT_GRID},
+		{"precision", required_argument, NULL, 'P'},
+		{"output", required_argument, NULL, 'o'},
+		{"no-header", no_argument, NULL, OPT_NO_HEADER},
+		{"help", no_argument, NULL, 'h'},
+		{NULL, 0, NULL, 0},
+	};
+	cli_cols cols;
+	const char *pathfile = NULL, *table = NULL, *output = NULL, *drawfile = NULL, *gridfile = NULL;
+	double at = 75;
+	int opt, rc = 0;
+	ft_chain chain;
+	ft_path *path = NULL;
+	ft_inverse *inv = NULL;
+
+	cli_cols_init(&cols);
+	cli_cols_measures(&cols, "km");
+	while (rc == 0 && (opt = getopt_long(argc, argv, so, lo, NULL)) != -1) {
+		if (cli_robot_option(robot, opt, optarg))
+			continue;
+		switch (opt) {
+		case OPT_PATH: pathfile = optarg; break;
+		case OPT_TABLE: table = optarg; break;
+		case OPT_AT:
+			if (ft_parse_number(optarg, &at)) {
+				ft_error("--at: '%s' is not a finite number", optarg);
+				rc = EXIT_USAGE;
+			}
+			break;
+		case OPT_DRAW: drawfile = optarg; break;
+		case OPT_GRID: gridfile = optarg; break;
+		case 'o': output = optarg; break;
+		case 'h':
+			cmd_failure_usage(stdout);
+			return cli_finish_stdout();
+		default:
+			rc = cli_measure_option(&cols, opt, optarg);
+			if (rc < 0)
+				rc = cli_bad_option("failure", opt, argv);
+		}
+	}
+	if (rc == 0 && optind < argc) {
+		ft_error("failure: unexpected argument '%s'", argv[optind]);
+		rc = EXIT_USAGE;
+	}
+	if (rc == 0 && (!pathfile || !table)) {
+		ft_error("failure: give the path (--path FILE) and the inverse table (--table FILE)");
+		rc = EXIT_USAGE;
+	}
+	if (rc || (rc = cli_load_robot(robot, &chain)))
+		goto done;
+	if (chain.n != 3) {
+		ft_error("failure: the inverse functions are for 3-link arms; this robot has %d", chain.n);
+		rc = EXIT_USAGE;
+		goto done;
+	}
+	FILE *pf = fopen(pathfile, "r"), *tf = NULL;
+	if (!pf || !(tf = fopen(table, "r"))) {
+		ft_error_at(pf ? table : pathfile, 0, "cannot open: %s", strerror(errno));
+		if (pf)
+			fclose(pf);
+		rc = EXIT_DATA;
+		goto done;
+	}
+	path = ft_path_read(pf, pathfile);
+	inv = path ? ft_inverse_read(tf, table) : NULL;
+	fclose(pf);
+	fclose(tf);
+	if (!path || !inv) {
+		rc = EXIT_DATA;
+		goto done;
+	}
+	double t0 = path->t[0], t1 = path->t[path->n - 1];
+	if (!(at > t0 && at < t1)) {
+		ft_error("--at: %g is not inside the path's time %g to %g", at, t0, t1);
+		rc = EXIT_USAGE;
+		goto done;
+	}
+	/* the two configurations at T */
+	double conf[2][FT_MAX_LINKS], x0[2] = {path->x[0], path->y[0]}, xT[2], vT[2], when;
+	ft_path_on(path, ft_path_segment(path, at), at, xT, vT);
+	if (inverse_config(&chain, inv, x0, conf[0]) || inverse_config(&chain, inv, xT, conf[1])) {
+		ft_error_at(table, 0, "the path leaves the table's radii");
+		rc = EXIT_DATA;
+		goto done;
+	}
+	ft_path *head = subpath(path, t0, at, 0, 0);
+	struct last l = {&chain, NULL, {0}, 0, 0, 0};
+	if (!head || ft_simulate_pinv(&chain, head, conf[0], 0, 0.1, 1e-10, keep_last, &l, &when) < 0) {
+		ft_path_free(head);
+		ft_error("failure: the pseudoinverse simulation failed at t = %g", when);
+		rc = EXIT_DATA;
+		goto done;
+	}
+	ft_path_free(head);
+	memcpy(conf[0], l.theta, sizeof l.theta);
+
+	cli_out out;
+	FILE *f = cli_out_open(&out, output);
+	if (!f) {
+		rc = EXIT_DATA;
+		goto done;
+	}
+	static const char *name[2] = {"pinv", "inverse"};
+	ft_locked lk[2][FT_MAX_LINKS];
+	double area[2], reach = chain.length[0] + chain.length[1] + chain.length[2], scale = 180 / FT_PI;
+	char num[32];
+	for (int m = 0; m < 2; m++) {
+		for (int j = 0; j < chain.n; j++)
+			ft_lock_joint(&chain, conf[m], j, &lk[m][j]);
+		/* the guaranteed workspace: inside every annulus, on a grid */
+		long inside = 0;
+		double h = 2 * reach / (GRID - 1);
+		for (int a = 0; a < GRID; a++)
+			for (int b = 0; b < GRID; b++) {
+				double x = -reach + a * h, y = -reach + b * h;
+				bool in = true;
+				for (int j = 0; j < chain.n && in; j++)
+					in = ft_locked_reaches(&lk[m][j], x, y);
+				inside += in;
+			}
+		area[m] = (double)inside * h * h;
+	}
+	if (cols.header) {
+		cli_cols_provenance(f, "failure", &cols, &chain);
+		fprintf(f, "# path %s, inverse table %s; each joint locked at t = %g\n", pathfile, table, at);
+		for (int m = 0; m < 2; m++) {
+			fprintf(f, "# %s at t = %g: theta =", name[m], at);
+			for (int i = 0; i < chain.n; i++)
+				fprintf(f, " %.10g", remainder(conf[m][i], 2 * FT_PI) * scale);
+			fprintf(f, " degrees; guaranteed workspace %.4g m^2 (grid of %d x %d points)\n", area[m], GRID, GRID);
+		}
+		fputs("# locked: the locked joint's angle; centre, r_min, r_max: the annulus reached after the failure; "
+		      "unreachable: the first time the path leaves it; outside: the fraction of the rest of the path "
+		      "outside it; tracking: the locked arm's pseudoinverse along the rest\n", f);
+		fputs("# method joint locked centre_x centre_y r_min r_max unreachable outside tracking\n", f);
+	}
+	for (int m = 0; m < 2 && rc == 0; m++) {
+		for (int j = 0; j < chain.n; j++) {
+			ft_locked *k = &lk[m][j];
+			/* the rest of the path against the annulus */
+			double first = -1, len_out = 0, len = 0, px = xT[0], py = xT[1];
+			const int steps = 100000;
+			for (int s = 1; s <= steps; s++) {
+				double t = at + (t1 - at) * s / steps, x[2], v[2];
+				ft_path_on(path, ft_path_segment(path, t), t, x, v);
+				double dl = hypot(x[0] - px, x[1] - py);
+				len += dl;
+				if (!ft_locked_reaches(k, x[0], x[1])) {
+					len_out += dl;
+					if (first < 0)
+						first = t;
+				}
+				px = x[0];
+				py = x[1];
+			}
+			/* the locked arm's pseudoinverse from T */
+			ft_path *rest = subpath(path, at, t1, k->cx, k->cy);
+			struct last pl = {&k->reduced, k, {0}, 0, 0, 0};
+			int sr = rest ? ft_simulate_pinv(&k->reduced, rest, k->theta, 0, 0.01, 1e-10, keep_last, &pl, &when) : -1;
+			ft_path_free(rest);
+			fprintf(f, "%s %d", name[m], j + 1);
+			double lockang = j == 0 ? conf[m][0] : conf[m][j];
+			double vals[5] = {remainder(lockang, 2 * FT_PI) * scale, k->cx, k->cy, k->rmin, k->rmax};
+			for (int q = 0; q < 5; q++) {
+				cli_cols_number(num, &cols, vals[q]);
+				fprintf(f, " %s", num);
+			}
+			if (first < 0) {
+				fputs(" -", f);
+			} else {
+				cli_cols_number(num, &cols, first);
+				fprintf(f, " %s", num);
+			}
+			cli_cols_number(num, &cols, len_out / len);
+			fprintf(f, " %s", num);
+			if (sr == 0)
+				fputs(" completes\n", f);
+			else if (sr < 0)
+				fprintf(f, " fails:%.6g:singular\n", when);
+			else
+				fprintf(f, " fails:%.6g:%s\n", pl.fail_t, pl.why == 1 ? "unreachable" : "off-path");
+		}
+	}
+	rc = cli_out_close(&out, rc);
+	if (rc == 0 && drawfile) {
+		FILE *d = cli_out_open(&out, drawfile);
+		if (!d) {
+			rc = EXIT_DATA;
+			goto done;
+		}
+		fprintf(d, "# ftanalyze %s failure --draw: kind method joint x y; blank lines between curves\n",
+		        FTANALYZE_VERSION);
+		for (int m = 0; m < 2; m++) {
+			double pos[2 * FT_MAX_LINKS + 2];
+			ft_chain_positions(&chain, conf[m], pos, NULL);
+			for (int i = 0; i <= chain.n; i++)
+				fprintf(d, "arm %d 0 %.10g %.10g\n", m, pos[2 * i], pos[2 * i + 1]);
+			fputc('\n', d);
+			for (int j = 0; j < chain.n; j++)
+				for (int b = 0; b < 2; b++) {
+					double rr = b ? lk[m][j].rmax : lk[m][j].rmin;
+					if (rr <= 1e-9)
+						continue;
+					for (int a = 0; a <= 360; a++)
+						fprintf(d, "circle %d %d %.10g %.10g\n", m, j + 1, lk[m][j].cx + rr * cos(a * FT_PI / 180),
+						        lk[m][j].cy + rr * sin(a * FT_PI / 180));
+					fputc('\n', d);
+				}
+		}
+		for (int s = 0; s <= 2000; s++) {
+			double t = at + (t1 - at) * s / 2000, x[2], v[2];
+			ft_path_on(path, ft_path_segment(path, t), t, x, v);
+			fprintf(d, "path 0 0 %.10g %.10g\n", x[0], x[1]);
+		}
+		rc = cli_out_close(&out, 0);
+	}
+	if (rc == 0 && gridfile) {
+		FILE *g = cli_out_open(&out, gridfile);
+		if (!g) {
+			rc = EXIT_DATA;
+			goto done;
+		}
+		fprintf(g, "# ftanalyze %s failure --grid: x y, and 1 where pinv's and the inverse's "
+		        "configurations at t = %g reach whichever joint locks\n# x y pinv inverse\n", FTANALYZE_VERSION, at);
+		const int G = 321;
+		double h = 2 * 3.2 / (G - 1);
+		for (int a = 0; a < G; a++) {
+			for (int b = 0; b < G; b++) {
+				double x = -3.2 + a * h, y = -3.2 + b * h;
+				int in[2];
+				for (int m = 0; m < 2; m++) {
+					in[m] = 1;
+					for (int j = 0; j < chain.n; j++)
+						in[m] &= ft_locked_reaches(&lk[m][j], x, y);
+				}
+				fprintf(g, "%.6g %.6g %d %d\n", x, y, in[0], in[1]);
+			}
+			fputc('\n', g);
+		}
+		rc = cli_out_close(&out, 0);
+	}
+done:
+	ft_path_free(path);
+	ft_inverse_free(inv);
+	return rc;
+}
