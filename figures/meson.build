@@ -95,6 +95,13 @@ foreach m : ['pinv', 'inverse']
     build_by_default : false)}
 endforeach
 
+data += {'failure' : custom_target('failure-paper',
+  input : [spiral, data['inverse-paper-kfm']],
+  output : ['failure-paper.txt', 'failure-paper.draw', 'failure-paper.grid'],
+  command : [ftanalyze, '--preset', 'paper', 'failure', '--path', '@INPUT0@', '--table', '@INPUT1@',
+             '--at', '75', '--output', '@OUTPUT0@', '--draw', '@OUTPUT1@', '--grid', '@OUTPUT2@'],
+  build_by_default : false)}
+
 figures = {
   'fig1' : ['paper', false],
   'fig2' : ['paper', true],
@@ -168,7 +175,13 @@ if gnuplot.found()
     depend_files : fig_scripts + files('../scripts/figures/fig9.gp'),
     command : [gnuplot, '-e', 'pinv="@INPUT0@"; inv="@INPUT1@"; out="@OUTDIR@/fig9"', files('../scripts/figures/fig9.gp')],
     build_by_default : false)
-  alias_target('figures', fig_targets + [data['ranges-kfm'], data['ranges-dfm']])
+  fig_targets += custom_target('fig10',
+    input : [data['failure'][1], data['failure'][2]],
+    output : ['fig10.png', 'fig10.pdf'],
+    depend_files : fig_scripts + files('../scripts/figures/fig10.gp'),
+    command : [gnuplot, '-e', 'draw="@INPUT0@"; grid="@INPUT1@"; out="@OUTDIR@/fig10"', files('../scripts/figures/fig10.gp')],
+    build_by_default : false)
+  alias_target('figures', fig_targets + [data['ranges-kfm'], data['ranges-dfm'], data['failure']])
 else
   run_target('figures', command : ['sh', '-c',
     'echo "figures: gnuplot was not found when this build was configured; install it ' +

@@ -54,7 +54,9 @@ done
 # Figs. 8 and 9 from a short simulation of the spiral
 "$FT" simulate --path "$SRC/data/paths/spiral.path" --table "$tmp/ik" --dt 1 -o "$tmp/sp"
 "$FT" simulate --path "$SRC/data/paths/spiral.path" --table "$tmp/ik" --method inverse --dt 1 -o "$tmp/si"
-for spec in "fig8:path='$SRC/data/paths/spiral.path'; sim='$tmp/si'" "fig9:pinv='$tmp/sp'; inv='$tmp/si'"; do
+"$FT" failure --path "$SRC/data/paths/spiral.path" --table "$tmp/ik" -o /dev/null --draw "$tmp/fd" --grid "$tmp/fg"
+for spec in "fig8:path='$SRC/data/paths/spiral.path'; sim='$tmp/si'" "fig9:pinv='$tmp/sp'; inv='$tmp/si'" \
+	"fig10:draw='$tmp/fd'; grid='$tmp/fg'"; do
 	name=${spec%%:*}
 	gnuplot -e "${spec#*:}; out='$tmp/$name'" "$FIG/$name.gp" >"$tmp/gp.out" 2>&1
 	check "$name.gp runs without a word from gnuplot" test $? -eq 0 -a ! -s "$tmp/gp.out"
