@@ -56,6 +56,9 @@ awk '$1 == "inverse" && $2 == 1 { exit !(($4 - sqrt(3) / 2)^2 < 1e-24 && ($5 - 0
 check "joint 1 locked: the circle of radius 2 about the end of link 1 (at 30 degrees)" test $? -eq 0
 awk '$2 == 2 && $10 ~ /^fails/ { n++ } END { exit n != 2 }' "$tmp/f"
 check "joint 2 locked: neither inverse completes the path (section VI)" test $? -eq 0
+awk '$1 == "pinv" || $1 == "inverse" { if ($10 == "completes" && ($8 != "-" || $9 > 0)) bad = 1
+	if ($10 ~ /^fails/) { split($10, f, ":"); if ($8 == "-" || f[2] < $8 - 0.1) bad = 1 } n++ } END { exit bad || n != 6 }' "$tmp/f"
+check "a locked arm completes exactly when the rest of the path stays in its annulus, else fails where it leaves" test $? -eq 0
 # the guaranteed workspace's area against an independent Monte Carlo estimate
 area=$(awk '/^# inverse at t = 75/ { for (i = 1; i <= NF; i++) if ($i == "workspace") print $(i + 1) }' "$tmp/f")
 awk -v A="$area" 'BEGIN { srand(3); n = 400000; c1 = sqrt(3) / 2; s1 = 0.5

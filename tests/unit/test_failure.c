@@ -57,11 +57,48 @@ static void test_unit_arm_annuli(void **state)
 	assert_close(k.rmax, 1, 1e-15);
 }
 
+/* The annulus against brute force: random configurations of the reduced
+ * chain stay within [rmin, rmax] and come close to both ends. */
+static void test_annulus_brute_force(void **state)
+{
+	gsl_rng *g = test_rng(71);
+	(void)state;
+	for (int t = 0; t < 200; t++) {
+		int n = 3 + t % 4;
+		ft_chain c = random_chain(g, n, 1);
+		double th[FT_MAX_LINKS];
+		for (int i = 0; i < n; i++)
+			th[i] = uniform(g, -PI, PI);
+		for (int j = 0; j < n; j++) {
+			ft_locked k;
+			double lo = INFINITY, hi = 0, q[FT_MAX_LINKS], x[2];
+			ft_lock_joint(&c, th, j, &k);
+			for (int s = 0; s < 20000; s++) {
+				for (int i = 0; i < k.reduced.n; i++)
+					q[i] = uniform(g, -PI, PI);
+				/* and the extremes: straight, and folded back at the longest */
+				if (s == 0)
+					for (int i = 0; i < k.reduced.n; i++)
+						q[i] = 0;
+				ft_chain_end(&k.reduced, q, x);
+				double r = hypot(x[0], x[1]);
+				lo = fmin(lo, r);
+				hi = fmax(hi, r);
+			}
+			assert_true(lo >= k.rmin - 1e-12 && hi <= k.rmax + 1e-12);
+			assert_close(hi, k.rmax, 1e-12 * k.rmax);
+			assert_close(lo, k.rmin, 0.05 * k.rmax);
+		}
+	}
+	gsl_rng_free(g);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_reduced_chain),
 		cmocka_unit_test(test_unit_arm_annuli),
+		cmocka_unit_test(test_annulus_brute_force),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -54,16 +54,24 @@ static void test_path_knots(void **state)
 
 struct track {
 	const ft_chain *c;
-	double worst;
+	double worst, rate;
 };
 
 static int track(void *u, const ft_sim_row *row)
 {
 	struct track *k = u;
-	double x[2];
+	double x[2], J[2 * FT_MAX_LINKS];
 
 	ft_chain_end(k->c, row->theta, x);
 	k->worst = fmax(k->worst, hypot(x[0] - row->xd[0], x[1] - row->xd[1]));
+	/* J theta-dot = x-dot_d at every row (open loop) */
+	ft_jacobian(k->c, row->theta, J);
+	for (int i = 0; i < 2; i++) {
+		double s = 0;
+		for (int j = 0; j < k->c->n; j++)
+			s += J[2 * j + i] * row->thetadot[j];
+		k->rate = fmax(k->rate, fabs(s - row->vd[i]));
+	}
 	return 0;
 }
 
@@ -82,9 +90,10 @@ static void test_pinv_tracks(void **state)
 	ft_path *p = ft_path_read(f, "corner");
 	fclose(f);
 	assert_non_null(p);
-	struct track k = {&c, 0};
+	struct track k = {&c, 0, 0};
 	assert_int_equal(ft_simulate_pinv(&c, p, th0, 0, 0.1, 1e-11, track, &k, &when), 0);
 	assert_true(k.worst < 1e-9);
+	assert_true(k.rate < 1e-12);
 	ft_path_free(p);
 }
 
