@@ -8,6 +8,8 @@
 #include "ftanalyze/inverse.h"
 #include "ftanalyze/diag.h"
 #include "ftanalyze/io.h"
+#include "ftanalyze/jacobian.h"
+#include "ftanalyze/selfmotion.h"
 
 #define PI 3.14159265358979323846
 
@@ -141,5 +143,30 @@ int ft_inverse_eval(const ft_inverse *v, double r, double *t2, double *t3)
 			return -1;
 	*t2 = remainder(y[0], 2 * PI);
 	*t3 = remainder(y[1], 2 * PI);
+	return 0;
+}
+
+int ft_inverse_config(const ft_inverse *inv, const ft_chain *c, const double x[2], double *theta)
+{
+	double r = hypot(x[0], x[1]);
+
+	if (ft_inverse_eval(inv, r, &theta[1], &theta[2]))
+		return -1;
+	for (int it = 0; it < 8; it++) {
+		double J[2 * FT_MAX_LINKS], e[2], g[2], th[3] = {0, theta[1], theta[2]};
+		ft_chain_end(c, th, e);
+		double rr = hypot(e[0], e[1]), f = rr - r;
+		if (rr == 0 || fabs(f) < 1e-15)
+			break;
+		ft_jacobian(c, th, J);
+		for (int j = 0; j < 2; j++)     /* d|x| / d theta_(j+2) */
+			g[j] = (e[0] * J[2 * (j + 1)] + e[1] * J[2 * (j + 1) + 1]) / rr;
+		double gg = g[0] * g[0] + g[1] * g[1];
+		if (gg == 0)
+			break;
+		theta[1] -= f * g[0] / gg;
+		theta[2] -= f * g[1] / gg;
+	}
+	theta[0] = ft_theta1(c, atan2(x[1], x[0]), theta[1], theta[2]);
 	return 0;
 }

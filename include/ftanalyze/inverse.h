@@ -6,6 +6,7 @@
 #define FTANALYZE_INVERSE_H
 
 #include <stdio.h>
+#include "ftanalyze/chain.h"
 
 typedef struct ft_inverse ft_inverse;
 
@@ -18,5 +19,12 @@ void ft_inverse_free(ft_inverse *inv);
  * the table's range. */
 int ft_inverse_eval(const ft_inverse *inv, double r, double *t2, double *t3);
 void ft_inverse_range(const ft_inverse *inv, double *rmin, double *rmax);
+
+/* The whole configuration (radians) of 3-link chain c for the end effector
+ * at x: theta2, theta3 interpolated at r = |x|, put back onto the
+ * self-motion curve of r by Newton's method along the gradient of |x|
+ * (interpolation between rows does not keep the radius), theta1 by eq.
+ * (17).  -1 if r is outside the table. */
+int ft_inverse_config(const ft_inverse *inv, const ft_chain *c, const double x[2], double *theta);
 
 #endif

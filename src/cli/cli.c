@@ -12,6 +12,7 @@
 #include "columns.h"
 #include "ftanalyze/diag.h"
 #include "ftanalyze/io.h"
+#include "ftanalyze/inverse.h"
 
 bool cli_robot_option(cli_robot *r, int opt, const char *arg)
 {
@@ -385,4 +386,18 @@ int cli_one_measure(struct cli_cols *c, const char *arg)
 	if (strchr(arg, ','))
 		return ft_error("--measure: one measure at a time ('%s')", arg);
 	return cli_cols_measures(c, arg);
+}
+
+struct ft_inverse *cli_read_inverse(const char *path)
+{
+	FILE *f = fopen(path, "r");
+	struct ft_inverse *inv;
+
+	if (!f) {
+		ft_error_at(path, 0, "cannot open: %s", strerror(errno));
+		return NULL;
+	}
+	inv = ft_inverse_read(f, path);
+	fclose(f);
+	return inv;
 }

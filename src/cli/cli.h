@@ -68,6 +68,10 @@ int cli_parse_at(const char *s, double *at, bool *given);
 /* --measure M: exactly one measure.  Returns 0 or -1 after a message. */
 int cli_one_measure(struct cli_cols *c, const char *arg);
 
+/* Open and read an inverse table (a message on failure). */
+struct ft_inverse;
+struct ft_inverse *cli_read_inverse(const char *path);
+
 /* Flush stdout and report a write failure.  Returns 0 or EXIT_DATA. */
 int cli_finish_stdout(void);
 

@@ -103,33 +103,6 @@ static int keep_last(void *ctx, const ft_sim_row *row)
 	return 0;
 }
 
-/* theta2, theta3 from the table at |x|, onto its radius, theta1 by eq. (17). */
-static int inverse_config(const ft_chain *c, const ft_inverse *inv, const double x[2], double *theta)
-{
-	double r = hypot(x[0], x[1]);
-
-	if (ft_inverse_eval(inv, r, &theta[1], &theta[2]))
-		return -1;
-	for (int it = 0; it < 8; it++) {        /* Newton onto the radius */
-		double th[3] = {0, theta[1], theta[2]}, e[2], h = 1e-7, g[2];
-		ft_chain_end(c, th, e);
-		double f = hypot(e[0], e[1]) - r;
-		for (int k = 0; k < 2; k++) {
-			double tp[3] = {0, theta[1], theta[2]};
-			tp[k + 1] += h;
-			ft_chain_end(c, tp, e);
-			g[k] = (hypot(e[0], e[1]) - r - f) / h;
-		}
-		double gg = g[0] * g[0] + g[1] * g[1];
-		if (gg == 0 || fabs(f) < 1e-15)
-			break;
-		theta[1] -= f * g[0] / gg;
-		theta[2] -= f * g[1] / gg;
-	}
-	theta[0] = ft_theta1(c, atan2(x[1], x[0]), theta[1], theta[2]);
-	return 0;
-}
-
 int cmd_failure(int argc, char **argv, cli_robot *robot)
 {
 	static const char so[] = ":P:o:h";
@@ -196,19 +169,15 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 		rc = EXIT_USAGE;
 		goto done;
 	}
-	FILE *pf = fopen(pathfile, "r"), *tf = NULL;
-	if (!pf || !(tf = fopen(table, "r"))) {
-		ft_error_at(pf ? table : pathfile, 0, "cannot open: %s", strerror(errno));
-		if (pf)
-			fclose(pf);
+	FILE *pf = fopen(pathfile, "r");
+	if (!pf) {
+		ft_error_at(pathfile, 0, "cannot open: %s", strerror(errno));
 		rc = EXIT_DATA;
 		goto done;
 	}
 	path = ft_path_read(pf, pathfile);
-	inv = path ? ft_inverse_read(tf, table) : NULL;
 	fclose(pf);
-	fclose(tf);
-	if (!path || !inv) {
+	if (!path || !(inv = cli_read_inverse(table))) {
 		rc = EXIT_DATA;
 		goto done;
 	}
@@ -221,7 +190,7 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 	/* the two configurations at T */
 	double conf[2][FT_MAX_LINKS], x0[2] = {path->x[0], path->y[0]}, xT[2], vT[2], when;
 	ft_path_on(path, ft_path_segment(path, at), at, xT, vT);
-	if (inverse_config(&chain, inv, x0, conf[0]) || inverse_config(&chain, inv, xT, conf[1])) {
+	if (ft_inverse_config(inv, &chain, x0, conf[0]) || ft_inverse_config(inv, &chain, xT, conf[1])) {
 		ft_error_at(table, 0, "the path leaves the table's radii");
 		rc = EXIT_DATA;
 		goto done;

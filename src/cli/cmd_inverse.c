@@ -253,19 +253,9 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 			rc = EXIT_USAGE;
 			goto done;
 		}
-	if (table) {
-		FILE *tf = fopen(table, "r");
-		if (!tf) {
-			ft_error_at(table, 0, "cannot open: %s", strerror(errno));
-			rc = EXIT_DATA;
-			goto done;
-		}
-		inv = ft_inverse_read(tf, table);
-		fclose(tf);
-		if (!inv) {
-			rc = EXIT_DATA;
-			goto done;
-		}
+	if (table && !(inv = cli_read_inverse(table))) {
+		rc = EXIT_DATA;
+		goto done;
 	}
 	cli_out out;
 	FILE *f = cli_out_open(&out, output);

@@ -48,39 +48,15 @@ struct run {
 	bool have_prev;
 };
 
-/* Put (theta2, theta3) back onto the self-motion set of r: interpolation
- * between table rows does not keep the radius exactly.  Newton along the
- * gradient of |x|. */
-static void onto_radius(const ft_chain *c, double r, double *theta)
-{
-	for (int it = 0; it < 8; it++) {
-		double J[2 * FT_MAX_LINKS], x[2], g[2], th[3] = {0, theta[1], theta[2]};
-		ft_chain_end(c, th, x);
-		double rr = hypot(x[0], x[1]);
-		if (rr == 0)
-			return;
-		ft_jacobian(c, th, J);
-		for (int j = 0; j < 2; j++)
-			g[j] = (x[0] * J[2 * (j + 1)] + x[1] * J[2 * (j + 1) + 1]) / rr;
-		double gg = g[0] * g[0] + g[1] * g[1], f = rr - r;
-		if (gg == 0 || fabs(f) < 1e-15)
-			return;
-		theta[1] -= f * g[0] / gg;
-		theta[2] -= f * g[1] / gg;
-	}
-}
-
 /* The inverse function's configuration for the end effector at x: from the
  * table, or the kfm optimum at r (ties to theta3 > 0). */
 static int inverse_at(const ft_chain *c, ft_eval *kfm, const ft_inverse *inv, const double x[2], double *theta)
 {
 	double r = hypot(x[0], x[1]);
 
-	if (inv) {
-		if (ft_inverse_eval(inv, r, &theta[1], &theta[2]))
-			return -1;
-		onto_radius(c, r, theta);
-	} else {
+	if (inv)
+		return ft_inverse_config(inv, c, x, theta);
+	{
 		ft_curve_max mx[64];
 		int n = ft_selfmotion_maxima(kfm, FT_KFM, r, 720, mx, 64), best = 0;
 		if (n <= 0)
@@ -332,19 +308,9 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 			rc = EXIT_DATA;
 			goto done;
 		}
-	if (table) {
-		FILE *tf = fopen(table, "r");
-		if (!tf) {
-			ft_error_at(table, 0, "cannot open: %s", strerror(errno));
-			rc = EXIT_DATA;
-			goto done;
-		}
-		inv = ft_inverse_read(tf, table);
-		fclose(tf);
-		if (!inv) {
-			rc = EXIT_DATA;
-			goto done;
-		}
+	if (table && !(inv = cli_read_inverse(table))) {
+		rc = EXIT_DATA;
+		goto done;
 	}
 	kfm = chain.n == 3 ? ft_eval_alloc(&chain, 1, 1u << FT_KFM) : NULL;
 	double theta0[FT_MAX_LINKS], x0[2] = {path->x[0], path->y[0]};
