@@ -54,19 +54,18 @@ static int inverse_at(const ft_chain *c, ft_eval *kfm, const ft_inverse *inv, co
 {
 	double r = hypot(x[0], x[1]);
 
+	ft_curve_max mx[64];
+	int n, best = 0;
+
 	if (inv)
 		return ft_inverse_config(inv, c, x, theta);
-	{
-		ft_curve_max mx[64];
-		int n = ft_selfmotion_maxima(kfm, FT_KFM, r, 720, mx, 64), best = 0;
-		if (n <= 0)
-			return -1;
-		for (int i = 1; i < n; i++)
-			if (mx[i].value >= mx[best].value - 1e-9 * mx[best].value && mx[i].theta[2] > mx[best].theta[2])
-				best = i;
-		theta[1] = mx[best].theta[1];
-		theta[2] = mx[best].theta[2];
-	}
+	if ((n = ft_selfmotion_maxima(kfm, FT_KFM, r, 720, mx, 64)) <= 0)
+		return -1;
+	for (int i = 1; i < n; i++)
+		if (mx[i].value >= mx[best].value - 1e-9 * mx[best].value && mx[i].theta[2] > mx[best].theta[2])
+			best = i;
+	theta[1] = mx[best].theta[1];
+	theta[2] = mx[best].theta[2];
 	theta[0] = ft_theta1(c, atan2(x[1], x[0]), theta[1], theta[2]);
 	return 0;
 }
