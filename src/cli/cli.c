@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include "cli.h"
@@ -226,6 +227,30 @@ int cli_finish_stdout(void)
 	return 0;
 }
 
+/* The temporary file of the output being written, removed if a signal ends
+ * the run: the output appears whole or not at all. */
+static char *volatile pending_tmp;
+
+static void on_signal(int sig)
+{
+	if (pending_tmp)
+		unlink(pending_tmp);            /* async-signal-safe */
+	signal(sig, SIG_DFL);
+	raise(sig);                             /* the conventional status, 128 + sig */
+}
+
+void cli_signals_init(void)
+{
+	struct sigaction sa;
+
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = on_signal;
+	sigemptyset(&sa.sa_mask);
+	sigaction(SIGINT, &sa, NULL);
+	sigaction(SIGTERM, &sa, NULL);
+	sigaction(SIGHUP, &sa, NULL);
+}
+
 static mode_t current_umask(void)
 {
 	mode_t m = umask(0);
@@ -260,6 +285,7 @@ FILE *cli_out_open(cli_out *o, const char *path)
 		return NULL;
 	}
 	fchmod(fd, 0666 & ~current_umask());
+	pending_tmp = o->tmp;
 	return o->f;
 }
 
@@ -267,6 +293,7 @@ int cli_out_close(cli_out *o, int rc)
 {
 	if (!o->path)
 		return rc ? rc : cli_finish_stdout();
+	pending_tmp = NULL;     /* from here on this function cleans up itself */
 	if (rc == 0 && (fflush(o->f) != 0 || ferror(o->f))) {
 		ft_error_at(o->path, 0, "write error: %s", strerror(errno ? errno : EIO));
 		rc = EXIT_DATA;

@@ -103,6 +103,9 @@ typedef struct {
 	char *tmp;
 } cli_out;
 FILE *cli_out_open(cli_out *o, const char *path);
+/* SIGINT, SIGTERM and SIGHUP remove the temporary file of an output being
+ * written, then end the process with the signal's conventional status. */
+void cli_signals_init(void);
 /* Finish: with rc == 0 flush, check and rename (stdout: flush and check);
  * otherwise remove the temporary file.  Returns rc or the write failure. */
 int cli_out_close(cli_out *o, int rc);

@@ -31,6 +31,8 @@ void cmd_sweep_usage(FILE *f)
 	fputs("  -f, --format FMT      text (default), csv, or binary (float64, see ftanalyze(1))\n"
 	      "  -o, --output FILE     write to FILE, whole or not at all (default standard output)\n"
 	      "  -T, --threads N       threads computing rows (default: every processor)\n"
+	      "      --shard K/N       only the K-th of N parts of the rows; the parts concatenated\n"
+	      "                        in order are the whole output, byte for byte\n"
 	      "  -h, --help            this help\n", f);
 }
 
@@ -254,10 +256,11 @@ static void compute_row(const cli_cols *c, ft_eval *e, const struct grid *g, lon
 	rw->len = (size_t)(p - rw->buf);
 }
 
+/* Rows first .. last - 1 of the grid (a shard, or all of it). */
 static int sweep(FILE *out, const cli_cols *c, const ft_chain *chain, const struct grid *g,
-                 int threads)
+                 int threads, long first, long last)
 {
-	long rows = g->ax[0].count, cols = g->ax[1].count;
+	long rows = last, cols = g->ax[1].count;
 	int chunk = 4 * threads, rc = 0, ncols;
 	size_t rowcap;
 	char **inner;
@@ -293,7 +296,7 @@ static int sweep(FILE *out, const cli_cols *c, const ft_chain *chain, const stru
 #pragma omp parallel num_threads(threads)
 	{
 		ft_eval *e = cli_cols_eval(c, chain);   /* each thread its own workspace */
-		for (long start = 0; start < rows; start += chunk) {
+		for (long start = first; start < rows; start += chunk) {
 			long end = start + chunk < rows ? start + chunk : rows;
 #pragma omp for schedule(static, 1)
 			for (long i = start; i < end; i++) {
@@ -350,6 +353,7 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 		{"format", required_argument, NULL, 'f'},
 		{"output", required_argument, NULL, 'o'},
 		{"threads", required_argument, NULL, 'T'},
+		{"shard", required_argument, NULL, OPT_CMD_FIRST},
 		{"help", no_argument, NULL, 'h'},
 		{NULL, 0, NULL, 0},
 	};
@@ -357,7 +361,7 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 	struct grid g = {.axis = {-1, -1}};
 	bool at_given[FT_MAX_LINKS] = {false}, have_range = false, have_step = false, have_points = false;
 	double lohi[2][2], step[2];
-	long points[2], threads = 1;
+	long points[2], threads = 1, shard = 1, nshards = 1;
 	const char *output = NULL;
 	int opt, rc = 0;
 	ft_chain chain;
@@ -380,6 +384,20 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 		case 'o': output = optarg; break;
 		case 'f': rc = cli_cols_format_name(&cols, optarg, true) ? EXIT_USAGE : 0; break;
 		case 'T': rc = cli_parse_int("--threads", optarg, 1, 256, &threads) ? EXIT_USAGE : 0; break;
+		case OPT_CMD_FIRST: {
+			char k[32], *slash = strchr(optarg, '/');
+			if (!slash || (size_t)(slash - optarg) >= sizeof k) {
+				ft_error("--shard: '%s' is not K/N", optarg);
+				rc = EXIT_USAGE;
+				break;
+			}
+			memcpy(k, optarg, (size_t)(slash - optarg));
+			k[slash - optarg] = '\0';
+			if (cli_parse_int("--shard", slash + 1, 1, 100000, &nshards) ||
+			    cli_parse_int("--shard", k, 1, nshards, &shard))
+				rc = EXIT_USAGE;
+			break;
+		}
 		case 'h':
 			cmd_sweep_usage(stdout);
 			return cli_finish_stdout();
@@ -448,9 +466,15 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 		return EXIT_USAGE;
 	}
 
+	if (nshards > g.ax[0].count) {
+		ft_error("--shard: %ld shards for %ld rows of theta%d", nshards, g.ax[0].count, g.axis[0] + 1);
+		return EXIT_USAGE;
+	}
+	/* shard K of N: rows [ceil((K-1) R / N), ceil(K R / N)); the header with the first */
+	long R = g.ax[0].count, first = ((shard - 1) * R + nshards - 1) / nshards, last = (shard * R + nshards - 1) / nshards;
 	if (!(f = cli_out_open(&out, output)))
 		return EXIT_DATA;
-	if (cols.header || cols.format == CLI_BINARY) {
+	if (shard == 1 && (cols.header || cols.format == CLI_BINARY)) {
 		ft_eval *e = cli_cols_eval(&cols, &chain);
 		if (!e)
 			rc = EXIT_DATA;
@@ -462,6 +486,6 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 		ft_eval_free(e);
 	}
 	if (rc == 0)
-		rc = sweep(f, &cols, &chain, &g, (int)threads);
+		rc = sweep(f, &cols, &chain, &g, (int)threads, first, last);
 	return cli_out_close(&out, rc);
 }

@@ -90,6 +90,7 @@ int main(int argc, char **argv)
 	int opt;
 
 	gsl_set_error_handler_off();
+	cli_signals_init();
 	opterr = 0;
 	while ((opt = getopt_long(argc, argv, "+:hV", lo, NULL)) != -1) {
 		if (cli_robot_option(&robot, opt, optarg))

@@ -85,6 +85,40 @@ check "a failed sweep leaves no output file and no temporary file" \
 fails 1 "$P /nonexistent/dir/out.txt: cannot create: No such file or directory" \
 	"an output file in a directory that does not exist" "$FT" sweep -o /nonexistent/dir/out.txt
 
+# --shard K/N: the parts concatenated in order are the whole, byte for byte
+for fmt in text binary csv; do
+	"$FT" sweep -s 7 -f $fmt -p >"$tmp/whole"
+	for n in 2 3 7 52; do
+		: >"$tmp/parts"
+		k=1
+		while [ $k -le $n ]; do "$FT" sweep -s 7 -f $fmt -p --shard $k/$n >>"$tmp/parts"; k=$((k + 1)); done
+		check "$fmt: $n shards concatenated are the unsharded output" cmp "$tmp/whole" "$tmp/parts"
+	done
+done
+if command -v parallel >/dev/null 2>&1; then
+	parallel -k "$FT" sweep -s 7 -f binary --shard {}/4 ::: 1 2 3 4 >"$tmp/parts" 2>/dev/null
+	"$FT" sweep -s 7 -f binary >"$tmp/whole"
+	check "GNU parallel -k over 4 shards gives the unsharded output" cmp "$tmp/whole" "$tmp/parts"
+else
+	ok "GNU parallel over shards # SKIP parallel is not installed"
+fi
+fails 2 "$P --shard: 3 is out of range [1, 2]" "shard beyond N" "$FT" sweep --shard 3/2
+fails 2 "$P --shard: 'x' is not K/N" "malformed shard" "$FT" sweep --shard x
+fails 2 "$P --shard: 400 shards for 361 rows of theta2" "more shards than rows" "$FT" sweep --shard 1/400
+
+# interrupted: no output file, no temporary file, the conventional status
+"$FT" sweep -s 0.02 -f binary -o "$tmp/big.bin" &
+pid=$!
+sleep 1
+kill -TERM $pid
+wait $pid
+rc=$?
+check "SIGTERM ends a sweep with status 143" test $rc -eq 143
+check "... leaving neither the output nor its temporary file" test -z "$(ls "$tmp" | grep big)"
+# a closed pipe ends it quietly
+("$FT" sweep -s 0.5 2>"$tmp/pipe.err"; echo $? >"$tmp/pipe.rc") | head -1 >/dev/null
+check "sweep | head -1: ended by SIGPIPE (141), no message" sh -c '[ "$(cat "$0")" -eq 141 ] && [ ! -s "$1" ]' "$tmp/pipe.rc" "$tmp/pipe.err"
+
 # bad grids: exit 2
 fails 2 "$P --step: the axis of theta2 needs a step that is positive and finite" "zero step" "$FT" sweep -s 0
 fails 2 "$P --step: the axis of theta2 needs a step that is positive and finite" "negative step" "$FT" sweep -s -1
