@@ -141,8 +141,16 @@ ft_path *ft_path_read(FILE *f, const char *name)
 			goto fail;
 		}
 		p->t[0] = start;
-		for (int i = 1; i < p->n; i++)
-			p->t[i] = p->t[i - 1] + hypot(p->x[i] - p->x[i - 1], p->y[i] - p->y[i - 1]) / p->speed;
+		for (int i = 1; i < p->n; i++) {
+			double len = hypot(p->x[i] - p->x[i - 1], p->y[i] - p->y[i - 1]);
+			p->t[i] = p->t[i - 1] + len / p->speed;
+			if (!(p->t[i] > p->t[i - 1]) || !isfinite(p->t[i])) {
+				/* found by fuzzing (tests/fuzz/regressions/path) */
+				ft_error_at(name, 0, "segment %d, %g m long, is too short for its time %.17g to advance "
+				            "at speed %g", i, len, p->t[i - 1], p->speed);
+				goto fail;
+			}
+		}
 	} else if (speed_line || start_line) {
 		ft_error_at(name, speed_line ? speed_line : start_line, "'%s' goes with 'point' lines, not samples",
 		            speed_line ? "speed" : "start");

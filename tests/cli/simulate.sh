@@ -99,6 +99,9 @@ fails 1 "$P $tmp/bad.path: a path needs at least 2 points, found 1" "a path of o
 p 'speed 0.1\npoint 1 0\npoint 4 0\n'
 fails 1 "$P $tmp/bad.path: point 2, (4, 0), is 4 m from the base, beyond the reach of 3 m" "a path that leaves the workspace" \
 	"$FT" simulate --path "$tmp/bad.path"
+p 'speed 1\nstart 1e6\npoint 1 0\npoint 1 1e-12\n'
+fails 1 "$P $tmp/bad.path: segment 1, 1e-12 m long, is too short for its time 1000000 to advance at speed 1" \
+	"a segment too short for its time to advance (found by fuzzing)" "$FT" simulate --path "$tmp/bad.path"
 fails 1 "$P /nonexistent.path: cannot open: No such file or directory" "a missing path" \
 	"$FT" simulate --path /nonexistent.path
 fails 2 "$P simulate: give the path to follow with --path FILE" "no path" "$FT" simulate
