@@ -67,6 +67,12 @@ input '0,,1,2\n'
 fails 1 "$P <stdin>:1: empty field between commas" "empty field on a line" "$FT" measure
 input '0 1 2\0003\n'
 fails 1 "$P <stdin>:1: NUL byte in line: not a text file" "binary input" "$FT" measure
+awk 'BEGIN { printf "0"; for (i = 0; i < 200000; i++) printf " 1"; printf "\n" }' >"$tmp/in"
+fails 1 "$P <stdin>:1: expected 3 angles, found more than 3" "an overlong line (400 kB)" "$FT" measure
+: >"$tmp/in"
+"$FT" measure --no-header <"$tmp/in" >"$tmp/out" 2>"$tmp/err"
+rc=$?
+check "empty input: no rows, no message, status 0" sh -c '[ "$2" -eq 0 ] && [ ! -s "$0" ] && [ ! -s "$1" ]' "$tmp/out" "$tmp/err" $rc
 no_input
 fails 1 "$P /nonexistent/configs: cannot open: No such file or directory" "missing input file" \
 	"$FT" measure -i /nonexistent/configs
@@ -117,6 +123,8 @@ robot 'name a b\nlength 1 1 1\nmass 1 1 1\n'
 fails 1 "$P $R:1: 'name' takes one word" "name of two words" "$FT" --robot "$R" measure 0 0 0
 robot '\177ELF\001\000\000garbage\n'
 fails 1 "$P $R:1: NUL byte in line: not a robot file" "binary robot file" "$FT" --robot "$R" measure 0 0 0
+robot 'length 1 1 1\nmass 1/3 1/'
+fails 1 "$P $R:2: 'mass' value 2: '1/' is not a finite number" "a truncated robot file" "$FT" --robot "$R" measure 0 0 0
 robot 'length 1 1 1\nmass 1,,1 1\n'
 fails 1 "$P $R:2: empty value between commas" "empty value in a file" "$FT" --robot "$R" measure 0 0 0
 
