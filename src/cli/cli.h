@@ -24,13 +24,16 @@ typedef struct {
 	const char *masses;     /* --masses M,.. */
 } cli_robot;
 
-enum { OPT_ROBOT = 0x100, OPT_PRESET, OPT_LENGTHS, OPT_MASSES, OPT_FIRST_FREE };
+enum { OPT_ROBOT = 0x100, OPT_PRESET, OPT_LENGTHS, OPT_MASSES, OPT_QUIET, OPT_PROGRESS, OPT_FIRST_FREE };
 
+/* The robot options, and --quiet and --progress: accepted everywhere. */
 #define CLI_ROBOT_OPTIONS \
 	{"robot", required_argument, NULL, OPT_ROBOT}, \
 	{"preset", required_argument, NULL, OPT_PRESET}, \
 	{"lengths", required_argument, NULL, OPT_LENGTHS}, \
-	{"masses", required_argument, NULL, OPT_MASSES}
+	{"masses", required_argument, NULL, OPT_MASSES}, \
+	{"quiet", no_argument, NULL, OPT_QUIET}, \
+	{"progress", no_argument, NULL, OPT_PROGRESS}
 
 /* Take a robot option returned by getopt_long; false if opt is not one. */
 bool cli_robot_option(cli_robot *r, int opt, const char *arg);
@@ -109,6 +112,19 @@ void cli_signals_init(void);
 /* Finish: with rc == 0 flush, check and rename (stdout: flush and check);
  * otherwise remove the temporary file.  Returns rc or the write failure. */
 int cli_out_close(cli_out *o, int rc);
+
+/* Progress of a long run on stderr: shown when stderr is a terminal, or
+ * always (mode 1, --progress), or never (mode 0, --quiet). */
+typedef struct {
+	bool on, shown;
+	const char *what, *unit;
+	long total;
+	double start, last;
+} cli_progress;
+void cli_progress_mode(int mode);
+void cli_progress_start(cli_progress *p, const char *what, const char *unit, long total);
+void cli_progress_step(cli_progress *p, long done);
+void cli_progress_end(cli_progress *p);
 
 /* The commands. */
 int cmd_measure(int argc, char **argv, cli_robot *robot);

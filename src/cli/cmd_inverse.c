@@ -282,8 +282,11 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 		else
 			fprintf(f, "r%ctheta2%ctheta3%c%s%cregion%cties\n", sep, sep, sep, ft_measure_name(md.m), sep, sep);
 	}
+	cli_progress prog;
+	cli_progress_start(&prog, "inverse", "radii", nr);
 	for (int i = 0; i < nr && rc == 0; i++) {
 		ft_curve_max c;
+		cli_progress_step(&prog, i);
 		int id = 0, got;
 		double t2, t3, val;
 		if (inv) {
@@ -344,6 +347,7 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 		print_ties(f, &c, e);
 		fputc('\n', f);
 	}
+	cli_progress_end(&prog);
 	rc = cli_out_close(&out, rc);
 done:
 	free(radii);

@@ -134,8 +134,12 @@ int cmd_regions(int argc, char **argv, cli_robot *robot)
 	for (int r = 0; r <= count; r++)
 		best[r] = -INFINITY;
 	ft_measure_id m = cols.measure[0];
+	cli_progress prog;
+	cli_progress_start(&prog, "regions", "points", P * P);
 	for (long p = 0; p < P * P; p++) {
 		int id = ft_regions_id(g, p / P, p % P);
+		if (p % 4096 == 0)
+			cli_progress_step(&prog, p);
 		ft_result res;
 		if (!id)
 			continue;
@@ -154,6 +158,7 @@ int cmd_regions(int argc, char **argv, cli_robot *robot)
 			where[id] = p;
 		}
 	}
+	cli_progress_end(&prog);
 	cli_out out;
 	FILE *f = cli_out_open(&out, output);
 	char sep = cli_cols_sep(&cols), num[32];

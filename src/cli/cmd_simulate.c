@@ -39,6 +39,8 @@ void cmd_simulate_usage(FILE *f)
 }
 
 struct run {
+	cli_progress prog;
+	double t0, t1;
 	const ft_chain *c;
 	const cli_cols *cols;
 	ft_eval *e;
@@ -88,6 +90,7 @@ static int row_out(void *ctx, const ft_sim_row *row)
 		q += row->thetadot[i] * row->thetadot[i];
 	}
 	u->have_prev = true;
+	cli_progress_step(&u->prog, (long)(1000 * (row->t - u->t0)));
 	ft_chain_end(c, row->theta, x);
 	if (ft_eval_run(u->e, row->theta, &r) != FT_OK)
 		return cli_eval_failed(NULL, 0, "", FT_EINERTIA, &r, c->n);
@@ -350,8 +353,12 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 		fprintf(u.f, "%cqdot%ckm%ckfm%cerr\n", sep, sep, sep, sep);
 	}
 	double when = 0;
+	u.t0 = path->t[0];
+	u.t1 = path->t[path->n - 1];
+	cli_progress_start(&u.prog, "simulate", "ms of path", (long)(1000 * (u.t1 - u.t0)));
 	rc = pinv ? ft_simulate_pinv(&chain, path, theta0, gain, dt, tol, row_out, &u, &when)
 	          : track_inverse(&u, kfm, inv, path, dt, &when);
+	cli_progress_end(&u.prog);
 	if (rc < 0) {
 		if (pinv)
 			ft_error("simulate: the integration failed at t = %.17g (a singular configuration?)", when);

@@ -292,6 +292,8 @@ static int sweep(FILE *out, const cli_cols *c, const ft_chain *chain, const stru
 	}
 	ft_eval_free(probe);
 	probe = NULL;
+	cli_progress prog;
+	cli_progress_start(&prog, "sweep", "rows", last - first);
 
 #pragma omp parallel num_threads(threads)
 	{
@@ -322,12 +324,14 @@ static int sweep(FILE *out, const cli_cols *c, const ft_chain *chain, const stru
 						rc = cli_eval_failed(NULL, 0, what, (ft_status)r->error, &r->r, chain->n);
 					}
 				}
+				cli_progress_step(&prog, end - first);
 			}
 			if (rc)
 				break;  /* rc is shared and read after the barrier: all threads agree */
 		}
 		ft_eval_free(e);
 	}
+	cli_progress_end(&prog);
 out:
 	ft_eval_free(probe);
 	for (long j = 0; inner && j < cols; j++)

@@ -38,7 +38,9 @@ static void usage(FILE *f)
 	      "  --robot FILE      read the robot from FILE (ftanalyze-robot(5)); - is stdin\n"
 	      "  --preset NAME     a shipped robot: paper (default) or paper-heavy\n"
 	      "  --lengths L,..    replace the link lengths (m)\n"
-	      "  --masses M,..     replace the link masses (kg)\n\n"
+	      "  --masses M,..     replace the link masses (kg)\n"
+	      "  --progress        show progress on stderr even when it is not a terminal\n"
+	      "  --quiet           never show progress (default: when stderr is a terminal)\n\n"
 	      "Exit status: 0 success, 1 data, numeric or I/O failure, 2 usage error.\n"
 	      "See ftanalyze(1).\n", f);
 }
