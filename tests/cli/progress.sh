@@ -10,9 +10,10 @@ fi
 script -qfec "'$FT' sweep -s 0.2 -f binary -o /dev/null" /dev/null | tr '\r' '\n' >"$tmp/tty"
 check "on a terminal, a sweep shows a progress bar with its rate and time left" \
 	grep -q '^sweep \[[#.]*\] *[0-9]*%  [0-9.e+]* rows/s  [0-9]* s left' "$tmp/tty"
-script -qfec "'$FT' --quiet sweep -s 0.2 -f binary -o /dev/null" /dev/null >"$tmp/q"
-# (script(1) itself may add a "Script started" line)
-check "--quiet: no progress, even on a terminal" sh -c '! grep -q "rows/s" "$0"' "$tmp/q"
+# --quiet on a terminal is not tested through script(1), whose sessions
+# here sometimes leak one into the next; --quiet overrides --progress
+"$FT" --progress sweep -s 0.2 -f binary -o /dev/null --quiet 2>"$tmp/q"
+check "--quiet: no progress, even after --progress" test ! -s "$tmp/q"
 "$FT" sweep -s 0.2 -f binary -o /dev/null 2>"$tmp/e"
 check "stderr not a terminal: nothing" test ! -s "$tmp/e"
 "$FT" sweep -s 0.2 -f binary -o /dev/null --progress 2>"$tmp/e"
