@@ -39,60 +39,73 @@ static int rhs(double t, const double y[], double dydt[], void *params)
 	return ft_pinv_rates(s->c, y, w, dydt) ? GSL_EBADFUNC : GSL_SUCCESS;
 }
 
-static int emit(struct sys *s, double t, const double *y, ft_sim_out out, void *ctx)
+int ft_sim_schedule(const ft_path *p, double dt, int (*row)(void *ctx, double t, int segment), void *ctx)
 {
+	double t0 = p->t[0];
+	long k = 1;
+	int rc = row(ctx, t0, 0);
+
+	for (int seg = 0; rc == 0 && seg < p->n - 1; seg++) {
+		double end = p->t[seg + 1];
+		if (seg > 0 && (rc = row(ctx, p->t[seg], seg)))     /* the corner, outgoing */
+			break;
+		for (;;) {
+			double next = t0 + (double)k * dt;
+			double t = next < end - 1e-9 * dt ? next : end;
+			if (t == next || fabs(next - end) <= 1e-9 * dt)
+				k++;    /* this grid time is taken, by itself or by the corner */
+			if ((rc = row(ctx, t, seg)) || t == end)
+				break;
+		}
+	}
+	return rc;
+}
+
+struct pinv_run {
+	struct sys s;
+	gsl_odeiv2_driver *d;
+	double t, y[FT_MAX_LINKS];
+	ft_sim_out out;
+	void *ctx;
+	double *when;
+};
+
+/* A row of the schedule: integrate to t on its segment (the driver starts
+ * afresh on each segment: no step straddles a corner), then emit. */
+static int pinv_row(void *ctx, double t, int seg)
+{
+	struct pinv_run *u = ctx;
 	ft_sim_row row;
 
+	if (seg != u->s.seg) {
+		u->s.seg = seg;
+		gsl_odeiv2_driver_reset(u->d);
+	}
+	if (t > u->t && gsl_odeiv2_driver_apply(u->d, &u->t, t, u->y) != GSL_SUCCESS) {
+		*u->when = u->t;
+		return -1;
+	}
 	memset(&row, 0, sizeof row);
 	row.t = t;
-	row.segment = s->seg;
-	ft_path_on(s->p, s->seg, t, row.xd, row.vd);
-	memcpy(row.theta, y, sizeof(double) * (size_t)s->c->n);
-	if (rhs(t, y, row.thetadot, s) != GSL_SUCCESS)
+	row.segment = seg;
+	ft_path_on(u->s.p, seg, t, row.xd, row.vd);
+	memcpy(row.theta, u->y, sizeof(double) * (size_t)u->s.c->n);
+	if (rhs(t, u->y, row.thetadot, &u->s) != GSL_SUCCESS)
 		return -1;
-	return out(ctx, &row);
+	return u->out(u->ctx, &row);
 }
 
 int ft_simulate_pinv(const ft_chain *c, const ft_path *p, const double *theta0, double gain,
                      double dt, double tol, ft_sim_out out, void *ctx, double *when)
 {
-	struct sys s = {c, p, 0, gain};
-	gsl_odeiv2_system sys = {rhs, NULL, (size_t)c->n, &s};
-	gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, dt / 10, tol, tol);
-	double y[FT_MAX_LINKS], t = p->t[0], t0 = p->t[0];
-	long k = 0;
-	int rc = 0;
+	struct pinv_run u = {{c, p, 0, gain}, NULL, p->t[0], {0}, out, ctx, when};
+	gsl_odeiv2_system sys = {rhs, NULL, (size_t)c->n, &u.s};
+	int rc;
 
-	if (!d)
+	if (!(u.d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, dt / 10, tol, tol)))
 		return -1;
-	memcpy(y, theta0, sizeof(double) * (size_t)c->n);
-	if ((rc = emit(&s, t, y, out, ctx)))
-		goto out;
-	k = 1;
-	for (s.seg = 0; s.seg < p->n - 1; s.seg++) {
-		double end = p->t[s.seg + 1];
-		gsl_odeiv2_driver_reset(d);
-		if (s.seg > 0 && (rc = emit(&s, t, y, out, ctx)))   /* the corner, outgoing */
-			goto out;
-		for (;;) {
-			double next = t0 + (double)k * dt;
-			double stop = next < end - 1e-9 * dt ? next : end;
-			if (gsl_odeiv2_driver_apply(d, &t, stop, y) != GSL_SUCCESS) {
-				*when = t;
-				rc = -1;
-				goto out;
-			}
-			if ((rc = emit(&s, stop, y, out, ctx)))
-				goto out;
-			if (stop == end) {
-				if (fabs(next - end) <= 1e-9 * dt)
-					k++;    /* a grid time on the corner: one row for it */
-				break;
-			}
-			k++;
-		}
-	}
-out:
-	gsl_odeiv2_driver_free(d);
+	memcpy(u.y, theta0, sizeof(double) * (size_t)c->n);
+	rc = ft_sim_schedule(p, dt, pinv_row, &u);
+	gsl_odeiv2_driver_free(u.d);
 	return rc;
 }

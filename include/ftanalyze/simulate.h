@@ -23,6 +23,12 @@ typedef struct {
 /* Called for each row; a non-zero return stops the simulation with it. */
 typedef int (*ft_sim_out)(void *ctx, const ft_sim_row *row);
 
+/* The times of a simulation's rows: the path's start, every dt from it, and
+ * each corner twice (on the incoming segment, then on the outgoing one); a
+ * grid time within 1e-9 dt of a corner is that corner.  Calls row(ctx, t,
+ * segment) in order; a non-zero return stops it and is returned. */
+int ft_sim_schedule(const ft_path *p, double dt, int (*row)(void *ctx, double t, int segment), void *ctx);
+
 /* The minimum-norm joint rates for an end-effector velocity w at theta. */
 int ft_pinv_rates(const ft_chain *c, const double *theta, const double w[2], double *rates);
 

@@ -90,7 +90,9 @@ static int keep_last(void *ctx, const ft_sim_row *row)
 		return 0;
 	ft_chain_end(l->c, row->theta, x);
 	l->err = fmax(l->err, hypot(x[0] - row->xd[0], x[1] - row->xd[1]));
-	if (!ft_locked_reaches(&(ft_locked){0, 0, l->lk->rmin, l->lk->rmax, {0}, {0}}, row->xd[0], row->xd[1])) {
+	/* the path is shifted to the reduced chain's base: the annulus is about 0 */
+	double r = hypot(row->xd[0], row->xd[1]);
+	if (r < l->lk->rmin - 1e-12 || r > l->lk->rmax + 1e-12) {
 		l->fail_t = row->t;
 		l->why = 1;
 		return 1;

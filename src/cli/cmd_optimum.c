@@ -37,9 +37,8 @@ static ft_regions *label_regions(const ft_chain *c)
 	return c->n == 3 ? ft_regions_label(c, 1, 2, theta, 360) : NULL;
 }
 
-static void print_ties(FILE *f, const ft_peak *pk, const ft_eval *e, int k, char sep)
+static void print_ties(FILE *f, const ft_peak *pk, const ft_eval *e, int k)
 {
-	(void)sep;
 	if (pk->nties == 0) {
 		fputc('-', f);
 		return;
@@ -100,7 +99,7 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 	};
 	cli_cols cols;
 	bool local = false;
-	long scan = 0, v;
+	long scan = 0;
 	const char *output = NULL, *drawing = NULL;
 	int opt, rc = 0;
 	ft_chain chain;
@@ -131,14 +130,13 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 				rc = cli_bad_option("optimum", opt, argv);
 		}
 	}
-	(void)v;
 	if (rc)
 		return rc;
 	if (optind < argc) {
 		ft_error("optimum: unexpected argument '%s'", argv[optind]);
 		return EXIT_USAGE;
 	}
-	if (cols.nmeasures != 1 || !strcmp(ft_measure_name(cols.measure[0]), "all")) {
+	if (cols.nmeasures != 1) {              /* --measure all */
 		ft_error("--measure: one measure at a time");
 		return EXIT_USAGE;
 	}
@@ -208,7 +206,7 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 		ft_chain_end(&chain, p->theta, x);
 		cli_cols_number(num, &cols, hypot(x[0], x[1]));
 		fprintf(f, "%c%s%c", sep, num, sep);
-		print_ties(f, p, e, cols.k, sep);
+		print_ties(f, p, e, cols.k);
 		if (p->mirror == q)
 			fprintf(f, "%cself", sep);
 		else if (p->mirror >= 0)

@@ -82,9 +82,8 @@ int cmd_regions(int argc, char **argv, cli_robot *robot)
 			return cli_finish_stdout();
 		default:
 			rc = cli_measure_option(&cols, opt, optarg);
-			if (rc < 0 || opt == 'k' || opt == 'p' || opt == 'e' || opt == 'r' || opt == OPT_LAPACK)
-				rc = cli_bad_option("regions", opt == 'k' || opt == 'p' || opt == 'e' || opt == 'r' ||
-				                    opt == OPT_LAPACK ? '?' : opt, argv);
+			if (rc < 0)
+				rc = cli_bad_option("regions", opt, argv);
 		}
 	}
 	if (rc)

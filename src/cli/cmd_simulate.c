@@ -119,62 +119,48 @@ static int row_out(void *ctx, const ft_sim_row *row)
 	return ferror(u->f) ? EXIT_DATA : 0;
 }
 
-/* The inverse function along the path: one row every dt and two at each
- * corner, as the pseudoinverse has; joint rates by central differences of
- * the inverse along the segment's velocity, so that a corner's jump is kept. */
+/* The inverse function along the path, on the same schedule of rows as the
+ * pseudoinverse; joint rates by central differences of the inverse along
+ * the segment's velocity, so that a corner's jump is kept. */
+struct inverse_run {
+	struct run *u;
+	ft_eval *kfm;
+	const ft_inverse *inv;
+	const ft_path *p;
+	double *when;
+};
+
+static int inverse_row(void *ctx, double t, int seg)
+{
+	struct inverse_run *v = ctx;
+	const double h = 1e-6;
+	double xp[2], xm[2], tp[FT_MAX_LINKS], tm[FT_MAX_LINKS];
+	ft_sim_row row;
+
+	memset(&row, 0, sizeof row);
+	row.t = t;
+	row.segment = seg;
+	ft_path_on(v->p, seg, t, row.xd, row.vd);
+	for (int i = 0; i < 2; i++) {
+		xp[i] = row.xd[i] + h * row.vd[i];
+		xm[i] = row.xd[i] - h * row.vd[i];
+	}
+	if (inverse_at(v->u->c, v->kfm, v->inv, row.xd, row.theta) || inverse_at(v->u->c, v->kfm, v->inv, xp, tp) ||
+	    inverse_at(v->u->c, v->kfm, v->inv, xm, tm)) {
+		*v->when = t;
+		return -1;
+	}
+	for (int i = 0; i < 3; i++)
+		row.thetadot[i] = remainder(tp[i] - tm[i], 2 * FT_PI) / (2 * h);
+	return row_out(v->u, &row);
+}
+
 static int track_inverse(struct run *u, ft_eval *kfm, const ft_inverse *inv, const ft_path *p, double dt,
                          double *when)
 {
-	long k = 0;
-	double t0 = p->t[0];
+	struct inverse_run v = {u, kfm, inv, p, when};
 
-	for (int seg = 0; seg < p->n - 1; seg++) {
-		double start = p->t[seg], end = p->t[seg + 1];
-		double t = seg == 0 ? start : start;
-		bool first = true;
-		for (;;) {
-			double next = t0 + (double)k * dt, tt;
-			if (first) {
-				tt = t;
-				first = false;
-				if (seg > 0 && fabs(next - start) <= 1e-9 * dt)
-					k++;
-				else if (seg == 0)
-					k++;
-			} else {
-				tt = next < end - 1e-9 * dt ? next : end;
-				if (tt == next)
-					k++;
-			}
-			ft_sim_row row;
-			double xp[2], xm[2], tp[FT_MAX_LINKS], tm[FT_MAX_LINKS];
-			const double h = 1e-6;
-			memset(&row, 0, sizeof row);
-			row.t = tt;
-			row.segment = seg;
-			ft_path_on(p, seg, tt, row.xd, row.vd);
-			for (int i = 0; i < 2; i++) {
-				xp[i] = row.xd[i] + h * row.vd[i];
-				xm[i] = row.xd[i] - h * row.vd[i];
-			}
-			if (inverse_at(u->c, kfm, inv, row.xd, row.theta) || inverse_at(u->c, kfm, inv, xp, tp) ||
-			    inverse_at(u->c, kfm, inv, xm, tm)) {
-				*when = tt;
-				return -1;
-			}
-			for (int i = 0; i < 3; i++)
-				row.thetadot[i] = remainder(tp[i] - tm[i], 2 * FT_PI) / (2 * h);
-			int rc = row_out(u, &row);
-			if (rc)
-				return rc;
-			if (tt == end) {
-				if (fabs(next - end) <= 1e-9 * dt && tt != next)
-					k++;
-				break;
-			}
-		}
-	}
-	return 0;
+	return ft_sim_schedule(p, dt, inverse_row, &v);
 }
 
 int cmd_simulate(int argc, char **argv, cli_robot *robot)

@@ -219,6 +219,7 @@ static void compute_row(const cli_cols *c, ft_eval *e, const struct grid *g, lon
 	double theta[FT_MAX_LINKS], x[2] = {0, 0}, scale = c->radians ? 1 : FT_PI / 180;
 	double a = ft_axis_value(&g->ax[0], i);
 	char outer[32], sep = cli_cols_sep(c), *p = rw->buf;
+	size_t record = sizeof(double) * (2 + (size_t)cli_cols_count(c, e));
 	int olen = (int)cli_cols_number(outer, c, a);
 
 	for (int j = 0; j < chain->n; j++)
@@ -241,7 +242,7 @@ static void compute_row(const cli_cols *c, ft_eval *e, const struct grid *g, lon
 			v[0] = a;
 			v[1] = b;
 			cli_cols_values(v + 2, c, e, x, &rw->r);
-			p += sizeof(double) * (2 + (size_t)cli_cols_count(c, e));
+			p += record;
 		} else {
 			memcpy(p, outer, (size_t)olen);
 			p += olen;
