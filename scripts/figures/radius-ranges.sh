@@ -7,7 +7,7 @@
 # LEVELS: space-separated.  1-degree grids of ftanalyze regions and sweep.
 set -eu
 ft=$1 m=$2 levels=$3 out=$4; shift 4
-"$ft" "$@" regions -m "$m" --grid "$out.ids" -o /dev/null
+"$ft" "$@" regions -m "$m" --grid "$out.ids" >/dev/null
 "$ft" "$@" sweep -s 1 -e -m "$m" -P 12 --no-header | awk 'NF' >"$out.sw"
 awk '!/^#/ && NF { print $3 }' "$out.ids" | paste -d' ' "$out.sw" - |
 	awk -v levels="$levels" -v m="$m" '

@@ -5,11 +5,6 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
-#include <fcntl.h>
-#include <time.h>
-#include <signal.h>
-#include <sys/stat.h>
-#include <unistd.h>
 #include "cli.h"
 #include "columns.h"
 #include "ftanalyze/diag.h"
@@ -221,100 +216,6 @@ int cli_bad_option(const char *cmd, int opt, char **argv)
 	return EXIT_USAGE;
 }
 
-int cli_finish_stdout(void)
-{
-	if (fflush(stdout) != 0 || ferror(stdout)) {
-		ft_error("write error on standard output: %s", strerror(errno ? errno : EIO));
-		return EXIT_DATA;
-	}
-	return 0;
-}
-
-/* The temporary file of the output being written, removed if a signal ends
- * the run: the output appears whole or not at all. */
-static char *volatile pending_tmp;
-
-static void on_signal(int sig)
-{
-	if (pending_tmp)
-		unlink(pending_tmp);            /* async-signal-safe */
-	signal(sig, SIG_DFL);
-	raise(sig);                             /* the conventional status, 128 + sig */
-}
-
-void cli_signals_init(void)
-{
-	struct sigaction sa;
-
-	memset(&sa, 0, sizeof sa);
-	sa.sa_handler = on_signal;
-	sigemptyset(&sa.sa_mask);
-	sigaction(SIGINT, &sa, NULL);
-	sigaction(SIGTERM, &sa, NULL);
-	sigaction(SIGHUP, &sa, NULL);
-}
-
-static mode_t current_umask(void)
-{
-	mode_t m = umask(0);
-
-	umask(m);
-	return m;
-}
-
-FILE *cli_out_open(cli_out *o, const char *path)
-{
-	int fd;
-
-	o->path = path;
-	o->tmp = NULL;
-	if (!path || strcmp(path, "-") == 0) {
-		o->path = NULL;
-		return o->f = stdout;
-	}
-	if (!(o->tmp = malloc(strlen(path) + 16))) {
-		ft_error("out of memory");
-		return NULL;
-	}
-	sprintf(o->tmp, "%s.tmp.XXXXXX", path);
-	if ((fd = mkstemp(o->tmp)) < 0 || !(o->f = fdopen(fd, "w"))) {
-		ft_error_at(path, 0, "cannot create: %s", strerror(errno));
-		if (fd >= 0) {
-			close(fd);
-			unlink(o->tmp);
-		}
-		free(o->tmp);
-		o->tmp = NULL;
-		return NULL;
-	}
-	fchmod(fd, 0666 & ~current_umask());
-	pending_tmp = o->tmp;
-	return o->f;
-}
-
-int cli_out_close(cli_out *o, int rc)
-{
-	if (!o->path)
-		return rc ? rc : cli_finish_stdout();
-	pending_tmp = NULL;     /* from here on this function cleans up itself */
-	if (rc == 0 && (fflush(o->f) != 0 || ferror(o->f))) {
-		ft_error_at(o->path, 0, "write error: %s", strerror(errno ? errno : EIO));
-		rc = EXIT_DATA;
-	}
-	if (fclose(o->f) != 0 && rc == 0) {
-		ft_error_at(o->path, 0, "write error: %s", strerror(errno));
-		rc = EXIT_DATA;
-	}
-	if (rc == 0 && rename(o->tmp, o->path) != 0) {
-		ft_error_at(o->path, 0, "cannot rename the finished output into place: %s", strerror(errno));
-		rc = EXIT_DATA;
-	}
-	if (rc != 0)
-		unlink(o->tmp);
-	free(o->tmp);
-	return rc;
-}
-
 int cli_parse_radii(const char *opt, const char *s, double **out, int *n)
 {
 	double v[3];
@@ -432,53 +333,3 @@ struct ft_inverse *cli_read_inverse(const char *path)
 	return inv;
 }
 
-/* Progress: on stderr when it is a terminal, unless --quiet; always with
- * --progress.  At most ten updates a second, erased at the end. */
-static int progress_mode = -1;          /* -1 auto, 0 never, 1 always */
-
-void cli_progress_mode(int mode) { progress_mode = mode; }
-
-static double wall(void)
-{
-	struct timespec t;
-
-	clock_gettime(CLOCK_MONOTONIC, &t);
-	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-void cli_progress_start(cli_progress *p, const char *what, const char *unit, long total)
-{
-	p->unit = unit;
-	p->on = progress_mode == 1 || (progress_mode == -1 && isatty(STDERR_FILENO));
-	p->what = what;
-	p->total = total > 0 ? total : 1;
-	p->start = p->last = wall();
-	p->shown = false;
-}
-
-void cli_progress_step(cli_progress *p, long done)
-{
-	double now, frac, rate;
-	char bar[21];
-
-	if (!p->on || (now = wall()) - p->last < 0.1)
-		return;
-	p->last = now;
-	frac = (double)done / (double)p->total;
-	rate = done / fmax(now - p->start, 1e-9);
-	for (int i = 0; i < 20; i++)
-		bar[i] = i < (int)(20 * frac) ? '#' : '.';
-	bar[20] = '\0';
-	fprintf(stderr, "\r%s [%s] %3.0f%%  %.3g %s/s  %.0f s left ", p->what, bar, 100 * frac, rate, p->unit,
-	        rate > 0 ? (double)(p->total - done) / rate : 0);
-	fflush(stderr);
-	p->shown = true;
-}
-
-void cli_progress_end(cli_progress *p)
-{
-	if (p->on && p->shown) {
-		fprintf(stderr, "\r%*s\r", 72, "");
-		fflush(stderr);
-	}
-}

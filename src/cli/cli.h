@@ -8,6 +8,8 @@
 #include <stdbool.h>
 #include <stdio.h>
 #include "ftanalyze/chain.h"
+#include "output.h"
+#include "progress.h"
 
 struct cli_cols;         /* columns.h */
 
@@ -75,9 +77,6 @@ int cli_one_measure(struct cli_cols *c, const char *arg);
 struct ft_inverse;
 struct ft_inverse *cli_read_inverse(const char *path);
 
-/* Flush stdout and report a write failure.  Returns 0 or EXIT_DATA. */
-int cli_finish_stdout(void);
-
 /* The options of the measure columns, shared by measure and sweep:
  * -m -k -p -e -r -P, --no-header, --lapack. */
 struct cli_cols;
@@ -97,34 +96,6 @@ enum { OPT_NO_HEADER = OPT_FIRST_FREE, OPT_LAPACK, OPT_CMD_FIRST };
  * not one of them. */
 int cli_measure_option(struct cli_cols *c, int opt, const char *arg);
 void cli_measure_options_usage(FILE *f);
-
-/* An output file that appears whole or not at all: written to a temporary
- * file beside it and renamed on success.  NULL or "-" is standard output. */
-typedef struct {
-	FILE *f;
-	const char *path;
-	char *tmp;
-} cli_out;
-FILE *cli_out_open(cli_out *o, const char *path);
-/* SIGINT, SIGTERM and SIGHUP remove the temporary file of an output being
- * written, then end the process with the signal's conventional status. */
-void cli_signals_init(void);
-/* Finish: with rc == 0 flush, check and rename (stdout: flush and check);
- * otherwise remove the temporary file.  Returns rc or the write failure. */
-int cli_out_close(cli_out *o, int rc);
-
-/* Progress of a long run on stderr: shown when stderr is a terminal, or
- * always (mode 1, --progress), or never (mode 0, --quiet). */
-typedef struct {
-	bool on, shown;
-	const char *what, *unit;
-	long total;
-	double start, last;
-} cli_progress;
-void cli_progress_mode(int mode);
-void cli_progress_start(cli_progress *p, const char *what, const char *unit, long total);
-void cli_progress_step(cli_progress *p, long done);
-void cli_progress_end(cli_progress *p);
 
 /* The commands. */
 int cmd_measure(int argc, char **argv, cli_robot *robot);

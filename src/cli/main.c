@@ -92,7 +92,7 @@ int main(int argc, char **argv)
 	int opt;
 
 	gsl_set_error_handler_off();
-	cli_signals_init();
+	cli_output_init();
 	opterr = 0;
 	while ((opt = getopt_long(argc, argv, "+:hV", lo, NULL)) != -1) {
 		if (cli_robot_option(&robot, opt, optarg))
@@ -119,5 +119,6 @@ int main(int argc, char **argv)
 	}
 	int at = optind;
 	optind = 0;     /* GNU getopt: reinitialise for the command's own options */
-	return c->run(argc - at, argv + at, &robot);
+	/* every output of the run appears together, or none does */
+	return cli_out_commit(c->run(argc - at, argv + at, &robot));
 }

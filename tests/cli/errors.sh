@@ -78,7 +78,7 @@ fails 1 "$P /nonexistent/configs: cannot open: No such file or directory" "missi
 	"$FT" measure -i /nonexistent/configs
 fails 1 "$P /: read error: Is a directory" "unreadable input" "$FT" measure -i /
 if [ -w /dev/full ]; then
-	fails 1 "$P write error on standard output: No space left on device" "write failure on stdout" \
+	fails 1 "$P <stdout>: write error: No space left on device" "write failure on stdout" \
 		sh -c '"$0" measure 0 60 120 >/dev/full' "$FT"
 fi
 

@@ -33,7 +33,7 @@ for t in ik ia ibc; do sh "$FIG/map-inverse.sh" "$FT" -- "$tmp/$t" "$tmp/$t.ws";
 draws=
 for spec in paper:km paper:kfm paper:dm paper:dfm paper-heavy:dm paper-heavy:dfm; do
 	f=$tmp/draw-${spec%%:*}-${spec#*:}
-	"$FT" --preset "${spec%%:*}" optimum -m "${spec#*:}" --scan 36 -o /dev/null --draw "$f"
+	"$FT" --preset "${spec%%:*}" optimum -m "${spec#*:}" --scan 36 >/dev/null --draw "$f"
 	draws="$draws $f"
 done
 set -- $draws
@@ -54,7 +54,7 @@ done
 # Figs. 8 and 9 from a short simulation of the spiral
 "$FT" simulate --path "$SRC/data/paths/spiral.path" --table "$tmp/ik" --dt 1 -o "$tmp/sp"
 "$FT" simulate --path "$SRC/data/paths/spiral.path" --table "$tmp/ik" --method inverse --dt 1 -o "$tmp/si"
-"$FT" failure --path "$SRC/data/paths/spiral.path" --table "$tmp/ik" -o /dev/null --draw "$tmp/fd" --grid "$tmp/fg"
+"$FT" failure --path "$SRC/data/paths/spiral.path" --table "$tmp/ik" >/dev/null --draw "$tmp/fd" --grid "$tmp/fg"
 for spec in "fig8:path='$SRC/data/paths/spiral.path'; sim='$tmp/si'" "fig9:pinv='$tmp/sp'; inv='$tmp/si'" \
 	"fig10:draw='$tmp/fd'; grid='$tmp/fg'"; do
 	name=${spec%%:*}

@@ -64,7 +64,7 @@ check "kfm and dfm have the same regions (the kinematics bounds both)" cmp "$tmp
 for s in 0.5 2 5; do
 	check "12 regions on a $s-degree grid too" test "$("$FT" regions --no-header -s $s | wc -l)" -eq 12
 done
-"$FT" regions -s 10 --grid "$tmp/grid" -o /dev/null
+"$FT" regions -s 10 --grid "$tmp/grid" >/dev/null
 awk '!/^#/ && NF { n++; if ($3 < 0 || $3 > 12) bad = 1; if ($1 == -180) first[$2] = $3; if ($1 == 180) last[$2] = $3 }
 	END { for (k in first) if (first[k] != last[k]) bad = 1; exit bad || n != 37 * 37 }' "$tmp/grid"
 check "--grid: 37 x 37 ids, the row at +180 repeating -180" test $? -eq 0
@@ -90,6 +90,6 @@ fails 2 "$P regions need a redundant arm of 3 or more joints; this robot has 2" 
 	"$FT" --lengths 1,1 --masses 1,1 regions
 fails 2 "$P regions: unknown option '-k' (ftanalyze help regions)" "regions fix k themselves" "$FT" regions -k 1
 fails 1 "$P /nonexistent/r.txt: cannot create: No such file or directory" "regions into a missing directory" \
-	"$FT" regions --grid /nonexistent/r.txt -o /dev/null
+	"$FT" regions --grid /nonexistent/r.txt >/dev/null
 
 done_testing

@@ -1,0 +1,49 @@
+/* Outputs that never harm what they replace, and signals that leave nothing
+ * half-written.
+ *
+ * A regular file (or a new path) is written to a temporary file in the
+ * directory of the real target (symbolic links followed) and renamed onto it
+ * when the whole run has succeeded, keeping an existing file's mode and, where
+ * the process may set it, its owner.  Every output of a run appears together
+ * or none does: cli_out_close only finishes a file, and cli_out_commit, called
+ * once by main after the command, renames them all (status 0) or removes them
+ * all.  Devices, FIFOs and sockets are written through directly, never
+ * replaced.  Every write error is kept with its errno and reported as
+ * "ftanalyze: FILE: write error: REASON" (standard output is "<stdout>").
+ *
+ * The module's only mutable file-scope state is the table of outputs of the
+ * run and their temporary names, which the signal handler must reach. */
+#ifndef FTANALYZE_CLI_OUTPUT_H
+#define FTANALYZE_CLI_OUTPUT_H
+
+#include <stdbool.h>
+#include <stdio.h>
+
+typedef struct cli_out {
+	FILE *f;
+	int slot;       /* index into the run's table; -1 for standard output */
+} cli_out;
+
+/* Install the signal handlers (keeping any signal the process inherited as
+ * ignored), and route stdout through a stream that keeps the errno of a
+ * failed write.  Called once, first thing in main. */
+void cli_output_init(void);
+
+/* Open PATH for writing (NULL or "-": standard output).  Returns the stream,
+ * or NULL after a message ("FILE: cannot create: REASON", "FILE: is a
+ * directory"). */
+FILE *cli_out_open(cli_out *o, const char *path);
+
+/* Finish writing: flush and close, report a write error.  With rc != 0 the
+ * output is dropped.  Returns rc, or EXIT_DATA after a write error. */
+int cli_out_close(cli_out *o, int rc);
+
+/* After the command: with rc == 0 publish every finished output (rename the
+ * temporaries into place), otherwise remove them.  Returns rc, or EXIT_DATA
+ * when a rename failed. */
+int cli_out_commit(int rc);
+
+/* Flush stdout and report a write failure.  Returns 0 or EXIT_DATA. */
+int cli_finish_stdout(void);
+
+#endif
