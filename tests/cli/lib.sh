@@ -5,6 +5,10 @@ SRC=${SRCDIR:?SRCDIR must name the source tree}
 GOLDEN=$SRC/tests/cli/golden
 tmp=$(mktemp -d) || exit 1
 trap 'rm -rf "$tmp"' EXIT
+# a test interrupted still cleans up: the EXIT trap runs on these too
+trap 'exit 129' HUP
+trap 'exit 130' INT
+trap 'exit 143' TERM
 ntest=0
 nfail=0
 

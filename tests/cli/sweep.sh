@@ -115,7 +115,8 @@ wait $pid
 rc=$?
 check "SIGTERM ends a sweep with status 143" test $rc -eq 143
 check "... leaving neither the output nor its temporary file" test -z "$(ls "$tmp" | grep big)"
-"$FT" sweep -s 0.02 -f binary -o "$tmp/big2.bin" &
+# (env --default-signal: sh starts a background job with SIGINT ignored)
+env --default-signal "$FT" sweep -s 0.02 -f binary -o "$tmp/big2.bin" &
 pid=$!
 sleep 1
 kill -INT $pid
