@@ -16,6 +16,13 @@ add_project_arguments('-DFTANALYZE_VERSION="@0@"'.format(meson.project_version()
   language : 'c')
 inc = include_directories('include')
 
+# the fuzz harnesses (tests/fuzz/, scripts/fuzz): the whole build instrumented for libFuzzer
+fuzz_opt = get_option('fuzz').require(cc.get_id() == 'clang',
+  error_message : 'the fuzz harnesses need clang (CC=clang meson setup ...)')
+if fuzz_opt.allowed()
+  add_project_arguments('-fsanitize=fuzzer-no-link', language : 'c')
+endif
+
 presets = custom_target('presets',
   input : files('data/robots/paper.robot', 'data/robots/paper-heavy.robot'),
   output : 'presets.c',
@@ -40,7 +47,11 @@ install_man('man/ftanalyze.1', 'man/ftanalyze-robot.5')
 install_data('data/robots/paper.robot', 'data/robots/paper-heavy.robot',
   install_dir : get_option('datadir') / 'ftanalyze' / 'robots')
 
-subdir('tests')
+cmocka_dep = dependency('cmocka', required : get_option('tests'))
+if cmocka_dep.found()
+  subdir('tests')
+endif
+subdir('tests/fuzz')
 subdir('figures')
 
 summary({
@@ -48,5 +59,6 @@ summary({
   'GSL' : gsl_dep.version(),
   'OpenMP' : omp_dep.found(),
   'tests' : cmocka_dep.found(),
+  'fuzz harnesses' : fuzz_opt.allowed(),
   'figures (gnuplot)' : gnuplot.found(),
 }, section : 'ftanalyze')

@@ -1,7 +1,7 @@
 # The paper's figures, rebuilt make-style: 'meson compile -C build figures'
 # regenerates a figure when its data, its scripts or ftanalyze changed.  The
 # data are sweeps written by ftanalyze into this build directory.
-gnuplot = find_program('gnuplot', required : false)
+gnuplot = find_program('gnuplot', required : get_option('figures'))
 sh_prog = find_program('sh')
 fig_scripts = files('../scripts/figures/style.gp', '../scripts/figures/panel.gp',
   '../scripts/figures/labels.awk', '../scripts/figures/wrap.awk', '../scripts/figures/workspace.gp')

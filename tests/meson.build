@@ -1,4 +1,3 @@
-cmocka_dep = dependency('cmocka')
 unit_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP'})
 
 foreach t : ['io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion', 'simulate', 'failure']
