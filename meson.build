@@ -10,7 +10,8 @@ lapacke_dep = dependency('lapacke')
 lapack_dep = dependency('lapack')
 gsl_dep = dependency('gsl')
 omp_dep = dependency('openmp', required : false)
-deps = [lapacke_dep, lapack_dep, gsl_dep, m_dep]
+thread_dep = dependency('threads')
+deps = [lapacke_dep, lapack_dep, gsl_dep, m_dep, thread_dep]
 
 add_project_arguments('-DFTANALYZE_VERSION="@0@"'.format(meson.project_version()),
   language : 'c')

@@ -1,4 +1,7 @@
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
 #include "ftanalyze/sweep.h"
 
 double ft_axis_requested(double lo, double hi, double step)
@@ -50,4 +53,177 @@ double ft_axis_value(const ft_axis *a, long i)
 	if (a->by_points)
 		return a->lo + (double)i * (a->hi - a->lo) / (double)(a->count - 1);
 	return a->lo + (double)i * a->step;
+}
+
+/* The ring: slot (i - first) % nslot holds row i from the time a worker
+ * claims it until the writer has emitted it. */
+struct ring {
+	const ft_rows *r;
+	int nslot;
+	struct slot {
+		char *buf;
+		size_t len;
+		int code;
+		bool ready;
+	} *slot;
+	pthread_mutex_t lock;
+	pthread_cond_t ready;           /* a row is ready: the writer wakes */
+	pthread_cond_t room;            /* a slot is free: workers wake */
+	long next;                      /* the next row to claim */
+	long emitted;                   /* rows before this one are emitted */
+	bool stop;                      /* no more rows: emit or fill asked, or out of memory */
+	int nomem;                      /* workers that could not start */
+};
+
+static void *worker(void *arg)
+{
+	struct ring *g = arg;
+	const ft_rows *r = g->r;
+	void *state = r->start ? r->start(r->arg) : NULL;
+
+	pthread_mutex_lock(&g->lock);
+	if (r->start && !state) {
+		g->nomem++;
+		g->stop = true;
+		pthread_cond_broadcast(&g->ready);
+		pthread_cond_broadcast(&g->room);
+	}
+	while (state || !r->start) {
+		while (!g->stop && g->next < r->last && g->next - g->emitted >= g->nslot)
+			pthread_cond_wait(&g->room, &g->lock);
+		if (g->stop || g->next >= r->last)
+			break;
+		long i = g->next++;
+		struct slot *s = &g->slot[(i - r->first) % g->nslot];
+		pthread_mutex_unlock(&g->lock);
+		s->len = 0;
+		s->code = r->fill(state, i, s->buf, &s->len);
+		pthread_mutex_lock(&g->lock);
+		s->ready = true;
+		pthread_cond_signal(&g->ready);
+	}
+	pthread_mutex_unlock(&g->lock);
+	if (state && r->stop)
+		r->stop(state);
+	return NULL;
+}
+
+/* Everything in the calling thread: the same rows, the same order. */
+static int run_inline(const ft_rows *r, char *buf)
+{
+	void *state = r->start ? r->start(r->arg) : NULL;
+	int rc = 0;
+
+	if (r->start && !state)
+		return FT_SWEEP_ENOMEM;
+	for (long i = r->first; i < r->last && rc == 0; i++) {
+		size_t len = 0;
+		int code = r->fill(state, i, buf, &len);
+		rc = r->emit(r->arg, i, buf, len, code);
+		if (rc == 0)
+			rc = code;
+	}
+	if (state && r->stop)
+		r->stop(state);
+	return rc;
+}
+
+int ft_rows_run(const ft_rows *r)
+{
+	int threads = r->threads < 1 ? 1 : r->threads, rc = 0, started = 0;
+	long rows = r->last - r->first;
+	struct ring g = {.r = r, .next = r->first, .emitted = r->first};
+	pthread_t *tid;
+
+	if (rows <= 0)
+		return 0;
+	if (threads > rows)
+		threads = (int)rows;
+	if (threads == 1) {
+		char *buf = malloc(r->rowcap ? r->rowcap : 1);
+		if (!buf)
+			return FT_SWEEP_ENOMEM;
+		rc = run_inline(r, buf);
+		free(buf);
+		return rc;
+	}
+	g.nslot = 2 * threads + 2;
+	g.slot = calloc((size_t)g.nslot, sizeof *g.slot);
+	tid = calloc((size_t)threads, sizeof *tid);
+	for (int q = 0; g.slot && q < g.nslot; q++)
+		if (!(g.slot[q].buf = malloc(r->rowcap ? r->rowcap : 1)))
+			rc = FT_SWEEP_ENOMEM;
+	if (!g.slot || !tid || rc) {
+		rc = FT_SWEEP_ENOMEM;
+		goto out;
+	}
+	pthread_mutex_init(&g.lock, NULL);
+	pthread_cond_init(&g.ready, NULL);
+	pthread_cond_init(&g.room, NULL);
+	for (int q = 0; q < threads; q++)
+		if (pthread_create(&tid[q], NULL, worker, &g) == 0)
+			started++;
+	if (started == 0)
+		rc = FT_SWEEP_ENOMEM;
+	/* the writer: rows in order, as they complete */
+	pthread_mutex_lock(&g.lock);
+	while (rc == 0 && g.emitted < r->last) {
+		struct slot *s = &g.slot[(g.emitted - r->first) % g.nslot];
+		while (!s->ready && !(g.stop && g.next <= g.emitted) && g.nomem < started)
+			pthread_cond_wait(&g.ready, &g.lock);
+		if (!s->ready) {
+			rc = FT_SWEEP_ENOMEM;   /* every worker failed to start, or stopped */
+			break;
+		}
+		pthread_mutex_unlock(&g.lock);
+		rc = r->emit(r->arg, g.emitted, s->buf, s->len, s->code);
+		if (rc == 0)
+			rc = s->code;
+		pthread_mutex_lock(&g.lock);
+		s->ready = false;
+		g.emitted++;
+		if (rc)
+			g.stop = true;
+		pthread_cond_broadcast(&g.room);
+	}
+	g.stop = true;
+	pthread_cond_broadcast(&g.room);
+	pthread_mutex_unlock(&g.lock);
+	for (int q = 0; q < started; q++)
+		pthread_join(tid[q], NULL);
+	pthread_cond_destroy(&g.room);
+	pthread_cond_destroy(&g.ready);
+	pthread_mutex_destroy(&g.lock);
+out:
+	for (int q = 0; g.slot && q < g.nslot; q++)
+		free(g.slot[q].buf);
+	free(g.slot);
+	free(tid);
+	return rc;
+}
+
+ft_status ft_grid_row(const ft_grid *g, ft_eval *e, long i, bool end, ft_grid_point_fn point,
+                      void *arg, char *buf, size_t *len, long *bad, ft_result *r)
+{
+	double theta[FT_MAX_LINKS], x[2] = {0, 0};
+	double a = ft_axis_value(&g->ax[0], i);
+	char *p = buf;
+	ft_status st = FT_OK;
+
+	for (int j = 0; j < g->chain->n; j++)
+		theta[j] = g->at[j];
+	theta[g->axis[0]] = g->radians ? ft_rad_reduce(a) : ft_deg_to_rad(a);
+	for (long j = 0; j < g->ax[1].count; j++) {
+		double b = ft_axis_value(&g->ax[1], j);
+		theta[g->axis[1]] = g->radians ? ft_rad_reduce(b) : ft_deg_to_rad(b);
+		if ((st = ft_eval_run(e, theta, r)) != FT_OK) {
+			*bad = j;
+			break;
+		}
+		if (end)
+			ft_chain_end(g->chain, theta, x);
+		p += point(arg, a, b, x, r, p);
+	}
+	*len = (size_t)(p - buf);
+	return st;
 }
