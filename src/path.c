@@ -101,6 +101,11 @@ ft_path *ft_path_read(FILE *f, const char *name)
 				ft_error_at(name, lineno, "'start' given twice (first on line %ld)", start_line);
 				goto fail;
 			}
+			if (!(fabs(v[0]) <= FT_PATH_MAX_TIME)) {
+				ft_error_at(name, lineno, "start %g is beyond the limit of %g s on a path's times", v[0],
+				            FT_PATH_MAX_TIME);
+				goto fail;
+			}
 			start = v[0];
 			start_line = lineno;
 			continue;
@@ -114,6 +119,10 @@ ft_path *ft_path_read(FILE *f, const char *name)
 		double t = tok[0][0] == 's' ? v[0] : 0, x = tok[0][0] == 's' ? v[1] : v[0], y = tok[0][0] == 's' ? v[2] : v[1];
 		if (p->n && x == p->x[p->n - 1] && y == p->y[p->n - 1]) {
 			ft_error_at(name, lineno, "the same point as the line before: a segment of length 0");
+			goto fail;
+		}
+		if (tok[0][0] == 's' && !(fabs(t) <= FT_PATH_MAX_TIME)) {
+			ft_error_at(name, lineno, "time %g is beyond the limit of %g s on a path's times", t, FT_PATH_MAX_TIME);
 			goto fail;
 		}
 		if (tok[0][0] == 's' && p->n && !(t > p->t[p->n - 1])) {
@@ -138,6 +147,14 @@ ft_path *ft_path_read(FILE *f, const char *name)
 	if (points) {
 		if (!speed_line) {
 			ft_error_at(name, 0, "waypoints need a 'speed' line");
+			goto fail;
+		}
+		double end = start;
+		for (int i = 1; i < p->n; i++)
+			end += hypot(p->x[i] - p->x[i - 1], p->y[i] - p->y[i - 1]) / p->speed;
+		if (!(end <= FT_PATH_MAX_TIME)) {
+			ft_error_at(name, speed_line, "speed %g is too low: the path would end at t = %g s, beyond the limit "
+			            "of %g s on a path's times", p->speed, end, FT_PATH_MAX_TIME);
 			goto fail;
 		}
 		p->t[0] = start;

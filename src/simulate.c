@@ -61,14 +61,51 @@ int ft_sim_schedule(const ft_path *p, double dt, int (*row)(void *ctx, double t,
 	return rc;
 }
 
+/* Grid times t0 + k dt, k >= 1, more than 1e-9 dt before the end, less
+ * those taken by an inner corner; the start, the end, and each inner corner
+ * twice. */
+double ft_sim_rows(const ft_path *p, double dt)
+{
+	double rows = fmax(ceil((p->t[p->n - 1] - p->t[0]) / dt - 1e-9) - 1, 0) + 2 + 2.0 * (p->n - 2);
+
+	for (int i = 1; i < p->n - 1; i++) {
+		double r = (p->t[i] - p->t[0]) / dt, k = nearbyint(r);
+		if (k >= 1 && fabs(r - k) <= 1e-9)
+			rows--;
+	}
+	return rows;
+}
+
 struct pinv_run {
 	struct sys s;
 	gsl_odeiv2_driver *d;
+	const ft_sim_opts *o;
 	double t, y[FT_MAX_LINKS];
 	ft_sim_out out;
 	void *ctx;
-	double *when;
+	ft_sim_fail *fail;
 };
+
+/* Integrate from u->t to t1: gsl_odeiv2_driver_apply's loop (with its
+ * defaults, no hmin and no hmax, the same steps) taken here so as to count
+ * the steps against o->max_steps and report each one. */
+static int advance(struct pinv_run *u, double t1)
+{
+	gsl_odeiv2_driver *d = u->d;
+	double from = u->t;
+
+	for (long n = 0; u->t < t1; n++) {
+		int st = n < u->o->max_steps ? gsl_odeiv2_evolve_apply(d->e, d->c, d->s, d->sys, &u->t, t1, &d->h, u->y)
+		                             : GSL_EMAXITER;
+		if (st != GSL_SUCCESS) {
+			*u->fail = (ft_sim_fail){u->t, from, t1};
+			return st == GSL_EMAXITER ? FT_SIM_TOO_MANY_STEPS : FT_SIM_FAILED;
+		}
+		if (u->o->progress)
+			u->o->progress(u->ctx, u->t);
+	}
+	return 0;
+}
 
 /* A row of the schedule: integrate to t on its segment (the driver starts
  * afresh on each segment: no step straddles a corner), then emit. */
@@ -76,36 +113,50 @@ static int pinv_row(void *ctx, double t, int seg)
 {
 	struct pinv_run *u = ctx;
 	ft_sim_row row;
+	int rc;
 
 	if (seg != u->s.seg) {
 		u->s.seg = seg;
 		gsl_odeiv2_driver_reset(u->d);
 	}
-	if (t > u->t && gsl_odeiv2_driver_apply(u->d, &u->t, t, u->y) != GSL_SUCCESS) {
-		*u->when = u->t;
-		return -1;
-	}
+	if ((rc = advance(u, t)))
+		return rc;
 	memset(&row, 0, sizeof row);
 	row.t = t;
 	row.segment = seg;
 	ft_path_on(u->s.p, seg, t, row.xd, row.vd);
 	memcpy(row.theta, u->y, sizeof(double) * (size_t)u->s.c->n);
-	if (rhs(t, u->y, row.thetadot, &u->s) != GSL_SUCCESS)
-		return -1;
+	if (rhs(t, u->y, row.thetadot, &u->s) != GSL_SUCCESS) {
+		*u->fail = (ft_sim_fail){t, t, t};
+		return FT_SIM_FAILED;
+	}
 	return u->out(u->ctx, &row);
+}
+
+int ft_simulate_pinv_opts(const ft_chain *c, const ft_path *p, const double *theta0, const ft_sim_opts *o,
+                          ft_sim_out out, void *ctx, ft_sim_fail *fail)
+{
+	struct pinv_run u = {{c, p, 0, o->gain}, NULL, o, p->t[0], {0}, out, ctx, fail};
+	gsl_odeiv2_system sys = {rhs, NULL, (size_t)c->n, &u.s};
+	int rc;
+
+	*fail = (ft_sim_fail){p->t[0], p->t[0], p->t[0]};
+	if (!(u.d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, o->dt / 10, o->tol, o->tol)))
+		return FT_SIM_FAILED;
+	memcpy(u.y, theta0, sizeof(double) * (size_t)c->n);
+	rc = ft_sim_schedule(p, o->dt, pinv_row, &u);
+	gsl_odeiv2_driver_free(u.d);
+	return rc;
 }
 
 int ft_simulate_pinv(const ft_chain *c, const ft_path *p, const double *theta0, double gain,
                      double dt, double tol, ft_sim_out out, void *ctx, double *when)
 {
-	struct pinv_run u = {{c, p, 0, gain}, NULL, p->t[0], {0}, out, ctx, when};
-	gsl_odeiv2_system sys = {rhs, NULL, (size_t)c->n, &u.s};
-	int rc;
+	ft_sim_opts o = {gain, dt, tol, FT_SIM_MAX_STEPS, NULL};
+	ft_sim_fail fail;
+	int rc = ft_simulate_pinv_opts(c, p, theta0, &o, out, ctx, &fail);
 
-	if (!(u.d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, dt / 10, tol, tol)))
-		return -1;
-	memcpy(u.y, theta0, sizeof(double) * (size_t)c->n);
-	rc = ft_sim_schedule(p, dt, pinv_row, &u);
-	gsl_odeiv2_driver_free(u.d);
-	return rc;
+	if (rc < 0)
+		*when = fail.t;
+	return rc < 0 ? -1 : rc;
 }

@@ -10,6 +10,11 @@
 
 #include <stdio.h>
 
+/* Every time of a path (its start, its samples, the ends of its segments)
+ * lies within +-FT_PATH_MAX_TIME s, some 32 years: a path of 1 m at speed
+ * 1e-300 is refused, not followed for 1e300 s. */
+#define FT_PATH_MAX_TIME 1e9
+
 typedef struct {
 	int n;                  /* knots, at least 2 */
 	double *t, *x, *y;

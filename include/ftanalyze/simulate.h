@@ -23,19 +23,52 @@ typedef struct {
 /* Called for each row; a non-zero return stops the simulation with it. */
 typedef int (*ft_sim_out)(void *ctx, const ft_sim_row *row);
 
+#define FT_SIM_MAX_ROWS 10000000L       /* rows of a run, by default */
+#define FT_SIM_MAX_STEPS 100000L        /* integrator steps between two rows, by default (about 1 s) */
+#define FT_SIM_TOL_MIN 1e-14            /* the least tolerance: some 50 ulps of an angle of 1 rad */
+#define FT_SIM_STABLE 5.0               /* rk8pd, explicit, is stable for steps up to about 5 / gain */
+
+/* The integration's failures: a step that GSL could not take (near a
+ * singular configuration), or more than max_steps steps between two rows. */
+enum { FT_SIM_FAILED = -1, FT_SIM_TOO_MANY_STEPS = -2 };
+
+typedef struct {
+	double gain;            /* K, 1/s, >= 0 */
+	double dt;              /* output step, s */
+	double tol;             /* odeiv2's absolute and relative tolerance */
+	long max_steps;         /* integrator steps allowed between two rows, >= 1 */
+	void (*progress)(void *ctx, double t);  /* after every step, with out's ctx; or NULL */
+} ft_sim_opts;
+
+typedef struct {
+	double t;               /* where the integration stopped */
+	double from, to;        /* the two rows it was between */
+} ft_sim_fail;
+
 /* The times of a simulation's rows: the path's start, every dt from it, and
  * each corner twice (on the incoming segment, then on the outgoing one); a
  * grid time within 1e-9 dt of a corner is that corner.  Calls row(ctx, t,
  * segment) in order; a non-zero return stops it and is returned. */
 int ft_sim_schedule(const ft_path *p, double dt, int (*row)(void *ctx, double t, int segment), void *ctx);
 
+/* The number of rows ft_sim_schedule makes for p and dt, counted without
+ * making them (up to rounding at a grid time 1e-9 dt from a corner); a
+ * double, as it may be astronomical. */
+double ft_sim_rows(const ft_path *p, double dt);
+
 /* The minimum-norm joint rates for an end-effector velocity w at theta. */
 int ft_pinv_rates(const ft_chain *c, const double *theta, const double w[2], double *rates);
 
 /* Track path p from theta0 (at the path's start) with the pseudoinverse,
- * one row every dt from the start, and two at each corner (its incoming
- * segment's velocity, then its outgoing one).  Returns 0, the callback's
- * non-zero value, or -1 if the integration failed (its time in *when). */
+ * one row every o->dt from the start, and two at each corner (its incoming
+ * segment's velocity, then its outgoing one), calling o->progress (if not
+ * NULL) after every step of the integrator.  Returns 0, the callback's
+ * non-zero value, or FT_SIM_FAILED or FT_SIM_TOO_MANY_STEPS with *fail. */
+int ft_simulate_pinv_opts(const ft_chain *c, const ft_path *p, const double *theta0, const ft_sim_opts *o,
+                          ft_sim_out out, void *ctx, ft_sim_fail *fail);
+
+/* The same with FT_SIM_MAX_STEPS and no progress; -1 for either failure,
+ * its time in *when. */
 int ft_simulate_pinv(const ft_chain *c, const ft_path *p, const double *theta0, double gain,
                      double dt, double tol, ft_sim_out out, void *ctx, double *when);
 

@@ -112,4 +112,75 @@ fails 2 "$P --initial: 2 angles for a robot of 3 joints" "a short initial config
 	"$FT" simulate --path "$SPIRAL" --initial 1,2
 fails 2 "$P --dt: '0' is not a positive number" "zero time step" "$FT" simulate --path "$SPIRAL" --dt 0
 
+# runs that always end: rows, path times, tolerance, gain and integrator
+# steps are bounded; each case under timeout 10, so that it cannot hang.
+# Samples at 0, 3 and 5 s: at --dt 1 rows at t = 0 ... 5 (6 times), the
+# corner at 3 twice: 7 rows; at --dt 2^-21 the times k 2^-21, k = 0 ...
+# 5 2^21 (10485761), the corner at 3 = 3 2^21 dt twice: 10485762 rows.
+printf 'sample 0 1 0\nsample 3 1 1\nsample 5 0.5 1\n' >"$tmp/s.path"
+timeout 10 "$FT" simulate --path "$tmp/s.path" --dt 1 --max-rows 7 --no-header >"$tmp/r7" 2>&1
+check "--max-rows 7: a path of 5 s at --dt 1 with one corner makes its 7 rows" \
+	awk 'END { exit !(NR == 7) }' "$tmp/r7"
+fails 2 "$P --dt: a path of 5 s in steps of 1 s asks for 7 rows; the limit is 6 (use a larger --dt or raise --max-rows)" \
+	"--max-rows 6: one row too many, refused with the count" \
+	timeout 10 "$FT" simulate --path "$tmp/s.path" --dt 1 --max-rows 6
+fails 2 "$P --dt: a path of 5 s in steps of 4.76837e-07 s asks for 10485762 rows; the limit is 10000000 (use a larger --dt or raise --max-rows)" \
+	"the default limit of 10 million rows, before any row" \
+	timeout 10 "$FT" simulate --path "$tmp/s.path" --dt 4.76837158203125e-07
+fails 2 "$P --dt: a path of 5 s in steps of 4.76837e-07 s asks for 10485762 rows; the limit is 10485761 (use a larger --dt or raise --max-rows)" \
+	"the inverse function has the same rows and limit" \
+	timeout 10 "$FT" simulate --path "$tmp/s.path" --method inverse --table "$tmp/inv" --dt 4.76837158203125e-07 --max-rows 10485761
+fails 2 "$P --max-rows: 0 is out of range [1, 1000000000000000]" "--max-rows 0" \
+	timeout 10 "$FT" simulate --path "$tmp/s.path" --max-rows 0
+p 'speed 1e-300\npoint 1 0\npoint 1 1\n'
+fails 1 "$P $tmp/bad.path:1: speed 1e-300 is too low: the path would end at t = 1e+300 s, beyond the limit of 1e+09 s on a path's times" \
+	"a speed so low that the path would last 1e300 s" timeout 10 "$FT" simulate --path "$tmp/bad.path"
+p 'sample 0 1 0\nsample 1e300 1 1\n'
+fails 1 "$P $tmp/bad.path:2: time 1e+300 is beyond the limit of 1e+09 s on a path's times" \
+	"a sample at t = 1e300" timeout 10 "$FT" simulate --path "$tmp/bad.path"
+p 'start -2e9\nspeed 1\npoint 1 0\npoint 1 1\n'
+fails 1 "$P $tmp/bad.path:1: start -2e+09 is beyond the limit of 1e+09 s on a path's times" \
+	"a start at t = -2e9" timeout 10 "$FT" simulate --path "$tmp/bad.path"
+p 'speed 1\nstart 999999998\npoint 1 0\npoint 1 1\n'
+timeout 10 "$FT" simulate --path "$tmp/bad.path" --dt 0.5 --no-header -P 17 >"$tmp/late" 2>&1
+check "a path ending at t = 999999999 s, inside the limit, runs: rows at 999999998, .5 and 999999999" \
+	awk '{ t[NR] = $1 } END { exit !(NR == 3 && t[1] == 999999998 && t[2] == 999999998.5 && t[3] == 999999999) }' "$tmp/late"
+# the 1 s path from (1, 0) to (1, 1)
+printf 'speed 1\npoint 1 0\npoint 1 1\n' >"$tmp/1s.path"
+fails 2 "$P --tol: '1e-300' is not a tolerance between 1e-14 and 1e-2" "--tol 1e-300, below double precision" \
+	timeout 10 "$FT" simulate --path "$tmp/1s.path" --tol 1e-300
+fails 2 "$P --tol: '1e-15' is not a tolerance between 1e-14 and 1e-2" "--tol 1e-15" \
+	timeout 10 "$FT" simulate --path "$tmp/1s.path" --tol 1e-15
+timeout 10 "$FT" simulate --path "$tmp/1s.path" --tol 1e-14 --no-header >"$tmp/t14" 2>&1
+check "--tol 1e-14 runs: 11 rows, on the path to 1e-13 m" \
+	awk '$NF > 1e-13 { bad = 1 } END { exit bad || NR != 11 }' "$tmp/t14"
+# rk8pd is explicit, stable for steps up to about 5 / K: gain x dt / 5 steps between rows
+fails 2 "$P --gain: 1e+09 with --dt 0.1 asks for about 2e+07 integrator steps between rows (gain x dt / 5); the limit is 100000 (use a smaller --gain or --dt, or raise --max-steps)" \
+	"--gain 1e9 on a 1 s path: too stiff, refused at once" timeout 10 "$FT" simulate --path "$tmp/1s.path" --gain 1e9
+fails 2 "$P --gain: 2000 with --dt 0.1 asks for about 40 integrator steps between rows (gain x dt / 5); the limit is 39 (use a smaller --gain or --dt, or raise --max-steps)" \
+	"the stiffness limit follows --max-steps" timeout 10 "$FT" simulate --path "$tmp/1s.path" --gain 2000 --max-steps 39
+# the first step is dt / 10 and GSL grows a step at most 5 times: after 2
+# steps at most 0.6 dt is done, so the first interval needs 3
+fails 1 "$P simulate: the integrator needed more than 2 steps between t = 0 and t = 0.1 (--gain or --tol too demanding, or --max-steps too low?)" \
+	"--max-steps 2: the integrator's step limit, with the rows it lay between" \
+	timeout 10 "$FT" simulate --path "$tmp/1s.path" --max-steps 2
+timeout 10 "$FT" simulate --path "$tmp/1s.path" --max-steps 3 --no-header >"$tmp/m3" 2>&1
+check "--max-steps 3 suffices for this smooth path: 11 rows" awk 'END { exit NR != 11 }' "$tmp/m3"
+fails 2 "$P --max-steps: 0 is out of range [1, 1000000000]" "--max-steps 0" \
+	timeout 10 "$FT" simulate --path "$tmp/1s.path" --max-steps 0
+# progress moves inside a long integration: --dt 1 makes one interval of the
+# whole 1 s path, where K = 3e5 takes some 6e4 steps (K dt / 5.2 for rk8pd),
+# about a second: row by row, the bar could only show 0% and 100%
+timeout 60 "$FT" simulate --path "$tmp/1s.path" --dt 1 --gain 3e5 --progress >/dev/null 2>"$tmp/pe"
+tr '\r' '\n' <"$tmp/pe" >"$tmp/pg"
+check "--progress: a slow integration between two rows shows its progress between 1% and 99%" \
+	grep -Eq '^simulate \[[#.]*\] +([1-9]|[1-9][0-9])%' "$tmp/pg"
+if command -v script >/dev/null 2>&1; then
+	script -qfec "timeout 60 '$FT' simulate --path '$tmp/1s.path' --dt 1 --gain 3e5 >/dev/null" /dev/null |
+		tr '\r' '\n' >"$tmp/tty"
+	check "on a terminal too, without --progress" grep -Eq '^simulate \[[#.]*\] +([1-9]|[1-9][0-9])%' "$tmp/tty"
+else
+	ok "on a terminal too # SKIP script(1) is not installed"
+fi
+
 done_testing

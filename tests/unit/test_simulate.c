@@ -2,6 +2,7 @@
  * least norm (orthogonal to the null space, derived independently from the
  * 2 x 2 minors of J), and path knots and velocities from their definition. */
 #define _POSIX_C_SOURCE 200809L
+#include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 #include "testutil.h"
@@ -97,12 +98,158 @@ static void test_pinv_tracks(void **state)
 	ft_path_free(p);
 }
 
+static ft_path *path_of(const char *text)
+{
+	FILE *f = fmemopen((void *)text, strlen(text), "r");
+	ft_path *p = ft_path_read(f, "test");
+
+	fclose(f);
+	return p;
+}
+
+/* A path's times are bounded (FT_PATH_MAX_TIME, 1e9 s): a speed of 1e-300
+ * over 1 m would end at t = 1e300, a sample may not lie there; a path
+ * ending at 999999999 s is inside. */
+static void test_path_time_limit(void **state)
+{
+	ft_path *p;
+	(void)state;
+	assert_null(path_of("speed 1e-300\npoint 1 0\npoint 1 1\n"));
+	assert_null(path_of("speed 1e-9\npoint 1 0\npoint 1 1.5\n"));     /* 1.5e9 s */
+	assert_null(path_of("sample 0 1 0\nsample 1e300 1 1\n"));
+	assert_null(path_of("sample -1e10 1 0\nsample 0 1 1\n"));
+	assert_null(path_of("start 2e9\nspeed 1\npoint 1 0\npoint 1 1\n"));
+	assert_non_null(p = path_of("start 999999998\nspeed 1\npoint 1 0\npoint 1 1\n"));
+	assert_true(p->t[1] == 999999999);
+	ft_path_free(p);
+}
+
+static int count_row(void *ctx, double t, int seg)
+{
+	(void)t;
+	(void)seg;
+	++*(long *)ctx;
+	return 0;
+}
+
+/* The rows of the square path (knots at t = 2, 4, 6), by hand: at dt 0.5
+ * the times 2, 2.5, ..., 6 (9) with the corner 4 twice, 10; at dt 0.3 the
+ * start, 2.3 ... 5.9 (13 grid times, none on the corner), the corner twice
+ * and the end, 17.  ft_sim_rows counts them without making them, and gives
+ * the astronomical counts as well. */
+static void test_sim_rows(void **state)
+{
+	ft_path *p = path_of("speed 0.5\nstart 2\npoint 1 0\npoint 1 1\npoint 0 1\n");
+	const double dt[2] = {0.5, 0.3};
+	const long want[2] = {10, 17};
+	(void)state;
+	assert_non_null(p);
+	for (int i = 0; i < 2; i++) {
+		long n = 0;
+		assert_int_equal(ft_sim_schedule(p, dt[i], count_row, &n), 0);
+		assert_int_equal(n, want[i]);
+		assert_true(ft_sim_rows(p, dt[i]) == (double)want[i]);
+	}
+	/* 4 s in steps of 2^-40: 4 2^40 + 1 times, the corner (on the grid) twice */
+	assert_true(ft_sim_rows(p, ldexp(1, -40)) == ldexp(4, 40) + 2);
+	ft_path_free(p);
+}
+
+struct steps {
+	long calls, rows;
+	double last;
+	bool monotone;
+};
+
+static int count_out(void *ctx, const ft_sim_row *row)
+{
+	(void)row;
+	((struct steps *)ctx)->rows++;
+	return 0;
+}
+
+static void count_progress(void *ctx, double t)
+{
+	struct steps *s = ctx;
+
+	s->monotone = s->monotone && t > s->last;
+	s->last = t;
+	s->calls++;
+}
+
+/* The integrator's steps between two rows are bounded: the first step is
+ * dt / 10 and GSL's standard control grows a step at most 5 times, so after
+ * 2 steps at most 0.6 dt of the first interval is done and a limit of 2
+ * stops it between the first two rows; 3 suffice on a smooth path. */
+static void test_pinv_step_limit(void **state)
+{
+	ft_chain c = paper_arm(1.0 / 3);
+	ft_path *p = path_of("speed 1\npoint 1 0\npoint 1 1\n");
+	double th0[3];
+	ft_sim_fail fail;
+	ft_sim_opts o = {0, 0.1, 1e-10, 2, NULL};
+	struct steps s = {0, 0, 0, true};
+	(void)state;
+	assert_non_null(p);
+	/* (1, 0) with the elbow bent: theta = (-90, 90, 90) ends at (1, 0) */
+	th0[0] = -90 * DEG;
+	th0[1] = 90 * DEG;
+	th0[2] = 90 * DEG;
+	assert_int_equal(ft_simulate_pinv_opts(&c, p, th0, &o, count_out, &s, &fail), FT_SIM_TOO_MANY_STEPS);
+	assert_true(fail.from == 0 && fail.to == 0.1);
+	assert_int_equal(s.rows, 1);
+	o.max_steps = 3;
+	s.rows = 0;
+	assert_int_equal(ft_simulate_pinv_opts(&c, p, th0, &o, count_out, &s, &fail), 0);
+	assert_int_equal(s.rows, 11);
+	ft_path_free(p);
+}
+
+/* A stiff gain ends (the default step limit) instead of running for hours. */
+static void test_pinv_stiff_ends(void **state)
+{
+	ft_chain c = paper_arm(1.0 / 3);
+	ft_path *p = path_of("speed 1\npoint 1 0\npoint 1 1\n");
+	double th0[3] = {-90 * DEG, 90 * DEG, 90 * DEG}, when = -1;
+	struct steps s = {0, 0, 0, true};
+	(void)state;
+	assert_non_null(p);
+	assert_int_equal(ft_simulate_pinv(&c, p, th0, 1e9, 0.1, 1e-10, count_out, &s, &when), -1);
+	assert_true(when >= 0 && when < 0.1);
+	ft_path_free(p);
+}
+
+/* Progress is reported at every step, not only at rows: with K = 1e4 over
+ * one interval of 1 s, rk8pd (explicit, stable for steps up to about 5 / K)
+ * needs some 2000 steps; the times reported increase to the end. */
+static void test_pinv_progress(void **state)
+{
+	ft_chain c = paper_arm(1.0 / 3);
+	ft_path *p = path_of("speed 1\npoint 1 0\npoint 1 1\n");
+	double th0[3] = {-90 * DEG, 90 * DEG, 90 * DEG};
+	ft_sim_fail fail;
+	ft_sim_opts o = {1e4, 1, 1e-10, 100000, count_progress};
+	struct steps s = {0, 0, 0, true};
+	(void)state;
+	assert_non_null(p);
+	assert_int_equal(ft_simulate_pinv_opts(&c, p, th0, &o, count_out, &s, &fail), 0);
+	assert_int_equal(s.rows, 2);
+	assert_true(s.calls >= 1000 && s.calls < 10000);
+	assert_true(s.monotone && s.last == 1);
+	ft_path_free(p);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_pinv_min_norm),
 		cmocka_unit_test(test_path_knots),
 		cmocka_unit_test(test_pinv_tracks),
+		cmocka_unit_test(test_path_time_limit),
+		cmocka_unit_test(test_sim_rows),
+		cmocka_unit_test(test_pinv_step_limit),
+		cmocka_unit_test(test_pinv_stiff_ends),
+		cmocka_unit_test(test_pinv_progress),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
