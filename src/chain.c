@@ -2,6 +2,8 @@
 #include <math.h>
 #include "ftanalyze/chain.h"
 
+#define PI 3.14159265358979323846
+
 void ft_chain_default_rods(ft_chain *c)
 {
 	for (int i = 0; i < c->n; i++) {
@@ -68,4 +70,23 @@ void ft_chain_end(const ft_chain *c, const double *theta, double x[2])
 	ft_chain_positions(c, theta, pos, NULL);
 	x[0] = pos[2 * c->n];
 	x[1] = pos[2 * c->n + 1];
+}
+
+double ft_deg_to_rad(double deg)
+{
+	if (fabs(deg) > 360)
+		deg = remainder(deg, 360);      /* exact */
+	return deg * (PI / 180);
+}
+
+double ft_rad_reduce(double rad)
+{
+	if (fabs(rad) > 2 * PI)
+		rad = atan2(sin(rad), cos(rad));
+	return rad;
+}
+
+double ft_angle_to_rad(double x, bool radians)
+{
+	return radians ? ft_rad_reduce(x) : ft_deg_to_rad(x);
 }

@@ -56,11 +56,20 @@ FT_INLINE double dot(int p, const double *a, const double *b, int stride)
 	return s;
 }
 
-/* Squares are formed directly (not by hypot): entries must lie within about
- * 1e-150..1e150 in magnitude, which ft_chain_check's limits on robots ensure. */
-FT_INLINE void sv2(int p, const double *r0, const double *r1, int stride, double s[2])
+/* sv2 below forms squares directly (not by hypot), which is exact enough
+ * and fast while the larger row's squared norm q0 lies in [2^-900, 2^900]:
+ * then no square that matters under- or overflows.  Outside it the matrix
+ * is first scaled by the power of two that brings its largest entry into
+ * [1, 2), exactly. */
+#define SV2_QMIN 0x1p-900
+#define SV2_QMAX 0x1p+900
+#define SV2_PMAX 32
+
+/* The LQ closed form of ft_sv2, given the rows' squared norms q0 and q1,
+ * max(q0, q1) in [SV2_QMIN, SV2_QMAX]. */
+FT_INLINE void sv2_from(int p, const double *r0, const double *r1, int stride, double q0,
+                        double q1, double s[2])
 {
-	double q0 = dot(p, r0, r0, stride), q1 = dot(p, r1, r1, stride);
 	double n0, n1 = 0, d, c, hp, hq;
 
 	if (q1 > q0) {          /* the larger row first */
@@ -68,10 +77,6 @@ FT_INLINE void sv2(int p, const double *r0, const double *r1, int stride, double
 		r0 = r1;
 		r1 = t;
 		q0 = q1;
-	}
-	if (q0 == 0) {
-		s[0] = s[1] = 0;
-		return;
 	}
 	n0 = sqrt(q0);
 	c = dot(p, r0, r1, stride) / q0;        /* r1 = c r0 + residual */
@@ -85,6 +90,50 @@ FT_INLINE void sv2(int p, const double *r0, const double *r1, int stride, double
 	hq = sqrt((n0 - n1) * (n0 - n1) + d * d);
 	s[0] = (hp + hq) / 2;
 	s[1] = n0 * n1 / s[0];
+}
+
+/* ft_sv2 for a matrix out of sv2_from's range: scaled by 2^-x, x the
+ * exponent of its largest entry, and the singular values by 2^x (which
+ * overflow to inf only if they exceed DBL_MAX).  Entries that are not
+ * finite give what the closed form gives. */
+static void sv2_scaled(int p, const double *r0, const double *r1, int stride, double s[2])
+{
+	double m = 0, t[2 * SV2_PMAX];
+	int x;
+
+	for (int j = 0; j < p; j++) {
+		double a = fabs(r0[j * stride]), b = fabs(r1[j * stride]);
+		if (!(a <= m))
+			m = a;
+		if (!(b <= m))
+			m = b;
+	}
+	if (m == 0) {
+		s[0] = s[1] = 0;
+		return;
+	}
+	if (!isfinite(m) || p > SV2_PMAX) {
+		sv2_from(p, r0, r1, stride, dot(p, r0, r0, stride), dot(p, r1, r1, stride), s);
+		return;
+	}
+	x = ilogb(m);
+	for (int j = 0; j < p; j++) {
+		t[2 * j] = ldexp(r0[j * stride], -x);
+		t[2 * j + 1] = ldexp(r1[j * stride], -x);
+	}
+	sv2_from(p, t, t + 1, 2, dot(p, t, t, 2), dot(p, t + 1, t + 1, 2), s);
+	s[0] = ldexp(s[0], x);
+	s[1] = ldexp(s[1], x);
+}
+
+FT_INLINE void sv2(int p, const double *r0, const double *r1, int stride, double s[2])
+{
+	double q0 = dot(p, r0, r0, stride), q1 = dot(p, r1, r1, stride);
+
+	if (q0 <= SV2_QMAX && q1 <= SV2_QMAX && (q0 >= SV2_QMIN || q1 >= SV2_QMIN))
+		sv2_from(p, r0, r1, stride, q0, q1, s);
+	else
+		sv2_scaled(p, r0, r1, stride, s);
 }
 
 void ft_sv2(int p, const double *r0, const double *r1, int stride, double s[2])

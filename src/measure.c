@@ -1,3 +1,5 @@
+#include <float.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -55,6 +57,9 @@ long ft_subset_count(int n, int k)
 
 struct ft_eval {
 	ft_chain c;
+	ft_chain cs;            /* c in units of 2^a m and 2^b kg, see normalise() */
+	int ex[FT_NMEASURES];   /* measure m in c's units = 2^ex[m] times in cs's */
+	double fx[FT_NMEASURES]; /* 2^ex[m] if a normal double, else 0 */
 	int k;
 	unsigned want;
 	int nsub;
@@ -68,6 +73,66 @@ struct ft_eval {
 	int lwork;
 	bool lapack;            /* the general LAPACK path instead of the fast one */
 };
+
+static int max_exponent(int x, double v)
+{
+	return v != 0 && ilogb(v) > x ? ilogb(v) : x;
+}
+
+/* cs = c in units of length 2^a and mass 2^b (b even, so that the square
+ * roots of the Cholesky factor scale exactly): its largest length or
+ * centre-of-mass offset lies in [1, 2), its largest mass or inertia / 2^2a
+ * in [1, 4).  Every value the evaluator computes is then far from under-
+ * and overflow, and, being scaled by powers of two, is bit for bit the
+ * value in c's units scaled, whenever that one does not under- or overflow
+ * itself.  Thin-rod inertias (and offsets) are recomputed in the new
+ * units, since m l^2 / 12 in c's may have underflowed or overflowed. */
+static void normalise(const ft_chain *c, ft_chain *cs, int *pa, int *pb)
+{
+	int a = INT_MIN, b = INT_MIN;
+
+	for (int i = 0; i < c->n; i++)
+		a = max_exponent(max_exponent(a, c->length[i]), c->com[i]);
+	if (a == INT_MIN)
+		a = 0;
+	for (int i = 0; i < c->n; i++) {
+		b = max_exponent(b, c->mass[i]);
+		if (c->inertia_given && c->inertia[i] != 0 && ilogb(c->inertia[i]) - 2 * a > b)
+			b = ilogb(c->inertia[i]) - 2 * a;
+	}
+	if (b == INT_MIN)
+		b = 0;
+	b -= b % 2 != 0;        /* down to even */
+	*cs = *c;
+	for (int i = 0; i < c->n; i++) {
+		cs->length[i] = ldexp(c->length[i], -a);
+		cs->com[i] = ldexp(c->com[i], -a);
+		cs->mass[i] = ldexp(c->mass[i], -b);
+		cs->inertia[i] = ldexp(c->inertia[i], -b - 2 * a);
+	}
+	ft_chain_default_rods(cs);
+	*pa = a;
+	*pb = b;
+}
+
+/* The exponents that take each measure from cs's units to c's: J ~ l,
+ * M ~ m l^2, so J M^-1 ~ 1 / (m l). */
+static void set_exponents(ft_eval *e, int a, int b)
+{
+	static const int len[FT_NMEASURES] = {
+		[FT_KM] = 1, [FT_KFM] = 1, [FT_MANIP] = 2, [FT_KDET] = 2,
+		[FT_DM] = -1, [FT_DFM] = -1, [FT_DMANIP] = -2,
+	};
+	static const int mass[FT_NMEASURES] = {
+		[FT_DM] = -1, [FT_DFM] = -1, [FT_DMANIP] = -2,
+	};
+
+	for (int m = 0; m < FT_NMEASURES; m++) {
+		long x = (long)len[m] * a + (long)mass[m] * b;
+		e->ex[m] = (int)x;
+		e->fx[m] = x >= DBL_MIN_EXP && x < DBL_MAX_EXP ? ldexp(1, (int)x) : 0;
+	}
+}
 
 ft_eval *ft_eval_alloc(const ft_chain *c, int k, unsigned want)
 {
@@ -86,6 +151,9 @@ ft_eval *ft_eval_alloc(const ft_chain *c, int k, unsigned want)
 	if (!e)
 		return NULL;
 	e->c = *c;
+	int a, b;
+	normalise(c, &e->cs, &a, &b);
+	set_exponents(e, a, b);
 	e->k = k;
 	e->want = want;
 	e->nsub = (int)nsub;
@@ -167,7 +235,7 @@ static int svals_2xp(ft_eval *e, const double *A, int p, double s[2])
  * its order. */
 static ft_status svals_dyn(ft_eval *e, const int *keep, int p, double s[2], int *minor)
 {
-	int n = e->c.n, info;
+	int n = e->cs.n, info;
 	double sv[MAXN];
 
 	for (int b = 0; b < p; b++) {
@@ -236,11 +304,37 @@ static void set_min_abs(ft_result *r, int m, const double *v, int n)
 	r->value[m] = fabs(v[best]);
 }
 
+/* *v times 2^x (f = 2^x, or 0 to use ldexp); false if a finite non-zero
+ * *v leaves the range of a double: overflows, or underflows to zero. */
+static bool unscale(double *v, int x, double f)
+{
+	double s = *v;
+
+	*v = f != 0 ? s * f : ldexp(s, x);
+	return !(isinf(*v) && !isinf(s)) && !(*v == 0 && s != 0);
+}
+
+/* Every requested measure and its per-subset values from cs's units to c's. */
+static ft_status unscale_all(const ft_eval *e, ft_result *r)
+{
+	bool ok = true;
+
+	for (int m = 0; m < FT_NMEASURES; m++) {
+		if (!(e->want & 1u << m) || e->ex[m] == 0)
+			continue;
+		ok &= unscale(&r->value[m], e->ex[m], e->fx[m]);
+		if (measures[m].fault)
+			for (int f = 0; f < e->nsub; f++)
+				ok &= unscale(&e->each[m][f], e->ex[m], e->fx[m]);
+	}
+	return ok ? FT_OK : FT_ERANGE;
+}
+
 ft_status ft_eval_run(ft_eval *e, const double *theta, ft_result *r)
 {
 	const unsigned kin = 1u << FT_KM | 1u << FT_MANIP | 1u << FT_COND;
 	const unsigned dyn = 1u << FT_DM | 1u << FT_DMANIP | 1u << FT_DCOND;
-	int n = e->c.n, p = n - e->k;
+	int n = e->cs.n, p = n - e->k;
 	double s[2], Jr[2 * MAXN];
 	ft_status st;
 
@@ -250,10 +344,10 @@ ft_status ft_eval_run(ft_eval *e, const double *theta, ft_result *r)
 	}
 	r->bad_joint = 0;
 	double pos[2 * MAXN + 2], dir[2 * MAXN];
-	ft_chain_positions(&e->c, theta, pos, dir);
-	ft_jacobian_from(&e->c, pos, e->J);
+	ft_chain_positions(&e->cs, theta, pos, dir);
+	ft_jacobian_from(&e->cs, pos, e->J);
 	if (e->want & (dyn | 1u << FT_DFM))
-		ft_inertia_from(&e->c, pos, dir, e->M);
+		ft_inertia_from(&e->cs, pos, dir, e->M);
 
 	if (e->want & kin) {
 		if (svals_2xp(e, e->J, n, s) != 0)
@@ -296,5 +390,5 @@ ft_status ft_eval_run(ft_eval *e, const double *theta, ft_result *r)
 		}
 		set_min(r, FT_DFM, e->each[FT_DFM], e->nsub);
 	}
-	return FT_OK;
+	return unscale_all(e, r);
 }

@@ -29,8 +29,11 @@ void ft_select_columns(int m, const double *A, int lda, const int *keep, int p, 
  * ...: the larger row is taken first, Gram-Schmidt gives the 2 x 2 lower
  * triangle L = [n0 0; d n1] of an LQ factorization, and its singular values
  * are s0 = (hypot(n0 + n1, d) + hypot(n0 - n1, d)) / 2 and s1 = n0 n1 / s0,
- * with no cancellation: absolute errors of a few ulps of ||A||.  Checked
- * against dgesvd in tests/unit/test_linalg.c. */
+ * with no cancellation: absolute errors of a few ulps of ||A||, for any
+ * finite entries (p <= 32): a matrix whose squares would under- or
+ * overflow is scaled by a power of two first, exactly, and a singular value
+ * beyond DBL_MAX comes out as inf.  Checked against dgesvd in
+ * tests/unit/test_linalg.c. */
 void ft_sv2(int p, const double *r0, const double *r1, int stride, double s[2]);
 
 /* Solve A X = B for s.p.d. A (p x p, p <= 32, column-major, lower triangle

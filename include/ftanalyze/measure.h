@@ -42,6 +42,8 @@ typedef enum {
 	FT_EINERTIA,    /* M (or a reduced FM) is singular to working precision: a
 	                 * Cholesky pivot L_jj^2 <= 1e-12 M_jj, or not positive definite */
 	FT_ELAPACK,     /* dgesvd did not converge */
+	FT_ERANGE,      /* a measure, finite and non-zero, is beyond DBL_MAX or
+	                 * below the smallest subnormal in the robot's units */
 } ft_status;
 
 typedef struct ft_eval ft_eval;
@@ -78,7 +80,14 @@ const ft_chain *ft_eval_chain(const ft_eval *e);
 int ft_eval_nsubsets(const ft_eval *e);
 const int *ft_eval_subset(const ft_eval *e, int s);
 
-/* Evaluate at theta (radians). */
+/* Evaluate at theta (radians).  The evaluator works in units of length
+ * and mass that are powers of two near the robot's largest length and mass
+ * (exact: the results are bit for bit those in the robot's own units
+ * wherever these do not under- or overflow), so any robot with finite
+ * lengths, masses, offsets and inertias gets every measure to full
+ * precision; km, kfm scale as l, dm, dfm as 1 / (m l), manip and kdet as
+ * l^2, dmanip as 1 / (m l)^2.  FT_ERANGE if a measure itself does not fit
+ * in a double. */
 ft_status ft_eval_run(ft_eval *e, const double *theta, ft_result *r);
 
 #endif

@@ -27,9 +27,14 @@ void cmd_simulate_usage(FILE *f)
 	      "      --table FILE      the inverse table: needed by --method inverse; for pinv it\n"
 	      "                        gives the initial configuration (default: the kfm inverse)\n"
 	      "      --initial A,..    pinv's initial configuration instead (n angles)\n"
-	      "      --gain K          pinv's closed-loop correction K (x_d - x), 1/s (default 0)\n"
+	      "      --gain K          pinv's closed-loop correction K (x_d - x), 1/s (default 0);\n"
+	      "                        K dt / 5 steps between rows at most --max-steps\n"
 	      "      --dt DT           output step, s (default 0.1)\n"
-	      "      --tol TOL         odeiv2's absolute and relative tolerance (default 1e-10)\n"
+	      "      --tol TOL         odeiv2's absolute and relative tolerance, 1e-14 to 1e-2\n"
+	      "                        (default 1e-10)\n"
+	      "      --max-rows N      refuse a run of more than N rows (default 10000000)\n"
+	      "      --max-steps N     stop if the integrator takes more than N steps between\n"
+	      "                        two rows (default 100000)\n"
 	      "  -r, --radians         angles in radians (default degrees)\n"
 	      "  -P, --precision N     significant digits, 1 to 17 (default 10)\n"
 	      "  -f, --format FMT      text (default) or csv\n"
@@ -70,6 +75,14 @@ static int inverse_at(const ft_chain *c, ft_eval *kfm, const ft_inverse *inv, co
 	theta[2] = mx[best].theta[2];
 	theta[0] = ft_theta1(c, atan2(x[1], x[0]), theta[1], theta[2]);
 	return 0;
+}
+
+/* Progress inside the integration, so that a slow one still moves. */
+static void sim_progress(void *ctx, double t)
+{
+	struct run *u = ctx;
+
+	cli_progress_step(&u->prog, (long)(1000 * (t - u->t0)));
 }
 
 static int row_out(void *ctx, const ft_sim_row *row)
@@ -166,7 +179,8 @@ static int track_inverse(struct run *u, ft_eval *kfm, const ft_inverse *inv, con
 int cmd_simulate(int argc, char **argv, cli_robot *robot)
 {
 	static const char so[] = ":rP:f:o:h";
-	enum { OPT_PATH = OPT_CMD_FIRST, OPT_METHOD, OPT_TABLE, OPT_INITIAL, OPT_GAIN, OPT_DT, OPT_TOL };
+	enum { OPT_PATH = OPT_CMD_FIRST, OPT_METHOD, OPT_TABLE, OPT_INITIAL, OPT_GAIN, OPT_DT, OPT_TOL, OPT_MAX_ROWS,
+	       OPT_MAX_STEPS };
 	static const struct option lo[] = {
 		CLI_ROBOT_OPTIONS,
 		{"path", required_argument, NULL, OPT_PATH},
@@ -176,6 +190,8 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 		{"gain", required_argument, NULL, OPT_GAIN},
 		{"dt", required_argument, NULL, OPT_DT},
 		{"tol", required_argument, NULL, OPT_TOL},
+		{"max-rows", required_argument, NULL, OPT_MAX_ROWS},
+		{"max-steps", required_argument, NULL, OPT_MAX_STEPS},
 		{"radians", no_argument, NULL, 'r'},
 		{"precision", required_argument, NULL, 'P'},
 		{"format", required_argument, NULL, 'f'},
@@ -188,6 +204,7 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 	const char *pathfile = NULL, *table = NULL, *output = NULL, *initial = NULL;
 	bool pinv = true;
 	double gain = 0, dt = 0.1, tol = 1e-10, init[FT_MAX_LINKS + 1];
+	long max_rows = FT_SIM_MAX_ROWS, max_steps = FT_SIM_MAX_STEPS;
 	int opt, rc = 0, ninit = 0;
 	ft_chain chain;
 	ft_path *path = NULL;
@@ -224,10 +241,17 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 			}
 			break;
 		case OPT_TOL:
-			if (ft_parse_number(optarg, &tol) || !(tol > 0) || tol > 1e-2) {
-				ft_error("--tol: '%s' is not a tolerance between 0 and 1e-2", optarg);
+			/* below 1e-14 the steps shrink toward an ulp of t without ever meeting it */
+			if (ft_parse_number(optarg, &tol) || !(tol >= FT_SIM_TOL_MIN) || tol > 1e-2) {
+				ft_error("--tol: '%s' is not a tolerance between 1e-14 and 1e-2", optarg);
 				rc = EXIT_USAGE;
 			}
+			break;
+		case OPT_MAX_ROWS:
+			rc = cli_parse_int("--max-rows", optarg, 1, 1000000000000000L, &max_rows) ? EXIT_USAGE : 0;
+			break;
+		case OPT_MAX_STEPS:
+			rc = cli_parse_int("--max-steps", optarg, 1, 1000000000L, &max_steps) ? EXIT_USAGE : 0;
 			break;
 		case 'o': output = optarg; break;
 		case 'f': rc = cli_cols_format_name(&cols, optarg, false) ? EXIT_USAGE : 0; break;
@@ -254,6 +278,14 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 	}
 	if (rc == 0 && !pinv && initial) {
 		ft_error("--initial goes with --method pinv: the inverse function fixes every configuration");
+		rc = EXIT_USAGE;
+	}
+	/* the tracking error decays as exp(-K t): stiff for rk8pd, which is
+	 * explicit and takes steps of at most about 5 / K */
+	if (rc == 0 && pinv && gain * dt / FT_SIM_STABLE > (double)max_steps) {
+		ft_error("--gain: %g with --dt %g asks for about %.3g integrator steps between rows (gain x dt / 5); "
+		         "the limit is %ld (use a smaller --gain or --dt, or raise --max-steps)", gain, dt,
+		         gain * dt / FT_SIM_STABLE, max_steps);
 		rc = EXIT_USAGE;
 	}
 	if (rc || (rc = cli_load_robot(robot, &chain)) || (rc = cli_cols_check(&cols, &chain)))
@@ -296,6 +328,13 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 			rc = EXIT_DATA;
 			goto done;
 		}
+	double rows = ft_sim_rows(path, dt);
+	if (rows > (double)max_rows) {
+		ft_error("--dt: a path of %g s in steps of %g s asks for %.0f rows; the limit is %ld (use a larger --dt "
+		         "or raise --max-rows)", path->t[path->n - 1] - path->t[0], dt, rows, max_rows);
+		rc = EXIT_USAGE;
+		goto done;
+	}
 	if (table && !(inv = cli_read_inverse(table))) {
 		rc = EXIT_DATA;
 		goto done;
@@ -304,7 +343,7 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 	double theta0[FT_MAX_LINKS], x0[2] = {path->x[0], path->y[0]};
 	if (initial) {
 		for (int i = 0; i < chain.n; i++)
-			theta0[i] = cols.radians ? init[i] : init[i] * FT_PI / 180;
+			theta0[i] = ft_angle_to_rad(init[i], cols.radians);
 	} else if (inverse_at(&chain, kfm, inv, x0, theta0)) {
 		ft_error_at(pathfile, 0, "the start of the path is outside the inverse table's radii");
 		rc = EXIT_DATA;
@@ -339,19 +378,23 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 		fprintf(u.f, "%cqdot%ckm%ckfm%cerr\n", sep, sep, sep, sep);
 	}
 	double when = 0;
+	ft_sim_opts opts = {gain, dt, tol, max_steps, sim_progress};
+	ft_sim_fail fail;
 	u.t0 = path->t[0];
 	u.t1 = path->t[path->n - 1];
 	cli_progress_start(&u.prog, "simulate", "ms of path", (long)(1000 * (u.t1 - u.t0)));
-	rc = pinv ? ft_simulate_pinv(&chain, path, theta0, gain, dt, tol, row_out, &u, &when)
+	rc = pinv ? ft_simulate_pinv_opts(&chain, path, theta0, &opts, row_out, &u, &fail)
 	          : track_inverse(&u, kfm, inv, path, dt, &when);
 	cli_progress_end(&u.prog);
-	if (rc < 0) {
-		if (pinv)
-			ft_error("simulate: the integration failed at t = %.17g (a singular configuration?)", when);
-		else
-			ft_error("simulate: t = %.17g is outside the inverse table's radii", when);
+	if (rc == FT_SIM_TOO_MANY_STEPS)
+		ft_error("simulate: the integrator needed more than %ld steps between t = %.10g and t = %.10g (--gain "
+		         "or --tol too demanding, or --max-steps too low?)", max_steps, fail.from, fail.to);
+	else if (rc < 0 && pinv)
+		ft_error("simulate: the integration failed at t = %.17g (a singular configuration?)", fail.t);
+	else if (rc < 0)
+		ft_error("simulate: t = %.17g is outside the inverse table's radii", when);
+	if (rc < 0)
 		rc = EXIT_DATA;
-	}
 	rc = cli_out_close(&out, rc);
 done:
 	ft_path_free(path);

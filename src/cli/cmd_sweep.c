@@ -92,7 +92,7 @@ static int parse_steps(const char *s, double step[2])
 		return -1;
 	for (int a = 0; a < 2; a++)
 		if (ft_parse_number(v[a], &step[a]))
-			return ft_error("--step: '%s' is not a finite number", v[a]);
+			return ft_error("--step: '%s' %s", v[a], ft_number_problem(v[a]));
 	return 0;
 }
 
@@ -216,20 +216,20 @@ static void compute_row(const cli_cols *c, ft_eval *e, const struct grid *g, lon
                         char *const *inner, struct row *rw)
 {
 	const ft_chain *chain = ft_eval_chain(e);
-	double theta[FT_MAX_LINKS], x[2] = {0, 0}, scale = c->radians ? 1 : FT_PI / 180;
+	double theta[FT_MAX_LINKS], x[2] = {0, 0};
 	double a = ft_axis_value(&g->ax[0], i);
 	char outer[32], sep = cli_cols_sep(c), *p = rw->buf;
 	size_t record = sizeof(double) * (2 + (size_t)cli_cols_count(c, e));
 	int olen = (int)cli_cols_number(outer, c, a);
 
 	for (int j = 0; j < chain->n; j++)
-		theta[j] = g->at[j] * scale;
-	theta[g->axis[0]] = a * scale;
+		theta[j] = ft_angle_to_rad(g->at[j], c->radians);
+	theta[g->axis[0]] = ft_angle_to_rad(a, c->radians);
 	rw->error = FT_OK;
 	for (long j = 0; j < g->ax[1].count; j++) {
 		double b = ft_axis_value(&g->ax[1], j);
 		ft_status st;
-		theta[g->axis[1]] = b * scale;
+		theta[g->axis[1]] = ft_angle_to_rad(b, c->radians);
 		if ((st = ft_eval_run(e, theta, &rw->r)) != FT_OK) {
 			rw->error = st;
 			rw->bad = j;
@@ -452,9 +452,9 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 		ft_axis_status st = have_points ? ft_axis_by_points(&g.ax[a], l, h, points[a])
 		                  : ft_axis_by_step(&g.ax[a], l, h, have_step ? step[a] : full / 180);
 		if (st == FT_AXIS_TOO_MANY && !have_points) {
-			ft_error("--step: theta%d from %g to %g in steps of %g asks for %.0f points; the limit "
+			ft_error("--step: theta%d from %g to %g in steps of %g asks for %s points; the limit "
 			         "is %ld per axis", g.axis[a] + 1, l, h, step[a],
-			         ft_axis_requested(l, h, step[a]), FT_AXIS_MAX_POINTS);
+			         cli_count(ft_axis_requested(l, h, step[a])), FT_AXIS_MAX_POINTS);
 			return EXIT_USAGE;
 		}
 		if (st != FT_AXIS_OK) {
@@ -472,7 +472,8 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 	}
 
 	if (nshards > g.ax[0].count) {
-		ft_error("--shard: %ld shards for %ld rows of theta%d", nshards, g.ax[0].count, g.axis[0] + 1);
+		ft_error("--shard: %ld shards for %ld row%s of theta%d", nshards, g.ax[0].count,
+		         g.ax[0].count == 1 ? "" : "s", g.axis[0] + 1);
 		return EXIT_USAGE;
 	}
 	/* shard K of N: rows [ceil((K-1) R / N), ceil(K R / N)); the header with the first */

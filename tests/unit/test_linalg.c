@@ -1,4 +1,5 @@
 /* The LAPACK wrappers against closed forms and against GSL's own SVD and LU. */
+#include <float.h>
 #include <string.h>
 #include <gsl/gsl_linalg.h>
 #include "testutil.h"
@@ -116,6 +117,78 @@ static void test_sv2_vs_lapack(void **state)
 	gsl_rng_free(r);
 }
 
+/* The fast path at any scale: the matrices of test_sv2_vs_lapack times
+ * 10^-300..10^300 (and the largest and smallest doubles, subnormals
+ * included), where squares of entries under- or overflow, against dgesvd
+ * on the same matrix (which scales itself) within 1e-14 ||A||, and against
+ * the scaling law sigma(2^k A) = 2^k sigma(A), exact for powers of two
+ * while no singular value leaves the doubles.  Rows of very different size
+ * too: one row 10^-300 of the other. */
+static void test_sv2_extreme_scale(void **state)
+{
+	gsl_rng *r = test_rng(6);
+	double work[512];
+	(void)state;
+	for (int t = 0; t < 200000; t++) {
+		int p = 2 + t % 7, k = (int)uniform(r, -1070, 1020);
+		double A[16], B[16], C[16], s[2], ref[2], norm = 0;
+		double u0 = uniform(r, -1, 1), u1 = uniform(r, -1, 1);
+		double eps = t % 2 ? pow(10, uniform(r, -16, -2)) : 1;
+		double scale = t % 3 ? pow(10, uniform(r, -300, 300)) : 1;
+		double lopsided = t % 5 == 1 ? pow(10, uniform(r, -300, 0)) : 1;
+		for (int j = 0; j < p; j++) {
+			double v = uniform(r, -1, 1);
+			A[2 * j] = (t % 2 ? u0 * v : 0) + eps * uniform(r, -1, 1);
+			A[2 * j + 1] = ((t % 2 ? u1 * v : 0) + eps * uniform(r, -1, 1)) * lopsided;
+		}
+		for (int j = 0; j < 2 * p; j++)
+			norm = fmax(norm, fabs(A[j] *= scale));
+		for (int j = 0; j < 2 * p; j++) {
+			B[j] = A[j];
+			C[j] = ldexp(A[j], -ilogb(norm));
+		}
+		double cn = 0;          /* ||A||_F = 2^ilogb(norm) ||C||_F, formed safely */
+		for (int j = 0; j < 2 * p; j++)
+			cn += C[j] * C[j];
+		norm = ldexp(sqrt(cn), ilogb(norm));
+		ft_sv2(p, A, A + 1, 2, s);
+		assert_int_equal(ft_svd_values(2, p, B, 2, ref, work, ft_svd_lwork(2, p)), 0);
+		assert_close(s[0], ref[0], 1e-14 * norm);
+		assert_close(s[1], ref[1], 1e-14 * norm);
+		/* the scaling law: C = A / 2^e, e the exponent of its largest entry,
+		 * against D = 2^k C wherever that is exact */
+		double D[16], cs[2], ds[2];
+		bool exact = true;
+		for (int j = 0; j < 2 * p; j++) {
+			D[j] = ldexp(C[j], k);
+			exact = exact && ldexp(D[j], -k) == C[j];
+		}
+		ft_sv2(p, C, C + 1, 2, cs);
+		ft_sv2(p, D, D + 1, 2, ds);
+		if (exact && k < 1020) {
+			double cnorm = sqrt(cn);
+			assert_close(ds[0], ldexp(cs[0], k), ldexp(1e-15 * cnorm, k));
+			assert_close(ds[1], ldexp(cs[1], k), ldexp(1e-15 * cnorm, k));
+		}
+	}
+	/* the extremes: the largest doubles, whose singular values overflow or
+	 * not, and the smallest subnormals */
+	double big[4] = {DBL_MAX, 0, 0, DBL_MAX / 2}, tiny[4] = {0x1p-1074, 0, 0, 0x1p-1074};
+	double half[4] = {DBL_MAX / 4, DBL_MAX / 4, -DBL_MAX / 4, DBL_MAX / 4}, s[2];
+	ft_sv2(2, big, big + 1, 2, s);
+	assert_rel(s[0], DBL_MAX, 1e-15, 0);
+	assert_rel(s[1], DBL_MAX / 2, 1e-15, 0);
+	ft_sv2(2, tiny, tiny + 1, 2, s);
+	assert_true(s[0] == 0x1p-1074 && s[1] == 0x1p-1074);
+	ft_sv2(2, half, half + 1, 2, s);       /* an orthogonal matrix times DBL_MAX / 4 */
+	assert_rel(s[0], sqrt(2) * (DBL_MAX / 4), 1e-15, 0);
+	assert_rel(s[1], sqrt(2) * (DBL_MAX / 4), 1e-15, 0);
+	double over[4] = {DBL_MAX, DBL_MAX, -DBL_MAX, DBL_MAX};
+	ft_sv2(2, over, over + 1, 2, s);
+	assert_true(isinf(s[0]) && isinf(s[1]));
+	gsl_rng_free(r);
+}
+
 /* The small Cholesky solve against dpotrf/dpotrs, and its failure order. */
 static void test_chol_small(void **state)
 {
@@ -212,6 +285,7 @@ int main(void)
 		cmocka_unit_test(test_svd_2x2_closed_form),
 		cmocka_unit_test(test_svd_wide_vs_gsl),
 		cmocka_unit_test(test_sv2_vs_lapack),
+		cmocka_unit_test(test_sv2_extreme_scale),
 		cmocka_unit_test(test_chol_small),
 		cmocka_unit_test(test_chol_solve),
 		cmocka_unit_test(test_chol_not_spd),

@@ -1,6 +1,7 @@
 /* The measures of eqs. (3), (7), (9), (11) against independent derivations:
  * closed forms for the paper's arm, GSL's SVD and LU as a second algorithm,
  * brute-force enumeration of locked pairs, symmetry and scaling laws. */
+#include <float.h>
 #include <string.h>
 #include <gsl/gsl_linalg.h>
 #include "testutil.h"
@@ -381,6 +382,272 @@ static void test_subset_count(void **state)
 	assert_int_equal(ft_measure_lookup("DFM"), -1);
 }
 
+#define WIDE (1u << FT_KM | 1u << FT_DM | 1u << FT_KFM | 1u << FT_DFM | 1u << FT_COND | 1u << FT_DCOND)
+
+/* c with lengths and offsets times L, masses times W and given inertias
+ * times W L^2 (formed in long double, whose range holds the intermediate
+ * products); thin-rod inertias recomputed. */
+static ft_chain scaled_chain(const ft_chain *c, double L, double W)
+{
+	ft_chain s = *c;
+	for (int i = 0; i < c->n; i++) {
+		s.length[i] = c->length[i] * L;
+		s.com[i] = c->com[i] * L;
+		s.mass[i] = c->mass[i] * W;
+		if (c->inertia_given)
+			s.inertia[i] = (double)((long double)c->inertia[i] * W * L * L);
+	}
+	ft_chain_default_rods(&s);
+	return s;
+}
+
+/* The units of a robot do not matter: lengths times L and masses times W,
+ * L and W anywhere in 10^-300..10^300 (and the inertias, m l^2, too),
+ * against the robot in units near 1 and the scaling laws km, kfm ~ L,
+ * dm, dfm ~ 1 / (W L), cond, dcond unchanged; exactly (bit for bit) for
+ * L a power of two and W a power of four (M ~ W L^2 has an even exponent,
+ * so that its Cholesky factor scales exactly).
+ * And the other path on the scaled robot. */
+static void test_unit_scaling(void **state)
+{
+	gsl_rng *r = test_rng(36);
+	(void)state;
+	for (int t = 0; t < 3000; t++) {
+		int n = 3 + t % 6;
+		ft_chain c = random_chain(r, n, t % 2);
+		double u = uniform(r, -300, 300);
+		double vlo = fmax(-300, fmax(-300 - u, -300 - 2 * u)), vhi = fmin(300, fmin(300 - u, 300 - 2 * u));
+		double v = uniform(r, vlo, vhi), th[MAXN];
+		bool pow2 = t % 4 == 0;
+		double L = pow2 ? ldexp(1, (int)(u * 3.32)) : pow(10, u);
+		double W = pow2 ? ldexp(1, 2 * (int)(v * 1.66)) : pow(10, v);
+		if (pow2 && (fabs(log10(L) + log10(W)) > 300 || fabs(log10(W) + 2 * log10(L)) > 300))
+			continue;
+		ft_chain cs = scaled_chain(&c, L, W);
+		int link;
+		assert_int_equal(ft_chain_check(&cs, &link), FT_CHAIN_OK);
+		for (int i = 0; i < n; i++)
+			th[i] = uniform(r, -PI, PI);
+		ft_eval *a = new_eval(&c, 1, WIDE), *b = new_eval(&cs, 1, WIDE);
+		ft_eval *o = new_eval(&cs, 1, WIDE);
+		ft_eval_set_lapack(o, !use_lapack);
+		ft_result ra = run(a, th), rb = run(b, th), ro = run(o, th);
+		double dl = 1 / W / L;
+		if (pow2) {
+			assert_true(rb.value[FT_KM] == ra.value[FT_KM] * L);
+			assert_true(rb.value[FT_KFM] == ra.value[FT_KFM] * L);
+			assert_true(rb.value[FT_DM] == ra.value[FT_DM] * dl);
+			assert_true(rb.value[FT_DFM] == ra.value[FT_DFM] * dl);
+			for (int f = 0; f < n; f++)
+				assert_true(rb.each[FT_DFM][f] == ra.each[FT_DFM][f] * dl);
+		}
+		/* relative perturbations of 1e-16 in the scaled lengths and masses */
+		assert_rel(rb.value[FT_KM], ra.value[FT_KM] * L, 1e-14, L);
+		assert_rel(rb.value[FT_KFM], ra.value[FT_KFM] * L, 1e-14, L);
+		assert_rel(rb.value[FT_DM], ra.value[FT_DM] * dl, 1e-11, dl);
+		assert_rel(rb.value[FT_DFM], ra.value[FT_DFM] * dl, 1e-11, dl);
+		assert_rel(rb.value[FT_COND], ra.value[FT_COND], 1e-10, 1);
+		assert_rel(rb.value[FT_DCOND], ra.value[FT_DCOND], 1e-8, 1);
+		for (int m = 0; m < FT_NMEASURES; m++)
+			if (WIDE & 1u << m)
+				assert_rel(ro.value[m], rb.value[m], 1e-9,
+				           m == FT_KM || m == FT_KFM ? L : m == FT_DM || m == FT_DFM ? dl : 1);
+		ft_eval_free(a);
+		ft_eval_free(b);
+		ft_eval_free(o);
+	}
+	gsl_rng_free(r);
+}
+
+/* manip and kdet scale as L^2, dmanip as 1 / (W L)^2, over the ranges
+ * where these fit. */
+static void test_unit_scaling_squares(void **state)
+{
+	gsl_rng *r = test_rng(37);
+	(void)state;
+	for (int t = 0; t < 500; t++) {
+		ft_chain c = random_chain(r, 3, t % 2);
+		double u = uniform(r, -150, 150), v = uniform(r, -150 - u, 150 - u);
+		double L = pow(10, u), W = pow(10, v), th[3], dl = 1 / W / L;
+		ft_chain cs = scaled_chain(&c, L, W);
+		for (int i = 0; i < 3; i++)
+			th[i] = uniform(r, -PI, PI);
+		unsigned want = 1u << FT_MANIP | 1u << FT_DMANIP | 1u << FT_KDET;
+		ft_eval *a = new_eval(&c, 1, want), *b = new_eval(&cs, 1, want);
+		ft_result ra = run(a, th), rb = run(b, th);
+		assert_rel(rb.value[FT_MANIP], ra.value[FT_MANIP] * L * L, 1e-13, L * L);
+		assert_rel(rb.value[FT_KDET], ra.value[FT_KDET] * L * L, 1e-13, L * L);
+		assert_rel(rb.value[FT_DMANIP], ra.value[FT_DMANIP] * dl * dl, 1e-10, dl * dl);
+		ft_eval_free(a);
+		ft_eval_free(b);
+	}
+	gsl_rng_free(r);
+}
+
+/* The paper's arm at the isotropic configuration (0, 60, 120) at extreme
+ * scales: km = sqrt(3/2) l and kfm = sqrt(1/2) l (test_isotropic), dm and
+ * dfm 1 / (m l) times their values for unit lengths and masses; links of
+ * 1e200 whose inertia products m l^2 overflow inside M; and FT_ERANGE
+ * where a measure itself does not fit in a double. */
+static void test_extreme_robots(void **state)
+{
+	double th[3] = {0, 60 * DEG, 120 * DEG};
+	ft_chain unit = paper_arm(1);
+	ft_eval *e = new_eval(&unit, 1, WIDE);
+	ft_result ru = run(e, th), rr;
+	static const double ls[] = {1e-300, 1e-160, 1, 1e160, 1e200, 1e300, 1e308};
+	static const double ms[] = {1e-300, 1e-200, 1e-160, 1e-100, 1, 1e100, 1e160, 1e200, 1e300};
+	(void)state;
+	ft_eval_free(e);
+	for (size_t i = 0; i < sizeof ls / sizeof *ls; i++) {
+		for (size_t j = 0; j < sizeof ms / sizeof *ms; j++) {
+			double l = ls[i], m = ms[j];
+			long double dl = 1.0L / m / l, dmw = ru.value[FT_DM] * dl, dfw = ru.value[FT_DFM] * dl;
+			ft_chain c = {.n = 3};
+			for (int q = 0; q < 3; q++) {
+				c.length[q] = l;
+				c.mass[q] = m;
+			}
+			ft_chain_default_rods(&c);      /* inertia may overflow: the evaluator recomputes it */
+			e = new_eval(&c, 1, WIDE);
+			ft_status st = ft_eval_run(e, th, &rr);
+			if (dmw > DBL_MAX || dfw > DBL_MAX || dmw < 0x1p-1075L || dfw < 0x1p-1075L) {
+				if (st != FT_ERANGE)
+					print_error("l = %g, m = %g\n", l, m);
+				assert_int_equal(st, FT_ERANGE);
+				ft_eval_free(e);
+				continue;
+			}
+			if (st != FT_OK)
+				print_error("l = %g, m = %g\n", l, m);
+			assert_int_equal(st, FT_OK);
+			assert_rel(rr.value[FT_KM], sqrt(1.5) * l, 1e-15, 0);
+			assert_rel(rr.value[FT_KFM], sqrt(0.5) * l, 1e-15, 0);
+			/* full precision (a few ulps: l and m are rounded decimals), or that of a subnormal */
+			assert_close(rr.value[FT_DM], (double)dmw, fmax(2e-15 * (double)dmw, 0x1p-1074));
+			assert_close(rr.value[FT_DFM], (double)dfw, fmax(2e-15 * (double)dfw, 0x1p-1074));
+			assert_rel(rr.value[FT_DCOND], ru.value[FT_DCOND], 1e-14, 0);
+			ft_eval_free(e);
+		}
+	}
+	/* km beyond DBL_MAX, and dm with lengths of 1e200 and masses 1 given
+	 * as point masses (inertia 0), M ~ 1e400: right */
+	ft_chain c = paper_arm(1);
+	for (int q = 0; q < 3; q++)
+		c.length[q] = 1.7e308;
+	e = new_eval(&c, 1, 1u << FT_KM);
+	assert_int_equal(ft_eval_run(e, th, &rr), FT_ERANGE);
+	ft_eval_free(e);
+	ft_chain pm = paper_arm(1), pmb;
+	pm.inertia_given = pm.com_given = true;
+	for (int q = 0; q < 3; q++)
+		pm.inertia[q] = 0;
+	pmb = pm;
+	for (int q = 0; q < 3; q++) {
+		pmb.length[q] = 1e200;
+		pmb.com[q] = 0.5e200;
+	}
+	ft_eval *a = new_eval(&pm, 1, WIDE), *b = new_eval(&pmb, 1, WIDE);
+	ft_result ra = run(a, th), rb = run(b, th);
+	assert_rel(rb.value[FT_DM], ra.value[FT_DM] * 1e-200, 1e-15, 0);
+	assert_rel(rb.value[FT_DFM], ra.value[FT_DFM] * 1e-200, 1e-15, 0);
+	assert_rel(rb.value[FT_KM], sqrt(1.5) * 1e200, 1e-15, 0);
+	ft_eval_free(a);
+	ft_eval_free(b);
+}
+
+/* Angles: degrees within +-360 convert exactly as deg * (pi / 180) did
+ * before; beyond, 360 k + x (|k| >= 2, |x| < 180) gives what x gives, bit
+ * for bit; the
+ * reductions of 1e17 (280), -1e17, 1.2345678925e18 (160) and +-1e300 (0)
+ * are from integer arithmetic; those of radians from 700-digit pi (mpmath). */
+static void test_angle_reduction(void **state)
+{
+	gsl_rng *r = test_rng(38);
+	static const double x[] = {-179.75, -120, -90, -0.5, 0, 45.25, 60, 90, 179.5};
+	static const double k[] = {2, -2, 7, -1000, 123456789, -123456789, 1e12, -1e12};
+	(void)state;
+	for (int i = -1440; i <= 1440; i++)
+		assert_true(ft_deg_to_rad(i / 4.0) == i / 4.0 * (PI / 180));
+	for (int t = 0; t < 100000; t++) {
+		double d = uniform(r, -360, 360);
+		assert_true(ft_deg_to_rad(d) == d * (PI / 180));
+	}
+	for (size_t i = 0; i < sizeof x / sizeof *x; i++)
+		for (size_t j = 0; j < sizeof k / sizeof *k; j++)
+			assert_true(ft_deg_to_rad(360 * k[j] + x[i]) == ft_deg_to_rad(x[i]));
+	assert_true(ft_deg_to_rad(1e17) == ft_deg_to_rad(280 - 360));
+	assert_true(ft_deg_to_rad(-1e17) == ft_deg_to_rad(360 - 280));
+	assert_true(ft_deg_to_rad(1.2345678925e18) == ft_deg_to_rad(160));
+	assert_true(ft_deg_to_rad(1e300) == 0 && ft_deg_to_rad(-1e300) == 0);
+	assert_close(ft_rad_reduce(1e17), -2.6584887370946804251, 4e-16);
+	assert_close(ft_rad_reduce(1e300), -2.1838724841522326117, 4e-16);
+	assert_close(ft_rad_reduce(-1e300), 2.1838724841522326117, 4e-16);
+	assert_close(ft_rad_reduce(1e9), 0.57739542350138516941, 4e-16);
+	assert_close(ft_rad_reduce(1.2345678925e18), -3.0739183821218012047, 4e-16);
+	for (int t = 0; t < 10000; t++) {
+		double a = uniform(r, -2 * PI, 2 * PI);
+		assert_true(ft_rad_reduce(a) == a && ft_angle_to_rad(a, true) == a);
+		assert_true(ft_angle_to_rad(a * 50, false) == ft_deg_to_rad(a * 50));
+	}
+	gsl_rng_free(r);
+}
+
+/* Tolerances relative to the matrix norms (here about 1) for measures at
+ * two angles that are equal mod 360 degrees but round differently: the
+ * measures to 2e-15 (the rounding of a rotated arm's Jacobian is a few
+ * ulps, and dgesvd's backward error too), the products of singular values
+ * to 1e-14, the condition numbers (ratios with a small sigma_min) to 1e-13. */
+static double angle_tol(int m)
+{
+	return m == FT_COND || m == FT_DCOND ? 1e-13 : m == FT_MANIP || m == FT_DMANIP ? 1e-14 : 2e-15;
+}
+
+static void assert_same_measures(ft_eval *e, const double *a, const double *b, double scale)
+{
+	ft_result ra = run(e, a), rb = run(e, b);
+	for (int m = 0; m < FT_NMEASURES; m++)
+		if (ALL & 1u << m)
+			assert_rel(ra.value[m], rb.value[m], scale * angle_tol(m), 1);
+}
+
+/* Measures at huge angles against those at the reduced angles, in
+ * [-180, 180] (1e17 = 360 * 277777777777777 + 280, by integer arithmetic):
+ * the same to 1e-15 (they are bit for bit); and against equivalent angles
+ * that round differently (280 for -80; theta1 = 0 for theta1 = 1e9, since
+ * no measure depends on theta1) to angle_tol: no false singularity at 1e17
+ * degrees (kfm as at 280), theta1 independence at 1e9 degrees, +-1e300,
+ * 360 k + x, and 1e17 radians against its 700-digit reduction. */
+static void test_huge_angles(void **state)
+{
+	static const double cases[][9] = {      /* degrees: huge, reduced, equivalent */
+		{0, 1e17, 4, 0, -80, 4, 0, 280, 4},
+		{1e9, 60, 120, -80, 60, 120, 0, 60, 120},
+		{1e9, 30, -100, -80, 30, -100, 0, 30, -100},
+		{0, 60, 1e300, 0, 60, 0, 0, 60, 0},
+		{-1e300, 1e17, -1e17, 0, -80, 80, 0, 280, 80},
+		{360e12 + 30, -360e12 + 45, 3600 + 170, 30, 45, 170, 30, 45, 170},
+		{720 + 30, -720 + 45, -360 - 170, 30, 45, -170, 30, 45, 190},
+	};
+	ft_chain c = paper_arm(1.0 / 3);
+	ft_eval *e = new_eval(&c, 1, ALL);
+	(void)state;
+	for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+		double a[3], b[3], d[3];
+		for (int q = 0; q < 3; q++) {
+			a[q] = ft_deg_to_rad(cases[i][q]);
+			b[q] = cases[i][q + 3] * DEG;
+			d[q] = cases[i][q + 6] * DEG;
+		}
+		assert_same_measures(e, a, b, 0.5);
+		assert_same_measures(e, a, d, 1);
+	}
+	double ra[3] = {ft_rad_reduce(0), ft_rad_reduce(1e17), ft_rad_reduce(4)};
+	double rb[3] = {0, -2.6584887370946804251, 4};
+	assert_same_measures(e, ra, rb, 1);
+	ft_eval_free(e);
+}
+
 static int set_fast(void **state) { (void)state; use_lapack = false; return 0; }
 static int set_lapack(void **state) { (void)state; use_lapack = true; return 0; }
 #define BOTH(f) {#f " (fast path)", f, set_fast, NULL, NULL}, \
@@ -399,6 +666,11 @@ int main(void)
 		BOTH(test_two_failures_brute_force),
 		BOTH(test_singular_inertia),
 		BOTH(test_subset_count),
+		BOTH(test_unit_scaling),
+		BOTH(test_unit_scaling_squares),
+		BOTH(test_extreme_robots),
+		BOTH(test_angle_reduction),
+		BOTH(test_huge_angles),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
