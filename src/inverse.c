@@ -1,6 +1,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <float.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 #include <gsl/gsl_errno.h>
@@ -146,27 +148,123 @@ int ft_inverse_eval(const ft_inverse *v, double r, double *t2, double *t3)
 	return 0;
 }
 
+/* The point of the self-motion curve of r nearest to (t2, t3) in the
+ * (theta2, theta3) torus, by the exact parametrization: a scan of each
+ * branch, then golden section on the bracketing steps.  False if r has no
+ * curve. */
+static bool nearest_on_curve(const ft_chain *c, double r, double *t2, double *t3)
+{
+	enum { SCAN = 2048 };
+	const double gr = 0.38196601125010515;  /* (3 - sqrt 5) / 2 */
+	ft_psi_interval iv[2];
+	int ni = ft_selfmotion_intervals(c, r, iv), bk = -1, bs = 1;
+	double best = INFINITY, bpsi = 0, th[3];
+
+	for (int k = 0; k < ni; k++)
+		for (int s = -1; s <= 1; s += 2)
+			for (int i = 0; i <= SCAN; i++) {
+				double psi = iv[k].lo + (iv[k].hi - iv[k].lo) * i / SCAN;
+				if (!ft_selfmotion_config(c, r, psi, s, th))
+					continue;
+				double d = hypot(remainder(th[1] - *t2, 2 * PI), remainder(th[2] - *t3, 2 * PI));
+				if (d < best) {
+					best = d;
+					bk = k;
+					bs = s;
+					bpsi = psi;
+				}
+			}
+	if (bk < 0)
+		return false;
+	double h = (iv[bk].hi - iv[bk].lo) / SCAN, lo = fmax(bpsi - h, iv[bk].lo), hi = fmin(bpsi + h, iv[bk].hi);
+	for (int it = 0; it < 80 && hi - lo > 1e-15; it++) {
+		double m1 = lo + gr * (hi - lo), m2 = hi - gr * (hi - lo), d[2] = {INFINITY, INFINITY};
+		for (int q = 0; q < 2; q++)
+			if (ft_selfmotion_config(c, r, q ? m2 : m1, bs, th))
+				d[q] = hypot(remainder(th[1] - *t2, 2 * PI), remainder(th[2] - *t3, 2 * PI));
+		if (d[0] <= d[1])
+			hi = m2;
+		else
+			lo = m1;
+	}
+	if (!ft_selfmotion_config(c, r, (lo + hi) / 2, bs, th) &&
+	    !ft_selfmotion_config(c, r, bpsi, bs, th))
+		return false;
+	*t2 = th[1];
+	*t3 = th[2];
+	return true;
+}
+
+/* |x| at (0, t[0], t[1]) and its gradient g in (theta2, theta3). */
+static double radius_at(const ft_chain *c, const double t[2], double g[2])
+{
+	double J[2 * FT_MAX_LINKS], th[3] = {0, t[0], t[1]}, e[2];
+
+	ft_chain_end(c, th, e);
+	double rr = hypot(e[0], e[1]);
+	ft_jacobian(c, th, J);
+	for (int j = 0; j < 2; j++)     /* d|x| / d theta_(j+2) */
+		g[j] = rr > 0 ? (e[0] * J[2 * (j + 1)] + e[1] * J[2 * (j + 1) + 1]) / rr : 0;
+	return rr;
+}
+
+/* Newton's method on |x| = r along the gradient in (theta2, theta3), the
+ * minimum-norm step, at most 0.25 rad at once: true once |x| is r to
+ * 1e-13 (relative to the reach, at least 1 m). */
+static bool onto_curve(const ft_chain *c, double r, double reach, double t[2])
+{
+	double g[2], f = INFINITY, tol = 4 * DBL_EPSILON * fmax(reach, 1);
+
+	for (int it = 0; it < 60; it++) {
+		f = radius_at(c, t, g) - r;
+		double gg = g[0] * g[0] + g[1] * g[1];
+		if (fabs(f) <= tol || gg == 0)
+			break;
+		double step = fabs(f) / sqrt(gg), cut = step > 0.25 ? 0.25 / step : 1;
+		t[0] -= cut * f * g[0] / gg;
+		t[1] -= cut * f * g[1] / gg;
+	}
+	return fabs(f) <= 1e-13 * fmax(reach, 1);
+}
+
 int ft_inverse_config(const ft_inverse *inv, const ft_chain *c, const double x[2], double *theta)
 {
-	double r = hypot(x[0], x[1]);
+	double r = hypot(x[0], x[1]), reach = c->length[0] + c->length[1] + c->length[2];
+	double t0[2], t[2], g[2];
+	bool on;
 
-	if (ft_inverse_eval(inv, r, &theta[1], &theta[2]))
+	if (ft_inverse_eval(inv, r, &t0[0], &t0[1]))
 		return -1;
-	for (int it = 0; it < 8; it++) {
-		double J[2 * FT_MAX_LINKS], e[2], g[2], th[3] = {0, theta[1], theta[2]};
-		ft_chain_end(c, th, e);
-		double rr = hypot(e[0], e[1]), f = rr - r;
-		if (rr == 0 || fabs(f) < 1e-15)
+	t[0] = t0[0];
+	t[1] = t0[1];
+	/* onto the curve, then along it to the point nearest the interpolated
+	 * one: each step the tangential part of the way back, then Newton again */
+	on = onto_curve(c, r, reach, t);
+	for (int it = 0; on && it < 50; it++) {
+		radius_at(c, t, g);
+		double gn = hypot(g[0], g[1]);
+		if (gn == 0)
 			break;
-		ft_jacobian(c, th, J);
-		for (int j = 0; j < 2; j++)     /* d|x| / d theta_(j+2) */
-			g[j] = (e[0] * J[2 * (j + 1)] + e[1] * J[2 * (j + 1) + 1]) / rr;
-		double gg = g[0] * g[0] + g[1] * g[1];
-		if (gg == 0)
+		double tau[2] = {-g[1] / gn, g[0] / gn};
+		double s = tau[0] * remainder(t0[0] - t[0], 2 * PI) + tau[1] * remainder(t0[1] - t[1], 2 * PI);
+		if (fabs(s) < 1e-12)
 			break;
-		theta[1] -= f * g[0] / gg;
-		theta[2] -= f * g[1] / gg;
+		s = fmax(-0.25, fmin(0.25, s));
+		t[0] += s * tau[0];
+		t[1] += s * tau[1];
+		on = onto_curve(c, r, reach, t);
 	}
+	/* not converged (near full reach or the inner radius, where the gradient
+	 * vanishes, or from far off the curve): the nearest point of the curve
+	 * by its parametrization */
+	if (!on) {
+		t[0] = t0[0];
+		t[1] = t0[1];
+		if (!nearest_on_curve(c, r, &t[0], &t[1]))
+			return -1;
+	}
+	theta[1] = remainder(t[0], 2 * PI);
+	theta[2] = remainder(t[1], 2 * PI);
 	theta[0] = ft_theta1(c, atan2(x[1], x[0]), theta[1], theta[2]);
 	return 0;
 }

@@ -13,6 +13,7 @@ struct ft_regions {
 	int *id;                /* P * P */
 	int count;
 	ft_region *reg;         /* count + 1, [0] unused */
+	signed char *signs;     /* (count + 1) * nf: the regions' signs */
 	ft_eval *e;
 	double lip;             /* 2 R^2 */
 };
@@ -227,8 +228,11 @@ ft_regions *ft_regions_label(const ft_chain *c, int a0, int a1, const double *th
 	}
 	if ((g->count = ft_torus_components(P, robot_node, robot_join, &x, g->id)) < 0)
 		goto fail;
-	if (!(g->reg = calloc((size_t)g->count + 1, sizeof *g->reg)))
+	if (!(g->reg = calloc((size_t)g->count + 1, sizeof *g->reg)) ||
+	    !(g->signs = calloc((size_t)(g->count + 1) * (size_t)g->nf, 1)))
 		goto fail;
+	for (int r = 0; r <= g->count; r++)
+		g->reg[r].sign = g->signs + (size_t)r * (size_t)g->nf;
 	for (long p = N - 1; p >= 0; p--) {
 		ft_region *rg = &g->reg[g->id[p]];
 		if (!g->id[p])
@@ -237,8 +241,7 @@ ft_regions *ft_regions_label(const ft_chain *c, int a0, int a1, const double *th
 			rg->deepest = p;
 		rg->points++;
 		rg->first = p;
-		for (int f = 0; f < g->nf; f++)
-			rg->sign[f] = x.sign[p * g->nf + f];
+		memcpy(g->signs + (size_t)g->id[p] * (size_t)g->nf, x.sign + p * g->nf, (size_t)g->nf);
 	}
 	for (int r = 1; r <= g->count; r++)
 		g->reg[r].fraction = (double)g->reg[r].points / (double)N;
@@ -259,6 +262,7 @@ void ft_regions_free(ft_regions *g)
 	ft_eval_free(g->e);
 	free(g->id);
 	free(g->reg);
+	free(g->signs);
 	free(g);
 }
 

@@ -7,28 +7,44 @@
 
 #define PI 3.14159265358979323846
 
+void ft_selfmotion_workspace(const ft_chain *c, double *rmin, double *rmax)
+{
+	double sum = 0, longest = 0;
+
+	for (int i = 0; i < c->n; i++) {
+		sum += c->length[i];
+		longest = fmax(longest, c->length[i]);
+	}
+	*rmin = fmax(0, 2 * longest - sum);
+	*rmax = sum;
+}
+
 int ft_selfmotion_intervals(const ft_chain *c, double r, ft_psi_interval out[2])
 {
 	double l1 = c->length[0], l2 = c->length[1], l3 = c->length[2];
-	double dmin = fabs(l2 - l3), dmax = l2 + l3, a, b;
+	double dmin = fabs(l2 - l3), dmax = l2 + l3, a, b, rmin, rmax;
 
-	if (c->n != 3 || !(r >= 0) || r > l1 + l2 + l3)
+	if (c->n != 3)
 		return 0;
-	if (r == 0) {           /* D = l1 whatever psi */
-		if (l1 < dmin || l1 > dmax)
-			return 0;
+	ft_selfmotion_workspace(c, &rmin, &rmax);
+	if (!(r >= rmin) || r > rmax)
+		return 0;
+	if (r == 0) {           /* D = l1 whatever psi, in [dmin, dmax] since rmin = 0 */
 		out[0] = (ft_psi_interval){-PI, PI, true};
 		return 1;
 	}
 	/* D^2 = r^2 + l1^2 - 2 r l1 cos psi must lie in [dmin^2, dmax^2] */
 	double chi = (r * r + l1 * l1 - dmin * dmin) / (2 * r * l1);   /* cos psi <= chi */
 	double clo = (r * r + l1 * l1 - dmax * dmax) / (2 * r * l1);   /* cos psi >= clo */
-	if (chi < -1 || clo > 1)
-		return 0;       /* D always below dmin, or always above dmax */
+	/* r is in the annulus, so some psi is allowed: at its edges, where the
+	 * interval shrinks to one psi, round-off may put chi below -1, clo above
+	 * 1 or a above b */
+	chi = fmax(chi, -1);
+	clo = fmin(clo, 1);
 	a = chi >= 1 ? 0 : acos(chi);
 	b = clo <= -1 ? PI : acos(clo);
 	if (a > b)
-		return 0;
+		a = b = (a + b) / 2;
 	if (a == 0 && b == PI) {
 		out[0] = (ft_psi_interval){-PI, PI, true};
 		return 1;

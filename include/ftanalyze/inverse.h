@@ -22,9 +22,13 @@ void ft_inverse_range(const ft_inverse *inv, double *rmin, double *rmax);
 
 /* The whole configuration (radians) of 3-link chain c for the end effector
  * at x: theta2, theta3 interpolated at r = |x|, put back onto the
- * self-motion curve of r by Newton's method along the gradient of |x|
- * (interpolation between rows does not keep the radius), theta1 by eq.
- * (17).  -1 if r is outside the table. */
+ * self-motion curve of r (interpolation between rows does not keep the
+ * radius) at its point nearest the interpolated one in the theta2-theta3
+ * plane: Newton's method on |x| = r, then steps along the curve; where that
+ * does not converge (full reach, the inner radius), the nearest point of
+ * the psi parametrization (selfmotion.h).  theta1 by eq. (17).  The end
+ * effector is at x to round-off.  -1 if r is outside the table or has no
+ * self-motion curve. */
 int ft_inverse_config(const ft_inverse *inv, const ft_chain *c, const double x[2], double *theta);
 
 #endif

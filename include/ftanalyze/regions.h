@@ -22,7 +22,7 @@
 typedef struct {
 	long points;            /* grid points in it */
 	double fraction;        /* of the grid, i.e. of the area of the torus */
-	signed char sign[FT_MAX_LINKS];   /* sign of each failure determinant */
+	const signed char *sign;        /* sign of each failure determinant, C(n, k) of them (owned by the regions) */
 	long first;             /* the first of its points in scan order */
 	long deepest;           /* the point farthest from singular: max of min |det| */
 } ft_region;

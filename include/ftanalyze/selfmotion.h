@@ -23,8 +23,13 @@ typedef struct {
 	bool whole;             /* lo .. hi is the whole circle: each sigma closes alone */
 } ft_psi_interval;
 
+/* The workspace of chain c: every distance of the end effector from the
+ * base from *rmin = max(0, 2 max l - sum l) (the inner hole's radius) to
+ * *rmax = sum l. */
+void ft_selfmotion_workspace(const ft_chain *c, double *rmin, double *rmax);
+
 /* The psi intervals of radius r (0 <= r): returns their number (0, 1 or 2),
- * 0 if r is out of reach. */
+ * 0 if r is outside the workspace (in its inner hole or out of reach). */
 int ft_selfmotion_intervals(const ft_chain *c, double r, ft_psi_interval out[2]);
 
 /* The configuration at psi on branch sigma (+1 or -1), end effector at

@@ -190,7 +190,7 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 		goto done;
 	}
 	/* the two configurations at T */
-	double conf[2][FT_MAX_LINKS], x0[2] = {path->x[0], path->y[0]}, xT[2], vT[2], when;
+	double conf[2][FT_MAX_LINKS], x0[2] = {path->x[0], path->y[0]}, xT[2], vT[2], when = t0;
 	ft_path_on(path, ft_path_segment(path, at), at, xT, vT);
 	if (ft_inverse_config(inv, &chain, x0, conf[0]) || ft_inverse_config(inv, &chain, xT, conf[1])) {
 		ft_error_at(table, 0, "the path leaves the table's radii");
@@ -199,7 +199,12 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 	}
 	ft_path *head = subpath(path, t0, at, 0, 0);
 	struct last l = {&chain, NULL, {0}, 0, 0, 0};
-	if (!head || ft_simulate_pinv(&chain, head, conf[0], 0, 0.1, 1e-10, keep_last, &l, &when) < 0) {
+	if (!head) {
+		ft_error("out of memory");
+		rc = EXIT_DATA;
+		goto done;
+	}
+	if (ft_simulate_pinv(&chain, head, conf[0], 0, 0.1, 1e-10, keep_last, &l, &when) < 0) {
 		ft_path_free(head);
 		ft_error("failure: the pseudoinverse simulation failed at t = %g", when);
 		rc = EXIT_DATA;
@@ -270,7 +275,13 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 			/* the locked arm's pseudoinverse from T */
 			ft_path *rest = subpath(path, at, t1, k->cx, k->cy);
 			struct last pl = {&k->reduced, k, {0}, 0, 0, 0};
-			int sr = rest ? ft_simulate_pinv(&k->reduced, rest, k->theta, 0, 0.01, 1e-10, keep_last, &pl, &when) : -1;
+			if (!rest) {
+				ft_error("out of memory");
+				rc = EXIT_DATA;
+				break;
+			}
+			when = at;      /* a failure at the start sets no time */
+			int sr = ft_simulate_pinv(&k->reduced, rest, k->theta, 0, 0.01, 1e-10, keep_last, &pl, &when);
 			ft_path_free(rest);
 			fprintf(f, "%s %d", name[m], j + 1);
 			double lockang = j == 0 ? conf[m][0] : conf[m][j];
@@ -334,13 +345,15 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 			rc = EXIT_DATA;
 			goto done;
 		}
-		fprintf(g, "# ftanalyze %s failure --grid: x y, and 1 where pinv's and the inverse's "
-		        "configurations at t = %g reach whichever joint locks\n# x y pinv inverse\n", FTANALYZE_VERSION, at);
+		/* the reach and a margin of 1/15 of it: [-3.2, 3.2] for the paper's arm */
 		const int G = 321;
-		double h = 2 * 3.2 / (G - 1);
+		double half = reach * 16 / 15, h = 2 * half / (G - 1);
+		fprintf(g, "# ftanalyze %s failure --grid: x y over [-%.10g, %.10g]^2, and 1 where pinv's and the "
+		        "inverse's configurations at t = %g reach whichever joint locks\n# x y pinv inverse\n",
+		        FTANALYZE_VERSION, half, half, at);
 		for (int a = 0; a < G; a++) {
 			for (int b = 0; b < G; b++) {
-				double x = -3.2 + a * h, y = -3.2 + b * h;
+				double x = -half + a * h, y = -half + b * h;
 				int in[2];
 				for (int m = 0; m < 2; m++) {
 					in[m] = 1;

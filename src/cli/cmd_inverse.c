@@ -24,7 +24,8 @@ void cmd_inverse_usage(FILE *f)
 	      "on a scan of each curve and refined by golden section (GSL).  The table it prints\n"
 	      "is an inverse table (ftanalyze(1)) that --table and simulate read.\n\n"
 	      "  -m, --measure M       the measure to maximize (default kfm)\n"
-	      "      --radii LIST      R1,R2,.. or LO:HI:STEP (default 0 to the reach in 300 steps)\n"
+	      "      --radii LIST      R1,R2,.. or LO:HI:STEP, sorted, repeats once (default the\n"
+	      "                        workspace, inner radius to the reach, in 300 steps)\n"
 	      "      --region IDS      the best maximum within these regions (ftanalyze regions),\n"
 	      "                        comma-separated: a continuous inverse in one region or a chain\n"
 	      "      --scan N          points scanned on each branch of a curve (default 720)\n"
@@ -116,6 +117,37 @@ static int parse_regions(const char *s, struct mode *md)
 	return 0;
 }
 
+/* v in the fewest significant digits that read back as v, into buf[32]. */
+static const char *shortest(char *buf, double v)
+{
+	for (int p = 1; p <= 17; p++) {
+		snprintf(buf, 32, "%.*g", p, v);
+		if (strtod(buf, NULL) == v)
+			break;
+	}
+	return buf;
+}
+
+static int by_radius(const void *pa, const void *pb)
+{
+	double a = *(const double *)pa, b = *(const double *)pb;
+
+	return (a > b) - (a < b);
+}
+
+/* The radii in increasing order, each once, as an inverse table must have
+ * them; returns the new count. */
+static int sort_radii(double *r, int n)
+{
+	int m = 0;
+
+	qsort(r, (size_t)n, sizeof *r, by_radius);
+	for (int i = 0; i < n; i++)
+		if (m == 0 || r[i] != r[m - 1])
+			r[m++] = r[i];
+	return m;
+}
+
 int cmd_inverse(int argc, char **argv, cli_robot *robot)
 {
 	static const char so[] = ":m:rP:f:o:h";
@@ -169,8 +201,8 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 			md.scan = (int)v;
 			break;
 		case OPT_POINT:
-			if (ft_parse_list(optarg, pt, 3, "--point") != 2) {
-				if (!rc)
+			if ((v = ft_parse_list(optarg, pt, 3, "--point")) != 2) {
+				if (v >= 0)     /* else ft_parse_list said why */
 					ft_error("--point: '%s' is not X,Y", optarg);
 				rc = EXIT_USAGE;
 			}
@@ -192,6 +224,10 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 		ft_error("inverse: unexpected argument '%s'", argv[optind]);
 		rc = EXIT_USAGE;
 	}
+	if (rc == 0 && point && radii) {
+		ft_error("--point and --radii exclude each other");
+		rc = EXIT_USAGE;
+	}
 	if (rc == 0 && table && !point) {
 		ft_error("--table goes with --point");
 		rc = EXIT_USAGE;
@@ -203,31 +239,44 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 		rc = EXIT_USAGE;
 		goto done;
 	}
-	double reach = chain.length[0] + chain.length[1] + chain.length[2];
-	if (!radii) {
+	double rmin, rmax;
+	ft_selfmotion_workspace(&chain, &rmin, &rmax);
+	if (!radii) {           /* the workspace's annulus in 300 steps */
 		nr = 301;
 		if (!(radii = malloc(sizeof *radii * (size_t)nr))) {
+			ft_error("out of memory");
 			rc = EXIT_DATA;
 			goto done;
 		}
 		for (int i = 0; i < nr; i++)
-			radii[i] = i == nr - 1 ? reach : reach * i / (nr - 1);
+			radii[i] = i == nr - 1 ? rmax : rmin + (rmax - rmin) * i / (nr - 1);
 	}
 	if (point) {
 		nr = 1;
 		radii[0] = hypot(pt[0], pt[1]);
+	} else {
+		nr = sort_radii(radii, nr);
 	}
 	for (int i = 0; i < nr; i++) {
 		ft_psi_interval iv[2];
-		if (!(radii[i] >= 0) || ft_selfmotion_intervals(&chain, radii[i], iv) == 0) {
-			if (point)
-				ft_error("--point: (%g, %g) is %.17g m from the base, out of the workspace of this arm",
-				         pt[0], pt[1], radii[0]);
-			else
-				ft_error("--radii: radius %g is out of the workspace of this arm", radii[i]);
-			rc = EXIT_USAGE;
-			goto done;
-		}
+		char what[128], a[32], b[32], d[32];
+		if (ft_selfmotion_intervals(&chain, radii[i], iv) > 0)
+			continue;
+		if (point)
+			snprintf(what, sizeof what, "--point: (%s, %s) is %.17g m from the base", shortest(a, pt[0]),
+			         shortest(b, pt[1]), radii[0]);
+		else
+			snprintf(what, sizeof what, "--radii: radius %s", shortest(a, radii[i]));
+		if (radii[i] >= 0 && radii[i] < rmin)
+			ft_error("%s%s inside the workspace's inner hole (radii %s to %s)", what, point ? "," : " is",
+			         shortest(b, rmin), shortest(d, rmax));
+		else if (point)
+			ft_error("%s, out of the workspace of this arm", what);
+		else
+			ft_error("%s is out of the workspace of this arm (%s)", what,
+			         radii[i] > rmax ? "out of reach" : "radii are distances, at least 0");
+		rc = EXIT_USAGE;
+		goto done;
 	}
 	md.m = cols.measure[0];
 	e = cli_cols_eval(&cols, &chain);
@@ -288,16 +337,18 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 		ft_curve_max c;
 		cli_progress_step(&prog, i);
 		int id = 0, got;
-		double t2, t3, val;
-		if (inv) {
-			if (ft_inverse_eval(inv, radii[i], &t2, &t3)) {
-				double lo_r, hi_r;
-				ft_inverse_range(inv, &lo_r, &hi_r);
+		double t1 = 0, t2, t3, val;
+		if (inv) {      /* with --point: put back on the curve of |p|, theta1 by eq. (17) */
+			double th[3], lo_r, hi_r;
+			ft_inverse_range(inv, &lo_r, &hi_r);
+			if (!(radii[i] >= lo_r && radii[i] <= hi_r) || ft_inverse_config(inv, &chain, pt, th)) {
 				ft_error_at(table, 0, "radius %.17g is outside the table's %.17g to %.17g", radii[i], lo_r, hi_r);
 				rc = EXIT_DATA;
 				break;
 			}
-			double th[3] = {0, t2, t3};
+			t1 = th[0];
+			t2 = th[1];
+			t3 = th[2];
 			ft_result res;
 			if (ft_eval_run(e, th, &res) != FT_OK) {
 				rc = cli_eval_failed(NULL, 0, "", FT_EINERTIA, &res, chain.n);
@@ -321,7 +372,8 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 			continue;
 		}
 		if (point) {
-			double t1 = ft_theta1(&chain, atan2(pt[1], pt[0]), t2, t3);
+			if (!inv)
+				t1 = ft_theta1(&chain, atan2(pt[1], pt[0]), t2, t3);
 			double xs[5] = {pt[0], pt[1], t1 * scale, t2 * scale, t3 * scale};
 			for (int q = 0; q < 5; q++) {
 				cli_cols_number(num, &cols, xs[q]);

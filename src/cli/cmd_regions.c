@@ -17,7 +17,8 @@ void cmd_regions_usage(FILE *f)
 	      "failure Jacobians bound (where kfm and dfm are positive), on the torus, for\n"
 	      "robots with n - 2 joints locked (square failure Jacobians: the 3-link arm).\n"
 	      "Ids are 1.. by decreasing area, ties by the first point in scan order.\n\n"
-	      "  -m, --measure M       the measure whose maximum each region reports (default kfm)\n"
+	      "  -m, --measure M       the fault-tolerance measure whose maximum each region\n"
+	      "                        reports: kfm (default), dfm or kdet\n"
 	      "  -a, --axes I,J        the two joints of the plane (default 2,3)\n"
 	      "  -t, --at J=V,..       the angles of the other joints (default 0)\n"
 	      "  -s, --step S          grid spacing in degrees, dividing 360 (default 1)\n"
@@ -69,8 +70,8 @@ int cmd_regions(int argc, char **argv, cli_robot *robot)
 				ft_error("--step: '%s' is not a positive step that divides 360", optarg);
 				rc = EXIT_USAGE;
 			} else if (360 / step > 20000) {
-				ft_error("--step: %s asks for %.0f x %.0f points; the limit is 20000 per axis", optarg,
-				         360 / step, 360 / step);
+				ft_error("--step: %s asks for %s x %s points; the limit is 20000 per axis", optarg,
+				         cli_count(360 / step), cli_count(360 / step));
 				rc = EXIT_USAGE;
 			}
 			break;
@@ -90,6 +91,11 @@ int cmd_regions(int argc, char **argv, cli_robot *robot)
 		return rc;
 	if (optind < argc) {
 		ft_error("regions: unexpected argument '%s'", argv[optind]);
+		return EXIT_USAGE;
+	}
+	if (!ft_measure_fault(cols.measure[0])) {
+		ft_error("regions: --measure %s: regions are bounded by the singular failure Jacobians, so they report "
+		         "a fault-tolerance measure (kfm, dfm or kdet)", ft_measure_name(cols.measure[0]));
 		return EXIT_USAGE;
 	}
 	if ((rc = cli_load_robot(robot, &chain)))
@@ -117,7 +123,7 @@ int cmd_regions(int argc, char **argv, cli_robot *robot)
 		return rc;
 	double theta[FT_MAX_LINKS];
 	for (int j = 0; j < chain.n; j++)
-		theta[j] = at[j] * FT_PI / 180;
+		theta[j] = ft_deg_to_rad(at[j]);
 	long P = (long)nearbyint(360 / step);
 	ft_regions *g = ft_regions_label(&chain, axis[0], axis[1], theta, P);
 	ft_eval *e = cli_cols_eval(&cols, &chain);
@@ -167,9 +173,9 @@ int cmd_regions(int argc, char **argv, cli_robot *robot)
 	}
 	if (cols.header) {
 		cli_cols_provenance(f, "regions", &cols, &chain);
-		fprintf(f, "# %d regions bounded by the singular lines of the %d failure Jacobians, in the "
+		fprintf(f, "# %d region%s bounded by the singular lines of the %d failure Jacobians, in the "
 		        "plane of theta%d and theta%d on a periodic grid of %ld x %ld points (step %g degrees)\n",
-		        count, ft_eval_nsubsets(e), axis[0] + 1, axis[1] + 1, P, P, step);
+		        count, count == 1 ? "" : "s", ft_eval_nsubsets(e), axis[0] + 1, axis[1] + 1, P, P, step);
 		fprintf(f, "# id by decreasing area; signs: of det FJ for each locked set in order; max of %s "
 		        "on the grid and where; rep: the point farthest from singular\n", ft_measure_name(m));
 		if (cols.format != CLI_CSV)

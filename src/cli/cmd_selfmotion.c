@@ -11,6 +11,17 @@
 
 #define DENSE 20000     /* samples of psi per curve before resampling */
 
+/* v in the fewest significant digits that read back as v, into buf[32]. */
+static const char *shortest(char *buf, double v)
+{
+	for (int p = 1; p <= 17; p++) {
+		snprintf(buf, 32, "%.*g", p, v);
+		if (strtod(buf, NULL) == v)
+			break;
+	}
+	return buf;
+}
+
 void cmd_selfmotion_usage(FILE *f)
 {
 	fputs("usage: ftanalyze [ROBOT OPTIONS] selfmotion (--radius R | --radii LIST) [OPTIONS]\n\n"
@@ -92,7 +103,7 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 	};
 	cli_cols cols;
 	double *radii = NULL;
-	int nr = 0, opt, rc = 0;
+	int nr = 0, opt, rc = 0, radii_opt = 0;
 	long npts = 361;
 	const char *output = NULL;
 	ft_chain chain;
@@ -107,6 +118,12 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 		switch (opt) {
 		case 'R':
 		case OPT_RADII:
+			if (radii_opt && radii_opt != opt) {    /* a repeated one overrides */
+				ft_error("--radius and --radii exclude each other");
+				rc = EXIT_USAGE;
+				break;
+			}
+			radii_opt = opt;
 			free(radii);
 			rc = cli_parse_radii(opt == 'R' ? "--radius" : "--radii", optarg, &radii, &nr) ? EXIT_USAGE : 0;
 			if (rc == 0 && opt == 'R' && nr != 1) {
@@ -142,15 +159,22 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 		rc = EXIT_USAGE;
 		goto done;
 	}
-	double reach = chain.length[0] + chain.length[1] + chain.length[2];
+	double rmin, rmax;
+	ft_selfmotion_workspace(&chain, &rmin, &rmax);
 	for (int i = 0; i < nr; i++) {
 		ft_psi_interval iv[2];
-		if (!(radii[i] >= 0) || radii[i] > reach || ft_selfmotion_intervals(&chain, radii[i], iv) == 0) {
-			ft_error("radius %g is out of the workspace of this arm (%s)", radii[i],
-			         radii[i] < 0 ? "radii are distances, at least 0" : "out of reach");
-			rc = EXIT_USAGE;
-			goto done;
-		}
+		char a[32], b[32], d[32];
+		if (ft_selfmotion_intervals(&chain, radii[i], iv) > 0)
+			continue;
+		shortest(a, radii[i]);
+		if (radii[i] >= 0 && radii[i] < rmin)
+			ft_error("radius %s is inside the workspace's inner hole (radii %s to %s)", a, shortest(b, rmin),
+			         shortest(d, rmax));
+		else
+			ft_error("radius %s is out of the workspace of this arm (%s)", a,
+			         radii[i] > rmax ? "out of reach" : "radii are distances, at least 0");
+		rc = EXIT_USAGE;
+		goto done;
 	}
 	cv = malloc(sizeof *cv * 4);
 	e = cli_cols_eval(&cols, &chain);

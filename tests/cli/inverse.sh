@@ -59,7 +59,7 @@ awk '{ print $3, $4, $5 }' "$tmp/cfg" | "$FT" measure -e -m km -P 17 --no-header
 check "--point X,Y: eq. (17) puts the end effector at (X, Y) to 1e-11, 40 random points" test $? -eq 0
 
 # inverse tables: written by inverse, read by --table
-"$FT" inverse --radii 0:3:0.01 -o "$tmp/table"
+cp "$tmp/inv" "$tmp/table"     # the table above, 0 to 3 in steps of 0.01
 "$FT" inverse --point 1,0 --table "$tmp/table" -P 17 --no-header >"$tmp/tp"
 awk '{ exit !(($4 - 60)^2 < 1e-8 && ($5 - 120)^2 < 1e-8) }' "$tmp/tp"
 check "--table: a row's radius gives the row" test $? -eq 0
@@ -67,6 +67,25 @@ check "--table: a row's radius gives the row" test $? -eq 0
 "$FT" inverse --point 1.234,0.5 -P 17 --no-header | awk '{ print $4, $5 }' >"$tmp/b"
 paste -d' ' "$tmp/a" "$tmp/b" | awk '{ exit !(($1 - $3)^2 + ($2 - $4)^2 < 0.05^2) }'
 check "--table: between rows, interpolation within 0.05 degrees of the direct optimum" test $? -eq 0
+# --table: the configuration reaches the point however coarse the table (rows
+# 0.5 m apart): forward kinematics by hand, the sums of cosines and sines
+"$FT" inverse --radii 0:3:0.5 -o "$tmp/coarse"
+{ echo 0,2.7; echo 2.9999999,0; awk 'BEGIN { srand(12); for (i = 0; i < 12; i++) { r = 3 * sqrt(rand()); a = 6.283185307 * rand()
+	printf "%.17g,%.17g\n", r * cos(a), r * sin(a) } }'; } >"$tmp/pts2"
+: >"$tmp/cfg2"
+while read -r p; do "$FT" inverse --point "$p" --table "$tmp/coarse" -P 17 --no-header >>"$tmp/cfg2"; done <"$tmp/pts2"
+awk '{ d = 3.14159265358979323846 / 180; a = $3 * d; b = a + $4 * d; c = b + $5 * d
+	x = cos(a) + cos(b) + cos(c); y = sin(a) + sin(b) + sin(c)
+	if (!(($1 - x)^2 + ($2 - y)^2 <= 1e-18)) bad = 1; n++ } END { exit bad || n != 14 }' "$tmp/cfg2"
+check "--table with rows 0.5 m apart: the end effector at (X, Y) to 1e-9, 14 points (0,2.7 among them)" test $? -eq 0
+# --radii in any order, repeated: a table sorted and merged, that --table reads
+"$FT" inverse --radii 2,0.5,2,1.5,0.5 -o "$tmp/unsorted"
+awk '!/^#/ { r = r " " $1 } END { exit r != " 0.5 1.5 2" }' "$tmp/unsorted"
+check "--radii 2,0.5,2,1.5,0.5: the rows of 0.5, 1.5 and 2, in order, once each" test $? -eq 0
+"$FT" inverse --point 0.7,1 --table "$tmp/unsorted" --no-header >"$tmp/up"
+check "... and --table reads that table back" test $? -eq 0 -a -s "$tmp/up"
+"$FT" inverse --radii 1.5,1.5 -o "$tmp/dup"
+check "--radii 1.5,1.5: one row" test "$(grep -vc '^#' "$tmp/dup")" -eq 1
 "$FT" inverse -m dfm --region 2 --radii 0.5,1.5,2.5 --no-header | awk '{ if ($5 != 2) bad = 1; n++ } END { exit bad || n != 3 }'
 check "--region 2: the dfm inverse confined to region 2" test $? -eq 0
 
@@ -77,11 +96,47 @@ awk '$1 == 2 { if ($3 > 1 || $4 < 1 || (n && ($3 < lo || $4 > hi))) bad = 1; lo 
 	END { exit bad || n != 3 }' "$tmp/rr"
 check "radius ranges of kfm contours in region 2 nest and hold r = 1" test $? -eq 0
 
+# an arm with a hole in its workspace (lengths 1, 2, 5: radii 2 = 2 * 5 - 8 to 8):
+# the default radii span it, every row at its radius (theta1 = 0:
+# x = 1 + 2 cos t2 + 5 cos(t2 + t3), y = 2 sin t2 + 5 sin(t2 + t3))
+"$FT" --lengths 1,2,5 --masses 1,1,1 inverse --scan 90 -P 17 --no-header -o "$tmp/hole"
+awk 'BEGIN { d = 3.14159265358979323846 / 180 }
+	{ x = 1 + 2 * cos($2 * d) + 5 * cos(($2 + $3) * d); y = 2 * sin($2 * d) + 5 * sin(($2 + $3) * d)
+	  if (!((sqrt(x * x + y * y) - $1)^2 <= 1e-18)) bad = 1; if (NR == 1) first = $1; last = $1; n++ }
+	END { exit bad || n != 301 || first != 2 || last != 8 }' "$tmp/hole"
+check "lengths 1,2,5: the default radii run from 2 to 8 in 301 rows, each configuration at its radius" test $? -eq 0
+# failure --grid spans the arm's reach: lengths 2,2,2 reach 6 (the paper's arm, 3,
+# keeps its [-3.2, 3.2]); no point beyond the reach is in a guaranteed workspace
+R222="--lengths 2,2,2 --masses 1,1,1"
+"$FT" $R222 inverse --radii 0:6:0.25 --scan 180 -o "$tmp/ik222"
+printf 'sample 0 3 0\nsample 10 0 3\nsample 20 -3 1\n' >"$tmp/p222"
+"$FT" $R222 failure --path "$tmp/p222" --table "$tmp/ik222" --at 5 --grid "$tmp/g222" >/dev/null
+awk '!/^#/ && NF { n++; if (n == 1 || $1 < lo) lo = $1; if (n == 1 || $1 > hi) hi = $1
+	if ($1 * $1 + $2 * $2 > 36 * (1 + 1e-9) && ($3 != 0 || $4 != 0)) bad = 1; inside += $3 + $4 }
+	END { exit bad || n != 321 * 321 || !(lo <= -6 && lo >= -6.6 && hi >= 6 && hi <= 6.6 && lo == -hi) || !inside }' "$tmp/g222"
+check "failure --grid, lengths 2,2,2: 321 x 321 points reaching +-6 (within 10%), 0 beyond the reach" test $? -eq 0
+printf 'sample 0 1.5 0\nsample 10 0 1.5\n' >"$tmp/p111"
+"$FT" inverse --radii 0:3:0.25 --scan 180 -o "$tmp/ik111"
+"$FT" failure --path "$tmp/p111" --table "$tmp/ik111" --at 5 --grid "$tmp/g111" >/dev/null
+awk '!/^#/ && NF { n++; if (n == 1 || $1 < lo) lo = $1; if ($1 > hi) hi = $1 } END { exit n != 321 * 321 || lo != -3.2 || hi != 3.2 }' "$tmp/g111"
+check "failure --grid, the paper's arm: [-3.2, 3.2]" test $? -eq 0
 # bad input
 fails 2 "$P selfmotion: give --radius R or --radii LIST" "selfmotion without a radius" "$FT" selfmotion
 fails 2 "$P radius 3.5 is out of the workspace of this arm (out of reach)" "a radius out of reach" "$FT" selfmotion --radius 3.5
 fails 2 "$P radius -1 is out of the workspace of this arm (radii are distances, at least 0)" "a negative radius" \
 	"$FT" selfmotion --radius -1
+fails 2 "$P radius 3.0000001 is out of the workspace of this arm (out of reach)" \
+	"a radius just beyond the reach, printed in full" "$FT" selfmotion -R 3.0000001
+fails 2 "$P radius 1 is inside the workspace's inner hole (radii 2 to 8)" "a radius in the hole of an annulus" \
+	"$FT" --lengths 1,2,5 --masses 1,1,1 selfmotion -R 1
+fails 2 "$P radius 1.9999999999999998 is inside the workspace's inner hole (radii 2 to 8)" \
+	"a radius one ulp inside the hole" "$FT" --lengths 1,2,5 --masses 1,1,1 selfmotion -R 1.9999999999999998
+fails 2 "$P --radii: radius 1 is inside the workspace's inner hole (radii 2 to 8)" "inverse: a radius in the hole" \
+	"$FT" --lengths 1,2,5 --masses 1,1,1 inverse --radii 3,1
+fails 2 "$P --radii: radius 3.0000001 is out of the workspace of this arm (out of reach)" \
+	"inverse: a radius just beyond the reach" "$FT" inverse --radii 1,3.0000001
+fails 2 "$P --point: (1, 0.5) is 1.1180339887498949 m from the base, inside the workspace's inner hole (radii 2 to 8)" \
+	"inverse: a point in the hole" "$FT" --lengths 1,2,5 --masses 1,1,1 inverse --point 1,0.5
 fails 2 "$P --radii: '0:3' is not LO:HI:STEP" "a malformed radius range" "$FT" inverse --radii 0:3
 fails 2 "$P --radii: 'x' is not a finite number" "a malformed radius" "$FT" inverse --radii 1,x
 fails 2 "$P --point: (3, 3) is 4.2426406871192848 m from the base, out of the workspace of this arm" \

@@ -1,8 +1,12 @@
 /* Self-motion curves and their maxima: every configuration at its radius,
  * the branches joining where the paper's geometry says, and golden section
  * against a dense scan of the same curve. */
+#define _POSIX_C_SOURCE 200809L
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include "testutil.h"
+#include "ftanalyze/inverse.h"
 #include "ftanalyze/selfmotion.h"
 
 static double radius(const ft_chain *c, const double *theta)
@@ -36,6 +40,48 @@ static void test_on_radius(void **state)
 				}
 		/* and no radius beyond the reach has a curve */
 		assert_int_equal(ft_selfmotion_intervals(&c, reach * (1 + 1e-9), iv), 0);
+	}
+	gsl_rng_free(g);
+}
+
+/* The workspace is the annulus from max(0, 2 max l - sum l) to sum l: at
+ * both edges (decimal lengths make the degenerate cases, 0.2, 0.7, 0.5 with
+ * r = 0 among them) a curve exists and is at its radius; just inside the
+ * hole and just beyond the reach none does. */
+static void test_workspace_edges(void **state)
+{
+	gsl_rng *g = test_rng(53);
+	(void)state;
+	for (int t = 0; t < 20000; t++) {
+		ft_chain c = random_chain(g, 3, 1);
+		if (t % 2)
+			for (int i = 0; i < 3; i++)
+				c.length[i] = (double)(1 + gsl_rng_uniform_int(g, 20)) / 10;
+		if (t == 0) {
+			c.length[0] = 0.2;
+			c.length[1] = 0.7;
+			c.length[2] = 0.5;
+		}
+		double l1 = c.length[0], l2 = c.length[1], l3 = c.length[2], lo, hi;
+		double sum = l1 + l2 + l3, in = fmax(0, 2 * fmax(l1, fmax(l2, l3)) - sum);
+		ft_selfmotion_workspace(&c, &lo, &hi);
+		assert_close(lo, in, 1e-15 * sum);
+		assert_close(hi, sum, 1e-15 * sum);
+		for (int e = 0; e < 2; e++) {
+			double r = e ? hi : lo, th[3];
+			ft_psi_interval iv[2];
+			int ni = ft_selfmotion_intervals(&c, r, iv);
+			if (ni < 1) {
+				print_error("lengths %.17g %.17g %.17g: no curve at r = %.17g\n", l1, l2, l3, r);
+				fail();
+			}
+			assert_true(ft_selfmotion_config(&c, r, (iv[0].lo + iv[0].hi) / 2, 1, th));
+			assert_close(radius(&c, th), r, 1e-9 * sum);
+		}
+		ft_psi_interval iv[2];
+		if (lo > 0)
+			assert_int_equal(ft_selfmotion_intervals(&c, lo * (1 - 1e-9), iv), 0);
+		assert_int_equal(ft_selfmotion_intervals(&c, hi * (1 + 1e-15), iv), 0);
 	}
 	gsl_rng_free(g);
 }
@@ -133,13 +179,125 @@ static void test_theta1(void **state)
 	gsl_rng_free(g);
 }
 
+/* The end effector of a 3-link chain by hand: sums of cosines and sines of
+ * the absolute angles, independent of ft_chain_end. */
+static void end_by_hand(const ft_chain *c, const double th[3], double x[2])
+{
+	double a = 0;
+	x[0] = x[1] = 0;
+	for (int i = 0; i < 3; i++) {
+		a += th[i];
+		x[0] += c->length[i] * cos(a);
+		x[1] += c->length[i] * sin(a);
+	}
+}
+
+/* The distance in the (theta2, theta3) torus from (t2, t3) to the nearest of
+ * 20000 points a branch of the self-motion curve of r: a brute-force bound. */
+static double curve_distance(const ft_chain *c, double r, double t2, double t3)
+{
+	ft_psi_interval iv[2];
+	int ni = ft_selfmotion_intervals(c, r, iv);
+	double best = INFINITY;
+	for (int k = 0; k < ni; k++)
+		for (int s = -1; s <= 1; s += 2)
+			for (int i = 0; i <= 20000; i++) {
+				double th[3];
+				if (ft_selfmotion_config(c, r, iv[k].lo + (iv[k].hi - iv[k].lo) * i / 20000, s, th))
+					best = fmin(best, hypot(remainder(th[1] - t2, 2 * PI), remainder(th[2] - t3, 2 * PI)));
+			}
+	return best;
+}
+
+static ft_inverse *table_from(const char *text)
+{
+	FILE *f = fmemopen((void *)text, strlen(text), "r");
+	assert_non_null(f);
+	ft_inverse *inv = ft_inverse_read(f, "table");
+	fclose(f);
+	assert_non_null(inv);
+	return inv;
+}
+
+/* ft_inverse_config reaches the point (to 1e-9 m, by forward kinematics by
+ * hand) however coarse the table, at 1000 random points of the annulus and
+ * at its edges, and takes the point of the curve nearest the interpolated
+ * configuration: no farther from it than the nearest of a dense scan of the
+ * curve (to 1e-6 rad; checked at every tenth point).  Tables:
+ * the paper's kfm inverse in steps of 0.5 m (as 'inverse --radii 0:3:0.5'
+ * writes it), and for an arm with a hole (lengths 1, 2, 5: radii 2 to 8)
+ * one configuration per radius from the parametrization, in steps of 0.5. */
+static void test_inverse_config_reaches(void **state)
+{
+	static const char paper_table[] =
+		"0 119.99999999999997 119.99999999999999\n"
+		"0.5 98.342561168508794 110.97874024167844\n"
+		"1 60.000000000000007 119.99999999999999\n"
+		"1.5 44.866628353618282 103.45728954940921\n"
+		"2 32.055920384116071 84.388005162219002\n"
+		"2.5 20.144175649649192 59.535022861812408\n"
+		"3 0 0\n";
+	gsl_rng *g = test_rng(52);
+	(void)state;
+	for (int arm = 0; arm < 2; arm++) {
+		ft_chain c = paper_arm(1.0 / 3);
+		char text[4096] = "# angles in radians\n";
+		double rin = 0, rout = 3;
+		ft_inverse *inv;
+		if (arm == 0) {
+			inv = table_from(paper_table);
+		} else {
+			c.length[0] = 1;
+			c.length[1] = 2;
+			c.length[2] = 5;
+			rin = 2;
+			rout = 8;
+			for (double r = rin; r <= rout; r += 0.5) {
+				ft_psi_interval iv[2];
+				double th[3];
+				assert_true(ft_selfmotion_intervals(&c, r, iv) >= 1);
+				assert_true(ft_selfmotion_config(&c, r, (iv[0].lo + iv[0].hi) / 2, 1, th));
+				snprintf(text + strlen(text), sizeof text - strlen(text), "%.17g %.17g %.17g\n", r, th[1], th[2]);
+			}
+			inv = table_from(text);
+		}
+		for (int t = 0; t < 1008; t++) {
+			static const double edge[8] = {0, 1e-9, 1e-7, 1e-4, 1 - 1e-4, 1 - 1e-7, 1 - 1e-12, 1};
+			double u = t < 8 ? edge[t] : gsl_rng_uniform(g), a = uniform(g, -PI, PI);
+			double r = sqrt(rin * rin + u * (rout * rout - rin * rin)), x[2] = {r * cos(a), r * sin(a)};
+			double th[3], e[2], t2, t3;
+			assert_int_equal(ft_inverse_eval(inv, r, &t2, &t3), 0);
+			assert_int_equal(ft_inverse_config(inv, &c, x, th), 0);
+			end_by_hand(&c, th, e);
+			if (!(hypot(e[0] - x[0], e[1] - x[1]) <= 1e-9)) {
+				print_error("arm %d, r = %.17g: the end effector is %.3g m from (%.17g, %.17g)\n", arm, r,
+				            hypot(e[0] - x[0], e[1] - x[1]), x[0], x[1]);
+				fail();
+			}
+			if (t % 10 == 0) {
+				double d = hypot(remainder(th[1] - t2, 2 * PI), remainder(th[2] - t3, 2 * PI));
+				double dc = curve_distance(&c, r, t2, t3);
+				if (!(d <= dc + 1e-6)) {
+					print_error("arm %d, r = %.17g: %.3g rad from the interpolated (%.17g, %.17g), the curve %.3g\n",
+					            arm, r, d, t2, t3, dc);
+					fail();
+				}
+			}
+		}
+		ft_inverse_free(inv);
+	}
+	gsl_rng_free(g);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_on_radius),
+		cmocka_unit_test(test_workspace_edges),
 		cmocka_unit_test(test_unit_arm_topology),
 		cmocka_unit_test(test_golden_vs_scan),
 		cmocka_unit_test(test_theta1),
+		cmocka_unit_test(test_inverse_config_reaches),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
