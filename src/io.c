@@ -1,5 +1,7 @@
 #define _POSIX_C_SOURCE 200809L
+#include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -7,22 +9,29 @@
 #include "ftanalyze/diag.h"
 
 /* One decimal number filling [s, end): strtod checked through its end
- * pointer and errno; "nan", "inf" and out-of-range values refused. */
+ * pointer and errno.  Returns 0; FT_NUMBER_TINY for a number below the
+ * normal doubles, subnormal (0x1p-1074, 1e-310) or 0 by underflow
+ * (1e-400); FT_NUMBER_LONG beyond 127 characters; -1 for anything else
+ * that is not a finite double: "nan", "inf", overflow, junk, blanks. */
 static int parse_plain(const char *s, const char *end, double *out)
 {
 	char buf[128], *e;
 	size_t len = (size_t)(end - s);
 
-	if (len == 0 || len >= sizeof buf)
+	if (len >= sizeof buf)
+		return FT_NUMBER_LONG;
+	if (len == 0)
 		return -1;
 	memcpy(buf, s, len);
 	buf[len] = '\0';
-	if (buf[0] == ' ' || buf[0] == '\t' || buf[0] == '\n')
+	if (isspace((unsigned char)buf[0]))
 		return -1;      /* strtod would skip leading blanks */
 	errno = 0;
 	*out = strtod(buf, &e);
-	if (e != buf + len || errno == ERANGE || !isfinite(*out))
-		return -1;
+	if (e != buf + len || !isfinite(*out))
+		return -1;      /* an overflow is HUGE_VAL */
+	if (*out != 0 ? fabs(*out) < DBL_MIN : errno == ERANGE)
+		return FT_NUMBER_TINY;
 	return 0;
 }
 
@@ -30,13 +39,29 @@ int ft_parse_number(const char *tok, double *out)
 {
 	const char *slash = strchr(tok, '/'), *end = tok + strlen(tok);
 	double a, b;
+	int rc;
 
 	if (!slash)
 		return parse_plain(tok, end, out);
-	if (parse_plain(tok, slash, &a) || parse_plain(slash + 1, end, &b) || b == 0)
+	if ((rc = parse_plain(tok, slash, &a)) || (rc = parse_plain(slash + 1, end, &b)))
+		return rc;
+	if (b == 0)
 		return -1;
 	*out = a / b;   /* IEEE division: the correctly rounded fraction */
-	return isfinite(*out) ? 0 : -1;
+	if (!isfinite(*out))
+		return -1;
+	return a != 0 && fabs(*out) < DBL_MIN ? FT_NUMBER_TINY : 0;
+}
+
+const char *ft_number_problem(const char *tok)
+{
+	double v;
+
+	switch (ft_parse_number(tok, &v)) {
+	case FT_NUMBER_TINY: return "is too small (subnormal: below 2.2e-308)";
+	case FT_NUMBER_LONG: return "is longer than 127 characters";
+	}
+	return "is not a finite number";
 }
 
 static int is_blank(char ch)
@@ -72,11 +97,11 @@ int ft_split_fields(char *s, char **tok, int max)
 
 int ft_parse_list(const char *s, double *out, int max, const char *what)
 {
-	char buf[4096], *tok[FT_MAX_LINKS + 1];
+	char buf[FT_LIST_MAX + 1], *tok[FT_MAX_LINKS + 1];
 	int n;
 
 	if (strlen(s) >= sizeof buf)
-		return ft_error("%s: list too long", what);
+		return ft_error("%s: longer than %zu characters", what, sizeof buf - 1);
 	strcpy(buf, s);
 	n = ft_split_fields(buf, tok, max < FT_MAX_LINKS + 1 ? max : FT_MAX_LINKS + 1);
 	if (n == -1)
@@ -87,7 +112,7 @@ int ft_parse_list(const char *s, double *out, int max, const char *what)
 		return ft_error("%s: no values given", what);
 	for (int i = 0; i < n; i++)
 		if (ft_parse_number(tok[i], &out[i]))
-			return ft_error("%s: '%s' is not a finite number", what, tok[i]);
+			return ft_error("%s: '%s' %s", what, tok[i], ft_number_problem(tok[i]));
 	return n;
 }
 
@@ -169,8 +194,8 @@ int ft_robot_read(FILE *f, const char *file, ft_chain *c)
 		}
 		for (int i = 1; i < nt; i++) {
 			if (ft_parse_number(tok[i], &dest[key][i - 1])) {
-				ft_error_at(file, lineno, "'%s' value %d: '%s' is not a finite number",
-				            keys[key], i, tok[i]);
+				ft_error_at(file, lineno, "'%s' value %d: '%s' %s",
+				            keys[key], i, tok[i], ft_number_problem(tok[i]));
 				goto out;
 			}
 		}
@@ -227,6 +252,9 @@ int ft_robot_check(const ft_chain *c, const char *where)
 	case FT_CHAIN_BAD_COM:
 		return ft_error_at(where, 0, "link %d: centre-of-mass offset is not finite", i + 1);
 	case FT_CHAIN_BAD_INERTIA:
+		if (isinf(c->inertia[i]))
+			return ft_error_at(where, 0, "link %d: inertia m l^2 / 12 overflows a double: give the "
+			                   "lengths and masses in other units", i + 1);
 		return ft_error_at(where, 0, "link %d: inertia %g is negative", i + 1, c->inertia[i]);
 	}
 	return -1;

@@ -8,17 +8,31 @@
 #include "ftanalyze/chain.h"
 
 /* Parse a whole token as a finite double: a C decimal number, or a fraction
- * "a/b" of two such numbers (b != 0), which is correctly rounded.
- * Returns 0, or -1 without printing if it is not one. */
+ * "a/b" of two such numbers (b != 0), which is correctly rounded; at most
+ * 127 characters each.  One rule for tiny numbers: 0 or a normal double
+ * (at least DBL_MIN, 2.2e-308, in magnitude), else refused, whether the
+ * number, a term of the fraction or its value is subnormal or underflows
+ * to 0.  Returns 0; FT_NUMBER_TINY for such a number; FT_NUMBER_LONG for
+ * a number (or term) of more than 127 characters; -1 for anything else that
+ * is not a finite double (NaN, infinite, overflowing, malformed).  Nothing
+ * is printed: ft_number_problem says what was wrong. */
+enum { FT_NUMBER_TINY = -2, FT_NUMBER_LONG = -3 };
 int ft_parse_number(const char *tok, double *out);
+
+/* What is wrong with a token ft_parse_number refuses, for a message
+ * "'TOK' WHAT": "is not a finite number", "is too small (subnormal: below
+ * 2.2e-308)" or "is longer than 127 characters". */
+const char *ft_number_problem(const char *tok);
 
 /* Split s (modified in place) at runs of blanks and commas into at most max
  * tokens.  Returns the count, -1 for an empty field between commas, -2 if
  * there are more than max. */
 int ft_split_fields(char *s, char **tok, int max);
 
-/* Parse a list "a,b,c" of numbers into out (at most max). Returns the count,
- * or -1 (message printed, prefixed by what) on any malformed entry. */
+/* Parse a list "a,b,c" of numbers into out (at most max; the list at most
+ * FT_LIST_MAX characters).  Returns the count, or -1 (message printed,
+ * prefixed by what) on any malformed entry. */
+#define FT_LIST_MAX 4095
 int ft_parse_list(const char *s, double *out, int max, const char *what);
 
 /* Read a robot description from f (named name in messages) into c: thin-rod

@@ -11,6 +11,8 @@
 #include "ftanalyze/io.h"
 #include "ftanalyze/inverse.h"
 
+#define CLI_MAX_RADII 1000000   /* in a list LO:HI:STEP */
+
 bool cli_robot_option(cli_robot *r, int opt, const char *arg)
 {
 	switch (opt) {
@@ -223,21 +225,30 @@ int cli_parse_radii(const char *opt, const char *s, double **out, int *n)
 
 	*out = NULL;
 	*n = 0;
+	if (strlen(s) > FT_LIST_MAX)
+		return ft_error("%s: longer than %d characters", opt, FT_LIST_MAX);
 	if (colon) {            /* LO:HI:STEP */
-		char buf[256], *f[3];
+		char buf[FT_LIST_MAX + 1], *f[3];
 		int k = 0;
-		snprintf(buf, sizeof buf, "%s", s);
+		strcpy(buf, s);
 		for (char *p = strtok(buf, ":"); p && k < 3; p = strtok(NULL, ":"))
 			f[k++] = p;
-		if (k != 3 || strchr(strchr(colon + 1, ':') ? strchr(colon + 1, ':') + 1 : "", ':') ||
-		    ft_parse_number(f[0], &v[0]) || ft_parse_number(f[1], &v[1]) || ft_parse_number(f[2], &v[2]))
+		if (k != 3 || strchr(strchr(colon + 1, ':') ? strchr(colon + 1, ':') + 1 : "", ':'))
 			return ft_error("%s: '%s' is not LO:HI:STEP", opt, s);
+		for (int i = 0; i < 3; i++) {
+			int rc = ft_parse_number(f[i], &v[i]);
+			if (rc == FT_NUMBER_TINY || rc == FT_NUMBER_LONG)
+				return ft_error("%s: '%s' %s", opt, f[i], ft_number_problem(f[i]));
+			if (rc)
+				return ft_error("%s: '%s' is not LO:HI:STEP", opt, s);
+		}
 		if (!(v[2] > 0) || v[1] < v[0])
 			return ft_error("%s: '%s' needs LO <= HI and a positive STEP", opt, s);
-		double q = (v[1] - v[0]) / v[2];
-		if (q > 1e6)
-			return ft_error("%s: '%s' asks for %.0f radii; the limit is 1000000", opt, s, q + 1);
-		long cnt = (long)floor(q * (1 + 1e-12)) + 1;
+		double want = floor((v[1] - v[0]) / v[2] * (1 + 1e-12)) + 1;
+		if (!(want <= CLI_MAX_RADII))
+			return ft_error("%s: '%s' asks for %s radii; the limit is %d", opt, s, cli_count(want),
+			                CLI_MAX_RADII);
+		long cnt = (long)want;
 		if (!(*out = malloc(sizeof(double) * (size_t)cnt)))
 			return ft_error("out of memory");
 		for (long i = 0; i < cnt; i++)
@@ -256,10 +267,11 @@ int cli_parse_radii(const char *opt, const char *s, double **out, int *n)
 	char *rest = buf;
 	while ((tok = strsep(&rest, ","))) {
 		if (ft_parse_number(tok, &(*out)[*n])) {
-			ft_error("%s: '%s' is not a finite number", opt, tok);
+			ft_error("%s: '%s' %s", opt, tok, ft_number_problem(tok));
 			free(buf);
 			free(*out);
 			*out = NULL;
+			*n = 0;
 			return -1;
 		}
 		(*n)++;
@@ -290,11 +302,16 @@ int cli_parse_axes(const char *s, int axis[2])
 
 int cli_parse_at(const char *s, double *at, bool *given)
 {
-	char buf[4096], *tok[FT_MAX_LINKS + 1];
+	char buf[FT_LIST_MAX + 1], *tok[FT_MAX_LINKS + 1];
+	bool here[FT_MAX_LINKS] = {false};
 	int n;
 
-	snprintf(buf, sizeof buf, "%s", s);
+	if (strlen(s) >= sizeof buf)
+		return ft_error("--at: longer than %d characters", FT_LIST_MAX);
+	strcpy(buf, s);
 	n = ft_split_fields(buf, tok, FT_MAX_LINKS + 1);
+	if (n == -2)
+		return ft_error("--at: more than %d joints in '%s'", FT_MAX_LINKS, s);
 	if (n <= 0)
 		return ft_error("--at: '%s' is not a list J=V,..", s);
 	for (int i = 0; i < n; i++) {
@@ -305,9 +322,11 @@ int cli_parse_at(const char *s, double *at, bool *given)
 		*eq = '\0';
 		if (cli_parse_int("--at", tok[i], 1, FT_MAX_LINKS, &j))
 			return -1;
+		if (here[j - 1])
+			return ft_error("--at: joint %ld given twice in '%s'", j, s);
 		if (ft_parse_number(eq + 1, &at[j - 1]))
-			return ft_error("--at: joint %ld: '%s' is not a finite number", j, eq + 1);
-		given[j - 1] = true;
+			return ft_error("--at: joint %ld: '%s' %s", j, eq + 1, ft_number_problem(eq + 1));
+		here[j - 1] = given[j - 1] = true;
 	}
 	return 0;
 }

@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include "cli.h"
 #include "columns.h"
 #include "ftanalyze/diag.h"
@@ -40,7 +41,7 @@ static int evaluate(struct run *u, const double *angles, const char *where, long
 	ft_status st;
 
 	for (int i = 0; i < u->n; i++)
-		theta[i] = u->cols->radians ? angles[i] : angles[i] * (FT_PI / 180);
+		theta[i] = ft_angle_to_rad(angles[i], u->cols->radians);
 	if ((st = ft_eval_run(u->e, theta, &r)) != FT_OK)
 		return cli_eval_failed(where, line, "", st, &r, u->n);
 	ft_chain_end(ft_eval_chain(u->e), theta, x);
@@ -66,25 +67,20 @@ static int parse_config(char **tok, int nt, int n, double *angles, const char *w
 		                   nt == -2 ? "more than " : "", nt == -2 ? n : nt);
 	for (int i = 0; i < n; i++)
 		if (ft_parse_number(tok[i], &angles[i]))
-			return ft_error_at(where, line, "angle %d: '%s' is not a finite number", i + 1, tok[i]);
+			return ft_error_at(where, line, "angle %d: '%s' %s", i + 1, tok[i],
+			                   ft_number_problem(tok[i]));
 	return 0;
 }
 
-static int run_stream(struct run *u, const char *input)
+/* The configurations of f, named where in messages, one per line. */
+static int run_stream(struct run *u, FILE *f, const char *where)
 {
-	bool is_stdin = !input || strcmp(input, "-") == 0;
-	const char *where = is_stdin ? "<stdin>" : input;
-	FILE *f = is_stdin ? stdin : fopen(input, "r");
 	char *line = NULL, *tok[FT_MAX_LINKS];
 	size_t cap = 0;
 	ssize_t len;
 	long lineno = 0;
 	int rc = 0;
 
-	if (!f) {
-		ft_error_at(where, 0, "cannot open: %s", strerror(errno));
-		return EXIT_DATA;
-	}
 	errno = 0;
 	while (rc == 0 && (len = getline(&line, &cap, f)) != -1) {
 		double angles[FT_MAX_LINKS];
@@ -112,8 +108,6 @@ static int run_stream(struct run *u, const char *input)
 		rc = EXIT_DATA;
 	}
 	free(line);
-	if (!is_stdin)
-		fclose(f);
 	return rc;
 }
 
@@ -130,12 +124,16 @@ static int parse_operands(int n, int argc, char **argv, double **angles, int *nc
 		return EXIT_DATA;
 	}
 	for (int c = 0; c < *nconf; c++) {
-		char *tok[FT_MAX_LINKS], buf[4096], where[32];
+		char *tok[FT_MAX_LINKS], buf[FT_LIST_MAX + 1], where[32];
 		int nt;
 		if (commas) {
-			snprintf(buf, sizeof buf, "%s", argv[c]);
-			nt = ft_split_fields(buf, tok, n);
 			snprintf(where, sizeof where, "argument %d", c + 1);
+			if (strlen(argv[c]) >= sizeof buf) {
+				ft_error_at(where, 0, "longer than %zu characters", sizeof buf - 1);
+				return EXIT_USAGE;
+			}
+			strcpy(buf, argv[c]);
+			nt = ft_split_fields(buf, tok, n);
 		} else {
 			nt = argc > n ? -2 : argc;
 			for (int i = 0; i < argc && i < n; i++)
@@ -161,12 +159,13 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 		{NULL, 0, NULL, 0},
 	};
 	cli_cols cols;
-	const char *input = NULL, *output = NULL;
+	const char *input = NULL, *output = NULL, *where = "<stdin>";
 	char **av = NULL;
 	double *angles = NULL;
 	int ac, opt, rc = 0, nconf = 0;
 	ft_chain chain;
 	ft_eval *e = NULL;
+	FILE *in = NULL;
 	cli_out out;
 
 	cli_cols_init(&cols);
@@ -195,8 +194,30 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 	}
 	if (rc || (rc = cli_load_robot(robot, &chain)) || (rc = cli_cols_check(&cols, &chain)))
 		goto done;
+	if (optind < ac && input) {
+		ft_error("measure: --input and configurations as arguments exclude each other");
+		rc = EXIT_USAGE;
+		goto done;
+	}
 	if (optind < ac && (rc = parse_operands(chain.n, ac - optind, av + optind, &angles, &nconf)))
 		goto done;
+	if (!angles) {          /* opened before anything is written */
+		bool is_stdin = !input || strcmp(input, "-") == 0;
+		struct stat st;
+
+		if (!is_stdin)
+			where = input;
+		if (!(in = is_stdin ? stdin : fopen(input, "r"))) {
+			ft_error_at(where, 0, "cannot open: %s", strerror(errno));
+			rc = EXIT_DATA;
+			goto done;
+		}
+		if (fstat(fileno(in), &st) == 0 && S_ISDIR(st.st_mode)) {
+			ft_error_at(where, 0, "read error: %s", strerror(EISDIR));
+			rc = EXIT_DATA;
+			goto done;
+		}
+	}
 	if (!(e = cli_cols_eval(&cols, &chain))) {
 		rc = EXIT_DATA;
 		goto done;
@@ -220,10 +241,12 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 		for (int c = 0; c < nconf && rc == 0; c++)
 			rc = evaluate(&u, angles + c * chain.n, nconf > 1 ? "argument" : "arguments", 0);
 	else
-		rc = run_stream(&u, input);
+		rc = run_stream(&u, in, where);
 	rc = cli_out_close(&out, rc);
 	free(u.buf);
 done:
+	if (in && in != stdin)
+		fclose(in);
 	ft_eval_free(e);
 	free(angles);
 	free(av);

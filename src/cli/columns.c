@@ -1,4 +1,5 @@
 #define __STDC_WANT_IEC_60559_BFP_EXT__ 1
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,10 +25,15 @@ int cli_cols_measures(cli_cols *c, const char *list)
 	char buf[256], *tok[FT_NMEASURES + 1];
 	int n;
 
-	snprintf(buf, sizeof buf, "%s", list);
+	if (strlen(list) >= sizeof buf)
+		return ft_error("--measures: longer than %zu characters", sizeof buf - 1);
+	strcpy(buf, list);
 	n = ft_split_fields(buf, tok, FT_NMEASURES + 1);
 	if (n <= 0 || n > FT_NMEASURES)
 		return ft_error("--measures: '%s' is not a list of measures", list);
+	for (int i = 0; i < n && n > 1; i++)
+		if (strcmp(tok[i], "all") == 0)
+			return ft_error("--measures: 'all' stands alone (it is every measure but kdet)");
 	c->nmeasures = 0;
 	c->want = 0;
 	if (n == 1 && strcmp(tok[0], "all") == 0) {
@@ -74,13 +80,15 @@ int cli_cols_check(const cli_cols *c, const ft_chain *chain)
 			ft_error("kfm and dfm need a redundant arm of 3 or more joints; this robot has 2 "
 			         "(--measures km,dm,manip,dmanip,cond,dcond work)");
 		else
-			ft_error("--failures: %d locked joints leave fewer than 2 of the %d joints "
-			         "(at most %d for this robot)", c->k, n, n - 2);
+			ft_error("--failures: %d locked joint%s leave%s fewer than 2 of the %d joints "
+			         "(at most %d for this robot)", c->k, c->k == 1 ? "" : "s",
+			         c->k == 1 ? "s" : "", n, n - 2);
 		return EXIT_USAGE;
 	}
 	if ((c->want & 1u << FT_KDET) && c->k != n - 2) {
-		ft_error("kdet needs square failure Jacobians: %d locked joints of %d leave %d, not 2 "
-		         "(use --failures %d)", c->k, n, n - c->k, n - 2);
+		ft_error("kdet needs square failure Jacobians: %d locked joint%s of %d leave%s %d, not 2 "
+		         "(use --failures %d)", c->k, c->k == 1 ? "" : "s", n, c->k == 1 ? "s" : "",
+		         n - c->k, n - 2);
 		return EXIT_USAGE;
 	}
 	if ((c->want & FAULT_MASK) && ft_subset_count(n, c->k) < 0) {
@@ -172,6 +180,19 @@ size_t cli_cols_text_max(const cli_cols *c, const ft_eval *e)
 	return (size_t)cli_cols_count(c, e) * (26 + 3 * (size_t)c->k) + 1;
 }
 
+const char *cli_count(double n)
+{
+	static char buf[4][32];
+	static int next;
+	char *b = buf[next++ % 4];
+
+	if (isinf(n))
+		snprintf(b, sizeof buf[0], "more than %.3g", DBL_MAX);
+	else
+		snprintf(b, sizeof buf[0], n > 1e15 ? "%.3g" : "%.0f", n);
+	return b;
+}
+
 size_t cli_cols_number(char *buf, const cli_cols *c, double v)
 {
 	/* strfromd (ISO/IEC TS 18661-1) formats one double as "%.10g" does,
@@ -243,6 +264,9 @@ int cli_eval_failed(const char *where, long line, const char *what, ft_status st
 		ft_error_at(where, line, "%sinertia matrix singular at this configuration (its leading "
 		            "minor of order %d vanishes to working precision): check the masses and "
 		            "inertias of %s", what, r->bad_joint, links);
+	} else if (st == FT_ERANGE) {
+		ft_error_at(where, line, "%sa measure is beyond the range of a double for this robot: "
+		            "give its lengths and masses in other units", what);
 	} else {
 		ft_error_at(where, line, "%ssingular value decomposition failed to converge", what);
 	}
@@ -251,8 +275,8 @@ int cli_eval_failed(const char *where, long line, const char *what, ft_status st
 
 void cli_measure_options_usage(FILE *f)
 {
-	fputs("  -m, --measures LIST   measures to print (default km,dm,kfm,dfm; 'all' for every one\n"
-	      "                        but kdet):\n", f);
+	fputs("  -m, --measures LIST   measures to print (default km,dm,kfm,dfm; 'all', alone, for\n"
+	      "                        every one but kdet):\n", f);
 	for (int i = 0; i < FT_NMEASURES; i++)
 		fprintf(f, "                          %-7s %s\n", ft_measure_name(i), ft_measure_title(i));
 	fputs("  -k, --failures K      K joints locked at once for the fault measures (default 1)\n"

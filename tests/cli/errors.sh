@@ -139,4 +139,96 @@ input '0 60 120\n0 0 0\n'
 fails 1 "$P <stdin>:1: inertia matrix singular at this configuration (its leading minor of order 3 vanishes to working precision): check the masses and inertias of link 3" \
 	"a point mass: M singular at every configuration" "$FT" --robot "$R" measure
 
+
+# messages: the exact wording, singular and plural
+fails 2 "$P --measures: 'all' stands alone (it is every measure but kdet)" "'all' with other measures" \
+	"$FT" measure -m all,km 0 0 0
+fails 2 "$P --measures: 'all' stands alone (it is every measure but kdet)" "'all' twice" \
+	"$FT" measure -m all,all 0 0 0
+fails 2 "$P kdet needs square failure Jacobians: 1 locked joint of 4 leaves 3, not 2 (use --failures 2)" \
+	"one locked joint: singular" "$FT" --lengths 1,1,1,1 --masses 1,1,1,1 measure -m kdet 0 0 0 0
+fails 2 "$P kdet needs square failure Jacobians: 2 locked joints of 5 leave 3, not 2 (use --failures 3)" \
+	"two locked joints: plural" "$FT" --lengths 1,1,1,1,1 --masses 1,1,1,1,1 measure -m kdet -k 2 0 0 0 0 0
+fails 2 "$P --shard: 2 shards for 1 row of theta2" "one row: singular" "$FT" sweep -R 0:1 -s 2 --shard 1/2
+fails 1 "$P nonexistent-$$: cannot open: No such file or directory" "a missing input file with a header" \
+	"$FT" measure -i "nonexistent-$$"
+check "nothing on stdout when the input cannot be opened" test ! -s "$tmp/out"
+fails 1 "$P /: read error: Is a directory" "an unreadable input into a file" "$FT" measure -i / -o "$tmp/m.out"
+check "no output file when the input cannot be read" test ! -e "$tmp/m.out"
+fails 2 "$P --step: theta2 from -180 to 180 in steps of 1e-300 asks for 3.6e+302 points; the limit is 100000000 per axis" \
+	"a count of 303 digits in 3 significant digits" "$FT" sweep --step 1e-300
+fails 2 "$P --radii: '0:3:1e-300' asks for 3e+300 radii; the limit is 1000000" \
+	"a count of radii in 3 significant digits" "$FT" inverse --radii 0:3:1e-300
+fails 2 "$P --step: 1e-300 asks for 3.6e+302 x 3.6e+302 points; the limit is 20000 per axis" \
+	"regions: a count in 3 significant digits" "$FT" regions -s 1e-300
+robot 'length 1 1 1\nmass 1 1 1\ninertia 1 inf 1\n'
+fails 1 "$P $R:3: 'inertia' value 2: 'inf' is not a finite number" "an infinite inertia in a file" \
+	"$FT" --robot "$R" measure 0 0 0
+robot 'length 1e160 1 1\nmass 1 1 1\n'
+fails 1 "$P $R: link 1: inertia m l^2 / 12 overflows a double: give the lengths and masses in other units" \
+	"an inertia that overflows is not finite, not negative" "$FT" --robot "$R" measure 0 0 0
+
+# refused, not silently taken: repeated keys, conflicting options, tiny numbers
+fails 2 "$P --at: joint 1 given twice in '1=5,1=6'" "sweep: a joint twice in one --at" "$FT" sweep --at 1=5,1=6
+fails 2 "$P --at: joint 1 given twice in '1=5 1=6'" "regions: a joint twice in one --at" "$FT" regions --at '1=5 1=6'
+at34=$(awk 'BEGIN { for (i = 1; i <= 34; i++) printf "%s1=0", (i > 1 ? "," : "") }')
+fails 2 "$P --at: more than 32 joints in '$at34'" "34 joints in one --at" "$FT" sweep --at "$at34"
+"$FT" sweep -n 2 --at 1=5 --at 1=6 >"$tmp/at" 2>&1
+check "a later --at overrides an earlier one's joint" grep -q '; fixed: theta1 = 6$' "$tmp/at"
+"$FT" --lengths 1,1,1,1 --masses 1,1,1,1 sweep -n 2 --at 1=5 --at 4=6 >"$tmp/at" 2>&1
+check "--at given twice: the joints of both are fixed" grep -q '; fixed: theta1 = 5, theta4 = 6$' "$tmp/at"
+fails 2 "$P --radius and --radii exclude each other" "selfmotion -R with --radii" "$FT" selfmotion -R 1 --radii 2
+fails 2 "$P --radius and --radii exclude each other" "selfmotion --radii with -R" "$FT" selfmotion --radii 1,2 -R 1
+"$FT" selfmotion -R 1 -R 2 -n 4 >"$tmp/sm" 2>&1
+check "a repeated --radius overrides" sh -c '! grep -q "^1 " "$0" && grep -q "^2 " "$0"' "$tmp/sm"
+fails 2 "$P --point and --radii exclude each other" "inverse --point with --radii" "$FT" inverse --radii 1,2 --point 1,0
+fails 2 "$P --point: 'x' is not a finite number" "one message for a malformed --point" "$FT" inverse --point x,1
+fails 2 "$P --point: '1' is not X,Y" "--point with one number" "$FT" inverse --point 1
+fails 2 "$P measure: --input and configurations as arguments exclude each other" "measure -i with arguments" \
+	"$FT" measure -i /dev/null 0 0 0
+robot 'length 1 1 1\nmass 1e-300/1e300 1 1\n'
+fails 1 "$P $R:2: 'mass' value 1: '1e-300/1e300' is too small (subnormal: below 2.2e-308)" \
+	"a fraction that underflows to 0" "$FT" --robot "$R" measure 0 0 0
+robot 'length 1 1 1\nmass 1 1 1\ninertia 1e-310 1 1\n'
+fails 1 "$P $R:3: 'inertia' value 1: '1e-310' is too small (subnormal: below 2.2e-308)" \
+	"a subnormal number in a file" "$FT" --robot "$R" measure 0 0 0
+fails 2 "$P arguments: angle 3: '1e-308' is too small (subnormal: below 2.2e-308)" \
+	"a decimal subnormal angle" "$FT" measure 0 0 1e-308
+fails 2 "$P arguments: angle 3: '0x1p-1074' is too small (subnormal: below 2.2e-308)" \
+	"a hexadecimal subnormal angle, the same rule" "$FT" measure 0 0 0x1p-1074
+"$FT" measure --no-header 0 0 0x1p-1022 >"$tmp/out" 2>&1
+check "the smallest normal double is accepted" test $? -eq 0
+fails 2 "$P --masses: '1e-400' is too small (subnormal: below 2.2e-308)" "a number that underflows in a list" \
+	"$FT" --masses 1,1e-400,1 measure 0 0 0
+input '0 0 -1e-320\n'
+fails 1 "$P <stdin>:1: angle 3: '-1e-320' is too small (subnormal: below 2.2e-308)" "a subnormal on a line" "$FT" measure
+no_input
+fails 2 "$P --at: joint 1: '1e-310' is too small (subnormal: below 2.2e-308)" "a subnormal in --at" "$FT" sweep --at 1=1e-310
+fails 2 "$P --step: '1e-310' is too small (subnormal: below 2.2e-308)" "a subnormal step" "$FT" sweep --step 1e-310
+fails 2 "$P --radii: '1e-310' is too small (subnormal: below 2.2e-308)" "a subnormal radius" "$FT" inverse --radii 1,1e-310
+
+# the limits of ftanalyze(1), LIMITS, not tested elsewhere
+n128=0.$(awk 'BEGIN { for (i = 0; i < 125; i++) printf "0"; printf "1" }')
+fails 2 "$P arguments: angle 3: '$n128' is longer than 127 characters" "a number over 127 characters" \
+	"$FT" measure 0 0 "$n128"
+"$FT" measure --no-header 0 0 "${n128%01}1" >"$tmp/out" 2>&1
+check "a number of 127 characters is read" test $? -eq 0
+fails 2 "$P --shard: 100001 is out of range [1, 100000]" "more than 100000 shards" "$FT" sweep --shard 1/100001
+fails 2 "$P --step: 0.01 asks for 36000 x 36000 points; the limit is 20000 per axis" "regions: more than 20000 points per axis" \
+	"$FT" regions -s 0.01
+fails 2 "$P --radii: '0:3:1e-6' asks for 3000001 radii; the limit is 1000000" "more than 1000000 radii" \
+	"$FT" inverse --radii 0:3:1e-6
+fails 2 "$P --radii: '10:11:1e-6' asks for 1000001 radii; the limit is 1000000" "one radius over the limit" \
+	"$FT" selfmotion --radii 10:11:1e-6
+"$FT" selfmotion --radii 10:10.999999:1e-6 >"$tmp/out" 2>"$tmp/err"
+rc=$?
+check "1000000 radii are within the limit (and then refused as out of reach)" \
+	sh -c '[ "$0" -eq 2 ] && grep -q "out of reach" "$1" && ! grep -q "asks for" "$1"' $rc "$tmp/err"
+long=$(awk 'BEGIN { printf "0,0,"; for (i = 0; i < 4092; i++) printf "0"; printf "1" }')
+fails 2 "$P argument 1: longer than 4095 characters" "an argument over 4095 characters" "$FT" measure "$long"
+fails 2 "$P --lengths: longer than 4095 characters" "a list over 4095 characters" "$FT" --lengths "$long" measure 0 0 0
+fails 2 "$P --at: longer than 4095 characters" "an --at list over 4095 characters" "$FT" sweep --at "1=$long"
+fails 2 "$P --radii: longer than 4095 characters" "a radius range over 4095 characters" "$FT" inverse --radii "0:3:$long"
+rm -f "$tmp/at" "$tmp/sm"
+
 done_testing

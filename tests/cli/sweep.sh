@@ -151,7 +151,7 @@ fails 2 "$P a grid of 100000 x 100000 = 10000000000 points was asked for; the li
 fails 2 "$P --threads: 0 is out of range [1, 256]" "zero threads" "$FT" sweep -T 0
 fails 2 "$P --format: unknown format 'xml' (text, csv or binary)" "unknown format" "$FT" sweep -f xml
 fails 2 "$P sweep: unexpected argument '10' (the grid is given by options)" "an argument" "$FT" sweep 10
-fails 2 "$P kdet needs square failure Jacobians: 1 locked joints of 4 leave 3, not 2 (use --failures 2)" \
+fails 2 "$P kdet needs square failure Jacobians: 1 locked joint of 4 leaves 3, not 2 (use --failures 2)" \
 	"kdet on a 4-link arm with one failure" "$FT" --lengths 1,1,1,1 --masses 1,1,1,1 sweep -m kdet
 check "bad grids write nothing" test ! -s "$tmp/out"
 

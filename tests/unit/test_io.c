@@ -11,6 +11,9 @@ static void test_numbers_accepted(void **state)
 		{"1", 1}, {"-2.5e-3", -2.5e-3}, {"+7", 7}, {".5", 0.5}, {"1/3", 1.0 / 3},
 		{"-1/8", -0.125}, {"2/0.5", 4}, {"1e-300", 1e-300}, {"0", 0},
 		{"0.1", 0.1}, {"180", 180},
+		/* the smallest normal doubles, and zeros that do not underflow */
+		{"0x1p-1022", 0x1p-1022}, {"-2.2250738585072014e-308", -0x1p-1022},
+		{"1e-300/1e7", 1e-300 / 1e7}, {"0/1e300", 0}, {"0e-400", 0}, {"-0", 0},
 	};
 	(void)state;
 	for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++) {
@@ -25,8 +28,8 @@ static void test_numbers_refused(void **state)
 {
 	static const char *bad[] = {
 		"", " 1", "1 ", "1.2.3", "1e", "abc", "1x", "nan", "NaN", "-nan", "inf",
-		"-inf", "infinity", "1e400", "-1e400", "1e-400", "1/0", "1/", "/3", "1//2",
-		"1/2/3", "0/0", "1,5", "--1", "1e+", "0x", "1/nan",
+		"-inf", "infinity", "1e400", "-1e400", "1/0", "1/", "/3", "1//2",
+		"1/2/3", "0/0", "1,5", "--1", "1e+", "0x", "1/nan", "1e300/1e-300", "\v1",
 	};
 	(void)state;
 	for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
@@ -36,6 +39,44 @@ static void test_numbers_refused(void **state)
 			fail();
 		}
 	}
+}
+
+/* One rule for tiny numbers: a nonzero number below DBL_MIN, whether
+ * decimal or hexadecimal, exact or rounded, a fraction's term or its value,
+ * subnormal or underflowing to 0, is FT_NUMBER_TINY; and it is said so. */
+static void test_numbers_tiny(void **state)
+{
+	static const char *tiny[] = {
+		"1e-308", "-1e-308", "1e-310", "4.9e-324", "0x1p-1074", "-0x1p-1023",
+		"0x0.0000000000001p-1022", "1e-400", "-1e-400", "2e-324", "1e-300/1e300",
+		"1e-300/1e10", "-1e-200/1e200", "1e-310/1", "1/1e-310", "1/1e-400",
+	};
+	(void)state;
+	for (size_t i = 0; i < sizeof tiny / sizeof tiny[0]; i++) {
+		double v;
+		if (ft_parse_number(tiny[i], &v) != FT_NUMBER_TINY) {
+			print_error("'%s' not refused as too small\n", tiny[i]);
+			fail();
+		}
+		assert_string_equal(ft_number_problem(tiny[i]), "is too small (subnormal: below 2.2e-308)");
+	}
+	assert_string_equal(ft_number_problem("nan"), "is not a finite number");
+	/* 127 characters are a number, 128 too long, in a fraction too */
+	char tok[300];
+	double v;
+	memset(tok, '0', 126);
+	strcpy(tok + 126, "1");
+	assert_int_equal(ft_parse_number(tok, &v), 0);
+	assert_true(v == 1);
+	memset(tok, '0', 127);
+	strcpy(tok + 127, "1");
+	assert_int_equal(ft_parse_number(tok, &v), FT_NUMBER_LONG);
+	assert_string_equal(ft_number_problem(tok), "is longer than 127 characters");
+	strcpy(tok, "1/");
+	memset(tok + 2, '0', 127);
+	strcpy(tok + 129, "3");
+	assert_int_equal(ft_parse_number(tok, &v), FT_NUMBER_LONG);
+	assert_string_equal(ft_number_problem("1e999"), "is not a finite number");
 }
 
 static void test_split(void **state)
@@ -128,6 +169,7 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_numbers_accepted),
 		cmocka_unit_test(test_numbers_refused),
+		cmocka_unit_test(test_numbers_tiny),
 		cmocka_unit_test(test_split),
 		cmocka_unit_test(test_robot_defaults),
 		cmocka_unit_test(test_robot_explicit),
