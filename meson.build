@@ -31,7 +31,7 @@ presets = custom_target('presets',
 
 core = static_library('ftcore',
   'src/chain.c', 'src/jacobian.c', 'src/inertia.c', 'src/linalg.c',
-  'src/measure.c', 'src/sweep.c', 'src/regions.c', 'src/optimum.c', 'src/selfmotion.c', 'src/inverse.c', 'src/path.c', 'src/simulate.c', 'src/failure.c', 'src/io.c', 'src/diag.c', presets,
+  'src/measure.c', 'src/sweep.c', 'src/regions.c', 'src/optimum.c', 'src/selfmotion.c', 'src/inverse.c', 'src/path.c', 'src/simulate.c', 'src/failure.c', 'src/io.c', 'src/diag.c', 'src/status.c', presets,
   include_directories : inc,
   dependencies : deps)
 core_dep = declare_dependency(link_with : core, include_directories : inc, dependencies : deps)
@@ -41,7 +41,7 @@ ftanalyze = executable('ftanalyze',
   'src/cli/cmd_measure.c', 'src/cli/cmd_sweep.c', 'src/cli/cmd_optimum.c',
   'src/cli/cmd_regions.c', 'src/cli/cmd_selfmotion.c', 'src/cli/cmd_inverse.c',
   'src/cli/cmd_simulate.c', 'src/cli/cmd_failure.c', 'src/cli/cmd_robot.c',
-  dependencies : [core_dep, omp_dep],
+  dependencies : core_dep,
   install : true)
 
 install_man('man/ftanalyze.1', 'man/ftanalyze-robot.5')
@@ -58,7 +58,7 @@ subdir('figures')
 summary({
   'LAPACK' : lapack_dep.name() + ' ' + lapack_dep.version(),
   'GSL' : gsl_dep.version(),
-  'OpenMP' : omp_dep.found(),
+  'OpenMP (benchmark only)' : omp_dep.found(),
   'tests' : cmocka_dep.found(),
   'fuzz harnesses' : fuzz_opt.allowed(),
   'figures (gnuplot)' : gnuplot.found(),

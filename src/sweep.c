@@ -1,7 +1,10 @@
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE             /* sched_getaffinity, CPU_COUNT */
 #include <math.h>
 #include <pthread.h>
+#include <sched.h>
 #include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 #include "ftanalyze/sweep.h"
 
 double ft_axis_requested(double lo, double hi, double step)
@@ -202,28 +205,111 @@ out:
 	return rc;
 }
 
-ft_status ft_grid_row(const ft_grid *g, ft_eval *e, long i, bool end, ft_grid_point_fn point,
-                      void *arg, char *buf, size_t *len, long *bad, ft_result *r)
+/* A worker of a grid sweep: its evaluator and the command's state. */
+struct gworker {
+	const ft_grid_sweep *s;
+	ft_eval *e;
+	void *user;
+};
+
+struct gsink {
+	const ft_grid_sweep *s;
+	ft_grid_failure *fail;
+};
+
+static void *gstart(void *arg)
 {
-	double theta[FT_MAX_LINKS], x[2] = {0, 0};
-	double a = ft_axis_value(&g->ax[0], i);
+	const ft_grid_sweep *s = ((struct gsink *)arg)->s;
+	struct gworker *w = calloc(1, sizeof *w);
+
+	if (!w)
+		return NULL;
+	w->s = s;
+	if (!(w->e = ft_eval_alloc(s->grid->chain, s->k, s->want)) ||
+	    (s->start && !(w->user = s->start(s->arg)))) {
+		ft_eval_free(w->e);
+		free(w);
+		return NULL;
+	}
+	ft_eval_set_lapack(w->e, s->lapack);
+	return w;
+}
+
+static void gstop(void *state)
+{
+	struct gworker *w = state;
+
+	if (w->s->stop)
+		w->s->stop(w->user);
+	ft_eval_free(w->e);
+	free(w);
+}
+
+/* Row i into buf; a failure is recorded past the row's bytes, at
+ * buf + rowcap, where the writer finds it. */
+static int gfill(void *state, long i, char *buf, size_t *len)
+{
+	struct gworker *w = state;
+	const ft_grid_sweep *s = w->s;
+	const ft_grid *g = s->grid;
+	double theta[FT_MAX_LINKS], x[2] = {0, 0}, a = ft_axis_value(&g->ax[0], i);
 	char *p = buf;
-	ft_status st = FT_OK;
+	ft_result r;
 
 	for (int j = 0; j < g->chain->n; j++)
 		theta[j] = g->at[j];
-	theta[g->axis[0]] = g->radians ? ft_rad_reduce(a) : ft_deg_to_rad(a);
+	theta[g->axis[0]] = ft_angle_to_rad(a, g->radians);
+	if (s->row_start)
+		p += s->row_start(w->user, i, a, p);
 	for (long j = 0; j < g->ax[1].count; j++) {
 		double b = ft_axis_value(&g->ax[1], j);
-		theta[g->axis[1]] = g->radians ? ft_rad_reduce(b) : ft_deg_to_rad(b);
-		if ((st = ft_eval_run(e, theta, r)) != FT_OK) {
-			*bad = j;
-			break;
+		ft_status st;
+		theta[g->axis[1]] = ft_angle_to_rad(b, g->radians);
+		if ((st = ft_eval_run(w->e, theta, &r)) != FT_OK) {
+			ft_grid_failure f = {i, j, st, r.bad_joint};
+			memcpy(buf + s->rowcap, &f, sizeof f);
+			*len = (size_t)(p - buf);
+			return st;
 		}
-		if (end)
+		if (s->end)
 			ft_chain_end(g->chain, theta, x);
-		p += point(arg, a, b, x, r, p);
+		p += s->point(w->user, j, a, ft_axis_value(&g->ax[1], j), x, &r, p);
 	}
+	if (s->row_end)
+		p += s->row_end(w->user, p);
 	*len = (size_t)(p - buf);
-	return st;
+	return FT_OK;
+}
+
+static int gemit(void *arg, long i, const char *buf, size_t len, int code)
+{
+	struct gsink *k = arg;
+
+	if (k->s->write(k->s->arg, i, buf, len))
+		return FT_ESTOPPED;
+	if (code)
+		memcpy(k->fail, buf + k->s->rowcap, sizeof *k->fail);
+	return code;
+}
+
+ft_status ft_grid_sweep_run(const ft_grid_sweep *s, ft_grid_failure *fail)
+{
+	struct gsink k = {s, fail};
+	ft_rows r = {s->first, s->last, s->threads, s->rowcap + sizeof(ft_grid_failure),
+	             gstart, gstop, gfill, gemit, &k};
+	int rc = ft_rows_run(&r);
+
+	if (rc == FT_SWEEP_ENOMEM)
+		return FT_ENOMEM;
+	return (ft_status)rc;
+}
+
+int ft_sweep_processors(void)
+{
+	cpu_set_t set;
+
+	if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0)
+		return CPU_COUNT(&set);
+	long n = sysconf(_SC_NPROCESSORS_ONLN);
+	return n > 0 ? (int)n : 1;
 }

@@ -17,6 +17,7 @@
 
 #include <stdbool.h>
 #include "ftanalyze/chain.h"
+#include "ftanalyze/status.h"
 
 typedef enum {
 	FT_KM, FT_DM, FT_KFM, FT_DFM,
@@ -36,15 +37,6 @@ bool ft_measure_fault(ft_measure_id id);           /* a minimum over locked subs
 /* Number of k-subsets of n joints, or -1 if it exceeds FT_MAX_SUBSETS. */
 long ft_subset_count(int n, int k);
 
-typedef enum {
-	FT_OK = 0,
-	FT_ENOMEM,      /* allocation failed */
-	FT_EINERTIA,    /* M (or a reduced FM) is singular to working precision: a
-	                 * Cholesky pivot L_jj^2 <= 1e-12 M_jj, or not positive definite */
-	FT_ELAPACK,     /* dgesvd did not converge */
-	FT_ERANGE,      /* a measure, finite and non-zero, is beyond DBL_MAX or
-	                 * below the smallest subnormal in the robot's units */
-} ft_status;
 
 typedef struct ft_eval ft_eval;
 

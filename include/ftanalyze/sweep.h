@@ -75,17 +75,46 @@ typedef struct {
 	bool radians;
 } ft_grid;
 
-/* One point of a row: the command turns it into bytes at p (the row
- * buffer's next free byte) and returns how many it wrote.  a, b are the
- * axis values in the grid's unit, x the end effector (when asked for). */
-typedef size_t (*ft_grid_point_fn)(void *arg, double a, double b, const double x[2],
-                                   const ft_result *r, char *p);
+/* A sweep of a grid: rows first .. last - 1 evaluated by `threads`
+ * workers, each with its own evaluator for (k, want, lapack), and delivered
+ * in row order through write.  The command formats: with its own state per
+ * worker (start/stop, may be NULL), row_start(state, i, a, p) opens row i
+ * (a the outer value), point(state, j, a, b, x, r, p) writes inner point j
+ * (x the end effector when end is set), row_end(state, p) closes a
+ * complete row; each returns the bytes it wrote at p, within rowcap per
+ * row.  write(arg, i, buf, len) gets each row in order and returns 0 to go
+ * on.  A point that fails stops the sweep after the points before it.
+ *
+ * Returns FT_OK; a point's status, with *fail saying where; FT_ENOMEM; or
+ * FT_ESTOPPED when write asked to stop. */
+typedef struct {
+	long row, col;          /* the failing point: row, and inner index */
+	ft_status st;
+	int bad_joint;          /* ft_result's, for FT_EINERTIA */
+} ft_grid_failure;
 
-/* Evaluate row i of grid g with evaluator e, point by point, calling point
- * for each.  *len is the bytes written.  Returns FT_OK, or the evaluation's
- * status at the first point that failed: *bad is its inner index, *r its
- * result (for the message); the points before it are in the buffer. */
-ft_status ft_grid_row(const ft_grid *g, ft_eval *e, long i, bool end, ft_grid_point_fn point,
-                      void *arg, char *buf, size_t *len, long *bad, ft_result *r);
+typedef struct {
+	const ft_grid *grid;
+	int k;
+	unsigned want;
+	bool lapack, end;
+	long first, last;
+	int threads;
+	size_t rowcap;
+	void *(*start)(void *arg);
+	void (*stop)(void *state);
+	size_t (*row_start)(void *state, long i, double a, char *p);
+	size_t (*point)(void *state, long j, double a, double b, const double x[2],
+	                const ft_result *r, char *p);
+	size_t (*row_end)(void *state, char *p);
+	int (*write)(void *arg, long i, const char *buf, size_t len);
+	void *arg;
+} ft_grid_sweep;
+
+ft_status ft_grid_sweep_run(const ft_grid_sweep *s, ft_grid_failure *fail);
+
+/* The processors this process may run on (its affinity mask): the
+ * default thread count. */
+int ft_sweep_processors(void);
 
 #endif

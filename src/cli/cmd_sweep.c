@@ -6,9 +6,6 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 #include "cli.h"
 #include "columns.h"
 #include "ftanalyze/diag.h"
@@ -203,144 +200,141 @@ static int binary_header(FILE *out, const cli_cols *c, const ft_chain *chain,
 	return rc;
 }
 
-struct row {
-	char *buf;
-	size_t len;
-	int error;              /* FT_OK, or the failure at point bad */
-	long bad;
-	ft_result r;
+/* The command's side of the sweep: how a point and a row look. */
+struct fmt {
+	const cli_cols *c;
+	const ft_eval *probe;           /* for the column layout only */
+	char *const *inner;             /* the inner axis values as text */
+	size_t record;                  /* bytes of a binary record */
+	char outer[32];                 /* a worker's current outer value as text */
+	size_t olen;
 };
 
-/* Compute row i into rw: text lines or float64 records. */
-static void compute_row(const cli_cols *c, ft_eval *e, const struct grid *g, long i,
-                        char *const *inner, struct row *rw)
-{
-	const ft_chain *chain = ft_eval_chain(e);
-	double theta[FT_MAX_LINKS], x[2] = {0, 0};
-	double a = ft_axis_value(&g->ax[0], i);
-	char outer[32], sep = cli_cols_sep(c), *p = rw->buf;
-	size_t record = sizeof(double) * (2 + (size_t)cli_cols_count(c, e));
-	int olen = (int)cli_cols_number(outer, c, a);
+struct run {
+	struct fmt f;           /* each worker starts from a copy */
+	FILE *out;
+	long first;
+	cli_progress prog;
+};
 
-	for (int j = 0; j < chain->n; j++)
-		theta[j] = ft_angle_to_rad(g->at[j], c->radians);
-	theta[g->axis[0]] = ft_angle_to_rad(a, c->radians);
-	rw->error = FT_OK;
-	for (long j = 0; j < g->ax[1].count; j++) {
-		double b = ft_axis_value(&g->ax[1], j);
-		ft_status st;
-		theta[g->axis[1]] = ft_angle_to_rad(b, c->radians);
-		if ((st = ft_eval_run(e, theta, &rw->r)) != FT_OK) {
-			rw->error = st;
-			rw->bad = j;
-			break;
-		}
-		if (c->end)
-			ft_chain_end(chain, theta, x);
-		if (c->format == CLI_BINARY) {
-			double *v = (double *)(void *)p;
-			v[0] = a;
-			v[1] = b;
-			cli_cols_values(v + 2, c, e, x, &rw->r);
-			p += record;
-		} else {
-			memcpy(p, outer, (size_t)olen);
-			p += olen;
-			*p++ = sep;
-			p = stpcpy(p, inner[j]);
-			p += cli_cols_text(p, c, e, x, &rw->r);
-			*p++ = '\n';
-		}
+static void *fmt_start(void *arg)
+{
+	struct fmt *w = malloc(sizeof *w);
+
+	if (w)
+		*w = ((const struct run *)arg)->f;
+	return w;
+}
+
+static size_t fmt_row_start(void *state, long i, double a, char *p)
+{
+	struct fmt *w = state;
+
+	(void)i;
+	(void)p;
+	w->olen = cli_cols_number(w->outer, w->c, a);
+	return 0;
+}
+
+static size_t fmt_point(void *state, long j, double a, double b, const double x[2],
+                        const ft_result *r, char *p)
+{
+	struct fmt *w = state;
+	char *q = p;
+
+	if (w->c->format == CLI_BINARY) {
+		double *v = (double *)(void *)p;
+		v[0] = a;
+		v[1] = b;
+		cli_cols_values(v + 2, w->c, w->probe, x, r);
+		return w->record;
 	}
-	if (c->format == CLI_TEXT && rw->error == FT_OK)
-		*p++ = '\n';
-	rw->len = (size_t)(p - rw->buf);
+	memcpy(q, w->outer, w->olen);
+	q += w->olen;
+	*q++ = cli_cols_sep(w->c);
+	q = stpcpy(q, w->inner[j]);
+	q += cli_cols_text(q, w->c, w->probe, x, r);
+	*q++ = '\n';
+	return (size_t)(q - p);
+}
+
+static size_t fmt_row_end(void *state, char *p)
+{
+	const struct fmt *w = state;
+
+	if (w->c->format != CLI_TEXT)
+		return 0;
+	*p = '\n';             /* gnuplot's blank line between blocks */
+	return 1;
+}
+
+static int sink_write(void *arg, long i, const char *buf, size_t len)
+{
+	struct run *k = arg;
+
+	if (fwrite(buf, 1, len, k->out) != len)
+		return 1;       /* the write error is reported when the output closes */
+	cli_progress_step(&k->prog, i + 1 - k->first);
+	return 0;
 }
 
 /* Rows first .. last - 1 of the grid (a shard, or all of it). */
-static int sweep(FILE *out, const cli_cols *c, const ft_chain *chain, const struct grid *g,
+static int sweep(FILE *out, const cli_cols *c, const ft_chain *chain, const struct grid *ug,
                  int threads, long first, long last)
 {
-	long rows = last, cols = g->ax[1].count;
-	int chunk = 4 * threads, rc = 0, ncols;
-	size_t rowcap;
-	char **inner;
-	struct row *rw;
+	ft_grid grid = {chain, {ug->axis[0], ug->axis[1]}, {ug->ax[0], ug->ax[1]}, {0}, c->radians}, *g = &grid;
+	long cols = g->ax[1].count;
+	int rc = 0;
+	char **inner = NULL;
 	ft_eval *probe = cli_cols_eval(c, chain);
+	struct run u = {.f = {.c = c, .probe = probe}, .out = out, .first = first};
+	struct fmt *f = &u.f;
+	ft_grid_failure fail;
 
+	for (int j = 0; j < chain->n; j++)
+		grid.at[j] = ft_angle_to_rad(ug->at[j], c->radians);
 	if (!probe)
 		return EXIT_DATA;
-	ncols = 2 + cli_cols_count(c, probe);
-	rowcap = (size_t)cols * (c->format == CLI_BINARY ? sizeof(double) * (size_t)ncols
-	                         : 2 * 26 + cli_cols_text_max(c, probe) + 2) + 2;
-	inner = calloc((size_t)cols, sizeof *inner);
-	rw = calloc((size_t)chunk, sizeof *rw);
-	for (long j = 0; inner && j < cols && c->format != CLI_BINARY; j++)
-		if ((inner[j] = malloc(32)))
-			cli_cols_number(inner[j], c, ft_axis_value(&g->ax[1], j));
-	for (int q = 0; rw && q < chunk; q++)
-		rw[q].buf = malloc(rowcap);
-	for (int q = 0; rw && q < chunk; q++)
-		if (!rw[q].buf)
+	int ncols = 2 + cli_cols_count(c, probe);
+	f->record = sizeof(double) * (size_t)ncols;
+	size_t rowcap = (size_t)cols * (c->format == CLI_BINARY ? f->record
+	                : 2 * 26 + cli_cols_text_max(c, probe) + 2) + 2;
+	if (c->format != CLI_BINARY) {
+		if (!(inner = calloc((size_t)cols, sizeof *inner)))
 			rc = EXIT_DATA;
-	for (long j = 0; inner && j < cols && c->format != CLI_BINARY; j++)
-		if (!inner[j])
-			rc = EXIT_DATA;
-	if (!inner || !rw || rc) {
+		for (long j = 0; inner && j < cols; j++)
+			if ((inner[j] = malloc(32)))
+				cli_cols_number(inner[j], c, ft_axis_value(&g->ax[1], j));
+			else
+				rc = EXIT_DATA;
+		if (rc) {
+			ft_error("out of memory for rows of %ld points", cols);
+			goto out;
+		}
+	}
+	f->inner = inner;
+	ft_grid_sweep s = {g, c->k, c->want, c->lapack, c->end, first, last, threads, rowcap,
+	                   fmt_start, free, fmt_row_start, fmt_point, fmt_row_end, sink_write, &u};
+	cli_progress_start(&u.prog, "sweep", "rows", last - first);
+	ft_status st = ft_grid_sweep_run(&s, &fail);
+	cli_progress_end(&u.prog);
+	if (st == FT_ENOMEM) {
 		ft_error("out of memory for rows of %ld points", cols);
 		rc = EXIT_DATA;
-		goto out;
+	} else if (st == FT_ESTOPPED) {
+		rc = EXIT_DATA;
+	} else if (st != FT_OK) {
+		char what[128];
+		ft_result r = {.bad_joint = fail.bad_joint};
+		snprintf(what, sizeof what, "theta%d = %.17g, theta%d = %.17g: ", g->axis[0] + 1,
+		         ft_axis_value(&g->ax[0], fail.row), g->axis[1] + 1, ft_axis_value(&g->ax[1], fail.col));
+		rc = cli_eval_failed(NULL, 0, what, st, &r, chain->n);
 	}
-	ft_eval_free(probe);
-	probe = NULL;
-	cli_progress prog;
-	cli_progress_start(&prog, "sweep", "rows", last - first);
-
-#pragma omp parallel num_threads(threads)
-	{
-		ft_eval *e = cli_cols_eval(c, chain);   /* each thread its own workspace */
-		for (long start = first; start < rows; start += chunk) {
-			long end = start + chunk < rows ? start + chunk : rows;
-#pragma omp for schedule(static, 1)
-			for (long i = start; i < end; i++) {
-				if (e)
-					compute_row(c, e, g, i, inner, &rw[i - start]);
-				else
-					rw[i - start].error = FT_ENOMEM;
-			}
-#pragma omp single
-			{
-				for (long i = start; i < end && rc == 0; i++) {
-					struct row *r = &rw[i - start];
-					if (fwrite(r->buf, 1, r->len, out) != r->len || ferror(out)) {
-						rc = EXIT_DATA;
-					} else if (r->error == FT_ENOMEM) {
-						ft_error("out of memory");
-						rc = EXIT_DATA;
-					} else if (r->error != FT_OK) {
-						char what[128];
-						snprintf(what, sizeof what, "theta%d = %.17g, theta%d = %.17g: ",
-						         g->axis[0] + 1, ft_axis_value(&g->ax[0], i), g->axis[1] + 1,
-						         ft_axis_value(&g->ax[1], r->bad));
-						rc = cli_eval_failed(NULL, 0, what, (ft_status)r->error, &r->r, chain->n);
-					}
-				}
-				cli_progress_step(&prog, end - first);
-			}
-			if (rc)
-				break;  /* rc is shared and read after the barrier: all threads agree */
-		}
-		ft_eval_free(e);
-	}
-	cli_progress_end(&prog);
 out:
 	ft_eval_free(probe);
 	for (long j = 0; inner && j < cols; j++)
 		free(inner[j]);
 	free(inner);
-	for (int q = 0; rw && q < chunk; q++)
-		free(rw[q].buf);
-	free(rw);
 	return rc;
 }
 
@@ -373,9 +367,7 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 	cli_out out;
 	FILE *f;
 
-#ifdef _OPENMP
-	threads = omp_get_num_procs();
-#endif
+	threads = ft_sweep_processors();
 	cli_cols_init(&cols);
 	while (rc == 0 && (opt = getopt_long(argc, argv, so, lo, NULL)) != -1) {
 		if (cli_robot_option(robot, opt, optarg))

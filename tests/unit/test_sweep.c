@@ -179,53 +179,125 @@ static void test_rows_no_memory(void **state)
 	free(k.text);
 }
 
-/* A grid row's points, each against its own evaluation at the same angles. */
+/* A grid sweep: every point against its own evaluation at the same angles,
+ * the same bytes for every thread count, and a failing point located. */
 struct pts {
-	double a[400], b[400], v[400];
-	int n;
+	double v[40][361];
+	int count[40];
 };
 
-static size_t point(void *arg, double a, double b, const double x[2], const ft_result *r, char *p)
+static size_t rstart(void *state, long i, double a, char *p)
 {
-	struct pts *q = arg;
+	(void)state;
+	return (size_t)sprintf(p, "[%ld %g]", i, a);
+}
 
-	(void)x;
-	q->a[q->n] = a;
-	q->b[q->n] = b;
-	q->v[q->n++] = r->value[FT_KFM];
-	*p = 'x';
+static size_t gpoint(void *state, long j, double a, double b, const double x[2],
+                     const ft_result *r, char *p)
+{
+	(void)state;
+	return (size_t)sprintf(p, " %ld:%.3f,%.3f:%.17g:%.3f", j, a, b, r->value[FT_KFM], x[0]);
+}
+
+static size_t rend(void *state, char *p)
+{
+	(void)state;
+	*p = '\n';
 	return 1;
 }
 
-static void test_grid_row(void **state)
+struct text {
+	char *buf;
+	size_t len;
+	long rows;
+};
+
+static int gwrite(void *arg, long i, const char *buf, size_t len)
+{
+	struct text *t = arg;
+
+	(void)i;
+	memcpy(t->buf + t->len, buf, len);
+	t->len += len;
+	t->rows++;
+	return 0;
+}
+
+static void test_grid_sweep(void **state)
 {
 	ft_chain c;
 	ft_grid g = {.chain = &c, .axis = {1, 2}};
-	ft_eval *e;
-	ft_result r;
-	struct pts q = {0};
-	char buf[400];
-	size_t len;
-	long bad = -1;
+	ft_grid_failure fail;
+	struct text t[4];
 
 	(void)state;
 	assert_int_equal(ft_robot_preset("paper", &c), 0);
-	e = ft_eval_alloc(&c, 1, 1u << FT_KFM);
-	assert_non_null(e);
 	ft_axis_by_step(&g.ax[0], -180, 180, 10);
-	ft_axis_by_step(&g.ax[1], -180, 180, 1);
+	ft_axis_by_step(&g.ax[1], -180, 180, 5);
 	g.at[0] = 0.25;
-	assert_int_equal(ft_grid_row(&g, e, 7, false, point, &q, buf, &len, &bad, &r), FT_OK);
-	assert_int_equal(q.n, 361);
-	assert_int_equal(len, 361);
-	for (int j = 0; j < q.n; j++) {
-		double th[3] = {0.25, q.a[j] * DEG, q.b[j] * DEG};
-		assert_true(q.a[j] == -180 + 70);
-		assert_true(q.b[j] == -180 + j);
-		assert_int_equal(ft_eval_run(e, th, &r), FT_OK);
-		assert_rel(q.v[j], r.value[FT_KFM], 1e-15, 1e-300);
+	for (int q = 0; q < 4; q++) {
+		ft_grid_sweep s = {&g, 1, 1u << FT_KFM, false, true, 2, 30, q + 1, 64 * 80,
+		                   NULL, NULL, rstart, gpoint, rend, gwrite, &t[q]};
+		t[q] = (struct text){malloc(1 << 20), 0, 0};
+		assert_int_equal(ft_grid_sweep_run(&s, &fail), FT_OK);
+		assert_int_equal(t[q].rows, 28);
+		assert_true(t[q].len == t[0].len && memcmp(t[q].buf, t[0].buf, t[0].len) == 0);
+	}
+	/* each point's kfm and end effector, recomputed here */
+	ft_eval *e = ft_eval_alloc(&c, 1, 1u << FT_KFM);
+	const char *p = t[0].buf;
+	for (long i = 2; i < 30; i++) {
+		long ri;
+		double ra;
+		int used;
+		assert_int_equal(sscanf(p, "[%ld %lg]%n", &ri, &ra, &used), 2);
+		assert_true(ri == i && ra == -180 + 10 * (double)i);
+		p += used;
+		for (long j = 0; j < 73; j++) {
+			long rj;
+			double a, b, v, x, th[3];
+			ft_result r;
+			assert_int_equal(sscanf(p, " %ld:%lf,%lf:%lg:%lf%n", &rj, &a, &b, &v, &x, &used), 5);
+			p += used;
+			th[0] = 0.25;
+			th[1] = ra * DEG;
+			th[2] = (-180 + 5 * (double)j) * DEG;
+			assert_int_equal(rj, j);
+			assert_int_equal(ft_eval_run(e, th, &r), FT_OK);
+			assert_rel(v, r.value[FT_KFM], 1e-15, 1e-300);
+			assert_close(x, cos(0.25) + cos(0.25 + th[1]) + cos(0.25 + th[1] + th[2]), 1e-3);
+		}
+		assert_true(*p++ == '\n');
 	}
 	ft_eval_free(e);
+	for (int q = 0; q < 4; q++)
+		free(t[q].buf);
+}
+
+/* A massless last link: M is singular everywhere, so the first point of
+ * the first row fails, and nothing of that row but its opening is written. */
+static void test_grid_sweep_failure(void **state)
+{
+	ft_chain c;
+	ft_grid g = {.chain = &c, .axis = {1, 2}};
+	ft_grid_failure fail;
+
+	(void)state;
+	assert_int_equal(ft_robot_preset("paper", &c), 0);
+	c.mass[2] = c.inertia[2] = 0;
+	ft_axis_by_step(&g.ax[0], 0, 90, 10);
+	ft_axis_by_step(&g.ax[1], 0, 90, 10);
+	for (int q = 1; q <= 3; q++) {
+		struct text t = {malloc(1 << 16), 0, 0};
+		ft_grid_sweep s = {&g, 1, 1u << FT_DM, false, false, 3, 10, q, 64 * 20,
+		                   NULL, NULL, rstart, gpoint, rend, gwrite, &t};
+		assert_int_equal(ft_grid_sweep_run(&s, &fail), FT_EINERTIA);
+		assert_true(fail.row == 3 && fail.col == 0 && fail.st == FT_EINERTIA);
+		assert_int_equal(fail.bad_joint, 3);
+		assert_int_equal(t.rows, 1);
+		assert_true(t.len == strlen("[3 30]") && memcmp(t.buf, "[3 30]", t.len) == 0);
+		free(t.buf);
+	}
 }
 
 int main(void)
@@ -236,7 +308,8 @@ int main(void)
 		cmocka_unit_test(test_rows_same_bytes),
 		cmocka_unit_test(test_rows_stop),
 		cmocka_unit_test(test_rows_no_memory),
-		cmocka_unit_test(test_grid_row),
+		cmocka_unit_test(test_grid_sweep),
+		cmocka_unit_test(test_grid_sweep_failure),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
