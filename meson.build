@@ -37,7 +37,7 @@ core = static_library('ftcore',
 core_dep = declare_dependency(link_with : core, include_directories : inc, dependencies : deps)
 
 ftanalyze = executable('ftanalyze',
-  'src/cli/main.c', 'src/cli/cli.c', 'src/cli/columns.c', 'src/cli/output.c', 'src/cli/progress.c',
+  'src/cli/main.c', 'src/cli/robot.c', 'src/cli/args.c', 'src/cli/parse.c', 'src/cli/inputs.c', 'src/cli/columns.c', 'src/cli/output.c', 'src/cli/progress.c',
   'src/cli/cmd_measure.c', 'src/cli/cmd_sweep.c', 'src/cli/cmd_optimum.c',
   'src/cli/cmd_regions.c', 'src/cli/cmd_selfmotion.c', 'src/cli/cmd_inverse.c',
   'src/cli/cmd_simulate.c', 'src/cli/cmd_failure.c', 'src/cli/cmd_robot.c',

@@ -19,6 +19,8 @@
 
 #include "ftanalyze/measure.h"
 
+#define FT_REGIONS_MAX_POINTS 20000     /* grid points per axis */
+
 typedef struct {
 	long points;            /* grid points in it */
 	double fraction;        /* of the grid, i.e. of the area of the torus */

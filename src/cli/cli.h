@@ -1,6 +1,7 @@
-/* The command layer: option parsing, robot selection and output helpers
- * shared by the subcommands.  Exit codes: 0 success, 1 data, numeric or I/O
- * failure, 2 usage. */
+/* The command layer: what the subcommands share, one header per job
+ * (robot options, arguments, option values, input files, outputs and
+ * signals, progress), and the commands themselves.  Exit codes: 0 success,
+ * 1 data, numeric or I/O failure, 2 usage. */
 #ifndef FTANALYZE_CLI_H
 #define FTANALYZE_CLI_H
 
@@ -8,8 +9,12 @@
 #include <stdbool.h>
 #include <stdio.h>
 #include "ftanalyze/chain.h"
+#include "args.h"
+#include "inputs.h"
 #include "output.h"
+#include "parse.h"
 #include "progress.h"
+#include "robot.h"
 
 struct cli_cols;         /* columns.h */
 
@@ -17,65 +22,6 @@ struct cli_cols;         /* columns.h */
 #define EXIT_USAGE 2
 
 #define FT_PI 3.14159265358979323846
-
-/* The robot options, accepted before the command and by every command. */
-typedef struct {
-	const char *robot;      /* --robot FILE */
-	const char *preset;     /* --preset NAME */
-	const char *lengths;    /* --lengths L,.. */
-	const char *masses;     /* --masses M,.. */
-} cli_robot;
-
-enum { OPT_ROBOT = 0x100, OPT_PRESET, OPT_LENGTHS, OPT_MASSES, OPT_QUIET, OPT_PROGRESS, OPT_FIRST_FREE };
-
-/* The robot options, and --quiet and --progress: accepted everywhere. */
-#define CLI_ROBOT_OPTIONS \
-	{"robot", required_argument, NULL, OPT_ROBOT}, \
-	{"preset", required_argument, NULL, OPT_PRESET}, \
-	{"lengths", required_argument, NULL, OPT_LENGTHS}, \
-	{"masses", required_argument, NULL, OPT_MASSES}, \
-	{"quiet", no_argument, NULL, OPT_QUIET}, \
-	{"progress", no_argument, NULL, OPT_PROGRESS}
-
-/* Take a robot option returned by getopt_long; false if opt is not one. */
-bool cli_robot_option(cli_robot *r, int opt, const char *arg);
-
-/* Resolve the options into a checked chain.  Returns 0, or the exit code
- * after printing why. */
-int cli_load_robot(const cli_robot *r, ft_chain *c);
-
-/* One line describing the chain for '#' headers, every number exact. */
-void cli_print_robot_header(FILE *f, const ft_chain *c);
-
-/* getopt_long would take "-60" for options -6 -0: rebuild argv so that
- * arguments that look like negative numbers follow a "--".  Returns the new
- * argc; *out is allocated (free it) and keeps argv's strings. */
-int cli_protect_numbers(int argc, char **argv, const struct option *lo,
-                        const char *so, char ***out);
-
-/* Parse an integer option value in [lo, hi].  Returns 0 or -1 with a message. */
-int cli_parse_int(const char *opt, const char *s, long lo, long hi, long *out);
-
-/* Report the option error getopt_long returned as opt (':' for a missing
- * value, '?' otherwise; optstrings start with ':').  Returns EXIT_USAGE. */
-int cli_bad_option(const char *cmd, int opt, char **argv);
-
-/* A list of radii: "a,b,c" or "LO:HI:STEP".  *out is allocated.  Returns
- * 0, or -1 after a message. */
-int cli_parse_radii(const char *opt, const char *s, double **out, int *n);
-
-/* --axes I,J (1-based, distinct; range checked against the robot later)
- * and --at J=V,.. (given[] marks the joints).  Return 0 or -1 after a
- * message. */
-int cli_parse_axes(const char *s, int axis[2]);
-int cli_parse_at(const char *s, double *at, bool *given);
-
-/* --measure M: exactly one measure.  Returns 0 or -1 after a message. */
-int cli_one_measure(struct cli_cols *c, const char *arg);
-
-/* Open and read an inverse table (a message on failure). */
-struct ft_inverse;
-struct ft_inverse *cli_read_inverse(const char *path);
 
 /* The options of the measure columns, shared by measure and sweep:
  * -m -k -p -e -r -P, --no-header, --lapack. */

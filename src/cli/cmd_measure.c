@@ -146,9 +146,25 @@ static int parse_operands(int n, int argc, char **argv, double **angles, int *nc
 	return 0;
 }
 
+struct opts {
+	cli_cols cols;
+	const char *input, *output;
+};
+
+static int take(void *ctx, int opt, const char *arg)
+{
+	struct opts *o = ctx;
+
+	switch (opt) {
+	case 'i': o->input = arg; return 0;
+	case 'o': o->output = arg; return 0;
+	case 'f': return cli_cols_format_name(&o->cols, arg, false) ? EXIT_USAGE : 0;
+	default: return cli_measure_option(&o->cols, opt, arg);
+	}
+}
+
 int cmd_measure(int argc, char **argv, cli_robot *robot)
 {
-	static const char so[] = ":" CLI_MEASURE_SHORT "i:o:f:h";
 	static const struct option lo[] = {
 		CLI_ROBOT_OPTIONS,
 		CLI_MEASURE_OPTIONS,
@@ -158,40 +174,29 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 		{"help", no_argument, NULL, 'h'},
 		{NULL, 0, NULL, 0},
 	};
-	cli_cols cols;
-	const char *input = NULL, *output = NULL, *where = "<stdin>";
+	static const cli_command cmd = {"measure", ":" CLI_MEASURE_SHORT "i:o:f:h", lo, cmd_measure_usage, true, NULL};
+	struct opts o = {0};
+	const char *where = "<stdin>";
 	char **av = NULL;
 	double *angles = NULL;
-	int ac, opt, rc = 0, nconf = 0;
+	int ac, rc = 0, nconf = 0;
 	ft_chain chain;
 	ft_eval *e = NULL;
 	FILE *in = NULL;
 	cli_out out;
 
-	cli_cols_init(&cols);
-	if ((ac = cli_protect_numbers(argc, argv, lo, so, &av)) < 0) {
+	cli_cols_init(&o.cols);
+	if ((ac = cli_protect_numbers(argc, argv, lo, cmd.so, &av)) < 0) {
 		ft_error("out of memory");
 		return EXIT_DATA;
 	}
-	while (rc == 0 && (opt = getopt_long(ac, av, so, lo, NULL)) != -1) {
-		if (cli_robot_option(robot, opt, optarg))
-			continue;
-		switch (opt) {
-		case 'i': input = optarg; break;
-		case 'o': output = optarg; break;
-		case 'f':
-			rc = cli_cols_format_name(&cols, optarg, false) ? EXIT_USAGE : 0;
-			break;
-		case 'h':
-			cmd_measure_usage(stdout);
-			free(av);
-			return cli_finish_stdout();
-		default:
-			rc = cli_measure_option(&cols, opt, optarg);
-			if (rc < 0)
-				rc = cli_bad_option("measure", opt, av);
-		}
+	if ((rc = cli_options(ac, av, &cmd, robot, take, &o)) != CLI_GO_ON) {
+		free(av);
+		return rc;
 	}
+	rc = 0;
+	cli_cols cols = o.cols;
+	const char *input = o.input, *output = o.output;
 	if (rc || (rc = cli_load_robot(robot, &chain)) || (rc = cli_cols_check(&cols, &chain)))
 		goto done;
 	if (optind < ac && input) {

@@ -78,9 +78,30 @@ static int draw(const char *path, const ft_chain *c, const ft_peaks *pk, int sho
 	return cli_out_close(&out, 0);
 }
 
+struct opts {
+	cli_cols cols;
+	bool local;
+	long scan;
+	const char *output, *drawing;
+};
+
+static int take(void *ctx, int opt, const char *arg)
+{
+	struct opts *o = ctx;
+
+	switch (opt) {
+	case 'm': return cli_one_measure(&o->cols, arg) ? EXIT_USAGE : 0;
+	case 'l': o->local = true; return 0;
+	case 'S': return cli_parse_int("--scan", arg, 4, 100000, &o->scan) ? EXIT_USAGE : 0;
+	case 'd': o->drawing = arg; return 0;
+	case 'o': o->output = arg; return 0;
+	case 'f': return cli_cols_format_name(&o->cols, arg, false) ? EXIT_USAGE : 0;
+	default: return cli_measure_option(&o->cols, opt, arg);
+	}
+}
+
 int cmd_optimum(int argc, char **argv, cli_robot *robot)
 {
-	static const char so[] = ":m:k:lS:d:rP:f:o:h";
 	static const struct option lo[] = {
 		CLI_ROBOT_OPTIONS,
 		{"measure", required_argument, NULL, 'm'},
@@ -97,45 +118,22 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 		{"help", no_argument, NULL, 'h'},
 		{NULL, 0, NULL, 0},
 	};
-	cli_cols cols;
-	bool local = false;
-	long scan = 0;
-	const char *output = NULL, *drawing = NULL;
-	int opt, rc = 0;
+	static const cli_command cmd = {"optimum", ":m:k:lS:d:rP:f:o:h", lo, cmd_optimum_usage, false, NULL};
+	struct opts o = {0};
+	int rc;
 	ft_chain chain;
 	ft_peaks pk;
 	double bad[FT_MAX_LINKS];
 
-	cli_cols_init(&cols);
-	cols.precision = 15;
-	cli_cols_measures(&cols, "kfm");
-	while (rc == 0 && (opt = getopt_long(argc, argv, so, lo, NULL)) != -1) {
-		if (cli_robot_option(robot, opt, optarg))
-			continue;
-		switch (opt) {
-		case 'm':
-			rc = cli_one_measure(&cols, optarg) ? EXIT_USAGE : 0;
-			break;
-		case 'l': local = true; break;
-		case 'S': rc = cli_parse_int("--scan", optarg, 4, 100000, &scan) ? EXIT_USAGE : 0; break;
-		case 'd': drawing = optarg; break;
-		case 'o': output = optarg; break;
-		case 'f': rc = cli_cols_format_name(&cols, optarg, false) ? EXIT_USAGE : 0; break;
-		case 'h':
-			cmd_optimum_usage(stdout);
-			return cli_finish_stdout();
-		default:
-			rc = cli_measure_option(&cols, opt, optarg);
-			if (rc < 0)
-				rc = cli_bad_option("optimum", opt, argv);
-		}
-	}
-	if (rc)
+	cli_cols_init(&o.cols);
+	o.cols.precision = 15;
+	cli_cols_measures(&o.cols, "kfm");
+	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
 		return rc;
-	if (optind < argc) {
-		ft_error("optimum: unexpected argument '%s'", argv[optind]);
-		return EXIT_USAGE;
-	}
+	cli_cols cols = o.cols;
+	bool local = o.local;
+	long scan = o.scan;
+	const char *output = o.output, *drawing = o.drawing;
 	if (cols.nmeasures != 1) {              /* --measure all */
 		ft_error("--measure: one measure at a time");
 		return EXIT_USAGE;
@@ -151,12 +149,8 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 	}
 	ft_measure_id m = cols.measure[0];
 	ft_status st = ft_optimum_find(&chain, m, cols.k, P, cols.lapack, &pk, bad);
-	if (st != FT_OK) {
-		ft_result r = {.bad_joint = 0};
-		if (st == FT_ENOMEM)
-			return ft_error("out of memory"), EXIT_DATA;
-		return cli_eval_failed(NULL, 0, "", st, &r, chain.n);
-	}
+	if (st != FT_OK)
+		return cli_eval_failed(NULL, 0, "", st, NULL, chain.n);
 	if (pk.count == 0) {
 		ft_peaks_free(&pk);
 		ft_error("%s has no maximum above zero on a grid of %ld points per angle",

@@ -30,69 +30,56 @@ void cmd_regions_usage(FILE *f)
 	      "  -h, --help            this help\n", f);
 }
 
-int cmd_regions(int argc, char **argv, cli_robot *robot)
-{
-	static const char so[] = ":m:a:t:s:g:P:f:o:h";
-	static const struct option lo[] = {
-		CLI_ROBOT_OPTIONS,
-		{"measure", required_argument, NULL, 'm'},
-		{"axes", required_argument, NULL, 'a'},
-		{"at", required_argument, NULL, 't'},
-		{"step", required_argument, NULL, 's'},
-		{"grid", required_argument, NULL, 'g'},
-		{"precision", required_argument, NULL, 'P'},
-		{"format", required_argument, NULL, 'f'},
-		{"output", required_argument, NULL, 'o'},
-		{"no-header", no_argument, NULL, OPT_NO_HEADER},
-		{"help", no_argument, NULL, 'h'},
-		{NULL, 0, NULL, 0},
-	};
+/* The options of a run. */
+struct opts {
 	cli_cols cols;
-	int axis[2] = {1, 2}, opt, rc = 0;
-	bool given[FT_MAX_LINKS] = {false}, axes_given = false;
-	double at[FT_MAX_LINKS] = {0}, step = 1;
-	const char *output = NULL, *gridfile = NULL;
+	int axis[2];
+	bool given[FT_MAX_LINKS], axes_given;
+	double at[FT_MAX_LINKS], step;
+	const char *output, *gridfile;
+};
+
+static int take(void *ctx, int opt, const char *arg)
+{
+	struct opts *o = ctx;
+
+	switch (opt) {
+	case 'm': return cli_one_measure(&o->cols, arg) ? EXIT_USAGE : 0;
+	case 'a':
+		o->axes_given = true;
+		return cli_parse_axes(arg, o->axis) ? EXIT_USAGE : 0;
+	case 't': return cli_parse_at(arg, o->at, o->given) ? EXIT_USAGE : 0;
+	case 's': {
+		if (ft_parse_number(arg, &o->step) || !(o->step > 0) ||
+		    fabs(360 / o->step - nearbyint(360 / o->step)) > 1e-9 * (360 / o->step)) {
+			ft_error("--step: '%s' is not a positive step that divides 360", arg);
+			return EXIT_USAGE;
+		}
+		if (360 / o->step > FT_REGIONS_MAX_POINTS) {
+			char cnt[CLI_COUNT_MAX];
+			ft_error("--step: %s asks for %s x %s points; the limit is %d per axis", arg,
+			         cli_count(cnt, 360 / o->step), cnt, FT_REGIONS_MAX_POINTS);
+			return EXIT_USAGE;
+		}
+		return 0;
+	}
+	case 'g': o->gridfile = arg; return 0;
+	case 'o': o->output = arg; return 0;
+	case 'f': return cli_cols_format_name(&o->cols, arg, false) ? EXIT_USAGE : 0;
+	default: return cli_measure_option(&o->cols, opt, arg);
+	}
+}
+
+/* The regions, their signs and maxima, and the grid of ids. */
+static int run(struct opts *o, cli_robot *robot)
+{
+	cli_cols cols = o->cols;
+	int *axis = o->axis, rc = 0;
+	bool axes_given = o->axes_given;
+	double *at = o->at, step = o->step;
+	const char *output = o->output, *gridfile = o->gridfile;
 	ft_chain chain;
 
-	cli_cols_init(&cols);
-	cli_cols_measures(&cols, "kfm");
-	while (rc == 0 && (opt = getopt_long(argc, argv, so, lo, NULL)) != -1) {
-		if (cli_robot_option(robot, opt, optarg))
-			continue;
-		switch (opt) {
-		case 'm':
-			rc = cli_one_measure(&cols, optarg) ? EXIT_USAGE : 0;
-			break;
-		case 'a': rc = cli_parse_axes(optarg, axis) ? EXIT_USAGE : 0; axes_given = true; break;
-		case 't': rc = cli_parse_at(optarg, at, given) ? EXIT_USAGE : 0; break;
-		case 's':
-			if (ft_parse_number(optarg, &step) || !(step > 0) || fabs(360 / step - nearbyint(360 / step)) > 1e-9 * (360 / step)) {
-				ft_error("--step: '%s' is not a positive step that divides 360", optarg);
-				rc = EXIT_USAGE;
-			} else if (360 / step > 20000) {
-				ft_error("--step: %s asks for %s x %s points; the limit is 20000 per axis", optarg,
-				         cli_count(360 / step), cli_count(360 / step));
-				rc = EXIT_USAGE;
-			}
-			break;
-		case 'g': gridfile = optarg; break;
-		case 'o': output = optarg; break;
-		case 'f': rc = cli_cols_format_name(&cols, optarg, false) ? EXIT_USAGE : 0; break;
-		case 'h':
-			cmd_regions_usage(stdout);
-			return cli_finish_stdout();
-		default:
-			rc = cli_measure_option(&cols, opt, optarg);
-			if (rc < 0)
-				rc = cli_bad_option("regions", opt, argv);
-		}
-	}
-	if (rc)
-		return rc;
-	if (optind < argc) {
-		ft_error("regions: unexpected argument '%s'", argv[optind]);
-		return EXIT_USAGE;
-	}
 	if (!ft_measure_fault(cols.measure[0])) {
 		ft_error("regions: --measure %s: regions are bounded by the singular failure Jacobians, so they report "
 		         "a fault-tolerance measure (kfm, dfm or kdet)", ft_measure_name(cols.measure[0]));
@@ -108,16 +95,8 @@ int cmd_regions(int argc, char **argv, cli_robot *robot)
 		ft_error("regions: give --axes for a robot of %d joints (the regions lie in a plane of two)", chain.n);
 		return EXIT_USAGE;
 	}
-	for (int a = 0; a < 2; a++)
-		if (axis[a] >= chain.n) {
-			ft_error("--axes: joint %d is out of range: the robot has %d joints", axis[a] + 1, chain.n);
-			return EXIT_USAGE;
-		}
-	for (int j = 0; j < FT_MAX_LINKS; j++)
-		if (given[j] && (j >= chain.n || j == axis[0] || j == axis[1])) {
-			ft_error(j >= chain.n ? "--at: joint %d is out of range" : "--at: joint %d is swept, not fixed", j + 1);
-			return EXIT_USAGE;
-		}
+	if (cli_check_grid_joints(&chain, axis, o->given))
+		return EXIT_USAGE;
 	cols.k = chain.n - 2;           /* square failure Jacobians */
 	if ((rc = cli_cols_check(&cols, &chain)))
 		return rc;
@@ -222,4 +201,31 @@ done:
 	ft_eval_free(e);
 	ft_regions_free(g);
 	return rc;
+}
+
+int cmd_regions(int argc, char **argv, cli_robot *robot)
+{
+	static const struct option lo[] = {
+		CLI_ROBOT_OPTIONS,
+		{"measure", required_argument, NULL, 'm'},
+		{"axes", required_argument, NULL, 'a'},
+		{"at", required_argument, NULL, 't'},
+		{"step", required_argument, NULL, 's'},
+		{"grid", required_argument, NULL, 'g'},
+		{"precision", required_argument, NULL, 'P'},
+		{"format", required_argument, NULL, 'f'},
+		{"output", required_argument, NULL, 'o'},
+		{"no-header", no_argument, NULL, OPT_NO_HEADER},
+		{"help", no_argument, NULL, 'h'},
+		{NULL, 0, NULL, 0},
+	};
+	static const cli_command cmd = {"regions", ":m:a:t:s:g:P:f:o:h", lo, cmd_regions_usage, false, NULL};
+	struct opts o = {.axis = {1, 2}, .step = 1};
+	int rc;
+
+	cli_cols_init(&o.cols);
+	cli_cols_measures(&o.cols, "kfm");
+	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
+		return rc;
+	return run(&o, robot);
 }

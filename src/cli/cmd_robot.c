@@ -14,6 +14,15 @@ void cmd_robot_usage(FILE *f)
 	      "  -h, --help    this help\n", f);
 }
 
+static int take(void *ctx, int opt, const char *arg)
+{
+	(void)arg;
+	if (opt != 'l')
+		return CLI_UNKNOWN;
+	*(bool *)ctx = true;
+	return 0;
+}
+
 int cmd_robot(int argc, char **argv, cli_robot *robot)
 {
 	static const struct option lo[] = {
@@ -22,26 +31,13 @@ int cmd_robot(int argc, char **argv, cli_robot *robot)
 		{"help", no_argument, NULL, 'h'},
 		{NULL, 0, NULL, 0},
 	};
+	static const cli_command cmd = {"robot", ":lh", lo, cmd_robot_usage, false, NULL};
 	bool list = false;
 	ft_chain c;
-	int opt, rc;
+	int rc;
 
-	while ((opt = getopt_long(argc, argv, ":lh", lo, NULL)) != -1) {
-		if (cli_robot_option(robot, opt, optarg))
-			continue;
-		switch (opt) {
-		case 'l': list = true; break;
-		case 'h':
-			cmd_robot_usage(stdout);
-			return cli_finish_stdout();
-		default:
-			return cli_bad_option("robot", opt, argv);
-		}
-	}
-	if (optind < argc) {
-		ft_error("robot: unexpected argument '%s'", argv[optind]);
-		return EXIT_USAGE;
-	}
+	if ((rc = cli_options(argc, argv, &cmd, robot, take, &list)) != CLI_GO_ON)
+		return rc;
 	if (list) {
 		for (int i = 0; i < ft_npresets; i++) {
 			const char *t = ft_presets[i].text, *nl = strchr(t, '\n');

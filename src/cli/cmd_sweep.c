@@ -338,9 +338,98 @@ out:
 	return rc;
 }
 
+/* The options of a run. */
+struct opts {
+	cli_cols cols;
+	struct grid g;
+	bool at_given[FT_MAX_LINKS], have_range, have_step, have_points;
+	double lohi[2][2], step[2];
+	long points[2], threads, shard, nshards;
+	const char *output;
+};
+
+/* --shard K/N */
+static int parse_shard(const char *s, long *shard, long *nshards)
+{
+	char k[32], *slash = strchr(s, '/');
+
+	if (!slash || (size_t)(slash - s) >= sizeof k)
+		return ft_error("--shard: '%s' is not K/N", s);
+	memcpy(k, s, (size_t)(slash - s));
+	k[slash - s] = '\0';
+	if (cli_parse_int("--shard", slash + 1, 1, 100000, nshards) || cli_parse_int("--shard", k, 1, *nshards, shard))
+		return -1;
+	return 0;
+}
+
+static int take(void *ctx, int opt, const char *arg)
+{
+	struct opts *o = ctx;
+	int rc;
+
+	switch (opt) {
+	case 'a': rc = cli_parse_axes(arg, o->g.axis); break;
+	case 't': rc = cli_parse_at(arg, o->g.at, o->at_given); break;
+	case 'R': rc = parse_range(arg, o->lohi); o->have_range = true; break;
+	case 's': rc = parse_steps(arg, o->step); o->have_step = true; break;
+	case 'n': rc = parse_points(arg, o->points); o->have_points = true; break;
+	case 'o': o->output = arg; return 0;
+	case 'f': rc = cli_cols_format_name(&o->cols, arg, true); break;
+	case 'T': rc = cli_parse_int("--threads", arg, 1, 256, &o->threads); break;
+	case OPT_CMD_FIRST: rc = parse_shard(arg, &o->shard, &o->nshards); break;
+	default: return cli_measure_option(&o->cols, opt, arg);
+	}
+	return rc ? EXIT_USAGE : 0;
+}
+
+/* The grid's axes for the robot, checked against every limit.  Returns 0
+ * or EXIT_USAGE after a message. */
+static int make_axes(struct opts *o, const ft_chain *chain)
+{
+	struct grid *g = &o->g;
+	double full = o->cols.radians ? FT_PI : 180;
+
+	if (g->axis[0] < 0) {
+		g->axis[0] = chain->n >= 3 ? 1 : 0;
+		g->axis[1] = g->axis[0] + 1;
+	}
+	if (cli_check_grid_joints(chain, g->axis, o->at_given))
+		return EXIT_USAGE;
+	for (int a = 0; a < 2; a++) {
+		double l = o->have_range ? o->lohi[a][0] : -full, h = o->have_range ? o->lohi[a][1] : full;
+		double step = o->have_step ? o->step[a] : full / 180;
+		ft_axis_status st = o->have_points ? ft_axis_by_points(&g->ax[a], l, h, o->points[a])
+		                  : ft_axis_by_step(&g->ax[a], l, h, step);
+		if (st == FT_AXIS_TOO_MANY && !o->have_points) {
+			char cnt[CLI_COUNT_MAX];
+			ft_error("--step: theta%d from %g to %g in steps of %g asks for %s points; the limit "
+			         "is %ld per axis", g->axis[a] + 1, l, h, step,
+			         cli_count(cnt, ft_axis_requested(l, h, step)), FT_AXIS_MAX_POINTS);
+			return EXIT_USAGE;
+		}
+		if (st != FT_AXIS_OK) {
+			ft_error("%s: the axis of theta%d %s", o->have_points ? "--points" :
+			         st == FT_AXIS_BAD_STEP ? "--step" : "--range", g->axis[a] + 1, axis_error(st));
+			return EXIT_USAGE;
+		}
+	}
+	double total = (double)g->ax[0].count * (double)g->ax[1].count;
+	if (total > FT_GRID_MAX_POINTS) {
+		ft_error("a grid of %ld x %ld = %.0f points was asked for; the limit is %ld (use a "
+		         "coarser --step or fewer --points)", g->ax[0].count, g->ax[1].count, total,
+		         FT_GRID_MAX_POINTS);
+		return EXIT_USAGE;
+	}
+	if (o->nshards > g->ax[0].count) {
+		ft_error("--shard: %ld shards for %ld row%s of theta%d", o->nshards, g->ax[0].count,
+		         g->ax[0].count == 1 ? "" : "s", g->axis[0] + 1);
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
 int cmd_sweep(int argc, char **argv, cli_robot *robot)
 {
-	static const char so[] = ":" CLI_MEASURE_SHORT "a:t:R:s:n:f:o:T:h";
 	static const struct option lo[] = {
 		CLI_ROBOT_OPTIONS,
 		CLI_MEASURE_OPTIONS,
@@ -356,134 +445,43 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 		{"help", no_argument, NULL, 'h'},
 		{NULL, 0, NULL, 0},
 	};
-	cli_cols cols;
-	struct grid g = {.axis = {-1, -1}};
-	bool at_given[FT_MAX_LINKS] = {false}, have_range = false, have_step = false, have_points = false;
-	double lohi[2][2], step[2];
-	long points[2], threads = 1, shard = 1, nshards = 1;
-	const char *output = NULL;
-	int opt, rc = 0;
+	static const cli_command cmd = {"sweep", ":" CLI_MEASURE_SHORT "a:t:R:s:n:f:o:T:h", lo, cmd_sweep_usage,
+	                                false, " (the grid is given by options)"};
+	struct opts o = {.g = {.axis = {-1, -1}}, .shard = 1, .nshards = 1};
+	const cli_cols *cols = &o.cols;
+	int rc;
 	ft_chain chain;
 	cli_out out;
 	FILE *f;
 
-	threads = ft_sweep_processors();
-	cli_cols_init(&cols);
-	while (rc == 0 && (opt = getopt_long(argc, argv, so, lo, NULL)) != -1) {
-		if (cli_robot_option(robot, opt, optarg))
-			continue;
-		switch (opt) {
-		case 'a': rc = cli_parse_axes(optarg, g.axis) ? EXIT_USAGE : 0; break;
-		case 't': rc = cli_parse_at(optarg, g.at, at_given) ? EXIT_USAGE : 0; break;
-		case 'R': rc = parse_range(optarg, lohi) ? EXIT_USAGE : 0; have_range = true; break;
-		case 's': rc = parse_steps(optarg, step) ? EXIT_USAGE : 0; have_step = true; break;
-		case 'n': rc = parse_points(optarg, points) ? EXIT_USAGE : 0; have_points = true; break;
-		case 'o': output = optarg; break;
-		case 'f': rc = cli_cols_format_name(&cols, optarg, true) ? EXIT_USAGE : 0; break;
-		case 'T': rc = cli_parse_int("--threads", optarg, 1, 256, &threads) ? EXIT_USAGE : 0; break;
-		case OPT_CMD_FIRST: {
-			char k[32], *slash = strchr(optarg, '/');
-			if (!slash || (size_t)(slash - optarg) >= sizeof k) {
-				ft_error("--shard: '%s' is not K/N", optarg);
-				rc = EXIT_USAGE;
-				break;
-			}
-			memcpy(k, optarg, (size_t)(slash - optarg));
-			k[slash - optarg] = '\0';
-			if (cli_parse_int("--shard", slash + 1, 1, 100000, &nshards) ||
-			    cli_parse_int("--shard", k, 1, nshards, &shard))
-				rc = EXIT_USAGE;
-			break;
-		}
-		case 'h':
-			cmd_sweep_usage(stdout);
-			return cli_finish_stdout();
-		default:
-			rc = cli_measure_option(&cols, opt, optarg);
-			if (rc < 0)
-				rc = cli_bad_option("sweep", opt, argv);
-		}
-	}
-	if (rc)
+	o.threads = ft_sweep_processors();
+	cli_cols_init(&o.cols);
+	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
 		return rc;
-	if (optind < argc) {
-		ft_error("sweep: unexpected argument '%s' (the grid is given by options)", argv[optind]);
-		return EXIT_USAGE;
-	}
-	if (have_step && have_points) {
+	if (o.have_step && o.have_points) {
 		ft_error("--step and --points exclude each other");
 		return EXIT_USAGE;
 	}
-	if ((rc = cli_load_robot(robot, &chain)) || (rc = cli_cols_check(&cols, &chain)))
+	if ((rc = cli_load_robot(robot, &chain)) || (rc = cli_cols_check(cols, &chain)) ||
+	    (rc = make_axes(&o, &chain)))
 		return rc;
-	if (g.axis[0] < 0) {
-		g.axis[0] = chain.n >= 3 ? 1 : 0;
-		g.axis[1] = g.axis[0] + 1;
-	}
-	for (int a = 0; a < 2; a++) {
-		if (g.axis[a] >= chain.n) {
-			ft_error("--axes: joint %d is out of range: the robot has %d joints", g.axis[a] + 1, chain.n);
-			return EXIT_USAGE;
-		}
-	}
-	for (int j = 0; j < chain.n; j++) {
-		if (at_given[j] && (j == g.axis[0] || j == g.axis[1])) {
-			ft_error("--at: joint %d is swept, not fixed", j + 1);
-			return EXIT_USAGE;
-		}
-	}
-	for (int j = chain.n; j < FT_MAX_LINKS; j++) {
-		if (at_given[j]) {
-			ft_error("--at: joint %d is out of range: the robot has %d joints", j + 1, chain.n);
-			return EXIT_USAGE;
-		}
-	}
-	double full = cols.radians ? FT_PI : 180;
-	for (int a = 0; a < 2; a++) {
-		double l = have_range ? lohi[a][0] : -full, h = have_range ? lohi[a][1] : full;
-		ft_axis_status st = have_points ? ft_axis_by_points(&g.ax[a], l, h, points[a])
-		                  : ft_axis_by_step(&g.ax[a], l, h, have_step ? step[a] : full / 180);
-		if (st == FT_AXIS_TOO_MANY && !have_points) {
-			ft_error("--step: theta%d from %g to %g in steps of %g asks for %s points; the limit "
-			         "is %ld per axis", g.axis[a] + 1, l, h, step[a],
-			         cli_count(ft_axis_requested(l, h, step[a])), FT_AXIS_MAX_POINTS);
-			return EXIT_USAGE;
-		}
-		if (st != FT_AXIS_OK) {
-			ft_error("%s: the axis of theta%d %s", have_points ? "--points" :
-			         st == FT_AXIS_BAD_STEP ? "--step" : "--range", g.axis[a] + 1, axis_error(st));
-			return EXIT_USAGE;
-		}
-	}
-	double total = (double)g.ax[0].count * (double)g.ax[1].count;
-	if (total > FT_GRID_MAX_POINTS) {
-		ft_error("a grid of %ld x %ld = %.0f points was asked for; the limit is %ld (use a "
-		         "coarser --step or fewer --points)", g.ax[0].count, g.ax[1].count, total,
-		         FT_GRID_MAX_POINTS);
-		return EXIT_USAGE;
-	}
-
-	if (nshards > g.ax[0].count) {
-		ft_error("--shard: %ld shards for %ld row%s of theta%d", nshards, g.ax[0].count,
-		         g.ax[0].count == 1 ? "" : "s", g.axis[0] + 1);
-		return EXIT_USAGE;
-	}
 	/* shard K of N: rows [ceil((K-1) R / N), ceil(K R / N)); the header with the first */
-	long R = g.ax[0].count, first = ((shard - 1) * R + nshards - 1) / nshards, last = (shard * R + nshards - 1) / nshards;
-	if (!(f = cli_out_open(&out, output)))
+	long R = o.g.ax[0].count, K = o.shard, N = o.nshards;
+	long first = ((K - 1) * R + N - 1) / N, last = (K * R + N - 1) / N;
+	if (!(f = cli_out_open(&out, o.output)))
 		return EXIT_DATA;
-	if (shard == 1 && (cols.header || cols.format == CLI_BINARY)) {
-		ft_eval *e = cli_cols_eval(&cols, &chain);
+	if (K == 1 && (cols->header || cols->format == CLI_BINARY)) {
+		ft_eval *e = cli_cols_eval(cols, &chain);
 		if (!e)
 			rc = EXIT_DATA;
-		else if (cols.format == CLI_BINARY)
-			rc = binary_header(f, &cols, &chain, &g, e, output, 2 + cli_cols_count(&cols, e))
+		else if (cols->format == CLI_BINARY)
+			rc = binary_header(f, cols, &chain, &o.g, e, o.output, 2 + cli_cols_count(cols, e))
 			     ? EXIT_DATA : 0;
 		else
-			header(f, &cols, &chain, &g, e, output, 0);
+			header(f, cols, &chain, &o.g, e, o.output, 0);
 		ft_eval_free(e);
 	}
 	if (rc == 0)
-		rc = sweep(f, &cols, &chain, &g, (int)threads, first, last);
+		rc = sweep(f, cols, &chain, &o.g, (int)o.threads, first, last);
 	return cli_out_close(&out, rc);
 }

@@ -180,19 +180,6 @@ size_t cli_cols_text_max(const cli_cols *c, const ft_eval *e)
 	return (size_t)cli_cols_count(c, e) * (26 + 3 * (size_t)c->k) + 1;
 }
 
-const char *cli_count(double n)
-{
-	static char buf[4][32];
-	static int next;
-	char *b = buf[next++ % 4];
-
-	if (isinf(n))
-		snprintf(b, sizeof buf[0], "more than %.3g", DBL_MAX);
-	else
-		snprintf(b, sizeof buf[0], n > 1e15 ? "%.3g" : "%.0f", n);
-	return b;
-}
-
 size_t cli_cols_number(char *buf, const cli_cols *c, double v)
 {
 	/* strfromd (ISO/IEC TS 18661-1) formats one double as "%.10g" does,
@@ -257,7 +244,7 @@ void cli_cols_values(double *out, const cli_cols *c, const ft_eval *e, const dou
 int cli_eval_failed(const char *where, long line, const char *what, ft_status st,
                     const ft_result *r, int n)
 {
-	if (st == FT_EINERTIA) {
+	if (st == FT_EINERTIA && r && r->bad_joint > 0) {
 		char links[32];
 		snprintf(links, sizeof links, r->bad_joint < n ? "links %d to %d" : "link %d",
 		         r->bad_joint, n);
@@ -267,8 +254,11 @@ int cli_eval_failed(const char *where, long line, const char *what, ft_status st
 	} else if (st == FT_ERANGE) {
 		ft_error_at(where, line, "%sa measure is beyond the range of a double for this robot: "
 		            "give its lengths and masses in other units", what);
+	} else if (st == FT_EINERTIA) {
+		ft_error_at(where, line, "%sinertia matrix singular at some configuration: check the masses "
+		            "and inertias", what);
 	} else {
-		ft_error_at(where, line, "%ssingular value decomposition failed to converge", what);
+		ft_error_at(where, line, "%s%s", what, ft_strerror(st));
 	}
 	return EXIT_DATA;
 }
@@ -311,4 +301,11 @@ int cli_measure_option(cli_cols *c, int opt, const char *arg)
 	case OPT_LAPACK: c->lapack = true; return 0;
 	}
 	return -1;
+}
+
+int cli_one_measure(struct cli_cols *c, const char *arg)
+{
+	if (strchr(arg, ','))
+		return ft_error("--measure: one measure at a time ('%s')", arg);
+	return cli_cols_measures(c, arg);
 }

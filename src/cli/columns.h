@@ -43,12 +43,6 @@ void cli_cols_names(FILE *f, const cli_cols *c, const ft_eval *e);
 int cli_cols_count(const cli_cols *c, const ft_eval *e);
 size_t cli_cols_text_max(const cli_cols *c, const ft_eval *e);
 
-/* A count of points or radii asked for, for a message: exact up to 1e15,
- * beyond in 3 significant digits ("3.6e+302", not 303 digits).  The text
- * lives in one of four static buffers used in turn, so that a message may
- * hold four counts. */
-const char *cli_count(double n);
-
 /* One number in the chosen precision (%.Ng); returns its length. */
 size_t cli_cols_number(char *buf, const cli_cols *c, double v);
 
@@ -63,5 +57,8 @@ void cli_cols_values(double *out, const cli_cols *c, const ft_eval *e, const dou
 /* Report a failed evaluation at where:line ("" what). Returns EXIT_DATA. */
 int cli_eval_failed(const char *where, long line, const char *what, ft_status st,
                     const ft_result *r, int n);
+
+/* --measure M: exactly one measure.  Returns 0 or -1 after a message. */
+int cli_one_measure(struct cli_cols *c, const char *arg);
 
 #endif
