@@ -2,7 +2,7 @@
 #include <math.h>
 #include "ftanalyze/chain.h"
 
-#define PI 3.14159265358979323846
+#define PI FT_PI
 
 void ft_chain_default_rods(ft_chain *c)
 {
@@ -89,4 +89,19 @@ double ft_rad_reduce(double rad)
 double ft_angle_to_rad(double x, bool radians)
 {
 	return radians ? ft_rad_reduce(x) : ft_deg_to_rad(x);
+}
+
+double ft_angle_wrap(double t)
+{
+	t = fmod(t + PI, 2 * PI);
+	return (t < 0 ? t + 2 * PI : t) - PI;
+}
+
+double ft_chain_reach(const ft_chain *c)
+{
+	double r = 0;
+
+	for (int i = 0; i < c->n; i++)
+		r += c->length[i];
+	return r;
 }

@@ -7,7 +7,7 @@
 #include "ftanalyze/jacobian.h"
 #include "ftanalyze/optimum.h"
 
-#define TWO_PI 6.283185307179586476925286766559
+#define TWO_PI (2 * FT_PI)
 #define MAX_CANDIDATES 20000
 
 typedef struct {
@@ -17,12 +17,6 @@ typedef struct {
 	ft_status st;           /* the first failure */
 	double bad[FT_MAX_LINKS];
 } objective;
-
-static double wrap(double t)
-{
-	t = fmod(t + TWO_PI / 2, TWO_PI);
-	return (t <= 0 ? t + TWO_PI : t) - TWO_PI / 2;
-}
 
 /* The measure at theta = (0, x[0], .., x[d-1]). */
 static double value(objective *o, const double *x, ft_result *r)
@@ -258,7 +252,7 @@ static double torus_distance(int d, const double *a, const double *b)
 	double m = 0;
 
 	for (int i = 0; i < d; i++)
-		m = fmax(m, fabs(wrap(a[i] - b[i])));
+		m = fmax(m, fabs(ft_angle_wrap(a[i] - b[i])));
 	return m;
 }
 
@@ -392,7 +386,7 @@ ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, boo
 		if (d == 2)
 			polish(&o, x, &f);
 		for (int i = 0; i < d; i++)
-			x[i] = wrap(x[i]);
+			x[i] = ft_angle_wrap(x[i]);
 		/* one maximum: within 1e-4 rad, or within 0.05 rad at a value equal to
 		 * 1e-6 (a flat ridge along which the simplex stops anywhere) */
 		int dup = -1;
@@ -424,7 +418,7 @@ ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, boo
 		double mx[FT_MAX_LINKS];
 		out->peak[q].mirror = -1;
 		for (int i = 0; i < d; i++)
-			mx[i] = wrap(-out->peak[q].theta[i + 1]);
+			mx[i] = ft_angle_wrap(-out->peak[q].theta[i + 1]);
 		double best = 1e9;
 		for (int r = 0; r < out->count; r++) {
 			double dist = torus_distance(d, mx, out->peak[r].theta + 1);

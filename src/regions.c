@@ -3,7 +3,7 @@
 #include <string.h>
 #include "ftanalyze/regions.h"
 
-#define TWO_PI 6.283185307179586476925286766559
+#define TWO_PI (2 * FT_PI)
 
 struct ft_regions {
 	ft_chain c;
@@ -17,12 +17,6 @@ struct ft_regions {
 	ft_eval *e;
 	double lip;             /* 2 R^2 */
 };
-
-static double wrap(double t)
-{
-	t = fmod(t + TWO_PI / 2, TWO_PI);
-	return (t < 0 ? t + TWO_PI : t) - TWO_PI / 2;
-}
 
 double ft_regions_angle(const ft_regions *g, long i)
 {
@@ -206,8 +200,7 @@ ft_regions *ft_regions_label(const ft_chain *c, int a0, int a1, const double *th
 	g->a1 = a1;
 	g->P = P;
 	memcpy(g->theta, theta, sizeof(double) * c->n);
-	for (int i = 0; i < c->n; i++)
-		reach += c->length[i];
+	reach = ft_chain_reach(c);
 	g->lip = 2 * reach * reach;
 	g->e = ft_eval_alloc(c, c->n - 2, 1u << FT_KDET);
 	g->id = calloc((size_t)N, sizeof *g->id);
@@ -275,7 +268,7 @@ int ft_regions_locate(const ft_regions *g, double t0, double t1)
 {
 	ft_regions *m = (ft_regions *)g;       /* the evaluator's workspace changes */
 	double h = TWO_PI / (double)g->P;
-	long i0 = (long)floor((wrap(t0) + TWO_PI / 2) / h), j0 = (long)floor((wrap(t1) + TWO_PI / 2) / h);
+	long i0 = (long)floor((ft_angle_wrap(t0) + TWO_PI / 2) / h), j0 = (long)floor((ft_angle_wrap(t1) + TWO_PI / 2) / h);
 
 	for (int ring = 0; ring <= 2; ring++) {
 		for (long di = -ring; di <= ring + 1; di++) {
@@ -284,7 +277,7 @@ int ft_regions_locate(const ft_regions *g, double t0, double t1)
 				int id = g->id[i * g->P + j];
 				if (!id)
 					continue;
-				double d0 = wrap(ft_regions_angle(g, i) - t0), d1 = wrap(ft_regions_angle(g, j) - t1);
+				double d0 = ft_angle_wrap(ft_regions_angle(g, i) - t0), d1 = ft_angle_wrap(ft_regions_angle(g, j) - t1);
 				if (clear(m, t0, t1, d0, d1))
 					return id;
 			}

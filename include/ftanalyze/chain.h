@@ -12,6 +12,8 @@
 #define FT_MAX_LINKS 32
 #define FT_NAME_MAX 64
 
+#define FT_PI 3.14159265358979323846    /* the double nearest pi */
+
 typedef struct {
 	int n;                          /* number of links and joints */
 	char name[FT_NAME_MAX];         /* preset or file name, for headers */
@@ -52,6 +54,14 @@ void ft_chain_positions(const ft_chain *c, const double *theta, double *pos, dou
 
 /* The end-effector position (x[0], x[1]). */
 void ft_chain_end(const ft_chain *c, const double *theta, double x[2]);
+
+/* t wrapped into [-pi, pi) (t - 2 pi k for the integer k that puts it
+ * there, computed with fmod: exact for |t| < 2^52 pi). */
+double ft_angle_wrap(double t);
+
+/* The chain's reach: the sum of its link lengths, the outer radius of its
+ * workspace. */
+double ft_chain_reach(const ft_chain *c);
 
 /* A user's joint angle in radians, reduced so that huge angles keep their
  * precision (the sum of the angles along the chain would lose it).

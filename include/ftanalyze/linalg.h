@@ -21,7 +21,6 @@ int ft_chol_solve(int n, double *A, int nrhs, double *B);
 void ft_select_columns(int m, const double *A, int lda, const int *keep, int p, double *B);
 
 
-#endif
 
 /* The fast path for the 2-row matrices of planar arms (LAPACK's call
  * overhead dominates at this size).  Singular values s[0] >= s[1] of the
@@ -41,3 +40,5 @@ void ft_sv2(int p, const double *r0, const double *r1, int stride, double s[2]);
  * the order k of the first leading minor that is not positive definite, as
  * dpotrf does.  Written by hand for the same reason as ft_sv2. */
 int ft_chol_solve2_small(int p, double *A, double *B);
+
+#endif

@@ -21,8 +21,6 @@ struct cli_cols;         /* columns.h */
 #define EXIT_DATA 1
 #define EXIT_USAGE 2
 
-#define FT_PI 3.14159265358979323846
-
 /* The options of the measure columns, shared by measure and sweep:
  * -m -k -p -e -r -P, --no-header, --lapack. */
 struct cli_cols;
