@@ -8,6 +8,10 @@ typedef enum {
 	FT_OK = 0,
 	FT_ENOMEM,      /* allocation failed */
 	FT_EINVAL,      /* arguments out of the documented range */
+	FT_EDOM,        /* a point outside the domain: a radius the arm cannot reach */
+	FT_ELIMIT,      /* more than a documented limit (points, subsets, steps) */
+	FT_EMAXITER,    /* an iteration did not converge in its allowed steps */
+	FT_ESINGULAR,   /* a singular configuration where a regular one is needed */
 	FT_EINERTIA,    /* M (or a reduced FM) is singular to working precision: a
 	                 * Cholesky pivot L_jj^2 <= 1e-12 M_jj, or not positive definite */
 	FT_ELAPACK,     /* dgesvd did not converge */
