@@ -14,24 +14,25 @@ void ft_chain_default_rods(ft_chain *c)
 	}
 }
 
-ft_chain_status ft_chain_check(const ft_chain *c, int *link)
+ft_status ft_chain_check(const ft_chain *c, int *link, ft_chain_field *what)
 {
 	*link = -1;
+	*what = FT_FIELD_N;
 	if (c->n < FT_MIN_LINKS || c->n > FT_MAX_LINKS)
-		return FT_CHAIN_BAD_N;
+		return FT_EINVAL;
 	for (int i = 0; i < c->n; i++) {
 		*link = i;
 		if (!isfinite(c->length[i]) || c->length[i] <= 0)
-			return FT_CHAIN_BAD_LENGTH;
+			return *what = FT_FIELD_LENGTH, FT_EINVAL;
 		if (!isfinite(c->mass[i]) || c->mass[i] < 0)
-			return FT_CHAIN_BAD_MASS;
+			return *what = FT_FIELD_MASS, FT_EINVAL;
 		if (!isfinite(c->com[i]))
-			return FT_CHAIN_BAD_COM;
+			return *what = FT_FIELD_COM, FT_EINVAL;
 		if (!isfinite(c->inertia[i]) || c->inertia[i] < 0)
-			return FT_CHAIN_BAD_INERTIA;
+			return *what = FT_FIELD_INERTIA, FT_EINVAL;
 	}
 	*link = -1;
-	return FT_CHAIN_OK;
+	return FT_OK;
 }
 
 int ft_chain_last_massive(const ft_chain *c)

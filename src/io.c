@@ -238,20 +238,21 @@ out:
 int ft_robot_check(const ft_chain *c, const char *where)
 {
 	int i;
+	ft_chain_field what;
 
-	switch (ft_chain_check(c, &i)) {
-	case FT_CHAIN_OK:
+	if (ft_chain_check(c, &i, &what) == FT_OK)
 		return 0;
-	case FT_CHAIN_BAD_N:
+	switch (what) {
+	case FT_FIELD_N:
 		return ft_error_at(where, 0, "%d link%s: a chain needs %d to %d", c->n,
 		                   c->n == 1 ? "" : "s", FT_MIN_LINKS, FT_MAX_LINKS);
-	case FT_CHAIN_BAD_LENGTH:
+	case FT_FIELD_LENGTH:
 		return ft_error_at(where, 0, "link %d: length %g is not positive", i + 1, c->length[i]);
-	case FT_CHAIN_BAD_MASS:
+	case FT_FIELD_MASS:
 		return ft_error_at(where, 0, "link %d: mass %g is negative", i + 1, c->mass[i]);
-	case FT_CHAIN_BAD_COM:
+	case FT_FIELD_COM:
 		return ft_error_at(where, 0, "link %d: centre-of-mass offset is not finite", i + 1);
-	case FT_CHAIN_BAD_INERTIA:
+	case FT_FIELD_INERTIA:
 		if (isinf(c->inertia[i]))
 			return ft_error_at(where, 0, "link %d: inertia m l^2 / 12 overflows a double: give the "
 			                   "lengths and masses in other units", i + 1);

@@ -7,6 +7,7 @@
 #define FTANALYZE_CHAIN_H
 
 #include <stdbool.h>
+#include "ftanalyze/status.h"
 
 #define FT_MIN_LINKS 2
 #define FT_MAX_LINKS 32
@@ -25,22 +26,22 @@ typedef struct {
 	bool inertia_given;             /* likewise inertia[] */
 } ft_chain;
 
-/* The chain's problems, as ft_chain_check() reports them. */
+/* The field of a chain that ft_chain_check() found wrong. */
 typedef enum {
-	FT_CHAIN_OK = 0,
-	FT_CHAIN_BAD_N,         /* n outside [FT_MIN_LINKS, FT_MAX_LINKS] */
-	FT_CHAIN_BAD_LENGTH,    /* a length not finite or <= 0 */
-	FT_CHAIN_BAD_MASS,      /* a mass not finite or < 0 */
-	FT_CHAIN_BAD_COM,       /* a centre-of-mass offset not finite */
-	FT_CHAIN_BAD_INERTIA,   /* an inertia not finite or < 0 */
-} ft_chain_status;
+	FT_FIELD_N,             /* n outside [FT_MIN_LINKS, FT_MAX_LINKS] */
+	FT_FIELD_LENGTH,        /* a length not finite or <= 0 */
+	FT_FIELD_MASS,          /* a mass not finite or < 0 */
+	FT_FIELD_COM,           /* a centre-of-mass offset not finite */
+	FT_FIELD_INERTIA,       /* an inertia not finite or < 0 */
+} ft_chain_field;
 
 /* Fill com[] and inertia[] for those not given explicitly: thin uniform rods,
  * com = l/2 and I = m l^2 / 12 (section IV of the paper). */
 void ft_chain_default_rods(ft_chain *c);
 
-/* Validate every field; on failure *link is the offending link (0-based). */
-ft_chain_status ft_chain_check(const ft_chain *c, int *link);
+/* Validate every field: FT_OK, or FT_EINVAL with the field in *what and
+ * the offending link (0-based; -1 for n) in *link. */
+ft_status ft_chain_check(const ft_chain *c, int *link, ft_chain_field *what);
 
 /* The last link whose mass or inertia is non-zero, or -1 if none.  If it is
  * not n-1, the inertia matrix is singular at every configuration. */

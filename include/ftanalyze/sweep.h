@@ -23,16 +23,10 @@ typedef struct {
 	bool exact_end;         /* the last point is hi */
 } ft_axis;
 
-typedef enum {
-	FT_AXIS_OK = 0,
-	FT_AXIS_EMPTY,          /* hi <= lo */
-	FT_AXIS_BAD_STEP,       /* step not finite or <= 0 */
-	FT_AXIS_BAD_POINTS,     /* fewer than 2 points */
-	FT_AXIS_TOO_MANY,       /* more than FT_AXIS_MAX_POINTS */
-} ft_axis_status;
-
-ft_axis_status ft_axis_by_step(ft_axis *a, double lo, double hi, double step);
-ft_axis_status ft_axis_by_points(ft_axis *a, double lo, double hi, long points);
+/* FT_OK; FT_EINVAL for hi <= lo, a step not finite or <= 0, or fewer than
+ * 2 points; FT_ELIMIT for more than FT_AXIS_MAX_POINTS. */
+ft_status ft_axis_by_step(ft_axis *a, double lo, double hi, double step);
+ft_status ft_axis_by_points(ft_axis *a, double lo, double hi, long points);
 double ft_axis_value(const ft_axis *a, long i);
 
 /* The number of steps asked for, before any limit: for messages. */

@@ -39,17 +39,6 @@ struct grid {
 	double at[FT_MAX_LINKS];        /* fixed angles, the user's unit */
 };
 
-static const char *axis_error(ft_axis_status st)
-{
-	switch (st) {
-	case FT_AXIS_EMPTY: return "is empty: HI must exceed LO";
-	case FT_AXIS_BAD_STEP: return "needs a step that is positive and finite";
-	case FT_AXIS_BAD_POINTS: return "needs at least 2 points";
-	case FT_AXIS_TOO_MANY: return "has more points than the limit";
-	default: return "is invalid";
-	}
-}
-
 /* Split "a,b" into one or two values for the two axes. */
 static int pair(const char *opt, const char *s, char out[2][128])
 {
@@ -398,18 +387,19 @@ static int make_axes(struct opts *o, const ft_chain *chain)
 	for (int a = 0; a < 2; a++) {
 		double l = o->have_range ? o->lohi[a][0] : -full, h = o->have_range ? o->lohi[a][1] : full;
 		double step = o->have_step ? o->step[a] : full / 180;
-		ft_axis_status st = o->have_points ? ft_axis_by_points(&g->ax[a], l, h, o->points[a])
-		                  : ft_axis_by_step(&g->ax[a], l, h, step);
-		if (st == FT_AXIS_TOO_MANY && !o->have_points) {
+		ft_status st = o->have_points ? ft_axis_by_points(&g->ax[a], l, h, o->points[a])
+		             : ft_axis_by_step(&g->ax[a], l, h, step);
+		if (st == FT_ELIMIT && !o->have_points) {
 			char cnt[CLI_COUNT_MAX];
 			ft_error("--step: theta%d from %g to %g in steps of %g asks for %s points; the limit "
 			         "is %ld per axis", g->axis[a] + 1, l, h, step,
 			         cli_count(cnt, ft_axis_requested(l, h, step)), FT_AXIS_MAX_POINTS);
 			return EXIT_USAGE;
 		}
-		if (st != FT_AXIS_OK) {
-			ft_error("%s: the axis of theta%d %s", o->have_points ? "--points" :
-			         st == FT_AXIS_BAD_STEP ? "--step" : "--range", g->axis[a] + 1, axis_error(st));
+		if (st != FT_OK) {      /* --points are at least 2 and at most the limit already */
+			bool empty = !(h > l);
+			ft_error("%s: the axis of theta%d %s", o->have_points ? "--points" : empty ? "--range" : "--step",
+			         g->axis[a] + 1, empty ? "is empty: HI must exceed LO" : "needs a step that is positive and finite");
 			return EXIT_USAGE;
 		}
 	}

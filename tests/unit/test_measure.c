@@ -425,7 +425,8 @@ static void test_unit_scaling(void **state)
 			continue;
 		ft_chain cs = scaled_chain(&c, L, W);
 		int link;
-		assert_int_equal(ft_chain_check(&cs, &link), FT_CHAIN_OK);
+		ft_chain_field what;
+		assert_int_equal(ft_chain_check(&cs, &link, &what), FT_OK);
 		for (int i = 0; i < n; i++)
 			th[i] = uniform(r, -PI, PI);
 		ft_eval *a = new_eval(&c, 1, WIDE), *b = new_eval(&cs, 1, WIDE);

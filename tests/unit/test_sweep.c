@@ -15,22 +15,22 @@ static void test_axis_by_step(void **state)
 	ft_axis a;
 
 	(void)state;
-	assert_int_equal(ft_axis_by_step(&a, -180, 180, 1), FT_AXIS_OK);
+	assert_int_equal(ft_axis_by_step(&a, -180, 180, 1), FT_OK);
 	assert_int_equal(a.count, 361);
 	assert_true(ft_axis_value(&a, 0) == -180 && ft_axis_value(&a, 360) == 180);
 	/* 0.1 does not divide exactly in binary: the end is still hi itself */
-	assert_int_equal(ft_axis_by_step(&a, 0, 1, 0.1), FT_AXIS_OK);
+	assert_int_equal(ft_axis_by_step(&a, 0, 1, 0.1), FT_OK);
 	assert_int_equal(a.count, 11);
 	assert_true(ft_axis_value(&a, 10) == 1);
 	assert_true(ft_axis_value(&a, 3) == 0 + 3 * 0.1);     /* lo + i step, not a running sum */
 	/* a step that does not divide: the last point does not pass hi */
-	assert_int_equal(ft_axis_by_step(&a, 0, 1, 0.3), FT_AXIS_OK);
+	assert_int_equal(ft_axis_by_step(&a, 0, 1, 0.3), FT_OK);
 	assert_int_equal(a.count, 4);
 	assert_true(ft_axis_value(&a, 3) <= 1);
-	assert_int_equal(ft_axis_by_step(&a, 1, 1, 0.1), FT_AXIS_EMPTY);
-	assert_int_equal(ft_axis_by_step(&a, 0, 1, 0), FT_AXIS_BAD_STEP);
-	assert_int_equal(ft_axis_by_step(&a, 0, 1, NAN), FT_AXIS_BAD_STEP);
-	assert_int_equal(ft_axis_by_step(&a, 0, 1, 1e-300), FT_AXIS_TOO_MANY);
+	assert_int_equal(ft_axis_by_step(&a, 1, 1, 0.1), FT_EINVAL);
+	assert_int_equal(ft_axis_by_step(&a, 0, 1, 0), FT_EINVAL);
+	assert_int_equal(ft_axis_by_step(&a, 0, 1, NAN), FT_EINVAL);
+	assert_int_equal(ft_axis_by_step(&a, 0, 1, 1e-300), FT_ELIMIT);
 }
 
 static void test_axis_by_points(void **state)
@@ -38,11 +38,11 @@ static void test_axis_by_points(void **state)
 	ft_axis a;
 
 	(void)state;
-	assert_int_equal(ft_axis_by_points(&a, -1, 2, 4), FT_AXIS_OK);
+	assert_int_equal(ft_axis_by_points(&a, -1, 2, 4), FT_OK);
 	for (long i = 0; i < 4; i++)
 		assert_true(ft_axis_value(&a, i) == -1 + (double)i);
-	assert_int_equal(ft_axis_by_points(&a, 0, 1, 1), FT_AXIS_BAD_POINTS);
-	assert_int_equal(ft_axis_by_points(&a, 0, 1, FT_AXIS_MAX_POINTS + 1), FT_AXIS_TOO_MANY);
+	assert_int_equal(ft_axis_by_points(&a, 0, 1, 1), FT_EINVAL);
+	assert_int_equal(ft_axis_by_points(&a, 0, 1, FT_AXIS_MAX_POINTS + 1), FT_ELIMIT);
 }
 
 /* Rows of the engine's tests: row i is "i:" then a pseudo-random count of
