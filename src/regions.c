@@ -1,4 +1,5 @@
 #include <math.h>
+#include <gsl/gsl_multimin.h>
 #include <stdlib.h>
 #include <string.h>
 #include "ftanalyze/regions.h"
@@ -284,4 +285,108 @@ int ft_regions_locate(const ft_regions *g, double t0, double t1)
 		}
 	}
 	return 0;
+}
+
+/* Refinement inside region id: minus the measure, +inf outside it. */
+struct inside {
+	ft_regions *g;
+	ft_eval *e;
+	ft_measure_id m;
+	int id;
+	ft_status st;
+};
+
+static double neg_inside(const gsl_vector *v, void *ctx)
+{
+	struct inside *q = ctx;
+	ft_regions *g = q->g;
+	double t0 = ft_angle_wrap(gsl_vector_get(v, 0)), t1 = ft_angle_wrap(gsl_vector_get(v, 1));
+	const double *d = dets(g, t0, t1);
+	const signed char *want = g->reg[q->id].sign;
+	ft_result r;
+
+	for (int s = 0; s < g->nf; s++)
+		if ((d[s] > 0) != (want[s] > 0) || d[s] == 0)
+			return INFINITY;
+	g->theta[g->a0] = t0;
+	g->theta[g->a1] = t1;
+	ft_status st = ft_eval_run(q->e, g->theta, &r);
+	if (st != FT_OK) {
+		q->st = st;
+		return INFINITY;
+	}
+	return -r.value[q->m];
+}
+
+static void refine_inside(struct inside *q, ft_region_max *mx)
+{
+	gsl_multimin_function fn = {neg_inside, 2, q};
+	gsl_multimin_fminimizer *s = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, 2);
+	gsl_vector *x = gsl_vector_alloc(2), *step = gsl_vector_alloc(2);
+	double h = TWO_PI / (double)q->g->P;
+
+	if (!s || !x || !step)
+		goto out;
+	for (int restart = 0; restart < 20; restart++) {
+		double before = mx->value;
+		gsl_vector_set(x, 0, mx->theta[0]);
+		gsl_vector_set(x, 1, mx->theta[1]);
+		gsl_vector_set_all(step, restart ? 1e-3 : h / 4);
+		if (gsl_multimin_fminimizer_set(s, &fn, x, step) != GSL_SUCCESS)
+			break;
+		for (int it = 0; it < 2000; it++)
+			if (gsl_multimin_fminimizer_iterate(s) != GSL_SUCCESS ||
+			    gsl_multimin_test_size(gsl_multimin_fminimizer_size(s), 1e-14) == GSL_SUCCESS)
+				break;
+		if (-s->fval > mx->value) {
+			mx->value = -s->fval;
+			mx->theta[0] = ft_angle_wrap(gsl_vector_get(s->x, 0));
+			mx->theta[1] = ft_angle_wrap(gsl_vector_get(s->x, 1));
+		}
+		if (!(mx->value > before))
+			break;
+	}
+out:
+	gsl_multimin_fminimizer_free(s);
+	gsl_vector_free(x);
+	gsl_vector_free(step);
+}
+
+ft_status ft_regions_maxima(ft_regions *g, ft_eval *e, ft_measure_id m, ft_region_max *out,
+                            void (*progress)(void *ctx, long done), void *ctx, double bad[2])
+{
+	long P = g->P;
+	ft_result r;
+
+	for (int id = 0; id <= g->count; id++)
+		out[id] = (ft_region_max){-INFINITY, {0, 0}, -1};
+	/* the grid's best point of each region */
+	for (long p = 0; p < P * P; p++) {
+		int id = g->id[p];
+		if (progress && p % 4096 == 0)
+			progress(ctx, p);
+		if (!id)
+			continue;
+		g->theta[g->a0] = ft_regions_angle(g, p / P);
+		g->theta[g->a1] = ft_regions_angle(g, p % P);
+		ft_status st = ft_eval_run(e, g->theta, &r);
+		if (st != FT_OK) {
+			bad[0] = g->theta[g->a0];
+			bad[1] = g->theta[g->a1];
+			return st;
+		}
+		if (r.value[m] > out[id].value) {
+			out[id].value = r.value[m];
+			out[id].grid = p;
+			out[id].theta[0] = g->theta[g->a0];
+			out[id].theta[1] = g->theta[g->a1];
+		}
+	}
+	for (int id = 1; id <= g->count; id++) {
+		struct inside q = {g, e, m, id, FT_OK};
+		refine_inside(&q, &out[id]);
+		if (q.st == FT_ENOMEM)
+			return FT_ENOMEM;
+	}
+	return FT_OK;
 }

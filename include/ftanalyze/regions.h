@@ -61,4 +61,22 @@ double ft_regions_angle(const ft_regions *g, long i);           /* of grid index
  * none within two grid steps (the point is on or very near a singular line). */
 int ft_regions_locate(const ft_regions *g, double t0, double t1);
 
+/* The maximum of a measure in one region. */
+typedef struct {
+	double value;
+	double theta[2];        /* the two axes' angles, radians, in [-pi, pi) */
+	long grid;              /* the grid point it was refined from */
+} ft_region_max;
+
+/* Each region's maximum of measure m, evaluated by e (a chain and k as the
+ * labelling's, the other joints at the labelling's angles): the region's
+ * highest grid point, refined by GSL's Nelder-Mead simplex restarted until
+ * it stops improving, every trial point outside the region (a failure
+ * determinant of another sign) refused, so that the maximum is the
+ * region's own.  out has count + 1 entries ([0] unused).  progress (may be
+ * NULL) gets the grid points done.  Returns FT_OK, FT_ENOMEM, or the
+ * evaluation's status with the configuration in bad[2]. */
+ft_status ft_regions_maxima(ft_regions *g, ft_eval *e, ft_measure_id m, ft_region_max *out,
+                            void (*progress)(void *ctx, long done), void *ctx, double bad[2]);
+
 #endif

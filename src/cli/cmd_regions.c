@@ -70,6 +70,11 @@ static int take(void *ctx, int opt, const char *arg)
 	}
 }
 
+static void progress(void *ctx, long done)
+{
+	cli_progress_step(ctx, done);
+}
+
 /* The regions, their signs and maxima, and the grid of ids. */
 static int run(struct opts *o, cli_robot *robot)
 {
@@ -107,42 +112,25 @@ static int run(struct opts *o, cli_robot *robot)
 	ft_regions *g = ft_regions_label(&chain, axis[0], axis[1], theta, P);
 	ft_eval *e = cli_cols_eval(&cols, &chain);
 	int count = g ? ft_regions_count(g) : 0;
-	double *best = calloc((size_t)count + 1, sizeof *best);
-	long *where = calloc((size_t)count + 1, sizeof *where);
-	if (!g || !e || !best || !where) {
+	ft_region_max *best = calloc((size_t)count + 1, sizeof *best);
+	if (!g || !e || !best) {
 		ft_error("out of memory");
 		rc = EXIT_DATA;
 		goto done;
 	}
-	/* each region's maximum of the measure on the grid */
-	for (int r = 0; r <= count; r++)
-		best[r] = -INFINITY;
 	ft_measure_id m = cols.measure[0];
 	cli_progress prog;
+	double bad[2];
 	cli_progress_start(&prog, "regions", "points", P * P);
-	for (long p = 0; p < P * P; p++) {
-		int id = ft_regions_id(g, p / P, p % P);
-		if (p % 4096 == 0)
-			cli_progress_step(&prog, p);
-		ft_result res;
-		if (!id)
-			continue;
-		theta[axis[0]] = ft_regions_angle(g, p / P);
-		theta[axis[1]] = ft_regions_angle(g, p % P);
-		ft_status st = ft_eval_run(e, theta, &res);
-		if (st != FT_OK) {
-			char what[96];
-			snprintf(what, sizeof what, "theta%d = %g, theta%d = %g: ", axis[0] + 1,
-			         theta[axis[0]] * 180 / FT_PI, axis[1] + 1, theta[axis[1]] * 180 / FT_PI);
-			rc = cli_eval_failed(NULL, 0, what, st, &res, chain.n);
-			goto done;
-		}
-		if (res.value[m] > best[id]) {
-			best[id] = res.value[m];
-			where[id] = p;
-		}
-	}
+	ft_status st = ft_regions_maxima(g, e, m, best, progress, &prog, bad);
 	cli_progress_end(&prog);
+	if (st != FT_OK) {
+		char what[96];
+		snprintf(what, sizeof what, "theta%d = %g, theta%d = %g: ", axis[0] + 1, bad[0] * 180 / FT_PI,
+		         axis[1] + 1, bad[1] * 180 / FT_PI);
+		rc = cli_eval_failed(NULL, 0, what, st, NULL, chain.n);
+		goto done;
+	}
 	cli_out out;
 	FILE *f = cli_out_open(&out, output);
 	char sep = cli_cols_sep(&cols), num[32];
@@ -156,7 +144,8 @@ static int run(struct opts *o, cli_robot *robot)
 		        "plane of theta%d and theta%d on a periodic grid of %ld x %ld points (step %g degrees)\n",
 		        count, count == 1 ? "" : "s", ft_eval_nsubsets(e), axis[0] + 1, axis[1] + 1, P, P, step);
 		fprintf(f, "# id by decreasing area; signs: of det FJ for each locked set in order; max of %s "
-		        "on the grid and where; rep: the point farthest from singular\n", ft_measure_name(m));
+		        "in the region (the grid's best point refined) and where; rep: the grid point farthest "
+		        "from singular\n", ft_measure_name(m));
 		if (cols.format != CLI_CSV)
 			fputs("# ", f);
 		fprintf(f, "id%cpoints%cfraction%csigns%cmax%ctheta%d%ctheta%d%crep_theta%d%crep_theta%d\n",
@@ -169,14 +158,14 @@ static int run(struct opts *o, cli_robot *robot)
 		fprintf(f, "%s%c", num, sep);
 		for (int s = 0; s < ft_eval_nsubsets(e); s++)
 			fputc(rg->sign[s] > 0 ? '+' : '-', f);
-		cli_cols_number(num, &cols, best[r]);
+		double where[4] = {best[r].theta[0], best[r].theta[1], ft_regions_angle(g, rg->deepest / P),
+		                   ft_regions_angle(g, rg->deepest % P)};
+		cli_cols_number(num, &cols, best[r].value);
 		fprintf(f, "%c%s", sep, num);
-		long pts[2] = {where[r], rg->deepest};
-		for (int q = 0; q < 2; q++)
-			for (int a = 0; a < 2; a++) {
-				cli_cols_number(num, &cols, ft_regions_angle(g, a ? pts[q] % P : pts[q] / P) * 180 / FT_PI);
-				fprintf(f, "%c%s", sep, num);
-			}
+		for (int q = 0; q < 4; q++) {
+			cli_cols_number(num, &cols, where[q] * 180 / FT_PI);
+			fprintf(f, "%c%s", sep, num);
+		}
 		fputc('\n', f);
 	}
 	if ((rc = cli_out_close(&out, 0)) || !gridfile)
@@ -197,7 +186,6 @@ static int run(struct opts *o, cli_robot *robot)
 	rc = cli_out_close(&out, 0);
 done:
 	free(best);
-	free(where);
 	ft_eval_free(e);
 	ft_regions_free(g);
 	return rc;

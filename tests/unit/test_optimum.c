@@ -215,6 +215,58 @@ static void test_unit_arm_regions(void **state)
 	}
 }
 
+/* Each region's maximum: inside its region, at least as high as every
+ * point of a scan five times finer than the labelling grid that lies in the
+ * region, and no higher than a first-order-free neighbourhood allows (a
+ * small step in any of 8 directions does not improve it by more than the
+ * simplex's tolerance); region 2's is the isotropic optimum of section IV,
+ * kfm = sqrt(1/2) at (60, 120). */
+static void test_region_maxima(void **state)
+{
+	ft_chain c = paper_arm(1.0 / 3);
+	double th[3] = {0, 0, 0}, bad[2];
+	const long P = 72;
+
+	(void)state;
+	ft_regions *g = ft_regions_label(&c, 1, 2, th, P);
+	ft_eval *e = ft_eval_alloc(&c, 1, 1u << FT_KFM);
+	int count = ft_regions_count(g);
+	ft_region_max mx[16];
+	ft_result r;
+
+	assert_int_equal(ft_regions_maxima(g, e, FT_KFM, mx, NULL, NULL, bad), FT_OK);
+	for (int id = 1; id <= count; id++) {
+		double t[3] = {0, mx[id].theta[0], mx[id].theta[1]};
+		assert_int_equal(ft_regions_locate(g, t[1], t[2]), id);
+		assert_int_equal(ft_eval_run(e, t, &r), FT_OK);
+		assert_rel(r.value[FT_KFM], mx[id].value, 1e-15, 0);
+		for (int dir = 0; dir < 8; dir++) {
+			double u[3] = {0, t[1] + 1e-5 * cos(dir * PI / 4), t[2] + 1e-5 * sin(dir * PI / 4)};
+			assert_int_equal(ft_eval_run(e, u, &r), FT_OK);
+			assert_true(r.value[FT_KFM] <= mx[id].value + 1e-12);
+		}
+	}
+	const long F = 5 * P;
+	for (long i = 0; i < F; i++)
+		for (long j = 0; j < F; j++) {
+			double t[3] = {0, -PI + 2 * PI * (double)i / F, -PI + 2 * PI * (double)j / F};
+			int id = ft_regions_locate(g, t[1], t[2]);
+			if (!id)
+				continue;
+			assert_int_equal(ft_eval_run(e, t, &r), FT_OK);
+			/* a fine point near a boundary may be located in the neighbour on
+			 * the coarse grid; it is far below either maximum there */
+			if (r.value[FT_KFM] > 0.05)
+				assert_true(r.value[FT_KFM] <= mx[id].value + 1e-12);
+		}
+	int a = ft_regions_locate(g, 60 * DEG, 120 * DEG);
+	assert_close(mx[a].value, sqrt(0.5), 1e-12);
+	assert_close(mx[a].theta[0], 60 * DEG, 1e-5);
+	assert_close(mx[a].theta[1], 120 * DEG, 1e-5);
+	ft_eval_free(e);
+	ft_regions_free(g);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -223,6 +275,7 @@ int main(void)
 		cmocka_unit_test(test_isotropic_optimum),
 		cmocka_unit_test(test_torus_components),
 		cmocka_unit_test(test_unit_arm_regions),
+		cmocka_unit_test(test_region_maxima),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
