@@ -270,7 +270,7 @@ static int by_value(const void *pa, const void *pb)
 }
 
 /* Is grid point p a local maximum?  Neighbours on the torus. */
-static bool grid_peak(const double *v, long P, int d, long p, long *stride)
+static bool grid_peak(const double *v, long P, int d, long p, const long *stride)
 {
 	long idx[FT_MAX_LINKS];
 	int full = d <= 3;
@@ -304,14 +304,124 @@ static bool grid_peak(const double *v, long P, int d, long p, long *stride)
 	return true;
 }
 
+/* The grid's local maxima above 1e-9 of its highest: at most
+ * MAX_CANDIDATES, the highest kept.  v holds the grid's values. */
+static int grid_candidates(const double *v, long total, long P, int d, const long *stride, long *cand)
+{
+	double vmax = -INFINITY;
+	int ncand = 0;
+
+	for (long p = 0; p < total; p++)
+		vmax = fmax(vmax, v[p]);
+	for (long p = 0; p < total; p++) {
+		if (!(v[p] > 1e-9 * vmax && grid_peak(v, P, d, p, stride)))
+			continue;
+		if (ncand < MAX_CANDIDATES) {
+			cand[ncand++] = p;
+			continue;
+		}
+		int low = 0;
+		for (int i = 1; i < ncand; i++)
+			if (v[cand[i]] < v[cand[low]])
+				low = i;
+		if (v[p] > v[cand[low]])
+			cand[low] = p;
+	}
+	return ncand;
+}
+
+/* Climb from x (d angles) to a true maximum: the simplex, then the tests of
+ * optimum.h, six rounds at most.  Returns false if it did not get there;
+ * else x and *f are the maximum, wrapped and polished. */
+static bool climb(objective *o, int d, double *x, double h, double *f)
+{
+	double y[FT_MAX_LINKS];
+	bool done = false;
+
+	for (int attempt = 0; attempt < 6 && !done; attempt++) {
+		*f = simplex(o, d, x, attempt ? 1e-3 : h / 2);
+		if (improvable(o, d, x, *f, y)) {
+			memcpy(x, y, sizeof(double) * (size_t)d);
+			continue;
+		}
+		/* a simplex can stall on a ridge that runs obliquely to every
+		 * test direction: a fresh one, 0.02 rad wide, climbs on */
+		memcpy(y, x, sizeof(double) * (size_t)d);
+		if (d > 2 && simplex(o, d, y, 0.02) > *f + 1e-9 * fabs(*f))
+			memcpy(x, y, sizeof(double) * (size_t)d);
+		else
+			done = true;
+	}
+	if (!done)
+		return false;
+	if (d == 2)
+		polish(o, x, f);
+	for (int i = 0; i < d; i++)
+		x[i] = ft_angle_wrap(x[i]);
+	return true;
+}
+
+/* Two maxima are one: within 1e-4 rad, or within 0.05 rad at values equal
+ * to 1e-6 (a flat ridge along which the simplex stops anywhere). */
+static bool same_peak(int d, const double *x, double f, const ft_peak *q)
+{
+	double dist = torus_distance(d, x, q->theta + 1);
+
+	return dist < 1e-4 || (dist < 0.05 && fabs(f - q->value) <= 1e-6 * fabs(f));
+}
+
+/* Add the maximum (x, f) to out, or let it replace a lower duplicate. */
+static void add_peak(ft_peaks *out, int d, const double *x, double f)
+{
+	int dup = -1;
+
+	for (int q = 0; q < out->count && dup < 0; q++)
+		if (same_peak(d, x, f, &out->peak[q]))
+			dup = q;
+	if (dup >= 0 && out->peak[dup].value >= f)
+		return;
+	ft_peak *pk = &out->peak[dup >= 0 ? dup : out->count++];
+	memset(pk, 0, sizeof *pk);
+	pk->value = f;
+	for (int i = 0; i < d; i++)
+		pk->theta[i + 1] = x[i];
+}
+
+/* Ties among the locked subsets, the order, then mirror images. */
+static void finish_peaks(objective *o, int d, ft_peaks *out)
+{
+	for (int q = 0; q < out->count; q++) {
+		ft_peak *pk = &out->peak[q];
+		ft_result r;
+		pk->value = value(o, pk->theta + 1, &r);       /* at the wrapped angles */
+		if (ft_measure_fault(o->m))
+			for (int s = 0; s < ft_eval_nsubsets(o->e) && pk->nties < FT_MAX_LINKS; s++)
+				if (fabs(r.each[o->m][s]) <= pk->value + 1e-7 * fmax(pk->value, 1e-300))
+					pk->ties[pk->nties++] = s;
+	}
+	qsort(out->peak, (size_t)out->count, sizeof *out->peak, by_value);
+	for (int q = 0; q < out->count; q++) {
+		double mx[FT_MAX_LINKS], best = 1e9;
+		out->peak[q].mirror = -1;
+		for (int i = 0; i < d; i++)
+			mx[i] = ft_angle_wrap(-out->peak[q].theta[i + 1]);
+		for (int r = 0; r < out->count; r++) {
+			double dist = torus_distance(d, mx, out->peak[r].theta + 1);
+			if (same_peak(d, mx, out->peak[q].value, &out->peak[r]) && dist < best) {
+				best = dist;
+				out->peak[q].mirror = r;
+			}
+		}
+	}
+}
+
 ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, bool lapack,
                           ft_peaks *out, double *bad)
 {
 	int n = c->n, d = n - 1;
 	objective o = {NULL, m, n, FT_OK, {0}};
-	double *v = NULL, vmax = -INFINITY, h;
+	double *v = NULL, h;
 	long total = 1, stride[FT_MAX_LINKS], *cand = NULL;
-	int ncand = 0;
 	ft_status st = FT_ENOMEM;
 
 	memset(out, 0, sizeof *out);
@@ -329,107 +439,31 @@ ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, boo
 	if (!o.e || !v || !cand)
 		goto out;
 	ft_eval_set_lapack(o.e, lapack);
-
 	for (long p = 0; p < total; p++) {
 		double x[FT_MAX_LINKS];
 		for (int i = 0; i < d; i++)
 			x[i] = -TWO_PI / 2 + h * (double)((p / stride[i]) % P);
 		v[p] = value(&o, x, NULL);
-		vmax = fmax(vmax, v[p]);
 	}
 	if (o.st != FT_OK) {
 		st = o.st;
 		memcpy(bad, o.bad, sizeof o.bad);
 		goto out;
 	}
-	for (long p = 0; p < total; p++) {
-		if (v[p] > 1e-9 * vmax && grid_peak(v, P, d, p, stride)) {
-			if (ncand == MAX_CANDIDATES) {  /* keep the highest */
-				int low = 0;
-				for (int i = 1; i < ncand; i++)
-					if (v[cand[i]] < v[cand[low]])
-						low = i;
-				if (v[p] > v[cand[low]])
-					cand[low] = p;
-			} else {
-				cand[ncand++] = p;
-			}
-		}
-	}
+	int ncand = grid_candidates(v, total, P, d, stride, cand);
 	out->candidates = ncand;
-	out->peak = calloc((size_t)ncand + 1, sizeof *out->peak);
-	if (!out->peak)
+	if (!(out->peak = calloc((size_t)ncand + 1, sizeof *out->peak)))
 		goto out;
 	for (int ci = 0; ci < ncand; ci++) {
-		double x[FT_MAX_LINKS], y[FT_MAX_LINKS], f = -INFINITY;
-		bool done = false;
+		double x[FT_MAX_LINKS], f;
 		for (int i = 0; i < d; i++)
 			x[i] = -TWO_PI / 2 + h * (double)((cand[ci] / stride[i]) % P);
-		for (int attempt = 0; attempt < 6 && !done; attempt++) {
-			f = simplex(&o, d, x, attempt ? 1e-3 : h / 2);
-			if (improvable(&o, d, x, f, y)) {
-				memcpy(x, y, sizeof(double) * (size_t)d);
-				continue;
-			}
-			/* a simplex can stall on a ridge that runs obliquely to every
-			 * test direction: a fresh one, 0.02 rad wide, climbs on */
-			memcpy(y, x, sizeof(double) * (size_t)d);
-			if (d > 2 && simplex(&o, d, y, 0.02) > f + 1e-9 * fabs(f))
-				memcpy(x, y, sizeof(double) * (size_t)d);
-			else
-				done = true;
-		}
-		if (!done) {
+		if (climb(&o, d, x, h, &f))
+			add_peak(out, d, x, f);
+		else
 			out->dropped++;
-			continue;
-		}
-		if (d == 2)
-			polish(&o, x, &f);
-		for (int i = 0; i < d; i++)
-			x[i] = ft_angle_wrap(x[i]);
-		/* one maximum: within 1e-4 rad, or within 0.05 rad at a value equal to
-		 * 1e-6 (a flat ridge along which the simplex stops anywhere) */
-		int dup = -1;
-		for (int q = 0; q < out->count && dup < 0; q++) {
-			double dist = torus_distance(d, x, out->peak[q].theta + 1);
-			if (dist < 1e-4 || (dist < 0.05 && fabs(f - out->peak[q].value) <= 1e-6 * fabs(f)))
-				dup = q;
-		}
-		if (dup >= 0 && out->peak[dup].value >= f)
-			continue;
-		ft_peak *pk = &out->peak[dup >= 0 ? dup : out->count++];
-		memset(pk, 0, sizeof *pk);
-		pk->value = f;
-		for (int i = 0; i < d; i++)
-			pk->theta[i + 1] = x[i];
 	}
-	/* ties among the locked subsets, then order, then mirror images */
-	for (int q = 0; q < out->count; q++) {
-		ft_peak *pk = &out->peak[q];
-		ft_result r;
-		pk->value = value(&o, pk->theta + 1, &r);       /* at the wrapped angles */
-		if (ft_measure_fault(m))
-			for (int s = 0; s < ft_eval_nsubsets(o.e) && pk->nties < FT_MAX_LINKS; s++)
-				if (fabs(r.each[m][s]) <= pk->value + 1e-7 * fmax(pk->value, 1e-300))
-					pk->ties[pk->nties++] = s;
-	}
-	qsort(out->peak, (size_t)out->count, sizeof *out->peak, by_value);
-	for (int q = 0; q < out->count; q++) {
-		double mx[FT_MAX_LINKS];
-		out->peak[q].mirror = -1;
-		for (int i = 0; i < d; i++)
-			mx[i] = ft_angle_wrap(-out->peak[q].theta[i + 1]);
-		double best = 1e9;
-		for (int r = 0; r < out->count; r++) {
-			double dist = torus_distance(d, mx, out->peak[r].theta + 1);
-			bool same = dist < 1e-4 || (dist < 0.05 && fabs(out->peak[r].value - out->peak[q].value) <=
-			                            1e-6 * fabs(out->peak[q].value));
-			if (same && dist < best) {
-				best = dist;
-				out->peak[q].mirror = r;
-			}
-		}
-	}
+	finish_peaks(&o, d, out);
 	st = FT_OK;
 out:
 	ft_eval_free(o.e);
