@@ -2,6 +2,7 @@
 #include <math.h>
 #include <string.h>
 #include "ftanalyze/failure.h"
+#include "ftanalyze/simulate.h"
 
 void ft_lock_joint(const ft_chain *c, const double *theta, int j, ft_locked *out)
 {
@@ -58,4 +59,130 @@ int ft_locked_reaches(const ft_locked *l, double x, double y)
 	double r = hypot(x - l->cx, y - l->cy);
 
 	return r >= l->rmin - 1e-12 && r <= l->rmax + 1e-12;
+}
+
+int ft_failure_guaranteed(const ft_locked *lk, int n, double x, double y)
+{
+	for (int j = 0; j < n; j++)
+		if (!ft_locked_reaches(&lk[j], x, y))
+			return 0;
+	return 1;
+}
+
+ft_status ft_failure_guaranteed_area(const ft_locked *lk, int n, double half, int grid, double *area)
+{
+	if (grid < 2 || n < 1 || !(half > 0 && isfinite(half)))
+		return FT_EINVAL;
+	long inside = 0;
+	double h = 2 * half / (grid - 1);
+
+	for (int a = 0; a < grid; a++)
+		for (int b = 0; b < grid; b++)
+			inside += ft_failure_guaranteed(lk, n, -half + a * h, -half + b * h);
+	*area = (double)inside * h * h;
+	return FT_OK;
+}
+
+struct last {
+	int n;
+	double *theta;
+};
+
+/* ft_simulate_pinv's rows: keep the last configuration. */
+static int keep_theta(void *ctx, const ft_sim_row *row)
+{
+	struct last *k = ctx;
+
+	memcpy(k->theta, row->theta, sizeof(double) * (size_t)k->n);
+	return 0;
+}
+
+/* The head of the path, p->t[0] to at, simulated: its last row is at at. */
+ft_status ft_failure_pinv_config(const ft_chain *c, const ft_path *p, const double *theta0, double at, double dt,
+                                 double tol, double *theta, double *when)
+{
+	ft_path *head;
+	ft_status st = at > p->t[0] ? ft_path_sub(p, p->t[0], at, 0, 0, &head) : FT_EINVAL;
+	struct last k = {c->n, theta};
+
+	if (st)
+		return st;
+	ft_sim_opts o = {0, dt, tol, FT_SIM_MAX_STEPS, NULL};
+	ft_sim_fail fail;
+	int rc = ft_simulate_pinv_opts(c, head, theta0, &o, keep_theta, &k, &fail);
+	ft_path_free(head);
+	*when = fail.t;
+	return rc == FT_SIM_TOO_MANY_STEPS ? FT_EMAXITER : rc < 0 ? FT_ESINGULAR : FT_OK;
+}
+
+/* The samples are at + (end - at) s / steps (so the last is the end), the
+ * chord from each sample to the next counted by the later one. */
+ft_status ft_failure_outside(const ft_locked *k, const ft_path *p, double at, int steps, ft_outside *out)
+{
+	double t1 = p->t[p->n - 1], len_out = 0, len = 0, prev[2], v[2];
+
+	if (!(at >= p->t[0] && at < t1) || steps < 1)
+		return FT_EINVAL;
+	*out = (ft_outside){0, 0, 0};
+	ft_path_on(p, ft_path_segment(p, at), at, prev, v);
+	for (int s = 1; s <= steps; s++) {
+		double t = at + (t1 - at) * s / steps, x[2];
+		ft_path_on(p, ft_path_segment(p, t), t, x, v);
+		double dl = hypot(x[0] - prev[0], x[1] - prev[1]);
+		len += dl;
+		if (!ft_locked_reaches(k, x[0], x[1])) {
+			len_out += dl;
+			if (!out->leaves) {
+				out->leaves = 1;
+				out->first = t;
+			}
+		}
+		prev[0] = x[0];
+		prev[1] = x[1];
+	}
+	out->fraction = len_out / len;
+	return FT_OK;
+}
+
+struct track {
+	const ft_locked *k;
+	ft_track *v;
+};
+
+/* A row of the locked arm's run: the path is in the reduced chain's base
+ * frame, so the annulus is about 0. */
+static int track_row(void *ctx, const ft_sim_row *row)
+{
+	struct track *u = ctx;
+	double x[2];
+
+	ft_chain_end(&u->k->reduced, row->theta, x);
+	double e = hypot(x[0] - row->xd[0], x[1] - row->xd[1]), r = hypot(row->xd[0], row->xd[1]);
+	u->v->err = fmax(u->v->err, e);
+	if (r < u->k->rmin - 1e-12 || r > u->k->rmax + 1e-12)
+		u->v->end = FT_TRACK_UNREACHABLE;
+	else if (e > FT_TRACK_MAX_ERROR)
+		u->v->end = FT_TRACK_OFF_PATH;
+	else
+		return 0;
+	u->v->t = row->t;
+	return 1;
+}
+
+ft_status ft_failure_track(const ft_locked *k, const ft_path *p, double at, double dt, double tol, ft_track *out)
+{
+	ft_path *rest;
+	ft_status st = at >= p->t[0] ? ft_path_sub(p, at, p->t[p->n - 1], k->cx, k->cy, &rest) : FT_EINVAL;
+	struct track u = {k, out};
+	double when = at;
+
+	if (st)
+		return st;
+	*out = (ft_track){FT_TRACK_COMPLETES, at, 0};
+	if (ft_simulate_pinv(&k->reduced, rest, k->theta, 0, dt, tol, track_row, &u, &when) < 0) {
+		out->end = FT_TRACK_SINGULAR;
+		out->t = when;
+	}
+	ft_path_free(rest);
+	return FT_OK;
 }

@@ -204,3 +204,43 @@ void ft_path_on(const ft_path *p, int s, double t, double x[2], double v[2])
 	x[0] = p->x[s] + v[0] * (t - p->t[s]);
 	x[1] = p->y[s] + v[1] * (t - p->t[s]);
 }
+
+/* A knot of the sub-path: p's point at time t (on segment s) less (cx, cy). */
+static void sub_knot(ft_path *q, const ft_path *p, int s, double t, double cx, double cy)
+{
+	double x[2], v[2];
+
+	ft_path_on(p, s, t, x, v);
+	q->t[q->n] = t;
+	q->x[q->n] = x[0] - cx;
+	q->y[q->n] = x[1] - cy;
+	q->n++;
+}
+
+ft_status ft_path_sub(const ft_path *p, double a, double b, double cx, double cy, ft_path **out)
+{
+	*out = NULL;
+	if (!(a >= p->t[0] && a < b && b <= p->t[p->n - 1]))
+		return FT_EINVAL;
+	int sa = ft_path_segment(p, a), sb = ft_path_segment(p, b), n = sb - sa + 2;
+	ft_path *q = calloc(1, sizeof *q);
+
+	if (!q || !(q->t = malloc(sizeof(double) * (size_t)n)) || !(q->x = malloc(sizeof(double) * (size_t)n)) ||
+	    !(q->y = malloc(sizeof(double) * (size_t)n))) {
+		ft_path_free(q);
+		return FT_ENOMEM;
+	}
+	sub_knot(q, p, sa, a, cx, cy);
+	for (int k = sa + 1; k <= sb; k++) {
+		if (p->t[k] <= a || p->t[k] >= b)
+			continue;
+		q->t[q->n] = p->t[k];
+		q->x[q->n] = p->x[k] - cx;
+		q->y[q->n] = p->y[k] - cy;
+		q->n++;
+	}
+	sub_knot(q, p, sb, b, cx, cy);
+	q->speed = p->speed;
+	*out = q;
+	return FT_OK;
+}

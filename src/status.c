@@ -14,7 +14,6 @@ const char *ft_strerror(ft_status st)
 	case FT_ELAPACK: return "singular value decomposition failed to converge";
 	case FT_ERANGE: return "a result is beyond the range of a double";
 	case FT_ESTOPPED: return "stopped";
-	case FT_ESIM: return "the simulation could not be integrated";
 	}
 	return "unknown status";
 }

@@ -9,6 +9,7 @@
 #define FTANALYZE_PATH_H
 
 #include <stdio.h>
+#include "ftanalyze/status.h"
 
 /* Every time of a path (its start, its samples, the ends of its segments)
  * lies within +-FT_PATH_MAX_TIME s, some 32 years: a path of 1 m at speed
@@ -31,5 +32,13 @@ int ft_path_segment(const ft_path *p, double t);
 /* Position and velocity at time t on segment s (t may lie outside it: the
  * segment's line extended). */
 void ft_path_on(const ft_path *p, int s, double t, double x[2], double v[2]);
+
+/* The part of p from time a to time b, p->t[0] <= a < b <= p's end, shifted
+ * by -(cx, cy) m (into the frame of a base at (cx, cy)): knots at a, at each
+ * knot of p strictly between, and at b, so that at every time in [a, b] it is
+ * p's point less (cx, cy), on the same segments' lines; the speed is p's.
+ * FT_OK with *out, which the caller frees with ft_path_free; FT_EINVAL if a
+ * and b are not so; FT_ENOMEM (*out NULL either way). */
+ft_status ft_path_sub(const ft_path *p, double a, double b, double cx, double cy, ft_path **out);
 
 #endif

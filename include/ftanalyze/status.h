@@ -18,9 +18,6 @@ typedef enum {
 	FT_ERANGE,      /* a measure, finite and non-zero, is beyond DBL_MAX or
 	                 * below the smallest subnormal in the robot's units */
 	FT_ESTOPPED,    /* a caller's callback asked to stop */
-	FT_ESIM,        /* a simulation's integration could not go on: a step the
-	                 * integrator could not take (near a singular configuration)
-	                 * or too many steps between two rows */
 } ft_status;
 
 /* A lowercase phrase for st, without a full stop ("out of memory"). */

@@ -15,7 +15,6 @@
 #include "ftanalyze/io.h"
 #include "ftanalyze/path.h"
 #include "ftanalyze/selfmotion.h"
-#include "ftanalyze/simulate.h"
 
 #define GRID 1201       /* the guaranteed workspace's area on a 1201 x 1201 grid */
 
@@ -36,73 +35,6 @@ void cmd_failure_usage(FILE *f)
 	      "  -o, --output FILE     write the table to FILE, whole or not at all\n"
 	      "      --no-header       omit the '#' header lines\n"
 	      "  -h, --help            this help\n", f);
-}
-
-/* The path from a to b in time (a sub-path, shifted by -(cx, cy)). */
-static ft_path *subpath(const ft_path *p, double a, double b, double cx, double cy)
-{
-	ft_path *q = calloc(1, sizeof *q);
-	int sa = ft_path_segment(p, a), sb = ft_path_segment(p, b), n = sb - sa + 2;
-	double x[2], v[2];
-
-	if (!q || !(q->t = malloc(sizeof(double) * (size_t)n)) || !(q->x = malloc(sizeof(double) * (size_t)n)) ||
-	    !(q->y = malloc(sizeof(double) * (size_t)n))) {
-		ft_path_free(q);
-		return NULL;
-	}
-	ft_path_on(p, sa, a, x, v);
-	q->t[0] = a;
-	q->x[0] = x[0] - cx;
-	q->y[0] = x[1] - cy;
-	q->n = 1;
-	for (int k = sa + 1; k <= sb; k++) {
-		if (p->t[k] <= a || p->t[k] >= b)
-			continue;
-		q->t[q->n] = p->t[k];
-		q->x[q->n] = p->x[k] - cx;
-		q->y[q->n] = p->y[k] - cy;
-		q->n++;
-	}
-	ft_path_on(p, sb, b, x, v);
-	q->t[q->n] = b;
-	q->x[q->n] = x[0] - cx;
-	q->y[q->n] = x[1] - cy;
-	q->n++;
-	q->speed = p->speed;
-	return q;
-}
-
-struct last {
-	const ft_chain *c;
-	const ft_locked *lk;
-	double theta[FT_MAX_LINKS];
-	double fail_t, err;
-	int why;                /* 0 fine, 1 out of reach, 2 off the path */
-};
-
-static int keep_last(void *ctx, const ft_sim_row *row)
-{
-	struct last *l = ctx;
-	double x[2];
-
-	memcpy(l->theta, row->theta, sizeof(double) * (size_t)l->c->n);
-	if (!l->lk)
-		return 0;
-	ft_chain_end(l->c, row->theta, x);
-	l->err = fmax(l->err, hypot(x[0] - row->xd[0], x[1] - row->xd[1]));
-	/* the path is shifted to the reduced chain's base: the annulus is about 0 */
-	double r = hypot(row->xd[0], row->xd[1]);
-	if (r < l->lk->rmin - 1e-12 || r > l->lk->rmax + 1e-12) {
-		l->fail_t = row->t;
-		l->why = 1;
-		return 1;
-	}
-	if (hypot(x[0] - row->xd[0], x[1] - row->xd[1]) > 1e-6) {
-		l->fail_t = row->t;
-		l->why = 2;
-		return 1;
-	}
-	return 0;
 }
 
 int cmd_failure(int argc, char **argv, cli_robot *robot)
@@ -197,47 +129,35 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 		rc = EXIT_DATA;
 		goto done;
 	}
-	ft_path *head = subpath(path, t0, at, 0, 0);
-	struct last l = {&chain, NULL, {0}, 0, 0, 0};
-	if (!head) {
-		ft_error("out of memory");
-		rc = EXIT_DATA;
-		goto done;
-	}
-	if (ft_simulate_pinv(&chain, head, conf[0], 0, 0.1, 1e-10, keep_last, &l, &when) < 0) {
-		ft_path_free(head);
+	double th[FT_MAX_LINKS];
+	ft_status st = ft_failure_pinv_config(&chain, path, conf[0], at, 0.1, 1e-10, th, &when);
+	if (st == FT_ESINGULAR || st == FT_EMAXITER) {
 		ft_error("failure: the pseudoinverse simulation failed at t = %g", when);
 		rc = EXIT_DATA;
 		goto done;
 	}
-	ft_path_free(head);
-	memcpy(conf[0], l.theta, sizeof l.theta);
+	memcpy(conf[0], th, sizeof(double) * (size_t)chain.n);
+	static const char *name[2] = {"pinv", "inverse"};
+	ft_locked lk[2][FT_MAX_LINKS];
+	double area[2], reach = chain.length[0] + chain.length[1] + chain.length[2], scale = 180 / FT_PI;
+	char num[32];
+	for (int m = 0; m < 2 && st == FT_OK; m++) {
+		for (int j = 0; j < chain.n; j++)
+			ft_lock_joint(&chain, conf[m], j, &lk[m][j]);
+		/* the guaranteed workspace: inside every annulus, on a grid */
+		st = ft_failure_guaranteed_area(lk[m], chain.n, reach, GRID, &area[m]);
+	}
+	if (st) {
+		ft_error("failure: %s", ft_strerror(st));
+		rc = EXIT_DATA;
+		goto done;
+	}
 
 	cli_out out;
 	FILE *f = cli_out_open(&out, output);
 	if (!f) {
 		rc = EXIT_DATA;
 		goto done;
-	}
-	static const char *name[2] = {"pinv", "inverse"};
-	ft_locked lk[2][FT_MAX_LINKS];
-	double area[2], reach = chain.length[0] + chain.length[1] + chain.length[2], scale = 180 / FT_PI;
-	char num[32];
-	for (int m = 0; m < 2; m++) {
-		for (int j = 0; j < chain.n; j++)
-			ft_lock_joint(&chain, conf[m], j, &lk[m][j]);
-		/* the guaranteed workspace: inside every annulus, on a grid */
-		long inside = 0;
-		double h = 2 * reach / (GRID - 1);
-		for (int a = 0; a < GRID; a++)
-			for (int b = 0; b < GRID; b++) {
-				double x = -reach + a * h, y = -reach + b * h;
-				bool in = true;
-				for (int j = 0; j < chain.n && in; j++)
-					in = ft_locked_reaches(&lk[m][j], x, y);
-				inside += in;
-			}
-		area[m] = (double)inside * h * h;
 	}
 	if (cols.header) {
 		cli_cols_provenance(f, "failure", &cols, &chain);
@@ -256,33 +176,14 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 	for (int m = 0; m < 2 && rc == 0; m++) {
 		for (int j = 0; j < chain.n; j++) {
 			ft_locked *k = &lk[m][j];
-			/* the rest of the path against the annulus */
-			double first = -1, len_out = 0, len = 0, px = xT[0], py = xT[1];
-			const int steps = 100000;
-			for (int s = 1; s <= steps; s++) {
-				double t = at + (t1 - at) * s / steps, x[2], v[2];
-				ft_path_on(path, ft_path_segment(path, t), t, x, v);
-				double dl = hypot(x[0] - px, x[1] - py);
-				len += dl;
-				if (!ft_locked_reaches(k, x[0], x[1])) {
-					len_out += dl;
-					if (first < 0)
-						first = t;
-				}
-				px = x[0];
-				py = x[1];
-			}
-			/* the locked arm's pseudoinverse from T */
-			ft_path *rest = subpath(path, at, t1, k->cx, k->cy);
-			struct last pl = {&k->reduced, k, {0}, 0, 0, 0};
-			if (!rest) {
-				ft_error("out of memory");
+			ft_outside o;
+			ft_track tr;
+			if ((st = ft_failure_outside(k, path, at, 100000, &o)) ||
+			    (st = ft_failure_track(k, path, at, 0.01, 1e-10, &tr))) {
+				ft_error("failure: %s", ft_strerror(st));
 				rc = EXIT_DATA;
 				break;
 			}
-			when = at;      /* a failure at the start sets no time */
-			int sr = ft_simulate_pinv(&k->reduced, rest, k->theta, 0, 0.01, 1e-10, keep_last, &pl, &when);
-			ft_path_free(rest);
 			fprintf(f, "%s %d", name[m], j + 1);
 			double lockang = j == 0 ? conf[m][0] : conf[m][j];
 			double vals[5] = {remainder(lockang, 2 * FT_PI) * scale, k->cx, k->cy, k->rmin, k->rmax};
@@ -290,20 +191,19 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 				cli_cols_number(num, &cols, vals[q]);
 				fprintf(f, " %s", num);
 			}
-			if (first < 0) {
+			if (!o.leaves) {
 				fputs(" -", f);
 			} else {
-				cli_cols_number(num, &cols, first);
+				cli_cols_number(num, &cols, o.first);
 				fprintf(f, " %s", num);
 			}
-			cli_cols_number(num, &cols, len_out / len);
+			cli_cols_number(num, &cols, o.fraction);
 			fprintf(f, " %s", num);
-			if (sr == 0)
+			if (tr.end == FT_TRACK_COMPLETES)
 				fputs(" completes\n", f);
-			else if (sr < 0)
-				fprintf(f, " fails:%.6g:singular\n", when);
 			else
-				fprintf(f, " fails:%.6g:%s\n", pl.fail_t, pl.why == 1 ? "unreachable" : "off-path");
+				fprintf(f, " fails:%.6g:%s\n", tr.t, tr.end == FT_TRACK_SINGULAR ? "singular" :
+				        tr.end == FT_TRACK_UNREACHABLE ? "unreachable" : "off-path");
 		}
 	}
 	rc = cli_out_close(&out, rc);
@@ -354,13 +254,8 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 		for (int a = 0; a < G; a++) {
 			for (int b = 0; b < G; b++) {
 				double x = -half + a * h, y = -half + b * h;
-				int in[2];
-				for (int m = 0; m < 2; m++) {
-					in[m] = 1;
-					for (int j = 0; j < chain.n; j++)
-						in[m] &= ft_locked_reaches(&lk[m][j], x, y);
-				}
-				fprintf(g, "%.6g %.6g %d %d\n", x, y, in[0], in[1]);
+				fprintf(g, "%.6g %.6g %d %d\n", x, y, ft_failure_guaranteed(lk[0], chain.n, x, y),
+				        ft_failure_guaranteed(lk[1], chain.n, x, y));
 			}
 			fputc('\n', g);
 		}
