@@ -37,10 +37,36 @@ void cmd_failure_usage(FILE *f)
 	      "  -h, --help            this help\n", f);
 }
 
+enum { OPT_PATH = OPT_CMD_FIRST, OPT_TABLE, OPT_AT, OPT_DRAW, OPT_GRID };
+
+struct opts {
+	cli_cols cols;
+	const char *pathfile, *table, *output, *drawfile, *gridfile;
+	double at;
+};
+
+static int take(void *ctx, int opt, const char *arg)
+{
+	struct opts *o = ctx;
+
+	switch (opt) {
+	case OPT_PATH: o->pathfile = arg; return 0;
+	case OPT_TABLE: o->table = arg; return 0;
+	case OPT_AT:
+		if (ft_parse_number(arg, &o->at)) {
+			ft_error("--at: '%s' %s", arg, ft_number_problem(arg));
+			return EXIT_USAGE;
+		}
+		return 0;
+	case OPT_DRAW: o->drawfile = arg; return 0;
+	case OPT_GRID: o->gridfile = arg; return 0;
+	case 'o': o->output = arg; return 0;
+	default: return cli_measure_option(&o->cols, opt, arg);
+	}
+}
+
 int cmd_failure(int argc, char **argv, cli_robot *robot)
 {
-	static const char so[] = ":P:o:h";
-	enum { OPT_PATH = OPT_CMD_FIRST, OPT_TABLE, OPT_AT, OPT_DRAW, OPT_GRID };
 	static const struct option lo[] = {
 		CLI_ROBOT_OPTIONS,
 		{"path", required_argument, NULL, OPT_PATH},
@@ -54,44 +80,22 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 		{"help", no_argument, NULL, 'h'},
 		{NULL, 0, NULL, 0},
 	};
-	cli_cols cols;
-	const char *pathfile = NULL, *table = NULL, *output = NULL, *drawfile = NULL, *gridfile = NULL;
-	double at = 75;
-	int opt, rc = 0;
+	static const cli_command cmd = {"failure", ":P:o:h", lo, cmd_failure_usage, false, NULL};
+	struct opts o = {.at = 75};
+	int rc;
 	ft_chain chain;
 	ft_path *path = NULL;
 	ft_inverse *inv = NULL;
 
-	cli_cols_init(&cols);
-	cli_cols_measures(&cols, "km");
-	while (rc == 0 && (opt = getopt_long(argc, argv, so, lo, NULL)) != -1) {
-		if (cli_robot_option(robot, opt, optarg))
-			continue;
-		switch (opt) {
-		case OPT_PATH: pathfile = optarg; break;
-		case OPT_TABLE: table = optarg; break;
-		case OPT_AT:
-			if (ft_parse_number(optarg, &at)) {
-				ft_error("--at: '%s' is not a finite number", optarg);
-				rc = EXIT_USAGE;
-			}
-			break;
-		case OPT_DRAW: drawfile = optarg; break;
-		case OPT_GRID: gridfile = optarg; break;
-		case 'o': output = optarg; break;
-		case 'h':
-			cmd_failure_usage(stdout);
-			return cli_finish_stdout();
-		default:
-			rc = cli_measure_option(&cols, opt, optarg);
-			if (rc < 0)
-				rc = cli_bad_option("failure", opt, argv);
-		}
-	}
-	if (rc == 0 && optind < argc) {
-		ft_error("failure: unexpected argument '%s'", argv[optind]);
-		rc = EXIT_USAGE;
-	}
+	cli_cols_init(&o.cols);
+	cli_cols_measures(&o.cols, "km");
+	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
+		return rc;
+	rc = 0;
+	cli_cols cols = o.cols;
+	const char *pathfile = o.pathfile, *table = o.table, *output = o.output;
+	const char *drawfile = o.drawfile, *gridfile = o.gridfile;
+	double at = o.at;
 	if (rc == 0 && (!pathfile || !table)) {
 		ft_error("failure: give the path (--path FILE) and the inverse table (--table FILE)");
 		rc = EXIT_USAGE;
@@ -103,15 +107,7 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 		rc = EXIT_USAGE;
 		goto done;
 	}
-	FILE *pf = fopen(pathfile, "r");
-	if (!pf) {
-		ft_error_at(pathfile, 0, "cannot open: %s", strerror(errno));
-		rc = EXIT_DATA;
-		goto done;
-	}
-	path = ft_path_read(pf, pathfile);
-	fclose(pf);
-	if (!path || !(inv = cli_read_inverse(table))) {
+	if (!(path = cli_read_path(pathfile)) || !(inv = cli_read_inverse(table))) {
 		rc = EXIT_DATA;
 		goto done;
 	}
