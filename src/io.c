@@ -95,6 +95,43 @@ int ft_split_fields(char *s, char **tok, int max)
 	return n;
 }
 
+void ft_lines_init(ft_lines *r, FILE *f, const char *name, const char *what)
+{
+	*r = (ft_lines){.f = f, .name = name, .what = what};
+	errno = 0;
+}
+
+int ft_lines_next(ft_lines *r, char **tok, int max)
+{
+	ssize_t len;
+
+	while ((len = getline(&r->line, &r->cap, r->f)) != -1) {
+		char *hash;
+		int nt;
+		r->lineno++;
+		if (strlen(r->line) != (size_t)len)
+			return ft_error_at(r->name, r->lineno, "NUL byte in line: not %s", r->what);
+		if ((hash = strchr(r->line, '#'))) {
+			*hash = '\0';
+			if (r->comment)
+				r->comment(r->ctx, hash + 1);
+		}
+		if ((nt = ft_split_fields(r->line, tok, max)) == -1)
+			return ft_error_at(r->name, r->lineno, "empty value between commas");
+		if (nt != 0)
+			return nt == -2 ? FT_LINES_TOO_MANY : nt;
+	}
+	if (ferror(r->f))
+		return ft_error_at(r->name, 0, "read error: %s", strerror(errno ? errno : EIO));
+	return 0;
+}
+
+void ft_lines_free(ft_lines *r)
+{
+	free(r->line);
+	r->line = NULL;
+}
+
 int ft_parse_list(const char *s, double *out, int max, const char *what)
 {
 	char buf[FT_LIST_MAX + 1], *tok[FT_MAX_LINKS + 1];
@@ -134,35 +171,21 @@ static int check_values(const char *file, long line, int key, const double *v, i
 
 int ft_robot_read(FILE *f, const char *file, ft_chain *c)
 {
-	char *line = NULL;
-	size_t cap = 0;
-	ssize_t len;
-	long lineno = 0, seen[NKEYS] = {0};
-	int count[NKEYS] = {0}, rc = -1;
+	ft_lines in;
+	long seen[NKEYS] = {0};
+	int count[NKEYS] = {0}, rc = -1, nt;
 	double *dest[NKEYS] = {NULL, c->length, c->mass, c->com, c->inertia};
+	char *tok[FT_MAX_LINKS + 2];
 
 	memset(c, 0, sizeof *c);
 	snprintf(c->name, sizeof c->name, "%s", file);
-	errno = 0;
-	while ((len = getline(&line, &cap, f)) != -1) {
-		char *tok[FT_MAX_LINKS + 2], *hash;
-		int nt, key;
+	ft_lines_init(&in, f, file, "a robot file");
+	while ((nt = ft_lines_next(&in, tok, FT_MAX_LINKS + 2)) != 0) {
+		long lineno = in.lineno;
+		int key;
 
-		lineno++;
-		if (strlen(line) != (size_t)len) {
-			ft_error_at(file, lineno, "NUL byte in line: not a robot file");
+		if (nt == FT_LINES_ERROR)
 			goto out;
-		}
-		hash = strchr(line, '#');
-		if (hash)
-			*hash = '\0';
-		nt = ft_split_fields(line, tok, FT_MAX_LINKS + 2);
-		if (nt == 0)
-			continue;
-		if (nt == -1) {
-			ft_error_at(file, lineno, "empty value between commas");
-			goto out;
-		}
 		for (key = 0; key < NKEYS; key++)
 			if (strcmp(tok[0], keys[key]) == 0)
 				break;
@@ -180,14 +203,14 @@ int ft_robot_read(FILE *f, const char *file, ft_chain *c)
 			goto out;
 		}
 		if (key == K_NAME) {
-			if (nt > 2) {
+			if (nt != 2) {
 				ft_error_at(file, lineno, "'name' takes one word");
 				goto out;
 			}
 			snprintf(c->name, sizeof c->name, "%s", tok[1]);
 			continue;
 		}
-		if (nt == -2 || nt - 1 > FT_MAX_LINKS) {
+		if (nt == FT_LINES_TOO_MANY || nt - 1 > FT_MAX_LINKS) {
 			ft_error_at(file, lineno, "'%s' has more than %d values: a chain has at most %d links",
 			            keys[key], FT_MAX_LINKS, FT_MAX_LINKS);
 			goto out;
@@ -202,10 +225,6 @@ int ft_robot_read(FILE *f, const char *file, ft_chain *c)
 		count[key] = nt - 1;
 		if (check_values(file, lineno, key, dest[key], count[key]))
 			goto out;
-	}
-	if (ferror(f)) {
-		ft_error_at(file, 0, "read error: %s", strerror(errno));
-		goto out;
 	}
 	for (int key = K_LENGTH; key <= K_MASS; key++) {
 		if (!seen[key]) {
@@ -231,7 +250,7 @@ int ft_robot_read(FILE *f, const char *file, ft_chain *c)
 	ft_chain_default_rods(c);
 	rc = ft_robot_check(c, file);
 out:
-	free(line);
+	ft_lines_free(&in);
 	return rc;
 }
 

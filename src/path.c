@@ -1,6 +1,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 #include "ftanalyze/diag.h"
@@ -34,151 +35,140 @@ static int grow(ft_path *p, int *room)
 	return t && x && y ? 0 : ft_error("out of memory");
 }
 
+/* What a path file says, line by line. */
+struct reading {
+	const char *name;
+	ft_path *p;
+	int room, points, samples;
+	long speed_line, start_line;
+	double start;
+};
+
+/* 'speed' and 'start' lines. */
+static int take_setting(struct reading *r, const char *key, double v, long lineno)
+{
+	bool speed = !strcmp(key, "speed");
+	long *seen = speed ? &r->speed_line : &r->start_line;
+
+	if (*seen)
+		return ft_error_at(r->name, lineno, "'%s' given twice (first on line %ld)", key, *seen);
+	if (speed && !(v > 0))
+		return ft_error_at(r->name, lineno, "speed %g is not positive", v);
+	if (!speed && !(fabs(v) <= FT_PATH_MAX_TIME))
+		return ft_error_at(r->name, lineno, "start %g is beyond the limit of %g s on a path's times", v,
+		                   FT_PATH_MAX_TIME);
+	if (speed)
+		r->p->speed = v;
+	else
+		r->start = v;
+	*seen = lineno;
+	return 0;
+}
+
+/* 'point X Y' and 'sample T X Y' lines: a knot. */
+static int take_knot(struct reading *r, bool sample, const double *v, long lineno)
+{
+	ft_path *p = r->p;
+	double t = sample ? v[0] : 0, x = sample ? v[1] : v[0], y = sample ? v[2] : v[1];
+
+	if ((!sample && r->samples) || (sample && r->points))
+		return ft_error_at(r->name, lineno, "'point' and 'sample' lines do not mix");
+	if (grow(p, &r->room))
+		return -1;
+	if (p->n && x == p->x[p->n - 1] && y == p->y[p->n - 1])
+		return ft_error_at(r->name, lineno, "the same point as the line before: a segment of length 0");
+	if (sample && !(fabs(t) <= FT_PATH_MAX_TIME))
+		return ft_error_at(r->name, lineno, "time %g is beyond the limit of %g s on a path's times", t,
+		                   FT_PATH_MAX_TIME);
+	if (sample && p->n && !(t > p->t[p->n - 1]))
+		return ft_error_at(r->name, lineno, "time %g does not exceed the previous sample's %g", t,
+		                   p->t[p->n - 1]);
+	p->t[p->n] = t;
+	p->x[p->n] = x;
+	p->y[p->n] = y;
+	p->n++;
+	r->points += !sample;
+	r->samples += sample;
+	return 0;
+}
+
+/* One line: its key and values. */
+static int take_line(struct reading *r, char **tok, int nt, long lineno)
+{
+	double v[3];
+	int want = !strcmp(tok[0], "point") ? 2 : !strcmp(tok[0], "sample") ? 3 :
+	           !strcmp(tok[0], "speed") || !strcmp(tok[0], "start") ? 1 : -1;
+
+	if (nt == FT_LINES_TOO_MANY)
+		return ft_error_at(r->name, lineno, "too many values");
+	if (want < 0)
+		return ft_error_at(r->name, lineno, "unknown key '%s'", tok[0]);
+	if (nt - 1 != want)
+		return ft_error_at(r->name, lineno, "'%s' takes %d value%s, found %d", tok[0], want,
+		                   want == 1 ? "" : "s", nt - 1);
+	for (int i = 0; i < want; i++)
+		if (ft_parse_number(tok[i + 1], &v[i]))
+			return ft_error_at(r->name, lineno, "'%s' value %d: '%s' %s", tok[0], i + 1, tok[i + 1],
+			                   ft_number_problem(tok[i + 1]));
+	if (want == 1)
+		return take_setting(r, tok[0], v[0], lineno);
+	return take_knot(r, want == 3, v, lineno);
+}
+
+/* After the last line: enough knots, and the times of waypoints. */
+static int finish(struct reading *r)
+{
+	ft_path *p = r->p;
+
+	if (p->n < 2)
+		return ft_error_at(r->name, 0, "a path needs at least 2 points, found %d", p->n);
+	if (!r->points) {
+		if (r->speed_line || r->start_line)
+			return ft_error_at(r->name, r->speed_line ? r->speed_line : r->start_line,
+			                   "'%s' goes with 'point' lines, not samples", r->speed_line ? "speed" : "start");
+		return 0;
+	}
+	if (!r->speed_line)
+		return ft_error_at(r->name, 0, "waypoints need a 'speed' line");
+	double end = r->start;
+	for (int i = 1; i < p->n; i++)
+		end += hypot(p->x[i] - p->x[i - 1], p->y[i] - p->y[i - 1]) / p->speed;
+	if (!(end <= FT_PATH_MAX_TIME))
+		return ft_error_at(r->name, r->speed_line, "speed %g is too low: the path would end at t = %g s, "
+		                   "beyond the limit of %g s on a path's times", p->speed, end, FT_PATH_MAX_TIME);
+	p->t[0] = r->start;
+	for (int i = 1; i < p->n; i++) {
+		double len = hypot(p->x[i] - p->x[i - 1], p->y[i] - p->y[i - 1]);
+		p->t[i] = p->t[i - 1] + len / p->speed;
+		if (!(p->t[i] > p->t[i - 1]) || !isfinite(p->t[i]))
+			/* found by fuzzing (tests/fuzz/regressions/path) */
+			return ft_error_at(r->name, 0, "segment %d, %g m long, is too short for its time %.17g to "
+			                   "advance at speed %g", i, len, p->t[i - 1], p->speed);
+	}
+	return 0;
+}
+
 ft_path *ft_path_read(FILE *f, const char *name)
 {
-	ft_path *p = calloc(1, sizeof *p);
-	char *line = NULL;
-	size_t cap = 0;
-	ssize_t len;
-	long lineno = 0, speed_line = 0, start_line = 0;
-	int room = 0, points = 0, samples = 0;
-	double start = 0;
+	struct reading r = {.name = name, .p = calloc(1, sizeof(ft_path))};
+	ft_lines in;
+	char *tok[6];
+	int nt;
 
-	if (!p) {
+	if (!r.p) {
 		ft_error("out of memory");
 		return NULL;
 	}
-	while ((len = getline(&line, &cap, f)) != -1) {
-		char *tok[6], *hash;
-		int nt;
-		double v[3];
-
-		lineno++;
-		if (strlen(line) != (size_t)len) {
-			ft_error_at(name, lineno, "NUL byte in line: not a path file");
-			goto fail;
-		}
-		if ((hash = strchr(line, '#')))
-			*hash = '\0';
-		nt = ft_split_fields(line, tok, 6);
-		if (nt == 0)
-			continue;
-		if (nt < 0) {
-			ft_error_at(name, lineno, nt == -1 ? "empty value between commas" : "too many values");
-			goto fail;
-		}
-		int want = !strcmp(tok[0], "point") ? 2 : !strcmp(tok[0], "sample") ? 3 :
-		           !strcmp(tok[0], "speed") || !strcmp(tok[0], "start") ? 1 : -1;
-		if (want < 0) {
-			ft_error_at(name, lineno, "unknown key '%s'", tok[0]);
-			goto fail;
-		}
-		if (nt - 1 != want) {
-			ft_error_at(name, lineno, "'%s' takes %d value%s, found %d", tok[0], want, want == 1 ? "" : "s", nt - 1);
-			goto fail;
-		}
-		for (int i = 0; i < want; i++) {
-			if (ft_parse_number(tok[i + 1], &v[i])) {
-				ft_error_at(name, lineno, "'%s' value %d: '%s' is not a finite number", tok[0], i + 1, tok[i + 1]);
-				goto fail;
-			}
-		}
-		if (!strcmp(tok[0], "speed")) {
-			if (speed_line) {
-				ft_error_at(name, lineno, "'speed' given twice (first on line %ld)", speed_line);
-				goto fail;
-			}
-			if (!(v[0] > 0)) {
-				ft_error_at(name, lineno, "speed %g is not positive", v[0]);
-				goto fail;
-			}
-			p->speed = v[0];
-			speed_line = lineno;
-			continue;
-		}
-		if (!strcmp(tok[0], "start")) {
-			if (start_line) {
-				ft_error_at(name, lineno, "'start' given twice (first on line %ld)", start_line);
-				goto fail;
-			}
-			if (!(fabs(v[0]) <= FT_PATH_MAX_TIME)) {
-				ft_error_at(name, lineno, "start %g is beyond the limit of %g s on a path's times", v[0],
-				            FT_PATH_MAX_TIME);
-				goto fail;
-			}
-			start = v[0];
-			start_line = lineno;
-			continue;
-		}
-		if ((tok[0][0] == 'p' && samples) || (tok[0][0] == 's' && points)) {
-			ft_error_at(name, lineno, "'point' and 'sample' lines do not mix");
-			goto fail;
-		}
-		if (grow(p, &room))
-			goto fail;
-		double t = tok[0][0] == 's' ? v[0] : 0, x = tok[0][0] == 's' ? v[1] : v[0], y = tok[0][0] == 's' ? v[2] : v[1];
-		if (p->n && x == p->x[p->n - 1] && y == p->y[p->n - 1]) {
-			ft_error_at(name, lineno, "the same point as the line before: a segment of length 0");
-			goto fail;
-		}
-		if (tok[0][0] == 's' && !(fabs(t) <= FT_PATH_MAX_TIME)) {
-			ft_error_at(name, lineno, "time %g is beyond the limit of %g s on a path's times", t, FT_PATH_MAX_TIME);
-			goto fail;
-		}
-		if (tok[0][0] == 's' && p->n && !(t > p->t[p->n - 1])) {
-			ft_error_at(name, lineno, "time %g does not exceed the previous sample's %g", t, p->t[p->n - 1]);
-			goto fail;
-		}
-		p->t[p->n] = t;
-		p->x[p->n] = x;
-		p->y[p->n] = y;
-		p->n++;
-		points += tok[0][0] == 'p';
-		samples += tok[0][0] == 's';
+	ft_lines_init(&in, f, name, "a path file");
+	while ((nt = ft_lines_next(&in, tok, 6)) != 0)
+		if (nt == FT_LINES_ERROR || take_line(&r, tok, nt, in.lineno))
+			break;
+	ft_lines_free(&in);
+	if (nt != 0 || finish(&r)) {
+		ft_path_free(r.p);
+		return NULL;
 	}
-	if (ferror(f)) {
-		ft_error_at(name, 0, "read error: %s", strerror(errno));
-		goto fail;
-	}
-	if (p->n < 2) {
-		ft_error_at(name, 0, "a path needs at least 2 points, found %d", p->n);
-		goto fail;
-	}
-	if (points) {
-		if (!speed_line) {
-			ft_error_at(name, 0, "waypoints need a 'speed' line");
-			goto fail;
-		}
-		double end = start;
-		for (int i = 1; i < p->n; i++)
-			end += hypot(p->x[i] - p->x[i - 1], p->y[i] - p->y[i - 1]) / p->speed;
-		if (!(end <= FT_PATH_MAX_TIME)) {
-			ft_error_at(name, speed_line, "speed %g is too low: the path would end at t = %g s, beyond the limit "
-			            "of %g s on a path's times", p->speed, end, FT_PATH_MAX_TIME);
-			goto fail;
-		}
-		p->t[0] = start;
-		for (int i = 1; i < p->n; i++) {
-			double len = hypot(p->x[i] - p->x[i - 1], p->y[i] - p->y[i - 1]);
-			p->t[i] = p->t[i - 1] + len / p->speed;
-			if (!(p->t[i] > p->t[i - 1]) || !isfinite(p->t[i])) {
-				/* found by fuzzing (tests/fuzz/regressions/path) */
-				ft_error_at(name, 0, "segment %d, %g m long, is too short for its time %.17g to advance "
-				            "at speed %g", i, len, p->t[i - 1], p->speed);
-				goto fail;
-			}
-		}
-	} else if (speed_line || start_line) {
-		ft_error_at(name, speed_line ? speed_line : start_line, "'%s' goes with 'point' lines, not samples",
-		            speed_line ? "speed" : "start");
-		goto fail;
-	}
-	free(line);
-	return p;
-fail:
-	free(line);
-	ft_path_free(p);
-	return NULL;
+	return r.p;
 }
 
 int ft_path_segment(const ft_path *p, double t)

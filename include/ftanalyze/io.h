@@ -29,6 +29,30 @@ const char *ft_number_problem(const char *tok);
  * there are more than max. */
 int ft_split_fields(char *s, char **tok, int max);
 
+/* The lines of a text input (robot files, path files, inverse tables,
+ * configurations): numbered from 1, a '#' and what follows it cut off, the
+ * rest split by ft_split_fields.  ft_lines_next returns the next line that
+ * has fields, their count in tok (at most max); 0 at the end of the input;
+ * FT_LINES_TOO_MANY for more than max fields (no message: the caller says
+ * it in its own terms); FT_LINES_ERROR after a message naming the file and
+ * line (a NUL byte, "not WHAT"; an empty value between commas; a read
+ * error).  When comment is set it gets the text after every '#' first. */
+typedef struct {
+	FILE *f;
+	const char *name;       /* for messages */
+	const char *what;       /* "a path file" */
+	long lineno;
+	char *line;
+	size_t cap;
+	void (*comment)(void *ctx, const char *text);
+	void *ctx;
+} ft_lines;
+#define FT_LINES_ERROR (-1)
+#define FT_LINES_TOO_MANY (-2)
+void ft_lines_init(ft_lines *r, FILE *f, const char *name, const char *what);
+int ft_lines_next(ft_lines *r, char **tok, int max);
+void ft_lines_free(ft_lines *r);
+
 /* Parse a list "a,b,c" of numbers into out (at most max; the list at most
  * FT_LIST_MAX characters).  Returns the count, or -1 (message printed,
  * prefixed by what) on any malformed entry. */

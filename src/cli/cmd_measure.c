@@ -61,7 +61,7 @@ static int evaluate(struct run *u, const double *angles, const char *where, long
 static int parse_config(char **tok, int nt, int n, double *angles, const char *where, long line)
 {
 	if (nt == -1)
-		return ft_error_at(where, line, "empty field between commas");
+		return ft_error_at(where, line, "empty value between commas");
 	if (nt == -2 || nt != n)
 		return ft_error_at(where, line, "expected %d angles, found %s%d", n,
 		                   nt == -2 ? "more than " : "", nt == -2 ? n : nt);
@@ -75,39 +75,19 @@ static int parse_config(char **tok, int nt, int n, double *angles, const char *w
 /* The configurations of f, named where in messages, one per line. */
 static int run_stream(struct run *u, FILE *f, const char *where)
 {
-	char *line = NULL, *tok[FT_MAX_LINKS];
-	size_t cap = 0;
-	ssize_t len;
-	long lineno = 0;
-	int rc = 0;
+	ft_lines in;
+	char *tok[FT_MAX_LINKS];
+	int rc = 0, nt;
 
-	errno = 0;
-	while (rc == 0 && (len = getline(&line, &cap, f)) != -1) {
+	ft_lines_init(&in, f, where, "a text file");
+	while (rc == 0 && (nt = ft_lines_next(&in, tok, u->n)) != 0) {
 		double angles[FT_MAX_LINKS];
-		char *hash;
-		int nt;
-
-		lineno++;
-		if (strlen(line) != (size_t)len) {
-			ft_error_at(where, lineno, "NUL byte in line: not a text file");
-			rc = EXIT_DATA;
-			break;
-		}
-		if ((hash = strchr(line, '#')))
-			*hash = '\0';
-		nt = ft_split_fields(line, tok, u->n);
-		if (nt == 0)
-			continue;
-		if (parse_config(tok, nt, u->n, angles, where, lineno))
+		if (nt == FT_LINES_ERROR || parse_config(tok, nt, u->n, angles, where, in.lineno))
 			rc = EXIT_DATA;
 		else
-			rc = evaluate(u, angles, where, lineno);
+			rc = evaluate(u, angles, where, in.lineno);
 	}
-	if (rc == 0 && ferror(f)) {
-		ft_error_at(where, 0, "read error: %s", strerror(errno));
-		rc = EXIT_DATA;
-	}
-	free(line);
+	ft_lines_free(&in);
 	return rc;
 }
 

@@ -64,7 +64,7 @@ fails 1 "$P <stdin>:3: expected 3 angles, found 2" "too few angles on a line" "$
 input '0 1 2 3\n'
 fails 1 "$P <stdin>:1: expected 3 angles, found more than 3" "too many angles on a line" "$FT" measure
 input '0,,1,2\n'
-fails 1 "$P <stdin>:1: empty field between commas" "empty field on a line" "$FT" measure
+fails 1 "$P <stdin>:1: empty value between commas" "empty value on a line" "$FT" measure
 input '0 1 2\0003\n'
 fails 1 "$P <stdin>:1: NUL byte in line: not a text file" "binary input" "$FT" measure
 awk 'BEGIN { printf "0"; for (i = 0; i < 200000; i++) printf " 1"; printf "\n" }' >"$tmp/in"
