@@ -57,7 +57,7 @@ ft_inverse *ft_inverse_read(FILE *f, const char *name)
 			ft_error_at(name, lineno, "NUL byte in line: not an inverse table");
 			goto fail;
 		}
-		if (line[0] == '#' && strstr(line, "angles in radians"))
+		if (line[0] == '#' && strstr(line, FT_INVERSE_RADIANS))
 			scale = 1;
 		if ((hash = strchr(line, '#')))
 			*hash = '\0';
@@ -267,4 +267,142 @@ int ft_inverse_config(const ft_inverse *inv, const ft_chain *c, const double x[2
 	theta[2] = remainder(t[1], 2 * PI);
 	theta[0] = ft_theta1(c, atan2(x[1], x[0]), theta[1], theta[2]);
 	return 0;
+}
+
+static bool in_regions(const int *wanted, int nwanted, int id)
+{
+	if (nwanted == 0)
+		return true;
+	for (int i = 0; i < nwanted; i++)
+		if (wanted[i] == id)
+			return true;
+	return false;
+}
+
+ft_status ft_inverse_best(ft_eval *e, ft_measure_id m, double r, int scan, const ft_regions *reg,
+                          const int *wanted, int nwanted, ft_curve_max *out, int *region)
+{
+	ft_curve_max mx[FT_INVERSE_MAXIMA];
+	int n, best = -1, best_id = 0;
+	ft_status st;
+
+	*region = -1;
+	if (nwanted > 0 && !reg)
+		return FT_EINVAL;
+	if ((st = ft_selfmotion_maxima(e, m, r, scan, mx, FT_INVERSE_MAXIMA, &n)) != FT_OK)
+		return st;
+	for (int i = 0; i < n; i++) {
+		int id = reg ? ft_regions_locate(reg, mx[i].theta[1], mx[i].theta[2]) : 0;
+		if (!in_regions(wanted, nwanted, id))
+			continue;
+		if (best >= 0) {
+			const ft_curve_max *b = &mx[best];
+			double tol = 1e-9 * fmax(fabs(b->value), 1e-300);
+			if (mx[i].value < b->value - tol)
+				continue;
+			if (mx[i].value <= b->value + tol &&
+			    (mx[i].theta[2] < b->theta[2] || (mx[i].theta[2] == b->theta[2] && mx[i].theta[1] <= b->theta[1])))
+				continue;
+		}
+		best = i;
+		best_id = id;
+	}
+	if (best >= 0) {
+		*out = mx[best];
+		*region = best_id;
+	}
+	return FT_OK;
+}
+
+ft_status ft_inverse_at(const ft_inverse *inv, const ft_chain *c, ft_eval *e, ft_measure_id m,
+                        const double x[2], double theta[3])
+{
+	ft_curve_max cm;
+	int region;
+	ft_status st;
+
+	if (inv)
+		return ft_inverse_config(inv, c, x, theta) ? FT_EINVAL : FT_OK;
+	if (!e || c->n != 3)
+		return FT_EINVAL;
+	st = ft_inverse_best(e, m, hypot(x[0], x[1]), FT_INVERSE_SCAN, NULL, NULL, 0, &cm, &region);
+	if (st != FT_OK)
+		return st;
+	if (region < 0)
+		return FT_EINVAL;
+	theta[1] = cm.theta[1];
+	theta[2] = cm.theta[2];
+	theta[0] = ft_theta1(c, atan2(x[1], x[0]), theta[1], theta[2]);
+	return FT_OK;
+}
+
+/* Whether text is comment lines, each starting with '#' and ending in a
+ * newline, and whether one of them carries the radians marker. */
+static bool comment_lines(const char *text, bool *marker)
+{
+	*marker = false;
+	while (*text) {
+		const char *nl = strchr(text, '\n');
+		if (*text != '#' || !nl)
+			return false;
+		const char *mk = strstr(text, FT_INVERSE_RADIANS);
+		if (mk && mk < nl)
+			*marker = true;
+		text = nl + 1;
+	}
+	return true;
+}
+
+ft_status ft_inverse_write_header(FILE *f, const ft_inverse_style *s, const char *provenance,
+                                  const char *measure)
+{
+	bool marker = false;
+	char c = s->sep;
+
+	if (!s->header)
+		return FT_OK;
+	if (provenance && !comment_lines(provenance, &marker))
+		return FT_EINVAL;
+	if (marker && !s->radians)
+		return FT_EINVAL;
+	if (provenance)
+		fputs(provenance, f);
+	if (s->radians && !marker)
+		fputs("# " FT_INVERSE_RADIANS "\n", f);
+	if (c != ',')
+		fputs("# ", f);
+	fprintf(f, "r%ctheta2%ctheta3%c%s%cregion%cties\n", c, c, c, measure, c, c);
+	return FT_OK;
+}
+
+void ft_inverse_write_row(FILE *f, const ft_inverse_style *s, const ft_inverse_row *row)
+{
+	double scale = s->radians ? 1 : 180 / PI, xs[4] = {row->r, row->theta2 * scale, row->theta3 * scale,
+	                                                   row->value};
+	int p = s->precision < 1 ? 1 : s->precision > 17 ? 17 : s->precision;
+
+	for (int q = 0; q < 4; q++) {
+		if (q)
+			fputc(s->sep, f);
+		fprintf(f, "%.*g", p, xs[q] + 0.0);     /* + 0.0: no "-0" */
+	}
+	if (row->region)
+		fprintf(f, "%c%d%c", s->sep, row->region, s->sep);
+	else
+		fprintf(f, "%c-%c", s->sep, s->sep);
+	if (!row->nties)
+		fputc('-', f);
+	for (int t = 0; t < row->nties; t++)
+		fprintf(f, t ? "/%d" : "%d", row->ties[t]);
+	fputc('\n', f);
+}
+
+ft_status ft_inverse_write(FILE *f, const ft_inverse_style *s, const char *provenance, const char *measure,
+                           const ft_inverse_row *rows, int n)
+{
+	ft_status st = ft_inverse_write_header(f, s, provenance, measure);
+
+	for (int i = 0; st == FT_OK && i < n; i++)
+		ft_inverse_write_row(f, s, &rows[i]);
+	return st;
 }

@@ -160,3 +160,60 @@ int ft_simulate_pinv(const ft_chain *c, const ft_path *p, const double *theta0, 
 		*when = fail.t;
 	return rc < 0 ? -1 : rc;
 }
+
+#define INVERSE_PI 3.14159265358979323846
+
+struct inverse_run {
+	const ft_chain *c;
+	ft_eval *kfm;
+	const ft_inverse *inv;
+	const ft_path *p;
+	ft_sim_out out;
+	void *ctx;
+	ft_sim_fail *fail;
+	ft_status *why;
+};
+
+/* A row of the schedule with the inverse function: its configuration at
+ * x_d and the central differences along v_d. */
+static int inverse_row(void *ctx, double t, int seg)
+{
+	const double h = 1e-6;
+	struct inverse_run *v = ctx;
+	double xp[2], xm[2], tp[FT_MAX_LINKS], tm[FT_MAX_LINKS];
+	ft_sim_row row;
+	ft_status st;
+
+	memset(&row, 0, sizeof row);
+	row.t = t;
+	row.segment = seg;
+	ft_path_on(v->p, seg, t, row.xd, row.vd);
+	for (int i = 0; i < 2; i++) {
+		xp[i] = row.xd[i] + h * row.vd[i];
+		xm[i] = row.xd[i] - h * row.vd[i];
+	}
+	if ((st = ft_inverse_at(v->inv, v->c, v->kfm, FT_KFM, row.xd, row.theta)) != FT_OK ||
+	    (st = ft_inverse_at(v->inv, v->c, v->kfm, FT_KFM, xp, tp)) != FT_OK ||
+	    (st = ft_inverse_at(v->inv, v->c, v->kfm, FT_KFM, xm, tm)) != FT_OK) {
+		*v->fail = (ft_sim_fail){t, t, t};
+		*v->why = st;
+		return FT_SIM_NO_INVERSE;
+	}
+	for (int i = 0; i < 3; i++)
+		row.thetadot[i] = remainder(tp[i] - tm[i], 2 * INVERSE_PI) / (2 * h);
+	return v->out(v->ctx, &row);
+}
+
+int ft_simulate_inverse(const ft_chain *c, ft_eval *kfm, const ft_inverse *inv, const ft_path *p, double dt,
+                        ft_sim_out out, void *ctx, ft_sim_fail *fail, ft_status *why)
+{
+	struct inverse_run v = {c, kfm, inv, p, out, ctx, fail, why};
+
+	*fail = (ft_sim_fail){p->t[0], p->t[0], p->t[0]};
+	*why = FT_OK;
+	if (c->n != 3) {
+		*why = FT_EINVAL;
+		return FT_SIM_NO_INVERSE;
+	}
+	return ft_sim_schedule(p, dt, inverse_row, &v);
+}

@@ -5,8 +5,19 @@
 #ifndef FTANALYZE_INVERSE_H
 #define FTANALYZE_INVERSE_H
 
+#include <stdbool.h>
 #include <stdio.h>
 #include "ftanalyze/chain.h"
+#include "ftanalyze/regions.h"
+#include "ftanalyze/selfmotion.h"
+#include "ftanalyze/status.h"
+
+/* A header comment line containing this text makes a table's angles
+ * radians; without one they are degrees. */
+#define FT_INVERSE_RADIANS "angles in radians"
+
+#define FT_INVERSE_SCAN 720     /* points scanned on each branch of a curve, by default */
+#define FT_INVERSE_MAXIMA 256   /* maxima of one curve considered, at most */
 
 typedef struct ft_inverse ft_inverse;
 
@@ -30,5 +41,69 @@ void ft_inverse_range(const ft_inverse *inv, double *rmin, double *rmax);
  * effector is at x to round-off.  -1 if r is outside the table or has no
  * self-motion curve. */
 int ft_inverse_config(const ft_inverse *inv, const ft_chain *c, const double x[2], double *theta);
+
+/* The maximum an inverse function takes on the self-motion curve of r
+ * (eq. 14): of the maxima of measure m (ft_selfmotion_maxima, scan points a
+ * branch, at most FT_INVERSE_MAXIMA), those in the wanted regions (wanted[0
+ * .. nwanted - 1], region ids of reg, by ft_regions_locate at (theta2,
+ * theta3); every maximum if nwanted is 0), the largest, where values within
+ * 1e-9 of it (relative to |value|) count as tied and the tie goes to the
+ * larger theta3 (theta3 > 0 of a mirror pair), then to the larger theta2.
+ * The maxima are taken largest first and each tied one replaces the choice
+ * if it wins the tie-break.  *region is its region (0 if reg is NULL or it
+ * lies on a singular line), or -1 if there is none (r out of the workspace,
+ * or no maximum in the wanted regions), *out then untouched.  Returns FT_OK,
+ * FT_EINVAL (nwanted > 0 without reg, or scan < 1), FT_ENOMEM, or a failed
+ * evaluation's status. */
+ft_status ft_inverse_best(ft_eval *e, ft_measure_id m, double r, int scan, const ft_regions *reg,
+                          const int *wanted, int nwanted, ft_curve_max *out, int *region);
+
+/* The configuration (radians) of an inverse function for the end effector
+ * of 3-link chain c at x: ft_inverse_config of table inv if inv is not
+ * NULL, else the best maximum of measure m (ft_inverse_best, FT_INVERSE_SCAN,
+ * every region) on the curve of r = |x| by evaluator e (of c), theta1 by
+ * eq. (17).  Returns FT_OK, FT_EINVAL if r is outside the table's radii or
+ * has no self-motion curve (or no maximum), or a failed evaluation's
+ * status. */
+ft_status ft_inverse_at(const ft_inverse *inv, const ft_chain *c, ft_eval *e, ft_measure_id m,
+                        const double x[2], double theta[3]);
+
+/* One row of an inverse table as 'ftanalyze inverse' writes it. */
+typedef struct {
+	double r;                       /* m */
+	double theta2, theta3;          /* radians */
+	double value;                   /* of the measure maximized */
+	int region;                     /* its region id, 0 for none */
+	int ties[FT_MAX_LINKS], nties;  /* the locked joints (1-based) tied at the minimum */
+} ft_inverse_row;
+
+/* How a table is written: every number as printf's "%.*g" of precision
+ * significant digits (1 to 17), fields separated by sep (' ' for text, ','
+ * for csv, whose column names are not a comment). */
+typedef struct {
+	bool radians;           /* angles in radians, else degrees */
+	int precision;
+	char sep;
+	bool header;            /* write the provenance and the column names */
+} ft_inverse_style;
+
+/* The header of an inverse table: provenance, comment lines ("# ...\n"
+ * each) saying how it was made, then the column names "r theta2 theta3
+ * <measure> region ties".  The provenance must carry FT_INVERSE_RADIANS on
+ * a comment line exactly when s->radians; with radians and no marker, the
+ * writer adds the line "# angles in radians".  Nothing if !s->header.
+ * Returns FT_OK, or FT_EINVAL if the provenance has the marker for degrees
+ * or is not comment lines; write errors are left in ferror(f). */
+ft_status ft_inverse_write_header(FILE *f, const ft_inverse_style *s, const char *provenance,
+                                  const char *measure);
+
+/* One row: r theta2 theta3 value region ties, the angles in the style's
+ * unit, region '-' for 0, ties as "1/3" or '-'.  Write errors are left in
+ * ferror(f). */
+void ft_inverse_write_row(FILE *f, const ft_inverse_style *s, const ft_inverse_row *row);
+
+/* A whole table: header and rows, n >= 0.  As ft_inverse_write_header. */
+ft_status ft_inverse_write(FILE *f, const ft_inverse_style *s, const char *provenance, const char *measure,
+                           const ft_inverse_row *rows, int n);
 
 #endif

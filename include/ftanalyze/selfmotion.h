@@ -45,12 +45,38 @@ typedef struct {
 } ft_curve_max;
 
 /* Every local maximum of measure m along the self-motion set of radius r,
- * best first: scanned at 'scan' points of psi on each branch, each
- * bracketed maximum refined by GSL's golden-section minimizer to 1e-12 rad
- * in psi.  Returns the count (at most max), 0 if none or r out of reach,
- * -1 on a failed evaluation (singular inertia). */
-int ft_selfmotion_maxima(ft_eval *e, ft_measure_id m, double r, int scan,
-                         ft_curve_max *out, int max);
+ * sorted by value, largest first (exact ties: larger theta3, then larger
+ * theta2, first), into out[0 .. *count - 1]: scanned at 'scan' points of
+ * psi on each branch, each bracketed maximum refined by GSL's golden-section
+ * minimizer to 1e-12 rad in psi, at most max of them (the first found in
+ * scan order).  *count is 0 if r is out of reach.  The one rule for which
+ * maximum an inverse function takes is ft_inverse_best (inverse.h).
+ * Returns FT_OK, FT_EINVAL (scan < 1 or max < 0), FT_ENOMEM, or the status
+ * of a failed evaluation of e. */
+ft_status ft_selfmotion_maxima(ft_eval *e, ft_measure_id m, double r, int scan,
+                               ft_curve_max *out, int max, int *count);
+
+/* The closed self-motion curves of radius r: their number (0 outside the
+ * workspace), each interval of psi giving one, or two if it is the whole
+ * circle. */
+int ft_selfmotion_ncurves(const ft_chain *c, double r);
+
+#define FT_SELFMOTION_DENSE 20000       /* samples of psi per branch before resampling */
+
+/* Closed curve k (0 .. ft_selfmotion_ncurves - 1) of radius r, in the
+ * order ft_selfmotion_intervals gives them (a whole circle: branch +1, then
+ * -1), resampled at npts >= 2 points evenly spaced along its length in the
+ * theta2-theta3 plane (each angle difference taken modulo 2 pi): theta[p]
+ * (radians, end effector at (r, 0)) is the point at arc length
+ * *length * p / (npts - 1), so theta[npts - 1] is theta[0] again (where
+ * two branches join, theta3 = +-acos(1 - tiny): to about 1e-7 rad).  The
+ * length is that of the polyline through FT_SELFMOTION_DENSE + 1 samples of
+ * psi a branch (clustered toward an interval's ends as (1 - cos), where
+ * theta3 moves as the square root of psi); between two samples psi is
+ * linear in arc length.  theta holds npts rows.  Returns FT_OK, FT_EINVAL
+ * (no curve k, npts < 2, not 3 links) or FT_ENOMEM. */
+ft_status ft_selfmotion_resample(const ft_chain *c, double r, int k, long npts, double (*theta)[3],
+                                 double *length);
 
 /* theta1 for an end effector at angle phi given theta2, theta3: eq. (17),
  * theta1 = phi - atan2(y, x) of the end effector with theta1 = 0. */

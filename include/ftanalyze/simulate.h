@@ -10,6 +10,7 @@
 #define FTANALYZE_SIMULATE_H
 
 #include "ftanalyze/chain.h"
+#include "ftanalyze/inverse.h"
 #include "ftanalyze/path.h"
 
 typedef struct {
@@ -29,8 +30,10 @@ typedef int (*ft_sim_out)(void *ctx, const ft_sim_row *row);
 #define FT_SIM_STABLE 5.0               /* rk8pd, explicit, is stable for steps up to about 5 / gain */
 
 /* The integration's failures: a step that GSL could not take (near a
- * singular configuration), or more than max_steps steps between two rows. */
-enum { FT_SIM_FAILED = -1, FT_SIM_TOO_MANY_STEPS = -2 };
+ * singular configuration), or more than max_steps steps between two rows;
+ * and tracking with an inverse function, a point of the path where it has
+ * no configuration. */
+enum { FT_SIM_FAILED = -1, FT_SIM_TOO_MANY_STEPS = -2, FT_SIM_NO_INVERSE = -3 };
 
 typedef struct {
 	double gain;            /* K, 1/s, >= 0 */
@@ -71,5 +74,19 @@ int ft_simulate_pinv_opts(const ft_chain *c, const ft_path *p, const double *the
  * its time in *when. */
 int ft_simulate_pinv(const ft_chain *c, const ft_path *p, const double *theta0, double gain,
                      double dt, double tol, ft_sim_out out, void *ctx, double *when);
+
+/* Track path p with an inverse function: the table inv, or with inv NULL
+ * the kfm optimum of evaluator kfm (of c) on each self-motion curve
+ * (ft_inverse_at), on the rows of ft_sim_schedule(p, dt).  Each row's
+ * configuration is the inverse's at x_d, its joint rates central
+ * differences of the inverse along the segment's velocity v_d,
+ * (theta(x_d + h v_d) - theta(x_d - h v_d)) / 2h with h = 1e-6 s (angle
+ * differences modulo 2 pi), so that a corner's jump is kept.  3-link chains.
+ * Returns 0, the callback's non-zero value, or FT_SIM_NO_INVERSE with
+ * fail->t the row's time and *why ft_inverse_at's status (FT_EINVAL: a
+ * point outside the table's radii or the workspace, or c not 3 links; else
+ * a failed evaluation's). */
+int ft_simulate_inverse(const ft_chain *c, ft_eval *kfm, const ft_inverse *inv, const ft_path *p, double dt,
+                        ft_sim_out out, void *ctx, ft_sim_fail *fail, ft_status *why);
 
 #endif

@@ -14,8 +14,6 @@
 #include "ftanalyze/regions.h"
 #include "ftanalyze/selfmotion.h"
 
-#define MAXIMA 256
-
 void cmd_inverse_usage(FILE *f)
 {
 	fputs("usage: ftanalyze [ROBOT OPTIONS] inverse [OPTIONS]\n\n"
@@ -45,59 +43,6 @@ struct mode {
 	int scan;
 	ft_measure_id m;
 };
-
-static bool wanted(const struct mode *md, int id)
-{
-	if (md->nregions == 0)
-		return true;
-	for (int i = 0; i < md->nregions; i++)
-		if (md->regions[i] == id)
-			return true;
-	return false;
-}
-
-/* The chosen maximum at radius r: the best (in the wanted regions), values
- * within 1e-9 counting as tied, ties to theta3 > 0 then the larger theta2.
- * Returns 1 with *out and *region, 0 if none, -1 on failure. */
-static int choose(ft_eval *e, ft_regions *reg, const struct mode *md, double r,
-                  ft_curve_max *out, int *region)
-{
-	ft_curve_max mx[MAXIMA];
-	int n = ft_selfmotion_maxima(e, md->m, r, md->scan, mx, MAXIMA), best = -1, best_id = 0;
-
-	if (n < 0)
-		return -1;
-	for (int i = 0; i < n; i++) {
-		int id = reg ? ft_regions_locate(reg, mx[i].theta[1], mx[i].theta[2]) : 0;
-		if (!wanted(md, id))
-			continue;
-		if (best >= 0) {
-			double tol = 1e-9 * fmax(fabs(mx[best].value), 1e-300);
-			if (mx[i].value < mx[best].value - tol)
-				continue;
-			if (mx[i].value <= mx[best].value + tol &&
-			    (mx[i].theta[2] < mx[best].theta[2] || (mx[i].theta[2] == mx[best].theta[2] && mx[i].theta[1] <= mx[best].theta[1])))
-				continue;
-		}
-		best = i;
-		best_id = id;
-	}
-	if (best < 0)
-		return 0;
-	*out = mx[best];
-	*region = best_id;
-	return 1;
-}
-
-static void print_ties(FILE *f, const ft_curve_max *c, const ft_eval *e)
-{
-	if (!c->nties) {
-		fputc('-', f);
-		return;
-	}
-	for (int t = 0; t < c->nties; t++)
-		fprintf(f, t ? "/%d" : "%d", ft_eval_subset(e, c->ties[t])[0] + 1);
-}
 
 static int parse_regions(const char *s, struct mode *md)
 {
@@ -148,6 +93,254 @@ static int sort_radii(double *r, int n)
 	return m;
 }
 
+/* The command's work once its options are read. */
+struct job {
+	const ft_chain *chain;
+	cli_cols *cols;
+	struct mode *md;
+	double *radii;          /* owned by the caller, who frees it */
+	int nr;
+	double pt[2];
+	bool point;
+	const char *table;
+	ft_eval *e;             /* these three too */
+	ft_regions *reg;
+	ft_inverse *inv;
+};
+
+/* Refuse radii without a self-motion curve, saying why: the inner hole, out
+ * of reach, negative.  0 or EXIT_USAGE. */
+static int check_radii(const struct job *j, double rmin, double rmax)
+{
+	for (int i = 0; i < j->nr; i++) {
+		ft_psi_interval iv[2];
+		char what[128], a[32], b[32], d[32];
+		double r = j->radii[i];
+		if (ft_selfmotion_intervals(j->chain, r, iv) > 0)
+			continue;
+		if (j->point)
+			snprintf(what, sizeof what, "--point: (%s, %s) is %.17g m from the base", shortest(a, j->pt[0]),
+			         shortest(b, j->pt[1]), r);
+		else
+			snprintf(what, sizeof what, "--radii: radius %s", shortest(a, r));
+		if (r >= 0 && r < rmin)
+			ft_error("%s%s inside the workspace's inner hole (radii %s to %s)", what, j->point ? "," : " is",
+			         shortest(b, rmin), shortest(d, rmax));
+		else if (j->point)
+			ft_error("%s, out of the workspace of this arm", what);
+		else
+			ft_error("%s is out of the workspace of this arm (%s)", what,
+			         r > rmax ? "out of reach" : "radii are distances, at least 0");
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
+/* The radii (the workspace's annulus in 300 steps by default, sorted, or
+ * the point's), the evaluator, the regions, the table: 0 or the exit
+ * status after a message. */
+static int prepare(struct job *j)
+{
+	double rmin, rmax, zero[FT_MAX_LINKS] = {0};
+	int rc;
+
+	if (j->chain->n != 3) {
+		ft_error("inverse: inverse functions r -> (theta2, theta3) need a 3-link arm; this robot has %d",
+		         j->chain->n);
+		return EXIT_USAGE;
+	}
+	ft_selfmotion_workspace(j->chain, &rmin, &rmax);
+	if (!j->radii) {
+		j->nr = 301;
+		if (!(j->radii = malloc(sizeof *j->radii * (size_t)j->nr))) {
+			ft_error("out of memory");
+			return EXIT_DATA;
+		}
+		for (int i = 0; i < j->nr; i++)
+			j->radii[i] = i == j->nr - 1 ? rmax : rmin + (rmax - rmin) * i / (j->nr - 1);
+	}
+	if (j->point) {
+		j->nr = 1;
+		j->radii[0] = hypot(j->pt[0], j->pt[1]);
+	} else {
+		j->nr = sort_radii(j->radii, j->nr);
+	}
+	if ((rc = check_radii(j, rmin, rmax)))
+		return rc;
+	j->md->m = j->cols->measure[0];
+	j->e = cli_cols_eval(j->cols, j->chain);
+	if (j->cols->k == 1 && !(j->reg = ft_regions_label(j->chain, 1, 2, zero, 360))) {
+		ft_error("out of memory");
+		return EXIT_DATA;
+	}
+	if (!j->e)
+		return EXIT_DATA;
+	if (j->md->nregions && !j->reg) {
+		ft_error("--region needs the regions of one locked joint (--failures 1)");
+		return EXIT_USAGE;
+	}
+	for (int i = 0; i < j->md->nregions; i++)
+		if (j->md->regions[i] > ft_regions_count(j->reg)) {
+			ft_error("--region: there is no region %d: this arm has %d (ftanalyze regions)", j->md->regions[i],
+			         ft_regions_count(j->reg));
+			return EXIT_USAGE;
+		}
+	if (j->table && !(j->inv = cli_read_inverse(j->table)))
+		return EXIT_DATA;
+	return 0;
+}
+
+/* The header's comment lines: provenance, then how the inverse was made. */
+static void describe(FILE *f, const struct job *j)
+{
+	cli_cols_provenance(f, "inverse", j->cols, j->chain);
+	fprintf(f, "# inverse of %s: %s per radius, each self-motion curve scanned at %d points a "
+	        "branch, maxima refined by golden section", ft_measure_name(j->md->m),
+	        j->md->nregions ? "the best maximum in regions" : "the global maximum", j->md->scan);
+	for (int i = 0; i < j->md->nregions; i++)
+		fprintf(f, "%s%d", i ? "," : " ", j->md->regions[i]);
+	if (j->inv)
+		fprintf(f, "; interpolated in the inverse table %s", j->table);
+	fputc('\n', f);
+}
+
+/* ft_inverse_best failed at radius r: the message for its status. */
+static int best_failed(const struct job *j, double r, ft_status st)
+{
+	char what[64];
+	ft_result res = {.bad_joint = 0};
+
+	snprintf(what, sizeof what, "inverse: r = %.17g: ", r);
+	if (st == FT_ERANGE || st == FT_ELAPACK)
+		return cli_eval_failed(NULL, 0, what, st, &res, j->chain->n);
+	ft_error("%s%s", what, ft_strerror(st));
+	return EXIT_DATA;
+}
+
+/* The inverse table, a row per radius (ft_inverse_best; a comment line
+ * where there is no maximum in the regions asked for). */
+static int write_table(FILE *f, const struct job *j)
+{
+	ft_inverse_style style = {j->cols->radians, j->cols->precision, cli_cols_sep(j->cols), j->cols->header};
+	char *prov = NULL;
+	size_t len = 0;
+	FILE *mem = j->cols->header ? open_memstream(&prov, &len) : NULL;
+	int rc = 0;
+
+	if (j->cols->header) {
+		if (!mem) {
+			ft_error("out of memory");
+			return EXIT_DATA;
+		}
+		describe(mem, j);
+		if (fclose(mem) || ft_inverse_write_header(f, &style, prov, ft_measure_name(j->md->m)) != FT_OK) {
+			free(prov);
+			ft_error("inverse: cannot write the table's header");
+			return EXIT_DATA;
+		}
+		free(prov);
+	}
+	cli_progress prog;
+	cli_progress_start(&prog, "inverse", "radii", j->nr);
+	for (int i = 0; i < j->nr && rc == 0; i++) {
+		ft_curve_max c;
+		int id;
+		ft_status st;
+		cli_progress_step(&prog, i);
+		st = ft_inverse_best(j->e, j->md->m, j->radii[i], j->md->scan, j->reg, j->md->regions, j->md->nregions,
+		                     &c, &id);
+		if (st != FT_OK) {
+			rc = best_failed(j, j->radii[i], st);
+			break;
+		}
+		if (id < 0) {
+			fprintf(f, "# r = %.17g: no maximum in the regions asked for\n", j->radii[i]);
+			continue;
+		}
+		ft_inverse_row row = {j->radii[i], c.theta[1], c.theta[2], c.value, id, {0}, c.nties};
+		for (int t = 0; t < c.nties; t++)
+			row.ties[t] = ft_eval_subset(j->e, c.ties[t])[0] + 1;
+		ft_inverse_write_row(f, &style, &row);
+	}
+	cli_progress_end(&prog);
+	return rc;
+}
+
+/* The configuration for --point: interpolated in the table and put back on
+ * the curve, or the inverse's best maximum there; theta1 by eq. (17).
+ * Returns 1 with theta and its value, 0 if no maximum is in the regions, or
+ * -1 after a message (*rc its exit status). */
+static int point_config(const struct job *j, double theta[3], double *val, int *rc)
+{
+	ft_result res;
+	ft_status st;
+	double r = j->radii[0];
+
+	if (j->inv) {
+		double lo_r, hi_r;
+		ft_inverse_range(j->inv, &lo_r, &hi_r);
+		if (!(r >= lo_r && r <= hi_r) || ft_inverse_config(j->inv, j->chain, j->pt, theta)) {
+			ft_error_at(j->table, 0, "radius %.17g is outside the table's %.17g to %.17g", r, lo_r, hi_r);
+			*rc = EXIT_DATA;
+			return -1;
+		}
+		if ((st = ft_eval_run(j->e, theta, &res)) != FT_OK) {
+			*rc = cli_eval_failed(NULL, 0, "", st, &res, j->chain->n);
+			return -1;
+		}
+		*val = res.value[j->md->m];
+		return 1;
+	}
+	ft_curve_max c;
+	int id;
+	st = ft_inverse_best(j->e, j->md->m, r, j->md->scan, j->reg, j->md->regions, j->md->nregions, &c, &id);
+	if (st != FT_OK) {
+		*rc = best_failed(j, r, st);
+		return -1;
+	}
+	if (id < 0)
+		return 0;
+	theta[1] = c.theta[1];
+	theta[2] = c.theta[2];
+	theta[0] = ft_theta1(j->chain, atan2(j->pt[1], j->pt[0]), theta[1], theta[2]);
+	*val = c.value;
+	return 1;
+}
+
+/* --point: one row, x y theta1 theta2 theta3 and the measure. */
+static int write_point(FILE *f, const struct job *j)
+{
+	char sep = cli_cols_sep(j->cols), num[32];
+	double scale = j->cols->radians ? 1 : 180 / FT_PI, th[3], val;
+	int rc = 0, got;
+
+	if (j->cols->header) {
+		describe(f, j);
+		if (j->cols->format != CLI_CSV)
+			fputs("# ", f);
+		fprintf(f, "x%cy%ctheta1%ctheta2%ctheta3%c%s\n", sep, sep, sep, sep, sep, ft_measure_name(j->md->m));
+	}
+	cli_progress prog;
+	cli_progress_start(&prog, "inverse", "radii", 1);
+	cli_progress_step(&prog, 0);
+	got = point_config(j, th, &val, &rc);
+	cli_progress_end(&prog);
+	if (got == 0)
+		fprintf(f, "# r = %.17g: no maximum in the regions asked for\n", j->radii[0]);
+	if (got <= 0)
+		return rc;
+	double xs[5] = {j->pt[0], j->pt[1], th[0] * scale, th[1] * scale, th[2] * scale};
+	for (int q = 0; q < 5; q++) {
+		cli_cols_number(num, j->cols, xs[q]);
+		if (q)
+			fputc(sep, f);
+		fputs(num, f);
+	}
+	cli_cols_number(num, j->cols, val);
+	fprintf(f, "%c%s\n", sep, num);
+	return 0;
+}
+
 int cmd_inverse(int argc, char **argv, cli_robot *robot)
 {
 	static const char so[] = ":m:rP:f:o:h";
@@ -170,7 +363,7 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 		{NULL, 0, NULL, 0},
 	};
 	cli_cols cols;
-	struct mode md = {.scan = 720};
+	struct mode md = {.scan = FT_INVERSE_SCAN};
 	double *radii = NULL, pt[2];
 	int nr = 0, opt, rc = 0;
 	long v;
@@ -234,172 +427,21 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 	}
 	if (rc || (rc = cli_load_robot(robot, &chain)) || (rc = cli_cols_check(&cols, &chain)))
 		goto done;
-	if (chain.n != 3) {
-		ft_error("inverse: inverse functions r -> (theta2, theta3) need a 3-link arm; this robot has %d", chain.n);
-		rc = EXIT_USAGE;
+	struct job j = {&chain, &cols, &md, radii, nr, {pt[0], pt[1]}, point, table, NULL, NULL, NULL};
+	rc = prepare(&j);
+	radii = j.radii;
+	e = j.e;
+	reg = j.reg;
+	inv = j.inv;
+	if (rc)
 		goto done;
-	}
-	double rmin, rmax;
-	ft_selfmotion_workspace(&chain, &rmin, &rmax);
-	if (!radii) {           /* the workspace's annulus in 300 steps */
-		nr = 301;
-		if (!(radii = malloc(sizeof *radii * (size_t)nr))) {
-			ft_error("out of memory");
-			rc = EXIT_DATA;
-			goto done;
-		}
-		for (int i = 0; i < nr; i++)
-			radii[i] = i == nr - 1 ? rmax : rmin + (rmax - rmin) * i / (nr - 1);
-	}
-	if (point) {
-		nr = 1;
-		radii[0] = hypot(pt[0], pt[1]);
-	} else {
-		nr = sort_radii(radii, nr);
-	}
-	for (int i = 0; i < nr; i++) {
-		ft_psi_interval iv[2];
-		char what[128], a[32], b[32], d[32];
-		if (ft_selfmotion_intervals(&chain, radii[i], iv) > 0)
-			continue;
-		if (point)
-			snprintf(what, sizeof what, "--point: (%s, %s) is %.17g m from the base", shortest(a, pt[0]),
-			         shortest(b, pt[1]), radii[0]);
-		else
-			snprintf(what, sizeof what, "--radii: radius %s", shortest(a, radii[i]));
-		if (radii[i] >= 0 && radii[i] < rmin)
-			ft_error("%s%s inside the workspace's inner hole (radii %s to %s)", what, point ? "," : " is",
-			         shortest(b, rmin), shortest(d, rmax));
-		else if (point)
-			ft_error("%s, out of the workspace of this arm", what);
-		else
-			ft_error("%s is out of the workspace of this arm (%s)", what,
-			         radii[i] > rmax ? "out of reach" : "radii are distances, at least 0");
-		rc = EXIT_USAGE;
-		goto done;
-	}
-	md.m = cols.measure[0];
-	e = cli_cols_eval(&cols, &chain);
-	double zero[FT_MAX_LINKS] = {0};
-	if (cols.k == 1 && !(reg = ft_regions_label(&chain, 1, 2, zero, 360))) {
-		ft_error("out of memory");
-		rc = EXIT_DATA;
-		goto done;
-	}
-	if (!e) {
-		rc = EXIT_DATA;
-		goto done;
-	}
-	if (md.nregions && !reg) {
-		ft_error("--region needs the regions of one locked joint (--failures 1)");
-		rc = EXIT_USAGE;
-		goto done;
-	}
-	for (int i = 0; i < md.nregions; i++)
-		if (md.regions[i] > ft_regions_count(reg)) {
-			ft_error("--region: there is no region %d: this arm has %d (ftanalyze regions)", md.regions[i],
-			         ft_regions_count(reg));
-			rc = EXIT_USAGE;
-			goto done;
-		}
-	if (table && !(inv = cli_read_inverse(table))) {
-		rc = EXIT_DATA;
-		goto done;
-	}
 	cli_out out;
 	FILE *f = cli_out_open(&out, output);
-	char sep = cli_cols_sep(&cols), num[32];
-	double scale = cols.radians ? 1 : 180 / FT_PI;
 	if (!f) {
 		rc = EXIT_DATA;
 		goto done;
 	}
-	if (cols.header) {
-		cli_cols_provenance(f, "inverse", &cols, &chain);
-		fprintf(f, "# inverse of %s: %s per radius, each self-motion curve scanned at %d points a "
-		        "branch, maxima refined by golden section", ft_measure_name(md.m),
-		        md.nregions ? "the best maximum in regions" : "the global maximum", md.scan);
-		for (int i = 0; i < md.nregions; i++)
-			fprintf(f, "%s%d", i ? "," : " ", md.regions[i]);
-		if (inv)
-			fprintf(f, "; interpolated in the inverse table %s", table);
-		fputc('\n', f);
-		if (cols.format != CLI_CSV)
-			fputs("# ", f);
-		if (point)
-			fprintf(f, "x%cy%ctheta1%ctheta2%ctheta3%c%s\n", sep, sep, sep, sep, sep, ft_measure_name(md.m));
-		else
-			fprintf(f, "r%ctheta2%ctheta3%c%s%cregion%cties\n", sep, sep, sep, ft_measure_name(md.m), sep, sep);
-	}
-	cli_progress prog;
-	cli_progress_start(&prog, "inverse", "radii", nr);
-	for (int i = 0; i < nr && rc == 0; i++) {
-		ft_curve_max c;
-		cli_progress_step(&prog, i);
-		int id = 0, got;
-		double t1 = 0, t2, t3, val;
-		if (inv) {      /* with --point: put back on the curve of |p|, theta1 by eq. (17) */
-			double th[3], lo_r, hi_r;
-			ft_inverse_range(inv, &lo_r, &hi_r);
-			if (!(radii[i] >= lo_r && radii[i] <= hi_r) || ft_inverse_config(inv, &chain, pt, th)) {
-				ft_error_at(table, 0, "radius %.17g is outside the table's %.17g to %.17g", radii[i], lo_r, hi_r);
-				rc = EXIT_DATA;
-				break;
-			}
-			t1 = th[0];
-			t2 = th[1];
-			t3 = th[2];
-			ft_result res;
-			if (ft_eval_run(e, th, &res) != FT_OK) {
-				rc = cli_eval_failed(NULL, 0, "", FT_EINERTIA, &res, chain.n);
-				break;
-			}
-			val = res.value[md.m];
-			got = 1;
-		} else {
-			got = choose(e, reg, &md, radii[i], &c, &id);
-			if (got < 0) {
-				ft_result res = {.bad_joint = 0};
-				rc = cli_eval_failed(NULL, 0, "", FT_EINERTIA, &res, chain.n);
-				break;
-			}
-			t2 = c.theta[1];
-			t3 = c.theta[2];
-			val = c.value;
-		}
-		if (!got) {
-			fprintf(f, "# r = %.17g: no maximum in the regions asked for\n", radii[i]);
-			continue;
-		}
-		if (point) {
-			if (!inv)
-				t1 = ft_theta1(&chain, atan2(pt[1], pt[0]), t2, t3);
-			double xs[5] = {pt[0], pt[1], t1 * scale, t2 * scale, t3 * scale};
-			for (int q = 0; q < 5; q++) {
-				cli_cols_number(num, &cols, xs[q]);
-				if (q)
-					fputc(sep, f);
-				fputs(num, f);
-			}
-			cli_cols_number(num, &cols, val);
-			fprintf(f, "%c%s\n", sep, num);
-			continue;
-		}
-		cli_cols_number(num, &cols, radii[i]);
-		fputs(num, f);
-		double xs[3] = {t2 * scale, t3 * scale, val};
-		for (int q = 0; q < 3; q++) {
-			cli_cols_number(num, &cols, xs[q]);
-			fprintf(f, "%c%s", sep, num);
-		}
-		if (id)
-			fprintf(f, "%c%d%c", sep, id, sep);
-		else
-			fprintf(f, "%c-%c", sep, sep);
-		print_ties(f, &c, e);
-		fputc('\n', f);
-	}
-	cli_progress_end(&prog);
+	rc = point ? write_point(f, &j) : write_table(f, &j);
 	rc = cli_out_close(&out, rc);
 done:
 	free(radii);

@@ -9,8 +9,6 @@
 #include "ftanalyze/diag.h"
 #include "ftanalyze/selfmotion.h"
 
-#define DENSE 20000     /* samples of psi per curve before resampling */
-
 /* v in the fewest significant digits that read back as v, into buf[32]. */
 static const char *shortest(char *buf, double v)
 {
@@ -37,53 +35,33 @@ void cmd_selfmotion_usage(FILE *f)
 	      "  -h, --help            this help\n", f);
 }
 
-/* A closed curve: dense samples of (psi, sigma) in order. */
-typedef struct {
-	double psi[2 * DENSE + 2];
-	int sigma[2 * DENSE + 2];
-	int n;
-} curve;
-
-/* The closed curves of radius r: per interval, branch +1 from lo to hi then
- * branch -1 back (they join at the ends), or each branch alone around a
- * whole circle. */
-static int curves(const ft_chain *c, double r, curve *out)
+/* The points of one resampled curve, with the measures at each: a blank
+ * line where an angle wraps.  0 or the exit status after a message. */
+static int print_curve(FILE *f, const cli_cols *cols, const ft_chain *c, ft_eval *e, double r,
+                       const double (*pts)[3], long npts, char *buf)
 {
-	ft_psi_interval iv[2];
-	int ni = ft_selfmotion_intervals(c, r, iv), nc = 0;
+	char sep = cli_cols_sep(cols);
+	double scale = cols->radians ? 1 : 180 / FT_PI, last[3] = {0, NAN, NAN};
 
-	for (int k = 0; k < ni; k++) {
-		double lo = iv[k].lo, hi = iv[k].hi;
-		if (iv[k].whole) {
-			for (int s = 1; s >= -1; s -= 2, nc++) {
-				out[nc].n = 0;
-				for (int i = 0; i <= DENSE; i++) {
-					out[nc].psi[out[nc].n] = lo + (hi - lo) * i / DENSE;
-					out[nc].sigma[out[nc].n++] = s;
-				}
-			}
-		} else {
-			/* theta3 goes as the square root of the distance to an end of
-			 * the interval: samples clustered there as (1 - cos) keep the
-			 * curve's length between samples even */
-			out[nc].n = 0;
-			for (int i = 0; i <= DENSE; i++) {
-				out[nc].psi[out[nc].n] = lo + (hi - lo) * (1 - cos(FT_PI * i / DENSE)) / 2;
-				out[nc].sigma[out[nc].n++] = 1;
-			}
-			for (int i = DENSE; i >= 0; i--) {
-				out[nc].psi[out[nc].n] = lo + (hi - lo) * (1 - cos(FT_PI * i / DENSE)) / 2;
-				out[nc].sigma[out[nc].n++] = -1;
-			}
-			nc++;
-		}
+	for (long p = 0; p < npts; p++) {
+		const double *th = pts[p];
+		ft_result res;
+		ft_status st;
+		double x[2];
+		if ((st = ft_eval_run(e, th, &res)) != FT_OK)
+			return cli_eval_failed(NULL, 0, "", st, &res, c->n);
+		if (!isnan(last[1]) && (fabs(th[1] - last[1]) > FT_PI || fabs(th[2] - last[2]) > FT_PI))
+			fputc('\n', f);
+		memcpy(last, th, sizeof last);
+		ft_chain_end(c, th, x);
+		char num[4][32];
+		cli_cols_number(num[0], cols, r);
+		for (int q = 0; q < 3; q++)
+			cli_cols_number(num[q + 1], cols, th[q] * scale);
+		cli_cols_text(buf, cols, e, x, &res);
+		fprintf(f, "%s%c%s%c%s%c%s%s\n", num[0], sep, num[1], sep, num[2], sep, num[3], buf);
 	}
-	return nc;
-}
-
-static double step_length(const double *a, const double *b)
-{
-	return hypot(remainder(b[1] - a[1], 2 * FT_PI), remainder(b[2] - a[2], 2 * FT_PI));
+	return 0;
 }
 
 int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
@@ -107,7 +85,7 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 	long npts = 361;
 	const char *output = NULL;
 	ft_chain chain;
-	curve *cv = NULL;
+	double (*pts)[3] = NULL;
 	ft_eval *e = NULL;
 
 	cli_cols_init(&cols);
@@ -176,16 +154,17 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 		rc = EXIT_USAGE;
 		goto done;
 	}
-	cv = malloc(sizeof *cv * 4);
+	pts = malloc(sizeof *pts * (size_t)npts);
 	e = cli_cols_eval(&cols, &chain);
+	if (!pts && e)
+		ft_error("out of memory");
 	cli_out out;
-	FILE *f = cv && e ? cli_out_open(&out, output) : NULL;
+	FILE *f = pts && e ? cli_out_open(&out, output) : NULL;
 	if (!f) {
 		rc = EXIT_DATA;
 		goto done;
 	}
 	char sep = cli_cols_sep(&cols), *buf = malloc(cli_cols_text_max(&cols, e) + 128);
-	double scale = cols.radians ? 1 : 180 / FT_PI;
 	if (cols.header) {
 		cli_cols_provenance(f, "selfmotion", &cols, &chain);
 		fprintf(f, "# self-motion curves: end effector at (r, 0); each closed curve %ld points evenly "
@@ -199,67 +178,26 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 	}
 	bool first = true;
 	for (int ri = 0; ri < nr && rc == 0; ri++) {
-		double r = radii[ri];
-		int nc = curves(&chain, r, cv);
+		double r = radii[ri], total;
+		int nc = ft_selfmotion_ncurves(&chain, r);
 		for (int k = 0; k < nc && rc == 0; k++) {
-			curve *u = &cv[k];
-			double *len = malloc(sizeof(double) * (size_t)u->n), prev[3], th[3];
-			if (!len) {
+			ft_status st = buf ? ft_selfmotion_resample(&chain, r, k, npts, pts, &total) : FT_ENOMEM;
+			if (st != FT_OK) {
+				ft_error("selfmotion: r = %.17g: curve %d: %s", r, k + 1, ft_strerror(st));
 				rc = EXIT_DATA;
 				break;
 			}
-			len[0] = 0;
-			ft_selfmotion_config(&chain, r, u->psi[0], u->sigma[0], prev);
-			for (int i = 1; i < u->n; i++) {
-				ft_selfmotion_config(&chain, r, u->psi[i], u->sigma[i], th);
-				len[i] = len[i - 1] + step_length(prev, th);
-				memcpy(prev, th, sizeof th);
-			}
-			double total = len[u->n - 1], last[3] = {0, NAN, NAN};
 			fprintf(f, "%s# r = %.17g: curve %d of %d, length %.17g rad in the theta2-theta3 plane\n",
 			        first ? "" : "\n\n", r, k + 1, nc, total);
 			first = false;
-			int j = 0;
-			for (long p = 0; p < npts; p++) {
-				/* the point at arc length total * p / (npts - 1), between dense samples */
-				double s = total * (double)p / (double)(npts - 1), psi;
-				int sg;
-				while (j < u->n - 2 && len[j + 1] < s)
-					j++;
-				if (total == 0 || len[j + 1] == len[j] || u->sigma[j] != u->sigma[j + 1]) {
-					psi = u->psi[len[j + 1] - s < s - len[j] ? j + 1 : j];
-					sg = u->sigma[len[j + 1] - s < s - len[j] ? j + 1 : j];
-				} else {
-					double w = (s - len[j]) / (len[j + 1] - len[j]);
-					psi = u->psi[j] + w * (u->psi[j + 1] - u->psi[j]);
-					sg = u->sigma[j];
-				}
-				ft_result res;
-				double x[2];
-				ft_selfmotion_config(&chain, r, psi, sg, th);
-				if (ft_eval_run(e, th, &res) != FT_OK) {
-					rc = cli_eval_failed(NULL, 0, "", FT_EINERTIA, &res, chain.n);
-					break;
-				}
-				if (!isnan(last[1]) && (fabs(th[1] - last[1]) > FT_PI || fabs(th[2] - last[2]) > FT_PI))
-					fputc('\n', f);
-				memcpy(last, th, sizeof th);
-				ft_chain_end(&chain, th, x);
-				char num[4][32];
-				cli_cols_number(num[0], &cols, r);
-				for (int q = 0; q < 3; q++)
-					cli_cols_number(num[q + 1], &cols, th[q] * scale);
-				cli_cols_text(buf, &cols, e, x, &res);
-				fprintf(f, "%s%c%s%c%s%c%s%s\n", num[0], sep, num[1], sep, num[2], sep, num[3], buf);
-			}
-			free(len);
+			rc = print_curve(f, &cols, &chain, e, r, (const double (*)[3])pts, npts, buf);
 		}
 	}
 	free(buf);
 	rc = cli_out_close(&out, rc);
 done:
 	free(radii);
-	free(cv);
+	free(pts);
 	ft_eval_free(e);
 	return rc;
 }

@@ -55,26 +55,17 @@ struct run {
 	bool have_prev;
 };
 
-/* The inverse function's configuration for the end effector at x: from the
- * table, or the kfm optimum at r (ties to theta3 > 0). */
-static int inverse_at(const ft_chain *c, ft_eval *kfm, const ft_inverse *inv, const double x[2], double *theta)
+/* Why the inverse function has no configuration at a point (what, in the
+ * message): outside the table's radii, outside the workspace, or the
+ * evaluation's status. */
+static void no_inverse(const char *where, const char *what, const ft_inverse *inv, ft_status st)
 {
-	double r = hypot(x[0], x[1]);
-
-	ft_curve_max mx[64];
-	int n, best = 0;
-
-	if (inv)
-		return ft_inverse_config(inv, c, x, theta);
-	if ((n = ft_selfmotion_maxima(kfm, FT_KFM, r, 720, mx, 64)) <= 0)
-		return -1;
-	for (int i = 1; i < n; i++)
-		if (mx[i].value >= mx[best].value - 1e-9 * mx[best].value && mx[i].theta[2] > mx[best].theta[2])
-			best = i;
-	theta[1] = mx[best].theta[1];
-	theta[2] = mx[best].theta[2];
-	theta[0] = ft_theta1(c, atan2(x[1], x[0]), theta[1], theta[2]);
-	return 0;
+	if (st == FT_EINVAL && inv)
+		ft_error_at(where, 0, "%s is outside the inverse table's radii", what);
+	else if (st == FT_EINVAL)
+		ft_error_at(where, 0, "%s has no kfm optimum (outside the workspace)", what);
+	else
+		ft_error_at(where, 0, "%s: the kfm inverse: %s", what, ft_strerror(st));
 }
 
 /* Progress inside the integration, so that a slow one still moves. */
@@ -93,6 +84,7 @@ static int row_out(void *ctx, const ft_sim_row *row)
 	double x[2], theta[FT_MAX_LINKS], scale = cols->radians ? 1 : 180 / FT_PI, q = 0;
 	char sep = cli_cols_sep(cols), num[32];
 	ft_result r;
+	ft_status st;
 
 	/* angles continuous in time, not wrapped */
 	for (int i = 0; i < c->n; i++) {
@@ -105,8 +97,8 @@ static int row_out(void *ctx, const ft_sim_row *row)
 	u->have_prev = true;
 	cli_progress_step(&u->prog, (long)(1000 * (row->t - u->t0)));
 	ft_chain_end(c, row->theta, x);
-	if (ft_eval_run(u->e, row->theta, &r) != FT_OK)
-		return cli_eval_failed(NULL, 0, "", FT_EINERTIA, &r, c->n);
+	if ((st = ft_eval_run(u->e, row->theta, &r)) != FT_OK)
+		return cli_eval_failed(NULL, 0, "", st, &r, c->n);
 	double err = hypot(x[0] - row->xd[0], x[1] - row->xd[1]);
 	u->worst = fmax(u->worst, err);
 	double vals[6] = {row->t, (double)row->segment + 1, row->xd[0], row->xd[1], x[0], x[1]};
@@ -130,50 +122,6 @@ static int row_out(void *ctx, const ft_sim_row *row)
 	}
 	fputc('\n', u->f);
 	return ferror(u->f) ? EXIT_DATA : 0;
-}
-
-/* The inverse function along the path, on the same schedule of rows as the
- * pseudoinverse; joint rates by central differences of the inverse along
- * the segment's velocity, so that a corner's jump is kept. */
-struct inverse_run {
-	struct run *u;
-	ft_eval *kfm;
-	const ft_inverse *inv;
-	const ft_path *p;
-	double *when;
-};
-
-static int inverse_row(void *ctx, double t, int seg)
-{
-	struct inverse_run *v = ctx;
-	const double h = 1e-6;
-	double xp[2], xm[2], tp[FT_MAX_LINKS], tm[FT_MAX_LINKS];
-	ft_sim_row row;
-
-	memset(&row, 0, sizeof row);
-	row.t = t;
-	row.segment = seg;
-	ft_path_on(v->p, seg, t, row.xd, row.vd);
-	for (int i = 0; i < 2; i++) {
-		xp[i] = row.xd[i] + h * row.vd[i];
-		xm[i] = row.xd[i] - h * row.vd[i];
-	}
-	if (inverse_at(v->u->c, v->kfm, v->inv, row.xd, row.theta) || inverse_at(v->u->c, v->kfm, v->inv, xp, tp) ||
-	    inverse_at(v->u->c, v->kfm, v->inv, xm, tm)) {
-		*v->when = t;
-		return -1;
-	}
-	for (int i = 0; i < 3; i++)
-		row.thetadot[i] = remainder(tp[i] - tm[i], 2 * FT_PI) / (2 * h);
-	return row_out(v->u, &row);
-}
-
-static int track_inverse(struct run *u, ft_eval *kfm, const ft_inverse *inv, const ft_path *p, double dt,
-                         double *when)
-{
-	struct inverse_run v = {u, kfm, inv, p, when};
-
-	return ft_sim_schedule(p, dt, inverse_row, &v);
 }
 
 int cmd_simulate(int argc, char **argv, cli_robot *robot)
@@ -339,13 +287,18 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 		rc = EXIT_DATA;
 		goto done;
 	}
-	kfm = chain.n == 3 ? ft_eval_alloc(&chain, 1, 1u << FT_KFM) : NULL;
+	if (chain.n == 3 && !(kfm = ft_eval_alloc(&chain, 1, 1u << FT_KFM))) {
+		ft_error("out of memory");
+		rc = EXIT_DATA;
+		goto done;
+	}
 	double theta0[FT_MAX_LINKS], x0[2] = {path->x[0], path->y[0]};
+	ft_status st;
 	if (initial) {
 		for (int i = 0; i < chain.n; i++)
 			theta0[i] = ft_angle_to_rad(init[i], cols.radians);
-	} else if (inverse_at(&chain, kfm, inv, x0, theta0)) {
-		ft_error_at(pathfile, 0, "the start of the path is outside the inverse table's radii");
+	} else if ((st = ft_inverse_at(inv, &chain, kfm, FT_KFM, x0, theta0)) != FT_OK) {
+		no_inverse(pathfile, "the start of the path", inv, st);
 		rc = EXIT_DATA;
 		goto done;
 	}
@@ -377,22 +330,24 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 			fprintf(u.f, "%ctheta%d", sep, i + 1);
 		fprintf(u.f, "%cqdot%ckm%ckfm%cerr\n", sep, sep, sep, sep);
 	}
-	double when = 0;
 	ft_sim_opts opts = {gain, dt, tol, max_steps, sim_progress};
 	ft_sim_fail fail;
 	u.t0 = path->t[0];
 	u.t1 = path->t[path->n - 1];
 	cli_progress_start(&u.prog, "simulate", "ms of path", (long)(1000 * (u.t1 - u.t0)));
 	rc = pinv ? ft_simulate_pinv_opts(&chain, path, theta0, &opts, row_out, &u, &fail)
-	          : track_inverse(&u, kfm, inv, path, dt, &when);
+	          : ft_simulate_inverse(&chain, kfm, inv, path, dt, row_out, &u, &fail, &st);
 	cli_progress_end(&u.prog);
 	if (rc == FT_SIM_TOO_MANY_STEPS)
 		ft_error("simulate: the integrator needed more than %ld steps between t = %.10g and t = %.10g (--gain "
 		         "or --tol too demanding, or --max-steps too low?)", max_steps, fail.from, fail.to);
 	else if (rc < 0 && pinv)
 		ft_error("simulate: the integration failed at t = %.17g (a singular configuration?)", fail.t);
-	else if (rc < 0)
-		ft_error("simulate: t = %.17g is outside the inverse table's radii", when);
+	else if (rc == FT_SIM_NO_INVERSE) {
+		char when[64];
+		snprintf(when, sizeof when, "simulate: t = %.17g", fail.t);
+		no_inverse(NULL, when, inv, st);
+	}
 	if (rc < 0)
 		rc = EXIT_DATA;
 	rc = cli_out_close(&out, rc);

@@ -136,7 +136,8 @@ static void test_golden_vs_scan(void **state)
 		ft_eval *e = ft_eval_alloc(&c, 1, 1u << m);
 		for (double r = 0.15; r < 3; r += 0.35) {
 			ft_curve_max mx[64];
-			int n = ft_selfmotion_maxima(e, m, r, 720, mx, 64);
+			int n;
+			assert_int_equal(ft_selfmotion_maxima(e, m, r, 720, mx, 64, &n), FT_OK);
 			assert_true(n >= 1);
 			ft_psi_interval iv[2];
 			int ni = ft_selfmotion_intervals(&c, r, iv);
@@ -289,6 +290,100 @@ static void test_inverse_config_reaches(void **state)
 	gsl_rng_free(g);
 }
 
+/* An independent polyline of closed curve k of r: n steps a branch, in
+ * psi = lo + (hi - lo) w(u), u uniform, w(u) = 3 u^2 - 2 u^3 (flat at both
+ * ends, where theta3 moves as the square root of psi; uniform for a whole
+ * circle), in the curve's order (a whole circle: one branch, +1 for k =
+ * 0; an interval: +1 from lo to hi, then -1 back).  pts[] gets up to 2n + 2
+ * configurations; returns their count. */
+static int polyline(const ft_chain *c, double r, int k, int n, double (*pts)[3])
+{
+	ft_psi_interval iv[2];
+	int ni = ft_selfmotion_intervals(c, r, iv), m = 0;
+
+	for (int q = 0; q < ni; q++) {
+		int curves = iv[q].whole ? 2 : 1;
+		if (k >= curves) {
+			k -= curves;
+			continue;
+		}
+		for (int b = 0; b < (iv[q].whole ? 1 : 2); b++) {
+			int sigma = iv[q].whole ? (k ? -1 : 1) : (b ? -1 : 1);
+			for (int i = 0; i <= n; i++) {
+				double u = (double)(b ? n - i : i) / n, w = iv[q].whole ? u : u * u * (3 - 2 * u);
+				if (ft_selfmotion_config(c, r, iv[q].lo + (iv[q].hi - iv[q].lo) * w, sigma, pts[m]))
+					m++;
+			}
+		}
+		break;
+	}
+	return m;
+}
+
+static double torus_dist(const double *a, const double *b)
+{
+	return hypot(remainder(a[1] - b[1], 2 * PI), remainder(a[2] - b[2], 2 * PI));
+}
+
+/* The resampled points lie at equal arc length: each at arc length
+ * total p / (npts - 1) along an independent polyline (sampled otherwise,
+ * 10 times finer, each point located by its nearest vertex) to 2e-4 of the
+ * length, the total within 2e-4 of the polyline's, every point at its
+ * radius, the last the first again (to 1e-6: at a join of two branches,
+ * theta3 = +-acos(1 - tiny)). */
+static void test_resample_arc_length(void **state)
+{
+	enum { N = 200000, NPTS = 181 };
+	double (*dense)[3] = malloc(sizeof *dense * (2 * N + 2)), *cum = malloc(sizeof *cum * (2 * N + 2));
+	double (*pts)[3] = malloc(sizeof *pts * NPTS);
+	ft_chain arms[2] = {paper_arm(1.0 / 3), {.n = 3, .length = {1.3, 0.9, 0.6}}};
+	double radii[2][3] = {{0.5, 1.7, 2.6}, {0.45, 1.5, 2.5}};
+	int curves = 0, whole = 0;
+	(void)state;
+	assert_true(dense && cum && pts);
+	for (int a = 0; a < 2; a++)
+		for (int ri = 0; ri < 3; ri++) {
+			const ft_chain *c = &arms[a];
+			double r = radii[a][ri];
+			int nc = ft_selfmotion_ncurves(c, r);
+			assert_true(nc >= 1);
+			for (int k = 0; k < nc; k++, curves++) {
+				double total;
+				assert_int_equal(ft_selfmotion_resample(c, r, k, NPTS, pts, &total), FT_OK);
+				int m = polyline(c, r, k, N, dense);
+				assert_true(m > N);
+				whole += m < 2 * N;
+				cum[0] = 0;
+				for (int i = 1; i < m; i++)
+					cum[i] = cum[i - 1] + torus_dist(dense[i - 1], dense[i]);
+				assert_rel(total, cum[m - 1], 2e-4, 0);
+				assert_close(torus_dist(pts[0], pts[NPTS - 1]), 0, 1e-6);      /* two branches' join */
+				for (int p = 0, j = 0; p < NPTS; p++) {
+					double x[2];
+					ft_chain_end(c, pts[p], x);
+					assert_close(hypot(x[0], x[1]), r, 1e-12);
+					/* nearest vertex, searched forward from the last */
+					int lo = j, hi = j + 4 * m / NPTS + 100, bj = j;
+					if (hi > m - 1 || p == NPTS - 1)
+						hi = m - 1;
+					for (int i = lo; i <= hi; i++)
+						if (torus_dist(dense[i], pts[p]) < torus_dist(dense[bj], pts[p]))
+							bj = i;
+					j = bj;
+					assert_close(cum[j], cum[m - 1] * p / (NPTS - 1), 2e-4 * cum[m - 1]);
+				}
+			}
+		}
+	assert_true(curves >= 7);
+	assert_true(whole >= 2);
+	assert_int_equal(ft_selfmotion_resample(&arms[0], 2.6, 1, NPTS, pts, &radii[0][0]), FT_EINVAL);
+	assert_int_equal(ft_selfmotion_resample(&arms[0], 2.6, 0, 1, pts, &radii[0][0]), FT_EINVAL);
+	assert_int_equal(ft_selfmotion_ncurves(&arms[0], 3.1), 0);
+	free(dense);
+	free(cum);
+	free(pts);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -298,6 +393,7 @@ int main(void)
 		cmocka_unit_test(test_golden_vs_scan),
 		cmocka_unit_test(test_theta1),
 		cmocka_unit_test(test_inverse_config_reaches),
+		cmocka_unit_test(test_resample_arc_length),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

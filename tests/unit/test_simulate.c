@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "testutil.h"
+#include "ftanalyze/inverse.h"
 #include "ftanalyze/jacobian.h"
 #include "ftanalyze/path.h"
 #include "ftanalyze/simulate.h"
@@ -239,6 +240,93 @@ static void test_pinv_progress(void **state)
 	ft_path_free(p);
 }
 
+struct inv_track {
+	const ft_chain *c;
+	long rows, stop_at;
+	double reach, rate, last_t;
+};
+
+/* Each row of the inverse: at x_d (forward kinematics), and J theta-dot =
+ * v_d (the Jacobian's product computed here); rows in time order. */
+static int inv_check(void *u, const ft_sim_row *row)
+{
+	struct inv_track *k = u;
+	double x[2], J[2 * FT_MAX_LINKS];
+
+	ft_chain_end(k->c, row->theta, x);
+	k->reach = fmax(k->reach, hypot(x[0] - row->xd[0], x[1] - row->xd[1]));
+	ft_jacobian(k->c, row->theta, J);
+	for (int i = 0; i < 2; i++) {
+		double s = 0;
+		for (int j = 0; j < 3; j++)
+			s += J[2 * j + i] * row->thetadot[j];
+		k->rate = fmax(k->rate, fabs(s - row->vd[i]));
+	}
+	assert_true(row->t >= k->last_t);
+	k->last_t = row->t;
+	return ++k->rows == k->stop_at ? 7 : 0;
+}
+
+/* Tracking with an inverse function, the kfm optimum of each curve and an
+ * inverse table of it (written and read back): every row reaches x_d to
+ * 1e-12 m, its rates give the path's velocity to 1e-6 m/s through J, the
+ * rows are ft_sim_schedule's; a callback's value stops it and is returned;
+ * a path leaving the table's radii fails there with FT_EINVAL. */
+static void test_inverse_tracks(void **state)
+{
+	ft_chain c = paper_arm(1.0 / 3);
+	ft_eval *e = ft_eval_alloc(&c, 1, 1u << FT_KFM);
+	ft_path *p = path_of("speed 0.2\npoint 1.5 0.2\npoint 1.2 1.0\npoint 0.6 1.1\n");
+	ft_inverse_row rows[51];
+	ft_sim_fail fail;
+	ft_status why;
+	(void)state;
+	assert_non_null(e);
+	assert_non_null(p);
+	for (int i = 0; i < 51; i++) {
+		ft_curve_max cm;
+		int region;
+		double r = 0.9 + 0.02 * i;
+		assert_int_equal(ft_inverse_best(e, FT_KFM, r, FT_INVERSE_SCAN, NULL, NULL, 0, &cm, &region), FT_OK);
+		assert_int_equal(region, 0);
+		rows[i] = (ft_inverse_row){r, cm.theta[1], cm.theta[2], cm.value, 0, {0}, 0};
+	}
+	FILE *f = tmpfile();
+	ft_inverse_style st = {.radians = true, .precision = 17, .sep = ' ', .header = true};
+	assert_int_equal(ft_inverse_write(f, &st, NULL, "kfm", rows, 51), FT_OK);
+	rewind(f);
+	ft_inverse *inv = ft_inverse_read(f, "table");
+	fclose(f);
+	assert_non_null(inv);
+	long expect = (long)ft_sim_rows(p, 0.5);
+	for (int t = 0; t < 2; t++) {
+		struct inv_track k = {&c, 0, -1, 0, 0, -INFINITY};
+		assert_int_equal(ft_simulate_inverse(&c, e, t ? inv : NULL, p, 0.5, inv_check, &k, &fail, &why), 0);
+		assert_int_equal(why, FT_OK);
+		assert_int_equal(k.rows, expect);
+		assert_true(k.rows >= 10);
+		assert_close(k.reach, 0, 1e-12);
+		assert_close(k.rate, 0, 1e-6);
+		k = (struct inv_track){&c, 0, 3, 0, 0, -INFINITY};
+		assert_int_equal(ft_simulate_inverse(&c, e, t ? inv : NULL, p, 0.5, inv_check, &k, &fail, &why), 7);
+		assert_int_equal(k.rows, 3);
+	}
+	/* from r = 1.51 out to 2.12, beyond the table's 1.9 */
+	ft_path *out = path_of("speed 0.2\npoint 1.5 0.2\npoint 2.1 0.3\n");
+	struct inv_track k = {&c, 0, -1, 0, 0, -INFINITY};
+	assert_int_equal(ft_simulate_inverse(&c, e, inv, out, 0.5, inv_check, &k, &fail, &why), FT_SIM_NO_INVERSE);
+	assert_int_equal(why, FT_EINVAL);
+	double x[2], v[2];
+	ft_path_on(out, 0, fail.t, x, v);
+	assert_true(hypot(x[0] + 1e-6 * v[0], x[1] + 1e-6 * v[1]) > 1.9);
+	ft_path_on(out, 0, fail.t - 0.5, x, v);
+	assert_true(hypot(x[0], x[1]) < 1.9);
+	ft_path_free(out);
+	ft_inverse_free(inv);
+	ft_path_free(p);
+	ft_eval_free(e);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -250,6 +338,7 @@ int main(void)
 		cmocka_unit_test(test_pinv_step_limit),
 		cmocka_unit_test(test_pinv_stiff_ends),
 		cmocka_unit_test(test_pinv_progress),
+		cmocka_unit_test(test_inverse_tracks),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
