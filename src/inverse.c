@@ -229,7 +229,7 @@ static bool onto_curve(const ft_chain *c, double r, double reach, double t[2])
 
 int ft_inverse_config(const ft_inverse *inv, const ft_chain *c, const double x[2], double *theta)
 {
-	double r = hypot(x[0], x[1]), reach = c->length[0] + c->length[1] + c->length[2];
+	double r = hypot(x[0], x[1]), reach = ft_chain_reach(c);
 	double t0[2], t[2], g[2];
 	bool on;
 

@@ -135,7 +135,7 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 	memcpy(conf[0], th, sizeof(double) * (size_t)chain.n);
 	static const char *name[2] = {"pinv", "inverse"};
 	ft_locked lk[2][FT_MAX_LINKS];
-	double area[2], reach = chain.length[0] + chain.length[1] + chain.length[2], scale = 180 / FT_PI;
+	double area[2], reach = ft_chain_reach(&chain), scale = 180 / FT_PI;
 	char num[32];
 	for (int m = 0; m < 2 && st == FT_OK; m++) {
 		for (int j = 0; j < chain.n; j++)

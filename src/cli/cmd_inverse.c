@@ -341,10 +341,50 @@ static int write_point(FILE *f, const struct job *j)
 	return 0;
 }
 
+enum { OPT_RADII = OPT_CMD_FIRST, OPT_REGION, OPT_SCAN, OPT_POINT, OPT_TABLE };
+
+struct opts {
+	cli_cols cols;
+	struct mode md;
+	double *radii, pt[2];
+	int nr;
+	bool point;
+	const char *output, *table;
+};
+
+static int take(void *ctx, int opt, const char *arg)
+{
+	struct opts *o = ctx;
+	long v;
+
+	switch (opt) {
+	case 'm': return cli_one_measure(&o->cols, arg) ? EXIT_USAGE : 0;
+	case OPT_RADII:
+		free(o->radii);
+		return cli_parse_radii("--radii", arg, &o->radii, &o->nr) ? EXIT_USAGE : 0;
+	case OPT_REGION: return parse_regions(arg, &o->md) ? EXIT_USAGE : 0;
+	case OPT_SCAN:
+		if (cli_parse_int("--scan", arg, 8, 10000000, &v))
+			return EXIT_USAGE;
+		o->md.scan = (int)v;
+		return 0;
+	case OPT_POINT:
+		o->point = true;
+		if ((v = ft_parse_list(arg, o->pt, 3, "--point")) != 2) {
+			if (v >= 0)     /* else ft_parse_list said why */
+				ft_error("--point: '%s' is not X,Y", arg);
+			return EXIT_USAGE;
+		}
+		return 0;
+	case OPT_TABLE: o->table = arg; return 0;
+	case 'o': o->output = arg; return 0;
+	case 'f': return cli_cols_format_name(&o->cols, arg, false) ? EXIT_USAGE : 0;
+	default: return cli_measure_option(&o->cols, opt, arg);
+	}
+}
+
 int cmd_inverse(int argc, char **argv, cli_robot *robot)
 {
-	static const char so[] = ":m:rP:f:o:h";
-	enum { OPT_RADII = OPT_CMD_FIRST, OPT_REGION, OPT_SCAN, OPT_POINT, OPT_TABLE };
 	static const struct option lo[] = {
 		CLI_ROBOT_OPTIONS,
 		{"measure", required_argument, NULL, 'm'},
@@ -362,61 +402,28 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 		{"help", no_argument, NULL, 'h'},
 		{NULL, 0, NULL, 0},
 	};
-	cli_cols cols;
-	struct mode md = {.scan = FT_INVERSE_SCAN};
-	double *radii = NULL, pt[2];
-	int nr = 0, opt, rc = 0;
-	long v;
-	bool point = false;
-	const char *output = NULL, *table = NULL;
+	static const cli_command cmd = {"inverse", ":m:rP:f:o:h", lo, cmd_inverse_usage, false, NULL};
+	struct opts o = {.md = {.scan = FT_INVERSE_SCAN}};
+	int rc;
 	ft_chain chain;
 	ft_eval *e = NULL;
 	ft_regions *reg = NULL;
 	ft_inverse *inv = NULL;
 
-	cli_cols_init(&cols);
-	cols.precision = 15;
-	cli_cols_measures(&cols, "kfm");
-	while (rc == 0 && (opt = getopt_long(argc, argv, so, lo, NULL)) != -1) {
-		if (cli_robot_option(robot, opt, optarg))
-			continue;
-		switch (opt) {
-		case 'm':
-			rc = cli_one_measure(&cols, optarg) ? EXIT_USAGE : 0;
-			break;
-		case OPT_RADII:
-			free(radii);
-			rc = cli_parse_radii("--radii", optarg, &radii, &nr) ? EXIT_USAGE : 0;
-			break;
-		case OPT_REGION: rc = parse_regions(optarg, &md) ? EXIT_USAGE : 0; break;
-		case OPT_SCAN:
-			rc = cli_parse_int("--scan", optarg, 8, 10000000, &v) ? EXIT_USAGE : 0;
-			md.scan = (int)v;
-			break;
-		case OPT_POINT:
-			if ((v = ft_parse_list(optarg, pt, 3, "--point")) != 2) {
-				if (v >= 0)     /* else ft_parse_list said why */
-					ft_error("--point: '%s' is not X,Y", optarg);
-				rc = EXIT_USAGE;
-			}
-			point = true;
-			break;
-		case OPT_TABLE: table = optarg; break;
-		case 'o': output = optarg; break;
-		case 'f': rc = cli_cols_format_name(&cols, optarg, false) ? EXIT_USAGE : 0; break;
-		case 'h':
-			cmd_inverse_usage(stdout);
-			return cli_finish_stdout();
-		default:
-			rc = cli_measure_option(&cols, opt, optarg);
-			if (rc < 0)
-				rc = cli_bad_option("inverse", opt, argv);
-		}
+	cli_cols_init(&o.cols);
+	o.cols.precision = 15;
+	cli_cols_measures(&o.cols, "kfm");
+	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON) {
+		free(o.radii);
+		return rc;
 	}
-	if (rc == 0 && optind < argc) {
-		ft_error("inverse: unexpected argument '%s'", argv[optind]);
-		rc = EXIT_USAGE;
-	}
+	rc = 0;
+	cli_cols cols = o.cols;
+	struct mode md = o.md;
+	double *radii = o.radii, *pt = o.pt;
+	int nr = o.nr;
+	bool point = o.point;
+	const char *output = o.output, *table = o.table;
 	if (rc == 0 && point && radii) {
 		ft_error("--point and --radii exclude each other");
 		rc = EXIT_USAGE;

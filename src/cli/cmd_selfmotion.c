@@ -64,10 +64,45 @@ static int print_curve(FILE *f, const cli_cols *cols, const ft_chain *c, ft_eval
 	return 0;
 }
 
+enum { OPT_RADII = OPT_CMD_FIRST };
+
+struct opts {
+	cli_cols cols;
+	double *radii;
+	int nr, radii_opt;
+	long npts;
+	const char *output;
+};
+
+static int take(void *ctx, int opt, const char *arg)
+{
+	struct opts *o = ctx;
+
+	switch (opt) {
+	case 'R':
+	case OPT_RADII:
+		if (o->radii_opt && o->radii_opt != opt) {      /* a repeated one overrides */
+			ft_error("--radius and --radii exclude each other");
+			return EXIT_USAGE;
+		}
+		o->radii_opt = opt;
+		free(o->radii);
+		if (cli_parse_radii(opt == 'R' ? "--radius" : "--radii", arg, &o->radii, &o->nr))
+			return EXIT_USAGE;
+		if (opt == 'R' && o->nr != 1) {
+			ft_error("--radius: one radius ('%s'); use --radii for several", arg);
+			return EXIT_USAGE;
+		}
+		return 0;
+	case 'n': return cli_parse_int("--points", arg, 2, 1000000, &o->npts) ? EXIT_USAGE : 0;
+	case 'o': o->output = arg; return 0;
+	case 'f': return cli_cols_format_name(&o->cols, arg, false) ? EXIT_USAGE : 0;
+	default: return cli_measure_option(&o->cols, opt, arg);
+	}
+}
+
 int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 {
-	static const char so[] = ":" CLI_MEASURE_SHORT "R:n:f:o:h";
-	enum { OPT_RADII = OPT_CMD_FIRST };
 	static const struct option lo[] = {
 		CLI_ROBOT_OPTIONS,
 		CLI_MEASURE_OPTIONS,
@@ -79,52 +114,26 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 		{"help", no_argument, NULL, 'h'},
 		{NULL, 0, NULL, 0},
 	};
-	cli_cols cols;
-	double *radii = NULL;
-	int nr = 0, opt, rc = 0, radii_opt = 0;
-	long npts = 361;
-	const char *output = NULL;
+	static const cli_command cmd = {"selfmotion", ":" CLI_MEASURE_SHORT "R:n:f:o:h", lo, cmd_selfmotion_usage,
+	                                false, NULL};
+	struct opts o = {.npts = 361};
+	int rc;
 	ft_chain chain;
 	double (*pts)[3] = NULL;
 	ft_eval *e = NULL;
 
-	cli_cols_init(&cols);
-	cli_cols_measures(&cols, "kfm");
-	while (rc == 0 && (opt = getopt_long(argc, argv, so, lo, NULL)) != -1) {
-		if (cli_robot_option(robot, opt, optarg))
-			continue;
-		switch (opt) {
-		case 'R':
-		case OPT_RADII:
-			if (radii_opt && radii_opt != opt) {    /* a repeated one overrides */
-				ft_error("--radius and --radii exclude each other");
-				rc = EXIT_USAGE;
-				break;
-			}
-			radii_opt = opt;
-			free(radii);
-			rc = cli_parse_radii(opt == 'R' ? "--radius" : "--radii", optarg, &radii, &nr) ? EXIT_USAGE : 0;
-			if (rc == 0 && opt == 'R' && nr != 1) {
-				ft_error("--radius: one radius ('%s'); use --radii for several", optarg);
-				rc = EXIT_USAGE;
-			}
-			break;
-		case 'n': rc = cli_parse_int("--points", optarg, 2, 1000000, &npts) ? EXIT_USAGE : 0; break;
-		case 'o': output = optarg; break;
-		case 'f': rc = cli_cols_format_name(&cols, optarg, false) ? EXIT_USAGE : 0; break;
-		case 'h':
-			cmd_selfmotion_usage(stdout);
-			return cli_finish_stdout();
-		default:
-			rc = cli_measure_option(&cols, opt, optarg);
-			if (rc < 0)
-				rc = cli_bad_option("selfmotion", opt, argv);
-		}
+	cli_cols_init(&o.cols);
+	cli_cols_measures(&o.cols, "kfm");
+	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON) {
+		free(o.radii);
+		return rc;
 	}
-	if (rc == 0 && optind < argc) {
-		ft_error("selfmotion: unexpected argument '%s'", argv[optind]);
-		rc = EXIT_USAGE;
-	}
+	rc = 0;
+	cli_cols cols = o.cols;
+	double *radii = o.radii;
+	int nr = o.nr;
+	long npts = o.npts;
+	const char *output = o.output;
 	if (rc == 0 && !radii) {
 		ft_error("selfmotion: give --radius R or --radii LIST");
 		rc = EXIT_USAGE;

@@ -124,11 +124,63 @@ static int row_out(void *ctx, const ft_sim_row *row)
 	return ferror(u->f) ? EXIT_DATA : 0;
 }
 
+enum { OPT_PATH = OPT_CMD_FIRST, OPT_METHOD, OPT_TABLE, OPT_INITIAL, OPT_GAIN, OPT_DT, OPT_TOL, OPT_MAX_ROWS,
+       OPT_MAX_STEPS };
+
+struct opts {
+	cli_cols cols;
+	const char *pathfile, *table, *output, *initial;
+	bool pinv;
+	double gain, dt, tol;
+	long max_rows, max_steps;
+};
+
+static int take(void *ctx, int opt, const char *arg)
+{
+	struct opts *o = ctx;
+
+	switch (opt) {
+	case OPT_PATH: o->pathfile = arg; return 0;
+	case OPT_METHOD:
+		if (strcmp(arg, "pinv") && strcmp(arg, "inverse")) {
+			ft_error("--method: unknown method '%s' (pinv or inverse)", arg);
+			return EXIT_USAGE;
+		}
+		o->pinv = !strcmp(arg, "pinv");
+		return 0;
+	case OPT_TABLE: o->table = arg; return 0;
+	case OPT_INITIAL: o->initial = arg; return 0;
+	case OPT_GAIN:
+		if (ft_parse_number(arg, &o->gain) || o->gain < 0) {
+			ft_error("--gain: '%s' is not a number at least 0", arg);
+			return EXIT_USAGE;
+		}
+		return 0;
+	case OPT_DT:
+		if (ft_parse_number(arg, &o->dt) || !(o->dt > 0)) {
+			ft_error("--dt: '%s' is not a positive number", arg);
+			return EXIT_USAGE;
+		}
+		return 0;
+	case OPT_TOL:
+		/* below 1e-14 the steps shrink toward an ulp of t without ever meeting it */
+		if (ft_parse_number(arg, &o->tol) || !(o->tol >= FT_SIM_TOL_MIN) || o->tol > 1e-2) {
+			ft_error("--tol: '%s' is not a tolerance between 1e-14 and 1e-2", arg);
+			return EXIT_USAGE;
+		}
+		return 0;
+	case OPT_MAX_ROWS:
+		return cli_parse_int("--max-rows", arg, 1, 1000000000000000L, &o->max_rows) ? EXIT_USAGE : 0;
+	case OPT_MAX_STEPS:
+		return cli_parse_int("--max-steps", arg, 1, 1000000000L, &o->max_steps) ? EXIT_USAGE : 0;
+	case 'o': o->output = arg; return 0;
+	case 'f': return cli_cols_format_name(&o->cols, arg, false) ? EXIT_USAGE : 0;
+	default: return cli_measure_option(&o->cols, opt, arg);
+	}
+}
+
 int cmd_simulate(int argc, char **argv, cli_robot *robot)
 {
-	static const char so[] = ":rP:f:o:h";
-	enum { OPT_PATH = OPT_CMD_FIRST, OPT_METHOD, OPT_TABLE, OPT_INITIAL, OPT_GAIN, OPT_DT, OPT_TOL, OPT_MAX_ROWS,
-	       OPT_MAX_STEPS };
 	static const struct option lo[] = {
 		CLI_ROBOT_OPTIONS,
 		{"path", required_argument, NULL, OPT_PATH},
@@ -148,74 +200,27 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 		{"help", no_argument, NULL, 'h'},
 		{NULL, 0, NULL, 0},
 	};
-	cli_cols cols;
-	const char *pathfile = NULL, *table = NULL, *output = NULL, *initial = NULL;
-	bool pinv = true;
-	double gain = 0, dt = 0.1, tol = 1e-10, init[FT_MAX_LINKS + 1];
-	long max_rows = FT_SIM_MAX_ROWS, max_steps = FT_SIM_MAX_STEPS;
-	int opt, rc = 0, ninit = 0;
+	static const cli_command cmd = {"simulate", ":rP:f:o:h", lo, cmd_simulate_usage, false, NULL};
+	struct opts o = {.pinv = true, .dt = 0.1, .tol = 1e-10, .max_rows = FT_SIM_MAX_ROWS,
+	                 .max_steps = FT_SIM_MAX_STEPS};
+	double init[FT_MAX_LINKS + 1];
+	int rc, ninit = 0;
 	ft_chain chain;
 	ft_path *path = NULL;
 	ft_inverse *inv = NULL;
 	ft_eval *kfm = NULL;
 	struct run u = {0};
 
-	cli_cols_init(&cols);
-	cli_cols_measures(&cols, "km,kfm");
-	while (rc == 0 && (opt = getopt_long(argc, argv, so, lo, NULL)) != -1) {
-		if (cli_robot_option(robot, opt, optarg))
-			continue;
-		switch (opt) {
-		case OPT_PATH: pathfile = optarg; break;
-		case OPT_METHOD:
-			if (strcmp(optarg, "pinv") && strcmp(optarg, "inverse")) {
-				ft_error("--method: unknown method '%s' (pinv or inverse)", optarg);
-				rc = EXIT_USAGE;
-			}
-			pinv = !strcmp(optarg, "pinv");
-			break;
-		case OPT_TABLE: table = optarg; break;
-		case OPT_INITIAL: initial = optarg; break;
-		case OPT_GAIN:
-			if (ft_parse_number(optarg, &gain) || gain < 0) {
-				ft_error("--gain: '%s' is not a number at least 0", optarg);
-				rc = EXIT_USAGE;
-			}
-			break;
-		case OPT_DT:
-			if (ft_parse_number(optarg, &dt) || !(dt > 0)) {
-				ft_error("--dt: '%s' is not a positive number", optarg);
-				rc = EXIT_USAGE;
-			}
-			break;
-		case OPT_TOL:
-			/* below 1e-14 the steps shrink toward an ulp of t without ever meeting it */
-			if (ft_parse_number(optarg, &tol) || !(tol >= FT_SIM_TOL_MIN) || tol > 1e-2) {
-				ft_error("--tol: '%s' is not a tolerance between 1e-14 and 1e-2", optarg);
-				rc = EXIT_USAGE;
-			}
-			break;
-		case OPT_MAX_ROWS:
-			rc = cli_parse_int("--max-rows", optarg, 1, 1000000000000000L, &max_rows) ? EXIT_USAGE : 0;
-			break;
-		case OPT_MAX_STEPS:
-			rc = cli_parse_int("--max-steps", optarg, 1, 1000000000L, &max_steps) ? EXIT_USAGE : 0;
-			break;
-		case 'o': output = optarg; break;
-		case 'f': rc = cli_cols_format_name(&cols, optarg, false) ? EXIT_USAGE : 0; break;
-		case 'h':
-			cmd_simulate_usage(stdout);
-			return cli_finish_stdout();
-		default:
-			rc = cli_measure_option(&cols, opt, optarg);
-			if (rc < 0)
-				rc = cli_bad_option("simulate", opt, argv);
-		}
-	}
-	if (rc == 0 && optind < argc) {
-		ft_error("simulate: unexpected argument '%s'", argv[optind]);
-		rc = EXIT_USAGE;
-	}
+	cli_cols_init(&o.cols);
+	cli_cols_measures(&o.cols, "km,kfm");
+	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
+		return rc;
+	rc = 0;
+	cli_cols cols = o.cols;
+	const char *pathfile = o.pathfile, *table = o.table, *output = o.output, *initial = o.initial;
+	bool pinv = o.pinv;
+	double gain = o.gain, dt = o.dt, tol = o.tol;
+	long max_rows = o.max_rows, max_steps = o.max_steps;
 	if (rc == 0 && !pathfile) {
 		ft_error("simulate: give the path to follow with --path FILE");
 		rc = EXIT_USAGE;
@@ -254,21 +259,11 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 		rc = EXIT_USAGE;
 		goto done;
 	}
-	FILE *pf = fopen(pathfile, "r");
-	if (!pf) {
-		ft_error_at(pathfile, 0, "cannot open: %s", strerror(errno));
+	if (!(path = cli_read_path(pathfile))) {
 		rc = EXIT_DATA;
 		goto done;
 	}
-	path = ft_path_read(pf, pathfile);
-	fclose(pf);
-	if (!path) {
-		rc = EXIT_DATA;
-		goto done;
-	}
-	double reach = 0;
-	for (int i = 0; i < chain.n; i++)
-		reach += chain.length[i];
+	double reach = ft_chain_reach(&chain);
 	for (int i = 0; i < path->n; i++)
 		if (hypot(path->x[i], path->y[i]) > reach) {
 			ft_error_at(pathfile, 0, "point %d, (%g, %g), is %g m from the base, beyond the reach of %g m", i + 1,
