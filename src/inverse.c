@@ -34,44 +34,43 @@ void ft_inverse_free(ft_inverse *v)
 	free(v);
 }
 
+/* A comment with the marker: the table's angles are radians. */
+static void radians_marker(void *ctx, const char *text)
+{
+	if (strstr(text, FT_INVERSE_RADIANS))
+		*(double *)ctx = 1;
+}
+
 ft_inverse *ft_inverse_read(FILE *f, const char *name)
 {
 	ft_inverse *v = calloc(1, sizeof *v);
-	char *line = NULL;
-	size_t cap = 0, room = 0;
-	ssize_t len;
-	long lineno = 0;
+	size_t room = 0;
 	double scale = PI / 180;
+	ft_lines in;
+	char *tok[8];
+	int nt;
 
 	if (!v) {
 		ft_error("out of memory");
 		return NULL;
 	}
-	while ((len = getline(&line, &cap, f)) != -1) {
-		char *tok[8], *hash;
-		int nt;
+	ft_lines_init(&in, f, name, "an inverse table");
+	in.comment = radians_marker;
+	in.ctx = &scale;
+	while ((nt = ft_lines_next(&in, tok, 8)) != 0) {
+		long lineno = in.lineno;
 		double x[3];
 
-		lineno++;
-		if (strlen(line) != (size_t)len) {
-			ft_error_at(name, lineno, "NUL byte in line: not an inverse table");
+		if (nt == FT_LINES_ERROR)
 			goto fail;
-		}
-		if (line[0] == '#' && strstr(line, FT_INVERSE_RADIANS))
-			scale = 1;
-		if ((hash = strchr(line, '#')))
-			*hash = '\0';
-		nt = ft_split_fields(line, tok, 8);
-		if (nt == 0)
-			continue;
-		if (nt < 3 && nt != -2) {
-			ft_error_at(name, lineno, "expected r theta2 theta3 first, found %d field%s", nt < 0 ? 0 : nt,
+		if (nt < 3 && nt != FT_LINES_TOO_MANY) {
+			ft_error_at(name, lineno, "expected r theta2 theta3 first, found %d field%s", nt,
 			            nt == 1 ? "" : "s");
 			goto fail;
 		}
 		for (int i = 0; i < 3; i++) {
 			if (ft_parse_number(tok[i], &x[i])) {
-				ft_error_at(name, lineno, "column %d: '%s' is not a finite number", i + 1, tok[i]);
+				ft_error_at(name, lineno, "column %d: '%s' %s", i + 1, tok[i], ft_number_problem(tok[i]));
 				goto fail;
 			}
 		}
@@ -105,10 +104,6 @@ ft_inverse *ft_inverse_read(FILE *f, const char *name)
 		}
 		v->n++;
 	}
-	if (ferror(f)) {
-		ft_error_at(name, 0, "read error: %s", strerror(errno));
-		goto fail;
-	}
 	if (v->n < 2) {
 		ft_error_at(name, 0, "an inverse table needs at least 2 rows, found %zu", v->n);
 		goto fail;
@@ -120,10 +115,10 @@ ft_inverse *ft_inverse_read(FILE *f, const char *name)
 			goto fail;
 		}
 	}
-	free(line);
+	ft_lines_free(&in);
 	return v;
 fail:
-	free(line);
+	ft_lines_free(&in);
 	ft_inverse_free(v);
 	return NULL;
 }

@@ -31,10 +31,17 @@ enum { OPT_NO_HEADER = OPT_FIRST_FREE, OPT_LAPACK, OPT_CMD_FIRST };
 	{"failures", required_argument, NULL, 'k'}, \
 	{"per-failure", no_argument, NULL, 'p'}, \
 	{"end-effector", no_argument, NULL, 'e'}, \
-	{"radians", no_argument, NULL, 'r'}, \
-	{"precision", required_argument, NULL, 'P'}, \
-	{"no-header", no_argument, NULL, OPT_NO_HEADER}, \
-	{"lapack", no_argument, NULL, OPT_LAPACK}
+	CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_NO_HEADER, CLI_OPT_LAPACK
+
+/* The options most commands share, one entry each, and the end of a table
+ * (--help and the terminator). */
+#define CLI_OPT_RADIANS {"radians", no_argument, NULL, 'r'}
+#define CLI_OPT_PRECISION {"precision", required_argument, NULL, 'P'}
+#define CLI_OPT_NO_HEADER {"no-header", no_argument, NULL, OPT_NO_HEADER}
+#define CLI_OPT_LAPACK {"lapack", no_argument, NULL, OPT_LAPACK}
+#define CLI_OPT_FORMAT {"format", required_argument, NULL, 'f'}
+#define CLI_OPT_OUTPUT {"output", required_argument, NULL, 'o'}
+#define CLI_OPT_END {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}
 
 /* Take one of those; returns 0, EXIT_USAGE after a message, or -1 if opt is
  * not one of them. */

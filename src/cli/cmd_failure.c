@@ -41,7 +41,7 @@ enum { OPT_PATH = OPT_CMD_FIRST, OPT_TABLE, OPT_AT, OPT_DRAW, OPT_GRID };
 
 struct opts {
 	cli_cols cols;
-	const char *pathfile, *table, *output, *drawfile, *gridfile;
+	const char *pathfile, *table, *drawfile, *gridfile;
 	double at;
 };
 
@@ -60,7 +60,6 @@ static int take(void *ctx, int opt, const char *arg)
 		return 0;
 	case OPT_DRAW: o->drawfile = arg; return 0;
 	case OPT_GRID: o->gridfile = arg; return 0;
-	case 'o': o->output = arg; return 0;
 	default: return cli_measure_option(&o->cols, opt, arg);
 	}
 }
@@ -74,11 +73,7 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 		{"at", required_argument, NULL, OPT_AT},
 		{"draw", required_argument, NULL, OPT_DRAW},
 		{"grid", required_argument, NULL, OPT_GRID},
-		{"precision", required_argument, NULL, 'P'},
-		{"output", required_argument, NULL, 'o'},
-		{"no-header", no_argument, NULL, OPT_NO_HEADER},
-		{"help", no_argument, NULL, 'h'},
-		{NULL, 0, NULL, 0},
+		CLI_OPT_PRECISION, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"failure", ":P:o:h", lo, cmd_failure_usage, false, NULL};
 	struct opts o = {.at = 75};
@@ -93,7 +88,7 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 		return rc;
 	rc = 0;
 	cli_cols cols = o.cols;
-	const char *pathfile = o.pathfile, *table = o.table, *output = o.output;
+	const char *pathfile = o.pathfile, *table = o.table, *output = o.cols.output;
 	const char *drawfile = o.drawfile, *gridfile = o.gridfile;
 	double at = o.at;
 	if (rc == 0 && (!pathfile || !table)) {

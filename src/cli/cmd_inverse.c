@@ -349,7 +349,7 @@ struct opts {
 	double *radii, pt[2];
 	int nr;
 	bool point;
-	const char *output, *table;
+	const char *table;
 };
 
 static int take(void *ctx, int opt, const char *arg)
@@ -358,7 +358,6 @@ static int take(void *ctx, int opt, const char *arg)
 	long v;
 
 	switch (opt) {
-	case 'm': return cli_one_measure(&o->cols, arg) ? EXIT_USAGE : 0;
 	case OPT_RADII:
 		free(o->radii);
 		return cli_parse_radii("--radii", arg, &o->radii, &o->nr) ? EXIT_USAGE : 0;
@@ -377,8 +376,6 @@ static int take(void *ctx, int opt, const char *arg)
 		}
 		return 0;
 	case OPT_TABLE: o->table = arg; return 0;
-	case 'o': o->output = arg; return 0;
-	case 'f': return cli_cols_format_name(&o->cols, arg, false) ? EXIT_USAGE : 0;
 	default: return cli_measure_option(&o->cols, opt, arg);
 	}
 }
@@ -393,14 +390,7 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 		{"scan", required_argument, NULL, OPT_SCAN},
 		{"point", required_argument, NULL, OPT_POINT},
 		{"table", required_argument, NULL, OPT_TABLE},
-		{"radians", no_argument, NULL, 'r'},
-		{"precision", required_argument, NULL, 'P'},
-		{"format", required_argument, NULL, 'f'},
-		{"output", required_argument, NULL, 'o'},
-		{"no-header", no_argument, NULL, OPT_NO_HEADER},
-		{"lapack", no_argument, NULL, OPT_LAPACK},
-		{"help", no_argument, NULL, 'h'},
-		{NULL, 0, NULL, 0},
+		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_LAPACK, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"inverse", ":m:rP:f:o:h", lo, cmd_inverse_usage, false, NULL};
 	struct opts o = {.md = {.scan = FT_INVERSE_SCAN}};
@@ -411,6 +401,7 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 	ft_inverse *inv = NULL;
 
 	cli_cols_init(&o.cols);
+	o.cols.one_measure = true;
 	o.cols.precision = 15;
 	cli_cols_measures(&o.cols, "kfm");
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON) {
@@ -423,7 +414,7 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 	double *radii = o.radii, *pt = o.pt;
 	int nr = o.nr;
 	bool point = o.point;
-	const char *output = o.output, *table = o.table;
+	const char *output = o.cols.output, *table = o.table;
 	if (rc == 0 && point && radii) {
 		ft_error("--point and --radii exclude each other");
 		rc = EXIT_USAGE;

@@ -128,7 +128,7 @@ static int parse_operands(int n, int argc, char **argv, double **angles, int *nc
 
 struct opts {
 	cli_cols cols;
-	const char *input, *output;
+	const char *input;
 };
 
 static int take(void *ctx, int opt, const char *arg)
@@ -137,8 +137,6 @@ static int take(void *ctx, int opt, const char *arg)
 
 	switch (opt) {
 	case 'i': o->input = arg; return 0;
-	case 'o': o->output = arg; return 0;
-	case 'f': return cli_cols_format_name(&o->cols, arg, false) ? EXIT_USAGE : 0;
 	default: return cli_measure_option(&o->cols, opt, arg);
 	}
 }
@@ -149,10 +147,7 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 		CLI_ROBOT_OPTIONS,
 		CLI_MEASURE_OPTIONS,
 		{"input", required_argument, NULL, 'i'},
-		{"output", required_argument, NULL, 'o'},
-		{"format", required_argument, NULL, 'f'},
-		{"help", no_argument, NULL, 'h'},
-		{NULL, 0, NULL, 0},
+		CLI_OPT_OUTPUT, CLI_OPT_FORMAT, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"measure", ":" CLI_MEASURE_SHORT "i:o:f:h", lo, cmd_measure_usage, true, NULL};
 	struct opts o = {0};
@@ -176,7 +171,7 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 	}
 	rc = 0;
 	cli_cols cols = o.cols;
-	const char *input = o.input, *output = o.output;
+	const char *input = o.input, *output = o.cols.output;
 	if (rc || (rc = cli_load_robot(robot, &chain)) || (rc = cli_cols_check(&cols, &chain)))
 		goto done;
 	if (optind < ac && input) {

@@ -82,7 +82,7 @@ struct opts {
 	cli_cols cols;
 	bool local;
 	long scan;
-	const char *output, *drawing;
+	const char *drawing;
 };
 
 static int take(void *ctx, int opt, const char *arg)
@@ -90,12 +90,9 @@ static int take(void *ctx, int opt, const char *arg)
 	struct opts *o = ctx;
 
 	switch (opt) {
-	case 'm': return cli_one_measure(&o->cols, arg) ? EXIT_USAGE : 0;
 	case 'l': o->local = true; return 0;
 	case 'S': return cli_parse_int("--scan", arg, 4, 100000, &o->scan) ? EXIT_USAGE : 0;
 	case 'd': o->drawing = arg; return 0;
-	case 'o': o->output = arg; return 0;
-	case 'f': return cli_cols_format_name(&o->cols, arg, false) ? EXIT_USAGE : 0;
 	default: return cli_measure_option(&o->cols, opt, arg);
 	}
 }
@@ -109,14 +106,7 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 		{"local", no_argument, NULL, 'l'},
 		{"scan", required_argument, NULL, 'S'},
 		{"draw", required_argument, NULL, 'd'},
-		{"radians", no_argument, NULL, 'r'},
-		{"precision", required_argument, NULL, 'P'},
-		{"format", required_argument, NULL, 'f'},
-		{"output", required_argument, NULL, 'o'},
-		{"no-header", no_argument, NULL, OPT_NO_HEADER},
-		{"lapack", no_argument, NULL, OPT_LAPACK},
-		{"help", no_argument, NULL, 'h'},
-		{NULL, 0, NULL, 0},
+		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_LAPACK, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"optimum", ":m:k:lS:d:rP:f:o:h", lo, cmd_optimum_usage, false, NULL};
 	struct opts o = {0};
@@ -126,6 +116,7 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 	double bad[FT_MAX_LINKS];
 
 	cli_cols_init(&o.cols);
+	o.cols.one_measure = true;
 	o.cols.precision = 15;
 	cli_cols_measures(&o.cols, "kfm");
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
@@ -133,7 +124,7 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 	cli_cols cols = o.cols;
 	bool local = o.local;
 	long scan = o.scan;
-	const char *output = o.output, *drawing = o.drawing;
+	const char *output = o.cols.output, *drawing = o.drawing;
 	if (cols.nmeasures != 1) {              /* --measure all */
 		ft_error("--measure: one measure at a time");
 		return EXIT_USAGE;

@@ -36,7 +36,7 @@ struct opts {
 	int axis[2];
 	bool given[FT_MAX_LINKS], axes_given;
 	double at[FT_MAX_LINKS], step;
-	const char *output, *gridfile;
+	const char *gridfile;
 };
 
 static int take(void *ctx, int opt, const char *arg)
@@ -44,7 +44,6 @@ static int take(void *ctx, int opt, const char *arg)
 	struct opts *o = ctx;
 
 	switch (opt) {
-	case 'm': return cli_one_measure(&o->cols, arg) ? EXIT_USAGE : 0;
 	case 'a':
 		o->axes_given = true;
 		return cli_parse_axes(arg, o->axis) ? EXIT_USAGE : 0;
@@ -64,8 +63,6 @@ static int take(void *ctx, int opt, const char *arg)
 		return 0;
 	}
 	case 'g': o->gridfile = arg; return 0;
-	case 'o': o->output = arg; return 0;
-	case 'f': return cli_cols_format_name(&o->cols, arg, false) ? EXIT_USAGE : 0;
 	default: return cli_measure_option(&o->cols, opt, arg);
 	}
 }
@@ -82,7 +79,7 @@ static int run(struct opts *o, cli_robot *robot)
 	int *axis = o->axis, rc = 0;
 	bool axes_given = o->axes_given;
 	double *at = o->at, step = o->step;
-	const char *output = o->output, *gridfile = o->gridfile;
+	const char *output = o->cols.output, *gridfile = o->gridfile;
 	ft_chain chain;
 
 	if (!ft_measure_fault(cols.measure[0])) {
@@ -200,18 +197,14 @@ int cmd_regions(int argc, char **argv, cli_robot *robot)
 		{"at", required_argument, NULL, 't'},
 		{"step", required_argument, NULL, 's'},
 		{"grid", required_argument, NULL, 'g'},
-		{"precision", required_argument, NULL, 'P'},
-		{"format", required_argument, NULL, 'f'},
-		{"output", required_argument, NULL, 'o'},
-		{"no-header", no_argument, NULL, OPT_NO_HEADER},
-		{"help", no_argument, NULL, 'h'},
-		{NULL, 0, NULL, 0},
+		CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"regions", ":m:a:t:s:g:P:f:o:h", lo, cmd_regions_usage, false, NULL};
 	struct opts o = {.axis = {1, 2}, .step = 1};
 	int rc;
 
 	cli_cols_init(&o.cols);
+	o.cols.one_measure = true;
 	cli_cols_measures(&o.cols, "kfm");
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
 		return rc;

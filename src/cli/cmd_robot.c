@@ -28,8 +28,7 @@ int cmd_robot(int argc, char **argv, cli_robot *robot)
 	static const struct option lo[] = {
 		CLI_ROBOT_OPTIONS,
 		{"list", no_argument, NULL, 'l'},
-		{"help", no_argument, NULL, 'h'},
-		{NULL, 0, NULL, 0},
+		CLI_OPT_END,
 	};
 	static const cli_command cmd = {"robot", ":lh", lo, cmd_robot_usage, false, NULL};
 	bool list = false;

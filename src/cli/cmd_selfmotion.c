@@ -71,7 +71,6 @@ struct opts {
 	double *radii;
 	int nr, radii_opt;
 	long npts;
-	const char *output;
 };
 
 static int take(void *ctx, int opt, const char *arg)
@@ -95,8 +94,6 @@ static int take(void *ctx, int opt, const char *arg)
 		}
 		return 0;
 	case 'n': return cli_parse_int("--points", arg, 2, 1000000, &o->npts) ? EXIT_USAGE : 0;
-	case 'o': o->output = arg; return 0;
-	case 'f': return cli_cols_format_name(&o->cols, arg, false) ? EXIT_USAGE : 0;
 	default: return cli_measure_option(&o->cols, opt, arg);
 	}
 }
@@ -109,10 +106,7 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 		{"radius", required_argument, NULL, 'R'},
 		{"radii", required_argument, NULL, OPT_RADII},
 		{"points", required_argument, NULL, 'n'},
-		{"format", required_argument, NULL, 'f'},
-		{"output", required_argument, NULL, 'o'},
-		{"help", no_argument, NULL, 'h'},
-		{NULL, 0, NULL, 0},
+		CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"selfmotion", ":" CLI_MEASURE_SHORT "R:n:f:o:h", lo, cmd_selfmotion_usage,
 	                                false, NULL};
@@ -133,7 +127,7 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 	double *radii = o.radii;
 	int nr = o.nr;
 	long npts = o.npts;
-	const char *output = o.output;
+	const char *output = o.cols.output;
 	if (rc == 0 && !radii) {
 		ft_error("selfmotion: give --radius R or --radii LIST");
 		rc = EXIT_USAGE;

@@ -129,7 +129,7 @@ enum { OPT_PATH = OPT_CMD_FIRST, OPT_METHOD, OPT_TABLE, OPT_INITIAL, OPT_GAIN, O
 
 struct opts {
 	cli_cols cols;
-	const char *pathfile, *table, *output, *initial;
+	const char *pathfile, *table, *initial;
 	bool pinv;
 	double gain, dt, tol;
 	long max_rows, max_steps;
@@ -173,8 +173,6 @@ static int take(void *ctx, int opt, const char *arg)
 		return cli_parse_int("--max-rows", arg, 1, 1000000000000000L, &o->max_rows) ? EXIT_USAGE : 0;
 	case OPT_MAX_STEPS:
 		return cli_parse_int("--max-steps", arg, 1, 1000000000L, &o->max_steps) ? EXIT_USAGE : 0;
-	case 'o': o->output = arg; return 0;
-	case 'f': return cli_cols_format_name(&o->cols, arg, false) ? EXIT_USAGE : 0;
 	default: return cli_measure_option(&o->cols, opt, arg);
 	}
 }
@@ -192,13 +190,7 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 		{"tol", required_argument, NULL, OPT_TOL},
 		{"max-rows", required_argument, NULL, OPT_MAX_ROWS},
 		{"max-steps", required_argument, NULL, OPT_MAX_STEPS},
-		{"radians", no_argument, NULL, 'r'},
-		{"precision", required_argument, NULL, 'P'},
-		{"format", required_argument, NULL, 'f'},
-		{"output", required_argument, NULL, 'o'},
-		{"no-header", no_argument, NULL, OPT_NO_HEADER},
-		{"help", no_argument, NULL, 'h'},
-		{NULL, 0, NULL, 0},
+		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"simulate", ":rP:f:o:h", lo, cmd_simulate_usage, false, NULL};
 	struct opts o = {.pinv = true, .dt = 0.1, .tol = 1e-10, .max_rows = FT_SIM_MAX_ROWS,
@@ -217,7 +209,7 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 		return rc;
 	rc = 0;
 	cli_cols cols = o.cols;
-	const char *pathfile = o.pathfile, *table = o.table, *output = o.output, *initial = o.initial;
+	const char *pathfile = o.pathfile, *table = o.table, *output = o.cols.output, *initial = o.initial;
 	bool pinv = o.pinv;
 	double gain = o.gain, dt = o.dt, tol = o.tol;
 	long max_rows = o.max_rows, max_steps = o.max_steps;

@@ -70,31 +70,21 @@ static int parse_range(const char *s, double lohi[2][2])
 	return 0;
 }
 
-static int parse_steps(const char *s, double step[2])
+/* --step S[,S] (points false) or --points N[,N] (points true), per axis. */
+static int parse_axis_counts(const char *opt, const char *s, bool points, double step[2], long count[2])
 {
 	char v[2][128];
 
-	if (pair("--step", s, v))
+	if (pair(opt, s, v))
 		return -1;
-	for (int a = 0; a < 2; a++)
-		if (ft_parse_number(v[a], &step[a]))
-			return ft_error("--step: '%s' %s", v[a], ft_number_problem(v[a]));
-	return 0;
-}
-
-static int parse_points(const char *s, long points[2])
-{
-	char v[2][128];
-
-	if (pair("--points", s, v))
-		return -1;
-	for (int a = 0; a < 2; a++)
-		if (cli_parse_int("--points", v[a], 2, FT_AXIS_MAX_POINTS, &points[a]))
+	for (int a = 0; a < 2; a++) {
+		if (points && cli_parse_int(opt, v[a], 2, FT_AXIS_MAX_POINTS, &count[a]))
 			return -1;
+		if (!points && ft_parse_number(v[a], &step[a]))
+			return ft_error("%s: '%s' %s", opt, v[a], ft_number_problem(v[a]));
+	}
 	return 0;
 }
-
-
 
 static void describe_axis(FILE *f, const struct grid *g, int a, const char *role)
 {
@@ -334,7 +324,6 @@ struct opts {
 	bool at_given[FT_MAX_LINKS], have_range, have_step, have_points;
 	double lohi[2][2], step[2];
 	long points[2], threads, shard, nshards;
-	const char *output;
 };
 
 /* --shard K/N */
@@ -360,10 +349,8 @@ static int take(void *ctx, int opt, const char *arg)
 	case 'a': rc = cli_parse_axes(arg, o->g.axis); break;
 	case 't': rc = cli_parse_at(arg, o->g.at, o->at_given); break;
 	case 'R': rc = parse_range(arg, o->lohi); o->have_range = true; break;
-	case 's': rc = parse_steps(arg, o->step); o->have_step = true; break;
-	case 'n': rc = parse_points(arg, o->points); o->have_points = true; break;
-	case 'o': o->output = arg; return 0;
-	case 'f': rc = cli_cols_format_name(&o->cols, arg, true); break;
+	case 's': rc = parse_axis_counts("--step", arg, false, o->step, NULL); o->have_step = true; break;
+	case 'n': rc = parse_axis_counts("--points", arg, true, NULL, o->points); o->have_points = true; break;
 	case 'T': rc = cli_parse_int("--threads", arg, 1, 256, &o->threads); break;
 	case OPT_CMD_FIRST: rc = parse_shard(arg, &o->shard, &o->nshards); break;
 	default: return cli_measure_option(&o->cols, opt, arg);
@@ -428,12 +415,10 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 		{"range", required_argument, NULL, 'R'},
 		{"step", required_argument, NULL, 's'},
 		{"points", required_argument, NULL, 'n'},
-		{"format", required_argument, NULL, 'f'},
-		{"output", required_argument, NULL, 'o'},
+		CLI_OPT_FORMAT, CLI_OPT_OUTPUT,
 		{"threads", required_argument, NULL, 'T'},
 		{"shard", required_argument, NULL, OPT_CMD_FIRST},
-		{"help", no_argument, NULL, 'h'},
-		{NULL, 0, NULL, 0},
+		CLI_OPT_END,
 	};
 	static const cli_command cmd = {"sweep", ":" CLI_MEASURE_SHORT "a:t:R:s:n:f:o:T:h", lo, cmd_sweep_usage,
 	                                false, " (the grid is given by options)"};
@@ -446,6 +431,7 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 
 	o.threads = ft_sweep_processors();
 	cli_cols_init(&o.cols);
+	o.cols.binary_ok = true;
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
 		return rc;
 	if (o.have_step && o.have_points) {
@@ -458,17 +444,17 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 	/* shard K of N: rows [ceil((K-1) R / N), ceil(K R / N)); the header with the first */
 	long R = o.g.ax[0].count, K = o.shard, N = o.nshards;
 	long first = ((K - 1) * R + N - 1) / N, last = (K * R + N - 1) / N;
-	if (!(f = cli_out_open(&out, o.output)))
+	if (!(f = cli_out_open(&out, o.cols.output)))
 		return EXIT_DATA;
 	if (K == 1 && (cols->header || cols->format == CLI_BINARY)) {
 		ft_eval *e = cli_cols_eval(cols, &chain);
 		if (!e)
 			rc = EXIT_DATA;
 		else if (cols->format == CLI_BINARY)
-			rc = binary_header(f, cols, &chain, &o.g, e, o.output, 2 + cli_cols_count(cols, e))
+			rc = binary_header(f, cols, &chain, &o.g, e, o.cols.output, 2 + cli_cols_count(cols, e))
 			     ? EXIT_DATA : 0;
 		else
-			header(f, cols, &chain, &o.g, e, o.output, 0);
+			header(f, cols, &chain, &o.g, e, o.cols.output, 0);
 		ft_eval_free(e);
 	}
 	if (rc == 0)

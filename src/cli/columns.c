@@ -283,7 +283,9 @@ int cli_measure_option(cli_cols *c, int opt, const char *arg)
 	long v;
 
 	switch (opt) {
-	case 'm': return cli_cols_measures(c, arg) ? EXIT_USAGE : 0;
+	case 'm': return (c->one_measure ? cli_one_measure(c, arg) : cli_cols_measures(c, arg)) ? EXIT_USAGE : 0;
+	case 'o': c->output = arg; return 0;
+	case 'f': return cli_cols_format_name(c, arg, c->binary_ok) ? EXIT_USAGE : 0;
 	case 'k':
 		if (cli_parse_int("--failures", arg, 1, FT_MAX_LINKS - 2, &v))
 			return EXIT_USAGE;

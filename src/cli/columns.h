@@ -17,6 +17,9 @@ typedef struct cli_cols {
 	int k, precision;
 	bool per_failure, end, radians, lapack, header;
 	enum cli_format format;
+	const char *output;     /* -o, --output: NULL for standard output */
+	bool one_measure;       /* -m takes one measure (optimum, regions, inverse) */
+	bool binary_ok;         /* -f binary is offered (sweep) */
 } cli_cols;
 
 /* Defaults: km,dm,kfm,dfm, k = 1, 10 digits, text, with header. */

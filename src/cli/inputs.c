@@ -9,30 +9,23 @@
 #include "ftanalyze/inverse.h"
 #include "ftanalyze/path.h"
 
-ft_inverse *cli_read_inverse(const char *path)
+/* Open path, read it with the reader, close it: NULL after a message. */
+static void *read_file(const char *path, void *(*reader)(FILE *f, const char *name))
 {
 	FILE *f = fopen(path, "r");
-	struct ft_inverse *inv;
+	void *out;
 
 	if (!f) {
 		ft_error_at(path, 0, "cannot open: %s", strerror(errno));
 		return NULL;
 	}
-	inv = ft_inverse_read(f, path);
+	out = reader(f, path);
 	fclose(f);
-	return inv;
+	return out;
 }
 
-ft_path *cli_read_path(const char *path)
-{
-	FILE *f = fopen(path, "r");
-	ft_path *p;
+static void *inverse_reader(FILE *f, const char *name) { return ft_inverse_read(f, name); }
+static void *path_reader(FILE *f, const char *name) { return ft_path_read(f, name); }
 
-	if (!f) {
-		ft_error_at(path, 0, "cannot open: %s", strerror(errno));
-		return NULL;
-	}
-	p = ft_path_read(f, path);
-	fclose(f);
-	return p;
-}
+ft_inverse *cli_read_inverse(const char *path) { return read_file(path, inverse_reader); }
+ft_path *cli_read_path(const char *path) { return read_file(path, path_reader); }
