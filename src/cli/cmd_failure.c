@@ -82,8 +82,7 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 	ft_path *path = NULL;
 	ft_inverse *inv = NULL;
 
-	cli_cols_init(&o.cols);
-	cli_cols_measures(&o.cols, "km");
+	cli_cols_init(&o.cols, "km", 10, false);
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
 		return rc;
 	rc = 0;
@@ -138,15 +137,11 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 		/* the guaranteed workspace: inside every annulus, on a grid */
 		st = ft_failure_guaranteed_area(lk[m], chain.n, reach, GRID, &area[m]);
 	}
-	if (st) {
-		ft_error("failure: %s", ft_strerror(st));
-		rc = EXIT_DATA;
-		goto done;
-	}
-
 	cli_out out;
-	FILE *f = cli_out_open(&out, output);
-	if (!f) {
+	FILE *f = st ? NULL : cli_out_open(&out, output);
+	if (!f) {               /* the open said why if it failed */
+		if (st)
+			ft_error("failure: %s", ft_strerror(st));
 		rc = EXIT_DATA;
 		goto done;
 	}

@@ -28,14 +28,8 @@ void cmd_inverse_usage(FILE *f)
 	      "                        comma-separated: a continuous inverse in one region or a chain\n"
 	      "      --scan N          points scanned on each branch of a curve (default 720)\n"
 	      "      --point X,Y       print the whole configuration for the end effector at (X, Y)\n"
-	      "      --table FILE      with --point: interpolate this inverse table instead\n"
-	      "  -r, --radians         angles in radians (default degrees)\n"
-	      "  -P, --precision N     significant digits, 1 to 17 (default 15)\n"
-	      "  -f, --format FMT      text (default) or csv\n"
-	      "  -o, --output FILE     write to FILE, whole or not at all\n"
-	      "      --no-header       omit the '#' header lines (and the csv column names)\n"
-	      "      --lapack          LAPACK for every matrix instead of the fast path\n"
-	      "  -h, --help            this help\n", f);
+	      "      --table FILE      with --point: interpolate this inverse table instead\n", f);
+	cli_table_options_usage(f, 15, true);
 }
 
 struct mode {
@@ -60,17 +54,6 @@ static int parse_regions(const char *s, struct mode *md)
 		md->regions[md->nregions++] = (int)id;
 	}
 	return 0;
-}
-
-/* v in the fewest significant digits that read back as v, into buf[32]. */
-static const char *shortest(char *buf, double v)
-{
-	for (int p = 1; p <= 17; p++) {
-		snprintf(buf, 32, "%.*g", p, v);
-		if (strtod(buf, NULL) == v)
-			break;
-	}
-	return buf;
 }
 
 static int by_radius(const void *pa, const void *pb)
@@ -119,13 +102,13 @@ static int check_radii(const struct job *j, double rmin, double rmax)
 		if (ft_selfmotion_intervals(j->chain, r, iv) > 0)
 			continue;
 		if (j->point)
-			snprintf(what, sizeof what, "--point: (%s, %s) is %.17g m from the base", shortest(a, j->pt[0]),
-			         shortest(b, j->pt[1]), r);
+			snprintf(what, sizeof what, "--point: (%s, %s) is %.17g m from the base", cli_shortest(a, j->pt[0]),
+			         cli_shortest(b, j->pt[1]), r);
 		else
-			snprintf(what, sizeof what, "--radii: radius %s", shortest(a, r));
+			snprintf(what, sizeof what, "--radii: radius %s", cli_shortest(a, r));
 		if (r >= 0 && r < rmin)
 			ft_error("%s%s inside the workspace's inner hole (radii %s to %s)", what, j->point ? "," : " is",
-			         shortest(b, rmin), shortest(d, rmax));
+			         cli_shortest(b, rmin), cli_shortest(d, rmax));
 		else if (j->point)
 			ft_error("%s, out of the workspace of this arm", what);
 		else
@@ -400,10 +383,7 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 	ft_regions *reg = NULL;
 	ft_inverse *inv = NULL;
 
-	cli_cols_init(&o.cols);
-	o.cols.one_measure = true;
-	o.cols.precision = 15;
-	cli_cols_measures(&o.cols, "kfm");
+	cli_cols_init(&o.cols, "kfm", 15, true);
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON) {
 		free(o.radii);
 		return rc;

@@ -160,7 +160,7 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 	FILE *in = NULL;
 	cli_out out;
 
-	cli_cols_init(&o.cols);
+	cli_cols_init(&o.cols, "km,dm,kfm,dfm", 10, false);
 	if ((ac = cli_protect_numbers(argc, argv, lo, cmd.so, &av)) < 0) {
 		ft_error("out of memory");
 		return EXIT_DATA;

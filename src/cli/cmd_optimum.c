@@ -19,14 +19,8 @@ void cmd_optimum_usage(FILE *f)
 	      "  -k, --failures K      K joints locked at once for fault measures (default 1)\n"
 	      "  -l, --local           every local maximum, best first\n"
 	      "  -S, --scan P          grid points per angle (default 360 for 3 links)\n"
-	      "  -d, --draw FILE       the arm at each maximum printed: joint positions for gnuplot\n"
-	      "  -r, --radians         angles in radians (default degrees)\n"
-	      "  -P, --precision N     significant digits, 1 to 17 (default 15)\n"
-	      "  -f, --format FMT      text (default) or csv\n"
-	      "  -o, --output FILE     write to FILE, whole or not at all\n"
-	      "      --no-header       omit the '#' header lines (and the csv column names)\n"
-	      "      --lapack          LAPACK for every matrix instead of the fast path\n"
-	      "  -h, --help            this help\n", f);
+	      "  -d, --draw FILE       the arm at each maximum printed: joint positions for gnuplot\n", f);
+	cli_table_options_usage(f, 15, true);
 }
 
 /* The region of a 3-link arm's configuration, on a 1-degree labelling. */
@@ -115,10 +109,7 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 	ft_peaks pk;
 	double bad[FT_MAX_LINKS];
 
-	cli_cols_init(&o.cols);
-	o.cols.one_measure = true;
-	o.cols.precision = 15;
-	cli_cols_measures(&o.cols, "kfm");
+	cli_cols_init(&o.cols, "kfm", 15, true);
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
 		return rc;
 	cli_cols cols = o.cols;

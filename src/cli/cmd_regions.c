@@ -203,9 +203,7 @@ int cmd_regions(int argc, char **argv, cli_robot *robot)
 	struct opts o = {.axis = {1, 2}, .step = 1};
 	int rc;
 
-	cli_cols_init(&o.cols);
-	o.cols.one_measure = true;
-	cli_cols_measures(&o.cols, "kfm");
+	cli_cols_init(&o.cols, "kfm", 10, true);
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
 		return rc;
 	return run(&o, robot);

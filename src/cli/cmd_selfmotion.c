@@ -9,17 +9,6 @@
 #include "ftanalyze/diag.h"
 #include "ftanalyze/selfmotion.h"
 
-/* v in the fewest significant digits that read back as v, into buf[32]. */
-static const char *shortest(char *buf, double v)
-{
-	for (int p = 1; p <= 17; p++) {
-		snprintf(buf, 32, "%.*g", p, v);
-		if (strtod(buf, NULL) == v)
-			break;
-	}
-	return buf;
-}
-
 void cmd_selfmotion_usage(FILE *f)
 {
 	fputs("usage: ftanalyze [ROBOT OPTIONS] selfmotion (--radius R | --radii LIST) [OPTIONS]\n\n"
@@ -116,8 +105,7 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 	double (*pts)[3] = NULL;
 	ft_eval *e = NULL;
 
-	cli_cols_init(&o.cols);
-	cli_cols_measures(&o.cols, "kfm");
+	cli_cols_init(&o.cols, "kfm", 10, false);
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON) {
 		free(o.radii);
 		return rc;
@@ -147,10 +135,10 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 		char a[32], b[32], d[32];
 		if (ft_selfmotion_intervals(&chain, radii[i], iv) > 0)
 			continue;
-		shortest(a, radii[i]);
+		cli_shortest(a, radii[i]);
 		if (radii[i] >= 0 && radii[i] < rmin)
-			ft_error("radius %s is inside the workspace's inner hole (radii %s to %s)", a, shortest(b, rmin),
-			         shortest(d, rmax));
+			ft_error("radius %s is inside the workspace's inner hole (radii %s to %s)", a, cli_shortest(b, rmin),
+			         cli_shortest(d, rmax));
 		else
 			ft_error("radius %s is out of the workspace of this arm (%s)", a,
 			         radii[i] > rmax ? "out of reach" : "radii are distances, at least 0");

@@ -34,13 +34,8 @@ void cmd_simulate_usage(FILE *f)
 	      "                        (default 1e-10)\n"
 	      "      --max-rows N      refuse a run of more than N rows (default 10000000)\n"
 	      "      --max-steps N     stop if the integrator takes more than N steps between\n"
-	      "                        two rows (default 100000)\n"
-	      "  -r, --radians         angles in radians (default degrees)\n"
-	      "  -P, --precision N     significant digits, 1 to 17 (default 10)\n"
-	      "  -f, --format FMT      text (default) or csv\n"
-	      "  -o, --output FILE     write to FILE, whole or not at all\n"
-	      "      --no-header       omit the '#' header lines (and the csv column names)\n"
-	      "  -h, --help            this help\n", f);
+	      "                        two rows (default 100000)\n", f);
+	cli_table_options_usage(f, 10, false);
 }
 
 struct run {
@@ -203,8 +198,7 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 	ft_eval *kfm = NULL;
 	struct run u = {0};
 
-	cli_cols_init(&o.cols);
-	cli_cols_measures(&o.cols, "km,kfm");
+	cli_cols_init(&o.cols, "km,kfm", 10, false);
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
 		return rc;
 	rc = 0;

@@ -430,7 +430,7 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 	FILE *f;
 
 	o.threads = ft_sweep_processors();
-	cli_cols_init(&o.cols);
+	cli_cols_init(&o.cols, "km,dm,kfm,dfm", 10, false);
 	o.cols.binary_ok = true;
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
 		return rc;

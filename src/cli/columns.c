@@ -11,13 +11,14 @@
 
 #define FAULT_MASK (1u << FT_KFM | 1u << FT_DFM | 1u << FT_KDET)
 
-void cli_cols_init(cli_cols *c)
+void cli_cols_init(cli_cols *c, const char *measures, int precision, bool one_measure)
 {
 	memset(c, 0, sizeof *c);
 	c->k = 1;
-	c->precision = 10;
+	c->precision = precision;
 	c->header = true;
-	cli_cols_measures(c, "km,dm,kfm,dfm");
+	c->one_measure = one_measure;
+	cli_cols_measures(c, measures);
 }
 
 int cli_cols_measures(cli_cols *c, const char *list)
@@ -261,6 +262,18 @@ int cli_eval_failed(const char *where, long line, const char *what, ft_status st
 		ft_error_at(where, line, "%s%s", what, ft_strerror(st));
 	}
 	return EXIT_DATA;
+}
+
+void cli_table_options_usage(FILE *f, int precision, bool lapack)
+{
+	fprintf(f, "  -r, --radians         angles in radians (default degrees)\n"
+	        "  -P, --precision N     significant digits, 1 to 17 (default %d)\n"
+	        "  -f, --format FMT      text (default) or csv\n"
+	        "  -o, --output FILE     write to FILE, whole or not at all\n"
+	        "      --no-header       omit the '#' header lines (and the csv column names)\n", precision);
+	if (lapack)
+		fputs("      --lapack          LAPACK for every matrix instead of the fast path\n", f);
+	fputs("  -h, --help            this help\n", f);
 }
 
 void cli_measure_options_usage(FILE *f)

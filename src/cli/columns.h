@@ -22,8 +22,9 @@ typedef struct cli_cols {
 	bool binary_ok;         /* -f binary is offered (sweep) */
 } cli_cols;
 
-/* Defaults: km,dm,kfm,dfm, k = 1, 10 digits, text, with header. */
-void cli_cols_init(cli_cols *c);
+/* The command's defaults: its measures, its precision, and whether -m takes
+ * one measure; k = 1, text, with header. */
+void cli_cols_init(cli_cols *c, const char *measures, int precision, bool one_measure);
 
 /* Parse --measures, --format.  Return 0 or -1 after a message. */
 int cli_cols_measures(cli_cols *c, const char *list);
@@ -63,5 +64,9 @@ int cli_eval_failed(const char *where, long line, const char *what, ft_status st
 
 /* --measure M: exactly one measure.  Returns 0 or -1 after a message. */
 int cli_one_measure(struct cli_cols *c, const char *arg);
+
+/* The usage lines of -r, -P (with its default), -f, -o, --no-header,
+ * --lapack (if offered) and -h, for a command printing a table. */
+void cli_table_options_usage(FILE *f, int precision, bool lapack);
 
 #endif

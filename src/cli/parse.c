@@ -150,3 +150,17 @@ int cli_check_grid_joints(const ft_chain *c, const int axis[2], const bool given
 	}
 	return 0;
 }
+
+const char *cli_shortest(char buf[CLI_COUNT_MAX], double v)
+{
+	int p = 1, e10 = v != 0 && isfinite(v) ? (int)floor(log10(fabs(v))) : 0;
+
+	if (e10 >= 0 && e10 < 17)
+		p = e10 + 1;    /* no exponent for a number that %g would write without one */
+	for (; p <= 17; p++) {
+		snprintf(buf, CLI_COUNT_MAX, "%.*g", p, v);
+		if (strtod(buf, NULL) == v)
+			break;
+	}
+	return buf;
+}

@@ -24,4 +24,8 @@ int cli_check_grid_joints(const ft_chain *c, const int axis[2], const bool given
 #define CLI_COUNT_MAX 32
 const char *cli_count(char buf[CLI_COUNT_MAX], double n);
 
+/* v in the fewest significant digits that read back as v (10, not 1e+01).
+ * Returns buf. */
+const char *cli_shortest(char buf[CLI_COUNT_MAX], double v);
+
 #endif
