@@ -134,17 +134,41 @@ static void set_exponents(ft_eval *e, int a, int b)
 	}
 }
 
-ft_eval *ft_eval_alloc(const ft_chain *c, int k, unsigned want)
+/* The arguments an evaluator needs: FT_OK, FT_EINVAL or FT_ELIMIT. */
+static ft_status check_shape(const ft_chain *c, int k, unsigned want, ft_eval_problem *why)
+{
+	int n = c->n;
+	bool fault = want & (1u << FT_KFM | 1u << FT_DFM | 1u << FT_KDET);
+
+	if (n < FT_MIN_LINKS || n > FT_MAX_LINKS || (fault && (k < 1 || k > n - 2)))
+		return *why = FT_EVAL_K_RANGE, FT_EINVAL;
+	if ((want & 1u << FT_KDET) && k != n - 2)
+		return *why = FT_EVAL_KDET_SQUARE, FT_EINVAL;
+	if (fault && ft_subset_count(n, k) < 0)
+		return *why = FT_EVAL_SUBSETS, FT_ELIMIT;
+	return FT_OK;
+}
+
+ft_status ft_eval_check(const ft_chain *c, int k, unsigned want, ft_eval_problem *why)
+{
+	int n = c->n;
+	ft_status st = check_shape(c, k, want, why);
+
+	if (st != FT_OK)
+		return st;
+	for (int m = 0; m < FT_NMEASURES; m++)
+		if ((want & 1u << m) && ft_measure_dynamic(m) && ft_chain_last_massive(c) < n - 1)
+			return *why = FT_EVAL_MASSLESS, FT_EINERTIA;
+	return FT_OK;
+}
+
+static ft_eval *eval_alloc(const ft_chain *c, int k, unsigned want)
 {
 	int n = c->n;
 	bool fault = want & (1u << FT_KFM | 1u << FT_DFM | 1u << FT_KDET);
 	long nsub = fault ? ft_subset_count(n, k) : 0;
 	ft_eval *e;
 
-	if (n < FT_MIN_LINKS || n > FT_MAX_LINKS || (fault && (k < 1 || k > n - 2 || nsub < 0)))
-		return NULL;
-	if ((want & 1u << FT_KDET) && k != n - 2)
-		return NULL;
 	if (!fault)
 		k = 0;
 	e = calloc(1, sizeof *e);
@@ -192,6 +216,17 @@ ft_eval *ft_eval_alloc(const ft_chain *c, int k, unsigned want)
 			sub[j] = sub[j - 1] + 1;
 	}
 	return e;
+}
+
+ft_status ft_eval_create(const ft_chain *c, int k, unsigned want, ft_eval **out)
+{
+	ft_eval_problem why;
+	ft_status st = check_shape(c, k, want, &why);    /* a massless last link fails each run */
+
+	*out = NULL;
+	if (st != FT_OK)
+		return st;
+	return (*out = eval_alloc(c, k, want)) ? FT_OK : FT_ENOMEM;
 }
 
 void ft_eval_free(ft_eval *e)

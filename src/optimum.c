@@ -209,7 +209,8 @@ static void polish(objective *o, double *x, double *f)
 		q.b = na > 1 ? active[1] : -1;
 		q.c = na > 2 ? active[2] : -1;
 	} else if (o->m == FT_KM) {
-		ft_eval *e = ft_eval_alloc(ft_eval_chain(o->e), 1, 1u << FT_COND);
+		ft_eval *e;
+		ft_eval_create(ft_eval_chain(o->e), 1, 1u << FT_COND, &e);
 		double theta[FT_MAX_LINKS] = {0, x[0], x[1]};
 		ft_result rc;
 		if (!e)
@@ -433,7 +434,9 @@ ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, boo
 		stride[i] = total;
 		total *= P;
 	}
-	o.e = ft_eval_alloc(c, k, 1u << m);
+	if ((st = ft_eval_create(c, k, 1u << m, &o.e)) != FT_OK)
+		goto out;
+	st = FT_ENOMEM;
 	v = malloc(sizeof *v * (size_t)total);
 	cand = malloc(sizeof *cand * MAX_CANDIDATES);
 	if (!o.e || !v || !cand)

@@ -203,7 +203,7 @@ ft_regions *ft_regions_label(const ft_chain *c, int a0, int a1, const double *th
 	memcpy(g->theta, theta, sizeof(double) * c->n);
 	reach = ft_chain_reach(c);
 	g->lip = 2 * reach * reach;
-	g->e = ft_eval_alloc(c, c->n - 2, 1u << FT_KDET);
+	ft_eval_create(c, c->n - 2, 1u << FT_KDET, &g->e);
 	g->id = calloc((size_t)N, sizeof *g->id);
 	depth = malloc(sizeof *depth * (size_t)N);
 	if (!g->e || !g->id || !depth)

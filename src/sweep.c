@@ -225,7 +225,7 @@ static void *gstart(void *arg)
 	if (!w)
 		return NULL;
 	w->s = s;
-	if (!(w->e = ft_eval_alloc(s->grid->chain, s->k, s->want)) ||
+	if (ft_eval_create(s->grid->chain, s->k, s->want, &w->e) != FT_OK ||
 	    (s->start && !(w->user = s->start(s->arg)))) {
 		ft_eval_free(w->e);
 		free(w);

@@ -52,11 +52,26 @@ typedef struct {
 	int bad_joint;          /* on FT_EINERTIA: 1-based order of the failing leading minor */
 } ft_result;
 
-/* An evaluator for chain c (copied), k simultaneously locked joints
- * (1 <= k <= n-2; ignored unless a fault measure is wanted; kdet needs
- * k = n-2) and the measures whose bits (1u << id) are set in want.
- * Returns NULL if out of memory or the arguments are out of range. */
-ft_eval *ft_eval_alloc(const ft_chain *c, int k, unsigned want);
+/* Why an evaluator cannot be made for (chain, k, want). */
+typedef enum {
+	FT_EVAL_K_RANGE,        /* k outside 1 .. n - 2 for a fault measure (or n out of range) */
+	FT_EVAL_KDET_SQUARE,    /* kdet with k != n - 2: the failure Jacobians are not square */
+	FT_EVAL_SUBSETS,        /* C(n, k) > FT_MAX_SUBSETS */
+	FT_EVAL_MASSLESS,       /* a dynamic measure, and the last link has neither mass nor inertia */
+} ft_eval_problem;
+
+/* Can an evaluator be made for chain c, k simultaneously locked joints
+ * (1 <= k <= n-2, ignored unless a fault measure is wanted; kdet needs
+ * k = n-2) and the measures whose bits (1u << id) are set in want?  FT_OK;
+ * FT_EINVAL (K_RANGE, KDET_SQUARE), FT_ELIMIT (SUBSETS) or FT_EINERTIA
+ * (MASSLESS: M is singular at every configuration), with *why. */
+ft_status ft_eval_check(const ft_chain *c, int k, unsigned want, ft_eval_problem *why);
+
+/* Make that evaluator (the chain copied): ft_eval_check's FT_EINVAL or
+ * FT_ELIMIT, or FT_ENOMEM; *out is NULL unless FT_OK.  A massless last
+ * link is not refused here: each dynamic evaluation then fails with
+ * FT_EINERTIA. */
+ft_status ft_eval_create(const ft_chain *c, int k, unsigned want, ft_eval **out);
 void ft_eval_free(ft_eval *e);
 
 /* Use LAPACK (dgesvd, dpotrf/dpotrs) for every singular value and solve

@@ -268,7 +268,7 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 		rc = EXIT_DATA;
 		goto done;
 	}
-	if (chain.n == 3 && !(kfm = ft_eval_alloc(&chain, 1, 1u << FT_KFM))) {
+	if (chain.n == 3 && ft_eval_create(&chain, 1, 1u << FT_KFM, &kfm) != FT_OK) {
 		ft_error("out of memory");
 		rc = EXIT_DATA;
 		goto done;

@@ -9,7 +9,6 @@
 #include "ftanalyze/diag.h"
 #include "ftanalyze/io.h"
 
-#define FAULT_MASK (1u << FT_KFM | 1u << FT_DFM | 1u << FT_KDET)
 
 void cli_cols_init(cli_cols *c, const char *measures, int precision, bool one_measure)
 {
@@ -75,8 +74,12 @@ int cli_cols_format_name(cli_cols *c, const char *name, bool binary_ok)
 int cli_cols_check(const cli_cols *c, const ft_chain *chain)
 {
 	int n = chain->n;
+	ft_eval_problem why;
 
-	if ((c->want & FAULT_MASK) && c->k > n - 2) {
+	if (ft_eval_check(chain, c->k, c->want, &why) == FT_OK)
+		return 0;
+	switch (why) {
+	case FT_EVAL_K_RANGE:
 		if (n == 2)
 			ft_error("kfm and dfm need a redundant arm of 3 or more joints; this robot has 2 "
 			         "(--measures km,dm,manip,dmanip,cond,dcond work)");
@@ -85,34 +88,32 @@ int cli_cols_check(const cli_cols *c, const ft_chain *chain)
 			         "(at most %d for this robot)", c->k, c->k == 1 ? "" : "s",
 			         c->k == 1 ? "s" : "", n, n - 2);
 		return EXIT_USAGE;
-	}
-	if ((c->want & 1u << FT_KDET) && c->k != n - 2) {
+	case FT_EVAL_KDET_SQUARE:
 		ft_error("kdet needs square failure Jacobians: %d locked joint%s of %d leave%s %d, not 2 "
 		         "(use --failures %d)", c->k, c->k == 1 ? "" : "s", n, c->k == 1 ? "s" : "",
 		         n - c->k, n - 2);
 		return EXIT_USAGE;
-	}
-	if ((c->want & FAULT_MASK) && ft_subset_count(n, c->k) < 0) {
+	case FT_EVAL_SUBSETS:
 		ft_error("--failures: C(%d, %d) locked-joint subsets exceed the limit of %ld",
 		         n, c->k, FT_MAX_SUBSETS);
 		return EXIT_USAGE;
+	case FT_EVAL_MASSLESS:
+		for (int i = 0; i < c->nmeasures; i++)
+			if (ft_measure_dynamic(c->measure[i]))
+				return ft_error_at(chain->name, 0, "link %d has neither mass nor inertia, so the "
+				                   "inertia matrix is singular and %s is undefined", n,
+				                   ft_measure_name(c->measure[i])), EXIT_DATA;
 	}
-	for (int i = 0; i < c->nmeasures; i++) {
-		if (ft_measure_dynamic(c->measure[i]) && ft_chain_last_massive(chain) < n - 1) {
-			ft_error_at(chain->name, 0, "link %d has neither mass nor inertia, so the inertia "
-			            "matrix is singular and %s is undefined", n, ft_measure_name(c->measure[i]));
-			return EXIT_DATA;
-		}
-	}
-	return 0;
+	return EXIT_DATA;
 }
 
 ft_eval *cli_cols_eval(const cli_cols *c, const ft_chain *chain)
 {
-	ft_eval *e = ft_eval_alloc(chain, c->k, c->want);
+	ft_eval *e;
+	ft_status st = ft_eval_create(chain, c->k, c->want, &e);
 
-	if (!e) {
-		ft_error("out of memory");
+	if (st != FT_OK) {
+		ft_error("%s", ft_strerror(st));
 		return NULL;
 	}
 	ft_eval_set_lapack(e, c->lapack);

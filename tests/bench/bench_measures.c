@@ -29,7 +29,8 @@ static double pass(const ft_chain *c, bool lapack, int threads, double *sink)
 
 #pragma omp parallel num_threads(threads) reduction(+ : total)
 	{
-		ft_eval *e = ft_eval_alloc(c, 1, want);
+		ft_eval *e = NULL;
+		ft_eval_create(c, 1, want, &e);
 		ft_result r;
 		ft_eval_set_lapack(e, lapack);
 #pragma omp for schedule(static, 8)

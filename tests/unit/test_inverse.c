@@ -30,7 +30,7 @@ static int mirror_of(const ft_curve_max *mx, int n, int i)
 static void test_best_mirror(void **state)
 {
 	ft_chain c = paper_arm(1.0 / 3);
-	ft_eval *e = ft_eval_alloc(&c, 1, 1u << FT_KFM);
+	ft_eval *e = test_eval(&c, 1, 1u << FT_KFM);
 	int pairs = 0, negative_first = 0;
 	(void)state;
 	assert_non_null(e);
@@ -72,7 +72,7 @@ static void test_best_mirror(void **state)
 static void test_best_regions(void **state)
 {
 	ft_chain c = paper_arm(1.0 / 3);
-	ft_eval *e = ft_eval_alloc(&c, 1, 1u << FT_KFM);
+	ft_eval *e = test_eval(&c, 1, 1u << FT_KFM);
 	double zero[3] = {0};
 	ft_regions *reg = ft_regions_label(&c, 1, 2, zero, 360);
 	int checked = 0, empty = 0;

@@ -17,7 +17,7 @@ static bool use_lapack;
 
 static ft_eval *new_eval(const ft_chain *c, int k, unsigned want)
 {
-	ft_eval *e = ft_eval_alloc(c, k, want);
+	ft_eval *e = test_eval(c, k, want);
 	assert_non_null(e);
 	ft_eval_set_lapack(e, use_lapack);
 	return e;

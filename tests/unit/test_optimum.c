@@ -11,7 +11,7 @@
 /* The measure at theta; each (may be NULL) receives the per-failure values. */
 static double eval1(const ft_chain *c, ft_measure_id m, const double *theta, double *each)
 {
-	ft_eval *e = ft_eval_alloc(c, 1, 1u << m);
+	ft_eval *e = test_eval(c, 1, 1u << m);
 	ft_result r;
 	assert_int_equal(ft_eval_run(e, theta, &r), FT_OK);
 	double v = r.value[m];
@@ -40,7 +40,7 @@ static void test_beats_fine_scan(void **state)
 			double bad[FT_MAX_LINKS], best = 0;
 			assert_int_equal(ft_optimum_find(&c, four[q], 1, 0, false, &pk, bad), FT_OK);
 			assert_true(pk.count >= 2);
-			ft_eval *e = ft_eval_alloc(&c, 1, 1u << four[q]);
+			ft_eval *e = test_eval(&c, 1, 1u << four[q]);
 			for (int i = 0; i < 1440; i++)
 				for (int j = 0; j < 1440; j++) {
 					double th[3] = {0, -PI + i * PI / 720, -PI + j * PI / 720};
@@ -229,7 +229,7 @@ static void test_region_maxima(void **state)
 
 	(void)state;
 	ft_regions *g = ft_regions_label(&c, 1, 2, th, P);
-	ft_eval *e = ft_eval_alloc(&c, 1, 1u << FT_KFM);
+	ft_eval *e = test_eval(&c, 1, 1u << FT_KFM);
 	int count = ft_regions_count(g);
 	ft_region_max mx[16];
 	ft_result r;

@@ -133,7 +133,7 @@ static void test_golden_vs_scan(void **state)
 	(void)state;
 	for (int q = 0; q < 2; q++) {
 		ft_measure_id m = q ? FT_DFM : FT_KFM;
-		ft_eval *e = ft_eval_alloc(&c, 1, 1u << m);
+		ft_eval *e = test_eval(&c, 1, 1u << m);
 		for (double r = 0.15; r < 3; r += 0.35) {
 			ft_curve_max mx[64];
 			int n;

@@ -275,7 +275,7 @@ static int inv_check(void *u, const ft_sim_row *row)
 static void test_inverse_tracks(void **state)
 {
 	ft_chain c = paper_arm(1.0 / 3);
-	ft_eval *e = ft_eval_alloc(&c, 1, 1u << FT_KFM);
+	ft_eval *e = test_eval(&c, 1, 1u << FT_KFM);
 	ft_path *p = path_of("speed 0.2\npoint 1.5 0.2\npoint 1.2 1.0\npoint 0.6 1.1\n");
 	ft_inverse_row rows[51];
 	ft_sim_fail fail;

@@ -244,7 +244,7 @@ static void test_grid_sweep(void **state)
 		assert_true(t[q].len == t[0].len && memcmp(t[q].buf, t[0].buf, t[0].len) == 0);
 	}
 	/* each point's kfm and end effector, recomputed here */
-	ft_eval *e = ft_eval_alloc(&c, 1, 1u << FT_KFM);
+	ft_eval *e = test_eval(&c, 1, 1u << FT_KFM);
 	const char *p = t[0].buf;
 	for (long i = 2; i < 30; i++) {
 		long ri;

@@ -12,6 +12,7 @@
 #include <cmocka.h>
 #include <gsl/gsl_rng.h>
 #include "ftanalyze/chain.h"
+#include "ftanalyze/measure.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180)
@@ -83,6 +84,15 @@ static inline void svd2_closed(double a, double b, double c, double d, double s[
 	double p = hypot(a + d, c - b), q = hypot(a - d, b + c);
 	s[0] = (p + q) / 2;
 	s[1] = fabs(p - q) / 2;
+}
+
+/* An evaluator the test needs: made, or the test fails. */
+static inline ft_eval *test_eval(const ft_chain *c, int k, unsigned want)
+{
+	ft_eval *e = NULL;
+
+	assert_int_equal(ft_eval_create(c, k, want, &e), FT_OK);
+	return e;
 }
 
 #endif
