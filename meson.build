@@ -30,7 +30,7 @@ presets = custom_target('presets',
   command : [find_program('python3'), files('scripts/embed-presets.py'), '@OUTPUT@', '@INPUT@'])
 
 core = static_library('ftcore',
-  'src/chain.c', 'src/jacobian.c', 'src/inertia.c', 'src/linalg.c',
+  'src/angle.c', 'src/chain.c', 'src/jacobian.c', 'src/inertia.c', 'src/linalg.c',
   'src/measure.c', 'src/sweep.c', 'src/regions.c', 'src/optimum.c', 'src/selfmotion.c', 'src/inverse.c', 'src/path.c', 'src/simulate.c', 'src/failure.c', 'src/io.c', 'src/diag.c', 'src/status.c', presets,
   include_directories : inc,
   dependencies : deps)

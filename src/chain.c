@@ -73,30 +73,6 @@ void ft_chain_end(const ft_chain *c, const double *theta, double x[2])
 	x[1] = pos[2 * c->n + 1];
 }
 
-double ft_deg_to_rad(double deg)
-{
-	if (fabs(deg) > 360)
-		deg = remainder(deg, 360);      /* exact */
-	return deg * (PI / 180);
-}
-
-double ft_rad_reduce(double rad)
-{
-	if (fabs(rad) > 2 * PI)
-		rad = atan2(sin(rad), cos(rad));
-	return rad;
-}
-
-double ft_angle_to_rad(double x, bool radians)
-{
-	return radians ? ft_rad_reduce(x) : ft_deg_to_rad(x);
-}
-
-double ft_angle_wrap(double t)
-{
-	t = fmod(t + PI, 2 * PI);
-	return (t < 0 ? t + 2 * PI : t) - PI;
-}
 
 double ft_chain_reach(const ft_chain *c)
 {

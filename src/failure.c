@@ -4,7 +4,7 @@
 #include "ftanalyze/failure.h"
 #include "ftanalyze/simulate.h"
 
-void ft_lock_joint(const ft_chain *c, const double *theta, int j, ft_locked *out)
+void ft_failure_lock(const ft_chain *c, const double *theta, int j, ft_locked *out)
 {
 	double pos[2 * FT_MAX_LINKS + 2], abs_[FT_MAX_LINKS];
 	int n = c->n, m = 0;
@@ -45,7 +45,7 @@ void ft_lock_joint(const ft_chain *c, const double *theta, int j, ft_locked *out
 		if (j == 0)
 			out->reduced.mass[i] = c->mass[i + 1];
 		abs_[i] = atan2(dy, dx);
-		out->theta[i] = i ? remainder(abs_[i] - abs_[i - 1], 2 * 3.14159265358979323846) : abs_[i];
+		out->theta[i] = i ? remainder(abs_[i] - abs_[i - 1], 2 * FT_PI) : abs_[i];
 		sum += out->reduced.length[i];
 		longest = fmax(longest, out->reduced.length[i]);
 	}
@@ -54,7 +54,7 @@ void ft_lock_joint(const ft_chain *c, const double *theta, int j, ft_locked *out
 	out->rmin = fmax(0, 2 * longest - sum);
 }
 
-int ft_locked_reaches(const ft_locked *l, double x, double y)
+int ft_failure_reaches(const ft_locked *l, double x, double y)
 {
 	double r = hypot(x - l->cx, y - l->cy);
 
@@ -64,7 +64,7 @@ int ft_locked_reaches(const ft_locked *l, double x, double y)
 int ft_failure_guaranteed(const ft_locked *lk, int n, double x, double y)
 {
 	for (int j = 0; j < n; j++)
-		if (!ft_locked_reaches(&lk[j], x, y))
+		if (!ft_failure_reaches(&lk[j], x, y))
 			return 0;
 	return 1;
 }
@@ -130,7 +130,7 @@ ft_status ft_failure_outside(const ft_locked *k, const ft_path *p, double at, in
 		ft_path_on(p, ft_path_segment(p, t), t, x, v);
 		double dl = hypot(x[0] - prev[0], x[1] - prev[1]);
 		len += dl;
-		if (!ft_locked_reaches(k, x[0], x[1])) {
+		if (!ft_failure_reaches(k, x[0], x[1])) {
 			len_out += dl;
 			if (!out->leaves) {
 				out->leaves = 1;

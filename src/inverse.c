@@ -13,7 +13,7 @@
 #include "ftanalyze/jacobian.h"
 #include "ftanalyze/selfmotion.h"
 
-#define PI 3.14159265358979323846
+#define PI FT_PI
 
 struct ft_inverse {
 	size_t n;
@@ -260,7 +260,7 @@ int ft_inverse_config(const ft_inverse *inv, const ft_chain *c, const double x[2
 	}
 	theta[1] = remainder(t[0], 2 * PI);
 	theta[2] = remainder(t[1], 2 * PI);
-	theta[0] = ft_theta1(c, atan2(x[1], x[0]), theta[1], theta[2]);
+	theta[0] = ft_selfmotion_theta1(c, atan2(x[1], x[0]), theta[1], theta[2]);
 	return 0;
 }
 
@@ -327,7 +327,7 @@ ft_status ft_inverse_at(const ft_inverse *inv, const ft_chain *c, ft_eval *e, ft
 		return FT_EINVAL;
 	theta[1] = cm.theta[1];
 	theta[2] = cm.theta[2];
-	theta[0] = ft_theta1(c, atan2(x[1], x[0]), theta[1], theta[2]);
+	theta[0] = ft_selfmotion_theta1(c, atan2(x[1], x[0]), theta[1], theta[2]);
 	return FT_OK;
 }
 

@@ -2,7 +2,7 @@
 #include <lapacke.h>
 #include "ftanalyze/linalg.h"
 
-int ft_svd_lwork(int m, int n)
+int ft_linalg_svd_lwork(int m, int n)
 {
 	double q;
 	double a = 0, s[2];
@@ -14,13 +14,13 @@ int ft_svd_lwork(int m, int n)
 	return (int)q + 1;
 }
 
-int ft_svd_values(int m, int n, double *A, int lda, double *s, double *work, int lwork)
+int ft_linalg_svd_values(int m, int n, double *A, int lda, double *s, double *work, int lwork)
 {
 	return LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'N', m, n, A, lda, s,
 	                           NULL, 1, NULL, 1, work, lwork);
 }
 
-int ft_chol_solve(int n, double *A, int nrhs, double *B)
+int ft_linalg_chol_solve(int n, double *A, int nrhs, double *B)
 {
 	int info = LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', n, A, n);
 
@@ -29,7 +29,7 @@ int ft_chol_solve(int n, double *A, int nrhs, double *B)
 	return LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'L', n, nrhs, A, n, B, n);
 }
 
-void ft_select_columns(int m, const double *A, int lda, const int *keep, int p, double *B)
+void ft_linalg_select_columns(int m, const double *A, int lda, const int *keep, int p, double *B)
 {
 	for (int j = 0; j < p; j++)
 		for (int i = 0; i < m; i++)
@@ -65,7 +65,7 @@ FT_INLINE double dot(int p, const double *a, const double *b, int stride)
 #define SV2_QMAX 0x1p+900
 #define SV2_PMAX 32
 
-/* The LQ closed form of ft_sv2, given the rows' squared norms q0 and q1,
+/* The LQ closed form of ft_linalg_sv2, given the rows' squared norms q0 and q1,
  * max(q0, q1) in [SV2_QMIN, SV2_QMAX]. */
 FT_INLINE void sv2_from(int p, const double *r0, const double *r1, int stride, double q0,
                         double q1, double s[2])
@@ -92,7 +92,7 @@ FT_INLINE void sv2_from(int p, const double *r0, const double *r1, int stride, d
 	s[1] = n0 * n1 / s[0];
 }
 
-/* ft_sv2 for a matrix out of sv2_from's range: scaled by 2^-x, x the
+/* ft_linalg_sv2 for a matrix out of sv2_from's range: scaled by 2^-x, x the
  * exponent of its largest entry, and the singular values by 2^x (which
  * overflow to inf only if they exceed DBL_MAX).  Entries that are not
  * finite give what the closed form gives. */
@@ -136,7 +136,7 @@ FT_INLINE void sv2(int p, const double *r0, const double *r1, int stride, double
 		sv2_scaled(p, r0, r1, stride, s);
 }
 
-void ft_sv2(int p, const double *r0, const double *r1, int stride, double s[2])
+void ft_linalg_sv2(int p, const double *r0, const double *r1, int stride, double s[2])
 {
 	switch (p) {
 	case 2: sv2(2, r0, r1, stride, s); break;
@@ -181,7 +181,7 @@ FT_INLINE int chol_solve2(int p, double *A, double *B)
 	return 0;
 }
 
-int ft_chol_solve2_small(int p, double *A, double *B)
+int ft_linalg_chol_solve2(int p, double *A, double *B)
 {
 	switch (p) {
 	case 2: return chol_solve2(2, A, B);

@@ -36,7 +36,7 @@ int ft_measure_lookup(const char *name)
 	return -1;
 }
 
-long ft_subset_count(int n, int k)
+long ft_measure_subset_count(int n, int k)
 {
 	long c = 1;
 
@@ -144,12 +144,12 @@ static ft_status check_shape(const ft_chain *c, int k, unsigned want, ft_eval_pr
 		return *why = FT_EVAL_K_RANGE, FT_EINVAL;
 	if ((want & 1u << FT_KDET) && k != n - 2)
 		return *why = FT_EVAL_KDET_SQUARE, FT_EINVAL;
-	if (fault && ft_subset_count(n, k) < 0)
+	if (fault && ft_measure_subset_count(n, k) < 0)
 		return *why = FT_EVAL_SUBSETS, FT_ELIMIT;
 	return FT_OK;
 }
 
-ft_status ft_eval_check(const ft_chain *c, int k, unsigned want, ft_eval_problem *why)
+ft_status ft_measure_eval_check(const ft_chain *c, int k, unsigned want, ft_eval_problem *why)
 {
 	int n = c->n;
 	ft_status st = check_shape(c, k, want, why);
@@ -166,7 +166,7 @@ static ft_eval *eval_alloc(const ft_chain *c, int k, unsigned want)
 {
 	int n = c->n;
 	bool fault = want & (1u << FT_KFM | 1u << FT_DFM | 1u << FT_KDET);
-	long nsub = fault ? ft_subset_count(n, k) : 0;
+	long nsub = fault ? ft_measure_subset_count(n, k) : 0;
 	ft_eval *e;
 
 	if (!fault)
@@ -188,10 +188,10 @@ static ft_eval *eval_alloc(const ft_chain *c, int k, unsigned want)
 	for (int m = 0; m < FT_NMEASURES; m++)
 		if (measures[m].fault && !(e->each[m] = malloc(sizeof(double) * (nsub + 1))))
 			nsub = -1;
-	e->lwork = ft_svd_lwork(n, 2) > ft_svd_lwork(2, n) ? ft_svd_lwork(n, 2) : ft_svd_lwork(2, n);
+	e->lwork = ft_linalg_svd_lwork(n, 2) > ft_linalg_svd_lwork(2, n) ? ft_linalg_svd_lwork(n, 2) : ft_linalg_svd_lwork(2, n);
 	e->work = malloc(sizeof(double) * e->lwork);
 	if (!e->locked || !e->keep || nsub < 0 || !e->work) {
-		ft_eval_free(e);
+		ft_measure_eval_free(e);
 		return NULL;
 	}
 	/* The k-subsets of {0..n-1} in lexicographic order, and their complements. */
@@ -218,7 +218,7 @@ static ft_eval *eval_alloc(const ft_chain *c, int k, unsigned want)
 	return e;
 }
 
-ft_status ft_eval_create(const ft_chain *c, int k, unsigned want, ft_eval **out)
+ft_status ft_measure_eval_create(const ft_chain *c, int k, unsigned want, ft_eval **out)
 {
 	ft_eval_problem why;
 	ft_status st = check_shape(c, k, want, &why);    /* a massless last link fails each run */
@@ -229,7 +229,7 @@ ft_status ft_eval_create(const ft_chain *c, int k, unsigned want, ft_eval **out)
 	return (*out = eval_alloc(c, k, want)) ? FT_OK : FT_ENOMEM;
 }
 
-void ft_eval_free(ft_eval *e)
+void ft_measure_eval_free(ft_eval *e)
 {
 	if (!e)
 		return;
@@ -241,11 +241,11 @@ void ft_eval_free(ft_eval *e)
 	free(e);
 }
 
-const ft_chain *ft_eval_chain(const ft_eval *e) { return &e->c; }
-int ft_eval_nsubsets(const ft_eval *e) { return e->nsub; }
-const int *ft_eval_subset(const ft_eval *e, int s) { return e->locked + s * e->k; }
+const ft_chain *ft_measure_eval_chain(const ft_eval *e) { return &e->c; }
+int ft_measure_eval_nsubsets(const ft_eval *e) { return e->nsub; }
+const int *ft_measure_eval_subset(const ft_eval *e, int s) { return e->locked + s * e->k; }
 
-void ft_eval_set_lapack(ft_eval *e, bool lapack) { e->lapack = lapack; }
+void ft_measure_eval_set_lapack(ft_eval *e, bool lapack) { e->lapack = lapack; }
 
 /* Singular values s[0] >= s[1] of the 2 x p matrix A (column-major, lda 2). */
 static int svals_2xp(ft_eval *e, const double *A, int p, double s[2])
@@ -254,11 +254,11 @@ static int svals_2xp(ft_eval *e, const double *A, int p, double s[2])
 	int info;
 
 	if (!e->lapack) {
-		ft_sv2(p, A, A + 1, 2, s);
+		ft_linalg_sv2(p, A, A + 1, 2, s);
 		return 0;
 	}
 	memcpy(e->A, A, sizeof(double) * 2 * p);
-	info = ft_svd_values(2, p, e->A, 2, sv, e->work, e->lwork);
+	info = ft_linalg_svd_values(2, p, e->A, 2, sv, e->work, e->lwork);
 	s[0] = sv[0];
 	s[1] = sv[1];
 	return info;
@@ -280,7 +280,7 @@ static ft_status svals_dyn(ft_eval *e, const int *keep, int p, double s[2], int 
 		for (int a = 0; a < p; a++)
 			e->A[a + p * b] = e->M[keep[a] + n * kb];
 	}
-	info = e->lapack ? ft_chol_solve(p, e->A, 2, e->X) : ft_chol_solve2_small(p, e->A, e->X);
+	info = e->lapack ? ft_linalg_chol_solve(p, e->A, 2, e->X) : ft_linalg_chol_solve2(p, e->A, e->X);
 	/* A pivot L_jj^2 below 1e-12 M_jj means column j of M is a combination
 	 * of the earlier ones to working precision: M is singular, whatever the
 	 * sign its round-off took.  Physical arms are far from this. */
@@ -292,10 +292,10 @@ static ft_status svals_dyn(ft_eval *e, const int *keep, int p, double s[2], int 
 		return FT_EINERTIA;
 	}
 	if (!e->lapack) {
-		ft_sv2(p, e->X, e->X + p, 1, s);
+		ft_linalg_sv2(p, e->X, e->X + p, 1, s);
 		return FT_OK;
 	}
-	if (info < 0 || ft_svd_values(p, 2, e->X, p, sv, e->work, e->lwork) != 0)
+	if (info < 0 || ft_linalg_svd_values(p, 2, e->X, p, sv, e->work, e->lwork) != 0)
 		return FT_ELAPACK;
 	s[0] = sv[0];
 	s[1] = sv[1];
@@ -365,7 +365,7 @@ static ft_status unscale_all(const ft_eval *e, ft_result *r)
 	return ok ? FT_OK : FT_ERANGE;
 }
 
-ft_status ft_eval_run(ft_eval *e, const double *theta, ft_result *r)
+ft_status ft_measure_eval_run(ft_eval *e, const double *theta, ft_result *r)
 {
 	const unsigned kin = 1u << FT_KM | 1u << FT_MANIP | 1u << FT_COND;
 	const unsigned dyn = 1u << FT_DM | 1u << FT_DMANIP | 1u << FT_DCOND;
@@ -397,7 +397,7 @@ ft_status ft_eval_run(ft_eval *e, const double *theta, ft_result *r)
 	}
 	if (e->want & 1u << FT_KFM) {
 		for (int f = 0; f < e->nsub; f++) {
-			ft_select_columns(2, e->J, 2, e->keep + f * p, p, Jr);
+			ft_linalg_select_columns(2, e->J, 2, e->keep + f * p, p, Jr);
 			if (svals_2xp(e, Jr, p, s) != 0)
 				return FT_ELAPACK;
 			e->each[FT_KFM][f] = s[1];

@@ -29,7 +29,7 @@ static double value(objective *o, const double *x, ft_result *r)
 		theta[i] = x[i - 1];
 	if (!r)
 		r = &tmp;
-	if ((st = ft_eval_run(o->e, theta, r)) != FT_OK) {
+	if ((st = ft_measure_eval_run(o->e, theta, r)) != FT_OK) {
 		if (o->st == FT_OK) {
 			o->st = st;
 			memcpy(o->bad, theta, sizeof theta);
@@ -175,7 +175,7 @@ static int conditions(const gsl_vector *v, void *p, gsl_vector *out)
 		break;
 	default: {
 		double theta[FT_MAX_LINKS] = {0}, J[2 * FT_MAX_LINKS], G[3] = {0};
-		const ft_chain *c = ft_eval_chain(q->o->e);
+		const ft_chain *c = ft_measure_eval_chain(q->o->e);
 		theta[1] = x[0];
 		theta[2] = x[1];
 		ft_jacobian(c, theta, J);
@@ -201,7 +201,7 @@ static void polish(objective *o, double *x, double *f)
 
 	value(o, x, &r);
 	if (r.each[o->m]) {
-		for (int s = 0; s < ft_eval_nsubsets(o->e) && na < FT_MAX_LINKS; s++)
+		for (int s = 0; s < ft_measure_eval_nsubsets(o->e) && na < FT_MAX_LINKS; s++)
 			if (fabs(r.each[o->m][s]) <= *f + 1e-6 * *f)
 				active[na++] = s;
 		q.kind = na >= 3 ? 2 : na == 2 ? 1 : 0;
@@ -210,14 +210,14 @@ static void polish(objective *o, double *x, double *f)
 		q.c = na > 2 ? active[2] : -1;
 	} else if (o->m == FT_KM) {
 		ft_eval *e;
-		ft_eval_create(ft_eval_chain(o->e), 1, 1u << FT_COND, &e);
+		ft_measure_eval_create(ft_measure_eval_chain(o->e), 1, 1u << FT_COND, &e);
 		double theta[FT_MAX_LINKS] = {0, x[0], x[1]};
 		ft_result rc;
 		if (!e)
 			return;
-		ft_eval_run(e, theta, &rc);
+		ft_measure_eval_run(e, theta, &rc);
 		q.kind = rc.value[FT_COND] < 1 + 1e-5 ? 3 : 0;
-		ft_eval_free(e);
+		ft_measure_eval_free(e);
 	} else if (o->m != FT_DM && o->m != FT_MANIP && o->m != FT_DMANIP) {
 		return;         /* cond, dcond: minima of interest, not maxima */
 	}
@@ -396,7 +396,7 @@ static void finish_peaks(objective *o, int d, ft_peaks *out)
 		ft_result r;
 		pk->value = value(o, pk->theta + 1, &r);       /* at the wrapped angles */
 		if (ft_measure_fault(o->m))
-			for (int s = 0; s < ft_eval_nsubsets(o->e) && pk->nties < FT_MAX_LINKS; s++)
+			for (int s = 0; s < ft_measure_eval_nsubsets(o->e) && pk->nties < FT_MAX_LINKS; s++)
 				if (fabs(r.each[o->m][s]) <= pk->value + 1e-7 * fmax(pk->value, 1e-300))
 					pk->ties[pk->nties++] = s;
 	}
@@ -434,14 +434,14 @@ ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, boo
 		stride[i] = total;
 		total *= P;
 	}
-	if ((st = ft_eval_create(c, k, 1u << m, &o.e)) != FT_OK)
+	if ((st = ft_measure_eval_create(c, k, 1u << m, &o.e)) != FT_OK)
 		goto out;
 	st = FT_ENOMEM;
 	v = malloc(sizeof *v * (size_t)total);
 	cand = malloc(sizeof *cand * MAX_CANDIDATES);
 	if (!o.e || !v || !cand)
 		goto out;
-	ft_eval_set_lapack(o.e, lapack);
+	ft_measure_eval_set_lapack(o.e, lapack);
 	for (long p = 0; p < total; p++) {
 		double x[FT_MAX_LINKS];
 		for (int i = 0; i < d; i++)
@@ -469,13 +469,13 @@ ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, boo
 	finish_peaks(&o, d, out);
 	st = FT_OK;
 out:
-	ft_eval_free(o.e);
+	ft_measure_eval_free(o.e);
 	free(v);
 	free(cand);
 	return st;
 }
 
-void ft_peaks_free(ft_peaks *p)
+void ft_optimum_peaks_free(ft_peaks *p)
 {
 	free(p->peak);
 	p->peak = NULL;

@@ -31,7 +31,7 @@ static const double *dets(ft_regions *g, double t0, double t1)
 
 	g->theta[g->a0] = t0;
 	g->theta[g->a1] = t1;
-	ft_eval_run(g->e, g->theta, &r);
+	ft_measure_eval_run(g->e, g->theta, &r);
 	return r.each[FT_KDET];
 }
 
@@ -91,7 +91,7 @@ static long find(long *parent, long x)
 }
 
 
-int ft_torus_components(long P, bool (*node)(void *ctx, long p),
+int ft_regions_components(long P, bool (*node)(void *ctx, long p),
                         bool (*join)(void *ctx, long p, long q, int di, int dj),
                         void *ctx, int *id)
 {
@@ -203,12 +203,12 @@ ft_regions *ft_regions_label(const ft_chain *c, int a0, int a1, const double *th
 	memcpy(g->theta, theta, sizeof(double) * c->n);
 	reach = ft_chain_reach(c);
 	g->lip = 2 * reach * reach;
-	ft_eval_create(c, c->n - 2, 1u << FT_KDET, &g->e);
+	ft_measure_eval_create(c, c->n - 2, 1u << FT_KDET, &g->e);
 	g->id = calloc((size_t)N, sizeof *g->id);
 	depth = malloc(sizeof *depth * (size_t)N);
 	if (!g->e || !g->id || !depth)
 		goto fail;
-	g->nf = ft_eval_nsubsets(g->e);
+	g->nf = ft_measure_eval_nsubsets(g->e);
 	if (!(x.sign = malloc((size_t)N * (size_t)g->nf)))
 		goto fail;
 	/* the signs at the points: 0 where a determinant is round-off */
@@ -220,7 +220,7 @@ ft_regions *ft_regions_label(const ft_chain *c, int a0, int a1, const double *th
 			depth[p] = fmin(depth[p], fabs(d[f]));
 		}
 	}
-	if ((g->count = ft_torus_components(P, robot_node, robot_join, &x, g->id)) < 0)
+	if ((g->count = ft_regions_components(P, robot_node, robot_join, &x, g->id)) < 0)
 		goto fail;
 	if (!(g->reg = calloc((size_t)g->count + 1, sizeof *g->reg)) ||
 	    !(g->signs = calloc((size_t)(g->count + 1) * (size_t)g->nf, 1)))
@@ -253,7 +253,7 @@ void ft_regions_free(ft_regions *g)
 {
 	if (!g)
 		return;
-	ft_eval_free(g->e);
+	ft_measure_eval_free(g->e);
 	free(g->id);
 	free(g->reg);
 	free(g->signs);
@@ -310,7 +310,7 @@ static double neg_inside(const gsl_vector *v, void *ctx)
 			return INFINITY;
 	g->theta[g->a0] = t0;
 	g->theta[g->a1] = t1;
-	ft_status st = ft_eval_run(q->e, g->theta, &r);
+	ft_status st = ft_measure_eval_run(q->e, g->theta, &r);
 	if (st != FT_OK) {
 		q->st = st;
 		return INFINITY;
@@ -369,7 +369,7 @@ ft_status ft_regions_maxima(ft_regions *g, ft_eval *e, ft_measure_id m, ft_regio
 			continue;
 		g->theta[g->a0] = ft_regions_angle(g, p / P);
 		g->theta[g->a1] = ft_regions_angle(g, p % P);
-		ft_status st = ft_eval_run(e, g->theta, &r);
+		ft_status st = ft_measure_eval_run(e, g->theta, &r);
 		if (st != FT_OK) {
 			bad[0] = g->theta[g->a0];
 			bad[1] = g->theta[g->a1];

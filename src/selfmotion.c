@@ -5,7 +5,7 @@
 #include <gsl/gsl_min.h>
 #include "ftanalyze/selfmotion.h"
 
-#define PI 3.14159265358979323846
+#define PI FT_PI
 
 void ft_selfmotion_workspace(const ft_chain *c, double *rmin, double *rmax)
 {
@@ -79,7 +79,7 @@ bool ft_selfmotion_config(const ft_chain *c, double r, double psi, int sigma, do
 	return true;
 }
 
-double ft_theta1(const ft_chain *c, double phi, double t2, double t3)
+double ft_selfmotion_theta1(const ft_chain *c, double phi, double t2, double t3)
 {
 	double th[3] = {0, t2, t3}, x[2];
 
@@ -102,9 +102,9 @@ static double measure_at(struct along *a, double psi, double theta[3])
 
 	if (!theta)
 		theta = th;
-	if (!ft_selfmotion_config(ft_eval_chain(a->e), a->r, psi, a->sigma, theta))
+	if (!ft_selfmotion_config(ft_measure_eval_chain(a->e), a->r, psi, a->sigma, theta))
 		return -INFINITY;
-	ft_status st = ft_eval_run(a->e, theta, &res);
+	ft_status st = ft_measure_eval_run(a->e, theta, &res);
 	if (st != FT_OK) {
 		if (a->st == FT_OK)
 			a->st = st;
@@ -168,9 +168,9 @@ static void record(struct along *a, double psi, ft_curve_max *cm)
 	memset(cm, 0, sizeof *cm);
 	cm->value = measure_at(a, psi, cm->theta);
 	cm->sigma = a->sigma;
-	if (ft_eval_run(a->e, cm->theta, &res) != FT_OK || !res.each[a->m])
+	if (ft_measure_eval_run(a->e, cm->theta, &res) != FT_OK || !res.each[a->m])
 		return;
-	for (int s = 0; s < ft_eval_nsubsets(a->e) && cm->nties < FT_MAX_LINKS; s++)
+	for (int s = 0; s < ft_measure_eval_nsubsets(a->e) && cm->nties < FT_MAX_LINKS; s++)
 		if (fabs(res.each[a->m][s]) <= cm->value + 1e-7 * fmax(cm->value, 1e-300))
 			cm->ties[cm->nties++] = s;
 }
@@ -180,7 +180,7 @@ static void record(struct along *a, double psi, ft_curve_max *cm)
 static bool branch_maxima(gsl_min_fminimizer *gm, struct along *a, const ft_psi_interval *iv, int scan,
                           ft_curve_max *out, int max, int *count)
 {
-	const ft_chain *c = ft_eval_chain(a->e);
+	const ft_chain *c = ft_measure_eval_chain(a->e);
 	double h = (iv->hi - iv->lo) / scan, f[3], x[3], t0[3], tm[3];
 	/* a curve that is one point (r = reach) or that maps every psi to one
 	 * (theta2, theta3) (r = 0): that configuration */
@@ -230,7 +230,7 @@ ft_status ft_selfmotion_maxima(ft_eval *e, ft_measure_id m, double r, int scan,
                                ft_curve_max *out, int max, int *count)
 {
 	ft_psi_interval iv[2];
-	int ni = ft_selfmotion_intervals(ft_eval_chain(e), r, iv), n = 0;
+	int ni = ft_selfmotion_intervals(ft_measure_eval_chain(e), r, iv), n = 0;
 	gsl_min_fminimizer *gm;
 
 	*count = 0;

@@ -6,7 +6,7 @@
 #include "ftanalyze/jacobian.h"
 #include "ftanalyze/simulate.h"
 
-int ft_pinv_rates(const ft_chain *c, const double *theta, const double w[2], double *rates)
+int ft_simulate_pinv_rates(const ft_chain *c, const double *theta, const double w[2], double *rates)
 {
 	double J[2 * FT_MAX_LINKS], b[FT_MAX_LINKS] = {w[0], w[1]};
 	int n = c->n;
@@ -36,10 +36,10 @@ static int rhs(double t, const double y[], double dydt[], void *params)
 	ft_chain_end(s->c, y, x);
 	w[0] = vd[0] + s->gain * (xd[0] - x[0]);
 	w[1] = vd[1] + s->gain * (xd[1] - x[1]);
-	return ft_pinv_rates(s->c, y, w, dydt) ? GSL_EBADFUNC : GSL_SUCCESS;
+	return ft_simulate_pinv_rates(s->c, y, w, dydt) ? GSL_EBADFUNC : GSL_SUCCESS;
 }
 
-int ft_sim_schedule(const ft_path *p, double dt, int (*row)(void *ctx, double t, int segment), void *ctx)
+int ft_simulate_schedule(const ft_path *p, double dt, int (*row)(void *ctx, double t, int segment), void *ctx)
 {
 	double t0 = p->t[0];
 	long k = 1;
@@ -64,7 +64,7 @@ int ft_sim_schedule(const ft_path *p, double dt, int (*row)(void *ctx, double t,
 /* Grid times t0 + k dt, k >= 1, more than 1e-9 dt before the end, less
  * those taken by an inner corner; the start, the end, and each inner corner
  * twice. */
-double ft_sim_rows(const ft_path *p, double dt)
+double ft_simulate_rows(const ft_path *p, double dt)
 {
 	double rows = fmax(ceil((p->t[p->n - 1] - p->t[0]) / dt - 1e-9) - 1, 0) + 2 + 2.0 * (p->n - 2);
 
@@ -144,7 +144,7 @@ int ft_simulate_pinv_opts(const ft_chain *c, const ft_path *p, const double *the
 	if (!(u.d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, o->dt / 10, o->tol, o->tol)))
 		return FT_SIM_FAILED;
 	memcpy(u.y, theta0, sizeof(double) * (size_t)c->n);
-	rc = ft_sim_schedule(p, o->dt, pinv_row, &u);
+	rc = ft_simulate_schedule(p, o->dt, pinv_row, &u);
 	gsl_odeiv2_driver_free(u.d);
 	return rc;
 }
@@ -161,7 +161,7 @@ int ft_simulate_pinv(const ft_chain *c, const ft_path *p, const double *theta0, 
 	return rc < 0 ? -1 : rc;
 }
 
-#define INVERSE_PI 3.14159265358979323846
+#define INVERSE_PI FT_PI
 
 struct inverse_run {
 	const ft_chain *c;
@@ -215,5 +215,5 @@ int ft_simulate_inverse(const ft_chain *c, ft_eval *kfm, const ft_inverse *inv, 
 		*why = FT_EINVAL;
 		return FT_SIM_NO_INVERSE;
 	}
-	return ft_sim_schedule(p, dt, inverse_row, &v);
+	return ft_simulate_schedule(p, dt, inverse_row, &v);
 }

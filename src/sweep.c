@@ -7,12 +7,12 @@
 #include <unistd.h>
 #include "ftanalyze/sweep.h"
 
-double ft_axis_requested(double lo, double hi, double step)
+double ft_sweep_axis_requested(double lo, double hi, double step)
 {
 	return floor((hi - lo) / step * (1 + 1e-12)) + 1;
 }
 
-ft_status ft_axis_by_step(ft_axis *a, double lo, double hi, double step)
+ft_status ft_sweep_axis_by_step(ft_axis *a, double lo, double hi, double step)
 {
 	double q, k;
 
@@ -33,7 +33,7 @@ ft_status ft_axis_by_step(ft_axis *a, double lo, double hi, double step)
 	return FT_OK;
 }
 
-ft_status ft_axis_by_points(ft_axis *a, double lo, double hi, long points)
+ft_status ft_sweep_axis_by_points(ft_axis *a, double lo, double hi, long points)
 {
 	if (!(hi > lo))
 		return FT_EINVAL;
@@ -49,7 +49,7 @@ ft_status ft_axis_by_points(ft_axis *a, double lo, double hi, long points)
 	return FT_OK;
 }
 
-double ft_axis_value(const ft_axis *a, long i)
+double ft_sweep_axis_value(const ft_axis *a, long i)
 {
 	if (i == a->count - 1 && a->exact_end)
 		return a->hi;
@@ -131,7 +131,7 @@ static int run_inline(const ft_rows *r, char *buf)
 	return rc;
 }
 
-int ft_rows_run(const ft_rows *r)
+int ft_sweep_rows_run(const ft_rows *r)
 {
 	int threads = r->threads < 1 ? 1 : r->threads, rc = 0, started = 0;
 	long rows = r->last - r->first;
@@ -225,13 +225,13 @@ static void *gstart(void *arg)
 	if (!w)
 		return NULL;
 	w->s = s;
-	if (ft_eval_create(s->grid->chain, s->k, s->want, &w->e) != FT_OK ||
+	if (ft_measure_eval_create(s->grid->chain, s->k, s->want, &w->e) != FT_OK ||
 	    (s->start && !(w->user = s->start(s->arg)))) {
-		ft_eval_free(w->e);
+		ft_measure_eval_free(w->e);
 		free(w);
 		return NULL;
 	}
-	ft_eval_set_lapack(w->e, s->lapack);
+	ft_measure_eval_set_lapack(w->e, s->lapack);
 	return w;
 }
 
@@ -241,7 +241,7 @@ static void gstop(void *state)
 
 	if (w->s->stop)
 		w->s->stop(w->user);
-	ft_eval_free(w->e);
+	ft_measure_eval_free(w->e);
 	free(w);
 }
 
@@ -252,7 +252,7 @@ static int gfill(void *state, long i, char *buf, size_t *len)
 	struct gworker *w = state;
 	const ft_grid_sweep *s = w->s;
 	const ft_grid *g = s->grid;
-	double theta[FT_MAX_LINKS], x[2] = {0, 0}, a = ft_axis_value(&g->ax[0], i);
+	double theta[FT_MAX_LINKS], x[2] = {0, 0}, a = ft_sweep_axis_value(&g->ax[0], i);
 	char *p = buf;
 	ft_result r;
 
@@ -262,10 +262,10 @@ static int gfill(void *state, long i, char *buf, size_t *len)
 	if (s->row_start)
 		p += s->row_start(w->user, i, a, p);
 	for (long j = 0; j < g->ax[1].count; j++) {
-		double b = ft_axis_value(&g->ax[1], j);
+		double b = ft_sweep_axis_value(&g->ax[1], j);
 		ft_status st;
 		theta[g->axis[1]] = ft_angle_to_rad(b, g->radians);
-		if ((st = ft_eval_run(w->e, theta, &r)) != FT_OK) {
+		if ((st = ft_measure_eval_run(w->e, theta, &r)) != FT_OK) {
 			ft_grid_failure f = {i, j, st, r.bad_joint};
 			memcpy(buf + s->rowcap, &f, sizeof f);
 			*len = (size_t)(p - buf);
@@ -273,7 +273,7 @@ static int gfill(void *state, long i, char *buf, size_t *len)
 		}
 		if (s->end)
 			ft_chain_end(g->chain, theta, x);
-		p += s->point(w->user, j, a, ft_axis_value(&g->ax[1], j), x, &r, p);
+		p += s->point(w->user, j, a, ft_sweep_axis_value(&g->ax[1], j), x, &r, p);
 	}
 	if (s->row_end)
 		p += s->row_end(w->user, p);
@@ -292,12 +292,12 @@ static int gemit(void *arg, long i, const char *buf, size_t len, int code)
 	return code;
 }
 
-ft_status ft_grid_sweep_run(const ft_grid_sweep *s, ft_grid_failure *fail)
+ft_status ft_sweep_grid_run(const ft_grid_sweep *s, ft_grid_failure *fail)
 {
 	struct gsink k = {s, fail};
 	ft_rows r = {s->first, s->last, s->threads, s->rowcap + sizeof(ft_grid_failure),
 	             gstart, gstop, gfill, gemit, &k};
-	int rc = ft_rows_run(&r);
+	int rc = ft_sweep_rows_run(&r);
 
 	if (rc == FT_SWEEP_ENOMEM)
 		return FT_ENOMEM;

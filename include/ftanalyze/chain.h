@@ -7,13 +7,13 @@
 #define FTANALYZE_CHAIN_H
 
 #include <stdbool.h>
+#include "ftanalyze/angle.h"
 #include "ftanalyze/status.h"
 
 #define FT_MIN_LINKS 2
 #define FT_MAX_LINKS 32
 #define FT_NAME_MAX 64
 
-#define FT_PI 3.14159265358979323846    /* the double nearest pi */
 
 typedef struct {
 	int n;                          /* number of links and joints */
@@ -56,24 +56,9 @@ void ft_chain_positions(const ft_chain *c, const double *theta, double *pos, dou
 /* The end-effector position (x[0], x[1]). */
 void ft_chain_end(const ft_chain *c, const double *theta, double x[2]);
 
-/* t wrapped into [-pi, pi) (t - 2 pi k for the integer k that puts it
- * there, computed with fmod: exact for |t| < 2^52 pi). */
-double ft_angle_wrap(double t);
-
 /* The chain's reach: the sum of its link lengths, the outer radius of its
  * workspace. */
 double ft_chain_reach(const ft_chain *c);
 
-/* A user's joint angle in radians, reduced so that huge angles keep their
- * precision (the sum of the angles along the chain would lose it).
- * ft_deg_to_rad: deg * (pi / 180), pi the double nearest, for |deg| <= 360;
- * beyond, deg is first reduced to [-180, 180] by remainder(deg, 360), which
- * is exact.  ft_rad_reduce: rad for |rad| <= 2 pi, beyond it the angle in
- * [-pi, pi] with the same sine and cosine, from the C library's sin and cos
- * (which reduce by the true pi): within about 1e-16 of rad mod 2 pi for any
- * rad.  ft_angle_to_rad: either, by the unit. */
-double ft_deg_to_rad(double deg);
-double ft_rad_reduce(double rad);
-double ft_angle_to_rad(double x, bool radians);
 
 #endif

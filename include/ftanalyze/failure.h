@@ -23,10 +23,10 @@ typedef struct {
 } ft_locked;
 
 /* Lock joint j (0-based) of chain c at configuration theta (radians). */
-void ft_lock_joint(const ft_chain *c, const double *theta, int j, ft_locked *out);
+void ft_failure_lock(const ft_chain *c, const double *theta, int j, ft_locked *out);
 
 /* Is (x, y) in the annulus (to 1e-12 m)? */
-int ft_locked_reaches(const ft_locked *l, double x, double y);
+int ft_failure_reaches(const ft_locked *l, double x, double y);
 
 /* The guaranteed workspace of section VI: is (x, y) in every one of the n
  * annuli lk[0..n-1] (one per locked joint), to 1e-12 m?  1 or 0. */

@@ -6,19 +6,19 @@
 #include <stddef.h>
 
 /* Singular values, descending, of the m x n matrix A (lda >= m) by dgesvd.
- * A is destroyed.  work holds lwork doubles; ft_svd_lwork(m, n) is enough.
+ * A is destroyed.  work holds lwork doubles; ft_linalg_svd_lwork(m, n) is enough.
  * Returns LAPACK's info (0 on success). */
-int ft_svd_values(int m, int n, double *A, int lda, double *s, double *work, int lwork);
-int ft_svd_lwork(int m, int n);
+int ft_linalg_svd_values(int m, int n, double *A, int lda, double *s, double *work, int lwork);
+int ft_linalg_svd_lwork(int m, int n);
 
 /* Solve A X = B for symmetric positive definite A (n x n, destroyed: it
  * receives its Cholesky factor) and B (n x nrhs, overwritten by X), by
  * dpotrf and dpotrs.  Returns 0, or k > 0 if the leading minor of order k is
  * not positive definite, or < 0 for a bad argument. */
-int ft_chol_solve(int n, double *A, int nrhs, double *B);
+int ft_linalg_chol_solve(int n, double *A, int nrhs, double *B);
 
 /* Copy the columns keep[0..p-1] of the m x n matrix A into the m x p matrix B. */
-void ft_select_columns(int m, const double *A, int lda, const int *keep, int p, double *B);
+void ft_linalg_select_columns(int m, const double *A, int lda, const int *keep, int p, double *B);
 
 
 
@@ -33,12 +33,12 @@ void ft_select_columns(int m, const double *A, int lda, const int *keep, int p, 
  * overflow is scaled by a power of two first, exactly, and a singular value
  * beyond DBL_MAX comes out as inf.  Checked against dgesvd in
  * tests/unit/test_linalg.c. */
-void ft_sv2(int p, const double *r0, const double *r1, int stride, double s[2]);
+void ft_linalg_sv2(int p, const double *r0, const double *r1, int stride, double s[2]);
 
 /* Solve A X = B for s.p.d. A (p x p, p <= 32, column-major, lower triangle
  * read, destroyed) and B (p x 2, overwritten), by Cholesky.  Returns 0 or
  * the order k of the first leading minor that is not positive definite, as
- * dpotrf does.  Written by hand for the same reason as ft_sv2. */
-int ft_chol_solve2_small(int p, double *A, double *B);
+ * dpotrf does.  Written by hand for the same reason as ft_linalg_sv2. */
+int ft_linalg_chol_solve2(int p, double *A, double *B);
 
 #endif

@@ -35,7 +35,7 @@ bool ft_measure_dynamic(ft_measure_id id);         /* needs M */
 bool ft_measure_fault(ft_measure_id id);           /* a minimum over locked subsets */
 
 /* Number of k-subsets of n joints, or -1 if it exceeds FT_MAX_SUBSETS. */
-long ft_subset_count(int n, int k);
+long ft_measure_subset_count(int n, int k);
 
 
 typedef struct ft_eval ft_eval;
@@ -65,27 +65,27 @@ typedef enum {
  * k = n-2) and the measures whose bits (1u << id) are set in want?  FT_OK;
  * FT_EINVAL (K_RANGE, KDET_SQUARE), FT_ELIMIT (SUBSETS) or FT_EINERTIA
  * (MASSLESS: M is singular at every configuration), with *why. */
-ft_status ft_eval_check(const ft_chain *c, int k, unsigned want, ft_eval_problem *why);
+ft_status ft_measure_eval_check(const ft_chain *c, int k, unsigned want, ft_eval_problem *why);
 
-/* Make that evaluator (the chain copied): ft_eval_check's FT_EINVAL or
+/* Make that evaluator (the chain copied): ft_measure_eval_check's FT_EINVAL or
  * FT_ELIMIT, or FT_ENOMEM; *out is NULL unless FT_OK.  A massless last
  * link is not refused here: each dynamic evaluation then fails with
  * FT_EINERTIA. */
-ft_status ft_eval_create(const ft_chain *c, int k, unsigned want, ft_eval **out);
-void ft_eval_free(ft_eval *e);
+ft_status ft_measure_eval_create(const ft_chain *c, int k, unsigned want, ft_eval **out);
+void ft_measure_eval_free(ft_eval *e);
 
 /* Use LAPACK (dgesvd, dpotrf/dpotrs) for every singular value and solve
- * instead of the default fast path (ft_sv2, ft_chol_solve2_small), for
+ * instead of the default fast path (ft_linalg_sv2, ft_linalg_chol_solve2), for
  * cross-checking.  The two agree to a few ulps of the matrix norms. */
-void ft_eval_set_lapack(ft_eval *e, bool lapack);
+void ft_measure_eval_set_lapack(ft_eval *e, bool lapack);
 
 /* The evaluator's chain. */
-const ft_chain *ft_eval_chain(const ft_eval *e);
+const ft_chain *ft_measure_eval_chain(const ft_eval *e);
 
 /* Number of locked-joint subsets, and subset s's k locked joints (0-based,
  * ascending). Subsets are in lexicographic order. */
-int ft_eval_nsubsets(const ft_eval *e);
-const int *ft_eval_subset(const ft_eval *e, int s);
+int ft_measure_eval_nsubsets(const ft_eval *e);
+const int *ft_measure_eval_subset(const ft_eval *e, int s);
 
 /* Evaluate at theta (radians).  The evaluator works in units of length
  * and mass that are powers of two near the robot's largest length and mass
@@ -95,6 +95,6 @@ const int *ft_eval_subset(const ft_eval *e, int s);
  * precision; km, kfm scale as l, dm, dfm as 1 / (m l), manip and kdet as
  * l^2, dmanip as 1 / (m l)^2.  FT_ERANGE if a measure itself does not fit
  * in a double. */
-ft_status ft_eval_run(ft_eval *e, const double *theta, ft_result *r);
+ft_status ft_measure_eval_run(ft_eval *e, const double *theta, ft_result *r);
 
 #endif

@@ -49,6 +49,6 @@ long ft_optimum_scan_default(int d);
  * FT_ENOMEM, or FT_EINERTIA (at the configuration in *bad). */
 ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, bool lapack,
                           ft_peaks *out, double *bad);
-void ft_peaks_free(ft_peaks *p);
+void ft_optimum_peaks_free(ft_peaks *p);
 
 #endif

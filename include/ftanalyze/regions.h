@@ -35,7 +35,7 @@ typedef struct {
  * Components of the 8-connected graph get ids 1.. by decreasing size, ties
  * by first point in scan order, in id[] (0: not in the set).  Returns the
  * count, or -1 if out of memory. */
-int ft_torus_components(long P, bool (*node)(void *ctx, long p),
+int ft_regions_components(long P, bool (*node)(void *ctx, long p),
                         bool (*join)(void *ctx, long p, long q, int di, int dj),
                         void *ctx, int *id);
 

@@ -80,6 +80,6 @@ ft_status ft_selfmotion_resample(const ft_chain *c, double r, int k, long npts, 
 
 /* theta1 for an end effector at angle phi given theta2, theta3: eq. (17),
  * theta1 = phi - atan2(y, x) of the end effector with theta1 = 0. */
-double ft_theta1(const ft_chain *c, double phi, double t2, double t3);
+double ft_selfmotion_theta1(const ft_chain *c, double phi, double t2, double t3);
 
 #endif

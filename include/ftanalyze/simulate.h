@@ -52,15 +52,15 @@ typedef struct {
  * each corner twice (on the incoming segment, then on the outgoing one); a
  * grid time within 1e-9 dt of a corner is that corner.  Calls row(ctx, t,
  * segment) in order; a non-zero return stops it and is returned. */
-int ft_sim_schedule(const ft_path *p, double dt, int (*row)(void *ctx, double t, int segment), void *ctx);
+int ft_simulate_schedule(const ft_path *p, double dt, int (*row)(void *ctx, double t, int segment), void *ctx);
 
-/* The number of rows ft_sim_schedule makes for p and dt, counted without
+/* The number of rows ft_simulate_schedule makes for p and dt, counted without
  * making them (up to rounding at a grid time 1e-9 dt from a corner); a
  * double, as it may be astronomical. */
-double ft_sim_rows(const ft_path *p, double dt);
+double ft_simulate_rows(const ft_path *p, double dt);
 
 /* The minimum-norm joint rates for an end-effector velocity w at theta. */
-int ft_pinv_rates(const ft_chain *c, const double *theta, const double w[2], double *rates);
+int ft_simulate_pinv_rates(const ft_chain *c, const double *theta, const double w[2], double *rates);
 
 /* Track path p from theta0 (at the path's start) with the pseudoinverse,
  * one row every o->dt from the start, and two at each corner (its incoming
@@ -77,7 +77,7 @@ int ft_simulate_pinv(const ft_chain *c, const ft_path *p, const double *theta0, 
 
 /* Track path p with an inverse function: the table inv, or with inv NULL
  * the kfm optimum of evaluator kfm (of c) on each self-motion curve
- * (ft_inverse_at), on the rows of ft_sim_schedule(p, dt).  Each row's
+ * (ft_inverse_at), on the rows of ft_simulate_schedule(p, dt).  Each row's
  * configuration is the inverse's at x_d, its joint rates central
  * differences of the inverse along the segment's velocity v_d,
  * (theta(x_d + h v_d) - theta(x_d - h v_d)) / 2h with h = 1e-6 s (angle

@@ -25,12 +25,12 @@ typedef struct {
 
 /* FT_OK; FT_EINVAL for hi <= lo, a step not finite or <= 0, or fewer than
  * 2 points; FT_ELIMIT for more than FT_AXIS_MAX_POINTS. */
-ft_status ft_axis_by_step(ft_axis *a, double lo, double hi, double step);
-ft_status ft_axis_by_points(ft_axis *a, double lo, double hi, long points);
-double ft_axis_value(const ft_axis *a, long i);
+ft_status ft_sweep_axis_by_step(ft_axis *a, double lo, double hi, double step);
+ft_status ft_sweep_axis_by_points(ft_axis *a, double lo, double hi, long points);
+double ft_sweep_axis_value(const ft_axis *a, long i);
 
 /* The number of steps asked for, before any limit: for messages. */
-double ft_axis_requested(double lo, double hi, double step);
+double ft_sweep_axis_requested(double lo, double hi, double step);
 
 /* Rows in order.  Rows first .. last - 1 are filled by `threads` worker
  * threads (rows claimed one at a time, as the ring of 2 * threads + 2 row
@@ -56,7 +56,7 @@ typedef struct {
 	int (*emit)(void *arg, long i, const char *buf, size_t len, int code);
 	void *arg;
 } ft_rows;
-int ft_rows_run(const ft_rows *r);
+int ft_sweep_rows_run(const ft_rows *r);
 
 /* A grid of two joints of a chain: the outer axis axis[0] (one row per
  * value), the inner axis[1]; the other joints fixed at at[] (radians).
@@ -105,7 +105,7 @@ typedef struct {
 	void *arg;
 } ft_grid_sweep;
 
-ft_status ft_grid_sweep_run(const ft_grid_sweep *s, ft_grid_failure *fail);
+ft_status ft_sweep_grid_run(const ft_grid_sweep *s, ft_grid_failure *fail);
 
 /* The processors this process may run on (its affinity mask): the
  * default thread count. */

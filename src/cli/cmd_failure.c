@@ -133,7 +133,7 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 	char num[32];
 	for (int m = 0; m < 2 && st == FT_OK; m++) {
 		for (int j = 0; j < chain.n; j++)
-			ft_lock_joint(&chain, conf[m], j, &lk[m][j]);
+			ft_failure_lock(&chain, conf[m], j, &lk[m][j]);
 		/* the guaranteed workspace: inside every annulus, on a grid */
 		st = ft_failure_guaranteed_area(lk[m], chain.n, reach, GRID, &area[m]);
 	}

@@ -242,7 +242,7 @@ static int write_table(FILE *f, const struct job *j)
 		}
 		ft_inverse_row row = {j->radii[i], c.theta[1], c.theta[2], c.value, id, {0}, c.nties};
 		for (int t = 0; t < c.nties; t++)
-			row.ties[t] = ft_eval_subset(j->e, c.ties[t])[0] + 1;
+			row.ties[t] = ft_measure_eval_subset(j->e, c.ties[t])[0] + 1;
 		ft_inverse_write_row(f, &style, &row);
 	}
 	cli_progress_end(&prog);
@@ -267,7 +267,7 @@ static int point_config(const struct job *j, double theta[3], double *val, int *
 			*rc = EXIT_DATA;
 			return -1;
 		}
-		if ((st = ft_eval_run(j->e, theta, &res)) != FT_OK) {
+		if ((st = ft_measure_eval_run(j->e, theta, &res)) != FT_OK) {
 			*rc = cli_eval_failed(NULL, 0, "", st, &res, j->chain->n);
 			return -1;
 		}
@@ -285,7 +285,7 @@ static int point_config(const struct job *j, double theta[3], double *val, int *
 		return 0;
 	theta[1] = c.theta[1];
 	theta[2] = c.theta[2];
-	theta[0] = ft_theta1(j->chain, atan2(j->pt[1], j->pt[0]), theta[1], theta[2]);
+	theta[0] = ft_selfmotion_theta1(j->chain, atan2(j->pt[1], j->pt[0]), theta[1], theta[2]);
 	*val = c.value;
 	return 1;
 }
@@ -423,7 +423,7 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 	rc = cli_out_close(&out, rc);
 done:
 	free(radii);
-	ft_eval_free(e);
+	ft_measure_eval_free(e);
 	ft_regions_free(reg);
 	ft_inverse_free(inv);
 	return rc;

@@ -42,9 +42,9 @@ static int evaluate(struct run *u, const double *angles, const char *where, long
 
 	for (int i = 0; i < u->n; i++)
 		theta[i] = ft_angle_to_rad(angles[i], u->cols->radians);
-	if ((st = ft_eval_run(u->e, theta, &r)) != FT_OK)
+	if ((st = ft_measure_eval_run(u->e, theta, &r)) != FT_OK)
 		return cli_eval_failed(where, line, "", st, &r, u->n);
-	ft_chain_end(ft_eval_chain(u->e), theta, x);
+	ft_chain_end(ft_measure_eval_chain(u->e), theta, x);
 	char *p = u->buf;
 	for (int i = 0; i < u->n; i++) {
 		if (i)
@@ -227,7 +227,7 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 done:
 	if (in && in != stdin)
 		fclose(in);
-	ft_eval_free(e);
+	ft_measure_eval_free(e);
 	free(angles);
 	free(av);
 	return rc;

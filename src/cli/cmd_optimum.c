@@ -38,7 +38,7 @@ static void print_ties(FILE *f, const ft_peak *pk, const ft_eval *e, int k)
 		return;
 	}
 	for (int t = 0; t < pk->nties; t++) {
-		const int *j = ft_eval_subset(e, pk->ties[t]);
+		const int *j = ft_measure_eval_subset(e, pk->ties[t]);
 		if (t)
 			fputc('/', f);
 		for (int q = 0; q < k; q++)
@@ -134,7 +134,7 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 	if (st != FT_OK)
 		return cli_eval_failed(NULL, 0, "", st, NULL, chain.n);
 	if (pk.count == 0) {
-		ft_peaks_free(&pk);
+		ft_optimum_peaks_free(&pk);
 		ft_error("%s has no maximum above zero on a grid of %ld points per angle",
 		         ft_measure_name(m), P);
 		return EXIT_DATA;
@@ -145,8 +145,8 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 	FILE *f = e ? cli_out_open(&out, output) : NULL;
 	if (!f) {
 		ft_regions_free(reg);
-		ft_eval_free(e);
-		ft_peaks_free(&pk);
+		ft_measure_eval_free(e);
+		ft_optimum_peaks_free(&pk);
 		return EXIT_DATA;
 	}
 	int shown = local ? pk.count : 1;
@@ -199,7 +199,7 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 	if (rc == 0 && drawing)
 		rc = draw(drawing, &chain, &pk, shown, m, &cols);
 	ft_regions_free(reg);
-	ft_eval_free(e);
-	ft_peaks_free(&pk);
+	ft_measure_eval_free(e);
+	ft_optimum_peaks_free(&pk);
 	return rc;
 }

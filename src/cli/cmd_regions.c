@@ -104,7 +104,7 @@ static int run(struct opts *o, cli_robot *robot)
 		return rc;
 	double theta[FT_MAX_LINKS];
 	for (int j = 0; j < chain.n; j++)
-		theta[j] = ft_deg_to_rad(at[j]);
+		theta[j] = ft_angle_from_deg(at[j]);
 	long P = (long)nearbyint(360 / step);
 	ft_regions *g = ft_regions_label(&chain, axis[0], axis[1], theta, P);
 	ft_eval *e = cli_cols_eval(&cols, &chain);
@@ -139,7 +139,7 @@ static int run(struct opts *o, cli_robot *robot)
 		cli_cols_provenance(f, "regions", &cols, &chain);
 		fprintf(f, "# %d region%s bounded by the singular lines of the %d failure Jacobians, in the "
 		        "plane of theta%d and theta%d on a periodic grid of %ld x %ld points (step %g degrees)\n",
-		        count, count == 1 ? "" : "s", ft_eval_nsubsets(e), axis[0] + 1, axis[1] + 1, P, P, step);
+		        count, count == 1 ? "" : "s", ft_measure_eval_nsubsets(e), axis[0] + 1, axis[1] + 1, P, P, step);
 		fprintf(f, "# id by decreasing area; signs: of det FJ for each locked set in order; max of %s "
 		        "in the region (the grid's best point refined) and where; rep: the grid point farthest "
 		        "from singular\n", ft_measure_name(m));
@@ -153,7 +153,7 @@ static int run(struct opts *o, cli_robot *robot)
 		fprintf(f, "%d%c%ld%c", r, sep, rg->points, sep);
 		cli_cols_number(num, &cols, rg->fraction);
 		fprintf(f, "%s%c", num, sep);
-		for (int s = 0; s < ft_eval_nsubsets(e); s++)
+		for (int s = 0; s < ft_measure_eval_nsubsets(e); s++)
 			fputc(rg->sign[s] > 0 ? '+' : '-', f);
 		double where[4] = {best[r].theta[0], best[r].theta[1], ft_regions_angle(g, rg->deepest / P),
 		                   ft_regions_angle(g, rg->deepest % P)};
@@ -183,7 +183,7 @@ static int run(struct opts *o, cli_robot *robot)
 	rc = cli_out_close(&out, 0);
 done:
 	free(best);
-	ft_eval_free(e);
+	ft_measure_eval_free(e);
 	ft_regions_free(g);
 	return rc;
 }

@@ -37,7 +37,7 @@ static int print_curve(FILE *f, const cli_cols *cols, const ft_chain *c, ft_eval
 		ft_result res;
 		ft_status st;
 		double x[2];
-		if ((st = ft_eval_run(e, th, &res)) != FT_OK)
+		if ((st = ft_measure_eval_run(e, th, &res)) != FT_OK)
 			return cli_eval_failed(NULL, 0, "", st, &res, c->n);
 		if (!isnan(last[1]) && (fabs(th[1] - last[1]) > FT_PI || fabs(th[2] - last[2]) > FT_PI))
 			fputc('\n', f);
@@ -189,6 +189,6 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 done:
 	free(radii);
 	free(pts);
-	ft_eval_free(e);
+	ft_measure_eval_free(e);
 	return rc;
 }

@@ -92,7 +92,7 @@ static int row_out(void *ctx, const ft_sim_row *row)
 	u->have_prev = true;
 	cli_progress_step(&u->prog, (long)(1000 * (row->t - u->t0)));
 	ft_chain_end(c, row->theta, x);
-	if ((st = ft_eval_run(u->e, row->theta, &r)) != FT_OK)
+	if ((st = ft_measure_eval_run(u->e, row->theta, &r)) != FT_OK)
 		return cli_eval_failed(NULL, 0, "", st, &r, c->n);
 	double err = hypot(x[0] - row->xd[0], x[1] - row->xd[1]);
 	u->worst = fmax(u->worst, err);
@@ -257,7 +257,7 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 			rc = EXIT_DATA;
 			goto done;
 		}
-	double rows = ft_sim_rows(path, dt);
+	double rows = ft_simulate_rows(path, dt);
 	if (rows > (double)max_rows) {
 		ft_error("--dt: a path of %g s in steps of %g s asks for %.0f rows; the limit is %ld (use a larger --dt "
 		         "or raise --max-rows)", path->t[path->n - 1] - path->t[0], dt, rows, max_rows);
@@ -268,7 +268,7 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 		rc = EXIT_DATA;
 		goto done;
 	}
-	if (chain.n == 3 && ft_eval_create(&chain, 1, 1u << FT_KFM, &kfm) != FT_OK) {
+	if (chain.n == 3 && ft_measure_eval_create(&chain, 1, 1u << FT_KFM, &kfm) != FT_OK) {
 		ft_error("out of memory");
 		rc = EXIT_DATA;
 		goto done;
@@ -335,7 +335,7 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 done:
 	ft_path_free(path);
 	ft_inverse_free(inv);
-	ft_eval_free(kfm);
-	ft_eval_free(u.e);
+	ft_measure_eval_free(kfm);
+	ft_measure_eval_free(u.e);
 	return rc;
 }

@@ -95,7 +95,7 @@ static void describe_axis(FILE *f, const struct grid *g, int a, const char *role
 		fprintf(f, "in %ld points", x->count);
 	else
 		fprintf(f, "step %.17g (%ld points, last %.17g)", x->step, x->count,
-		        ft_axis_value(x, x->count - 1));
+		        ft_sweep_axis_value(x, x->count - 1));
 	fprintf(f, ", %s", role);
 }
 
@@ -283,7 +283,7 @@ static int sweep(FILE *out, const cli_cols *c, const ft_chain *chain, const stru
 			rc = EXIT_DATA;
 		for (long j = 0; inner && j < cols; j++)
 			if ((inner[j] = malloc(32)))
-				cli_cols_number(inner[j], c, ft_axis_value(&g->ax[1], j));
+				cli_cols_number(inner[j], c, ft_sweep_axis_value(&g->ax[1], j));
 			else
 				rc = EXIT_DATA;
 		if (rc) {
@@ -295,7 +295,7 @@ static int sweep(FILE *out, const cli_cols *c, const ft_chain *chain, const stru
 	ft_grid_sweep s = {g, c->k, c->want, c->lapack, c->end, first, last, threads, rowcap,
 	                   fmt_start, free, fmt_row_start, fmt_point, fmt_row_end, sink_write, &u};
 	cli_progress_start(&u.prog, "sweep", "rows", last - first);
-	ft_status st = ft_grid_sweep_run(&s, &fail);
+	ft_status st = ft_sweep_grid_run(&s, &fail);
 	cli_progress_end(&u.prog);
 	if (st == FT_ENOMEM) {
 		ft_error("out of memory for rows of %ld points", cols);
@@ -306,11 +306,11 @@ static int sweep(FILE *out, const cli_cols *c, const ft_chain *chain, const stru
 		char what[128];
 		ft_result r = {.bad_joint = fail.bad_joint};
 		snprintf(what, sizeof what, "theta%d = %.17g, theta%d = %.17g: ", g->axis[0] + 1,
-		         ft_axis_value(&g->ax[0], fail.row), g->axis[1] + 1, ft_axis_value(&g->ax[1], fail.col));
+		         ft_sweep_axis_value(&g->ax[0], fail.row), g->axis[1] + 1, ft_sweep_axis_value(&g->ax[1], fail.col));
 		rc = cli_eval_failed(NULL, 0, what, st, &r, chain->n);
 	}
 out:
-	ft_eval_free(probe);
+	ft_measure_eval_free(probe);
 	for (long j = 0; inner && j < cols; j++)
 		free(inner[j]);
 	free(inner);
@@ -374,13 +374,13 @@ static int make_axes(struct opts *o, const ft_chain *chain)
 	for (int a = 0; a < 2; a++) {
 		double l = o->have_range ? o->lohi[a][0] : -full, h = o->have_range ? o->lohi[a][1] : full;
 		double step = o->have_step ? o->step[a] : full / 180;
-		ft_status st = o->have_points ? ft_axis_by_points(&g->ax[a], l, h, o->points[a])
-		             : ft_axis_by_step(&g->ax[a], l, h, step);
+		ft_status st = o->have_points ? ft_sweep_axis_by_points(&g->ax[a], l, h, o->points[a])
+		             : ft_sweep_axis_by_step(&g->ax[a], l, h, step);
 		if (st == FT_ELIMIT && !o->have_points) {
 			char cnt[CLI_COUNT_MAX];
 			ft_error("--step: theta%d from %g to %g in steps of %g asks for %s points; the limit "
 			         "is %ld per axis", g->axis[a] + 1, l, h, step,
-			         cli_count(cnt, ft_axis_requested(l, h, step)), FT_AXIS_MAX_POINTS);
+			         cli_count(cnt, ft_sweep_axis_requested(l, h, step)), FT_AXIS_MAX_POINTS);
 			return EXIT_USAGE;
 		}
 		if (st != FT_OK) {      /* --points are at least 2 and at most the limit already */
@@ -455,7 +455,7 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 			     ? EXIT_DATA : 0;
 		else
 			header(f, cols, &chain, &o.g, e, o.cols.output, 0);
-		ft_eval_free(e);
+		ft_measure_eval_free(e);
 	}
 	if (rc == 0)
 		rc = sweep(f, cols, &chain, &o.g, (int)o.threads, first, last);

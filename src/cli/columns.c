@@ -76,7 +76,7 @@ int cli_cols_check(const cli_cols *c, const ft_chain *chain)
 	int n = chain->n;
 	ft_eval_problem why;
 
-	if (ft_eval_check(chain, c->k, c->want, &why) == FT_OK)
+	if (ft_measure_eval_check(chain, c->k, c->want, &why) == FT_OK)
 		return 0;
 	switch (why) {
 	case FT_EVAL_K_RANGE:
@@ -110,13 +110,13 @@ int cli_cols_check(const cli_cols *c, const ft_chain *chain)
 ft_eval *cli_cols_eval(const cli_cols *c, const ft_chain *chain)
 {
 	ft_eval *e;
-	ft_status st = ft_eval_create(chain, c->k, c->want, &e);
+	ft_status st = ft_measure_eval_create(chain, c->k, c->want, &e);
 
 	if (st != FT_OK) {
 		ft_error("%s", ft_strerror(st));
 		return NULL;
 	}
-	ft_eval_set_lapack(e, c->lapack);
+	ft_measure_eval_set_lapack(e, c->lapack);
 	return e;
 }
 
@@ -136,7 +136,7 @@ void cli_cols_provenance(FILE *f, const char *cmd, const cli_cols *c, const ft_c
 
 static void subset_name(FILE *f, const char *measure, const ft_eval *e, int s, int k)
 {
-	const int *j = ft_eval_subset(e, s);
+	const int *j = ft_measure_eval_subset(e, s);
 
 	fputs(measure, f);
 	for (int i = 0; i < k; i++)
@@ -158,7 +158,7 @@ void cli_cols_names(FILE *f, const cli_cols *c, const ft_eval *e)
 		int m = c->measure[i];
 		fprintf(f, "%c%s", sep, ft_measure_name(m));
 		if (expanded(c, m)) {
-			for (int s = 0; s < ft_eval_nsubsets(e); s++) {
+			for (int s = 0; s < ft_measure_eval_nsubsets(e); s++) {
 				fputc(sep, f);
 				subset_name(f, ft_measure_name(m), e, s, c->k);
 			}
@@ -172,7 +172,7 @@ int cli_cols_count(const cli_cols *c, const ft_eval *e)
 	int n = c->end ? 3 : 0;
 
 	for (int i = 0; i < c->nmeasures; i++)
-		n += 1 + (expanded(c, c->measure[i]) ? ft_eval_nsubsets(e) + 1 : 0);
+		n += 1 + (expanded(c, c->measure[i]) ? ft_measure_eval_nsubsets(e) + 1 : 0);
 	return n;
 }
 
@@ -212,8 +212,8 @@ size_t cli_cols_text(char *buf, const cli_cols *c, const ft_eval *e, const doubl
 		int m = c->measure[i];
 		p = put(p, c, sep, r->value[m]);
 		if (expanded(c, m)) {
-			const int *j = ft_eval_subset(e, r->worst[m]);
-			for (int s = 0; s < ft_eval_nsubsets(e); s++)
+			const int *j = ft_measure_eval_subset(e, r->worst[m]);
+			for (int s = 0; s < ft_measure_eval_nsubsets(e); s++)
 				p = put(p, c, sep, r->each[m][s]);
 			*p++ = sep;
 			for (int q = 0; q < c->k; q++)
@@ -236,7 +236,7 @@ void cli_cols_values(double *out, const cli_cols *c, const ft_eval *e, const dou
 		int m = c->measure[i];
 		*out++ = r->value[m];
 		if (expanded(c, m)) {
-			for (int s = 0; s < ft_eval_nsubsets(e); s++)
+			for (int s = 0; s < ft_measure_eval_nsubsets(e); s++)
 				*out++ = r->each[m][s];
 			*out++ = r->worst[m] + 1;
 		}

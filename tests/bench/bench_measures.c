@@ -30,19 +30,19 @@ static double pass(const ft_chain *c, bool lapack, int threads, double *sink)
 #pragma omp parallel num_threads(threads) reduction(+ : total)
 	{
 		ft_eval *e = NULL;
-		ft_eval_create(c, 1, want, &e);
+		ft_measure_eval_create(c, 1, want, &e);
 		ft_result r;
-		ft_eval_set_lapack(e, lapack);
+		ft_measure_eval_set_lapack(e, lapack);
 #pragma omp for schedule(static, 8)
 		for (int i = 0; i < N; i++) {
 			for (int j = 0; j < N; j++) {
 				double th[3] = {0, (-180 + 0.5 * i) * 0.017453292519943295,
 				                (-180 + 0.5 * j) * 0.017453292519943295};
-				ft_eval_run(e, th, &r);
+				ft_measure_eval_run(e, th, &r);
 				total += r.value[FT_KM] + r.value[FT_DM] + r.value[FT_KFM] + r.value[FT_DFM];
 			}
 		}
-		ft_eval_free(e);
+		ft_measure_eval_free(e);
 	}
 	*sink += total;
 	return now() - t0;

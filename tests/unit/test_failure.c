@@ -21,13 +21,13 @@ static void test_reduced_chain(void **state)
 		ft_chain_end(&c, th, x);
 		for (int j = 0; j < n; j++) {
 			ft_locked k;
-			ft_lock_joint(&c, th, j, &k);
+			ft_failure_lock(&c, th, j, &k);
 			assert_int_equal(k.reduced.n, n - 1);
 			ft_chain_end(&k.reduced, k.theta, y);
 			/* the same end effector, from the reduced chain's base */
 			assert_close(y[0] + k.cx, x[0], 1e-12 * n);
 			assert_close(y[1] + k.cy, x[1], 1e-12 * n);
-			assert_true(ft_locked_reaches(&k, x[0], x[1]));
+			assert_true(ft_failure_reaches(&k, x[0], x[1]));
 		}
 	}
 	gsl_rng_free(g);
@@ -43,21 +43,21 @@ static void test_unit_arm_annuli(void **state)
 	double th[3] = {30 * DEG, 60 * DEG, 120 * DEG};
 	ft_locked k;
 	(void)state;
-	ft_lock_joint(&c, th, 0, &k);
+	ft_failure_lock(&c, th, 0, &k);
 	assert_close(k.cx, cos(30 * DEG), 1e-15);
 	assert_close(k.cy, sin(30 * DEG), 1e-15);
 	assert_close(k.rmin, 0, 1e-15);
 	assert_close(k.rmax, 2, 1e-15);
-	ft_lock_joint(&c, th, 1, &k);
+	ft_failure_lock(&c, th, 1, &k);
 	assert_true(k.cx == 0 && k.cy == 0);
 	assert_close(k.rmin, sqrt(3) - 1, 1e-15);
 	assert_close(k.rmax, sqrt(3) + 1, 1e-15);
-	ft_lock_joint(&c, th, 2, &k);
+	ft_failure_lock(&c, th, 2, &k);
 	assert_close(k.rmin, 0, 1e-15);
 	assert_close(k.rmax, 2, 1e-15);
 	/* folded: theta3 = 180 leaves only the circle r = 1 */
 	double fold[3] = {0, 40 * DEG, PI};
-	ft_lock_joint(&c, fold, 2, &k);
+	ft_failure_lock(&c, fold, 2, &k);
 	assert_close(k.rmin, 1, 1e-15);
 	assert_close(k.rmax, 1, 1e-15);
 }
@@ -77,7 +77,7 @@ static void test_annulus_brute_force(void **state)
 		for (int j = 0; j < n; j++) {
 			ft_locked k;
 			double lo = INFINITY, hi = 0, q[FT_MAX_LINKS], x[2];
-			ft_lock_joint(&c, th, j, &k);
+			ft_failure_lock(&c, th, j, &k);
 			for (int s = 0; s < 20000; s++) {
 				for (int i = 0; i < k.reduced.n; i++)
 					q[i] = uniform(g, -PI, PI);
@@ -370,7 +370,7 @@ static void test_track(void **state)
 	ft_locked k;
 	ft_track v;
 	(void)state;
-	ft_lock_joint(&c, th, 0, &k);
+	ft_failure_lock(&c, th, 0, &k);
 	ft_chain_end(&c, th, x);
 	/* inside all along, r from 1 to 1.5: it completes */
 	ft_path *p = radial(&k, 1.5, x0);

@@ -61,7 +61,7 @@ static void test_best_mirror(void **state)
 	}
 	assert_true(pairs >= 20);
 	assert_true(negative_first >= 1);
-	ft_eval_free(e);
+	ft_measure_eval_free(e);
 }
 
 /* With a region filter, the best maximum is the largest among those whose
@@ -121,7 +121,7 @@ static void test_best_regions(void **state)
 	assert_int_equal(region, -1);
 	assert_int_equal(ft_inverse_best(e, FT_KFM, 1, FT_INVERSE_SCAN, NULL, &one, 1, &best, &region), FT_EINVAL);
 	ft_regions_free(reg);
-	ft_eval_free(e);
+	ft_measure_eval_free(e);
 }
 
 static ft_inverse *read_back(FILE *f)

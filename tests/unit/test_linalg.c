@@ -11,7 +11,7 @@ static void test_svd_2x2_closed_form(void **state)
 {
 	gsl_rng *r = test_rng(1);
 	double work[256];
-	int lwork = ft_svd_lwork(2, 2);
+	int lwork = ft_linalg_svd_lwork(2, 2);
 	(void)state;
 	assert_true(lwork <= 256);
 	for (int t = 0; t < 200000; t++) {
@@ -33,7 +33,7 @@ static void test_svd_2x2_closed_form(void **state)
 		/* column-major [A0 A2; A1 A3] */
 		svd2_closed(A[0], A[2], A[1], A[3], ref);
 		double norm = sqrt(A[0] * A[0] + A[1] * A[1] + A[2] * A[2] + A[3] * A[3]);
-		assert_int_equal(ft_svd_values(2, 2, A, 2, s, work, lwork), 0);
+		assert_int_equal(ft_linalg_svd_values(2, 2, A, 2, s, work, lwork), 0);
 		assert_close(s[0], ref[0], 1e-14 * norm);
 		assert_close(s[1], ref[1], 1e-14 * norm);
 		assert_true(s[0] >= s[1] && s[1] >= 0);
@@ -60,7 +60,7 @@ static void test_svd_wide_vs_gsl(void **state)
 				for (int i = 0; i < 2; i++)
 					gsl_matrix_set(G, j, i, A[i + 2 * j]);
 			assert_int_equal(gsl_linalg_SV_decomp_jacobi(G, V, S), 0);
-			assert_int_equal(ft_svd_values(2, n, A, 2, s, work, ft_svd_lwork(2, n)), 0);
+			assert_int_equal(ft_linalg_svd_values(2, n, A, 2, s, work, ft_linalg_svd_lwork(2, n)), 0);
 			assert_close(s[0], gsl_vector_get(S, 0), 1e-13);
 			assert_close(s[1], gsl_vector_get(S, 1), 1e-13);
 			/* the transpose, n x 2, has the same singular values */
@@ -68,7 +68,7 @@ static void test_svd_wide_vs_gsl(void **state)
 			for (int j = 0; j < n; j++)
 				for (int i = 0; i < 2; i++)
 					T[j + n * i] = B[i + 2 * j];
-			assert_int_equal(ft_svd_values(n, 2, T, n, s2, work, ft_svd_lwork(n, 2)), 0);
+			assert_int_equal(ft_linalg_svd_values(n, 2, T, n, s2, work, ft_linalg_svd_lwork(n, 2)), 0);
 			assert_close(s2[0], s[0], 1e-13);
 			assert_close(s2[1], s[1], 1e-13);
 			gsl_matrix_free(G);
@@ -107,8 +107,8 @@ static void test_sv2_vs_lapack(void **state)
 			norm += A[j] * A[j];
 		}
 		norm = sqrt(norm);
-		ft_sv2(p, A, A + 1, 2, s);
-		assert_int_equal(ft_svd_values(2, p, B, 2, ref, work, ft_svd_lwork(2, p)), 0);
+		ft_linalg_sv2(p, A, A + 1, 2, s);
+		assert_int_equal(ft_linalg_svd_values(2, p, B, 2, ref, work, ft_linalg_svd_lwork(2, p)), 0);
 		assert_close(s[0], ref[0], 1e-12 * norm);
 		assert_close(s[1], ref[1], 1e-12 * norm);
 		worst = fmax(worst, fmax(fabs(s[0] - ref[0]), fabs(s[1] - ref[1])) / norm);
@@ -151,8 +151,8 @@ static void test_sv2_extreme_scale(void **state)
 		for (int j = 0; j < 2 * p; j++)
 			cn += C[j] * C[j];
 		norm = ldexp(sqrt(cn), ilogb(norm));
-		ft_sv2(p, A, A + 1, 2, s);
-		assert_int_equal(ft_svd_values(2, p, B, 2, ref, work, ft_svd_lwork(2, p)), 0);
+		ft_linalg_sv2(p, A, A + 1, 2, s);
+		assert_int_equal(ft_linalg_svd_values(2, p, B, 2, ref, work, ft_linalg_svd_lwork(2, p)), 0);
 		assert_close(s[0], ref[0], 1e-14 * norm);
 		assert_close(s[1], ref[1], 1e-14 * norm);
 		/* the scaling law: C = A / 2^e, e the exponent of its largest entry,
@@ -163,8 +163,8 @@ static void test_sv2_extreme_scale(void **state)
 			D[j] = ldexp(C[j], k);
 			exact = exact && ldexp(D[j], -k) == C[j];
 		}
-		ft_sv2(p, C, C + 1, 2, cs);
-		ft_sv2(p, D, D + 1, 2, ds);
+		ft_linalg_sv2(p, C, C + 1, 2, cs);
+		ft_linalg_sv2(p, D, D + 1, 2, ds);
 		if (exact && k < 1020) {
 			double cnorm = sqrt(cn);
 			assert_close(ds[0], ldexp(cs[0], k), ldexp(1e-15 * cnorm, k));
@@ -175,16 +175,16 @@ static void test_sv2_extreme_scale(void **state)
 	 * not, and the smallest subnormals */
 	double big[4] = {DBL_MAX, 0, 0, DBL_MAX / 2}, tiny[4] = {0x1p-1074, 0, 0, 0x1p-1074};
 	double half[4] = {DBL_MAX / 4, DBL_MAX / 4, -DBL_MAX / 4, DBL_MAX / 4}, s[2];
-	ft_sv2(2, big, big + 1, 2, s);
+	ft_linalg_sv2(2, big, big + 1, 2, s);
 	assert_rel(s[0], DBL_MAX, 1e-15, 0);
 	assert_rel(s[1], DBL_MAX / 2, 1e-15, 0);
-	ft_sv2(2, tiny, tiny + 1, 2, s);
+	ft_linalg_sv2(2, tiny, tiny + 1, 2, s);
 	assert_true(s[0] == 0x1p-1074 && s[1] == 0x1p-1074);
-	ft_sv2(2, half, half + 1, 2, s);       /* an orthogonal matrix times DBL_MAX / 4 */
+	ft_linalg_sv2(2, half, half + 1, 2, s);       /* an orthogonal matrix times DBL_MAX / 4 */
 	assert_rel(s[0], sqrt(2) * (DBL_MAX / 4), 1e-15, 0);
 	assert_rel(s[1], sqrt(2) * (DBL_MAX / 4), 1e-15, 0);
 	double over[4] = {DBL_MAX, DBL_MAX, -DBL_MAX, DBL_MAX};
-	ft_sv2(2, over, over + 1, 2, s);
+	ft_linalg_sv2(2, over, over + 1, 2, s);
 	assert_true(isinf(s[0]) && isinf(s[1]));
 	gsl_rng_free(r);
 }
@@ -208,13 +208,13 @@ static void test_chol_small(void **state)
 			}
 		for (int i = 0; i < 2 * p; i++)
 			X[i] = X2[i] = uniform(r, -1, 1);
-		assert_int_equal(ft_chol_solve2_small(p, A, X), 0);
-		assert_int_equal(ft_chol_solve(p, A2, 2, X2), 0);
+		assert_int_equal(ft_linalg_chol_solve2(p, A, X), 0);
+		assert_int_equal(ft_linalg_chol_solve(p, A2, 2, X2), 0);
 		for (int i = 0; i < 2 * p; i++)
 			assert_rel(X[i], X2[i], 1e-8, 1);
 	}
 	double D[9] = {1, 0, 0, 0, 2, 0, 0, 0, -1}, Y[6] = {0};
-	assert_int_equal(ft_chol_solve2_small(3, D, Y), 3);
+	assert_int_equal(ft_linalg_chol_solve2(3, D, Y), 3);
 	gsl_rng_free(r);
 }
 
@@ -246,7 +246,7 @@ static void test_chol_solve(void **state)
 		gsl_linalg_LU_decomp(G, p, &sign);
 		double Acopy[144];
 		memcpy(Acopy, A, sizeof A);
-		assert_int_equal(ft_chol_solve(n, Acopy, 2, X), 0);
+		assert_int_equal(ft_linalg_chol_solve(n, Acopy, 2, X), 0);
 		for (int col = 0; col < 2; col++) {
 			for (int i = 0; i < n; i++)
 				gsl_vector_set(b, i, rhs[i + n * col]);
@@ -267,7 +267,7 @@ static void test_chol_not_spd(void **state)
 	double A[9] = {1, 0, 0, 0, 2, 0, 0, 0, 0};  /* diag(1, 2, 0) */
 	double X[6] = {1, 1, 1, 1, 1, 1};
 	(void)state;
-	assert_int_equal(ft_chol_solve(3, A, 2, X), 3);
+	assert_int_equal(ft_linalg_chol_solve(3, A, 2, X), 3);
 }
 
 static void test_select(void **state)
@@ -275,7 +275,7 @@ static void test_select(void **state)
 	double A[8] = {1, 2, 3, 4, 5, 6, 7, 8}, B[4];   /* 2 x 4 */
 	int keep[2] = {1, 3};
 	(void)state;
-	ft_select_columns(2, A, 2, keep, 2, B);
+	ft_linalg_select_columns(2, A, 2, keep, 2, B);
 	assert_true(B[0] == 3 && B[1] == 4 && B[2] == 7 && B[3] == 8);
 }
 

@@ -19,14 +19,14 @@ static ft_eval *new_eval(const ft_chain *c, int k, unsigned want)
 {
 	ft_eval *e = test_eval(c, k, want);
 	assert_non_null(e);
-	ft_eval_set_lapack(e, use_lapack);
+	ft_measure_eval_set_lapack(e, use_lapack);
 	return e;
 }
 
 static ft_result run(ft_eval *e, const double *theta)
 {
 	ft_result r;
-	assert_int_equal(ft_eval_run(e, theta, &r), FT_OK);
+	assert_int_equal(ft_measure_eval_run(e, theta, &r), FT_OK);
 	return r;
 }
 
@@ -105,7 +105,7 @@ static void test_second_algorithm(void **state)
 			}
 			gsl_svals(Jr, NULL, p, s);
 			gsl_svals(Jr, Mr, p, d);
-			assert_int_equal(ft_eval_subset(e, f)[0], f);
+			assert_int_equal(ft_measure_eval_subset(e, f)[0], f);
 			assert_rel(res.each[FT_KFM][f], s[1], 1e-12, s[0]);
 			assert_rel(res.each[FT_DFM][f], d[1], 1e-9, d[0]);
 			kmin = fmin(kmin, s[1]);
@@ -115,7 +115,7 @@ static void test_second_algorithm(void **state)
 		assert_rel(res.value[FT_DFM], dmin, 1e-9, 1e-12);
 		assert_true(res.value[FT_KFM] == res.each[FT_KFM][res.worst[FT_KFM]]);
 		assert_true(res.value[FT_DFM] == res.each[FT_DFM][res.worst[FT_DFM]]);
-		ft_eval_free(e);
+		ft_measure_eval_free(e);
 	}
 	gsl_rng_free(r);
 }
@@ -140,7 +140,7 @@ static void test_theta1_independent(void **state)
 			for (int m = 0; m < FT_NMEASURES; m++)
 				assert_rel(b.value[m], base[m], 1e-9, 1e-12);
 		}
-		ft_eval_free(e);
+		ft_measure_eval_free(e);
 	}
 	gsl_rng_free(r);
 }
@@ -176,7 +176,7 @@ static void test_paper_failure_closed_form(void **state)
 		for (int f = 0; f < 3; f++)
 			assert_close(res.each[FT_KFM][f], ref[f], 1e-13);
 	}
-	ft_eval_free(e);
+	ft_measure_eval_free(e);
 	gsl_rng_free(r);
 }
 
@@ -215,7 +215,7 @@ static void test_zero_lines(void **state)
 			assert_true(res.each[FT_DFM][on[i].f] > 1e-7);
 		}
 	}
-	ft_eval_free(e);
+	ft_measure_eval_free(e);
 }
 
 static void test_reach_singularity(void **state)
@@ -233,7 +233,7 @@ static void test_reach_singularity(void **state)
 		assert_close(res.value[FT_MANIP], 0, 1e-13);
 		assert_true(res.value[FT_COND] > 1e13);
 	}
-	ft_eval_free(e);
+	ft_measure_eval_free(e);
 }
 
 /* The isotropic configuration of the unit arm, derived: with r = |x| = 1 the
@@ -270,7 +270,7 @@ static void test_isotropic(void **state)
 		}
 	assert_close(kmax, sqrt(1.5), 1e-12);
 	assert_close(kfmax, sqrt(0.5), 1e-12);
-	ft_eval_free(e);
+	ft_measure_eval_free(e);
 }
 
 /* M scales with the masses (and thin-rod inertias), so J M^-1 scales as 1/c. */
@@ -295,8 +295,8 @@ static void test_mass_scaling(void **state)
 		assert_rel(rb.value[FT_DCOND], ra.value[FT_DCOND], 1e-8, 1e-14);
 		assert_true(rb.value[FT_KM] == ra.value[FT_KM]);
 		assert_true(rb.value[FT_KFM] == ra.value[FT_KFM]);
-		ft_eval_free(a);
-		ft_eval_free(b);
+		ft_measure_eval_free(a);
+		ft_measure_eval_free(b);
 	}
 	gsl_rng_free(r);
 }
@@ -317,7 +317,7 @@ static void test_two_failures_brute_force(void **state)
 		ft_result res = run(e, th);
 		ft_jacobian(&c, th, J);
 		ft_inertia(&c, th, M);
-		assert_int_equal(ft_eval_nsubsets(e), 6);
+		assert_int_equal(ft_measure_eval_nsubsets(e), 6);
 		int s = 0;
 		double kmin = INFINITY, dmin = INFINITY;
 		for (int a = 0; a < 4; a++)
@@ -326,7 +326,7 @@ static void test_two_failures_brute_force(void **state)
 				for (int j = 0; j < 4; j++)
 					if (j != a && j != b)
 						(p < 0 ? (p = j) : (q = j));
-				const int *lk = ft_eval_subset(e, s);
+				const int *lk = ft_measure_eval_subset(e, s);
 				assert_true(lk[0] == a && lk[1] == b);
 				double sv[2];
 				/* fJ = [J_p J_q] */
@@ -347,7 +347,7 @@ static void test_two_failures_brute_force(void **state)
 		assert_true(res.value[FT_KFM] == res.each[FT_KFM][res.worst[FT_KFM]]);
 		assert_true(res.value[FT_DFM] == res.each[FT_DFM][res.worst[FT_DFM]]);
 		assert_rel(res.value[FT_DFM], dmin, 1e-9, 1e-5);
-		ft_eval_free(e);
+		ft_measure_eval_free(e);
 	}
 	gsl_rng_free(r);
 }
@@ -361,23 +361,23 @@ static void test_singular_inertia(void **state)
 	ft_chain_default_rods(&c);
 	assert_int_equal(ft_chain_last_massive(&c), 1);
 	ft_eval *e = new_eval(&c, 1, ALL);
-	assert_int_equal(ft_eval_run(e, th, &res), FT_EINERTIA);
+	assert_int_equal(ft_measure_eval_run(e, th, &res), FT_EINERTIA);
 	assert_int_equal(res.bad_joint, 3);
-	ft_eval_free(e);
+	ft_measure_eval_free(e);
 	/* the kinematic measures need no masses */
 	e = new_eval(&c, 1, 1u << FT_KM | 1u << FT_KFM);
-	assert_int_equal(ft_eval_run(e, th, &res), FT_OK);
-	ft_eval_free(e);
+	assert_int_equal(ft_measure_eval_run(e, th, &res), FT_OK);
+	ft_measure_eval_free(e);
 }
 
 static void test_subset_count(void **state)
 {
 	(void)state;
-	assert_int_equal(ft_subset_count(4, 2), 6);
-	assert_int_equal(ft_subset_count(32, 3), 4960);
-	assert_int_equal(ft_subset_count(32, 1), 32);
-	assert_int_equal(ft_subset_count(20, 10), 184756 > FT_MAX_SUBSETS ? -1 : 184756);
-	assert_int_equal(ft_subset_count(32, 16), -1);
+	assert_int_equal(ft_measure_subset_count(4, 2), 6);
+	assert_int_equal(ft_measure_subset_count(32, 3), 4960);
+	assert_int_equal(ft_measure_subset_count(32, 1), 32);
+	assert_int_equal(ft_measure_subset_count(20, 10), 184756 > FT_MAX_SUBSETS ? -1 : 184756);
+	assert_int_equal(ft_measure_subset_count(32, 16), -1);
 	assert_int_equal(ft_measure_lookup("dfm"), FT_DFM);
 	assert_int_equal(ft_measure_lookup("DFM"), -1);
 }
@@ -431,7 +431,7 @@ static void test_unit_scaling(void **state)
 			th[i] = uniform(r, -PI, PI);
 		ft_eval *a = new_eval(&c, 1, WIDE), *b = new_eval(&cs, 1, WIDE);
 		ft_eval *o = new_eval(&cs, 1, WIDE);
-		ft_eval_set_lapack(o, !use_lapack);
+		ft_measure_eval_set_lapack(o, !use_lapack);
 		ft_result ra = run(a, th), rb = run(b, th), ro = run(o, th);
 		double dl = 1 / W / L;
 		if (pow2) {
@@ -453,9 +453,9 @@ static void test_unit_scaling(void **state)
 			if (WIDE & 1u << m)
 				assert_rel(ro.value[m], rb.value[m], 1e-9,
 				           m == FT_KM || m == FT_KFM ? L : m == FT_DM || m == FT_DFM ? dl : 1);
-		ft_eval_free(a);
-		ft_eval_free(b);
-		ft_eval_free(o);
+		ft_measure_eval_free(a);
+		ft_measure_eval_free(b);
+		ft_measure_eval_free(o);
 	}
 	gsl_rng_free(r);
 }
@@ -479,8 +479,8 @@ static void test_unit_scaling_squares(void **state)
 		assert_rel(rb.value[FT_MANIP], ra.value[FT_MANIP] * L * L, 1e-13, L * L);
 		assert_rel(rb.value[FT_KDET], ra.value[FT_KDET] * L * L, 1e-13, L * L);
 		assert_rel(rb.value[FT_DMANIP], ra.value[FT_DMANIP] * dl * dl, 1e-10, dl * dl);
-		ft_eval_free(a);
-		ft_eval_free(b);
+		ft_measure_eval_free(a);
+		ft_measure_eval_free(b);
 	}
 	gsl_rng_free(r);
 }
@@ -499,7 +499,7 @@ static void test_extreme_robots(void **state)
 	static const double ls[] = {1e-300, 1e-160, 1, 1e160, 1e200, 1e300, 1e308};
 	static const double ms[] = {1e-300, 1e-200, 1e-160, 1e-100, 1, 1e100, 1e160, 1e200, 1e300};
 	(void)state;
-	ft_eval_free(e);
+	ft_measure_eval_free(e);
 	for (size_t i = 0; i < sizeof ls / sizeof *ls; i++) {
 		for (size_t j = 0; j < sizeof ms / sizeof *ms; j++) {
 			double l = ls[i], m = ms[j];
@@ -511,12 +511,12 @@ static void test_extreme_robots(void **state)
 			}
 			ft_chain_default_rods(&c);      /* inertia may overflow: the evaluator recomputes it */
 			e = new_eval(&c, 1, WIDE);
-			ft_status st = ft_eval_run(e, th, &rr);
+			ft_status st = ft_measure_eval_run(e, th, &rr);
 			if (dmw > DBL_MAX || dfw > DBL_MAX || dmw < 0x1p-1075L || dfw < 0x1p-1075L) {
 				if (st != FT_ERANGE)
 					print_error("l = %g, m = %g\n", l, m);
 				assert_int_equal(st, FT_ERANGE);
-				ft_eval_free(e);
+				ft_measure_eval_free(e);
 				continue;
 			}
 			if (st != FT_OK)
@@ -528,7 +528,7 @@ static void test_extreme_robots(void **state)
 			assert_close(rr.value[FT_DM], (double)dmw, fmax(2e-15 * (double)dmw, 0x1p-1074));
 			assert_close(rr.value[FT_DFM], (double)dfw, fmax(2e-15 * (double)dfw, 0x1p-1074));
 			assert_rel(rr.value[FT_DCOND], ru.value[FT_DCOND], 1e-14, 0);
-			ft_eval_free(e);
+			ft_measure_eval_free(e);
 		}
 	}
 	/* km beyond DBL_MAX, and dm with lengths of 1e200 and masses 1 given
@@ -537,8 +537,8 @@ static void test_extreme_robots(void **state)
 	for (int q = 0; q < 3; q++)
 		c.length[q] = 1.7e308;
 	e = new_eval(&c, 1, 1u << FT_KM);
-	assert_int_equal(ft_eval_run(e, th, &rr), FT_ERANGE);
-	ft_eval_free(e);
+	assert_int_equal(ft_measure_eval_run(e, th, &rr), FT_ERANGE);
+	ft_measure_eval_free(e);
 	ft_chain pm = paper_arm(1), pmb;
 	pm.inertia_given = pm.com_given = true;
 	for (int q = 0; q < 3; q++)
@@ -553,8 +553,8 @@ static void test_extreme_robots(void **state)
 	assert_rel(rb.value[FT_DM], ra.value[FT_DM] * 1e-200, 1e-15, 0);
 	assert_rel(rb.value[FT_DFM], ra.value[FT_DFM] * 1e-200, 1e-15, 0);
 	assert_rel(rb.value[FT_KM], sqrt(1.5) * 1e200, 1e-15, 0);
-	ft_eval_free(a);
-	ft_eval_free(b);
+	ft_measure_eval_free(a);
+	ft_measure_eval_free(b);
 }
 
 /* Angles: degrees within +-360 convert exactly as deg * (pi / 180) did
@@ -569,27 +569,27 @@ static void test_angle_reduction(void **state)
 	static const double k[] = {2, -2, 7, -1000, 123456789, -123456789, 1e12, -1e12};
 	(void)state;
 	for (int i = -1440; i <= 1440; i++)
-		assert_true(ft_deg_to_rad(i / 4.0) == i / 4.0 * (PI / 180));
+		assert_true(ft_angle_from_deg(i / 4.0) == i / 4.0 * (PI / 180));
 	for (int t = 0; t < 100000; t++) {
 		double d = uniform(r, -360, 360);
-		assert_true(ft_deg_to_rad(d) == d * (PI / 180));
+		assert_true(ft_angle_from_deg(d) == d * (PI / 180));
 	}
 	for (size_t i = 0; i < sizeof x / sizeof *x; i++)
 		for (size_t j = 0; j < sizeof k / sizeof *k; j++)
-			assert_true(ft_deg_to_rad(360 * k[j] + x[i]) == ft_deg_to_rad(x[i]));
-	assert_true(ft_deg_to_rad(1e17) == ft_deg_to_rad(280 - 360));
-	assert_true(ft_deg_to_rad(-1e17) == ft_deg_to_rad(360 - 280));
-	assert_true(ft_deg_to_rad(1.2345678925e18) == ft_deg_to_rad(160));
-	assert_true(ft_deg_to_rad(1e300) == 0 && ft_deg_to_rad(-1e300) == 0);
-	assert_close(ft_rad_reduce(1e17), -2.6584887370946804251, 4e-16);
-	assert_close(ft_rad_reduce(1e300), -2.1838724841522326117, 4e-16);
-	assert_close(ft_rad_reduce(-1e300), 2.1838724841522326117, 4e-16);
-	assert_close(ft_rad_reduce(1e9), 0.57739542350138516941, 4e-16);
-	assert_close(ft_rad_reduce(1.2345678925e18), -3.0739183821218012047, 4e-16);
+			assert_true(ft_angle_from_deg(360 * k[j] + x[i]) == ft_angle_from_deg(x[i]));
+	assert_true(ft_angle_from_deg(1e17) == ft_angle_from_deg(280 - 360));
+	assert_true(ft_angle_from_deg(-1e17) == ft_angle_from_deg(360 - 280));
+	assert_true(ft_angle_from_deg(1.2345678925e18) == ft_angle_from_deg(160));
+	assert_true(ft_angle_from_deg(1e300) == 0 && ft_angle_from_deg(-1e300) == 0);
+	assert_close(ft_angle_reduce(1e17), -2.6584887370946804251, 4e-16);
+	assert_close(ft_angle_reduce(1e300), -2.1838724841522326117, 4e-16);
+	assert_close(ft_angle_reduce(-1e300), 2.1838724841522326117, 4e-16);
+	assert_close(ft_angle_reduce(1e9), 0.57739542350138516941, 4e-16);
+	assert_close(ft_angle_reduce(1.2345678925e18), -3.0739183821218012047, 4e-16);
 	for (int t = 0; t < 10000; t++) {
 		double a = uniform(r, -2 * PI, 2 * PI);
-		assert_true(ft_rad_reduce(a) == a && ft_angle_to_rad(a, true) == a);
-		assert_true(ft_angle_to_rad(a * 50, false) == ft_deg_to_rad(a * 50));
+		assert_true(ft_angle_reduce(a) == a && ft_angle_to_rad(a, true) == a);
+		assert_true(ft_angle_to_rad(a * 50, false) == ft_angle_from_deg(a * 50));
 	}
 	gsl_rng_free(r);
 }
@@ -636,17 +636,17 @@ static void test_huge_angles(void **state)
 	for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
 		double a[3], b[3], d[3];
 		for (int q = 0; q < 3; q++) {
-			a[q] = ft_deg_to_rad(cases[i][q]);
+			a[q] = ft_angle_from_deg(cases[i][q]);
 			b[q] = cases[i][q + 3] * DEG;
 			d[q] = cases[i][q + 6] * DEG;
 		}
 		assert_same_measures(e, a, b, 0.5);
 		assert_same_measures(e, a, d, 1);
 	}
-	double ra[3] = {ft_rad_reduce(0), ft_rad_reduce(1e17), ft_rad_reduce(4)};
+	double ra[3] = {ft_angle_reduce(0), ft_angle_reduce(1e17), ft_angle_reduce(4)};
 	double rb[3] = {0, -2.6584887370946804251, 4};
 	assert_same_measures(e, ra, rb, 1);
-	ft_eval_free(e);
+	ft_measure_eval_free(e);
 }
 
 static int set_fast(void **state) { (void)state; use_lapack = false; return 0; }

@@ -13,11 +13,11 @@ static double eval1(const ft_chain *c, ft_measure_id m, const double *theta, dou
 {
 	ft_eval *e = test_eval(c, 1, 1u << m);
 	ft_result r;
-	assert_int_equal(ft_eval_run(e, theta, &r), FT_OK);
+	assert_int_equal(ft_measure_eval_run(e, theta, &r), FT_OK);
 	double v = r.value[m];
 	if (each && r.each[m])
-		memcpy(each, r.each[m], sizeof(double) * (size_t)ft_eval_nsubsets(e));
-	ft_eval_free(e);
+		memcpy(each, r.each[m], sizeof(double) * (size_t)ft_measure_eval_nsubsets(e));
+	ft_measure_eval_free(e);
 	return v;
 }
 
@@ -45,16 +45,16 @@ static void test_beats_fine_scan(void **state)
 				for (int j = 0; j < 1440; j++) {
 					double th[3] = {0, -PI + i * PI / 720, -PI + j * PI / 720};
 					ft_result r;
-					ft_eval_run(e, th, &r);
+					ft_measure_eval_run(e, th, &r);
 					best = fmax(best, r.value[four[q]]);
 				}
-			ft_eval_free(e);
+			ft_measure_eval_free(e);
 			if (!(pk.peak[0].value >= best - 1e-13)) {
 				print_error("%s: optimum %.17g below the scan's %.17g\n", ft_measure_name(four[q]),
 				            pk.peak[0].value, best);
 				fail();
 			}
-			ft_peaks_free(&pk);
+			ft_optimum_peaks_free(&pk);
 		}
 	}
 }
@@ -88,7 +88,7 @@ static void test_first_order_and_mirror(void **state)
 			double mth[3] = {0, -k->theta[1], -k->theta[2]};
 			assert_rel(eval1(&c, four[q], mth, NULL), f, 1e-14, 1e-14);
 		}
-		ft_peaks_free(&pk);
+		ft_optimum_peaks_free(&pk);
 	}
 }
 
@@ -105,7 +105,7 @@ static void test_isotropic_optimum(void **state)
 	assert_close(pk.peak[0].theta[1], 60 * DEG, 1e-10);
 	assert_close(pk.peak[0].theta[2], 120 * DEG, 1e-10);
 	assert_close(pk.peak[1].theta[1], -60 * DEG, 1e-10);
-	ft_peaks_free(&pk);
+	ft_optimum_peaks_free(&pk);
 	assert_int_equal(ft_optimum_find(&c, FT_KFM, 1, 0, false, &pk, bad), FT_OK);
 	assert_close(pk.peak[0].value, sqrt(0.5), 1e-15);
 	/* the maximum is flat to second order there: the angles are determined
@@ -115,7 +115,7 @@ static void test_isotropic_optimum(void **state)
 	assert_int_equal(pk.peak[0].nties, 3);
 	/* one local maximum of kfm in each of the 12 regions */
 	assert_int_equal(pk.count, 12);
-	ft_peaks_free(&pk);
+	ft_optimum_peaks_free(&pk);
 }
 
 /* Constructed grids: blocked lines on the torus and joins that may not
@@ -163,7 +163,7 @@ static void test_torus_components(void **state)
 	int *id = malloc(sizeof(int) * P * P);
 	(void)state;
 	struct lines sq = {P, 0}, band = {P, 1}, diag = {P, 2};
-	assert_int_equal(ft_torus_components(P, node, join, &sq, id), 4);
+	assert_int_equal(ft_regions_components(P, node, join, &sq, id), 4);
 	/* the square around (0, 0) wraps across both edges */
 	assert_true(id[0] > 0);
 	assert_int_equal(id[(P - 1) * P + (P - 1)], id[0]);
@@ -171,12 +171,12 @@ static void test_torus_components(void **state)
 	assert_true(id[(P / 2) * P] != id[0] && id[(P / 2) * P] > 0);
 	assert_int_equal(id[(P / 4) * P + 3], 0);
 	/* one line around the torus leaves one component: an annulus */
-	assert_int_equal(ft_torus_components(P, node, join, &band, id), 1);
+	assert_int_equal(ft_regions_components(P, node, join, &band, id), 1);
 	assert_int_equal(id[0], 1);
 	assert_int_equal(id[(P - 1) * P], 1);
 	/* two diagonal lines: two components, though diagonal neighbours
 	 * straddle the lines everywhere */
-	assert_int_equal(ft_torus_components(P, node, join, &diag, id), 2);
+	assert_int_equal(ft_regions_components(P, node, join, &diag, id), 2);
 	assert_true(id[1 * P + 0] != id[0 * P + 1]);
 	free(id);
 }
@@ -238,11 +238,11 @@ static void test_region_maxima(void **state)
 	for (int id = 1; id <= count; id++) {
 		double t[3] = {0, mx[id].theta[0], mx[id].theta[1]};
 		assert_int_equal(ft_regions_locate(g, t[1], t[2]), id);
-		assert_int_equal(ft_eval_run(e, t, &r), FT_OK);
+		assert_int_equal(ft_measure_eval_run(e, t, &r), FT_OK);
 		assert_rel(r.value[FT_KFM], mx[id].value, 1e-15, 0);
 		for (int dir = 0; dir < 8; dir++) {
 			double u[3] = {0, t[1] + 1e-5 * cos(dir * PI / 4), t[2] + 1e-5 * sin(dir * PI / 4)};
-			assert_int_equal(ft_eval_run(e, u, &r), FT_OK);
+			assert_int_equal(ft_measure_eval_run(e, u, &r), FT_OK);
 			assert_true(r.value[FT_KFM] <= mx[id].value + 1e-12);
 		}
 	}
@@ -253,7 +253,7 @@ static void test_region_maxima(void **state)
 			int id = ft_regions_locate(g, t[1], t[2]);
 			if (!id)
 				continue;
-			assert_int_equal(ft_eval_run(e, t, &r), FT_OK);
+			assert_int_equal(ft_measure_eval_run(e, t, &r), FT_OK);
 			/* a fine point near a boundary may be located in the neighbour on
 			 * the coarse grid; it is far below either maximum there */
 			if (r.value[FT_KFM] > 0.05)
@@ -263,7 +263,7 @@ static void test_region_maxima(void **state)
 	assert_close(mx[a].value, sqrt(0.5), 1e-12);
 	assert_close(mx[a].theta[0], 60 * DEG, 1e-5);
 	assert_close(mx[a].theta[1], 120 * DEG, 1e-5);
-	ft_eval_free(e);
+	ft_measure_eval_free(e);
 	ft_regions_free(g);
 }
 

@@ -149,7 +149,7 @@ static void test_golden_vs_scan(void **state)
 						ft_result res;
 						if (!ft_selfmotion_config(&c, r, iv[k].lo + (iv[k].hi - iv[k].lo) * i / 100000, s, th))
 							continue;
-						ft_eval_run(e, th, &res);
+						ft_measure_eval_run(e, th, &res);
 						best = fmax(best, res.value[m]);
 					}
 			if (!(mx[0].value >= best - 1e-13 && mx[0].value - best < 1e-4)) {
@@ -159,7 +159,7 @@ static void test_golden_vs_scan(void **state)
 			}
 			assert_close(radius(&c, mx[0].theta), r, 1e-12);
 		}
-		ft_eval_free(e);
+		ft_measure_eval_free(e);
 	}
 }
 
@@ -171,7 +171,7 @@ static void test_theta1(void **state)
 	for (int t = 0; t < 10000; t++) {
 		ft_chain c = random_chain(g, 3, 1);
 		double th[3] = {0, uniform(g, -PI, PI), uniform(g, -PI, PI)}, x[2], phi = uniform(g, -PI, PI);
-		th[0] = ft_theta1(&c, phi, th[1], th[2]);
+		th[0] = ft_selfmotion_theta1(&c, phi, th[1], th[2]);
 		ft_chain_end(&c, th, x);
 		if (hypot(x[0], x[1]) < 1e-6)
 			continue;

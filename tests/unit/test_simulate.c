@@ -19,7 +19,7 @@ static void test_pinv_min_norm(void **state)
 		ft_chain c = random_chain(g, 3, 1);
 		double th[3] = {uniform(g, -PI, PI), uniform(g, -PI, PI), uniform(g, -PI, PI)};
 		double w[2] = {uniform(g, -1, 1), uniform(g, -1, 1)}, q[3], J[6];
-		assert_int_equal(ft_pinv_rates(&c, th, w, q), 0);
+		assert_int_equal(ft_simulate_pinv_rates(&c, th, w, q), 0);
 		ft_jacobian(&c, th, J);
 		double n[3] = {J[2] * J[5] - J[4] * J[3], -(J[0] * J[5] - J[4] * J[1]), J[0] * J[3] - J[2] * J[1]};
 		double nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
@@ -136,7 +136,7 @@ static int count_row(void *ctx, double t, int seg)
 /* The rows of the square path (knots at t = 2, 4, 6), by hand: at dt 0.5
  * the times 2, 2.5, ..., 6 (9) with the corner 4 twice, 10; at dt 0.3 the
  * start, 2.3 ... 5.9 (13 grid times, none on the corner), the corner twice
- * and the end, 17.  ft_sim_rows counts them without making them, and gives
+ * and the end, 17.  ft_simulate_rows counts them without making them, and gives
  * the astronomical counts as well. */
 static void test_sim_rows(void **state)
 {
@@ -147,12 +147,12 @@ static void test_sim_rows(void **state)
 	assert_non_null(p);
 	for (int i = 0; i < 2; i++) {
 		long n = 0;
-		assert_int_equal(ft_sim_schedule(p, dt[i], count_row, &n), 0);
+		assert_int_equal(ft_simulate_schedule(p, dt[i], count_row, &n), 0);
 		assert_int_equal(n, want[i]);
-		assert_true(ft_sim_rows(p, dt[i]) == (double)want[i]);
+		assert_true(ft_simulate_rows(p, dt[i]) == (double)want[i]);
 	}
 	/* 4 s in steps of 2^-40: 4 2^40 + 1 times, the corner (on the grid) twice */
-	assert_true(ft_sim_rows(p, ldexp(1, -40)) == ldexp(4, 40) + 2);
+	assert_true(ft_simulate_rows(p, ldexp(1, -40)) == ldexp(4, 40) + 2);
 	ft_path_free(p);
 }
 
@@ -270,7 +270,7 @@ static int inv_check(void *u, const ft_sim_row *row)
 /* Tracking with an inverse function, the kfm optimum of each curve and an
  * inverse table of it (written and read back): every row reaches x_d to
  * 1e-12 m, its rates give the path's velocity to 1e-6 m/s through J, the
- * rows are ft_sim_schedule's; a callback's value stops it and is returned;
+ * rows are ft_simulate_schedule's; a callback's value stops it and is returned;
  * a path leaving the table's radii fails there with FT_EINVAL. */
 static void test_inverse_tracks(void **state)
 {
@@ -298,7 +298,7 @@ static void test_inverse_tracks(void **state)
 	ft_inverse *inv = ft_inverse_read(f, "table");
 	fclose(f);
 	assert_non_null(inv);
-	long expect = (long)ft_sim_rows(p, 0.5);
+	long expect = (long)ft_simulate_rows(p, 0.5);
 	for (int t = 0; t < 2; t++) {
 		struct inv_track k = {&c, 0, -1, 0, 0, -INFINITY};
 		assert_int_equal(ft_simulate_inverse(&c, e, t ? inv : NULL, p, 0.5, inv_check, &k, &fail, &why), 0);
@@ -324,7 +324,7 @@ static void test_inverse_tracks(void **state)
 	ft_path_free(out);
 	ft_inverse_free(inv);
 	ft_path_free(p);
-	ft_eval_free(e);
+	ft_measure_eval_free(e);
 }
 
 int main(void)

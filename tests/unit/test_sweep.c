@@ -15,22 +15,22 @@ static void test_axis_by_step(void **state)
 	ft_axis a;
 
 	(void)state;
-	assert_int_equal(ft_axis_by_step(&a, -180, 180, 1), FT_OK);
+	assert_int_equal(ft_sweep_axis_by_step(&a, -180, 180, 1), FT_OK);
 	assert_int_equal(a.count, 361);
-	assert_true(ft_axis_value(&a, 0) == -180 && ft_axis_value(&a, 360) == 180);
+	assert_true(ft_sweep_axis_value(&a, 0) == -180 && ft_sweep_axis_value(&a, 360) == 180);
 	/* 0.1 does not divide exactly in binary: the end is still hi itself */
-	assert_int_equal(ft_axis_by_step(&a, 0, 1, 0.1), FT_OK);
+	assert_int_equal(ft_sweep_axis_by_step(&a, 0, 1, 0.1), FT_OK);
 	assert_int_equal(a.count, 11);
-	assert_true(ft_axis_value(&a, 10) == 1);
-	assert_true(ft_axis_value(&a, 3) == 0 + 3 * 0.1);     /* lo + i step, not a running sum */
+	assert_true(ft_sweep_axis_value(&a, 10) == 1);
+	assert_true(ft_sweep_axis_value(&a, 3) == 0 + 3 * 0.1);     /* lo + i step, not a running sum */
 	/* a step that does not divide: the last point does not pass hi */
-	assert_int_equal(ft_axis_by_step(&a, 0, 1, 0.3), FT_OK);
+	assert_int_equal(ft_sweep_axis_by_step(&a, 0, 1, 0.3), FT_OK);
 	assert_int_equal(a.count, 4);
-	assert_true(ft_axis_value(&a, 3) <= 1);
-	assert_int_equal(ft_axis_by_step(&a, 1, 1, 0.1), FT_EINVAL);
-	assert_int_equal(ft_axis_by_step(&a, 0, 1, 0), FT_EINVAL);
-	assert_int_equal(ft_axis_by_step(&a, 0, 1, NAN), FT_EINVAL);
-	assert_int_equal(ft_axis_by_step(&a, 0, 1, 1e-300), FT_ELIMIT);
+	assert_true(ft_sweep_axis_value(&a, 3) <= 1);
+	assert_int_equal(ft_sweep_axis_by_step(&a, 1, 1, 0.1), FT_EINVAL);
+	assert_int_equal(ft_sweep_axis_by_step(&a, 0, 1, 0), FT_EINVAL);
+	assert_int_equal(ft_sweep_axis_by_step(&a, 0, 1, NAN), FT_EINVAL);
+	assert_int_equal(ft_sweep_axis_by_step(&a, 0, 1, 1e-300), FT_ELIMIT);
 }
 
 static void test_axis_by_points(void **state)
@@ -38,11 +38,11 @@ static void test_axis_by_points(void **state)
 	ft_axis a;
 
 	(void)state;
-	assert_int_equal(ft_axis_by_points(&a, -1, 2, 4), FT_OK);
+	assert_int_equal(ft_sweep_axis_by_points(&a, -1, 2, 4), FT_OK);
 	for (long i = 0; i < 4; i++)
-		assert_true(ft_axis_value(&a, i) == -1 + (double)i);
-	assert_int_equal(ft_axis_by_points(&a, 0, 1, 1), FT_EINVAL);
-	assert_int_equal(ft_axis_by_points(&a, 0, 1, FT_AXIS_MAX_POINTS + 1), FT_ELIMIT);
+		assert_true(ft_sweep_axis_value(&a, i) == -1 + (double)i);
+	assert_int_equal(ft_sweep_axis_by_points(&a, 0, 1, 1), FT_EINVAL);
+	assert_int_equal(ft_sweep_axis_by_points(&a, 0, 1, FT_AXIS_MAX_POINTS + 1), FT_ELIMIT);
 }
 
 /* Rows of the engine's tests: row i is "i:" then a pseudo-random count of
@@ -107,7 +107,7 @@ static int run(struct sink *k, int threads, long first, long last)
 	k->started = 0;
 	k->last_row = first - 1;
 	k->in_order = true;
-	return ft_rows_run(&r);
+	return ft_sweep_rows_run(&r);
 }
 
 static void test_rows_same_bytes(void **state)
@@ -232,14 +232,14 @@ static void test_grid_sweep(void **state)
 
 	(void)state;
 	assert_int_equal(ft_robot_preset("paper", &c), 0);
-	ft_axis_by_step(&g.ax[0], -180, 180, 10);
-	ft_axis_by_step(&g.ax[1], -180, 180, 5);
+	ft_sweep_axis_by_step(&g.ax[0], -180, 180, 10);
+	ft_sweep_axis_by_step(&g.ax[1], -180, 180, 5);
 	g.at[0] = 0.25;
 	for (int q = 0; q < 4; q++) {
 		ft_grid_sweep s = {&g, 1, 1u << FT_KFM, false, true, 2, 30, q + 1, 64 * 80,
 		                   NULL, NULL, rstart, gpoint, rend, gwrite, &t[q]};
 		t[q] = (struct text){malloc(1 << 20), 0, 0};
-		assert_int_equal(ft_grid_sweep_run(&s, &fail), FT_OK);
+		assert_int_equal(ft_sweep_grid_run(&s, &fail), FT_OK);
 		assert_int_equal(t[q].rows, 28);
 		assert_true(t[q].len == t[0].len && memcmp(t[q].buf, t[0].buf, t[0].len) == 0);
 	}
@@ -263,13 +263,13 @@ static void test_grid_sweep(void **state)
 			th[1] = ra * DEG;
 			th[2] = (-180 + 5 * (double)j) * DEG;
 			assert_int_equal(rj, j);
-			assert_int_equal(ft_eval_run(e, th, &r), FT_OK);
+			assert_int_equal(ft_measure_eval_run(e, th, &r), FT_OK);
 			assert_rel(v, r.value[FT_KFM], 1e-15, 1e-300);
 			assert_close(x, cos(0.25) + cos(0.25 + th[1]) + cos(0.25 + th[1] + th[2]), 1e-3);
 		}
 		assert_true(*p++ == '\n');
 	}
-	ft_eval_free(e);
+	ft_measure_eval_free(e);
 	for (int q = 0; q < 4; q++)
 		free(t[q].buf);
 }
@@ -285,13 +285,13 @@ static void test_grid_sweep_failure(void **state)
 	(void)state;
 	assert_int_equal(ft_robot_preset("paper", &c), 0);
 	c.mass[2] = c.inertia[2] = 0;
-	ft_axis_by_step(&g.ax[0], 0, 90, 10);
-	ft_axis_by_step(&g.ax[1], 0, 90, 10);
+	ft_sweep_axis_by_step(&g.ax[0], 0, 90, 10);
+	ft_sweep_axis_by_step(&g.ax[1], 0, 90, 10);
 	for (int q = 1; q <= 3; q++) {
 		struct text t = {malloc(1 << 16), 0, 0};
 		ft_grid_sweep s = {&g, 1, 1u << FT_DM, false, false, 3, 10, q, 64 * 20,
 		                   NULL, NULL, rstart, gpoint, rend, gwrite, &t};
-		assert_int_equal(ft_grid_sweep_run(&s, &fail), FT_EINERTIA);
+		assert_int_equal(ft_sweep_grid_run(&s, &fail), FT_EINERTIA);
 		assert_true(fail.row == 3 && fail.col == 0 && fail.st == FT_EINERTIA);
 		assert_int_equal(fail.bad_joint, 3);
 		assert_int_equal(t.rows, 1);

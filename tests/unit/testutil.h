@@ -91,7 +91,7 @@ static inline ft_eval *test_eval(const ft_chain *c, int k, unsigned want)
 {
 	ft_eval *e = NULL;
 
-	assert_int_equal(ft_eval_create(c, k, want, &e), FT_OK);
+	assert_int_equal(ft_measure_eval_create(c, k, want, &e), FT_OK);
 	return e;
 }
 
