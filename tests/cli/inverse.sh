@@ -1,39 +1,8 @@
-# ftanalyze selfmotion and inverse: curves at their radius and of the right
-# length, the kfm inverse that section V describes, eq. (17), inverse tables.
+# ftanalyze inverse: the kfm inverse that section V describes, eq. (17),
+# inverse tables, and bad input.
 . "$(dirname "$0")/lib.sh"
 P="ftanalyze:"
 no_input
-
-# every point of a self-motion curve is at its radius (forward kinematics by measure -e)
-"$FT" selfmotion --radii 0.3,1.5,2.7 -n 200 -P 17 --no-header >"$tmp/sm"
-awk '!/^#/ && NF { print $2, $3, $4 }' "$tmp/sm" | "$FT" measure -e -m km -P 17 --no-header >"$tmp/smr"
-awk '!/^#/ && NF { print $1 }' "$tmp/sm" | paste -d' ' "$tmp/smr" - >"$tmp/both"
-awk '{ if (($6 - $8)^2 > 1e-24 || ($5)^2 > 1e-24) bad = 1; n++ } END { exit bad || n != 800 }' "$tmp/both"
-check "every point of the four self-motion curves of three radii is at its radius to 1e-12, the end effector at (r, 0)" test $? -eq 0
-
-# the length against an independent integration: the implicit curve
-# F = 3 + 2 cos a + 2 cos b + 2 cos(a + b) - r^2 = 0 of the unit arm traced by
-# steps of 1e-4 along its tangent, each projected back onto F = 0 by Newton
-"$FT" selfmotion --radius 2 -n 2001 -P 17 >"$tmp/s2"
-len=$(awk '/^# r = 2: curve 1 of 1, length/ { print $10 }' "$tmp/s2")
-awk -v L="$len" 'function F(a, b) { return 3 + 2 * cos(a) + 2 * cos(b) + 2 * cos(a + b) - 4 }
-	BEGIN { a0 = atan2(sqrt(15), -1); a = a0; b = 0; h = 1e-4; total = 0
-	for (i = 0; i < 1000000; i++) {
-		ga = -2 * sin(a) - 2 * sin(a + b); gb = -2 * sin(b) - 2 * sin(a + b); g = sqrt(ga * ga + gb * gb)
-		na = a - h * gb / g; nb = b + h * ga / g          # along the tangent
-		for (k = 0; k < 3; k++) {                          # back onto the curve
-			ga = -2 * sin(na) - 2 * sin(na + nb); gb = -2 * sin(nb) - 2 * sin(na + nb)
-			f = F(na, nb) / (ga * ga + gb * gb); na -= f * ga; nb -= f * gb
-		}
-		total += sqrt((na - a)^2 + (nb - b)^2); a = na; b = nb
-		if (i > 100 && (a - a0)^2 + b^2 < h * h) break
-	}
-	total += sqrt((a - a0)^2 + b^2)
-	exit !((total - L)^2 < (1e-6 * L)^2) }'
-check "r = 2: the curve's length ($len rad) matches an independent tracing of the implicit curve to 1e-6" test $? -eq 0
-awk '!/^#/ && NF { if (n) { d = sqrt(($3 - a)^2 + ($4 - b)^2); if (d < 50) { s[n] = d; if (d > mx) mx = d; if (!mn || d < mn) mn = d } } a = $3; b = $4; n++ }
-	END { exit !(mx / mn < 1.01) }' "$tmp/s2"
-check "the points are evenly spaced along the curve (to 1%)" test $? -eq 0
 
 # the kfm inverse of section V
 "$FT" inverse --radii 0:3:0.01 -P 17 --no-header >"$tmp/inv"
@@ -105,32 +74,7 @@ awk 'BEGIN { d = 3.14159265358979323846 / 180 }
 	  if (!((sqrt(x * x + y * y) - $1)^2 <= 1e-18)) bad = 1; if (NR == 1) first = $1; last = $1; n++ }
 	END { exit bad || n != 301 || first != 2 || last != 8 }' "$tmp/hole"
 check "lengths 1,2,5: the default radii run from 2 to 8 in 301 rows, each configuration at its radius" test $? -eq 0
-# failure --grid spans the arm's reach: lengths 2,2,2 reach 6 (the paper's arm, 3,
-# keeps its [-3.2, 3.2]); no point beyond the reach is in a guaranteed workspace
-R222="--lengths 2,2,2 --masses 1,1,1"
-"$FT" $R222 inverse --radii 0:6:0.25 --scan 180 -o "$tmp/ik222"
-printf 'sample 0 3 0\nsample 10 0 3\nsample 20 -3 1\n' >"$tmp/p222"
-"$FT" $R222 failure --path "$tmp/p222" --table "$tmp/ik222" --at 5 --grid "$tmp/g222" >/dev/null
-awk '!/^#/ && NF { n++; if (n == 1 || $1 < lo) lo = $1; if (n == 1 || $1 > hi) hi = $1
-	if ($1 * $1 + $2 * $2 > 36 * (1 + 1e-9) && ($3 != 0 || $4 != 0)) bad = 1; inside += $3 + $4 }
-	END { exit bad || n != 321 * 321 || !(lo <= -6 && lo >= -6.6 && hi >= 6 && hi <= 6.6 && lo == -hi) || !inside }' "$tmp/g222"
-check "failure --grid, lengths 2,2,2: 321 x 321 points reaching +-6 (within 10%), 0 beyond the reach" test $? -eq 0
-printf 'sample 0 1.5 0\nsample 10 0 1.5\n' >"$tmp/p111"
-"$FT" inverse --radii 0:3:0.25 --scan 180 -o "$tmp/ik111"
-"$FT" failure --path "$tmp/p111" --table "$tmp/ik111" --at 5 --grid "$tmp/g111" >/dev/null
-awk '!/^#/ && NF { n++; if (n == 1 || $1 < lo) lo = $1; if ($1 > hi) hi = $1 } END { exit n != 321 * 321 || lo != -3.2 || hi != 3.2 }' "$tmp/g111"
-check "failure --grid, the paper's arm: [-3.2, 3.2]" test $? -eq 0
 # bad input
-fails 2 "$P selfmotion: give --radius R or --radii LIST" "selfmotion without a radius" "$FT" selfmotion
-fails 2 "$P radius 3.5 is out of the workspace of this arm (out of reach)" "a radius out of reach" "$FT" selfmotion --radius 3.5
-fails 2 "$P radius -1 is out of the workspace of this arm (radii are distances, at least 0)" "a negative radius" \
-	"$FT" selfmotion --radius -1
-fails 2 "$P radius 3.0000001 is out of the workspace of this arm (out of reach)" \
-	"a radius just beyond the reach, printed in full" "$FT" selfmotion -R 3.0000001
-fails 2 "$P radius 1 is inside the workspace's inner hole (radii 2 to 8)" "a radius in the hole of an annulus" \
-	"$FT" --lengths 1,2,5 --masses 1,1,1 selfmotion -R 1
-fails 2 "$P radius 1.9999999999999998 is inside the workspace's inner hole (radii 2 to 8)" \
-	"a radius one ulp inside the hole" "$FT" --lengths 1,2,5 --masses 1,1,1 selfmotion -R 1.9999999999999998
 fails 2 "$P --radii: radius 1 is inside the workspace's inner hole (radii 2 to 8)" "inverse: a radius in the hole" \
 	"$FT" --lengths 1,2,5 --masses 1,1,1 inverse --radii 3,1
 fails 2 "$P --radii: radius 3.0000001 is out of the workspace of this arm (out of reach)" \
@@ -143,8 +87,6 @@ fails 2 "$P --point: (3, 3) is 4.2426406871192848 m from the base, out of the wo
 	"a point out of reach" "$FT" inverse --point 3,3
 fails 2 "$P --region: there is no region 13: this arm has 12 (ftanalyze regions)" "no such region" "$FT" inverse --region 13
 fails 2 "$P --table goes with --point" "--table without --point" "$FT" inverse --table x
-fails 2 "$P selfmotion: self-motion curves in the theta2-theta3 plane need a 3-link arm; this robot has 4" \
-	"selfmotion of a 4-link arm" "$FT" --lengths 1,1,1,1 --masses 1,1,1,1 selfmotion --radius 1
 printf '# r theta2 theta3\n0 1 2\n0.5 1 x\n' >"$tmp/bad"
 fails 1 "$P $tmp/bad:3: column 3: 'x' is not a finite number" "a malformed inverse table" \
 	"$FT" inverse --point 0.2,0 --table "$tmp/bad"

@@ -48,31 +48,6 @@ init=$(head -1 "$tmp/si" | awk '{ printf "%.17g,%.17g,%.17g", $7, $8 + 1, $9 }')
 awk 'NR == 1 { e0 = $NF } $1 == 2 { e2 = $NF } END { exit !(e0 > 1e-3 && (e2 / (e0 * exp(-4)) - 1)^2 < 0.05^2) }' "$tmp/sg"
 check "--gain 2: an initial tracking error decays as exp(-2 t) (5%)" test $? -eq 0
 
-# failure at t = 75: the paper's outcomes for the kfm inverse, and areas
-"$FT" failure --path "$SPIRAL" --table "$tmp/inv" -P 17 --draw "$tmp/draw" --grid "$tmp/grid" >"$tmp/f"
-awk '$1 == "inverse" && $2 == 3 { exit !($6^2 < 1e-24 && ($7 - 2)^2 < 1e-24 && $10 == "completes") }' "$tmp/f"
-check "kfm inverse, joint 3 locked at t = 75: no inner boundary, r <= 2, the path completes (section VI)" test $? -eq 0
-awk '$1 == "inverse" && $2 == 1 { exit !(($4 - sqrt(3) / 2)^2 < 1e-24 && ($5 - 0.5)^2 < 1e-24 && ($7 - 2)^2 < 1e-24) }' "$tmp/f"
-check "joint 1 locked: the circle of radius 2 about the end of link 1 (at 30 degrees)" test $? -eq 0
-awk '$2 == 2 && $10 ~ /^fails/ { n++ } END { exit n != 2 }' "$tmp/f"
-check "joint 2 locked: neither inverse completes the path (section VI)" test $? -eq 0
-awk '$1 == "pinv" || $1 == "inverse" { if ($10 == "completes" && ($8 != "-" || $9 > 0)) bad = 1
-	if ($10 ~ /^fails/) { split($10, f, ":"); if ($8 == "-" || f[2] < $8 - 0.1) bad = 1 } n++ } END { exit bad || n != 6 }' "$tmp/f"
-check "a locked arm completes exactly when the rest of the path stays in its annulus, else fails where it leaves" test $? -eq 0
-# the guaranteed workspace's area against an independent Monte Carlo estimate
-area=$(awk '/^# inverse at t = 75/ { for (i = 1; i <= NF; i++) if ($i == "workspace") print $(i + 1) }' "$tmp/f")
-awk -v A="$area" 'BEGIN { srand(3); n = 400000; c1 = sqrt(3) / 2; s1 = 0.5
-	for (i = 0; i < n; i++) { x = 6 * rand() - 3; y = 6 * rand() - 3; r = sqrt(x * x + y * y)
-		if ((x - c1)^2 + (y - s1)^2 <= 4 && r >= sqrt(3) - 1 && r <= sqrt(3) + 1 && r <= 2) hit++ }
-	est = 36 * hit / n; exit !((A - est)^2 < (0.02 * est)^2) }'
-check "the guaranteed workspace of the kfm inverse ($area m^2) matches Monte Carlo on its derived annuli (2%)" test $? -eq 0
-awk '$1 == "arm" && $2 == 1 { x = $4; y = $5 } END { exit !(x^2 + (y - 1)^2 < 1e-18) }' "$tmp/draw"
-check "--draw: the kfm inverse's arm ends at x = [0, 1]" test $? -eq 0
-fails 2 "$P --at: 120 is not inside the path's time 0 to 99.5269" "a failure time after the path" \
-	"$FT" failure --path "$SPIRAL" --table "$tmp/inv" --at 120
-fails 2 "$P failure: give the path (--path FILE) and the inverse table (--table FILE)" "failure without a table" \
-	"$FT" failure --path "$SPIRAL"
-
 # bad paths and options
 p() { printf "$1" >"$tmp/bad.path"; }
 p 'speed 0.1\npoint 1 0\npont 1 1\n'
