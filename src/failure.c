@@ -109,10 +109,10 @@ ft_status ft_failure_pinv_config(const ft_chain *c, const ft_path *p, const doub
 		return st;
 	ft_sim_opts o = {0, dt, tol, FT_SIM_MAX_STEPS, NULL};
 	ft_sim_fail fail;
-	int rc = ft_simulate_pinv_opts(c, head, theta0, &o, keep_theta, &k, &fail);
+	st = ft_simulate_pinv(c, head, theta0, &o, keep_theta, &k, &fail);
 	ft_path_free(head);
 	*when = fail.t;
-	return rc == FT_SIM_TOO_MANY_STEPS ? FT_EMAXITER : rc < 0 ? FT_ESINGULAR : FT_OK;
+	return st;
 }
 
 /* The samples are at + (end - at) s / steps (so the last is the end), the
@@ -174,15 +174,17 @@ ft_status ft_failure_track(const ft_locked *k, const ft_path *p, double at, doub
 	ft_path *rest;
 	ft_status st = at >= p->t[0] ? ft_path_sub(p, at, p->t[p->n - 1], k->cx, k->cy, &rest) : FT_EINVAL;
 	struct track u = {k, out};
-	double when = at;
+	ft_sim_opts o = {0, dt, tol, FT_SIM_MAX_STEPS, NULL};
+	ft_sim_fail fail;
 
 	if (st)
 		return st;
 	*out = (ft_track){FT_TRACK_COMPLETES, at, 0};
-	if (ft_simulate_pinv(&k->reduced, rest, k->theta, 0, dt, tol, track_row, &u, &when) < 0) {
-		out->end = FT_TRACK_SINGULAR;
-		out->t = when;
-	}
+	st = ft_simulate_pinv(&k->reduced, rest, k->theta, &o, track_row, &u, &fail);
 	ft_path_free(rest);
-	return FT_OK;
+	if (st == FT_ESINGULAR || st == FT_EMAXITER) {  /* the locked arm cannot follow on */
+		out->end = FT_TRACK_SINGULAR;
+		out->t = fail.t;
+	}
+	return st == FT_ENOMEM ? st : FT_OK;
 }

@@ -84,7 +84,16 @@ struct pinv_run {
 	ft_sim_out out;
 	void *ctx;
 	ft_sim_fail *fail;
+	ft_status status;       /* FT_ESTOPPED, or the integration's failure */
 };
+
+/* A row callback's return: non-zero stops the run with FT_ESTOPPED. */
+static int stopped(ft_sim_fail *fail, double t, int code)
+{
+	if (code)
+		*fail = (ft_sim_fail){t, t, t, code, FT_OK};
+	return code;
+}
 
 /* Integrate from u->t to t1: gsl_odeiv2_driver_apply's loop (with its
  * defaults, no hmin and no hmax, the same steps) taken here so as to count
@@ -98,8 +107,9 @@ static int advance(struct pinv_run *u, double t1)
 		int st = n < u->o->max_steps ? gsl_odeiv2_evolve_apply(d->e, d->c, d->s, d->sys, &u->t, t1, &d->h, u->y)
 		                             : GSL_EMAXITER;
 		if (st != GSL_SUCCESS) {
-			*u->fail = (ft_sim_fail){u->t, from, t1};
-			return st == GSL_EMAXITER ? FT_SIM_TOO_MANY_STEPS : FT_SIM_FAILED;
+			*u->fail = (ft_sim_fail){u->t, from, t1, 0, FT_OK};
+			u->status = st == GSL_EMAXITER ? FT_EMAXITER : FT_ESINGULAR;
+			return -1;
 		}
 		if (u->o->progress)
 			u->o->progress(u->ctx, u->t);
@@ -127,38 +137,27 @@ static int pinv_row(void *ctx, double t, int seg)
 	ft_path_on(u->s.p, seg, t, row.xd, row.vd);
 	memcpy(row.theta, u->y, sizeof(double) * (size_t)u->s.c->n);
 	if (rhs(t, u->y, row.thetadot, &u->s) != GSL_SUCCESS) {
-		*u->fail = (ft_sim_fail){t, t, t};
-		return FT_SIM_FAILED;
+		*u->fail = (ft_sim_fail){t, t, t, 0, FT_OK};
+		u->status = FT_ESINGULAR;
+		return -1;
 	}
-	return u->out(u->ctx, &row);
+	return stopped(u->fail, t, u->out(u->ctx, &row));
 }
 
-int ft_simulate_pinv_opts(const ft_chain *c, const ft_path *p, const double *theta0, const ft_sim_opts *o,
-                          ft_sim_out out, void *ctx, ft_sim_fail *fail)
+ft_status ft_simulate_pinv(const ft_chain *c, const ft_path *p, const double *theta0, const ft_sim_opts *o,
+                           ft_sim_out out, void *ctx, ft_sim_fail *fail)
 {
-	struct pinv_run u = {{c, p, 0, o->gain}, NULL, o, p->t[0], {0}, out, ctx, fail};
+	struct pinv_run u = {{c, p, 0, o->gain}, NULL, o, p->t[0], {0}, out, ctx, fail, FT_ESTOPPED};
 	gsl_odeiv2_system sys = {rhs, NULL, (size_t)c->n, &u.s};
 	int rc;
 
-	*fail = (ft_sim_fail){p->t[0], p->t[0], p->t[0]};
+	*fail = (ft_sim_fail){p->t[0], p->t[0], p->t[0], 0, FT_OK};
 	if (!(u.d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, o->dt / 10, o->tol, o->tol)))
-		return FT_SIM_FAILED;
+		return FT_ENOMEM;
 	memcpy(u.y, theta0, sizeof(double) * (size_t)c->n);
 	rc = ft_simulate_schedule(p, o->dt, pinv_row, &u);
 	gsl_odeiv2_driver_free(u.d);
-	return rc;
-}
-
-int ft_simulate_pinv(const ft_chain *c, const ft_path *p, const double *theta0, double gain,
-                     double dt, double tol, ft_sim_out out, void *ctx, double *when)
-{
-	ft_sim_opts o = {gain, dt, tol, FT_SIM_MAX_STEPS, NULL};
-	ft_sim_fail fail;
-	int rc = ft_simulate_pinv_opts(c, p, theta0, &o, out, ctx, &fail);
-
-	if (rc < 0)
-		*when = fail.t;
-	return rc < 0 ? -1 : rc;
+	return rc ? u.status : FT_OK;
 }
 
 #define INVERSE_PI FT_PI
@@ -171,7 +170,6 @@ struct inverse_run {
 	ft_sim_out out;
 	void *ctx;
 	ft_sim_fail *fail;
-	ft_status *why;
 };
 
 /* A row of the schedule with the inverse function: its configuration at
@@ -195,25 +193,23 @@ static int inverse_row(void *ctx, double t, int seg)
 	if ((st = ft_inverse_at(v->inv, v->c, v->kfm, FT_KFM, row.xd, row.theta)) != FT_OK ||
 	    (st = ft_inverse_at(v->inv, v->c, v->kfm, FT_KFM, xp, tp)) != FT_OK ||
 	    (st = ft_inverse_at(v->inv, v->c, v->kfm, FT_KFM, xm, tm)) != FT_OK) {
-		*v->fail = (ft_sim_fail){t, t, t};
-		*v->why = st;
-		return FT_SIM_NO_INVERSE;
+		*v->fail = (ft_sim_fail){t, t, t, 0, st};
+		return -1;
 	}
 	for (int i = 0; i < 3; i++)
 		row.thetadot[i] = remainder(tp[i] - tm[i], 2 * INVERSE_PI) / (2 * h);
-	return v->out(v->ctx, &row);
+	return stopped(v->fail, t, v->out(v->ctx, &row));
 }
 
-int ft_simulate_inverse(const ft_chain *c, ft_eval *kfm, const ft_inverse *inv, const ft_path *p, double dt,
-                        ft_sim_out out, void *ctx, ft_sim_fail *fail, ft_status *why)
+ft_status ft_simulate_inverse(const ft_chain *c, ft_eval *kfm, const ft_inverse *inv, const ft_path *p, double dt,
+                              ft_sim_out out, void *ctx, ft_sim_fail *fail)
 {
-	struct inverse_run v = {c, kfm, inv, p, out, ctx, fail, why};
+	struct inverse_run v = {c, kfm, inv, p, out, ctx, fail};
+	int rc;
 
-	*fail = (ft_sim_fail){p->t[0], p->t[0], p->t[0]};
-	*why = FT_OK;
-	if (c->n != 3) {
-		*why = FT_EINVAL;
-		return FT_SIM_NO_INVERSE;
-	}
-	return ft_simulate_schedule(p, dt, inverse_row, &v);
+	*fail = (ft_sim_fail){p->t[0], p->t[0], p->t[0], 0, FT_OK};
+	if (c->n != 3)
+		return FT_EINVAL;
+	rc = ft_simulate_schedule(p, dt, inverse_row, &v);
+	return rc == 0 ? FT_OK : rc < 0 ? FT_EDOM : FT_ESTOPPED;
 }

@@ -21,19 +21,14 @@ typedef struct {
 	double thetadot[FT_MAX_LINKS];
 } ft_sim_row;
 
-/* Called for each row; a non-zero return stops the simulation with it. */
+/* Called for each row; a positive return stops the simulation (FT_ESTOPPED,
+ * the value kept in ft_sim_fail's code). */
 typedef int (*ft_sim_out)(void *ctx, const ft_sim_row *row);
 
 #define FT_SIM_MAX_ROWS 10000000L       /* rows of a run, by default */
 #define FT_SIM_MAX_STEPS 100000L        /* integrator steps between two rows, by default (about 1 s) */
 #define FT_SIM_TOL_MIN 1e-14            /* the least tolerance: some 50 ulps of an angle of 1 rad */
 #define FT_SIM_STABLE 5.0               /* rk8pd, explicit, is stable for steps up to about 5 / gain */
-
-/* The integration's failures: a step that GSL could not take (near a
- * singular configuration), or more than max_steps steps between two rows;
- * and tracking with an inverse function, a point of the path where it has
- * no configuration. */
-enum { FT_SIM_FAILED = -1, FT_SIM_TOO_MANY_STEPS = -2, FT_SIM_NO_INVERSE = -3 };
 
 typedef struct {
 	double gain;            /* K, 1/s, >= 0 */
@@ -43,9 +38,12 @@ typedef struct {
 	void (*progress)(void *ctx, double t);  /* after every step, with out's ctx; or NULL */
 } ft_sim_opts;
 
+/* Where and why a simulation stopped. */
 typedef struct {
-	double t;               /* where the integration stopped */
+	double t;               /* where it stopped */
 	double from, to;        /* the two rows it was between */
+	int code;               /* with FT_ESTOPPED: the callback's non-zero return */
+	ft_status why;          /* with FT_EDOM: the inverse function's status at t */
 } ft_sim_fail;
 
 /* The times of a simulation's rows: the path's start, every dt from it, and
@@ -65,15 +63,12 @@ int ft_simulate_pinv_rates(const ft_chain *c, const double *theta, const double 
 /* Track path p from theta0 (at the path's start) with the pseudoinverse,
  * one row every o->dt from the start, and two at each corner (its incoming
  * segment's velocity, then its outgoing one), calling o->progress (if not
- * NULL) after every step of the integrator.  Returns 0, the callback's
- * non-zero value, or FT_SIM_FAILED or FT_SIM_TOO_MANY_STEPS with *fail. */
-int ft_simulate_pinv_opts(const ft_chain *c, const ft_path *p, const double *theta0, const ft_sim_opts *o,
-                          ft_sim_out out, void *ctx, ft_sim_fail *fail);
-
-/* The same with FT_SIM_MAX_STEPS and no progress; -1 for either failure,
- * its time in *when. */
-int ft_simulate_pinv(const ft_chain *c, const ft_path *p, const double *theta0, double gain,
-                     double dt, double tol, ft_sim_out out, void *ctx, double *when);
+ * NULL) after every step of the integrator.  Returns FT_OK; FT_ESTOPPED
+ * when the callback returned non-zero (fail->code); FT_ESINGULAR for a step
+ * GSL could not take (near a singular configuration) and FT_EMAXITER for
+ * more than o->max_steps steps between two rows, with *fail; FT_ENOMEM. */
+ft_status ft_simulate_pinv(const ft_chain *c, const ft_path *p, const double *theta0, const ft_sim_opts *o,
+                           ft_sim_out out, void *ctx, ft_sim_fail *fail);
 
 /* Track path p with an inverse function: the table inv, or with inv NULL
  * the kfm optimum of evaluator kfm (of c) on each self-motion curve
@@ -82,11 +77,12 @@ int ft_simulate_pinv(const ft_chain *c, const ft_path *p, const double *theta0, 
  * differences of the inverse along the segment's velocity v_d,
  * (theta(x_d + h v_d) - theta(x_d - h v_d)) / 2h with h = 1e-6 s (angle
  * differences modulo 2 pi), so that a corner's jump is kept.  3-link chains.
- * Returns 0, the callback's non-zero value, or FT_SIM_NO_INVERSE with
- * fail->t the row's time and *why ft_inverse_at's status (FT_EINVAL: a
- * point outside the table's radii or the workspace, or c not 3 links; else
- * a failed evaluation's). */
-int ft_simulate_inverse(const ft_chain *c, ft_eval *kfm, const ft_inverse *inv, const ft_path *p, double dt,
-                        ft_sim_out out, void *ctx, ft_sim_fail *fail, ft_status *why);
+ * Returns FT_OK; FT_ESTOPPED when the callback returned non-zero
+ * (fail->code); FT_EDOM where the inverse has no configuration, with
+ * fail->t the row's time and fail->why ft_inverse_at's status (FT_EINVAL: a
+ * point outside the table's radii or the workspace; else a failed
+ * evaluation's); FT_EINVAL if c is not 3 links. */
+ft_status ft_simulate_inverse(const ft_chain *c, ft_eval *kfm, const ft_inverse *inv, const ft_path *p, double dt,
+                              ft_sim_out out, void *ctx, ft_sim_fail *fail);
 
 #endif

@@ -316,20 +316,25 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 	u.t0 = path->t[0];
 	u.t1 = path->t[path->n - 1];
 	cli_progress_start(&u.prog, "simulate", "ms of path", (long)(1000 * (u.t1 - u.t0)));
-	rc = pinv ? ft_simulate_pinv_opts(&chain, path, theta0, &opts, row_out, &u, &fail)
-	          : ft_simulate_inverse(&chain, kfm, inv, path, dt, row_out, &u, &fail, &st);
+	ft_status sst = pinv ? ft_simulate_pinv(&chain, path, theta0, &opts, row_out, &u, &fail)
+	                     : ft_simulate_inverse(&chain, kfm, inv, path, dt, row_out, &u, &fail);
 	cli_progress_end(&u.prog);
-	if (rc == FT_SIM_TOO_MANY_STEPS)
+	rc = 0;
+	if (sst == FT_ESTOPPED) {
+		rc = fail.code;         /* row_out said why */
+	} else if (sst == FT_EMAXITER) {
 		ft_error("simulate: the integrator needed more than %ld steps between t = %.10g and t = %.10g (--gain "
 		         "or --tol too demanding, or --max-steps too low?)", max_steps, fail.from, fail.to);
-	else if (rc < 0 && pinv)
+	} else if (sst == FT_ESINGULAR) {
 		ft_error("simulate: the integration failed at t = %.17g (a singular configuration?)", fail.t);
-	else if (rc == FT_SIM_NO_INVERSE) {
+	} else if (sst == FT_EDOM) {
 		char when[64];
 		snprintf(when, sizeof when, "simulate: t = %.17g", fail.t);
-		no_inverse(NULL, when, inv, st);
+		no_inverse(NULL, when, inv, fail.why);
+	} else if (sst != FT_OK) {
+		ft_error("simulate: %s", ft_strerror(sst));
 	}
-	if (rc < 0)
+	if (sst != FT_OK && !rc)
 		rc = EXIT_DATA;
 	rc = cli_out_close(&out, rc);
 done:

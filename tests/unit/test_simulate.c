@@ -93,7 +93,10 @@ static void test_pinv_tracks(void **state)
 	fclose(f);
 	assert_non_null(p);
 	struct track k = {&c, 0, 0};
-	assert_int_equal(ft_simulate_pinv(&c, p, th0, 0, 0.1, 1e-11, track, &k, &when), 0);
+	ft_sim_opts o = {0, 0.1, 1e-11, FT_SIM_MAX_STEPS, NULL};
+	ft_sim_fail fail;
+	(void)when;
+	assert_int_equal(ft_simulate_pinv(&c, p, th0, &o, track, &k, &fail), FT_OK);
 	assert_true(k.worst < 1e-9);
 	assert_true(k.rate < 1e-12);
 	ft_path_free(p);
@@ -196,12 +199,12 @@ static void test_pinv_step_limit(void **state)
 	th0[0] = -90 * DEG;
 	th0[1] = 90 * DEG;
 	th0[2] = 90 * DEG;
-	assert_int_equal(ft_simulate_pinv_opts(&c, p, th0, &o, count_out, &s, &fail), FT_SIM_TOO_MANY_STEPS);
+	assert_int_equal(ft_simulate_pinv(&c, p, th0, &o, count_out, &s, &fail), FT_EMAXITER);
 	assert_true(fail.from == 0 && fail.to == 0.1);
 	assert_int_equal(s.rows, 1);
 	o.max_steps = 3;
 	s.rows = 0;
-	assert_int_equal(ft_simulate_pinv_opts(&c, p, th0, &o, count_out, &s, &fail), 0);
+	assert_int_equal(ft_simulate_pinv(&c, p, th0, &o, count_out, &s, &fail), 0);
 	assert_int_equal(s.rows, 11);
 	ft_path_free(p);
 }
@@ -215,8 +218,12 @@ static void test_pinv_stiff_ends(void **state)
 	struct steps s = {0, 0, 0, true};
 	(void)state;
 	assert_non_null(p);
-	assert_int_equal(ft_simulate_pinv(&c, p, th0, 1e9, 0.1, 1e-10, count_out, &s, &when), -1);
-	assert_true(when >= 0 && when < 0.1);
+	ft_sim_opts o = {1e9, 0.1, 1e-10, FT_SIM_MAX_STEPS, NULL};
+	ft_sim_fail fail;
+	ft_status st = ft_simulate_pinv(&c, p, th0, &o, count_out, &s, &fail);
+	(void)when;
+	assert_true(st == FT_EMAXITER || st == FT_ESINGULAR);
+	assert_true(fail.t >= 0 && fail.t < 0.1);
 	ft_path_free(p);
 }
 
@@ -233,7 +240,7 @@ static void test_pinv_progress(void **state)
 	struct steps s = {0, 0, 0, true};
 	(void)state;
 	assert_non_null(p);
-	assert_int_equal(ft_simulate_pinv_opts(&c, p, th0, &o, count_out, &s, &fail), 0);
+	assert_int_equal(ft_simulate_pinv(&c, p, th0, &o, count_out, &s, &fail), 0);
 	assert_int_equal(s.rows, 2);
 	assert_true(s.calls >= 1000 && s.calls < 10000);
 	assert_true(s.monotone && s.last == 1);
@@ -279,7 +286,6 @@ static void test_inverse_tracks(void **state)
 	ft_path *p = path_of("speed 0.2\npoint 1.5 0.2\npoint 1.2 1.0\npoint 0.6 1.1\n");
 	ft_inverse_row rows[51];
 	ft_sim_fail fail;
-	ft_status why;
 	(void)state;
 	assert_non_null(e);
 	assert_non_null(p);
@@ -301,21 +307,21 @@ static void test_inverse_tracks(void **state)
 	long expect = (long)ft_simulate_rows(p, 0.5);
 	for (int t = 0; t < 2; t++) {
 		struct inv_track k = {&c, 0, -1, 0, 0, -INFINITY};
-		assert_int_equal(ft_simulate_inverse(&c, e, t ? inv : NULL, p, 0.5, inv_check, &k, &fail, &why), 0);
-		assert_int_equal(why, FT_OK);
+		assert_int_equal(ft_simulate_inverse(&c, e, t ? inv : NULL, p, 0.5, inv_check, &k, &fail), FT_OK);
 		assert_int_equal(k.rows, expect);
 		assert_true(k.rows >= 10);
 		assert_close(k.reach, 0, 1e-12);
 		assert_close(k.rate, 0, 1e-6);
 		k = (struct inv_track){&c, 0, 3, 0, 0, -INFINITY};
-		assert_int_equal(ft_simulate_inverse(&c, e, t ? inv : NULL, p, 0.5, inv_check, &k, &fail, &why), 7);
+		assert_int_equal(ft_simulate_inverse(&c, e, t ? inv : NULL, p, 0.5, inv_check, &k, &fail), FT_ESTOPPED);
+		assert_int_equal(fail.code, 7);
 		assert_int_equal(k.rows, 3);
 	}
 	/* from r = 1.51 out to 2.12, beyond the table's 1.9 */
 	ft_path *out = path_of("speed 0.2\npoint 1.5 0.2\npoint 2.1 0.3\n");
 	struct inv_track k = {&c, 0, -1, 0, 0, -INFINITY};
-	assert_int_equal(ft_simulate_inverse(&c, e, inv, out, 0.5, inv_check, &k, &fail, &why), FT_SIM_NO_INVERSE);
-	assert_int_equal(why, FT_EINVAL);
+	assert_int_equal(ft_simulate_inverse(&c, e, inv, out, 0.5, inv_check, &k, &fail), FT_EDOM);
+	assert_int_equal(fail.why, FT_EINVAL);
 	double x[2], v[2];
 	ft_path_on(out, 0, fail.t, x, v);
 	assert_true(hypot(x[0] + 1e-6 * v[0], x[1] + 1e-6 * v[1]) > 1.9);
