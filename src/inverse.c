@@ -129,18 +129,18 @@ void ft_inverse_range(const ft_inverse *v, double *rmin, double *rmax)
 	*rmax = v->r[v->n - 1];
 }
 
-int ft_inverse_eval(const ft_inverse *v, double r, double *t2, double *t3)
+ft_status ft_inverse_eval(const ft_inverse *v, double r, double *t2, double *t3)
 {
 	double y[2];
 
 	if (!(r >= v->r[0] && r <= v->r[v->n - 1]))
-		return -1;
+		return FT_EDOM;
 	for (int a = 0; a < 2; a++)
 		if (gsl_interp_eval_e(v->in[a], v->r, v->t[a], r, NULL, &y[a]) != GSL_SUCCESS)
-			return -1;
+			return FT_EDOM;
 	*t2 = remainder(y[0], 2 * PI);
 	*t3 = remainder(y[1], 2 * PI);
-	return 0;
+	return FT_OK;
 }
 
 /* The point of the self-motion curve of r nearest to (t2, t3) in the
@@ -222,14 +222,14 @@ static bool onto_curve(const ft_chain *c, double r, double reach, double t[2])
 	return fabs(f) <= 1e-13 * fmax(reach, 1);
 }
 
-int ft_inverse_config(const ft_inverse *inv, const ft_chain *c, const double x[2], double *theta)
+ft_status ft_inverse_config(const ft_inverse *inv, const ft_chain *c, const double x[2], double *theta)
 {
 	double r = hypot(x[0], x[1]), reach = ft_chain_reach(c);
 	double t0[2], t[2], g[2];
 	bool on;
 
 	if (ft_inverse_eval(inv, r, &t0[0], &t0[1]))
-		return -1;
+		return FT_EDOM;
 	t[0] = t0[0];
 	t[1] = t0[1];
 	/* onto the curve, then along it to the point nearest the interpolated
@@ -256,12 +256,12 @@ int ft_inverse_config(const ft_inverse *inv, const ft_chain *c, const double x[2
 		t[0] = t0[0];
 		t[1] = t0[1];
 		if (!nearest_on_curve(c, r, &t[0], &t[1]))
-			return -1;
+			return FT_EDOM;
 	}
 	theta[1] = remainder(t[0], 2 * PI);
 	theta[2] = remainder(t[1], 2 * PI);
 	theta[0] = ft_selfmotion_theta1(c, atan2(x[1], x[0]), theta[1], theta[2]);
-	return 0;
+	return FT_OK;
 }
 
 static bool in_regions(const int *wanted, int nwanted, int id)

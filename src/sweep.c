@@ -118,7 +118,7 @@ static int run_inline(const ft_rows *r, char *buf)
 	int rc = 0;
 
 	if (r->start && !state)
-		return FT_SWEEP_ENOMEM;
+		return -1;
 	for (long i = r->first; i < r->last && rc == 0; i++) {
 		size_t len = 0;
 		int code = r->fill(state, i, buf, &len);
@@ -131,7 +131,9 @@ static int run_inline(const ft_rows *r, char *buf)
 	return rc;
 }
 
-int ft_sweep_rows_run(const ft_rows *r)
+/* The rows, their codes as fill and emit give them, or -1 when out of
+ * memory. */
+static int rows_run(const ft_rows *r)
 {
 	int threads = r->threads < 1 ? 1 : r->threads, rc = 0, started = 0;
 	long rows = r->last - r->first;
@@ -145,7 +147,7 @@ int ft_sweep_rows_run(const ft_rows *r)
 	if (threads == 1) {
 		char *buf = malloc(r->rowcap ? r->rowcap : 1);
 		if (!buf)
-			return FT_SWEEP_ENOMEM;
+			return -1;
 		rc = run_inline(r, buf);
 		free(buf);
 		return rc;
@@ -155,9 +157,9 @@ int ft_sweep_rows_run(const ft_rows *r)
 	tid = calloc((size_t)threads, sizeof *tid);
 	for (int q = 0; g.slot && q < g.nslot; q++)
 		if (!(g.slot[q].buf = malloc(r->rowcap ? r->rowcap : 1)))
-			rc = FT_SWEEP_ENOMEM;
+			rc = -1;
 	if (!g.slot || !tid || rc) {
-		rc = FT_SWEEP_ENOMEM;
+		rc = -1;
 		goto out;
 	}
 	pthread_mutex_init(&g.lock, NULL);
@@ -167,7 +169,7 @@ int ft_sweep_rows_run(const ft_rows *r)
 		if (pthread_create(&tid[q], NULL, worker, &g) == 0)
 			started++;
 	if (started == 0)
-		rc = FT_SWEEP_ENOMEM;
+		rc = -1;
 	/* the writer: rows in order, as they complete */
 	pthread_mutex_lock(&g.lock);
 	while (rc == 0 && g.emitted < r->last) {
@@ -175,7 +177,7 @@ int ft_sweep_rows_run(const ft_rows *r)
 		while (!s->ready && !(g.stop && g.next <= g.emitted) && g.nomem < started)
 			pthread_cond_wait(&g.ready, &g.lock);
 		if (!s->ready) {
-			rc = FT_SWEEP_ENOMEM;   /* every worker failed to start, or stopped */
+			rc = -1;        /* every worker failed to start, or stopped */
 			break;
 		}
 		pthread_mutex_unlock(&g.lock);
@@ -203,6 +205,12 @@ out:
 	free(g.slot);
 	free(tid);
 	return rc;
+}
+
+ft_status ft_sweep_rows_run(const ft_rows *r, int *code)
+{
+	*code = r->last > r->first ? rows_run(r) : 0;
+	return *code == 0 ? FT_OK : *code == -1 ? FT_ENOMEM : FT_ESTOPPED;
 }
 
 /* A worker of a grid sweep: its evaluator and the command's state. */
@@ -297,11 +305,10 @@ ft_status ft_sweep_grid_run(const ft_grid_sweep *s, ft_grid_failure *fail)
 	struct gsink k = {s, fail};
 	ft_rows r = {s->first, s->last, s->threads, s->rowcap + sizeof(ft_grid_failure),
 	             gstart, gstop, gfill, gemit, &k};
-	int rc = ft_sweep_rows_run(&r);
+	int code;
+	ft_status st = ft_sweep_rows_run(&r, &code);
 
-	if (rc == FT_SWEEP_ENOMEM)
-		return FT_ENOMEM;
-	return (ft_status)rc;
+	return st == FT_ESTOPPED ? (ft_status)code : st;      /* a point's status, or FT_ESTOPPED */
 }
 
 int ft_sweep_processors(void)

@@ -26,9 +26,9 @@ typedef struct ft_inverse ft_inverse;
 ft_inverse *ft_inverse_read(FILE *f, const char *name);
 void ft_inverse_free(ft_inverse *inv);
 
-/* theta2, theta3 (radians, in (-pi, pi]) at radius r; -1 if r is outside
- * the table's range. */
-int ft_inverse_eval(const ft_inverse *inv, double r, double *t2, double *t3);
+/* theta2, theta3 (radians, in (-pi, pi]) at radius r: FT_OK, or FT_EDOM if
+ * r is outside the table's range. */
+ft_status ft_inverse_eval(const ft_inverse *inv, double r, double *t2, double *t3);
 void ft_inverse_range(const ft_inverse *inv, double *rmin, double *rmax);
 
 /* The whole configuration (radians) of 3-link chain c for the end effector
@@ -38,9 +38,9 @@ void ft_inverse_range(const ft_inverse *inv, double *rmin, double *rmax);
  * plane: Newton's method on |x| = r, then steps along the curve; where that
  * does not converge (full reach, the inner radius), the nearest point of
  * the psi parametrization (selfmotion.h).  theta1 by eq. (17).  The end
- * effector is at x to round-off.  -1 if r is outside the table or has no
- * self-motion curve. */
-int ft_inverse_config(const ft_inverse *inv, const ft_chain *c, const double x[2], double *theta);
+ * effector is at x to round-off.  FT_OK, or FT_EDOM if r is outside the
+ * table or has no self-motion curve. */
+ft_status ft_inverse_config(const ft_inverse *inv, const ft_chain *c, const double x[2], double *theta);
 
 /* The maximum an inverse function takes on the self-motion curve of r
  * (eq. 14): of the maxima of measure m (ft_selfmotion_maxima, scan points a

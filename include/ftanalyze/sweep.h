@@ -43,9 +43,9 @@ double ft_sweep_axis_requested(double lo, double hi, double step);
  * fill(state, i, buf, &len) writes row i into buf (rowcap bytes) and
  * returns 0, or a non-zero code to stop after this row (the row, as far as
  * it got, is still emitted).  emit(arg, i, buf, len, code) gets each row
- * and fill's code, and returns 0 to go on, non-zero to stop.  Returns 0, the
- * first non-zero code of fill or emit (in row order), or FT_SWEEP_ENOMEM. */
-#define FT_SWEEP_ENOMEM (-1)
+ * and fill's code, and returns 0 to go on, non-zero to stop.  Returns FT_OK;
+ * FT_ESTOPPED with *code the first non-zero code of fill or emit (in row
+ * order); or FT_ENOMEM. */
 typedef struct {
 	long first, last;
 	int threads;
@@ -56,7 +56,7 @@ typedef struct {
 	int (*emit)(void *arg, long i, const char *buf, size_t len, int code);
 	void *arg;
 } ft_rows;
-int ft_sweep_rows_run(const ft_rows *r);
+ft_status ft_sweep_rows_run(const ft_rows *r, int *code);
 
 /* A grid of two joints of a chain: the outer axis axis[0] (one row per
  * value), the inner axis[1]; the other joints fixed at at[] (radians).

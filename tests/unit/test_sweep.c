@@ -98,6 +98,8 @@ static int emit(void *arg, long i, const char *buf, size_t len, int code)
 	return i == k->stop_emit_at ? 9 : 0;
 }
 
+/* The engine's outcome as one number: 0, the stopping code, or -1 out of
+ * memory (the status checked to agree with it). */
 static int run(struct sink *k, int threads, long first, long last)
 {
 	ft_rows r = {first, last, threads, 64, start, stop, fill, emit, k};
@@ -107,7 +109,10 @@ static int run(struct sink *k, int threads, long first, long last)
 	k->started = 0;
 	k->last_row = first - 1;
 	k->in_order = true;
-	return ft_sweep_rows_run(&r);
+	int code;
+	ft_status st = ft_sweep_rows_run(&r, &code);
+	assert_int_equal(st, code == 0 ? FT_OK : code == -1 ? FT_ENOMEM : FT_ESTOPPED);
+	return code;
 }
 
 static void test_rows_same_bytes(void **state)
@@ -168,11 +173,11 @@ static void test_rows_no_memory(void **state)
 	k.text = malloc(k.cap);
 	for (int t = 1; t <= 4; t++) {
 		k.fail_start = 0;          /* no worker starts */
-		assert_int_equal(run(&k, t, 0, 100), FT_SWEEP_ENOMEM);
+		assert_int_equal(run(&k, t, 0, 100), -1);
 		assert_int_equal(k.rows, 0);
 		if (t > 1) {
 			k.fail_start = 1;  /* one starts, the others do not: still an error, in order */
-			assert_int_equal(run(&k, t, 0, 100), FT_SWEEP_ENOMEM);
+			assert_int_equal(run(&k, t, 0, 100), -1);
 			assert_true(k.in_order);
 		}
 	}
