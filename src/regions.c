@@ -390,3 +390,10 @@ ft_status ft_regions_maxima(ft_regions *g, ft_eval *e, ft_measure_id m, ft_regio
 	}
 	return FT_OK;
 }
+
+ft_regions *ft_regions_arm(const ft_chain *c)
+{
+	double theta[FT_MAX_LINKS] = {0};
+
+	return ft_regions_label(c, 1, 2, theta, FT_REGIONS_ARM_GRID);
+}

@@ -50,6 +50,11 @@ typedef struct ft_regions ft_regions;
 ft_regions *ft_regions_label(const ft_chain *c, int a0, int a1, const double *theta, long P);
 void ft_regions_free(ft_regions *g);
 
+/* The regions every 3-link analysis uses: the theta2-theta3 plane (theta1
+ * does not matter), on the 1-degree grid.  NULL when out of memory. */
+#define FT_REGIONS_ARM_GRID 360
+ft_regions *ft_regions_arm(const ft_chain *c);
+
 long ft_regions_size(const ft_regions *g);             /* P */
 int ft_regions_count(const ft_regions *g);
 const ft_region *ft_regions_get(const ft_regions *g, int id);   /* id 1..count */

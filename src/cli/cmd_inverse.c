@@ -124,7 +124,7 @@ static int check_radii(const struct job *j, double rmin, double rmax)
  * status after a message. */
 static int prepare(struct job *j)
 {
-	double rmin, rmax, zero[FT_MAX_LINKS] = {0};
+	double rmin, rmax;
 	int rc;
 
 	if (j->chain->n != 3) {
@@ -152,7 +152,7 @@ static int prepare(struct job *j)
 		return rc;
 	j->md->m = j->cols->measure[0];
 	j->e = cli_cols_eval(j->cols, j->chain);
-	if (j->cols->k == 1 && !(j->reg = ft_regions_label(j->chain, 1, 2, zero, 360))) {
+	if (j->cols->k == 1 && !(j->reg = ft_regions_arm(j->chain))) {
 		ft_error("out of memory");
 		return EXIT_DATA;
 	}

@@ -23,14 +23,6 @@ void cmd_optimum_usage(FILE *f)
 	cli_table_options_usage(f, 15, true);
 }
 
-/* The region of a 3-link arm's configuration, on a 1-degree labelling. */
-static ft_regions *label_regions(const ft_chain *c)
-{
-	double theta[FT_MAX_LINKS] = {0};
-
-	return c->n == 3 ? ft_regions_label(c, 1, 2, theta, 360) : NULL;
-}
-
 static void print_ties(FILE *f, const ft_peak *pk, const ft_eval *e, int k)
 {
 	if (pk->nties == 0) {
@@ -139,7 +131,7 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 		         ft_measure_name(m), P);
 		return EXIT_DATA;
 	}
-	ft_regions *reg = cols.k == 1 ? label_regions(&chain) : NULL;
+	ft_regions *reg = cols.k == 1 && chain.n == 3 ? ft_regions_arm(&chain) : NULL;
 	ft_eval *e = cli_cols_eval(&cols, &chain);
 	cli_out out;
 	FILE *f = e ? cli_out_open(&out, output) : NULL;
