@@ -73,77 +73,48 @@ static void progress(void *ctx, long done)
 }
 
 /* The regions, their signs and maxima, and the grid of ids. */
-static int run(struct opts *o, cli_robot *robot)
+/* The checks of a run against its robot.  0 or the exit status after a
+ * message. */
+static int check_run(struct opts *o, const ft_chain *chain)
 {
-	cli_cols cols = o->cols;
-	int *axis = o->axis, rc = 0;
-	bool axes_given = o->axes_given;
-	double *at = o->at, step = o->step;
-	const char *output = o->cols.output, *gridfile = o->gridfile;
-	ft_chain chain;
-
-	if (!ft_measure_fault(cols.measure[0])) {
+	if (!ft_measure_fault(o->cols.measure[0])) {
 		ft_error("regions: --measure %s: regions are bounded by the singular failure Jacobians, so they report "
-		         "a fault-tolerance measure (kfm, dfm or kdet)", ft_measure_name(cols.measure[0]));
+		         "a fault-tolerance measure (kfm, dfm or kdet)", ft_measure_name(o->cols.measure[0]));
 		return EXIT_USAGE;
 	}
-	if ((rc = cli_load_robot(robot, &chain)))
-		return rc;
-	if (chain.n < 3) {
-		ft_error("regions need a redundant arm of 3 or more joints; this robot has %d", chain.n);
+	if (chain->n < 3) {
+		ft_error("regions need a redundant arm of 3 or more joints; this robot has %d", chain->n);
 		return EXIT_USAGE;
 	}
-	if (!axes_given && chain.n != 3) {
-		ft_error("regions: give --axes for a robot of %d joints (the regions lie in a plane of two)", chain.n);
+	if (!o->axes_given && chain->n != 3) {
+		ft_error("regions: give --axes for a robot of %d joints (the regions lie in a plane of two)", chain->n);
 		return EXIT_USAGE;
 	}
-	if (cli_check_grid_joints(&chain, axis, o->given))
+	if (cli_check_grid_joints(chain, o->axis, o->given))
 		return EXIT_USAGE;
-	cols.k = chain.n - 2;           /* square failure Jacobians */
-	if ((rc = cli_cols_check(&cols, &chain)))
-		return rc;
-	double theta[FT_MAX_LINKS];
-	for (int j = 0; j < chain.n; j++)
-		theta[j] = ft_angle_from_deg(at[j]);
-	long P = (long)nearbyint(360 / step);
-	ft_regions *g = ft_regions_label(&chain, axis[0], axis[1], theta, P);
-	ft_eval *e = cli_cols_eval(&cols, &chain);
-	int count = g ? ft_regions_count(g) : 0;
-	ft_region_max *best = calloc((size_t)count + 1, sizeof *best);
-	if (!g || !e || !best) {
-		ft_error("out of memory");
-		rc = EXIT_DATA;
-		goto done;
-	}
-	ft_measure_id m = cols.measure[0];
-	cli_progress prog;
-	double bad[2];
-	cli_progress_start(&prog, "regions", "points", P * P);
-	ft_status st = ft_regions_maxima(g, e, m, best, progress, &prog, bad);
-	cli_progress_end(&prog);
-	if (st != FT_OK) {
-		char what[96];
-		snprintf(what, sizeof what, "theta%d = %g, theta%d = %g: ", axis[0] + 1, bad[0] * 180 / FT_PI,
-		         axis[1] + 1, bad[1] * 180 / FT_PI);
-		rc = cli_eval_failed(NULL, 0, what, st, NULL, chain.n);
-		goto done;
-	}
-	cli_out out;
-	FILE *f = cli_out_open(&out, output);
-	char sep = cli_cols_sep(&cols), num[32];
-	if (!f) {
-		rc = EXIT_DATA;
-		goto done;
-	}
-	if (cols.header) {
-		cli_cols_provenance(f, "regions", &cols, &chain);
+	o->cols.k = chain->n - 2;       /* square failure Jacobians */
+	return cli_cols_check(&o->cols, chain);
+}
+
+/* The table: a row per region, its signs, its maximum and representative. */
+static void write_table(FILE *f, const struct opts *o, const ft_chain *chain, const ft_regions *g,
+                        const ft_eval *e, const ft_region_max *best)
+{
+	const cli_cols *cols = &o->cols;
+	const int *axis = o->axis;
+	int count = ft_regions_count(g), nf = ft_measure_eval_nsubsets(e);
+	long P = ft_regions_size(g);
+	char sep = cli_cols_sep(cols), num[32];
+
+	if (cols->header) {
+		cli_cols_provenance(f, "regions", cols, chain);
 		fprintf(f, "# %d region%s bounded by the singular lines of the %d failure Jacobians, in the "
 		        "plane of theta%d and theta%d on a periodic grid of %ld x %ld points (step %g degrees)\n",
-		        count, count == 1 ? "" : "s", ft_measure_eval_nsubsets(e), axis[0] + 1, axis[1] + 1, P, P, step);
+		        count, count == 1 ? "" : "s", nf, axis[0] + 1, axis[1] + 1, P, P, o->step);
 		fprintf(f, "# id by decreasing area; signs: of det FJ for each locked set in order; max of %s "
 		        "in the region (the grid's best point refined) and where; rep: the grid point farthest "
-		        "from singular\n", ft_measure_name(m));
-		if (cols.format != CLI_CSV)
+		        "from singular\n", ft_measure_name(cols->measure[0]));
+		if (cols->format != CLI_CSV)
 			fputs("# ", f);
 		fprintf(f, "id%cpoints%cfraction%csigns%cmax%ctheta%d%ctheta%d%crep_theta%d%crep_theta%d\n",
 		        sep, sep, sep, sep, sep, axis[0] + 1, sep, axis[1] + 1, sep, axis[0] + 1, sep, axis[1] + 1);
@@ -151,36 +122,86 @@ static int run(struct opts *o, cli_robot *robot)
 	for (int r = 1; r <= count; r++) {
 		const ft_region *rg = ft_regions_get(g, r);
 		fprintf(f, "%d%c%ld%c", r, sep, rg->points, sep);
-		cli_cols_number(num, &cols, rg->fraction);
+		cli_cols_number(num, cols, rg->fraction);
 		fprintf(f, "%s%c", num, sep);
-		for (int s = 0; s < ft_measure_eval_nsubsets(e); s++)
+		for (int s = 0; s < nf; s++)
 			fputc(rg->sign[s] > 0 ? '+' : '-', f);
 		double where[4] = {best[r].theta[0], best[r].theta[1], ft_regions_angle(g, rg->deepest / P),
 		                   ft_regions_angle(g, rg->deepest % P)};
-		cli_cols_number(num, &cols, best[r].value);
+		cli_cols_number(num, cols, best[r].value);
 		fprintf(f, "%c%s", sep, num);
 		for (int q = 0; q < 4; q++) {
-			cli_cols_number(num, &cols, where[q] * 180 / FT_PI);
+			cli_cols_number(num, cols, where[q] * 180 / FT_PI);
 			fprintf(f, "%c%s", sep, num);
 		}
 		fputc('\n', f);
 	}
-	if ((rc = cli_out_close(&out, 0)) || !gridfile)
-		goto done;
-	if (!(f = cli_out_open(&out, gridfile))) {
-		rc = EXIT_DATA;
-		goto done;
-	}
+}
+
+/* --grid: the region id of every grid point, the row and column at +180
+ * repeating -180. */
+static void write_grid(FILE *f, const struct opts *o, const ft_regions *g)
+{
+	long P = ft_regions_size(g);
+
 	fprintf(f, "# ftanalyze %s regions --grid: the region id of every point (0 on a singular line), "
 	        "one block per theta%d; the row and column at +180 repeat -180\n# theta%d theta%d id\n",
-	        FTANALYZE_VERSION, axis[0] + 1, axis[0] + 1, axis[1] + 1);
+	        FTANALYZE_VERSION, o->axis[0] + 1, o->axis[0] + 1, o->axis[1] + 1);
 	for (long i = 0; i <= P; i++) {
 		for (long j = 0; j <= P; j++)
-			fprintf(f, "%.10g %.10g %d\n", -180 + step * (double)i, -180 + step * (double)j,
+			fprintf(f, "%.10g %.10g %d\n", -180 + o->step * (double)i, -180 + o->step * (double)j,
 			        ft_regions_id(g, i % P, j % P));
 		fputc('\n', f);
 	}
-	rc = cli_out_close(&out, 0);
+}
+
+/* The regions, their signs and maxima, and the grid of ids. */
+static int run(struct opts *o, cli_robot *robot)
+{
+	ft_chain chain;
+	double theta[FT_MAX_LINKS], bad[2];
+	int rc;
+
+	if ((rc = cli_load_robot(robot, &chain)) || (rc = check_run(o, &chain)))
+		return rc;
+	for (int j = 0; j < chain.n; j++)
+		theta[j] = ft_angle_from_deg(o->at[j]);
+	long P = (long)nearbyint(360 / o->step);
+	ft_regions *g = ft_regions_label(&chain, o->axis[0], o->axis[1], theta, P);
+	ft_eval *e = cli_cols_eval(&o->cols, &chain);
+	int count = g ? ft_regions_count(g) : 0;
+	ft_region_max *best = calloc((size_t)count + 1, sizeof *best);
+	cli_out out, grid;
+	FILE *f;
+	if (!g || !e || !best) {
+		ft_error("out of memory");
+		rc = EXIT_DATA;
+		goto done;
+	}
+	cli_progress prog;
+	cli_progress_start(&prog, "regions", "points", P * P);
+	ft_status st = ft_regions_maxima(g, e, o->cols.measure[0], best, progress, &prog, bad);
+	cli_progress_end(&prog);
+	if (st != FT_OK) {
+		char what[96];
+		snprintf(what, sizeof what, "theta%d = %g, theta%d = %g: ", o->axis[0] + 1, bad[0] * 180 / FT_PI,
+		         o->axis[1] + 1, bad[1] * 180 / FT_PI);
+		rc = cli_eval_failed(NULL, 0, what, st, NULL, chain.n);
+		goto done;
+	}
+	if (!(f = cli_out_open(&out, o->cols.output))) {
+		rc = EXIT_DATA;
+		goto done;
+	}
+	write_table(f, o, &chain, g, e, best);
+	if ((rc = cli_out_close(&out, 0)) || !o->gridfile)
+		goto done;
+	if (!(f = cli_out_open(&grid, o->gridfile))) {
+		rc = EXIT_DATA;
+		goto done;
+	}
+	write_grid(f, o, g);
+	rc = cli_out_close(&grid, 0);
 done:
 	free(best);
 	ft_measure_eval_free(e);
