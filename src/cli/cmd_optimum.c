@@ -64,6 +64,62 @@ static int draw(const char *path, const ft_chain *c, const ft_peaks *pk, int sho
 	return cli_out_close(&out, 0);
 }
 
+/* The '#' lines of the table. */
+static void write_header(FILE *f, const cli_cols *cols, const ft_chain *chain, const ft_peaks *pk, long P,
+                         bool local)
+{
+	ft_measure_id m = cols->measure[0];
+	char sep = cli_cols_sep(cols);
+
+	cli_cols_provenance(f, "optimum", cols, chain);
+	fprintf(f, "# maxima of %s: grid of %ld points per angle over theta2..theta%d, %d grid "
+	        "peaks refined by Nelder-Mead, %d true local maxima%s", ft_measure_name(m), P,
+	        chain->n, pk->candidates, pk->count, pk->dropped ? "" : "\n");
+	if (pk->dropped)
+		fprintf(f, " (%d refinements dropped: no true maximum reached)\n", pk->dropped);
+	fprintf(f, "# %s; theta1 = 0 (no measure depends on it); ties: the locked joints within "
+	        "1e-7 of the minimum; mirror: the rank of (-theta2, ..); region: kfm/dfm region "
+	        "(ftanalyze regions)\n", local ? "every local maximum, best first" : "the global maximum");
+	if (cols->format != CLI_CSV)
+		fputs("# ", f);
+	fprintf(f, "rank%c%s", sep, ft_measure_name(m));
+	for (int i = 0; i < chain->n; i++)
+		fprintf(f, "%ctheta%d", sep, i + 1);
+	fprintf(f, "%cr%cties%cmirror%cregion\n", sep, sep, sep, sep);
+}
+
+/* Row q: rank, value, angles, radius, ties, mirror, region. */
+static void write_peak(FILE *f, const cli_cols *cols, const ft_chain *chain, const ft_peaks *pk, int q,
+                       const ft_eval *e, const ft_regions *reg)
+{
+	const ft_peak *p = &pk->peak[q];
+	double x[2], scale = cols->radians ? 1 : 180 / FT_PI;
+	char sep = cli_cols_sep(cols), num[32];
+
+	fprintf(f, "%d", q + 1);
+	cli_cols_number(num, cols, p->value);
+	fprintf(f, "%c%s", sep, num);
+	for (int i = 0; i < chain->n; i++) {
+		cli_cols_number(num, cols, p->theta[i] * scale);
+		fprintf(f, "%c%s", sep, num);
+	}
+	ft_chain_end(chain, p->theta, x);
+	cli_cols_number(num, cols, hypot(x[0], x[1]));
+	fprintf(f, "%c%s%c", sep, num, sep);
+	print_ties(f, p, e, cols->k);
+	if (p->mirror == q)
+		fprintf(f, "%cself", sep);
+	else if (p->mirror >= 0)
+		fprintf(f, "%c%d", sep, p->mirror + 1);
+	else
+		fprintf(f, "%c-", sep);
+	int id = reg ? ft_regions_locate(reg, p->theta[1], p->theta[2]) : 0;
+	if (id)
+		fprintf(f, "%c%d\n", sep, id);
+	else
+		fprintf(f, "%c-\n", sep);
+}
+
 struct opts {
 	cli_cols cols;
 	bool local;
@@ -142,51 +198,10 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 		return EXIT_DATA;
 	}
 	int shown = local ? pk.count : 1;
-	double scale = cols.radians ? 1 : 180 / FT_PI;
-	char sep = cli_cols_sep(&cols), num[32];
-	if (cols.header) {
-		cli_cols_provenance(f, "optimum", &cols, &chain);
-		fprintf(f, "# maxima of %s: grid of %ld points per angle over theta2..theta%d, %d grid "
-		        "peaks refined by Nelder-Mead, %d true local maxima%s", ft_measure_name(m), P,
-		        chain.n, pk.candidates, pk.count, pk.dropped ? "" : "\n");
-		if (pk.dropped)
-			fprintf(f, " (%d refinements dropped: no true maximum reached)\n", pk.dropped);
-		fprintf(f, "# %s; theta1 = 0 (no measure depends on it); ties: the locked joints within "
-		        "1e-7 of the minimum; mirror: the rank of (-theta2, ..); region: kfm/dfm region "
-		        "(ftanalyze regions)\n", local ? "every local maximum, best first" : "the global maximum");
-		if (cols.format != CLI_CSV)
-			fputs("# ", f);
-		fprintf(f, "rank%c%s", sep, ft_measure_name(m));
-		for (int i = 0; i < chain.n; i++)
-			fprintf(f, "%ctheta%d", sep, i + 1);
-		fprintf(f, "%cr%cties%cmirror%cregion\n", sep, sep, sep, sep);
-	}
-	for (int q = 0; q < shown; q++) {
-		const ft_peak *p = &pk.peak[q];
-		double x[2];
-		fprintf(f, "%d", q + 1);
-		cli_cols_number(num, &cols, p->value);
-		fprintf(f, "%c%s", sep, num);
-		for (int i = 0; i < chain.n; i++) {
-			cli_cols_number(num, &cols, p->theta[i] * scale);
-			fprintf(f, "%c%s", sep, num);
-		}
-		ft_chain_end(&chain, p->theta, x);
-		cli_cols_number(num, &cols, hypot(x[0], x[1]));
-		fprintf(f, "%c%s%c", sep, num, sep);
-		print_ties(f, p, e, cols.k);
-		if (p->mirror == q)
-			fprintf(f, "%cself", sep);
-		else if (p->mirror >= 0)
-			fprintf(f, "%c%d", sep, p->mirror + 1);
-		else
-			fprintf(f, "%c-", sep);
-		int id = reg ? ft_regions_locate(reg, p->theta[1], p->theta[2]) : 0;
-		if (id)
-			fprintf(f, "%c%d\n", sep, id);
-		else
-			fprintf(f, "%c-\n", sep);
-	}
+	if (cols.header)
+		write_header(f, &cols, &chain, &pk, P, local);
+	for (int q = 0; q < shown; q++)
+		write_peak(f, &cols, &chain, &pk, q, e, reg);
 	rc = cli_out_close(&out, 0);
 	if (rc == 0 && drawing)
 		rc = draw(drawing, &chain, &pk, shown, m, &cols);
