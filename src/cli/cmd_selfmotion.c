@@ -53,6 +53,46 @@ static int print_curve(FILE *f, const cli_cols *cols, const ft_chain *c, ft_eval
 	return 0;
 }
 
+/* Every radius on a self-motion curve, or a message saying why not: the
+ * inner hole, out of reach, negative.  0 or EXIT_USAGE. */
+static int check_radii(const ft_chain *c, const double *radii, int nr)
+{
+	double rmin, rmax;
+
+	ft_selfmotion_workspace(c, &rmin, &rmax);
+	for (int i = 0; i < nr; i++) {
+		ft_psi_interval iv[2];
+		char a[32], b[32], d[32];
+		if (ft_selfmotion_intervals(c, radii[i], iv) > 0)
+			continue;
+		cli_shortest(a, radii[i]);
+		if (radii[i] >= 0 && radii[i] < rmin)
+			ft_error("radius %s is inside the workspace's inner hole (radii %s to %s)", a, cli_shortest(b, rmin),
+			         cli_shortest(d, rmax));
+		else
+			ft_error("radius %s is out of the workspace of this arm (%s)", a,
+			         radii[i] > rmax ? "out of reach" : "radii are distances, at least 0");
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
+/* The '#' lines. */
+static void write_header(FILE *f, const cli_cols *cols, const ft_chain *chain, const ft_eval *e, long npts)
+{
+	char sep = cli_cols_sep(cols);
+
+	cli_cols_provenance(f, "selfmotion", cols, chain);
+	fprintf(f, "# self-motion curves: end effector at (r, 0); each closed curve %ld points evenly "
+	        "spaced along its length in the theta2-theta3 plane, repeating its first point last; "
+	        "a blank line where an angle wraps at +-180, two between curves\n", npts);
+	if (cols->format != CLI_CSV)
+		fputs("# ", f);
+	fprintf(f, "r%ctheta1%ctheta2%ctheta3", sep, sep, sep);
+	cli_cols_names(f, cols, e);
+	fputc('\n', f);
+}
+
 enum { OPT_RADII = OPT_CMD_FIRST };
 
 struct opts {
@@ -128,23 +168,8 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 		rc = EXIT_USAGE;
 		goto done;
 	}
-	double rmin, rmax;
-	ft_selfmotion_workspace(&chain, &rmin, &rmax);
-	for (int i = 0; i < nr; i++) {
-		ft_psi_interval iv[2];
-		char a[32], b[32], d[32];
-		if (ft_selfmotion_intervals(&chain, radii[i], iv) > 0)
-			continue;
-		cli_shortest(a, radii[i]);
-		if (radii[i] >= 0 && radii[i] < rmin)
-			ft_error("radius %s is inside the workspace's inner hole (radii %s to %s)", a, cli_shortest(b, rmin),
-			         cli_shortest(d, rmax));
-		else
-			ft_error("radius %s is out of the workspace of this arm (%s)", a,
-			         radii[i] > rmax ? "out of reach" : "radii are distances, at least 0");
-		rc = EXIT_USAGE;
+	if ((rc = check_radii(&chain, radii, nr)))
 		goto done;
-	}
 	pts = malloc(sizeof *pts * (size_t)npts);
 	e = cli_cols_eval(&cols, &chain);
 	if (!pts && e)
@@ -155,18 +180,9 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 		rc = EXIT_DATA;
 		goto done;
 	}
-	char sep = cli_cols_sep(&cols), *buf = malloc(cli_cols_text_max(&cols, e) + 128);
-	if (cols.header) {
-		cli_cols_provenance(f, "selfmotion", &cols, &chain);
-		fprintf(f, "# self-motion curves: end effector at (r, 0); each closed curve %ld points evenly "
-		        "spaced along its length in the theta2-theta3 plane, repeating its first point last; "
-		        "a blank line where an angle wraps at +-180, two between curves\n", npts);
-		if (cols.format != CLI_CSV)
-			fputs("# ", f);
-		fprintf(f, "r%ctheta1%ctheta2%ctheta3", sep, sep, sep);
-		cli_cols_names(f, &cols, e);
-		fputc('\n', f);
-	}
+	char *buf = malloc(cli_cols_text_max(&cols, e) + 128);
+	if (cols.header)
+		write_header(f, &cols, &chain, e, npts);
 	bool first = true;
 	for (int ri = 0; ri < nr && rc == 0; ri++) {
 		double r = radii[ri], total;
