@@ -172,6 +172,173 @@ static int take(void *ctx, int opt, const char *arg)
 	}
 }
 
+/* What the helpers share: the robot, the path, the table and the kfm
+ * evaluator (owned, freed by cmd_simulate with the rows' evaluator), the
+ * angles of --initial, the initial configuration in radians, the output and
+ * the rows' context. */
+struct sim {
+	ft_chain chain;
+	ft_path *path;
+	ft_inverse *inv;
+	ft_eval *kfm;
+	double init[FT_MAX_LINKS + 1];
+	double theta0[FT_MAX_LINKS];
+	cli_out out;
+	struct run u;
+};
+
+/* The options that go together, before anything is read.  0 or EXIT_USAGE,
+ * after a message. */
+static int sim_check(const struct opts *o)
+{
+	if (!o->pathfile) {
+		ft_error("simulate: give the path to follow with --path FILE");
+		return EXIT_USAGE;
+	}
+	if (!o->pinv && !o->table) {
+		ft_error("--method inverse needs an inverse table (--table FILE, from ftanalyze inverse)");
+		return EXIT_USAGE;
+	}
+	if (!o->pinv && o->initial) {
+		ft_error("--initial goes with --method pinv: the inverse function fixes every configuration");
+		return EXIT_USAGE;
+	}
+	/* the tracking error decays as exp(-K t): stiff for rk8pd, which is
+	 * explicit and takes steps of at most about 5 / K */
+	if (o->pinv && o->gain * o->dt / FT_SIM_STABLE > (double)o->max_steps) {
+		ft_error("--gain: %g with --dt %g asks for about %.3g integrator steps between rows (gain x dt / 5); "
+		         "the limit is %ld (use a smaller --gain or --dt, or raise --max-steps)", o->gain, o->dt,
+		         o->gain * o->dt / FT_SIM_STABLE, o->max_steps);
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
+/* Load into s the robot, --initial's angles, the path (inside the reach, not
+ * too many rows), the table if given and, for 3 links, the kfm evaluator.
+ * 0 or the exit status, after a message. */
+static int sim_load(const struct opts *o, cli_robot *robot, struct sim *s)
+{
+	int rc, ninit;
+
+	if ((rc = cli_load_robot(robot, &s->chain)) || (rc = cli_cols_check(&o->cols, &s->chain)))
+		return rc;
+	if (o->initial) {
+		if ((ninit = ft_parse_list(o->initial, s->init, FT_MAX_LINKS + 1, "--initial")) < 0)
+			return EXIT_USAGE;
+		if (ninit != s->chain.n) {
+			ft_error("--initial: %d angles for a robot of %d joints", ninit, s->chain.n);
+			return EXIT_USAGE;
+		}
+	}
+	if (s->chain.n != 3 && !o->initial) {
+		ft_error("simulate: a robot of %d joints needs --initial (inverse functions are for 3-link arms)",
+		         s->chain.n);
+		return EXIT_USAGE;
+	}
+	if (!(s->path = cli_read_path(o->pathfile)))
+		return EXIT_DATA;
+	const ft_path *path = s->path;
+	double reach = ft_chain_reach(&s->chain);
+	for (int i = 0; i < path->n; i++)
+		if (hypot(path->x[i], path->y[i]) > reach) {
+			ft_error_at(o->pathfile, 0, "point %d, (%g, %g), is %g m from the base, beyond the reach of %g m",
+			            i + 1, path->x[i], path->y[i], hypot(path->x[i], path->y[i]), reach);
+			return EXIT_DATA;
+		}
+	double rows = ft_simulate_rows(path, o->dt);
+	if (rows > (double)o->max_rows) {
+		ft_error("--dt: a path of %g s in steps of %g s asks for %.0f rows; the limit is %ld (use a larger --dt "
+		         "or raise --max-rows)", path->t[path->n - 1] - path->t[0], o->dt, rows, o->max_rows);
+		return EXIT_USAGE;
+	}
+	if (o->table && !(s->inv = cli_read_inverse(o->table)))
+		return EXIT_DATA;
+	if (s->chain.n == 3 && ft_measure_eval_create(&s->chain, 1, 1u << FT_KFM, &s->kfm) != FT_OK) {
+		ft_error("out of memory");
+		return EXIT_DATA;
+	}
+	return 0;
+}
+
+/* The initial configuration s->theta0: --initial's angles, or the inverse
+ * function's (the table's, else the kfm inverse's) at the start of the path.
+ * 0 or EXIT_DATA, after a message. */
+static int sim_initial(const struct opts *o, struct sim *s)
+{
+	double x0[2] = {s->path->x[0], s->path->y[0]};
+	ft_status st;
+
+	if (o->initial) {
+		for (int i = 0; i < s->chain.n; i++)
+			s->theta0[i] = ft_angle_to_rad(s->init[i], o->cols.radians);
+	} else if ((st = ft_inverse_at(s->inv, &s->chain, s->kfm, FT_KFM, x0, s->theta0)) != FT_OK) {
+		no_inverse(o->pathfile, "the start of the path", s->inv, st);
+		return EXIT_DATA;
+	}
+	return 0;
+}
+
+/* The '#' header lines on f: provenance, the method, the rows and the column
+ * names. */
+static void sim_header(FILE *f, const struct opts *o, const ft_chain *chain)
+{
+	char sep = cli_cols_sep(&o->cols);
+
+	cli_cols_provenance(f, "simulate", &o->cols, chain);
+	if (o->pinv)
+		fprintf(f, "# path %s: the pseudoinverse, theta-dot = J+ (x-dot_d + %g (x_d - x)), GSL odeiv2 "
+		        "rk8pd, tolerance %g; from %s\n", o->pathfile, o->gain, o->tol,
+		        o->initial ? "the configuration given" : o->table ? "the inverse table's configuration" :
+		        "the kfm inverse's configuration");
+	else
+		fprintf(f, "# path %s: the inverse function of the table %s, theta1 by eq. (17), joint rates by "
+		        "central differences along the path\n", o->pathfile, o->table);
+	fprintf(f, "# one row every %g s and two at each corner; qdot: |theta-dot| in rad/s; err: |x_d - x| in m\n",
+	        o->dt);
+	if (o->cols.format != CLI_CSV)
+		fputs("# ", f);
+	fprintf(f, "t%csegment%cxd%cyd%cx%cy", sep, sep, sep, sep, sep);
+	for (int i = 0; i < chain->n; i++)
+		fprintf(f, "%ctheta%d", sep, i + 1);
+	fprintf(f, "%cqdot%ckm%ckfm%cerr\n", sep, sep, sep, sep);
+}
+
+/* Run the method from s->theta0, a row to s->u.f each --dt, with progress;
+ * report why it stopped early.  0 or the exit status (row_out's, or
+ * EXIT_DATA). */
+static int sim_run(const struct opts *o, struct sim *s)
+{
+	ft_sim_opts opts = {o->gain, o->dt, o->tol, o->max_steps, sim_progress};
+	ft_sim_fail fail;
+	struct run *u = &s->u;
+	int rc = 0;
+
+	u->t0 = s->path->t[0];
+	u->t1 = s->path->t[s->path->n - 1];
+	cli_progress_start(&u->prog, "simulate", "ms of path", (long)(1000 * (u->t1 - u->t0)));
+	ft_status sst = o->pinv ? ft_simulate_pinv(&s->chain, s->path, s->theta0, &opts, row_out, u, &fail)
+	                        : ft_simulate_inverse(&s->chain, s->kfm, s->inv, s->path, o->dt, row_out, u, &fail);
+	cli_progress_end(&u->prog);
+	if (sst == FT_ESTOPPED) {
+		rc = fail.code;         /* row_out said why */
+	} else if (sst == FT_EMAXITER) {
+		ft_error("simulate: the integrator needed more than %ld steps between t = %.10g and t = %.10g (--gain "
+		         "or --tol too demanding, or --max-steps too low?)", o->max_steps, fail.from, fail.to);
+	} else if (sst == FT_ESINGULAR) {
+		ft_error("simulate: the integration failed at t = %.17g (a singular configuration?)", fail.t);
+	} else if (sst == FT_EDOM) {
+		char when[64];
+		snprintf(when, sizeof when, "simulate: t = %.17g", fail.t);
+		no_inverse(NULL, when, s->inv, fail.why);
+	} else if (sst != FT_OK) {
+		ft_error("simulate: %s", ft_strerror(sst));
+	}
+	if (sst != FT_OK && !rc)
+		rc = EXIT_DATA;
+	return rc;
+}
+
 int cmd_simulate(int argc, char **argv, cli_robot *robot)
 {
 	static const struct option lo[] = {
@@ -190,157 +357,28 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 	static const cli_command cmd = {"simulate", ":rP:f:o:h", lo, cmd_simulate_usage, false, NULL};
 	struct opts o = {.pinv = true, .dt = 0.1, .tol = 1e-10, .max_rows = FT_SIM_MAX_ROWS,
 	                 .max_steps = FT_SIM_MAX_STEPS};
-	double init[FT_MAX_LINKS + 1];
-	int rc, ninit = 0;
-	ft_chain chain;
-	ft_path *path = NULL;
-	ft_inverse *inv = NULL;
-	ft_eval *kfm = NULL;
-	struct run u = {0};
+	struct sim s = {0};
+	int rc;
 
 	cli_cols_init(&o.cols, "km,kfm", 10, false);
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
 		return rc;
-	rc = 0;
-	cli_cols cols = o.cols;
-	const char *pathfile = o.pathfile, *table = o.table, *output = o.cols.output, *initial = o.initial;
-	bool pinv = o.pinv;
-	double gain = o.gain, dt = o.dt, tol = o.tol;
-	long max_rows = o.max_rows, max_steps = o.max_steps;
-	if (rc == 0 && !pathfile) {
-		ft_error("simulate: give the path to follow with --path FILE");
-		rc = EXIT_USAGE;
-	}
-	if (rc == 0 && !pinv && !table) {
-		ft_error("--method inverse needs an inverse table (--table FILE, from ftanalyze inverse)");
-		rc = EXIT_USAGE;
-	}
-	if (rc == 0 && !pinv && initial) {
-		ft_error("--initial goes with --method pinv: the inverse function fixes every configuration");
-		rc = EXIT_USAGE;
-	}
-	/* the tracking error decays as exp(-K t): stiff for rk8pd, which is
-	 * explicit and takes steps of at most about 5 / K */
-	if (rc == 0 && pinv && gain * dt / FT_SIM_STABLE > (double)max_steps) {
-		ft_error("--gain: %g with --dt %g asks for about %.3g integrator steps between rows (gain x dt / 5); "
-		         "the limit is %ld (use a smaller --gain or --dt, or raise --max-steps)", gain, dt,
-		         gain * dt / FT_SIM_STABLE, max_steps);
-		rc = EXIT_USAGE;
-	}
-	if (rc || (rc = cli_load_robot(robot, &chain)) || (rc = cli_cols_check(&cols, &chain)))
-		goto done;
-	if (initial) {
-		if ((ninit = ft_parse_list(initial, init, FT_MAX_LINKS + 1, "--initial")) < 0) {
-			rc = EXIT_USAGE;
-			goto done;
-		}
-		if (ninit != chain.n) {
-			ft_error("--initial: %d angles for a robot of %d joints", ninit, chain.n);
-			rc = EXIT_USAGE;
-			goto done;
-		}
-	}
-	if (chain.n != 3 && !initial) {
-		ft_error("simulate: a robot of %d joints needs --initial (inverse functions are for 3-link arms)", chain.n);
-		rc = EXIT_USAGE;
-		goto done;
-	}
-	if (!(path = cli_read_path(pathfile))) {
-		rc = EXIT_DATA;
-		goto done;
-	}
-	double reach = ft_chain_reach(&chain);
-	for (int i = 0; i < path->n; i++)
-		if (hypot(path->x[i], path->y[i]) > reach) {
-			ft_error_at(pathfile, 0, "point %d, (%g, %g), is %g m from the base, beyond the reach of %g m", i + 1,
-			            path->x[i], path->y[i], hypot(path->x[i], path->y[i]), reach);
+	if (!(rc = sim_check(&o)) && !(rc = sim_load(&o, robot, &s)) && !(rc = sim_initial(&o, &s))) {
+		s.u.c = &s.chain;
+		s.u.cols = &o.cols;
+		s.u.e = cli_cols_eval(&o.cols, &s.chain);
+		s.u.f = s.u.e ? cli_out_open(&s.out, o.cols.output) : NULL;
+		if (!s.u.f) {
 			rc = EXIT_DATA;
-			goto done;
+		} else {
+			if (o.cols.header)
+				sim_header(s.u.f, &o, &s.chain);
+			rc = cli_out_close(&s.out, sim_run(&o, &s));
 		}
-	double rows = ft_simulate_rows(path, dt);
-	if (rows > (double)max_rows) {
-		ft_error("--dt: a path of %g s in steps of %g s asks for %.0f rows; the limit is %ld (use a larger --dt "
-		         "or raise --max-rows)", path->t[path->n - 1] - path->t[0], dt, rows, max_rows);
-		rc = EXIT_USAGE;
-		goto done;
 	}
-	if (table && !(inv = cli_read_inverse(table))) {
-		rc = EXIT_DATA;
-		goto done;
-	}
-	if (chain.n == 3 && ft_measure_eval_create(&chain, 1, 1u << FT_KFM, &kfm) != FT_OK) {
-		ft_error("out of memory");
-		rc = EXIT_DATA;
-		goto done;
-	}
-	double theta0[FT_MAX_LINKS], x0[2] = {path->x[0], path->y[0]};
-	ft_status st;
-	if (initial) {
-		for (int i = 0; i < chain.n; i++)
-			theta0[i] = ft_angle_to_rad(init[i], cols.radians);
-	} else if ((st = ft_inverse_at(inv, &chain, kfm, FT_KFM, x0, theta0)) != FT_OK) {
-		no_inverse(pathfile, "the start of the path", inv, st);
-		rc = EXIT_DATA;
-		goto done;
-	}
-	cli_out out;
-	u.c = &chain;
-	u.cols = &cols;
-	u.e = cli_cols_eval(&cols, &chain);
-	u.f = u.e ? cli_out_open(&out, output) : NULL;
-	if (!u.f) {
-		rc = EXIT_DATA;
-		goto done;
-	}
-	char sep = cli_cols_sep(&cols);
-	if (cols.header) {
-		cli_cols_provenance(u.f, "simulate", &cols, &chain);
-		if (pinv)
-			fprintf(u.f, "# path %s: the pseudoinverse, theta-dot = J+ (x-dot_d + %g (x_d - x)), GSL odeiv2 "
-			        "rk8pd, tolerance %g; from %s\n", pathfile, gain, tol,
-			        initial ? "the configuration given" : table ? "the inverse table's configuration" :
-			        "the kfm inverse's configuration");
-		else
-			fprintf(u.f, "# path %s: the inverse function of the table %s, theta1 by eq. (17), joint rates by "
-			        "central differences along the path\n", pathfile, table);
-		fprintf(u.f, "# one row every %g s and two at each corner; qdot: |theta-dot| in rad/s; err: |x_d - x| in m\n", dt);
-		if (cols.format != CLI_CSV)
-			fputs("# ", u.f);
-		fprintf(u.f, "t%csegment%cxd%cyd%cx%cy", sep, sep, sep, sep, sep);
-		for (int i = 0; i < chain.n; i++)
-			fprintf(u.f, "%ctheta%d", sep, i + 1);
-		fprintf(u.f, "%cqdot%ckm%ckfm%cerr\n", sep, sep, sep, sep);
-	}
-	ft_sim_opts opts = {gain, dt, tol, max_steps, sim_progress};
-	ft_sim_fail fail;
-	u.t0 = path->t[0];
-	u.t1 = path->t[path->n - 1];
-	cli_progress_start(&u.prog, "simulate", "ms of path", (long)(1000 * (u.t1 - u.t0)));
-	ft_status sst = pinv ? ft_simulate_pinv(&chain, path, theta0, &opts, row_out, &u, &fail)
-	                     : ft_simulate_inverse(&chain, kfm, inv, path, dt, row_out, &u, &fail);
-	cli_progress_end(&u.prog);
-	rc = 0;
-	if (sst == FT_ESTOPPED) {
-		rc = fail.code;         /* row_out said why */
-	} else if (sst == FT_EMAXITER) {
-		ft_error("simulate: the integrator needed more than %ld steps between t = %.10g and t = %.10g (--gain "
-		         "or --tol too demanding, or --max-steps too low?)", max_steps, fail.from, fail.to);
-	} else if (sst == FT_ESINGULAR) {
-		ft_error("simulate: the integration failed at t = %.17g (a singular configuration?)", fail.t);
-	} else if (sst == FT_EDOM) {
-		char when[64];
-		snprintf(when, sizeof when, "simulate: t = %.17g", fail.t);
-		no_inverse(NULL, when, inv, fail.why);
-	} else if (sst != FT_OK) {
-		ft_error("simulate: %s", ft_strerror(sst));
-	}
-	if (sst != FT_OK && !rc)
-		rc = EXIT_DATA;
-	rc = cli_out_close(&out, rc);
-done:
-	ft_path_free(path);
-	ft_inverse_free(inv);
-	ft_measure_eval_free(kfm);
-	ft_measure_eval_free(u.e);
+	ft_path_free(s.path);
+	ft_inverse_free(s.inv);
+	ft_measure_eval_free(s.kfm);
+	ft_measure_eval_free(s.u.e);
 	return rc;
 }
