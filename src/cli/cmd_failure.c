@@ -183,7 +183,7 @@ static int failure_table(const struct opts *o, const struct failure *s)
 				break;
 			}
 			fprintf(f, "%s %d", name[m], j + 1);
-			double lockang = j == 0 ? s->conf[m][0] : s->conf[m][j];
+			double lockang = s->conf[m][j];
 			double vals[5] = {remainder(lockang, 2 * FT_PI) * scale, k->cx, k->cy, k->rmin, k->rmax};
 			for (int q = 0; q < 5; q++) {
 				cli_cols_number(num, cols, vals[q]);
