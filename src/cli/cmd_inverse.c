@@ -224,7 +224,7 @@ static int write_table(FILE *f, const struct job *j)
 		free(prov);
 	}
 	cli_progress prog;
-	cli_progress_start(&prog, "inverse", "radii", j->nr);
+	cli_progress_start(&prog, j->cols->progress, "inverse", "radii", j->nr);
 	for (int i = 0; i < j->nr && rc == 0; i++) {
 		ft_curve_max c;
 		int id;
@@ -304,7 +304,7 @@ static int write_point(FILE *f, const struct job *j)
 		fprintf(f, "x%cy%ctheta1%ctheta2%ctheta3%c%s\n", sep, sep, sep, sep, sep, ft_measure_name(j->md->m));
 	}
 	cli_progress prog;
-	cli_progress_start(&prog, "inverse", "radii", 1);
+	cli_progress_start(&prog, j->cols->progress, "inverse", "radii", 1);
 	cli_progress_step(&prog, 0);
 	got = point_config(j, th, &val, &rc);
 	cli_progress_end(&prog);
@@ -388,6 +388,7 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 		free(o.radii);
 		return rc;
 	}
+	o.cols.progress = robot->progress;
 	rc = 0;
 	cli_cols cols = o.cols;
 	struct mode md = o.md;

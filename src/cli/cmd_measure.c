@@ -169,6 +169,7 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 		free(av);
 		return rc;
 	}
+	o.cols.progress = robot->progress;
 	rc = 0;
 	cli_cols cols = o.cols;
 	const char *input = o.input, *output = o.cols.output;

@@ -179,7 +179,7 @@ static int run(struct opts *o, cli_robot *robot)
 		goto done;
 	}
 	cli_progress prog;
-	cli_progress_start(&prog, "regions", "points", P * P);
+	cli_progress_start(&prog, o->cols.progress, "regions", "points", P * P);
 	ft_status st = ft_regions_maxima(g, e, o->cols.measure[0], best, progress, &prog, bad);
 	cli_progress_end(&prog);
 	if (st != FT_OK) {
@@ -227,5 +227,6 @@ int cmd_regions(int argc, char **argv, cli_robot *robot)
 	cli_cols_init(&o.cols, "kfm", 10, true);
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
 		return rc;
+	o.cols.progress = robot->progress;
 	return run(&o, robot);
 }

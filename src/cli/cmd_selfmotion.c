@@ -150,6 +150,7 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 		free(o.radii);
 		return rc;
 	}
+	o.cols.progress = robot->progress;
 	rc = 0;
 	cli_cols cols = o.cols;
 	double *radii = o.radii;

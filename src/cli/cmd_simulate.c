@@ -316,7 +316,7 @@ static int sim_run(const struct opts *o, struct sim *s)
 
 	u->t0 = s->path->t[0];
 	u->t1 = s->path->t[s->path->n - 1];
-	cli_progress_start(&u->prog, "simulate", "ms of path", (long)(1000 * (u->t1 - u->t0)));
+	cli_progress_start(&u->prog, o->cols.progress, "simulate", "ms of path", (long)(1000 * (u->t1 - u->t0)));
 	ft_status sst = o->pinv ? ft_simulate_pinv(&s->chain, s->path, s->theta0, &opts, row_out, u, &fail)
 	                        : ft_simulate_inverse(&s->chain, s->kfm, s->inv, s->path, o->dt, row_out, u, &fail);
 	cli_progress_end(&u->prog);
@@ -363,6 +363,7 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 	cli_cols_init(&o.cols, "km,kfm", 10, false);
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
 		return rc;
+	o.cols.progress = robot->progress;
 	if (!(rc = sim_check(&o)) && !(rc = sim_load(&o, robot, &s)) && !(rc = sim_initial(&o, &s))) {
 		s.u.c = &s.chain;
 		s.u.cols = &o.cols;

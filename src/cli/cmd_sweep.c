@@ -294,7 +294,7 @@ static int sweep(FILE *out, const cli_cols *c, const ft_chain *chain, const stru
 	f->inner = inner;
 	ft_grid_sweep s = {g, c->k, c->want, c->lapack, c->end, first, last, threads, rowcap,
 	                   fmt_start, free, fmt_row_start, fmt_point, fmt_row_end, sink_write, &u};
-	cli_progress_start(&u.prog, "sweep", "rows", last - first);
+	cli_progress_start(&u.prog, c->progress, "sweep", "rows", last - first);
 	ft_status st = ft_sweep_grid_run(&s, &fail);
 	cli_progress_end(&u.prog);
 	if (st == FT_ENOMEM) {
@@ -434,6 +434,7 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 	o.cols.binary_ok = true;
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
 		return rc;
+	o.cols.progress = robot->progress;
 	if (o.have_step && o.have_points) {
 		ft_error("--step and --points exclude each other");
 		return EXIT_USAGE;

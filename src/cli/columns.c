@@ -17,6 +17,7 @@ void cli_cols_init(cli_cols *c, const char *measures, int precision, bool one_me
 	c->precision = precision;
 	c->header = true;
 	c->one_measure = one_measure;
+	c->progress = -1;
 	cli_cols_measures(c, measures);
 }
 

@@ -20,6 +20,7 @@ typedef struct cli_cols {
 	const char *output;     /* -o, --output: NULL for standard output */
 	bool one_measure;       /* -m takes one measure (optimum, regions, inverse) */
 	bool binary_ok;         /* -f binary is offered (sweep) */
+	int progress;           /* the robot options' progress mode (progress.h) */
 } cli_cols;
 
 /* The command's defaults: its measures, its precision, and whether -m takes

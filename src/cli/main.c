@@ -87,7 +87,7 @@ int main(int argc, char **argv)
 		{"version", no_argument, NULL, 'V'},
 		{NULL, 0, NULL, 0},
 	};
-	cli_robot robot = {0};
+	cli_robot robot = {.progress = -1};
 	const struct command *c;
 	int opt;
 

@@ -6,11 +6,6 @@
 #include <unistd.h>
 #include "progress.h"
 
-/* Progress: on stderr when it is a terminal, unless --quiet; always with
- * --progress.  At most ten updates a second, erased at the end. */
-static int progress_mode = -1;          /* -1 auto, 0 never, 1 always */
-
-void cli_progress_mode(int mode) { progress_mode = mode; }
 
 static double wall(void)
 {
@@ -20,10 +15,10 @@ static double wall(void)
 	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-void cli_progress_start(cli_progress *p, const char *what, const char *unit, long total)
+void cli_progress_start(cli_progress *p, int mode, const char *what, const char *unit, long total)
 {
 	p->unit = unit;
-	p->on = progress_mode == 1 || (progress_mode == -1 && isatty(STDERR_FILENO));
+	p->on = mode == 1 || (mode == -1 && isatty(STDERR_FILENO));
 	p->what = what;
 	p->total = total > 0 ? total : 1;
 	p->start = p->last = wall();

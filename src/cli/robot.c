@@ -16,8 +16,8 @@ bool cli_robot_option(cli_robot *r, int opt, const char *arg)
 	case OPT_PRESET: r->preset = arg; return true;
 	case OPT_LENGTHS: r->lengths = arg; return true;
 	case OPT_MASSES: r->masses = arg; return true;
-	case OPT_QUIET: cli_progress_mode(0); return true;
-	case OPT_PROGRESS: cli_progress_mode(1); return true;
+	case OPT_QUIET: r->progress = 0; return true;
+	case OPT_PROGRESS: r->progress = 1; return true;
 	}
 	return false;
 }

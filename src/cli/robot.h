@@ -12,6 +12,7 @@ typedef struct {
 	const char *preset;     /* --preset NAME */
 	const char *lengths;    /* --lengths L,.. */
 	const char *masses;     /* --masses M,.. */
+	int progress;           /* -1 on a terminal (the default), 0 never (--quiet), 1 always (--progress) */
 } cli_robot;
 
 enum { OPT_ROBOT = 0x100, OPT_PRESET, OPT_LENGTHS, OPT_MASSES, OPT_QUIET, OPT_PROGRESS, OPT_FIRST_FREE };
