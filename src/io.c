@@ -169,11 +169,12 @@ static int check_values(const char *file, long line, int key, const double *v, i
 	return 0;
 }
 
-int ft_robot_read(FILE *f, const char *file, ft_chain *c)
+ft_status ft_robot_read(FILE *f, const char *file, ft_chain *c)
 {
 	ft_lines in;
 	long seen[NKEYS] = {0};
-	int count[NKEYS] = {0}, rc = -1, nt;
+	int count[NKEYS] = {0}, nt;
+	ft_status rc = FT_EINVAL;
 	double *dest[NKEYS] = {NULL, c->length, c->mass, c->com, c->inertia};
 	char *tok[FT_MAX_LINKS + 2];
 
@@ -254,30 +255,36 @@ out:
 	return rc;
 }
 
-int ft_robot_check(const ft_chain *c, const char *where)
+ft_status ft_robot_check(const ft_chain *c, const char *where)
 {
 	int i;
 	ft_chain_field what;
 
 	if (ft_chain_check(c, &i, &what) == FT_OK)
-		return 0;
+		return FT_OK;
 	switch (what) {
 	case FT_FIELD_N:
-		return ft_error_at(where, 0, "%d link%s: a chain needs %d to %d", c->n,
-		                   c->n == 1 ? "" : "s", FT_MIN_LINKS, FT_MAX_LINKS);
+		ft_error_at(where, 0, "%d link%s: a chain needs %d to %d", c->n, c->n == 1 ? "" : "s",
+		            FT_MIN_LINKS, FT_MAX_LINKS);
+		break;
 	case FT_FIELD_LENGTH:
-		return ft_error_at(where, 0, "link %d: length %g is not positive", i + 1, c->length[i]);
+		ft_error_at(where, 0, "link %d: length %g is not positive", i + 1, c->length[i]);
+		break;
 	case FT_FIELD_MASS:
-		return ft_error_at(where, 0, "link %d: mass %g is negative", i + 1, c->mass[i]);
+		ft_error_at(where, 0, "link %d: mass %g is negative", i + 1, c->mass[i]);
+		break;
 	case FT_FIELD_COM:
-		return ft_error_at(where, 0, "link %d: centre-of-mass offset is not finite", i + 1);
+		ft_error_at(where, 0, "link %d: centre-of-mass offset is not finite", i + 1);
+		break;
 	case FT_FIELD_INERTIA:
 		if (isinf(c->inertia[i]))
-			return ft_error_at(where, 0, "link %d: inertia m l^2 / 12 overflows a double: give the "
-			                   "lengths and masses in other units", i + 1);
-		return ft_error_at(where, 0, "link %d: inertia %g is negative", i + 1, c->inertia[i]);
+			ft_error_at(where, 0, "link %d: inertia m l^2 / 12 overflows a double: give the "
+			            "lengths and masses in other units", i + 1);
+		else
+			ft_error_at(where, 0, "link %d: inertia %g is negative", i + 1, c->inertia[i]);
+		break;
 	}
-	return -1;
+	return FT_EINVAL;
 }
 
 static int write_row(FILE *f, const char *key, const double *v, int n)
@@ -288,26 +295,27 @@ static int write_row(FILE *f, const char *key, const double *v, int n)
 	return fputc('\n', f) == EOF ? -1 : 0;
 }
 
-int ft_robot_write(FILE *f, const ft_chain *c)
+ft_status ft_robot_write(FILE *f, const ft_chain *c)
 {
 	fprintf(f, "name     %s\n", c->name);
 	write_row(f, "length", c->length, c->n);
 	write_row(f, "mass", c->mass, c->n);
 	write_row(f, "com", c->com, c->n);
-	return write_row(f, "inertia", c->inertia, c->n);
+	write_row(f, "inertia", c->inertia, c->n);
+	return ferror(f) ? FT_EIO : FT_OK;
 }
 
-int ft_robot_preset(const char *name, ft_chain *c)
+ft_status ft_robot_preset(const char *name, ft_chain *c)
 {
 	for (int i = 0; i < ft_npresets; i++) {
 		if (strcmp(name, ft_presets[i].name) == 0) {
 			const char *t = ft_presets[i].text;
 			char where[FT_NAME_MAX + 16];
 			FILE *f = fmemopen((void *)t, strlen(t), "r");
-			int rc;
+			ft_status rc;
 
 			if (!f)
-				return ft_error("preset '%s': %s", name, strerror(errno));
+				return ft_error("preset '%s': %s", name, strerror(errno)), FT_ENOMEM;
 			snprintf(where, sizeof where, "preset %s", name);
 			rc = ft_robot_read(f, where, c);
 			fclose(f);
@@ -315,5 +323,6 @@ int ft_robot_preset(const char *name, ft_chain *c)
 			return rc;
 		}
 	}
-	return ft_error("unknown preset '%s' (ftanalyze robot --list shows them)", name);
+	ft_error("unknown preset '%s' (ftanalyze robot --list shows them)", name);
+	return FT_EINVAL;
 }

@@ -6,7 +6,7 @@
 #include "ftanalyze/jacobian.h"
 #include "ftanalyze/simulate.h"
 
-int ft_simulate_pinv_rates(const ft_chain *c, const double *theta, const double w[2], double *rates)
+ft_status ft_simulate_pinv_rates(const ft_chain *c, const double *theta, const double w[2], double *rates)
 {
 	double J[2 * FT_MAX_LINKS], b[FT_MAX_LINKS] = {w[0], w[1]};
 	int n = c->n;
@@ -15,9 +15,9 @@ int ft_simulate_pinv_rates(const ft_chain *c, const double *theta, const double 
 	/* J theta-dot = w, underdetermined: dgels gives the minimum-norm
 	 * solution through an LQ factorization, which is J+ w */
 	if (LAPACKE_dgels(LAPACK_COL_MAJOR, 'N', 2, n, 1, J, 2, b, n) != 0)
-		return -1;
+		return FT_ESINGULAR;    /* J is rank deficient: dgels's info > 0 */
 	memcpy(rates, b, sizeof(double) * (size_t)n);
-	return 0;
+	return FT_OK;
 }
 
 struct sys {

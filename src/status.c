@@ -14,6 +14,7 @@ const char *ft_strerror(ft_status st)
 	case FT_ELAPACK: return "singular value decomposition failed to converge";
 	case FT_ERANGE: return "a result is beyond the range of a double";
 	case FT_ESTOPPED: return "stopped";
+	case FT_EIO: return "input or output error";
 	}
 	return "unknown status";
 }

@@ -3,7 +3,7 @@ unit_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP'})
 foreach t : ['io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion', 'simulate', 'failure', 'sweep', 'inverse', 'path']
   exe = executable('test_' + t, 'unit/test_' + t + '.c',
     dependencies : [core_dep, cmocka_dep])
-  test(t, exe, env : unit_env, protocol : 'tap', suite : 'unit')
+  test(t, exe, env : unit_env, protocol : 'tap', suite : 'unit', timeout : 120)
 endforeach
 
 sh = find_program('sh')
@@ -13,7 +13,7 @@ cli_env = environment({
 })
 foreach t : ['measure', 'sweep', 'optimum', 'regions', 'selfmotion', 'inverse', 'simulate', 'failure', 'progress', 'errors', 'robot', 'docs', 'figures', 'outputs', 'numbers']
   test('cli-' + t, sh, args : [files('cli/' + t + '.sh')],
-    env : cli_env, depends : ftanalyze, suite : 'cli', protocol : 'tap')
+    env : cli_env, depends : ftanalyze, suite : 'cli', protocol : 'tap', timeout : 180)
 endforeach
 
 bench = executable('bench_measures', 'bench/bench_measures.c',

@@ -60,15 +60,17 @@ void ft_lines_free(ft_lines *r);
 int ft_parse_list(const char *s, double *out, int max, const char *what);
 
 /* Read a robot description from f (named name in messages) into c: thin-rod
- * defaults filled in and every field checked.  Returns 0 or -1. */
-int ft_robot_read(FILE *f, const char *name, ft_chain *c);
+ * defaults filled in and every field checked.  FT_OK, or FT_EINVAL after a
+ * message naming the file and line. */
+ft_status ft_robot_read(FILE *f, const char *name, ft_chain *c);
 
-/* Print c in the robot file format, every number exact (%.17g). */
-int ft_robot_write(FILE *f, const ft_chain *c);
+/* Print c in the robot file format, every number exact (%.17g).  FT_OK or
+ * FT_EIO. */
+ft_status ft_robot_write(FILE *f, const ft_chain *c);
 
 /* Check c and print what is wrong, prefixed by where ("FILE" or "--lengths").
- * Returns 0 or -1. */
-int ft_robot_check(const ft_chain *c, const char *where);
+ * FT_OK, or FT_EINVAL after the message. */
+ft_status ft_robot_check(const ft_chain *c, const char *where);
 
 /* The robots shipped in data/robots/, compiled in: name and file text. */
 typedef struct {
@@ -78,7 +80,7 @@ typedef struct {
 extern const ft_preset ft_presets[];
 extern const int ft_npresets;
 
-/* Load a preset by name.  Returns 0, or -1 with a message if unknown. */
-int ft_robot_preset(const char *name, ft_chain *c);
+/* Load a preset by name.  FT_OK, or FT_EINVAL with a message if unknown. */
+ft_status ft_robot_preset(const char *name, ft_chain *c);
 
 #endif

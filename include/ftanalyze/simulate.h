@@ -57,8 +57,9 @@ int ft_simulate_schedule(const ft_path *p, double dt, int (*row)(void *ctx, doub
  * double, as it may be astronomical. */
 double ft_simulate_rows(const ft_path *p, double dt);
 
-/* The minimum-norm joint rates for an end-effector velocity w at theta. */
-int ft_simulate_pinv_rates(const ft_chain *c, const double *theta, const double w[2], double *rates);
+/* The minimum-norm joint rates for an end-effector velocity w at theta:
+ * FT_OK, or FT_ESINGULAR where J is rank deficient. */
+ft_status ft_simulate_pinv_rates(const ft_chain *c, const double *theta, const double w[2], double *rates);
 
 /* Track path p from theta0 (at the path's start) with the pseudoinverse,
  * one row every o->dt from the start, and two at each corner (its incoming

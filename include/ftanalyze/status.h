@@ -18,6 +18,7 @@ typedef enum {
 	FT_ERANGE,      /* a measure, finite and non-zero, is beyond DBL_MAX or
 	                 * below the smallest subnormal in the robot's units */
 	FT_ESTOPPED,    /* a caller's callback asked to stop */
+	FT_EIO,         /* a read or write failed (the stream's error, errno) */
 } ft_status;
 
 /* A lowercase phrase for st, without a full stop ("out of memory"). */
