@@ -205,22 +205,24 @@ static int open_failed(struct slot *s, const char *what, int err)
 static int slot_open(struct slot *s, int i)
 {
 	struct stat st;
-	bool exists;
+	bool exists = stat(s->path, &st) == 0;  /* the kernel follows every link, /proc's too */
 	int fd;
 
-	if (!(s->target = resolve(s->path)))
-		return open_failed(s, "cannot create", errno);
-	exists = stat(s->target, &st) == 0;
 	if (!exists && errno != ENOENT)
 		return open_failed(s, "cannot create", errno);
 	if (exists && S_ISDIR(st.st_mode))
 		return open_failed(s, "is a directory", 0);
 	if (exists && !S_ISREG(st.st_mode)) {
-		/* a device, FIFO or socket: written through, never replaced */
-		if ((fd = open(s->target, O_WRONLY | O_NOCTTY | O_CLOEXEC)) < 0)
+		/* a device, FIFO or socket (also behind /dev/stdout): written
+		 * through, never replaced */
+		if ((fd = open(s->path, O_WRONLY | O_NOCTTY | O_CLOEXEC)) < 0)
 			return open_failed(s, "cannot open", errno);
 		return fd;
 	}
+	/* the file a rename must replace: an existing one's real path, or the
+	 * end of a chain of links, the last one dangling */
+	if (!(s->target = exists ? realpath(s->path, NULL) : resolve(s->path)))
+		return open_failed(s, "cannot create", errno);
 	if (!(s->tmp = malloc(strlen(s->target) + 16)))
 		return open_failed(s, "cannot create", ENOMEM);
 	sprintf(s->tmp, "%s.tmp.XXXXXX", s->target);

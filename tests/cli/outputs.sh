@@ -62,6 +62,13 @@ ln -s ../target2 "$tmp/sub/dangling"
 "$FT" sweep -s 30 -o "$tmp/sub/dangling"
 check "-o a dangling relative link: its target is created beside the link's directory" cmp -s "$tmp/sweep30" "$tmp/target2"
 check "... the link kept, no temporary file anywhere" sh -c '[ -L "$0/sub/dangling" ] && [ -z "$(ls -aR "$0" | grep "\.tmp\.")" ]' "$tmp"
+# a link to /proc/self/fd/1 (what /dev/stdout is): a pipe behind it is written
+# through; a regular file behind it gets the output
+ln -s /proc/self/fd/1 "$tmp/stdout"
+"$FT" sweep -s 30 -o "$tmp/stdout" | cat >"$tmp/piped"
+check "-o a link to /proc/self/fd/1 on a pipe: the reader gets every byte" cmp -s "$tmp/sweep30" "$tmp/piped"
+"$FT" sweep -s 30 -o "$tmp/stdout" >"$tmp/redirected"
+check "... and on a file: the file gets the output" cmp -s "$tmp/sweep30" "$tmp/redirected"
 ln -s loop1 "$tmp/loop2"
 ln -s loop2 "$tmp/loop1"
 fails 1 "$P $tmp/loop1: cannot create: Too many levels of symbolic links" "-o a loop of links" \
