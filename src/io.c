@@ -169,90 +169,89 @@ static int check_values(const char *file, long line, int key, const double *v, i
 	return 0;
 }
 
+/* What a robot file says, line by line. */
+struct robot_reading {
+	const char *file;
+	ft_chain *c;
+	long seen[NKEYS];       /* the line of each key, 0 if not yet */
+	int count[NKEYS];
+};
+
+/* One line: its key, then the name or the values.  0 or -1 after a
+ * message. */
+static int robot_line(struct robot_reading *r, char **tok, int nt, long lineno)
+{
+	double *dest[NKEYS] = {NULL, r->c->length, r->c->mass, r->c->com, r->c->inertia};
+	const char *file = r->file;
+	int key;
+
+	for (key = 0; key < NKEYS; key++)
+		if (strcmp(tok[0], keys[key]) == 0)
+			break;
+	if (key == NKEYS)
+		return ft_error_at(file, lineno, "unknown key '%s'", tok[0]);
+	if (r->seen[key])
+		return ft_error_at(file, lineno, "'%s' given twice (first on line %ld)", keys[key], r->seen[key]);
+	r->seen[key] = lineno;
+	if (nt == 1)
+		return ft_error_at(file, lineno, "'%s' needs a value", keys[key]);
+	if (key == K_NAME) {
+		if (nt != 2)
+			return ft_error_at(file, lineno, "'name' takes one word");
+		snprintf(r->c->name, sizeof r->c->name, "%s", tok[1]);
+		return 0;
+	}
+	if (nt == FT_LINES_TOO_MANY || nt - 1 > FT_MAX_LINKS)
+		return ft_error_at(file, lineno, "'%s' has more than %d values: a chain has at most %d links",
+		                   keys[key], FT_MAX_LINKS, FT_MAX_LINKS);
+	for (int i = 1; i < nt; i++)
+		if (ft_parse_number(tok[i], &dest[key][i - 1]))
+			return ft_error_at(file, lineno, "'%s' value %d: '%s' %s", keys[key], i, tok[i],
+			                   ft_number_problem(tok[i]));
+	r->count[key] = nt - 1;
+	return check_values(file, lineno, key, dest[key], r->count[key]);
+}
+
+/* After the last line: the keys that must be there, and every count n. */
+static int robot_finish(struct robot_reading *r)
+{
+	const char *file = r->file;
+	ft_chain *c = r->c;
+
+	for (int key = K_LENGTH; key <= K_MASS; key++)
+		if (!r->seen[key])
+			return ft_error_at(file, 0, "no '%s' line", keys[key]);
+	c->n = r->count[K_LENGTH];
+	if (c->n < FT_MIN_LINKS)
+		return ft_error_at(file, r->seen[K_LENGTH], "%d link: a chain needs %d to %d", c->n,
+		                   FT_MIN_LINKS, FT_MAX_LINKS);
+	for (int key = K_MASS; key < NKEYS; key++)
+		if (r->seen[key] && r->count[key] != c->n)
+			return ft_error_at(file, r->seen[key], "'%s' has %d values but 'length' has %d",
+			                   keys[key], r->count[key], c->n);
+	c->com_given = r->seen[K_COM] != 0;
+	c->inertia_given = r->seen[K_INERTIA] != 0;
+	ft_chain_default_rods(c);
+	return 0;
+}
+
 ft_status ft_robot_read(FILE *f, const char *file, ft_chain *c)
 {
+	struct robot_reading r = {.file = file, .c = c};
 	ft_lines in;
-	long seen[NKEYS] = {0};
-	int count[NKEYS] = {0}, nt;
-	ft_status rc = FT_EINVAL;
-	double *dest[NKEYS] = {NULL, c->length, c->mass, c->com, c->inertia};
 	char *tok[FT_MAX_LINKS + 2];
+	int nt;
 
 	memset(c, 0, sizeof *c);
 	snprintf(c->name, sizeof c->name, "%s", file);
 	ft_lines_init(&in, f, file, "a robot file");
-	while ((nt = ft_lines_next(&in, tok, FT_MAX_LINKS + 2)) != 0) {
-		long lineno = in.lineno;
-		int key;
-
-		if (nt == FT_LINES_ERROR)
-			goto out;
-		for (key = 0; key < NKEYS; key++)
-			if (strcmp(tok[0], keys[key]) == 0)
-				break;
-		if (key == NKEYS) {
-			ft_error_at(file, lineno, "unknown key '%s'", tok[0]);
-			goto out;
-		}
-		if (seen[key]) {
-			ft_error_at(file, lineno, "'%s' given twice (first on line %ld)", keys[key], seen[key]);
-			goto out;
-		}
-		seen[key] = lineno;
-		if (nt == 1) {
-			ft_error_at(file, lineno, "'%s' needs a value", keys[key]);
-			goto out;
-		}
-		if (key == K_NAME) {
-			if (nt != 2) {
-				ft_error_at(file, lineno, "'name' takes one word");
-				goto out;
-			}
-			snprintf(c->name, sizeof c->name, "%s", tok[1]);
-			continue;
-		}
-		if (nt == FT_LINES_TOO_MANY || nt - 1 > FT_MAX_LINKS) {
-			ft_error_at(file, lineno, "'%s' has more than %d values: a chain has at most %d links",
-			            keys[key], FT_MAX_LINKS, FT_MAX_LINKS);
-			goto out;
-		}
-		for (int i = 1; i < nt; i++) {
-			if (ft_parse_number(tok[i], &dest[key][i - 1])) {
-				ft_error_at(file, lineno, "'%s' value %d: '%s' %s",
-				            keys[key], i, tok[i], ft_number_problem(tok[i]));
-				goto out;
-			}
-		}
-		count[key] = nt - 1;
-		if (check_values(file, lineno, key, dest[key], count[key]))
-			goto out;
-	}
-	for (int key = K_LENGTH; key <= K_MASS; key++) {
-		if (!seen[key]) {
-			ft_error_at(file, 0, "no '%s' line", keys[key]);
-			goto out;
-		}
-	}
-	c->n = count[K_LENGTH];
-	if (c->n < FT_MIN_LINKS) {
-		ft_error_at(file, seen[K_LENGTH], "%d link: a chain needs %d to %d", c->n,
-		            FT_MIN_LINKS, FT_MAX_LINKS);
-		goto out;
-	}
-	for (int key = K_MASS; key < NKEYS; key++) {
-		if (seen[key] && count[key] != c->n) {
-			ft_error_at(file, seen[key], "'%s' has %d values but 'length' has %d",
-			            keys[key], count[key], c->n);
-			goto out;
-		}
-	}
-	c->com_given = seen[K_COM] != 0;
-	c->inertia_given = seen[K_INERTIA] != 0;
-	ft_chain_default_rods(c);
-	rc = ft_robot_check(c, file);
-out:
+	while ((nt = ft_lines_next(&in, tok, FT_MAX_LINKS + 2)) != 0)
+		if (nt == FT_LINES_ERROR || robot_line(&r, tok, nt, in.lineno))
+			break;
 	ft_lines_free(&in);
-	return rc;
+	if (nt != 0 || robot_finish(&r))
+		return FT_EINVAL;
+	return ft_robot_check(c, file);
 }
 
 ft_status ft_robot_check(const ft_chain *c, const char *where)

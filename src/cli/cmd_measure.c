@@ -141,6 +141,34 @@ static int take(void *ctx, int opt, const char *arg)
 	}
 }
 
+/* The configurations' input: a file, or standard input for none or '-'.
+ * 0, or EXIT_DATA after a message (a directory is refused at once). */
+static int open_input(const char *input, FILE **in, const char **where)
+{
+	bool is_stdin = !input || strcmp(input, "-") == 0;
+	struct stat st;
+
+	if (!is_stdin)
+		*where = input;
+	if (!(*in = is_stdin ? stdin : fopen(input, "r")))
+		return ft_error_at(*where, 0, "cannot open: %s", strerror(errno)), EXIT_DATA;
+	if (fstat(fileno(*in), &st) == 0 && S_ISDIR(st.st_mode))
+		return ft_error_at(*where, 0, "read error: %s", strerror(EISDIR)), EXIT_DATA;
+	return 0;
+}
+
+/* The '#' lines. */
+static void write_header(FILE *f, const cli_cols *cols, const ft_chain *chain, const ft_eval *e)
+{
+	cli_cols_provenance(f, "measure", cols, chain);
+	if (cols->format == CLI_TEXT)
+		fputs("# ", f);
+	for (int i = 0; i < chain->n; i++)
+		fprintf(f, "%stheta%d", i ? (cols->format == CLI_CSV ? "," : " ") : "", i + 1);
+	cli_cols_names(f, cols, e);
+	fputc('\n', f);
+}
+
 int cmd_measure(int argc, char **argv, cli_robot *robot)
 {
 	static const struct option lo[] = {
@@ -182,23 +210,8 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 	}
 	if (optind < ac && (rc = parse_operands(chain.n, ac - optind, av + optind, &angles, &nconf)))
 		goto done;
-	if (!angles) {          /* opened before anything is written */
-		bool is_stdin = !input || strcmp(input, "-") == 0;
-		struct stat st;
-
-		if (!is_stdin)
-			where = input;
-		if (!(in = is_stdin ? stdin : fopen(input, "r"))) {
-			ft_error_at(where, 0, "cannot open: %s", strerror(errno));
-			rc = EXIT_DATA;
-			goto done;
-		}
-		if (fstat(fileno(in), &st) == 0 && S_ISDIR(st.st_mode)) {
-			ft_error_at(where, 0, "read error: %s", strerror(EISDIR));
-			rc = EXIT_DATA;
-			goto done;
-		}
-	}
+	if (!angles && (rc = open_input(input, &in, &where)))   /* before anything is written */
+		goto done;
 	if (!(e = cli_cols_eval(&cols, &chain))) {
 		rc = EXIT_DATA;
 		goto done;
@@ -209,15 +222,8 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 		rc = EXIT_DATA;
 		goto done;
 	}
-	if (cols.header) {
-		cli_cols_provenance(u.out, "measure", &cols, &chain);
-		if (cols.format == CLI_TEXT)
-			fputs("# ", u.out);
-		for (int i = 0; i < chain.n; i++)
-			fprintf(u.out, "%stheta%d", i ? (cols.format == CLI_CSV ? "," : " ") : "", i + 1);
-		cli_cols_names(u.out, &cols, e);
-		fputc('\n', u.out);
-	}
+	if (cols.header)
+		write_header(u.out, &cols, &chain, e);
 	if (angles)
 		for (int c = 0; c < nconf && rc == 0; c++)
 			rc = evaluate(&u, angles + c * chain.n, nconf > 1 ? "argument" : "arguments", 0);
