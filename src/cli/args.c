@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cli.h"
+#include "columns.h"
 #include "ftanalyze/diag.h"
 
 static bool looks_negative_number(const char *a)
@@ -105,7 +106,8 @@ int cli_bad_option(const char *cmd, int opt, char **argv)
 }
 
 
-int cli_options(int argc, char **argv, const cli_command *cmd, cli_robot *robot, cli_take_fn take, void *ctx)
+int cli_options(int argc, char **argv, const cli_command *cmd, cli_robot *robot, cli_take_fn take, void *ctx,
+                struct cli_cols *cols)
 {
 	int opt, rc;
 
@@ -126,5 +128,7 @@ int cli_options(int argc, char **argv, const cli_command *cmd, cli_robot *robot,
 		ft_error("%s: unexpected argument '%s'%s", cmd->name, argv[optind], cmd->hint ? cmd->hint : "");
 		return EXIT_USAGE;
 	}
+	if (cols)
+		cols->progress = robot->progress;
 	return CLI_GO_ON;
 }

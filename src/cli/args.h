@@ -43,9 +43,12 @@ typedef int (*cli_take_fn)(void *ctx, int opt, const char *arg);
 
 /* Parse a command's options with getopt_long: the robot options (and
  * --quiet, --progress) into robot, -h and --help print the usage, every
- * other option to take.  Returns CLI_GO_ON to go on (optind at the first
- * operand), or the exit status to return at once (0 after --help). */
+ * other option to take; then the progress mode into cols (if not NULL).
+ * Returns CLI_GO_ON to go on (optind at the first operand), or the exit
+ * status to return at once (0 after --help). */
+struct cli_cols;
 #define CLI_GO_ON (-1)
-int cli_options(int argc, char **argv, const cli_command *cmd, cli_robot *robot, cli_take_fn take, void *ctx);
+int cli_options(int argc, char **argv, const cli_command *cmd, cli_robot *robot, cli_take_fn take, void *ctx,
+                struct cli_cols *cols);
 
 #endif

@@ -290,9 +290,8 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 	int rc;
 
 	cli_cols_init(&o.cols, "km", 10, false);
-	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
+	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o, &o.cols)) != CLI_GO_ON)
 		return rc;
-	o.cols.progress = robot->progress;
 	if (!(rc = failure_load(&o, robot, &s)) && !(rc = failure_configure(&o, &s)) &&
 	    !(rc = failure_table(&o, &s)) && o.drawfile)
 		rc = failure_draw(&o, &s);

@@ -193,11 +193,10 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 		ft_error("out of memory");
 		return EXIT_DATA;
 	}
-	if ((rc = cli_options(ac, av, &cmd, robot, take, &o)) != CLI_GO_ON) {
+	if ((rc = cli_options(ac, av, &cmd, robot, take, &o, &o.cols)) != CLI_GO_ON) {
 		free(av);
 		return rc;
 	}
-	o.cols.progress = robot->progress;
 	rc = 0;
 	cli_cols cols = o.cols;
 	const char *input = o.input, *output = o.cols.output;

@@ -158,9 +158,8 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 	double bad[FT_MAX_LINKS];
 
 	cli_cols_init(&o.cols, "kfm", 15, true);
-	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
+	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o, &o.cols)) != CLI_GO_ON)
 		return rc;
-	o.cols.progress = robot->progress;
 	cli_cols cols = o.cols;
 	bool local = o.local;
 	long scan = o.scan;

@@ -225,8 +225,7 @@ int cmd_regions(int argc, char **argv, cli_robot *robot)
 	int rc;
 
 	cli_cols_init(&o.cols, "kfm", 10, true);
-	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
+	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o, &o.cols)) != CLI_GO_ON)
 		return rc;
-	o.cols.progress = robot->progress;
 	return run(&o, robot);
 }

@@ -35,7 +35,7 @@ int cmd_robot(int argc, char **argv, cli_robot *robot)
 	ft_chain c;
 	int rc;
 
-	if ((rc = cli_options(argc, argv, &cmd, robot, take, &list)) != CLI_GO_ON)
+	if ((rc = cli_options(argc, argv, &cmd, robot, take, &list, NULL)) != CLI_GO_ON)
 		return rc;
 	if (list) {
 		for (int i = 0; i < ft_npresets; i++) {

@@ -146,11 +146,10 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 	ft_eval *e = NULL;
 
 	cli_cols_init(&o.cols, "kfm", 10, false);
-	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON) {
+	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o, &o.cols)) != CLI_GO_ON) {
 		free(o.radii);
 		return rc;
 	}
-	o.cols.progress = robot->progress;
 	rc = 0;
 	cli_cols cols = o.cols;
 	double *radii = o.radii;

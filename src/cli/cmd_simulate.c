@@ -361,9 +361,8 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 	int rc;
 
 	cli_cols_init(&o.cols, "km,kfm", 10, false);
-	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
+	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o, &o.cols)) != CLI_GO_ON)
 		return rc;
-	o.cols.progress = robot->progress;
 	if (!(rc = sim_check(&o)) && !(rc = sim_load(&o, robot, &s)) && !(rc = sim_initial(&o, &s))) {
 		s.u.c = &s.chain;
 		s.u.cols = &o.cols;

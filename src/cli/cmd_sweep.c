@@ -432,9 +432,8 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 	o.threads = ft_sweep_processors();
 	cli_cols_init(&o.cols, "km,dm,kfm,dfm", 10, false);
 	o.cols.binary_ok = true;
-	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o)) != CLI_GO_ON)
+	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o, &o.cols)) != CLI_GO_ON)
 		return rc;
-	o.cols.progress = robot->progress;
 	if (o.have_step && o.have_points) {
 		ft_error("--step and --points exclude each other");
 		return EXIT_USAGE;

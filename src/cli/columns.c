@@ -293,6 +293,14 @@ void cli_measure_options_usage(FILE *f)
 	      "      --lapack          LAPACK (dgesvd, dpotrf) for every matrix instead of the fast path\n", f);
 }
 
+/* --measure M: exactly one measure.  Returns 0 or -1 after a message. */
+static int cli_one_measure(struct cli_cols *c, const char *arg)
+{
+	if (strchr(arg, ','))
+		return ft_error("--measure: one measure at a time ('%s')", arg);
+	return cli_cols_measures(c, arg);
+}
+
 int cli_measure_option(cli_cols *c, int opt, const char *arg)
 {
 	long v;
@@ -320,9 +328,3 @@ int cli_measure_option(cli_cols *c, int opt, const char *arg)
 	return -1;
 }
 
-int cli_one_measure(struct cli_cols *c, const char *arg)
-{
-	if (strchr(arg, ','))
-		return ft_error("--measure: one measure at a time ('%s')", arg);
-	return cli_cols_measures(c, arg);
-}

@@ -63,9 +63,6 @@ void cli_cols_values(double *out, const cli_cols *c, const ft_eval *e, const dou
 int cli_eval_failed(const char *where, long line, const char *what, ft_status st,
                     const ft_result *r, int n);
 
-/* --measure M: exactly one measure.  Returns 0 or -1 after a message. */
-int cli_one_measure(struct cli_cols *c, const char *arg);
-
 /* The usage lines of -r, -P (with its default), -f, -o, --no-header,
  * --lapack (if offered) and -h, for a command printing a table. */
 void cli_table_options_usage(FILE *f, int precision, bool lapack);
