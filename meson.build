@@ -15,6 +15,10 @@ deps = [lapacke_dep, lapack_dep, gsl_dep, m_dep, thread_dep]
 
 add_project_arguments('-DFTANALYZE_VERSION="@0@"'.format(meson.project_version()),
   language : 'c')
+# No FMA contraction: the row kernel (src/measure_row.c) gives the values of
+# one configuration at a time bit for bit only if both round alike, on any
+# -march.
+add_project_arguments(cc.get_supported_arguments('-ffp-contract=off'), language : 'c')
 inc = include_directories('include')
 
 # the fuzz harnesses (tests/fuzz/, scripts/fuzz): the whole build instrumented for libFuzzer
@@ -29,9 +33,21 @@ presets = custom_target('presets',
   output : 'presets.c',
   command : [find_program('python3'), files('scripts/embed-presets.py'), '@OUTPUT@', '@INPUT@'])
 
+# The row kernel once more for AVX2 on x86-64, chosen at run time.
+row_args = []
+row_libs = []
+if host_machine.cpu_family() == 'x86_64' and cc.has_argument('-mavx2')
+  row_args = ['-DFT_ROW_AVX2']
+  row_libs = [static_library('ftrow_avx2', 'src/measure_row.c',
+    c_args : ['-mavx2', '-DFT_ROW_SUFFIX=avx2'],
+    include_directories : inc)]
+endif
+
 core = static_library('ftcore',
-  'src/angle.c', 'src/chain.c', 'src/jacobian.c', 'src/inertia.c', 'src/linalg.c',
+  'src/angle.c', 'src/measure_row.c', 'src/chain.c', 'src/jacobian.c', 'src/inertia.c', 'src/linalg.c',
   'src/measure.c', 'src/sweep.c', 'src/regions.c', 'src/optimum.c', 'src/selfmotion.c', 'src/inverse.c', 'src/path.c', 'src/simulate.c', 'src/failure.c', 'src/io.c', 'src/diag.c', 'src/status.c', presets,
+  c_args : row_args,
+  link_whole : row_libs,
   include_directories : inc,
   dependencies : deps)
 core_dep = declare_dependency(link_with : core, include_directories : inc, dependencies : deps)

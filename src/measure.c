@@ -7,6 +7,7 @@
 #include "ftanalyze/jacobian.h"
 #include "ftanalyze/inertia.h"
 #include "ftanalyze/linalg.h"
+#include "measure_impl.h"
 
 static const struct {
 	const char *name, *title;
@@ -51,28 +52,6 @@ long ft_measure_subset_count(int n, int k)
 	}
 	return c;
 }
-
-#define MAXN FT_MAX_LINKS
-#define FT_PIVOT_MIN 1e-12
-
-struct ft_eval {
-	ft_chain c;
-	ft_chain cs;            /* c in units of 2^a m and 2^b kg, see normalise() */
-	int ex[FT_NMEASURES];   /* measure m in c's units = 2^ex[m] times in cs's */
-	double fx[FT_NMEASURES]; /* 2^ex[m] if a normal double, else 0 */
-	int k;
-	unsigned want;
-	int nsub;
-	int *locked;            /* nsub rows of k locked joints */
-	int *keep;              /* nsub rows of n-k working joints */
-	int all[MAXN];          /* 0 .. n-1 */
-	double *each[FT_NMEASURES];
-	double J[2 * MAXN], M[MAXN * MAXN];
-	double A[MAXN * MAXN], X[2 * MAXN];
-	double *work;
-	int lwork;
-	bool lapack;            /* the general LAPACK path instead of the fast one */
-};
 
 static int max_exponent(int x, double v)
 {
@@ -218,6 +197,23 @@ static ft_eval *eval_alloc(const ft_chain *c, int k, unsigned want)
 	return e;
 }
 
+ft_status ft_measure_row_generic(ft_eval *e, const double *theta, int j, const double *t,
+                                 long count, double *values, long *done, ft_result *r);
+#ifdef FT_ROW_AVX2
+ft_status ft_measure_row_avx2(ft_eval *e, const double *theta, int j, const double *t,
+                              long count, double *values, long *done, ft_result *r);
+#endif
+
+/* The row kernel for this processor: the AVX2 one where it runs. */
+static ft_row_kernel row_kernel(void)
+{
+#ifdef FT_ROW_AVX2
+	if (__builtin_cpu_supports("avx2"))
+		return ft_measure_row_avx2;
+#endif
+	return ft_measure_row_generic;
+}
+
 ft_status ft_measure_eval_create(const ft_chain *c, int k, unsigned want, ft_eval **out)
 {
 	ft_eval_problem why;
@@ -226,7 +222,10 @@ ft_status ft_measure_eval_create(const ft_chain *c, int k, unsigned want, ft_eva
 	*out = NULL;
 	if (st != FT_OK)
 		return st;
-	return (*out = eval_alloc(c, k, want)) ? FT_OK : FT_ENOMEM;
+	if (!(*out = eval_alloc(c, k, want)))
+		return FT_ENOMEM;
+	(*out)->row = row_kernel();
+	return FT_OK;
 }
 
 void ft_measure_eval_free(ft_eval *e)
@@ -426,4 +425,37 @@ ft_status ft_measure_eval_run(ft_eval *e, const double *theta, ft_result *r)
 		set_min(r, FT_DFM, e->each[FT_DFM], e->nsub);
 	}
 	return unscale_all(e, r);
+}
+
+/* One configuration at a time: the LAPACK path, and units whose power of
+ * two is not a normal double (the row kernel multiplies by it). */
+static ft_status row_by_points(ft_eval *e, const double *theta, int j, const double *t, long count,
+                               double *values, long *done, ft_result *r)
+{
+	double th[MAXN];
+
+	memcpy(th, theta, sizeof(double) * (size_t)e->cs.n);
+	for (long i = 0; i < count; i++) {
+		th[j] = t[i];
+		ft_status st = ft_measure_eval_run(e, th, r);
+		if (st != FT_OK) {
+			*done = i;
+			return st;
+		}
+		for (int m = 0; m < FT_NMEASURES; m++)
+			values[i * FT_NMEASURES + m] = e->want & 1u << m ? r->value[m] : 0;
+	}
+	*done = count;
+	return FT_OK;
+}
+
+ft_status ft_measure_eval_row(ft_eval *e, const double *theta, int j, const double *t, long count,
+                              double *values, long *done, ft_result *r)
+{
+	bool by_points = e->lapack || !e->row;
+
+	for (int m = 0; m < FT_NMEASURES; m++)
+		by_points |= (e->want & 1u << m) && e->ex[m] != 0 && e->fx[m] == 0;
+	r->bad_joint = 0;
+	return (by_points ? row_by_points : e->row)(e, theta, j, t, count, values, done, r);
 }

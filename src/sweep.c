@@ -218,7 +218,11 @@ struct gworker {
 	const ft_grid_sweep *s;
 	ft_eval *e;
 	void *user;
+	double *t;              /* the inner axis in radians */
+	double *v;              /* a chunk's values, ft_measure_eval_row's layout */
 };
+
+#define CHUNK 256               /* configurations per ft_measure_eval_row */
 
 struct gsink {
 	const ft_grid_sweep *s;
@@ -233,13 +237,19 @@ static void *gstart(void *arg)
 	if (!w)
 		return NULL;
 	w->s = s;
-	if (ft_measure_eval_create(s->grid->chain, s->k, s->want, &w->e) != FT_OK ||
+	w->t = malloc(sizeof(double) * (size_t)s->grid->ax[1].count);
+	w->v = malloc(sizeof(double) * CHUNK * FT_NMEASURES);
+	if (!w->t || !w->v || ft_measure_eval_create(s->grid->chain, s->k, s->want, &w->e) != FT_OK ||
 	    (s->start && !(w->user = s->start(s->arg)))) {
 		ft_measure_eval_free(w->e);
+		free(w->t);
+		free(w->v);
 		free(w);
 		return NULL;
 	}
 	ft_measure_eval_set_lapack(w->e, s->lapack);
+	for (long j = 0; j < s->grid->ax[1].count; j++)
+		w->t[j] = ft_angle_to_rad(ft_sweep_axis_value(&s->grid->ax[1], j), s->grid->radians);
 	return w;
 }
 
@@ -250,11 +260,15 @@ static void gstop(void *state)
 	if (w->s->stop)
 		w->s->stop(w->user);
 	ft_measure_eval_free(w->e);
+	free(w->t);
+	free(w->v);
 	free(w);
 }
 
 /* Row i into buf; a failure is recorded past the row's bytes, at
- * buf + rowcap, where the writer finds it. */
+ * buf + rowcap, where the writer finds it.  Chunks of the row by
+ * ft_measure_eval_row, or (for the per-subset values) one configuration at
+ * a time. */
 static int gfill(void *state, long i, char *buf, size_t *len)
 {
 	struct gworker *w = state;
@@ -263,25 +277,40 @@ static int gfill(void *state, long i, char *buf, size_t *len)
 	double theta[FT_MAX_LINKS], x[2] = {0, 0}, a = ft_sweep_axis_value(&g->ax[0], i);
 	char *p = buf;
 	ft_result r;
+	ft_status st = FT_OK;
+	long cols = g->ax[1].count, j = 0;
 
-	for (int j = 0; j < g->chain->n; j++)
-		theta[j] = g->at[j];
+	for (int q = 0; q < g->chain->n; q++)
+		theta[q] = g->at[q];
 	theta[g->axis[0]] = ft_angle_to_rad(a, g->radians);
 	if (s->row_start)
 		p += s->row_start(w->user, i, a, p);
-	for (long j = 0; j < g->ax[1].count; j++) {
-		double b = ft_sweep_axis_value(&g->ax[1], j);
-		ft_status st;
-		theta[g->axis[1]] = ft_angle_to_rad(b, g->radians);
-		if ((st = ft_measure_eval_run(w->e, theta, &r)) != FT_OK) {
-			ft_grid_failure f = {i, j, st, r.bad_joint};
-			memcpy(buf + s->rowcap, &f, sizeof f);
-			*len = (size_t)(p - buf);
-			return st;
+	for (long j0 = 0; j0 < cols && st == FT_OK; j0 += CHUNK) {
+		long n = cols - j0 < CHUNK ? cols - j0 : CHUNK, done = n;
+		if (!s->each)
+			st = ft_measure_eval_row(w->e, theta, g->axis[1], w->t + j0, n, w->v, &done, &r);
+		for (j = j0; j < j0 + done; j++) {
+			theta[g->axis[1]] = w->t[j];
+			if (s->each) {
+				if ((st = ft_measure_eval_run(w->e, theta, &r)) != FT_OK)
+					break;
+			} else {
+				memcpy(r.value, w->v + (j - j0) * FT_NMEASURES, sizeof r.value);
+				for (int m = 0; m < FT_NMEASURES; m++) {
+					r.each[m] = NULL;
+					r.worst[m] = -1;
+				}
+			}
+			if (s->end)
+				ft_chain_end(g->chain, theta, x);
+			p += s->point(w->user, j, a, ft_sweep_axis_value(&g->ax[1], j), x, &r, p);
 		}
-		if (s->end)
-			ft_chain_end(g->chain, theta, x);
-		p += s->point(w->user, j, a, ft_sweep_axis_value(&g->ax[1], j), x, &r, p);
+	}
+	if (st != FT_OK) {
+		ft_grid_failure f = {i, j, st, r.bad_joint};
+		memcpy(buf + s->rowcap, &f, sizeof f);
+		*len = (size_t)(p - buf);
+		return st;
 	}
 	if (s->row_end)
 		p += s->row_end(w->user, p);

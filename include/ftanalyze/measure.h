@@ -97,4 +97,15 @@ const int *ft_measure_eval_subset(const ft_eval *e, int s);
  * in a double. */
 ft_status ft_measure_eval_run(ft_eval *e, const double *theta, ft_result *r);
 
+/* ft_measure_eval_run at the count configurations that differ only in
+ * joint j, which takes the angles t[0 .. count-1] (radians; theta gives the
+ * others): values[i * FT_NMEASURES + m] receives measure m at configuration
+ * i for every requested m (0 for the others), the same values bit for bit,
+ * several configurations at a time (the per-subset values are not kept).
+ * FT_OK with *done = count; or the status of the first configuration that
+ * fails, *done its index and *r its ft_result (bad_joint), the values
+ * before it filled. */
+ft_status ft_measure_eval_row(ft_eval *e, const double *theta, int j, const double *t, long count,
+                              double *values, long *done, ft_result *r);
+
 #endif

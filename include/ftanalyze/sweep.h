@@ -78,6 +78,8 @@ typedef struct {
  * complete row; each returns the bytes it wrote at p, within rowcap per
  * row.  write(arg, i, buf, len) gets each row in order and returns 0 to go
  * on.  A point that fails stops the sweep after the points before it.
+ * Unless each is set, a row is evaluated by ft_measure_eval_row and r has
+ * only its values (each[] NULL, worst[] -1).
  *
  * Returns FT_OK; a point's status, with *fail saying where; FT_ENOMEM; or
  * FT_ESTOPPED when write asked to stop. */
@@ -92,6 +94,7 @@ typedef struct {
 	int k;
 	unsigned want;
 	bool lapack, end;
+	bool each;              /* r's per-subset values are used: one configuration at a time */
 	long first, last;
 	int threads;
 	size_t rowcap;

@@ -292,7 +292,7 @@ static int sweep(FILE *out, const cli_cols *c, const ft_chain *chain, const stru
 		}
 	}
 	f->inner = inner;
-	ft_grid_sweep s = {g, c->k, c->want, c->lapack, c->end, first, last, threads, rowcap,
+	ft_grid_sweep s = {g, c->k, c->want, c->lapack, c->end, c->per_failure, first, last, threads, rowcap,
 	                   fmt_start, free, fmt_row_start, fmt_point, fmt_row_end, sink_write, &u};
 	cli_progress_start(&u.prog, c->progress, "sweep", "rows", last - first);
 	ft_status st = ft_sweep_grid_run(&s, &fail);

@@ -241,7 +241,7 @@ static void test_grid_sweep(void **state)
 	ft_sweep_axis_by_step(&g.ax[1], -180, 180, 5);
 	g.at[0] = 0.25;
 	for (int q = 0; q < 4; q++) {
-		ft_grid_sweep s = {&g, 1, 1u << FT_KFM, false, true, 2, 30, q + 1, 64 * 80,
+		ft_grid_sweep s = {&g, 1, 1u << FT_KFM, false, true, false, 2, 30, q + 1, 64 * 80,
 		                   NULL, NULL, rstart, gpoint, rend, gwrite, &t[q]};
 		t[q] = (struct text){malloc(1 << 20), 0, 0};
 		assert_int_equal(ft_sweep_grid_run(&s, &fail), FT_OK);
@@ -294,7 +294,7 @@ static void test_grid_sweep_failure(void **state)
 	ft_sweep_axis_by_step(&g.ax[1], 0, 90, 10);
 	for (int q = 1; q <= 3; q++) {
 		struct text t = {malloc(1 << 16), 0, 0};
-		ft_grid_sweep s = {&g, 1, 1u << FT_DM, false, false, 3, 10, q, 64 * 20,
+		ft_grid_sweep s = {&g, 1, 1u << FT_DM, false, false, false, 3, 10, q, 64 * 20,
 		                   NULL, NULL, rstart, gpoint, rend, gwrite, &t};
 		assert_int_equal(ft_sweep_grid_run(&s, &fail), FT_EINERTIA);
 		assert_true(fail.row == 3 && fail.col == 0 && fail.st == FT_EINERTIA);

@@ -1,0 +1,36 @@
+/* The evaluator's insides, shared by measure.c (one configuration) and
+ * measure_row.c (a row of configurations, several at a time).  Private to
+ * the core. */
+#ifndef FTANALYZE_MEASURE_IMPL_H
+#define FTANALYZE_MEASURE_IMPL_H
+
+#include "ftanalyze/measure.h"
+
+#define MAXN FT_MAX_LINKS
+#define FT_PIVOT_MIN 1e-12
+
+/* A row kernel: ft_measure_eval_row's work for one instruction set. */
+typedef ft_status (*ft_row_kernel)(ft_eval *e, const double *theta, int j, const double *t,
+                                   long count, double *values, long *done, ft_result *r);
+
+struct ft_eval {
+	ft_chain c;
+	ft_chain cs;            /* c in units of 2^a m and 2^b kg, see normalise() */
+	int ex[FT_NMEASURES];   /* measure m in c's units = 2^ex[m] times in cs's */
+	double fx[FT_NMEASURES]; /* 2^ex[m] if a normal double, else 0 */
+	int k;
+	unsigned want;
+	int nsub;
+	int *locked;            /* nsub rows of k locked joints */
+	int *keep;              /* nsub rows of n-k working joints */
+	int all[MAXN];          /* 0 .. n-1 */
+	double *each[FT_NMEASURES];
+	double J[2 * MAXN], M[MAXN * MAXN];
+	double A[MAXN * MAXN], X[2 * MAXN];
+	double *work;
+	int lwork;
+	bool lapack;            /* the general LAPACK path instead of the fast one */
+	ft_row_kernel row;      /* the row kernel for this machine, or NULL */
+};
+
+#endif

@@ -1,0 +1,336 @@
+/* measure_row: ft_measure_eval_run at the configurations of a row, four at
+ * a time in the lanes of a vector, with the same values bit for bit.
+ *
+ * Each lane does exactly the arithmetic of the fast path of measure.c and
+ * linalg.c, operation for operation and in the same order: IEEE addition,
+ * multiplication, division and square root are correctly rounded in a
+ * vector lane as in a scalar register, and the build forbids contracting a
+ * product and a sum into one FMA (-ffp-contract=off), so a sweep comes out
+ * byte for byte as it does one configuration at a time, on any machine.
+ * Sines and cosines are libm's, lane by lane.  The links before the joint
+ * that varies along the row are the same for all its points and are
+ * computed once.  A lane that leaves the common path (a matrix whose
+ * squares ft_linalg_sv2 would rescale, a Cholesky pivot that fails, a
+ * result out of a double's range, an angle that is not finite) is done
+ * again by ft_measure_eval_run, which also gives its status.
+ *
+ * Written by hand, not by a library call, since the work per configuration
+ * is a few 2 x p matrices: LAPACK's call overhead alone would exceed it.
+ * Compiled once for the baseline instruction set (ft_measure_row_generic)
+ * and on x86-64 once more with AVX2 (ft_measure_row_avx2, FT_ROW_SUFFIX),
+ * chosen at run time by measure.c. */
+#include <math.h>
+#include <string.h>
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+#include "measure_impl.h"
+
+/* Every vector function here is inlined: no vector crosses a call. */
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+#ifndef FT_ROW_SUFFIX
+#define FT_ROW_SUFFIX generic
+#endif
+#define FT_ROW_CAT(a, b) a##b
+#define FT_ROW_NAME(a, b) FT_ROW_CAT(a, b)
+
+#define W 4
+typedef double vd __attribute__((vector_size(8 * W)));
+typedef long long vm __attribute__((vector_size(8 * W)));
+
+#define INLINE static inline __attribute__((always_inline))
+
+/* as in linalg.c: the range in which sv2 forms squares directly */
+#define SV2_QMIN 0x1p-900
+#define SV2_QMAX 0x1p+900
+
+INLINE vd splat(double x) { return (vd){x, x, x, x}; }
+INLINE vd vsel(vm m, vd a, vd b) { return (vd)(((vm)a & m) | ((vm)b & ~m)); }
+INLINE vd vabs(vd x) { return (vd)((vm)x & ~(vm)splat(-0.0)); }
+
+INLINE vd vsqrt(vd x)
+{
+#if defined(__AVX__)
+	return (vd)_mm256_sqrt_pd((__m256d)x);
+#elif defined(__SSE2__)
+	__m128d lo = _mm_sqrt_pd(_mm_set_pd(x[1], x[0])), hi = _mm_sqrt_pd(_mm_set_pd(x[3], x[2]));
+	return (vd){lo[0], lo[1], hi[0], hi[1]};
+#else
+	return (vd){sqrt(x[0]), sqrt(x[1]), sqrt(x[2]), sqrt(x[3])};
+#endif
+}
+
+INLINE vm not_finite(vd x) { return ~(vabs(x) <= splat(INFINITY)); }
+
+INLINE vd vdot(int p, const vd *a, const vd *b, int stride)
+{
+	vd s = splat(0);
+
+	for (int j = 0; j < p; j++)
+		s += a[j * stride] * b[j * stride];
+	return s;
+}
+
+/* linalg.c's sv2 lane by lane; *bad gets the lanes it would rescale. */
+INLINE void vsv2(int p, const vd *r0, const vd *r1, int stride, vd *s0, vd *s1, vm *bad)
+{
+	vd q0 = vdot(p, r0, r0, stride), q1 = vdot(p, r1, r1, stride);
+	vm ok = (q0 <= splat(SV2_QMAX)) & (q1 <= splat(SV2_QMAX)) &
+	        ((q0 >= splat(SV2_QMIN)) | (q1 >= splat(SV2_QMIN)));
+	vm swap = q1 > q0;
+	vd q = vsel(swap, q1, q0), n0 = vsqrt(q), n1 = splat(0);
+	vd c = vdot(p, r0, r1, stride) / q, d = c * n0;       /* a*b == b*a: the swap cannot matter */
+
+	for (int j = 0; j < p; j++) {
+		vd a = r0[j * stride], b = r1[j * stride];
+		vd e = vsel(swap, a, b) - c * vsel(swap, b, a);
+		n1 += e * e;
+	}
+	n1 = vsqrt(n1);
+	vd hp = vsqrt((n0 + n1) * (n0 + n1) + d * d), hq = vsqrt((n0 - n1) * (n0 - n1) + d * d);
+	*s0 = (hp + hq) / 2;
+	*s1 = n0 * n1 / *s0;
+	*bad |= ~ok;
+}
+
+/* linalg.c's chol_solve2 lane by lane; the lanes whose pivot is not
+ * positive go to *bad (their values are then meaningless). */
+INLINE void vchol_solve2(int p, vd *A, vd *B, vm *bad)
+{
+	for (int j = 0; j < p; j++) {
+		vd djj = A[j + p * j];
+		for (int k = 0; k < j; k++)
+			djj -= A[j + p * k] * A[j + p * k];
+		*bad |= ~(djj > splat(0));
+		djj = vsqrt(djj);
+		A[j + p * j] = djj;
+		for (int i = j + 1; i < p; i++) {
+			vd v = A[i + p * j];
+			for (int k = 0; k < j; k++)
+				v -= A[i + p * k] * A[j + p * k];
+			A[i + p * j] = v / djj;
+		}
+	}
+	for (int c = 0; c < 2; c++) {
+		vd *b = B + p * c;
+		for (int i = 0; i < p; i++) {
+			vd v = b[i];
+			for (int k = 0; k < i; k++)
+				v -= A[i + p * k] * b[k];
+			b[i] = v / A[i + p * i];
+		}
+		for (int i = p - 1; i >= 0; i--) {
+			vd v = b[i];
+			for (int k = i + 1; k < p; k++)
+				v -= A[k + p * i] * b[k];
+			b[i] = v / A[i + p * i];
+		}
+	}
+}
+
+/* measure.c's svals_dyn on the fast path: the singular values of
+ * FM^-1 FJ^T for the p joints keep[]. */
+INLINE void vsvals_dyn(int n, int p, const int *keep, const vd *J, const vd *M, vd *s0, vd *s1,
+                       vm *bad)
+{
+	vd A[p * p], X[2 * p];          /* sized by p: arrays once p is a constant */
+
+	for (int b = 0; b < p; b++) {
+		int kb = keep[b];
+		X[b] = J[2 * kb];
+		X[b + p] = J[2 * kb + 1];
+		for (int a = 0; a < p; a++)
+			A[a + p * b] = M[keep[a] + n * kb];
+	}
+	vchol_solve2(p, A, X, bad);
+	for (int j = 0; j < p; j++)
+		*bad |= A[j + p * j] * A[j + p * j] <= FT_PIVOT_MIN * M[keep[j] * (n + 1)];
+	vsv2(p, X, X + p, 1, s0, s1, bad);
+}
+
+/* Subset f's working joints: the table's, or for one locked joint
+ * (p = n - 1) all but joint f, computed so that the compiler knows them. */
+INLINE const int *working(const ft_eval *e, int n, int p, int f, int *buf)
+{
+	if (p != n - 1)
+		return e->keep + f * p;
+	for (int q = 0; q < p; q++)
+		buf[q] = q + (q >= f);
+	return buf;
+}
+
+/* The row's fixed part: links 0 .. j-1, as ft_chain_positions has them. */
+struct prefix {
+	double a, x, y;                 /* the angle of link j-1 and the position of joint j */
+	double pos[2 * MAXN + 2], dir[2 * MAXN];
+};
+
+/* The measures at W configurations, t the angles of joint j: into v[m],
+ * and the lanes to do again into *bad. */
+INLINE void group(const ft_eval *e, int n, int p, int j, const struct prefix *pre,
+                  const double *theta, vd t, vd v[FT_NMEASURES], vm *bad)
+{
+	const ft_chain *c = &e->cs;
+	const unsigned want = e->want;
+	const unsigned dyn = 1u << FT_DM | 1u << FT_DMANIP | 1u << FT_DCOND;
+	vd pos[2 * n + 2], dir[2 * n], J[2 * n], M[n * n];
+	vd a = splat(pre->a), x = splat(pre->x), y = splat(pre->y), s0, s1;
+	int nsub = p == n - 1 ? n : e->nsub, all[n], buf[p];
+
+	*bad = not_finite(t);
+	for (int i = 0; i < j; i++) {
+		pos[2 * i] = splat(pre->pos[2 * i]);
+		pos[2 * i + 1] = splat(pre->pos[2 * i + 1]);
+		dir[2 * i] = splat(pre->dir[2 * i]);
+		dir[2 * i + 1] = splat(pre->dir[2 * i + 1]);
+	}
+	pos[2 * j] = x;
+	pos[2 * j + 1] = y;
+	for (int i = j; i < n; i++) {
+		vd ca, sa;
+		a += i == j ? t : splat(theta[i]);
+		for (int l = 0; l < W; l++) {
+			ca[l] = cos(a[l]);
+			sa[l] = sin(a[l]);
+		}
+		x += c->length[i] * ca;
+		y += c->length[i] * sa;
+		pos[2 * i + 2] = x;
+		pos[2 * i + 3] = y;
+		dir[2 * i] = ca;
+		dir[2 * i + 1] = sa;
+	}
+	for (int q = 0; q < n; q++) {   /* ft_jacobian_from */
+		J[2 * q] = -(pos[2 * n + 1] - pos[2 * q + 1]);
+		J[2 * q + 1] = pos[2 * n] - pos[2 * q];
+	}
+	if (want & (dyn | 1u << FT_DFM)) {      /* ft_inertia_from */
+		vd cx[n], cy[n];
+		for (int i = 0; i < n; i++) {
+			cx[i] = pos[2 * i] + c->com[i] * dir[2 * i];
+			cy[i] = pos[2 * i + 1] + c->com[i] * dir[2 * i + 1];
+		}
+		for (int q = 0; q < n; q++)
+			for (int k = q; k < n; k++) {
+				vd s = splat(0);
+				for (int i = k; i < n; i++) {
+					vd dxj = cx[i] - pos[2 * q], dyj = cy[i] - pos[2 * q + 1];
+					vd dxk = cx[i] - pos[2 * k], dyk = cy[i] - pos[2 * k + 1];
+					s += c->mass[i] * (dxj * dxk + dyj * dyk) + c->inertia[i];
+				}
+				M[q + n * k] = M[k + n * q] = s;
+			}
+	}
+	if (want & (1u << FT_KM | 1u << FT_MANIP | 1u << FT_COND)) {
+		vsv2(n, J, J + 1, 2, &s0, &s1, bad);
+		v[FT_KM] = s1;
+		v[FT_MANIP] = s0 * s1;
+		v[FT_COND] = vsel(s1 > splat(0), s0 / s1, splat(INFINITY));
+	}
+	if (want & dyn) {
+		for (int q = 0; q < n; q++)
+			all[q] = q;
+		vsvals_dyn(n, n, all, J, M, &s0, &s1, bad);
+		v[FT_DM] = s1;
+		v[FT_DMANIP] = s0 * s1;
+		v[FT_DCOND] = vsel(s1 > splat(0), s0 / s1, splat(INFINITY));
+	}
+	if (want & 1u << FT_KFM) {
+		for (int f = 0; f < nsub; f++) {
+			const int *keep = working(e, n, p, f, buf);
+			vd Jr[2 * p];
+			for (int q = 0; q < p; q++) {
+				Jr[2 * q] = J[2 * keep[q]];
+				Jr[2 * q + 1] = J[2 * keep[q] + 1];
+			}
+			vsv2(p, Jr, Jr + 1, 2, &s0, &s1, bad);
+			v[FT_KFM] = f == 0 ? s1 : vsel(s1 < v[FT_KFM], s1, v[FT_KFM]);
+		}
+	}
+	if (want & 1u << FT_KDET) {
+		for (int f = 0; f < nsub; f++) {
+			const int *keep = working(e, n, p, f, buf);
+			const vd *u = J + 2 * keep[0], *w = J + 2 * keep[1];
+			vd d = vabs(u[0] * w[1] - w[0] * u[1]);
+			v[FT_KDET] = f == 0 ? d : vsel(d < v[FT_KDET], d, v[FT_KDET]);
+		}
+	}
+	if (want & 1u << FT_DFM) {
+		for (int f = 0; f < nsub; f++) {
+			vsvals_dyn(n, p, working(e, n, p, f, buf), J, M, &s0, &s1, bad);
+			v[FT_DFM] = f == 0 ? s1 : vsel(s1 < v[FT_DFM], s1, v[FT_DFM]);
+		}
+	}
+	for (int m = 0; m < FT_NMEASURES; m++) {        /* measure.c's unscale_all */
+		if (!(want & 1u << m) || e->ex[m] == 0)
+			continue;
+		vd s = v[m], r = s * e->fx[m];
+		*bad |= (~not_finite(s) & (vabs(r) == splat(INFINITY))) | ((r == splat(0)) & (s != splat(0)));
+		v[m] = r;
+	}
+}
+
+/* The row for chain size n and p working joints per failure set, constants
+ * where the caller can make them so. */
+INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const double *t,
+                     long count, double *values, long *done, ft_result *r)
+{
+	struct prefix pre = {0};
+	double th[MAXN];
+
+	memcpy(th, theta, sizeof(double) * (size_t)n);
+	for (int i = 0; i < j; i++) {   /* ft_chain_positions up to joint j */
+		pre.a += theta[i];
+		double ca = cos(pre.a), sa = sin(pre.a);
+		pre.x += e->cs.length[i] * ca;
+		pre.y += e->cs.length[i] * sa;
+		pre.pos[2 * i + 2] = pre.x;
+		pre.pos[2 * i + 3] = pre.y;
+		pre.dir[2 * i] = ca;
+		pre.dir[2 * i + 1] = sa;
+	}
+	for (long i0 = 0; i0 < count; i0 += W) {
+		int lanes = count - i0 < W ? (int)(count - i0) : W;
+		vd tv, v[FT_NMEASURES];
+		vm bad;
+		for (int l = 0; l < W; l++)
+			tv[l] = t[i0 + (l < lanes ? l : lanes - 1)];
+		group(e, n, p, j, &pre, theta, tv, v, &bad);
+		for (int l = 0; l < lanes; l++) {
+			double *out = values + (i0 + l) * FT_NMEASURES;
+			if (bad[l]) {
+				th[j] = t[i0 + l];
+				ft_status st = ft_measure_eval_run(e, th, r);
+				if (st != FT_OK) {
+					*done = i0 + l;
+					return st;
+				}
+			}
+			for (int m = 0; m < FT_NMEASURES; m++)
+				out[m] = !(e->want & 1u << m) ? 0 : bad[l] ? r->value[m] : v[m][l];
+		}
+	}
+	*done = count;
+	return FT_OK;
+}
+
+ft_status FT_ROW_NAME(ft_measure_row_, FT_ROW_SUFFIX)(ft_eval *e, const double *theta, int j,
+                                                      const double *t, long count, double *values,
+                                                      long *done, ft_result *r);
+
+ft_status FT_ROW_NAME(ft_measure_row_, FT_ROW_SUFFIX)(ft_eval *e, const double *theta, int j,
+                                                      const double *t, long count, double *values,
+                                                      long *done, ft_result *r)
+{
+	int n = e->cs.n, p = n - (e->k ? e->k : 1);     /* p is used only with a fault measure */
+
+	/* the usual arms, one joint locked, with every size a constant; then any other */
+	if (n == 3 && p == 2)
+		return row(e, 3, 2, theta, j, t, count, values, done, r);
+	if (n == 4 && p == 3)
+		return row(e, 4, 3, theta, j, t, count, values, done, r);
+	if (n == 2)
+		return row(e, 2, 1, theta, j, t, count, values, done, r);
+	return row(e, n, p, theta, j, t, count, values, done, r);
+}
