@@ -169,6 +169,8 @@ static ft_eval *eval_alloc(const ft_chain *c, int k, unsigned want)
 			nsub = -1;
 	e->lwork = ft_linalg_svd_lwork(n, 2) > ft_linalg_svd_lwork(2, n) ? ft_linalg_svd_lwork(n, 2) : ft_linalg_svd_lwork(2, n);
 	e->work = malloc(sizeof(double) * e->lwork);
+	if (nsub >= FT_SCREEN_MIN && !(e->screen = aligned_alloc(64, sizeof(double) * FT_ROW_LANES * 2 * (size_t)nsub)))
+		nsub = -1;
 	if (!e->locked || !e->keep || nsub < 0 || !e->work) {
 		ft_measure_eval_free(e);
 		return NULL;
@@ -237,6 +239,7 @@ void ft_measure_eval_free(ft_eval *e)
 	for (int m = 0; m < FT_NMEASURES; m++)
 		free(e->each[m]);
 	free(e->work);
+	free(e->screen);
 	free(e);
 }
 

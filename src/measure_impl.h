@@ -8,6 +8,8 @@
 
 #define MAXN FT_MAX_LINKS
 #define FT_PIVOT_MIN 1e-12
+#define FT_ROW_LANES 4          /* configurations per vector in measure_row.c */
+#define FT_SCREEN_MIN 6         /* failure sets from which the row kernel screens them */
 
 /* A row kernel: ft_measure_eval_row's work for one instruction set. */
 typedef ft_status (*ft_row_kernel)(ft_eval *e, const double *theta, int j, const double *t,
@@ -31,6 +33,7 @@ struct ft_eval {
 	int lwork;
 	bool lapack;            /* the general LAPACK path instead of the fast one */
 	ft_row_kernel row;      /* the row kernel for this machine, or NULL */
+	double *screen;         /* the row kernel's bounds: 2 nsub vectors (aligned to 64 bytes) */
 };
 
 #endif

@@ -160,6 +160,194 @@ INLINE const int *working(const ft_eval *e, int n, int p, int f, int *buf)
 	return buf;
 }
 
+/* Screening the failure sets, for many of them (FT_SCREEN_MIN or more).
+ * The minimum over the sets is the one exact value (sv2's, as above) that
+ * is smallest; it is enough to compute it exactly for the sets that can
+ * attain it.  A cheap estimate Q of each set's sigma_min^2 with a bound E
+ * on |Q - sigma_min^2| (sigma_min as sv2 computes it) rules out every set
+ * whose Q - E exceeds min (Q + E): its exact value is larger than some
+ * other set's.  The sets left (most often one) are computed exactly, so
+ * the minimum is bit for bit the one of all sets; when the bounds are
+ * loose (near-singular or ill-conditioned matrices) more sets are left, up
+ * to all of them. */
+
+#define EPS 0x1p-52
+#define TINY 0x1p-900   /* an absolute floor of the bounds, below which squares may underflow */
+
+/* lambda_min of the 2 x 2 Gram matrix [a b; b c] (a, c >= 0) and its trace. */
+INLINE vd lambda_min(vd a, vd b, vd c, vd *tr)
+{
+	vd h = (a - c) * 0.5;
+
+	*tr = a + c;
+	return *tr * 0.5 - vsqrt(h * h + b * b);
+}
+
+/* kfm: Q from the Gram matrix of J less the locked columns' squares:
+ * |Q - sigma_min^2| is a few ulps of J's trace T (the subtractions, and
+ * lambda_min's own), and sv2's error in sigma_min^2 a few ulps of the
+ * set's trace; so with one bound E = c eps T for every set, the sets left
+ * are those with Q <= min Q + 2 E. */
+INLINE vd kfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, vm *bad)
+{
+	vd *Q = (vd *)(void *)e->screen, xx[n], xy[n], yy[n], qmin = splat(INFINITY);
+	vd best = splat(INFINITY), ga = splat(0), gb = splat(0), gc = splat(0), tr;
+
+	for (int q = 0; q < n; q++) {
+		xx[q] = J[2 * q] * J[2 * q];
+		xy[q] = J[2 * q] * J[2 * q + 1];
+		yy[q] = J[2 * q + 1] * J[2 * q + 1];
+		ga += xx[q];
+		gb += xy[q];
+		gc += yy[q];
+	}
+	for (int f = 0; f < e->nsub; f++) {
+		const int *F = e->locked + f * k;
+		vd a = ga, b = gb, c = gc;
+		for (int r = 0; r < k; r++) {
+			a -= xx[F[r]];
+			b -= xy[F[r]];
+			c -= yy[F[r]];
+		}
+		Q[f] = lambda_min(a, b, c, &tr);
+		qmin = vsel(Q[f] < qmin, Q[f], qmin);
+	}
+	vd hi = qmin + (ga + gc) * (2 * 16.0 * (n + 4) * EPS) + TINY;
+	for (int f = 0; f < e->nsub; f++) {
+		vm cand = ~(Q[f] > hi);        /* NaN: left */
+		if (!(cand[0] | cand[1] | cand[2] | cand[3]))
+			continue;
+		const int *keep = e->keep + f * p;
+		vd Jr[2 * p], s0, s1;
+		for (int q = 0; q < p; q++) {
+			Jr[2 * q] = J[2 * keep[q]];
+			Jr[2 * q + 1] = J[2 * keep[q] + 1];
+		}
+		vsv2(p, Jr, Jr + 1, 2, &s0, &s1, bad);
+		best = vsel(cand & (s1 < best), s1, best);
+	}
+	return best;
+}
+
+/* dfm: with W = M^-1 and X = J W, the set's matrix J_K (M_KK)^-1 is
+ * Y = X_K - X_F H, H = (W_FF)^-1 W_FK (the inverse of a principal
+ * submatrix as a Schur complement of W): O(p k) per set instead of a
+ * Cholesky.  W carries an error of about n eps kappa ||W||, kappa =
+ * ||M||_F ||W||_F >= cond(M), which Y's formula amplifies at most by
+ * (1 + ||H||)^2; so |Y's error| <= delta = 32 n eps kappa ||J||_F ||W||_F
+ * (1 + ||H||_F)^2 (a generous constant), |Q - sigma_min^2| <= 2 sqrt(tr)
+ * delta + delta^2, and the exact path's own error, a few ulps of tr times
+ * cond(M_KK) <= kappa, is added.  Cholesky of M: a lane whose pivot fails
+ * goes to *bad. */
+INLINE vd dfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, const vd *M, vm *bad)
+{
+	vd *Q = (vd *)(void *)e->screen, *E = Q + e->nsub, hi = splat(INFINITY), best = splat(INFINITY);
+	vd L[n * n], Wm[n * n], X[2 * n], rd[n];
+	vd nm = splat(0), nw = splat(0), nj = splat(0);
+
+	for (int j = 0; j < n; j++) {           /* L L^T = M, lower triangle */
+		vd d = M[j + n * j];
+		for (int q = 0; q < j; q++)
+			d -= L[j + n * q] * L[j + n * q];
+		*bad |= ~(d > splat(0));
+		d = vsqrt(d);
+		L[j + n * j] = d;
+		rd[j] = 1 / d;
+		for (int i = j + 1; i < n; i++) {
+			vd v = M[i + n * j];
+			for (int q = 0; q < j; q++)
+				v -= L[i + n * q] * L[j + n * q];
+			L[i + n * j] = v * rd[j];
+		}
+	}
+	for (int c = 0; c < n; c++) {           /* W = M^-1, column c: L L^T w = e_c */
+		vd *w = Wm + n * c;
+		for (int i = 0; i < n; i++) {
+			vd v = splat(i == c);
+			for (int q = c; q < i; q++)
+				v -= L[i + n * q] * w[q];
+			w[i] = i < c ? splat(0) : v * rd[i];
+		}
+		for (int i = n - 1; i >= 0; i--) {
+			vd v = w[i];
+			for (int q = i + 1; q < n; q++)
+				v -= L[q + n * i] * w[q];
+			w[i] = v * rd[i];
+		}
+	}
+	for (int i = 0; i < n * n; i++) {
+		nm += M[i] * M[i];
+		nw += Wm[i] * Wm[i];
+	}
+	for (int q = 0; q < n; q++) {           /* X = J W */
+		vd x = splat(0), y = splat(0);
+		for (int i = 0; i < n; i++) {
+			x += J[2 * i] * Wm[i + n * q];
+			y += J[2 * i + 1] * Wm[i + n * q];
+		}
+		X[2 * q] = x;
+		X[2 * q + 1] = y;
+		nj += J[2 * q] * J[2 * q] + J[2 * q + 1] * J[2 * q + 1];
+	}
+	nm = vsqrt(nm);
+	nw = vsqrt(nw);
+	vd kappa = nm * nw, scale = 32.0 * n * EPS * kappa * vsqrt(nj) * nw;
+	*bad |= not_finite(scale);
+	for (int f = 0; f < e->nsub; f++) {
+		const int *F = e->locked + f * k, *K = e->keep + f * p;
+		vd G[k * k], H[k * p], a = splat(0), b = splat(0), c = splat(0), g = splat(0), tr;
+		for (int r = 0; r < k; r++) {
+			for (int q = 0; q < k; q++)
+				G[r + k * q] = Wm[F[r] + n * F[q]];
+			for (int q = 0; q < p; q++)
+				H[r + k * q] = Wm[F[r] + n * K[q]];
+		}
+		for (int q = 0; q < k; q++) {   /* Gauss-Jordan on the s.p.d. W_FF: H = W_FF^-1 W_FK */
+			vd piv = 1 / G[q + k * q];
+			for (int r = 0; r < k; r++) {
+				if (r == q)
+					continue;
+				vd m = G[r + k * q] * piv;
+				for (int cc = q; cc < k; cc++)
+					G[r + k * cc] -= m * G[q + k * cc];
+				for (int cc = 0; cc < p; cc++)
+					H[r + k * cc] -= m * H[q + k * cc];
+			}
+		}
+		for (int r = 0; r < k; r++) {
+			vd piv = 1 / G[r + k * r];
+			for (int cc = 0; cc < p; cc++) {
+				H[r + k * cc] *= piv;
+				g += H[r + k * cc] * H[r + k * cc];
+			}
+		}
+		for (int q = 0; q < p; q++) {
+			vd x = X[2 * K[q]], y = X[2 * K[q] + 1];
+			for (int r = 0; r < k; r++) {
+				x -= X[2 * F[r]] * H[r + k * q];
+				y -= X[2 * F[r] + 1] * H[r + k * q];
+			}
+			a += x * x;
+			b += x * y;
+			c += y * y;
+		}
+		g = 1 + vsqrt(g);
+		vd delta = scale * g * g;
+		Q[f] = lambda_min(a, b, c, &tr);
+		E[f] = 2 * vsqrt(tr) * delta + delta * delta + tr * (16.0 * (p + 4) * EPS) * kappa + TINY;
+		hi = vsel(Q[f] + E[f] < hi, Q[f] + E[f], hi);
+	}
+	for (int f = 0; f < e->nsub; f++) {
+		vm cand = ~(Q[f] - E[f] > hi);  /* NaN: left */
+		if (!(cand[0] | cand[1] | cand[2] | cand[3]))
+			continue;
+		vd s0, s1;
+		vsvals_dyn(n, p, e->keep + f * p, J, M, &s0, &s1, bad);
+		best = vsel(cand & (s1 < best), s1, best);
+	}
+	return best;
+}
+
 /* The row's fixed part: links 0 .. j-1, as ft_chain_positions has them. */
 struct prefix {
 	double a, x, y;                 /* the angle of link j-1 and the position of joint j */
@@ -187,13 +375,17 @@ INLINE void group(const ft_eval *e, int n, int p, int j, const struct prefix *pr
 	}
 	pos[2 * j] = x;
 	pos[2 * j + 1] = y;
+	vd ca = splat(0), sa = splat(0);
 	for (int i = j; i < n; i++) {
-		vd ca, sa;
-		a += i == j ? t : splat(theta[i]);
-		for (int l = 0; l < W; l++) {
-			ca[l] = cos(a[l]);
-			sa[l] = sin(a[l]);
-		}
+		vd b = a + (i == j ? t : splat(theta[i]));
+		vm same = (vm)b == (vm)a;
+		/* a joint at 0 leaves the angle as it was, bit for bit: the same sine and cosine */
+		if (i == j || !(same[0] & same[1] & same[2] & same[3]))
+			for (int l = 0; l < W; l++) {
+				ca[l] = cos(b[l]);
+				sa[l] = sin(b[l]);
+			}
+		a = b;
 		x += c->length[i] * ca;
 		y += c->length[i] * sa;
 		pos[2 * i + 2] = x;
@@ -236,7 +428,9 @@ INLINE void group(const ft_eval *e, int n, int p, int j, const struct prefix *pr
 		v[FT_DMANIP] = s0 * s1;
 		v[FT_DCOND] = vsel(s1 > splat(0), s0 / s1, splat(INFINITY));
 	}
-	if (want & 1u << FT_KFM) {
+	if ((want & 1u << FT_KFM) && nsub >= FT_SCREEN_MIN) {
+		v[FT_KFM] = kfm_screened(e, n, p, n - p, J, bad);
+	} else if (want & 1u << FT_KFM) {
 		for (int f = 0; f < nsub; f++) {
 			const int *keep = working(e, n, p, f, buf);
 			vd Jr[2 * p];
@@ -256,7 +450,9 @@ INLINE void group(const ft_eval *e, int n, int p, int j, const struct prefix *pr
 			v[FT_KDET] = f == 0 ? d : vsel(d < v[FT_KDET], d, v[FT_KDET]);
 		}
 	}
-	if (want & 1u << FT_DFM) {
+	if ((want & 1u << FT_DFM) && nsub >= FT_SCREEN_MIN) {
+		v[FT_DFM] = dfm_screened(e, n, p, n - p, J, M, bad);
+	} else if (want & 1u << FT_DFM) {
 		for (int f = 0; f < nsub; f++) {
 			vsvals_dyn(n, p, working(e, n, p, f, buf), J, M, &s0, &s1, bad);
 			v[FT_DFM] = f == 0 ? s1 : vsel(s1 < v[FT_DFM], s1, v[FT_DFM]);

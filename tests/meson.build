@@ -1,6 +1,6 @@
 unit_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP'})
 
-foreach t : ['io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion', 'simulate', 'failure', 'sweep', 'inverse', 'path']
+foreach t : ['io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion', 'simulate', 'failure', 'sweep', 'inverse', 'path', 'row']
   exe = executable('test_' + t, 'unit/test_' + t + '.c',
     dependencies : [core_dep, cmocka_dep])
   test(t, exe, env : unit_env, protocol : 'tap', suite : 'unit', timeout : 120)
