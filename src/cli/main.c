@@ -1,5 +1,4 @@
 /* ftanalyze: the command table and the global options. */
-#define _POSIX_C_SOURCE 200809L     /* setenv */
 #include <lapacke.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_version.h>
@@ -7,21 +6,6 @@
 #include <string.h>
 #include "cli.h"
 #include "ftanalyze/diag.h"
-
-/* OpenBLAS starts a thread per processor as it loads, and each spins
- * (sched_yield) for about a tenth of a second before it sleeps: on a
- * loaded machine that takes processors from the sweep's workers, and this
- * tool's matrices are far too small for BLAS threads ever to help.
- * OPENBLAS_NUM_THREADS=1 (unless the user chose a number) has to be in the
- * environment before OpenBLAS's constructor reads it, and the program's
- * preinit_array runs before any shared library's constructor (ELF). */
-#if defined(__ELF__) && defined(__GNUC__)
-static void one_blas_thread(void)
-{
-	setenv("OPENBLAS_NUM_THREADS", "1", 0);
-}
-__attribute__((section(".preinit_array"), used)) static void (*const preinit)(void) = one_blas_thread;
-#endif
 
 static const struct command {
 	const char *name;
