@@ -33,6 +33,13 @@ presets = custom_target('presets',
   output : 'presets.c',
   command : [find_program('python3'), files('scripts/embed-presets.py'), '@OUTPUT@', '@INPUT@'])
 
+# printf's %.Ng for the text tables, several times faster (src/cli/number.c)
+pow10 = custom_target('pow10',
+  output : 'pow10.h',
+  command : [find_program('python3'), files('scripts/pow10-table.py'), '@OUTPUT@'])
+number = static_library('ftnumber', 'src/cli/number.c', pow10)
+cli_inc = include_directories('src/cli')
+
 # The row kernel once more for AVX2 on x86-64, chosen at run time.
 row_args = []
 row_libs = []
@@ -57,6 +64,7 @@ ftanalyze = executable('ftanalyze',
   'src/cli/cmd_measure.c', 'src/cli/cmd_sweep.c', 'src/cli/cmd_optimum.c',
   'src/cli/cmd_regions.c', 'src/cli/cmd_selfmotion.c', 'src/cli/cmd_inverse.c',
   'src/cli/cmd_simulate.c', 'src/cli/cmd_failure.c', 'src/cli/cmd_robot.c',
+  link_with : number,
   dependencies : core_dep,
   install : true)
 

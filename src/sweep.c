@@ -218,7 +218,7 @@ struct gworker {
 	const ft_grid_sweep *s;
 	ft_eval *e;
 	void *user;
-	double *t;              /* the inner axis in radians */
+	double *b, *t;          /* the inner axis in the user's unit, in radians */
 	double *v;              /* a chunk's values, ft_measure_eval_row's layout */
 };
 
@@ -237,19 +237,23 @@ static void *gstart(void *arg)
 	if (!w)
 		return NULL;
 	w->s = s;
+	w->b = malloc(sizeof(double) * (size_t)s->grid->ax[1].count);
 	w->t = malloc(sizeof(double) * (size_t)s->grid->ax[1].count);
 	w->v = malloc(sizeof(double) * CHUNK * FT_NMEASURES);
-	if (!w->t || !w->v || ft_measure_eval_create(s->grid->chain, s->k, s->want, &w->e) != FT_OK ||
+	if (!w->b || !w->t || !w->v || ft_measure_eval_create(s->grid->chain, s->k, s->want, &w->e) != FT_OK ||
 	    (s->start && !(w->user = s->start(s->arg)))) {
 		ft_measure_eval_free(w->e);
+		free(w->b);
 		free(w->t);
 		free(w->v);
 		free(w);
 		return NULL;
 	}
 	ft_measure_eval_set_lapack(w->e, s->lapack);
-	for (long j = 0; j < s->grid->ax[1].count; j++)
-		w->t[j] = ft_angle_to_rad(ft_sweep_axis_value(&s->grid->ax[1], j), s->grid->radians);
+	for (long j = 0; j < s->grid->ax[1].count; j++) {
+		w->b[j] = ft_sweep_axis_value(&s->grid->ax[1], j);
+		w->t[j] = ft_angle_to_rad(w->b[j], s->grid->radians);
+	}
 	return w;
 }
 
@@ -260,6 +264,7 @@ static void gstop(void *state)
 	if (w->s->stop)
 		w->s->stop(w->user);
 	ft_measure_eval_free(w->e);
+	free(w->b);
 	free(w->t);
 	free(w->v);
 	free(w);
@@ -303,7 +308,7 @@ static int gfill(void *state, long i, char *buf, size_t *len)
 			}
 			if (s->end)
 				ft_chain_end(g->chain, theta, x);
-			p += s->point(w->user, j, a, ft_sweep_axis_value(&g->ax[1], j), x, &r, p);
+			p += s->point(w->user, j, a, w->b[j], x, &r, p);
 		}
 	}
 	if (st != FT_OK) {

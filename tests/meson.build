@@ -16,6 +16,14 @@ foreach t : ['measure', 'sweep', 'optimum', 'regions', 'selfmotion', 'inverse', 
     env : cli_env, depends : ftanalyze, suite : 'cli', protocol : 'tap', timeout : 180)
 endforeach
 
+test_number = executable('test_number', 'unit/test_number.c',
+  include_directories : cli_inc, link_with : number, dependencies : [core_dep, cmocka_dep])
+test('number', test_number, env : unit_env, protocol : 'tap', suite : 'unit', timeout : 120)
+
+bench_number = executable('bench_number', 'bench/bench_number.c',
+  include_directories : cli_inc, link_with : number, dependencies : m_dep)
+benchmark('number', bench_number, timeout : 300)
+
 bench = executable('bench_measures', 'bench/bench_measures.c',
   dependencies : [core_dep, omp_dep])
 benchmark('measures', bench, timeout : 300)

@@ -6,6 +6,7 @@
 #include <string.h>
 #include "cli.h"
 #include "columns.h"
+#include "number.h"
 #include "ftanalyze/diag.h"
 #include "ftanalyze/io.h"
 
@@ -185,11 +186,7 @@ size_t cli_cols_text_max(const cli_cols *c, const ft_eval *e)
 
 size_t cli_cols_number(char *buf, const cli_cols *c, double v)
 {
-	/* strfromd (ISO/IEC TS 18661-1) formats one double as "%.10g" does,
-	 * without printf's parsing: a third of the time of a text sweep. */
-	char fmt[8] = {'%', '.', (char)('0' + c->precision / 10), (char)('0' + c->precision % 10), 'g'};
-
-	return (size_t)strfromd(buf, 32, fmt, v + 0.0);        /* + 0.0: no "-0" */
+	return cli_number_g(buf, v + 0.0, c->precision);       /* + 0.0: no "-0" */
 }
 
 /* A separator and a number. */

@@ -1,0 +1,15 @@
+/* One double as printf's "%.<precision>g" writes it, several times faster. */
+#ifndef FTANALYZE_NUMBER_H
+#define FTANALYZE_NUMBER_H
+
+#include <stddef.h>
+
+/* Write v to buf as strfromd(buf, 32, "%.<precision>g", v) does (glibc, in
+ * the default rounding mode), byte for byte, NUL-terminated, and return the
+ * length without the NUL; nothing past the NUL is written.  buf holds at
+ * least 32 bytes.  Precision 1 to 17 takes the fast path; any other goes
+ * to strfromd itself (up to 31 characters).  Needs no set-up and is safe
+ * from any number of threads. */
+size_t cli_number_g(char *buf, double v, int precision);
+
+#endif
