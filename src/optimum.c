@@ -421,7 +421,7 @@ ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, boo
 {
 	int n = c->n, d = n - 1;
 	objective o = {NULL, m, n, FT_OK, {0}};
-	double *v = NULL, h;
+	double *v = NULL, *tv = NULL, *row = NULL, h;
 	long total = 1, stride[FT_MAX_LINKS], *cand = NULL;
 	ft_status st = FT_ENOMEM;
 
@@ -439,14 +439,30 @@ ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, boo
 	st = FT_ENOMEM;
 	v = malloc(sizeof *v * (size_t)total);
 	cand = malloc(sizeof *cand * MAX_CANDIDATES);
-	if (!o.e || !v || !cand)
+	tv = malloc(sizeof *tv * (size_t)P);
+	row = malloc(sizeof *row * (size_t)P * FT_NMEASURES);
+	if (!o.e || !v || !cand || !tv || !row)
 		goto out;
 	ft_measure_eval_set_lapack(o.e, lapack);
-	for (long p = 0; p < total; p++) {
-		double x[FT_MAX_LINKS];
-		for (int i = 0; i < d; i++)
-			x[i] = -TWO_PI / 2 + h * (double)((p / stride[i]) % P);
-		v[p] = value(&o, x, NULL);
+	/* the scan a row of the last joint at a time, by the row kernel: the
+	 * values of value() at the same points, bit for bit */
+	for (long j = 0; j < P; j++)
+		tv[j] = -TWO_PI / 2 + h * (double)j;
+	for (long p0 = 0; p0 < total; p0 += P) {
+		double theta[FT_MAX_LINKS] = {0};
+		long done;
+		ft_result r;
+		for (int i = 0; i < d - 1; i++)
+			theta[i + 1] = -TWO_PI / 2 + h * (double)((p0 / stride[i]) % P);
+		ft_status rs = ft_measure_eval_row(o.e, theta, n - 1, tv, P, row, &done, &r);
+		for (long j = 0; j < done; j++)
+			v[p0 + j] = row[j * FT_NMEASURES + m];
+		if (rs != FT_OK) {
+			theta[n - 1] = tv[done];
+			o.st = rs;
+			memcpy(o.bad, theta, sizeof theta);
+			break;
+		}
 	}
 	if (o.st != FT_OK) {
 		st = o.st;
@@ -471,6 +487,8 @@ ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, boo
 out:
 	ft_measure_eval_free(o.e);
 	free(v);
+	free(tv);
+	free(row);
 	free(cand);
 	return st;
 }
