@@ -235,7 +235,7 @@ INLINE vd kfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, vm *b
  * Cholesky.  W carries an error of about n eps kappa ||W||, kappa =
  * ||M||_F ||W||_F >= cond(M), which Y's formula amplifies at most by
  * (1 + ||H||)^2; so |Y's error| <= delta = 32 n eps kappa ||J||_F ||W||_F
- * (1 + ||H||_F)^2 (a generous constant), |Q - sigma_min^2| <= 2 sqrt(tr)
+ * (1 + ||H||_F)^2 (a generous constant), |Q - sigma_min^2| <= 2 ||Y||_F
  * delta + delta^2, and the exact path's own error, a few ulps of tr times
  * cond(M_KK) <= kappa, is added.  Cholesky of M: a lane whose pivot fails
  * goes to *bad. */
@@ -293,32 +293,47 @@ INLINE vd dfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, const
 	nw = vsqrt(nw);
 	vd kappa = nm * nw, scale = 32.0 * n * EPS * kappa * vsqrt(nj) * nw;
 	*bad |= not_finite(scale);
+	vd G[k * k], H[k * p], nx = splat(0);
+	for (int q = 0; q < 2 * n; q++)
+		nx += X[q] * X[q];
+	nx = vsqrt(nx);
 	for (int f = 0; f < e->nsub; f++) {
 		const int *F = e->locked + f * k, *K = e->keep + f * p;
-		vd G[k * k], H[k * p], a = splat(0), b = splat(0), c = splat(0), g = splat(0), tr;
+		vd a = splat(0), b = splat(0), c = splat(0), g = splat(0), tr;
 		for (int r = 0; r < k; r++) {
 			for (int q = 0; q < k; q++)
 				G[r + k * q] = Wm[F[r] + n * F[q]];
 			for (int q = 0; q < p; q++)
 				H[r + k * q] = Wm[F[r] + n * K[q]];
 		}
-		for (int q = 0; q < k; q++) {   /* Gauss-Jordan on the s.p.d. W_FF: H = W_FF^-1 W_FK */
-			vd piv = 1 / G[q + k * q];
-			for (int r = 0; r < k; r++) {
-				if (r == q)
-					continue;
-				vd m = G[r + k * q] * piv;
-				for (int cc = q; cc < k; cc++)
-					G[r + k * cc] -= m * G[q + k * cc];
-				for (int cc = 0; cc < p; cc++)
-					H[r + k * cc] -= m * H[q + k * cc];
+		if (k == 1) {                   /* H = W_fK / w_ff */
+			vd piv = 1 / G[0];
+			for (int q = 0; q < p; q++)
+				H[q] *= piv;
+		} else if (k == 2) {            /* H = W_FF^-1 W_FK by the adjugate */
+			vd piv = 1 / (G[0] * G[3] - G[1] * G[1]);
+			for (int q = 0; q < p; q++) {
+				vd h0 = H[2 * q], h1 = H[2 * q + 1];
+				H[2 * q] = (G[3] * h0 - G[1] * h1) * piv;
+				H[2 * q + 1] = (G[0] * h1 - G[1] * h0) * piv;
 			}
-		}
-		for (int r = 0; r < k; r++) {
-			vd piv = 1 / G[r + k * r];
-			for (int cc = 0; cc < p; cc++) {
-				H[r + k * cc] *= piv;
-				g += H[r + k * cc] * H[r + k * cc];
+		} else {                        /* Gauss-Jordan on the s.p.d. W_FF */
+			for (int q = 0; q < k; q++) {
+				vd piv = 1 / G[q + k * q];
+				for (int r = 0; r < k; r++) {
+					if (r == q)
+						continue;
+					vd m = G[r + k * q] * piv;
+					for (int cc = q; cc < k; cc++)
+						G[r + k * cc] -= m * G[q + k * cc];
+					for (int cc = 0; cc < p; cc++)
+						H[r + k * cc] -= m * H[q + k * cc];
+				}
+			}
+			for (int r = 0; r < k; r++) {
+				vd piv = 1 / G[r + k * r];
+				for (int cc = 0; cc < p; cc++)
+					H[r + k * cc] *= piv;
 			}
 		}
 		for (int q = 0; q < p; q++) {
@@ -326,15 +341,17 @@ INLINE vd dfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, const
 			for (int r = 0; r < k; r++) {
 				x -= X[2 * F[r]] * H[r + k * q];
 				y -= X[2 * F[r] + 1] * H[r + k * q];
+				g += H[r + k * q] * H[r + k * q];
 			}
 			a += x * x;
 			b += x * y;
 			c += y * y;
 		}
-		g = 1 + vsqrt(g);
-		vd delta = scale * g * g;
+		/* with g = ||H||_F^2, no square root: (1 + ||H||)^2 <= 2 (1 + g), and
+		 * sqrt(tr) = ||Y||_F <= ||X||_F (1 + ||H||) <= ||X||_F (3 + g) / 2 */
+		vd delta = scale * 2 * (1 + g);
 		Q[f] = lambda_min(a, b, c, &tr);
-		E[f] = 2 * vsqrt(tr) * delta + delta * delta + tr * (16.0 * (p + 4) * EPS) * kappa + TINY;
+		E[f] = nx * (3 + g) * delta + delta * delta + tr * (16.0 * (p + 4) * EPS) * kappa + TINY;
 		hi = vsel(Q[f] + E[f] < hi, Q[f] + E[f], hi);
 	}
 	for (int f = 0; f < e->nsub; f++) {

@@ -75,7 +75,6 @@ struct ring {
 	long next;                      /* the next row to claim */
 	long emitted;                   /* rows before this one are emitted */
 	bool stop;                      /* no more rows: emit or fill asked, or out of memory */
-	int nomem;                      /* workers that could not start */
 };
 
 static void *worker(void *arg)
@@ -86,7 +85,6 @@ static void *worker(void *arg)
 
 	pthread_mutex_lock(&g->lock);
 	if (r->start && !state) {
-		g->nomem++;
 		g->stop = true;
 		pthread_cond_broadcast(&g->ready);
 		pthread_cond_broadcast(&g->room);
@@ -162,22 +160,37 @@ static int rows_run(const ft_rows *r)
 		rc = -1;
 		goto out;
 	}
+	void *mine = r->start ? r->start(r->arg) : NULL;        /* the calling thread's state */
+	if (r->start && !mine) {
+		rc = -1;
+		goto out;
+	}
 	pthread_mutex_init(&g.lock, NULL);
 	pthread_cond_init(&g.ready, NULL);
 	pthread_cond_init(&g.room, NULL);
-	for (int q = 0; q < threads; q++)
+	for (int q = 0; q < threads - 1; q++)
 		if (pthread_create(&tid[q], NULL, worker, &g) == 0)
 			started++;
-	if (started == 0)
-		rc = -1;
-	/* the writer: rows in order, as they complete */
+	/* The calling thread writes the rows in order as they complete, and
+	 * computes one itself whenever the next to write is not ready and the
+	 * ring has room: threads in all, none idle while rows remain. */
 	pthread_mutex_lock(&g.lock);
 	while (rc == 0 && g.emitted < r->last) {
 		struct slot *s = &g.slot[(g.emitted - r->first) % g.nslot];
-		while (!s->ready && !(g.stop && g.next <= g.emitted) && g.nomem < started)
+		if (!s->ready && !g.stop && g.next < r->last && g.next - g.emitted < g.nslot) {
+			long i = g.next++;
+			struct slot *t = &g.slot[(i - r->first) % g.nslot];
+			pthread_mutex_unlock(&g.lock);
+			t->len = 0;
+			t->code = r->fill(mine, i, t->buf, &t->len);
+			pthread_mutex_lock(&g.lock);
+			t->ready = true;
+			continue;
+		}
+		while (!s->ready && !(g.stop && g.next <= g.emitted))
 			pthread_cond_wait(&g.ready, &g.lock);
 		if (!s->ready) {
-			rc = -1;        /* every worker failed to start, or stopped */
+			rc = -1;        /* a worker could not start */
 			break;
 		}
 		pthread_mutex_unlock(&g.lock);
@@ -199,6 +212,8 @@ static int rows_run(const ft_rows *r)
 	pthread_cond_destroy(&g.room);
 	pthread_cond_destroy(&g.ready);
 	pthread_mutex_destroy(&g.lock);
+	if (mine && r->stop)
+		r->stop(mine);
 out:
 	for (int q = 0; g.slot && q < g.nslot; q++)
 		free(g.slot[q].buf);

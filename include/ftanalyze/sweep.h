@@ -32,10 +32,12 @@ double ft_sweep_axis_value(const ft_axis *a, long i);
 /* The number of steps asked for, before any limit: for messages. */
 double ft_sweep_axis_requested(double lo, double hi, double step);
 
-/* Rows in order.  Rows first .. last - 1 are filled by `threads` worker
- * threads (rows claimed one at a time, as the ring of 2 * threads + 2 row
- * buffers allows) and handed to emit in row order by the calling thread,
- * which sleeps while it waits, as do workers waiting for a free buffer: no
+/* Rows in order.  Rows first .. last - 1 are filled by `threads` threads,
+ * the calling one and threads - 1 workers (rows claimed one at a time, as
+ * the ring of 2 * threads + 2 row buffers allows), and handed to emit in
+ * row order by the calling thread, which fills a row itself whenever the
+ * next to emit is not ready and the ring has room, and sleeps only when
+ * there is neither; workers sleep while they wait for a free buffer: no
  * barrier, no spinning.  With threads == 1 everything runs in the calling
  * thread.  The bytes emitted are the same for every thread count.
  *
