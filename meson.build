@@ -6,12 +6,13 @@ project('ftanalyze', 'c',
 
 cc = meson.get_compiler('c')
 m_dep = cc.find_library('m', required : false)
-lapacke_dep = dependency('lapacke')
-lapack_dep = dependency('lapack')
+# LAPACKE's headers only: src/linalg.c opens the library on first use
+lapacke_dep = dependency('lapacke').partial_dependency(compile_args : true, includes : true)
+dl_dep = cc.find_library('dl', required : false)
 gsl_dep = dependency('gsl')
 omp_dep = dependency('openmp', required : false)
 thread_dep = dependency('threads')
-deps = [lapacke_dep, lapack_dep, gsl_dep, m_dep, thread_dep]
+deps = [lapacke_dep, dl_dep, gsl_dep, m_dep, thread_dep]
 
 add_project_arguments('-DFTANALYZE_VERSION="@0@"'.format(meson.project_version()),
   language : 'c')
@@ -80,7 +81,7 @@ subdir('tests/fuzz')
 subdir('figures')
 
 summary({
-  'LAPACK' : lapack_dep.name() + ' ' + lapack_dep.version(),
+  'LAPACKE (opened at run time)' : dependency('lapacke').version(),
   'GSL' : gsl_dep.version(),
   'OpenMP (benchmark only)' : omp_dep.found(),
   'tests' : cmocka_dep.found(),

@@ -1,6 +1,71 @@
+#include <dlfcn.h>
+#include <stdio.h>
 #include <math.h>
-#include <lapacke.h>
+#include <pthread.h>
+#include <lapacke.h>    /* the prototypes: LAPACK itself is loaded on first use */
 #include "ftanalyze/linalg.h"
+
+/* LAPACK is opened the first time it is needed, not when the program
+ * starts: the fast path, every sweep among them, never needs it, and
+ * Debian's OpenBLAS (behind liblapack.so.3) starts a thread per processor
+ * as it loads, each spinning for about a tenth of a second, which takes a
+ * processor from a short sweep's workers. */
+static struct {
+	lapack_int (*gesvd)(int, char, char, lapack_int, lapack_int, double *, lapack_int, double *,
+	                    double *, lapack_int, double *, lapack_int, double *, lapack_int);
+	lapack_int (*potrf)(int, char, lapack_int, double *, lapack_int);
+	lapack_int (*potrs)(int, char, lapack_int, lapack_int, const double *, lapack_int, double *,
+	                    lapack_int);
+	lapack_int (*gels)(int, char, lapack_int, lapack_int, lapack_int, double *, lapack_int,
+	                   double *, lapack_int);
+	void (*ilaver)(lapack_int *, lapack_int *, lapack_int *);
+	char why[256];
+	bool ok;
+} lapack;
+static pthread_once_t lapack_once = PTHREAD_ONCE_INIT;
+
+#define FT_LAPACKE_SONAME "liblapacke.so.3"
+
+/* *(void **)&f = dlsym(...): POSIX's way to a function pointer */
+static bool sym(void *h, const char *name, void *fp)
+{
+	return (*(void **)fp = dlsym(h, name)) != NULL;
+}
+
+static void lapack_load(void)
+{
+	void *h = dlopen(FT_LAPACKE_SONAME, RTLD_NOW | RTLD_LOCAL);
+	const char *e;
+
+	if (!h) {
+		e = dlerror();
+		snprintf(lapack.why, sizeof lapack.why, "%s", e ? e : FT_LAPACKE_SONAME ": cannot be opened");
+		return;
+	}
+	lapack.ok = sym(h, "LAPACKE_dgesvd_work", &lapack.gesvd) && sym(h, "LAPACKE_dpotrf_work", &lapack.potrf) &&
+	            sym(h, "LAPACKE_dpotrs_work", &lapack.potrs) && sym(h, "LAPACKE_dgels", &lapack.gels) &&
+	            sym(h, "LAPACKE_ilaver", &lapack.ilaver);
+	if (!lapack.ok) {
+		e = dlerror();
+		snprintf(lapack.why, sizeof lapack.why, "%s", e ? e : FT_LAPACKE_SONAME ": a symbol is missing");
+	}
+}
+
+bool ft_linalg_lapack(const char **why)
+{
+	pthread_once(&lapack_once, lapack_load);
+	if (why)
+		*why = lapack.ok ? NULL : lapack.why;
+	return lapack.ok;
+}
+
+bool ft_linalg_lapack_version(int *major, int *minor, int *patch)
+{
+	if (!ft_linalg_lapack(NULL))
+		return false;
+	lapack.ilaver(major, minor, patch);
+	return true;
+}
 
 int ft_linalg_svd_lwork(int m, int n)
 {
@@ -8,25 +73,35 @@ int ft_linalg_svd_lwork(int m, int n)
 	double a = 0, s[2];
 
 	/* Workspace query; dgesvd needs at least max(3 min + max, 5 min). */
-	if (LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'N', m, n, &a, m > 0 ? m : 1,
-	                        s, NULL, 1, NULL, 1, &q, -1) != 0)
+	if (!ft_linalg_lapack(NULL) ||
+	    lapack.gesvd(LAPACK_COL_MAJOR, 'N', 'N', m, n, &a, m > 0 ? m : 1, s, NULL, 1, NULL, 1, &q, -1) != 0)
 		return 5 * (m > n ? m : n) + 16;
 	return (int)q + 1;
 }
 
 int ft_linalg_svd_values(int m, int n, double *A, int lda, double *s, double *work, int lwork)
 {
-	return LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'N', m, n, A, lda, s,
-	                           NULL, 1, NULL, 1, work, lwork);
+	if (!ft_linalg_lapack(NULL))
+		return FT_LINALG_NO_LAPACK;
+	return lapack.gesvd(LAPACK_COL_MAJOR, 'N', 'N', m, n, A, lda, s, NULL, 1, NULL, 1, work, lwork);
 }
 
 int ft_linalg_chol_solve(int n, double *A, int nrhs, double *B)
 {
-	int info = LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', n, A, n);
+	if (!ft_linalg_lapack(NULL))
+		return FT_LINALG_NO_LAPACK;
+	int info = lapack.potrf(LAPACK_COL_MAJOR, 'L', n, A, n);
 
 	if (info != 0)
 		return info;
-	return LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'L', n, nrhs, A, n, B, n);
+	return lapack.potrs(LAPACK_COL_MAJOR, 'L', n, nrhs, A, n, B, n);
+}
+
+int ft_linalg_min_norm(int n, double *J, double *b)
+{
+	if (!ft_linalg_lapack(NULL))
+		return FT_LINALG_NO_LAPACK;
+	return lapack.gels(LAPACK_COL_MAJOR, 'N', 2, n, 1, J, 2, b, n);
 }
 
 void ft_linalg_select_columns(int m, const double *A, int lda, const int *keep, int p, double *B)

@@ -167,11 +167,9 @@ static ft_eval *eval_alloc(const ft_chain *c, int k, unsigned want)
 	for (int m = 0; m < FT_NMEASURES; m++)
 		if (measures[m].fault && !(e->each[m] = malloc(sizeof(double) * (nsub + 1))))
 			nsub = -1;
-	e->lwork = ft_linalg_svd_lwork(n, 2) > ft_linalg_svd_lwork(2, n) ? ft_linalg_svd_lwork(n, 2) : ft_linalg_svd_lwork(2, n);
-	e->work = malloc(sizeof(double) * e->lwork);
 	if (nsub >= FT_SCREEN_MIN && !(e->screen = aligned_alloc(64, sizeof(double) * FT_ROW_LANES * 2 * (size_t)nsub)))
 		nsub = -1;
-	if (!e->locked || !e->keep || nsub < 0 || !e->work) {
+	if (!e->locked || !e->keep || nsub < 0) {
 		ft_measure_eval_free(e);
 		return NULL;
 	}
@@ -249,6 +247,22 @@ const int *ft_measure_eval_subset(const ft_eval *e, int s) { return e->locked + 
 
 void ft_measure_eval_set_lapack(ft_eval *e, bool lapack) { e->lapack = lapack; }
 
+/* LAPACK's workspace, made on the LAPACK path's first use (which loads
+ * LAPACK): false if it cannot be. */
+static bool lapack_work(ft_eval *e)
+{
+	int n = e->cs.n, a, b;
+
+	if (e->work)
+		return true;
+	if (!ft_linalg_lapack(NULL))
+		return false;
+	a = ft_linalg_svd_lwork(n, 2);
+	b = ft_linalg_svd_lwork(2, n);
+	e->lwork = a > b ? a : b;
+	return (e->work = malloc(sizeof(double) * (size_t)e->lwork)) != NULL;
+}
+
 /* Singular values s[0] >= s[1] of the 2 x p matrix A (column-major, lda 2). */
 static int svals_2xp(ft_eval *e, const double *A, int p, double s[2])
 {
@@ -259,6 +273,8 @@ static int svals_2xp(ft_eval *e, const double *A, int p, double s[2])
 		ft_linalg_sv2(p, A, A + 1, 2, s);
 		return 0;
 	}
+	if (!lapack_work(e))
+		return -1;
 	memcpy(e->A, A, sizeof(double) * 2 * p);
 	info = ft_linalg_svd_values(2, p, e->A, 2, sv, e->work, e->lwork);
 	s[0] = sv[0];
@@ -282,6 +298,8 @@ static ft_status svals_dyn(ft_eval *e, const int *keep, int p, double s[2], int 
 		for (int a = 0; a < p; a++)
 			e->A[a + p * b] = e->M[keep[a] + n * kb];
 	}
+	if (e->lapack && !lapack_work(e))
+		return FT_ELAPACK;
 	info = e->lapack ? ft_linalg_chol_solve(p, e->A, 2, e->X) : ft_linalg_chol_solve2(p, e->A, e->X);
 	/* A pivot L_jj^2 below 1e-12 M_jj means column j of M is a combination
 	 * of the earlier ones to working precision: M is singular, whatever the

@@ -1,9 +1,9 @@
 #include <math.h>
 #include <string.h>
-#include <lapacke.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 #include "ftanalyze/jacobian.h"
+#include "ftanalyze/linalg.h"
 #include "ftanalyze/simulate.h"
 
 ft_status ft_simulate_pinv_rates(const ft_chain *c, const double *theta, const double w[2], double *rates)
@@ -14,7 +14,10 @@ ft_status ft_simulate_pinv_rates(const ft_chain *c, const double *theta, const d
 	ft_jacobian(c, theta, J);
 	/* J theta-dot = w, underdetermined: dgels gives the minimum-norm
 	 * solution through an LQ factorization, which is J+ w */
-	if (LAPACKE_dgels(LAPACK_COL_MAJOR, 'N', 2, n, 1, J, 2, b, n) != 0)
+	int info = ft_linalg_min_norm(n, J, b);
+	if (info == FT_LINALG_NO_LAPACK)
+		return FT_ELAPACK;
+	if (info != 0)
 		return FT_ESINGULAR;    /* J is rank deficient: dgels's info > 0 */
 	memcpy(rates, b, sizeof(double) * (size_t)n);
 	return FT_OK;

@@ -3,7 +3,21 @@
 #ifndef FTANALYZE_LINALG_H
 #define FTANALYZE_LINALG_H
 
+#include <stdbool.h>
 #include <stddef.h>
+
+/* LAPACK is loaded on first use (dlopen of liblapacke.so.3), so that a run
+ * that needs none never loads it.  ft_linalg_lapack says whether it could
+ * be, and if not *why (dlerror's message); the LAPACK functions below then
+ * return FT_LINALG_NO_LAPACK.  Thread-safe. */
+#define FT_LINALG_NO_LAPACK (-1000)
+bool ft_linalg_lapack(const char **why);
+bool ft_linalg_lapack_version(int *major, int *minor, int *patch);
+
+/* The minimum-norm solution of J x = b for the 2 x n J (destroyed) by
+ * dgels: b holds n values, w in its first two on entry, x on return.
+ * LAPACK's info: 0, > 0 if J is rank deficient, or FT_LINALG_NO_LAPACK. */
+int ft_linalg_min_norm(int n, double *J, double *b);
 
 /* Singular values, descending, of the m x n matrix A (lda >= m) by dgesvd.
  * A is destroyed.  work holds lwork doubles; ft_linalg_svd_lwork(m, n) is enough.

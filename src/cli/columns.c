@@ -9,6 +9,7 @@
 #include "number.h"
 #include "ftanalyze/diag.h"
 #include "ftanalyze/io.h"
+#include "ftanalyze/linalg.h"
 
 
 void cli_cols_init(cli_cols *c, const char *measures, int precision, bool one_measure)
@@ -77,7 +78,12 @@ int cli_cols_check(const cli_cols *c, const ft_chain *chain)
 {
 	int n = chain->n;
 	ft_eval_problem why;
+	const char *no;
 
+	if (c->lapack && !ft_linalg_lapack(&no)) {
+		ft_error("--lapack: LAPACK cannot be loaded: %s", no);
+		return EXIT_DATA;
+	}
 	if (ft_measure_eval_check(chain, c->k, c->want, &why) == FT_OK)
 		return 0;
 	switch (why) {

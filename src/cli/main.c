@@ -1,11 +1,11 @@
 /* ftanalyze: the command table and the global options. */
-#include <lapacke.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_version.h>
 #include <stdlib.h>
 #include <string.h>
 #include "cli.h"
 #include "ftanalyze/diag.h"
+#include "ftanalyze/linalg.h"
 
 static const struct command {
 	const char *name;
@@ -73,9 +73,11 @@ static int version(void)
 {
 	int major, minor, patch;
 
-	LAPACKE_ilaver(&major, &minor, &patch);
-	printf("ftanalyze %s (LAPACK %d.%d.%d, GSL %s)\n", FTANALYZE_VERSION, major, minor,
-	       patch, gsl_version);
+	if (ft_linalg_lapack_version(&major, &minor, &patch))
+		printf("ftanalyze %s (LAPACK %d.%d.%d, GSL %s)\n", FTANALYZE_VERSION, major, minor,
+		       patch, gsl_version);
+	else
+		printf("ftanalyze %s (LAPACK not found, GSL %s)\n", FTANALYZE_VERSION, gsl_version);
 	return cli_finish_stdout();
 }
 
