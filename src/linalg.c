@@ -1,5 +1,6 @@
 #include <dlfcn.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <math.h>
 #include <pthread.h>
 #include <lapacke.h>    /* the prototypes: LAPACK itself is loaded on first use */
@@ -32,10 +33,12 @@ static bool sym(void *h, const char *name, void *fp)
 	return (*(void **)fp = dlsym(h, name)) != NULL;
 }
 
+/* FTANALYZE_LAPACKE, if set, names another LAPACKE library (a path, or a
+ * name the dynamic loader finds), say reference LAPACK beside OpenBLAS. */
 static void lapack_load(void)
 {
-	void *h = dlopen(FT_LAPACKE_SONAME, RTLD_NOW | RTLD_LOCAL);
-	const char *e;
+	const char *name = getenv("FTANALYZE_LAPACKE"), *e;
+	void *h = dlopen(name && *name ? name : FT_LAPACKE_SONAME, RTLD_NOW | RTLD_LOCAL);
 
 	if (!h) {
 		e = dlerror();

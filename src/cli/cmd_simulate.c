@@ -11,6 +11,7 @@
 #include "ftanalyze/inverse.h"
 #include "ftanalyze/io.h"
 #include "ftanalyze/jacobian.h"
+#include "ftanalyze/linalg.h"
 #include "ftanalyze/path.h"
 #include "ftanalyze/selfmotion.h"
 #include "ftanalyze/simulate.h"
@@ -202,6 +203,11 @@ static int sim_check(const struct opts *o)
 	if (!o->pinv && o->initial) {
 		ft_error("--initial goes with --method pinv: the inverse function fixes every configuration");
 		return EXIT_USAGE;
+	}
+	const char *no;
+	if (o->pinv && !ft_linalg_lapack(&no)) {
+		ft_error("simulate: the pseudoinverse needs LAPACK, which cannot be loaded: %s", no);
+		return EXIT_DATA;
 	}
 	/* the tracking error decays as exp(-K t): stiff for rk8pd, which is
 	 * explicit and takes steps of at most about 5 / K */
