@@ -150,7 +150,14 @@ static int rows_run(const ft_rows *r)
 		free(buf);
 		return rc;
 	}
-	g.nslot = 2 * threads + 2;
+	/* Rows enough to cover a preempted thread: the scheduler's time slice
+	 * (a few ms) holds up the row that thread has claimed, and the others
+	 * go on computing rows after it meanwhile; 8 MB of them at most, and
+	 * never fewer than 2 threads + 2 (memory stays a constant number of
+	 * rows). */
+	size_t fit = (size_t)8 << 20;
+	long want = (long)(fit / (r->rowcap ? r->rowcap : 1));
+	g.nslot = (int)(want < 2 * threads + 2 ? 2 * threads + 2 : want > 256 ? 256 : want);
 	g.slot = calloc((size_t)g.nslot, sizeof *g.slot);
 	tid = calloc((size_t)threads, sizeof *tid);
 	for (int q = 0; g.slot && q < g.nslot; q++)

@@ -34,7 +34,8 @@ double ft_sweep_axis_requested(double lo, double hi, double step);
 
 /* Rows in order.  Rows first .. last - 1 are filled by `threads` threads,
  * the calling one and threads - 1 workers (rows claimed one at a time, as
- * the ring of 2 * threads + 2 row buffers allows), and handed to emit in
+ * the ring of row buffers allows: 8 MB of them, at least 2 threads + 2,
+ * at most 256), and handed to emit in
  * row order by the calling thread, which fills a row itself whenever the
  * next to emit is not ready and the ring has room, and sleeps only when
  * there is neither; workers sleep while they wait for a free buffer: no
