@@ -8,6 +8,7 @@
 #include "ftanalyze/inertia.h"
 #include "ftanalyze/linalg.h"
 #include "measure_impl.h"
+#include "linalg_impl.h"
 
 static const struct {
 	const char *name, *title;
@@ -270,7 +271,7 @@ static int svals_2xp(ft_eval *e, const double *A, int p, double s[2])
 	int info;
 
 	if (!e->lapack) {
-		ft_linalg_sv2(p, A, A + 1, 2, s);
+		sv2_small(p, A, A + 1, 2, s);
 		return 0;
 	}
 	if (!lapack_work(e))
@@ -300,7 +301,7 @@ static ft_status svals_dyn(ft_eval *e, const int *keep, int p, double s[2], int 
 	}
 	if (e->lapack && !lapack_work(e))
 		return FT_ELAPACK;
-	info = e->lapack ? ft_linalg_chol_solve(p, e->A, 2, e->X) : ft_linalg_chol_solve2(p, e->A, e->X);
+	info = e->lapack ? ft_linalg_chol_solve(p, e->A, 2, e->X) : chol_solve2_small(p, e->A, e->X);
 	/* A pivot L_jj^2 below 1e-12 M_jj means column j of M is a combination
 	 * of the earlier ones to working precision: M is singular, whatever the
 	 * sign its round-off took.  Physical arms are far from this. */
@@ -312,7 +313,7 @@ static ft_status svals_dyn(ft_eval *e, const int *keep, int p, double s[2], int 
 		return FT_EINERTIA;
 	}
 	if (!e->lapack) {
-		ft_linalg_sv2(p, e->X, e->X + p, 1, s);
+		sv2_small(p, e->X, e->X + p, 1, s);
 		return FT_OK;
 	}
 	if (info < 0 || ft_linalg_svd_values(p, 2, e->X, p, sv, e->work, e->lwork) != 0)
