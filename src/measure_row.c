@@ -435,7 +435,8 @@ INLINE void group(const ft_eval *e, int n, int p, int j, const struct prefix *pr
 		vsv2(n, J, J + 1, 2, &s0, &s1, bad);
 		v[FT_KM] = s1;
 		v[FT_MANIP] = s0 * s1;
-		v[FT_COND] = vsel(s1 > splat(0), s0 / s1, splat(INFINITY));
+		if (want & 1u << FT_COND)       /* a division: only when asked for */
+			v[FT_COND] = vsel(s1 > splat(0), s0 / s1, splat(INFINITY));
 	}
 	if (want & dyn) {
 		for (int q = 0; q < n; q++)
@@ -443,7 +444,8 @@ INLINE void group(const ft_eval *e, int n, int p, int j, const struct prefix *pr
 		vsvals_dyn(n, n, all, J, M, &s0, &s1, bad);
 		v[FT_DM] = s1;
 		v[FT_DMANIP] = s0 * s1;
-		v[FT_DCOND] = vsel(s1 > splat(0), s0 / s1, splat(INFINITY));
+		if (want & 1u << FT_DCOND)
+			v[FT_DCOND] = vsel(s1 > splat(0), s0 / s1, splat(INFINITY));
 	}
 	if ((want & 1u << FT_KFM) && nsub >= FT_SCREEN_MIN) {
 		v[FT_KFM] = kfm_screened(e, n, p, n - p, J, bad);
