@@ -65,7 +65,7 @@ FT_INLINE void sv2_from(int p, const double *r0, const double *r1, int stride, d
  * exponent of its largest entry, and the singular values by 2^x (which
  * overflow to inf only if they exceed DBL_MAX).  Entries that are not
  * finite give what the closed form gives. */
-static void sv2_scaled(int p, const double *r0, const double *r1, int stride, double s[2])
+static inline void sv2_scaled(int p, const double *r0, const double *r1, int stride, double s[2])
 {
 	double m = 0, t[2 * SV2_PMAX];
 	int x;

@@ -24,6 +24,7 @@
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
+#include "linalg_impl.h"     /* the scalar kernels mirrored here, SV2_QMIN, SV2_QMAX */
 #include "measure_impl.h"
 
 /* Every vector function here is inlined: no vector crosses a call. */
@@ -40,10 +41,6 @@ typedef double vd __attribute__((vector_size(8 * W)));
 typedef long long vm __attribute__((vector_size(8 * W)));
 
 #define INLINE static inline __attribute__((always_inline))
-
-/* as in linalg.c: the range in which sv2 forms squares directly */
-#define SV2_QMIN 0x1p-900
-#define SV2_QMAX 0x1p+900
 
 INLINE vd splat(double x) { return (vd){x, x, x, x}; }
 INLINE vd vsel(vm m, vd a, vd b) { return (vd)(((vm)a & m) | ((vm)b & ~m)); }
@@ -160,6 +157,38 @@ INLINE const int *working(const ft_eval *e, int n, int p, int f, int *buf)
 	return buf;
 }
 
+/* Failure set keep's sigma_min exactly as measure.c computes it: sv2 of
+ * the kept columns of J (kfm), or svals_dyn (dfm). */
+INLINE vd set_sigma(int n, int p, const int *keep, const vd *J, const vd *M, bool dyn, vm *bad)
+{
+	vd s0, s1, Jr[2 * p];
+
+	if (dyn) {
+		vsvals_dyn(n, p, keep, J, M, &s0, &s1, bad);
+		return s1;
+	}
+	for (int q = 0; q < p; q++) {
+		Jr[2 * q] = J[2 * keep[q]];
+		Jr[2 * q + 1] = J[2 * keep[q] + 1];
+	}
+	vsv2(p, Jr, Jr + 1, 2, &s0, &s1, bad);
+	return s1;
+}
+
+/* The minimum of set_sigma over all nsub sets, the first one first (as
+ * measure.c's set_min takes it). */
+INLINE vd all_min(const ft_eval *e, int n, int p, int nsub, const vd *J, const vd *M, bool dyn,
+                  int *buf, vm *bad)
+{
+	vd best = splat(0);
+
+	for (int f = 0; f < nsub; f++) {
+		vd s1 = set_sigma(n, p, working(e, n, p, f, buf), J, M, dyn, bad);
+		best = f == 0 ? s1 : vsel(s1 < best, s1, best);
+	}
+	return best;
+}
+
 /* Screening the failure sets, for many of them (FT_SCREEN_MIN or more).
  * The minimum over the sets is the one exact value (sv2's, as above) that
  * is smallest; it is enough to compute it exactly for the sets that can
@@ -183,6 +212,23 @@ INLINE vd lambda_min(vd a, vd b, vd c, vd *tr)
 	return *tr * 0.5 - vsqrt(h * h + b * b);
 }
 
+/* The exact minimum over the sets the screen leaves: those with
+ * Q[f] - E[f] <= hi (E NULL: Q[f] <= hi), a NaN estimate among them. */
+INLINE vd left_min(const ft_eval *e, int n, int p, const vd *J, const vd *M, bool dyn, const vd *Q,
+                   const vd *E, vd hi, vm *bad)
+{
+	vd best = splat(INFINITY);
+
+	for (int f = 0; f < e->nsub; f++) {
+		vm cand = ~((E ? Q[f] - E[f] : Q[f]) > hi);
+		if (!(cand[0] | cand[1] | cand[2] | cand[3]))
+			continue;
+		vd s1 = set_sigma(n, p, e->keep + f * p, J, M, dyn, bad);
+		best = vsel(cand & (s1 < best), s1, best);
+	}
+	return best;
+}
+
 /* kfm: Q from the Gram matrix of J less the locked columns' squares:
  * |Q - sigma_min^2| is a few ulps of J's trace T (the subtractions, and
  * lambda_min's own), and sv2's error in sigma_min^2 a few ulps of the
@@ -191,7 +237,7 @@ INLINE vd lambda_min(vd a, vd b, vd c, vd *tr)
 INLINE vd kfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, vm *bad)
 {
 	vd *Q = (vd *)(void *)e->screen, xx[n], xy[n], yy[n], qmin = splat(INFINITY);
-	vd best = splat(INFINITY), ga = splat(0), gb = splat(0), gc = splat(0), tr;
+	vd ga = splat(0), gb = splat(0), gc = splat(0), tr;
 
 	for (int q = 0; q < n; q++) {
 		xx[q] = J[2 * q] * J[2 * q];
@@ -213,20 +259,7 @@ INLINE vd kfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, vm *b
 		qmin = vsel(Q[f] < qmin, Q[f], qmin);
 	}
 	vd hi = qmin + (ga + gc) * (2 * 16.0 * (n + 4) * EPS) + TINY;
-	for (int f = 0; f < e->nsub; f++) {
-		vm cand = ~(Q[f] > hi);        /* NaN: left */
-		if (!(cand[0] | cand[1] | cand[2] | cand[3]))
-			continue;
-		const int *keep = e->keep + f * p;
-		vd Jr[2 * p], s0, s1;
-		for (int q = 0; q < p; q++) {
-			Jr[2 * q] = J[2 * keep[q]];
-			Jr[2 * q + 1] = J[2 * keep[q] + 1];
-		}
-		vsv2(p, Jr, Jr + 1, 2, &s0, &s1, bad);
-		best = vsel(cand & (s1 < best), s1, best);
-	}
-	return best;
+	return left_min(e, n, p, J, NULL, false, Q, NULL, hi, bad);
 }
 
 /* dfm: with W = M^-1 and X = J W, the set's matrix J_K (M_KK)^-1 is
@@ -241,7 +274,7 @@ INLINE vd kfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, vm *b
  * goes to *bad. */
 INLINE vd dfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, const vd *M, vm *bad)
 {
-	vd *Q = (vd *)(void *)e->screen, *E = Q + e->nsub, hi = splat(INFINITY), best = splat(INFINITY);
+	vd *Q = (vd *)(void *)e->screen, *E = Q + e->nsub, hi = splat(INFINITY);
 	vd L[n * n], Wm[n * n], X[2 * n], rd[n];
 	vd nm = splat(0), nw = splat(0), nj = splat(0);
 
@@ -354,15 +387,7 @@ INLINE vd dfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, const
 		E[f] = nx * (3 + g) * delta + delta * delta + tr * (16.0 * (p + 4) * EPS) * kappa + TINY;
 		hi = vsel(Q[f] + E[f] < hi, Q[f] + E[f], hi);
 	}
-	for (int f = 0; f < e->nsub; f++) {
-		vm cand = ~(Q[f] - E[f] > hi);  /* NaN: left */
-		if (!(cand[0] | cand[1] | cand[2] | cand[3]))
-			continue;
-		vd s0, s1;
-		vsvals_dyn(n, p, e->keep + f * p, J, M, &s0, &s1, bad);
-		best = vsel(cand & (s1 < best), s1, best);
-	}
-	return best;
+	return left_min(e, n, p, J, M, true, Q, E, hi, bad);
 }
 
 /* The row's fixed part: links 0 .. j-1, as ft_chain_positions has them. */
@@ -447,20 +472,9 @@ INLINE void group(const ft_eval *e, int n, int p, int j, const struct prefix *pr
 		if (want & 1u << FT_DCOND)
 			v[FT_DCOND] = vsel(s1 > splat(0), s0 / s1, splat(INFINITY));
 	}
-	if ((want & 1u << FT_KFM) && nsub >= FT_SCREEN_MIN) {
-		v[FT_KFM] = kfm_screened(e, n, p, n - p, J, bad);
-	} else if (want & 1u << FT_KFM) {
-		for (int f = 0; f < nsub; f++) {
-			const int *keep = working(e, n, p, f, buf);
-			vd Jr[2 * p];
-			for (int q = 0; q < p; q++) {
-				Jr[2 * q] = J[2 * keep[q]];
-				Jr[2 * q + 1] = J[2 * keep[q] + 1];
-			}
-			vsv2(p, Jr, Jr + 1, 2, &s0, &s1, bad);
-			v[FT_KFM] = f == 0 ? s1 : vsel(s1 < v[FT_KFM], s1, v[FT_KFM]);
-		}
-	}
+	if (want & 1u << FT_KFM)
+		v[FT_KFM] = nsub >= FT_SCREEN_MIN ? kfm_screened(e, n, p, n - p, J, bad)
+		          : all_min(e, n, p, nsub, J, M, false, buf, bad);
 	if (want & 1u << FT_KDET) {
 		for (int f = 0; f < nsub; f++) {
 			const int *keep = working(e, n, p, f, buf);
@@ -469,14 +483,9 @@ INLINE void group(const ft_eval *e, int n, int p, int j, const struct prefix *pr
 			v[FT_KDET] = f == 0 ? d : vsel(d < v[FT_KDET], d, v[FT_KDET]);
 		}
 	}
-	if ((want & 1u << FT_DFM) && nsub >= FT_SCREEN_MIN) {
-		v[FT_DFM] = dfm_screened(e, n, p, n - p, J, M, bad);
-	} else if (want & 1u << FT_DFM) {
-		for (int f = 0; f < nsub; f++) {
-			vsvals_dyn(n, p, working(e, n, p, f, buf), J, M, &s0, &s1, bad);
-			v[FT_DFM] = f == 0 ? s1 : vsel(s1 < v[FT_DFM], s1, v[FT_DFM]);
-		}
-	}
+	if (want & 1u << FT_DFM)
+		v[FT_DFM] = nsub >= FT_SCREEN_MIN ? dfm_screened(e, n, p, n - p, J, M, bad)
+		          : all_min(e, n, p, nsub, J, M, true, buf, bad);
 	for (int m = 0; m < FT_NMEASURES; m++) {        /* measure.c's unscale_all */
 		if (!(want & 1u << m) || e->ex[m] == 0)
 			continue;
