@@ -238,9 +238,9 @@ ft_status ft_sweep_rows_run(const ft_rows *r, int *code)
 /* A worker of a grid sweep: its evaluator and the command's state. */
 struct gworker {
 	const ft_grid_sweep *s;
+	const double *b, *t;    /* the sweep's inner axis (struct gsink's) */
 	ft_eval *e;
 	void *user;
-	double *b, *t;          /* the inner axis in the user's unit, in radians */
 	double *v;              /* a chunk's values, ft_measure_eval_row's layout */
 };
 
@@ -249,33 +249,29 @@ struct gworker {
 struct gsink {
 	const ft_grid_sweep *s;
 	ft_grid_failure *fail;
+	double *b, *t;          /* the inner axis in the user's unit, in radians: once for all workers */
 };
 
 static void *gstart(void *arg)
 {
-	const ft_grid_sweep *s = ((struct gsink *)arg)->s;
+	const struct gsink *k = arg;
+	const ft_grid_sweep *s = k->s;
 	struct gworker *w = calloc(1, sizeof *w);
 
 	if (!w)
 		return NULL;
 	w->s = s;
-	w->b = malloc(sizeof(double) * (size_t)s->grid->ax[1].count);
-	w->t = malloc(sizeof(double) * (size_t)s->grid->ax[1].count);
+	w->b = k->b;
+	w->t = k->t;
 	w->v = malloc(sizeof(double) * CHUNK * FT_NMEASURES);
-	if (!w->b || !w->t || !w->v || ft_measure_eval_create(s->grid->chain, s->k, s->want, &w->e) != FT_OK ||
+	if (!w->v || ft_measure_eval_create(s->grid->chain, s->k, s->want, &w->e) != FT_OK ||
 	    (s->start && !(w->user = s->start(s->arg)))) {
 		ft_measure_eval_free(w->e);
-		free(w->b);
-		free(w->t);
 		free(w->v);
 		free(w);
 		return NULL;
 	}
 	ft_measure_eval_set_lapack(w->e, s->lapack);
-	for (long j = 0; j < s->grid->ax[1].count; j++) {
-		w->b[j] = ft_sweep_axis_value(&s->grid->ax[1], j);
-		w->t[j] = ft_angle_to_rad(w->b[j], s->grid->radians);
-	}
 	return w;
 }
 
@@ -286,8 +282,6 @@ static void gstop(void *state)
 	if (w->s->stop)
 		w->s->stop(w->user);
 	ft_measure_eval_free(w->e);
-	free(w->b);
-	free(w->t);
 	free(w->v);
 	free(w);
 }
@@ -314,8 +308,13 @@ static int gfill(void *state, long i, char *buf, size_t *len)
 		p += s->row_start(w->user, i, a, p);
 	for (long j0 = 0; j0 < cols && st == FT_OK; j0 += CHUNK) {
 		long n = cols - j0 < CHUNK ? cols - j0 : CHUNK, done = n;
-		if (!s->each)
+		if (!s->each) {
 			st = ft_measure_eval_row(w->e, theta, g->axis[1], w->t + j0, n, w->v, &done, &r);
+			for (int m = 0; m < FT_NMEASURES; m++) {        /* the values only */
+				r.each[m] = NULL;
+				r.worst[m] = -1;
+			}
+		}
 		for (j = j0; j < j0 + done; j++) {
 			theta[g->axis[1]] = w->t[j];
 			if (s->each) {
@@ -323,10 +322,6 @@ static int gfill(void *state, long i, char *buf, size_t *len)
 					break;
 			} else {
 				memcpy(r.value, w->v + (j - j0) * FT_NMEASURES, sizeof r.value);
-				for (int m = 0; m < FT_NMEASURES; m++) {
-					r.each[m] = NULL;
-					r.worst[m] = -1;
-				}
 			}
 			if (s->end)
 				ft_chain_end(g->chain, theta, x);
@@ -358,12 +353,22 @@ static int gemit(void *arg, long i, const char *buf, size_t len, int code)
 
 ft_status ft_sweep_grid_run(const ft_grid_sweep *s, ft_grid_failure *fail)
 {
-	struct gsink k = {s, fail};
+	long cols = s->grid->ax[1].count;
+	struct gsink k = {s, fail, malloc(sizeof(double) * (size_t)cols), malloc(sizeof(double) * (size_t)cols)};
 	ft_rows r = {s->first, s->last, s->threads, s->rowcap + sizeof(ft_grid_failure),
 	             gstart, gstop, gfill, gemit, &k};
 	int code;
-	ft_status st = ft_sweep_rows_run(&r, &code);
+	ft_status st = FT_ENOMEM;
 
+	if (k.b && k.t) {
+		for (long j = 0; j < cols; j++) {
+			k.b[j] = ft_sweep_axis_value(&s->grid->ax[1], j);
+			k.t[j] = ft_angle_to_rad(k.b[j], s->grid->radians);
+		}
+		st = ft_sweep_rows_run(&r, &code);
+	}
+	free(k.b);
+	free(k.t);
 	return st == FT_ESTOPPED ? (ft_status)code : st;      /* a point's status, or FT_ESTOPPED */
 }
 
