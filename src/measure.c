@@ -226,6 +226,11 @@ ft_status ft_measure_eval_create(const ft_chain *c, int k, unsigned want, ft_eva
 	if (!(*out = eval_alloc(c, k, want)))
 		return FT_ENOMEM;
 	(*out)->row = row_kernel();
+	/* the row kernel multiplies by each measure's power of two: one that
+	 * is not a normal double leaves the row to one configuration at a time */
+	for (int m = 0; m < FT_NMEASURES; m++)
+		if ((want & 1u << m) && (*out)->ex[m] != 0 && (*out)->fx[m] == 0)
+			(*out)->row = NULL;
 	return FT_OK;
 }
 
@@ -449,8 +454,8 @@ ft_status ft_measure_eval_run(ft_eval *e, const double *theta, ft_result *r)
 	return unscale_all(e, r);
 }
 
-/* One configuration at a time: the LAPACK path, and units whose power of
- * two is not a normal double (the row kernel multiplies by it). */
+/* One configuration at a time: the LAPACK path, and an evaluator without
+ * a row kernel (see ft_measure_eval_create). */
 static ft_status row_by_points(ft_eval *e, const double *theta, int j, const double *t, long count,
                                double *values, long *done, ft_result *r)
 {
@@ -474,10 +479,6 @@ static ft_status row_by_points(ft_eval *e, const double *theta, int j, const dou
 ft_status ft_measure_eval_row(ft_eval *e, const double *theta, int j, const double *t, long count,
                               double *values, long *done, ft_result *r)
 {
-	bool by_points = e->lapack || !e->row;
-
-	for (int m = 0; m < FT_NMEASURES; m++)
-		by_points |= (e->want & 1u << m) && e->ex[m] != 0 && e->fx[m] == 0;
 	r->bad_joint = 0;
-	return (by_points ? row_by_points : e->row)(e, theta, j, t, count, values, done, r);
+	return (e->lapack || !e->row ? row_by_points : e->row)(e, theta, j, t, count, values, done, r);
 }

@@ -32,7 +32,7 @@ struct ft_eval {
 	double *work;
 	int lwork;
 	bool lapack;            /* the general LAPACK path instead of the fast one */
-	ft_row_kernel row;      /* the row kernel for this machine, or NULL */
+	ft_row_kernel row;      /* the row kernel for this machine, or NULL: one configuration at a time */
 	double *screen;         /* the row kernel's bounds: 2 nsub vectors (aligned to 64 bytes) */
 };
 
