@@ -53,13 +53,13 @@ static FILE *sink_open(struct sink *s)
 {
 	static const cookie_io_functions_t io = {.write = sink_write, .close = sink_close};
 	FILE *f = fopencookie(s, "w", io);
-	struct stat st;
 
 	/* A pipe of 1 MB instead of 64 kB: the writer runs further ahead of
 	 * its reader before it blocks, with fewer switches between the two
 	 * (Linux; where refused, as over a user's pipe quota, the pipe stays
 	 * as it was). */
 #ifdef F_SETPIPE_SZ
+	struct stat st;
 	if (fstat(s->fd, &st) == 0 && S_ISFIFO(st.st_mode) && fcntl(s->fd, F_GETPIPE_SZ) < (1 << 20))
 		(void)fcntl(s->fd, F_SETPIPE_SZ, 1 << 20);
 #endif
