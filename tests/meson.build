@@ -1,9 +1,14 @@
 unit_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP'})
+# the longest tests start first (seconds on the project's machine), so that a
+# parallel run does not end waiting on one of them
+first = {'optimum' : 18, 'cli-inverse' : 12, 'cli-optimum' : 10, 'row' : 7, 'cli-outputs' : 6,
+         'cli-figures' : 5, 'number' : 5}
 
 foreach t : ['io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion', 'simulate', 'failure', 'sweep', 'inverse', 'path', 'row']
   exe = executable('test_' + t, 'unit/test_' + t + '.c',
     dependencies : [core_dep, cmocka_dep])
-  test(t, exe, env : unit_env, protocol : 'tap', suite : 'unit', timeout : 120)
+  test(t, exe, env : unit_env, protocol : 'tap', suite : 'unit', timeout : 120,
+    priority : first.get(t, 0))
 endforeach
 
 sh = find_program('sh')
@@ -13,12 +18,14 @@ cli_env = environment({
 })
 foreach t : ['measure', 'sweep', 'optimum', 'regions', 'selfmotion', 'inverse', 'simulate', 'failure', 'progress', 'errors', 'robot', 'docs', 'figures', 'outputs', 'numbers']
   test('cli-' + t, sh, args : [files('cli/' + t + '.sh')],
-    env : cli_env, depends : ftanalyze, suite : 'cli', protocol : 'tap', timeout : 180)
+    env : cli_env, depends : ftanalyze, suite : 'cli', protocol : 'tap', timeout : 180,
+    priority : first.get('cli-' + t, 0))
 endforeach
 
 test_number = executable('test_number', 'unit/test_number.c',
   include_directories : cli_inc, link_with : number, dependencies : [core_dep, cmocka_dep])
-test('number', test_number, env : unit_env, protocol : 'tap', suite : 'unit', timeout : 120)
+test('number', test_number, env : unit_env, protocol : 'tap', suite : 'unit', timeout : 120,
+  priority : first['number'])
 
 bench_number = executable('bench_number', 'bench/bench_number.c',
   include_directories : cli_inc, link_with : number, dependencies : m_dep)
