@@ -62,6 +62,33 @@ int ft_selfmotion_intervals(const ft_chain *c, double r, ft_psi_interval out[2])
 	return 2;
 }
 
+bool ft_selfmotion_config_n(const ft_chain *c, double r, const double *u, int sigma, double *theta)
+{
+	int n = c->n;
+	double x = 0, y = 0, phi = 0;
+
+	/* links 1 .. n-2 placed by u; the first assigned, not added to 0, so
+	 * that psi = -0 gives ft_selfmotion_config's signed zeros (0 + -0 = +0) */
+	for (int i = 0; i < n - 2; i++) {
+		phi = i ? phi + u[i] : u[i];
+		theta[i] = u[i];
+		x = i ? x + c->length[i] * cos(phi) : c->length[i] * cos(phi);
+		y = i ? y + c->length[i] * sin(phi) : c->length[i] * sin(phi);
+	}
+	double l2 = c->length[n - 2], l3 = c->length[n - 1];
+	double px = r - x, py = -y;             /* joint n-1 to the end effector */
+	double D2 = px * px + py * py;
+	double k = (D2 - l2 * l2 - l3 * l3) / (2 * l2 * l3);
+
+	if (!(k <= 1 + 1e-9 && k >= -1 - 1e-9))        /* round-off at the fold; NaN out */
+		return false;
+	double t3 = sigma * acos(fmax(-1, fmin(1, k)));
+	double phi2 = atan2(py, px) - atan2(l3 * sin(t3), l2 + l3 * cos(t3));
+	theta[n - 2] = remainder(phi2 - phi, 2 * PI);
+	theta[n - 1] = t3;
+	return true;
+}
+
 bool ft_selfmotion_config(const ft_chain *c, double r, double psi, int sigma, double theta[3])
 {
 	double l1 = c->length[0], l2 = c->length[1], l3 = c->length[2];

@@ -36,6 +36,18 @@ int ft_selfmotion_intervals(const ft_chain *c, double r, ft_psi_interval out[2])
  * (r, 0): theta[0] = psi.  False if psi is out of the allowed set. */
 bool ft_selfmotion_config(const ft_chain *c, double r, double psi, int sigma, double theta[3]);
 
+/* The self-motion manifold of radius r of an n-link chain (n >= 2) has
+ * dimension n - 2.  It is parametrized, with the end effector at (r, 0), by
+ * u[0] = theta1 (psi, the absolute angle of link 1), u[1 .. n-3] = theta2
+ * .. theta(n-2), and the elbow sign sigma of the last two links, solved in
+ * closed form from joint n-1 to the end effector as ft_selfmotion_config
+ * does (for n = 3 the two agree bit for bit; for n = 2 there is no u and
+ * the two configurations are the elbows).  theta[0 .. n-1] receives the
+ * configuration; false (theta partly written) where joint n-1 is out of the
+ * last two links' reach, beyond 1e-9 of the bound in the cosine of
+ * theta(n). */
+bool ft_selfmotion_config_n(const ft_chain *c, double r, const double *u, int sigma, double *theta);
+
 /* One maximum of a measure along a self-motion curve. */
 typedef struct {
 	double theta[3];        /* end effector at (r, 0) */

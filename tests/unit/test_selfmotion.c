@@ -384,6 +384,205 @@ static void test_resample_arc_length(void **state)
 	free(pts);
 }
 
+/* Forward kinematics of an n-link chain by hand: joint j (0 .. n) of
+ * configuration th, sums of cosines and sines of the cumulative angles. */
+static void joint_by_hand(const ft_chain *c, const double *th, int j, double x[2])
+{
+	double a = 0;
+	x[0] = x[1] = 0;
+	for (int i = 0; i < j; i++) {
+		a += th[i];
+		x[0] += c->length[i] * cos(a);
+		x[1] += c->length[i] * sin(a);
+	}
+}
+
+/* The reflection of q across the line through p and e. */
+static void reflect(const double p[2], const double e[2], const double q[2], double out[2])
+{
+	double dx = e[0] - p[0], dy = e[1] - p[1], d2 = dx * dx + dy * dy;
+	double t = ((q[0] - p[0]) * dx + (q[1] - p[1]) * dy) / d2;
+	double fx = p[0] + t * dx, fy = p[1] + t * dy;
+	out[0] = 2 * fx - q[0];
+	out[1] = 2 * fy - q[1];
+}
+
+/* Check both branches of ft_selfmotion_config_n at (r, u) on chain c
+ * against an independent derivation: joint n-1 placed by u by hand, the
+ * closing cosine k of the last two links by the law of cosines.  Where
+ * |k| < 1 - 1e-9 both branches exist; where |k| > 1 + 1e-6 neither does;
+ * every branch found puts the end effector at (r, 0) to 1e-12 m, keeps u as
+ * theta1 .. theta(n-2), and the two are mirror images in the line from joint
+ * n-1 to the end effector (theta_n(+1) = -theta_n(-1) exactly).  Returns
+ * the number of branches found; th[0], th[1] receive them (sigma +1, -1). */
+static int check_branches(const ft_chain *c, double r, const double *u, double th[2][FT_MAX_LINKS])
+{
+	int n = c->n;
+	double full[FT_MAX_LINKS] = {0}, p[2], e[2] = {r, 0};
+	for (int i = 0; i < n - 2; i++)
+		full[i] = u[i];
+	joint_by_hand(c, full, n - 2, p);
+	double a = c->length[n - 2], b = c->length[n - 1];
+	double D2 = (r - p[0]) * (r - p[0]) + p[1] * p[1], k = (D2 - a * a - b * b) / (2 * a * b);
+	bool ok[2];
+	for (int s = 0; s < 2; s++) {
+		ok[s] = ft_selfmotion_config_n(c, r, u, s ? -1 : 1, th[s]);
+		if (!ok[s])
+			continue;
+		double x[2];
+		joint_by_hand(c, th[s], n, x);
+		if (!(hypot(x[0] - r, x[1]) <= 1e-12)) {
+			print_error("n = %d, r = %.17g, sigma = %d, k = %.17g: the end effector is %.3g m from (r, 0)\n",
+			            n, r, s ? -1 : 1, k, hypot(x[0] - r, x[1]));
+			fail();
+		}
+		for (int i = 0; i < n - 2; i++)
+			assert_true(th[s][i] == u[i]);
+	}
+	assert_true(ok[0] == ok[1]);
+	if (fabs(k) < 1 - 1e-9)
+		assert_true(ok[0]);
+	if (fabs(k) > 1 + 1e-6)
+		assert_false(ok[0]);
+	if (!ok[0])
+		return 0;
+	assert_true(th[0][n - 1] == -th[1][n - 1]);
+	assert_true(th[0][n - 1] >= 0);
+	double q[2][2], m[2];
+	joint_by_hand(c, th[0], n - 1, q[0]);
+	joint_by_hand(c, th[1], n - 1, q[1]);
+	if (hypot(e[0] - p[0], e[1] - p[1]) > 1e-6) {
+		reflect(p, e, q[0], m);
+		assert_close(hypot(m[0] - q[1][0], m[1] - q[1][1]), 0, 1e-9);
+	}
+	return 2;
+}
+
+/* ft_selfmotion_config_n for n = 2 .. 8: random arms and radii in the
+ * workspace max(0, 2 max l - sum l) .. sum l with random parameters, and
+ * configurations made on the manifold (a random configuration turned so
+ * that its end effector is at (|x|, 0)), which one of the two branches must
+ * be; for n = 2 the branches are the elbows, theta2 = +-acos((r^2 - l1^2 -
+ * l2^2) / (2 l1 l2)). */
+static void test_config_n(void **state)
+{
+	gsl_rng *g = test_rng(54);
+	(void)state;
+	for (int n = 2; n <= 8; n++) {
+		int found = 0, made = 0;
+		for (int t = 0; t < 20000; t++) {
+			ft_chain c = random_chain(g, n, 1);
+			double sum = 0, longest = 0, u[FT_MAX_LINKS], th[2][FT_MAX_LINKS], r;
+			for (int i = 0; i < n; i++) {
+				sum += c.length[i];
+				longest = fmax(longest, c.length[i]);
+			}
+			if (t % 2) {
+				r = uniform(g, fmax(0, 2 * longest - sum), sum);
+				for (int i = 0; i < n - 2; i++)
+					u[i] = uniform(g, -PI, PI);
+				found += check_branches(&c, r, u, th) > 0;
+				if (n == 2) {
+					double a = c.length[0], b = c.length[1];
+					double k = fmax(-1, fmin(1, (r * r - a * a - b * b) / (2 * a * b)));
+					assert_int_equal(check_branches(&c, r, u, th), 2);
+					assert_close(th[0][1], acos(k), 1e-7);
+				}
+				continue;
+			}
+			double full[FT_MAX_LINKS], x[2];
+			for (int i = 0; i < n; i++)
+				full[i] = uniform(g, -PI, PI);
+			joint_by_hand(&c, full, n, x);
+			r = hypot(x[0], x[1]);
+			full[0] = remainder(full[0] - atan2(x[1], x[0]), 2 * PI);
+			for (int i = 0; i < n - 2; i++)
+				u[i] = full[i];
+			if (check_branches(&c, r, u, th) == 0) {
+				print_error("n = %d: a configuration on the manifold of r = %.17g has no branch\n", n, r);
+				fail();
+			}
+			double d[2];
+			for (int s = 0; s < 2; s++)
+				d[s] = fmax(fabs(remainder(th[s][n - 2] - full[n - 2], 2 * PI)),
+				            fabs(remainder(th[s][n - 1] - full[n - 1], 2 * PI)));
+			assert_close(fmin(d[0], d[1]), 0, 1e-6);
+			made++;
+		}
+		assert_true(found > 1000);
+		assert_int_equal(made, 10000);
+	}
+	gsl_rng_free(g);
+}
+
+/* At the folds of the last two links (joint n-1 at l(n-1) + l(n) or
+ * |l(n-1) - l(n)| from the end effector, r made so) both branches exist,
+ * to round-off, and close to 1e-12. */
+static void test_config_n_folds(void **state)
+{
+	gsl_rng *g = test_rng(55);
+	(void)state;
+	int tried = 0;
+	for (int t = 0; t < 20000; t++) {
+		int n = 2 + (int)gsl_rng_uniform_int(g, 7);
+		ft_chain c = random_chain(g, n, 1);
+		double full[FT_MAX_LINKS] = {0}, u[FT_MAX_LINKS], th[2][FT_MAX_LINKS], p[2];
+		for (int i = 0; i < n - 2; i++)
+			full[i] = u[i] = uniform(g, -PI, PI);
+		joint_by_hand(&c, full, n - 2, p);
+		double a = c.length[n - 2], b = c.length[n - 1], D = t % 2 ? a + b : fabs(a - b);
+		if (!(fabs(p[1]) < D))
+			continue;
+		double r = p[0] + sqrt(D * D - p[1] * p[1]);
+		if (!(r >= 0))
+			continue;
+		assert_int_equal(check_branches(&c, r, u, th), 2);
+		assert_close(fabs(th[0][n - 1]), t % 2 ? 0 : PI, 1e-6);
+		tried++;
+	}
+	assert_true(tried > 2000);
+	gsl_rng_free(g);
+}
+
+/* For n = 3, ft_selfmotion_config_n(u = {psi}) is ft_selfmotion_config bit
+ * for bit, in and out of the allowed psi, signed zeros and +-pi included. */
+static void test_config_n_is_config(void **state)
+{
+	static const double special[] = {0.0, -0.0, PI, -PI, PI / 2, -PI / 2, 1e-300, -1e-300};
+	gsl_rng *g = test_rng(56);
+	int same = 0;
+	(void)state;
+	for (int t = 0; t < 100000; t++) {
+		ft_chain c = random_chain(g, 3, 1);
+		double reach = c.length[0] + c.length[1] + c.length[2];
+		double r = t % 10 == 0 ? 0 : uniform(g, 0, 1.05 * reach);
+		double psi = t % 4 == 0 ? special[(t / 4) % 8] : uniform(g, -PI, PI);
+		if (t % 100 == 1)       /* r < l1, psi = -0: joint 2 to the end effector along -x */
+			r = uniform(g, 0, c.length[0]), psi = -0.0;
+		for (int s = -1; s <= 1; s += 2) {
+			double a[3], b[FT_MAX_LINKS];
+			memset(a, 0x5a, sizeof a);
+			memset(b, 0x5a, sizeof b);
+			bool ka = ft_selfmotion_config(&c, r, psi, s, a), kb = ft_selfmotion_config_n(&c, r, &psi, s, b);
+			assert_true(ka == kb);
+			if (ka) {
+				assert_memory_equal(a, b, sizeof a);
+				same++;
+			}
+		}
+	}
+	assert_true(same > 50000);
+	/* lengths 1, 0.25, 0.25 at r = 0.5 and psi = -0: links 2, 3 stretched
+	 * along -x, theta2 = +180 (not -180 as -0 added to 0 would make it) */
+	ft_chain c = {.n = 3, .length = {1, 0.25, 0.25}};
+	double psi = -0.0, a[3], b[3];
+	assert_true(ft_selfmotion_config(&c, 0.5, psi, 1, a));
+	assert_true(ft_selfmotion_config_n(&c, 0.5, &psi, 1, b));
+	assert_true(a[1] == PI);
+	assert_memory_equal(a, b, sizeof a);
+	gsl_rng_free(g);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -394,6 +593,9 @@ int main(void)
 		cmocka_unit_test(test_theta1),
 		cmocka_unit_test(test_inverse_config_reaches),
 		cmocka_unit_test(test_resample_arc_length),
+		cmocka_unit_test(test_config_n),
+		cmocka_unit_test(test_config_n_folds),
+		cmocka_unit_test(test_config_n_is_config),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
