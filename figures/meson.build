@@ -102,6 +102,15 @@ data += {'failure' : custom_target('failure-paper',
              '--at', '75', '--output', '@OUTPUT0@', '--draw', '@OUTPUT1@', '--grid', '@OUTPUT2@'],
   build_by_default : false)}
 
+# a 4-link example: the most fault-tolerant configuration with the end
+# effector at (0.5, 0.3), and the kfm map over theta2, theta3 through it
+arm4 = ['--lengths', '0.4,0.3,0.2,0.1', '--masses', '4,3,2,1']
+data += {'arm4' : custom_target('arm4',
+  output : ['arm4.draw', 'arm4.map'],
+  command : [sh_prog, files('../scripts/figures/arm-example.sh'), ftanalyze, 'kfm', '0.5,0.3',
+             '@OUTPUT0@', '@OUTPUT1@'] + arm4,
+  build_by_default : false)}
+
 figures = {
   'fig1' : ['paper', false],
   'fig2' : ['paper', true],
@@ -180,6 +189,13 @@ if gnuplot.found()
     output : ['fig10.png', 'fig10.pdf'],
     depend_files : fig_scripts + files('../scripts/figures/fig10.gp'),
     command : [gnuplot, '-e', 'draw="@INPUT0@"; grid="@INPUT1@"; out="@OUTDIR@/fig10"', files('../scripts/figures/fig10.gp')],
+    build_by_default : false)
+  fig_targets += custom_target('arm4-fig',
+    input : [data['arm4'][0], data['arm4'][1]],
+    output : ['arm4.png', 'arm4.pdf'],
+    depend_files : fig_scripts + files('../scripts/figures/figarm.gp'),
+    command : [gnuplot, '-e', 'draw="@INPUT0@"; map="@INPUT1@"; pt="0.5,0.3"; m="kfm"; out="@OUTDIR@/arm4"',
+               files('../scripts/figures/figarm.gp')],
     build_by_default : false)
   alias_target('figures', fig_targets + [data['ranges-kfm'], data['ranges-dfm'], data['failure']])
 else

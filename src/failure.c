@@ -1,57 +1,65 @@
-#include <stdio.h>
 #include <math.h>
+#include <stdbool.h>
+#include <stdio.h>
 #include <string.h>
 #include "ftanalyze/failure.h"
 #include "ftanalyze/simulate.h"
 
-void ft_failure_lock(const ft_chain *c, const double *theta, int j, ft_locked *out)
+/* The reduced chain's joints are the free ones, f_0 < f_1 < ...: link i
+ * runs from joint f_i to joint f_(i+1) (the end effector after the last),
+ * its mass that of the chain's links f_i .. f_(i+1) - 1, its angle the
+ * direction of that chord relative to the previous one (the first from the
+ * x axis: the base is fixed in the plane). */
+ft_status ft_failure_lock_set(const ft_chain *c, const double *theta, const int *locked, int k, ft_locked *out)
 {
-	double pos[2 * FT_MAX_LINKS + 2], abs_[FT_MAX_LINKS];
+	double pos[2 * FT_MAX_LINKS + 2], prev = 0, sum = 0, longest = 0;
+	bool lock[FT_MAX_LINKS] = {false};
 	int n = c->n, m = 0;
 
+	if (k < 0 || k > n)
+		return FT_EINVAL;
+	for (int i = 0; i < k; i++) {
+		if (locked[i] < 0 || locked[i] >= n || lock[locked[i]])
+			return FT_EINVAL;
+		lock[locked[i]] = true;
+	}
 	ft_chain_positions(c, theta, pos, NULL);
 	memset(out, 0, sizeof *out);
-	/* the reduced chain's links as (from-joint, to-joint) position pairs */
-	int from[FT_MAX_LINKS], to[FT_MAX_LINKS];
-	if (j == 0) {
-		for (int i = 1; i < n; i++, m++) {
-			from[m] = i;
-			to[m] = i + 1;
-		}
-		out->cx = pos[2];
-		out->cy = pos[3];
-	} else {
-		for (int i = 0; i < n; i++) {
-			if (i == j - 1) {               /* links j-1 and j (0-based) merge */
-				from[m] = i;
-				to[m] = i + 2;
-				out->reduced.mass[m] = c->mass[i] + c->mass[i + 1];
-				m++;
-				i++;
-				continue;
-			}
-			from[m] = i;
-			to[m] = i + 1;
-			out->reduced.mass[m] = c->mass[i];
-			m++;
-		}
-	}
+	for (int j = 0; j < n; j++)
+		if (!lock[j])
+			out->joint[m++] = j;
 	out->reduced.n = m;
-	snprintf(out->reduced.name, sizeof out->reduced.name, "%.40s-locked%d", c->name, j + 1);
-	double sum = 0, longest = 0;
+	/* no free joint: the end effector is fixed, the base of an empty chain */
+	out->cx = pos[2 * (m ? out->joint[0] : n)];
+	out->cy = pos[2 * (m ? out->joint[0] : n) + 1];
 	for (int i = 0; i < m; i++) {
-		double dx = pos[2 * to[i]] - pos[2 * from[i]], dy = pos[2 * to[i] + 1] - pos[2 * from[i] + 1];
+		int from = out->joint[i], to = i + 1 < m ? out->joint[i + 1] : n;
+		double dx = pos[2 * to] - pos[2 * from], dy = pos[2 * to + 1] - pos[2 * from + 1], a = atan2(dy, dx);
 		out->reduced.length[i] = hypot(dx, dy);
-		if (j == 0)
-			out->reduced.mass[i] = c->mass[i + 1];
-		abs_[i] = atan2(dy, dx);
-		out->theta[i] = i ? remainder(abs_[i] - abs_[i - 1], 2 * FT_PI) : abs_[i];
+		for (int l = from; l < to; l++)
+			out->reduced.mass[i] += c->mass[l];
+		out->theta[i] = i ? remainder(a - prev, 2 * FT_PI) : a;
+		prev = a;
 		sum += out->reduced.length[i];
 		longest = fmax(longest, out->reduced.length[i]);
+	}
+	/* "NAME-locked1+3", cut short if it does not fit */
+	int w = snprintf(out->reduced.name, sizeof out->reduced.name, "%.40s-locked", c->name);
+	for (int j = 0, first = 1; j < n; j++) {
+		if (!lock[j] || w >= (int)sizeof out->reduced.name)
+			continue;
+		w += snprintf(out->reduced.name + w, sizeof out->reduced.name - (size_t)w, "%s%d", first ? "" : "+", j + 1);
+		first = 0;
 	}
 	ft_chain_default_rods(&out->reduced);
 	out->rmax = sum;
 	out->rmin = fmax(0, 2 * longest - sum);
+	return FT_OK;
+}
+
+void ft_failure_lock(const ft_chain *c, const double *theta, int j, ft_locked *out)
+{
+	(void)ft_failure_lock_set(c, theta, &j, 1, out);
 }
 
 int ft_failure_reaches(const ft_locked *l, double x, double y)
@@ -169,6 +177,24 @@ static int track_row(void *ctx, const ft_sim_row *row)
 	return 1;
 }
 
+/* With no free joint nothing moves: the rows of the schedule, checked. */
+struct still {
+	struct track u;
+	const ft_path *p;
+};
+
+static int still_row(void *ctx, double t, int seg)
+{
+	struct still *v = ctx;
+	ft_sim_row row;
+
+	memset(&row, 0, sizeof row);
+	row.t = t;
+	row.segment = seg;
+	ft_path_on(v->p, seg, t, row.xd, row.vd);
+	return track_row(&v->u, &row);
+}
+
 ft_status ft_failure_track(const ft_locked *k, const ft_path *p, double at, double dt, double tol, ft_track *out)
 {
 	ft_path *rest;
@@ -180,6 +206,12 @@ ft_status ft_failure_track(const ft_locked *k, const ft_path *p, double at, doub
 	if (st)
 		return st;
 	*out = (ft_track){FT_TRACK_COMPLETES, at, 0};
+	if (k->reduced.n == 0) {
+		struct still v = {u, rest};
+		(void)ft_simulate_schedule(rest, dt, still_row, &v);       /* still_row says how it ended */
+		ft_path_free(rest);
+		return FT_OK;
+	}
 	st = ft_simulate_pinv(&k->reduced, rest, k->theta, &o, track_row, &u, &fail);
 	ft_path_free(rest);
 	if (st == FT_ESINGULAR || st == FT_EMAXITER) {  /* the locked arm cannot follow on */

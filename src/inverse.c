@@ -11,14 +11,18 @@
 #include "ftanalyze/diag.h"
 #include "ftanalyze/io.h"
 #include "ftanalyze/jacobian.h"
+#include "ftanalyze/manifold.h"
 #include "ftanalyze/selfmotion.h"
 
 #define PI FT_PI
 
+#define MAXA (FT_MAX_LINKS - 1)
+
 struct ft_inverse {
 	size_t n;
-	double *r, *t[2];
-	gsl_interp *in[2];
+	int na;                 /* angle columns: theta2 .. theta(na + 1) */
+	double *r, *t[MAXA];
+	gsl_interp *in[MAXA];
 };
 
 void ft_inverse_free(ft_inverse *v)
@@ -26,7 +30,7 @@ void ft_inverse_free(ft_inverse *v)
 	if (!v)
 		return;
 	free(v->r);
-	for (int a = 0; a < 2; a++) {
+	for (int a = 0; a < v->na; a++) {
 		free(v->t[a]);
 		if (v->in[a])
 			gsl_interp_free(v->in[a]);
@@ -34,41 +38,92 @@ void ft_inverse_free(ft_inverse *v)
 	free(v);
 }
 
-/* A comment with the marker: the table's angles are radians. */
-static void radians_marker(void *ctx, const char *text)
+/* What a table's comments say: the radians marker, and the column names
+ * "r theta2 .. thetaK" of a table for K links. */
+typedef struct {
+	double scale;
+	int links;              /* 0 until a column-names line */
+	long lineno;
+} table_notes;
+
+static void table_comment(void *ctx, const char *text)
 {
+	table_notes *tn = ctx;
+	char buf[1024], *save, *tok;
+	int k = 1;
+
 	if (strstr(text, FT_INVERSE_RADIANS))
-		*(double *)ctx = 1;
+		tn->scale = 1;
+	snprintf(buf, sizeof buf, "%s", text);
+	if (!(tok = strtok_r(buf, " \t\n", &save)) || strcmp(tok, "r"))
+		return;
+	while ((tok = strtok_r(NULL, " \t\n", &save))) {
+		char want[16];
+		snprintf(want, sizeof want, "theta%d", k + 1);
+		if (strcmp(tok, want))
+			break;
+		k++;
+	}
+	if (k >= 2)
+		tn->links = k;
 }
 
 ft_inverse *ft_inverse_read(FILE *f, const char *name)
+{
+	return ft_inverse_read_n(f, name, 3);
+}
+
+/* "theta2 theta3" or "theta2 .. theta<n>", for messages. */
+static const char *angle_names(int n, char *buf, size_t size)
+{
+	if (n == 3)
+		snprintf(buf, size, "theta2 theta3");
+	else
+		snprintf(buf, size, "theta2 .. theta%d", n);
+	return buf;
+}
+
+ft_inverse *ft_inverse_read_n(FILE *f, const char *name, int links)
 {
 	ft_inverse *v = calloc(1, sizeof *v);
 	size_t room = 0;
 	double scale = PI / 180;
 	ft_lines in;
-	char *tok[8];
-	int nt;
+	char *tok[FT_MAX_LINKS + 8], names[32];
+	int nt, na = links - 1;
 
 	if (!v) {
 		ft_error("out of memory");
 		return NULL;
 	}
+	if (links < 3 || links > FT_MAX_LINKS) {
+		ft_error("%s: inverse tables are for chains of 3 to %d links", name, FT_MAX_LINKS);
+		free(v);
+		return NULL;
+	}
+	v->na = na;
+	table_notes notes = {scale, 0, 0};
 	ft_lines_init(&in, f, name, "an inverse table");
-	in.comment = radians_marker;
-	in.ctx = &scale;
-	while ((nt = ft_lines_next(&in, tok, 8)) != 0) {
+	in.comment = table_comment;
+	in.ctx = &notes;
+	while ((nt = ft_lines_next(&in, tok, na + 6)) != 0) {
 		long lineno = in.lineno;
-		double x[3];
+		double x[FT_MAX_LINKS];
 
 		if (nt == FT_LINES_ERROR)
 			goto fail;
-		if (nt < 3 && nt != FT_LINES_TOO_MANY) {
-			ft_error_at(name, lineno, "expected r theta2 theta3 first, found %d field%s", nt,
-			            nt == 1 ? "" : "s");
+		scale = notes.scale;
+		if (notes.links && notes.links != links) {
+			ft_error_at(name, lineno, "a table for a %d-link arm (its columns r theta2 .. theta%d); this robot has %d",
+			            notes.links, notes.links, links);
 			goto fail;
 		}
-		for (int i = 0; i < 3; i++) {
+		if (nt < na + 1 && nt != FT_LINES_TOO_MANY) {
+			ft_error_at(name, lineno, "expected r %s first, found %d field%s", angle_names(links, names, sizeof names),
+			            nt, nt == 1 ? "" : "s");
+			goto fail;
+		}
+		for (int i = 0; i < na + 1; i++) {
 			if (ft_parse_number(tok[i], &x[i])) {
 				ft_error_at(name, lineno, "column %d: '%s' %s", i + 1, tok[i], ft_number_problem(tok[i]));
 				goto fail;
@@ -85,18 +140,23 @@ ft_inverse *ft_inverse_read(FILE *f, const char *name)
 		}
 		if (v->n == room) {
 			room = room ? 2 * room : 256;
-			double *nr = realloc(v->r, room * sizeof *nr), *n2 = realloc(v->t[0], room * sizeof *n2),
-			       *n3 = realloc(v->t[1], room * sizeof *n3);
-			if (nr) v->r = nr;
-			if (n2) v->t[0] = n2;
-			if (n3) v->t[1] = n3;
-			if (!nr || !n2 || !n3) {
+			double *nr = realloc(v->r, room * sizeof *nr);
+			bool ok = nr != NULL;
+			if (nr)
+				v->r = nr;
+			for (int a = 0; a < na; a++) {
+				double *nt2 = realloc(v->t[a], room * sizeof *nt2);
+				if (nt2)
+					v->t[a] = nt2;
+				ok &= nt2 != NULL;
+			}
+			if (!ok) {
 				ft_error("out of memory");
 				goto fail;
 			}
 		}
 		v->r[v->n] = x[0];
-		for (int a = 0; a < 2; a++) {
+		for (int a = 0; a < na; a++) {
 			double t = x[a + 1] * scale;
 			if (v->n)       /* unwrap: continuous in r */
 				t = v->t[a][v->n - 1] + remainder(t - v->t[a][v->n - 1], 2 * PI);
@@ -108,7 +168,7 @@ ft_inverse *ft_inverse_read(FILE *f, const char *name)
 		ft_error_at(name, 0, "an inverse table needs at least 2 rows, found %zu", v->n);
 		goto fail;
 	}
-	for (int a = 0; a < 2; a++) {
+	for (int a = 0; a < na; a++) {
 		if (!(v->in[a] = gsl_interp_alloc(v->n >= 3 ? gsl_interp_steffen : gsl_interp_linear, v->n)) ||
 		    gsl_interp_init(v->in[a], v->r, v->t[a], v->n) != GSL_SUCCESS) {
 			ft_error_at(name, 0, "cannot interpolate the table");
@@ -129,18 +189,34 @@ void ft_inverse_range(const ft_inverse *v, double *rmin, double *rmax)
 	*rmax = v->r[v->n - 1];
 }
 
-ft_status ft_inverse_eval(const ft_inverse *v, double r, double *t2, double *t3)
+int ft_inverse_links(const ft_inverse *v)
 {
-	double y[2];
+	return v->na + 1;
+}
 
+ft_status ft_inverse_eval_all(const ft_inverse *v, double r, double *t)
+{
 	if (!(r >= v->r[0] && r <= v->r[v->n - 1]))
 		return FT_EDOM;
-	for (int a = 0; a < 2; a++)
-		if (gsl_interp_eval_e(v->in[a], v->r, v->t[a], r, NULL, &y[a]) != GSL_SUCCESS)
+	for (int a = 0; a < v->na; a++) {
+		double y;
+		if (gsl_interp_eval_e(v->in[a], v->r, v->t[a], r, NULL, &y) != GSL_SUCCESS)
 			return FT_EDOM;
-	*t2 = remainder(y[0], 2 * PI);
-	*t3 = remainder(y[1], 2 * PI);
+		t[a] = remainder(y, 2 * PI);
+	}
 	return FT_OK;
+}
+
+ft_status ft_inverse_eval(const ft_inverse *v, double r, double *t2, double *t3)
+{
+	double y[MAXA];
+	ft_status st = ft_inverse_eval_all(v, r, y);
+
+	if (st == FT_OK) {
+		*t2 = y[0];
+		*t3 = y[1];
+	}
+	return st;
 }
 
 /* The point of the self-motion curve of r nearest to (t2, t3) in the
@@ -222,12 +298,35 @@ static bool onto_curve(const ft_chain *c, double r, double reach, double t[2])
 	return fabs(f) <= 1e-13 * fmax(reach, 1);
 }
 
+/* ft_inverse_config for n >= 4: the interpolated angles, theta1 by eq.
+ * (17), then onto the self-motion manifold of x by Gauss-Newton
+ * (ft_manifold_project, the least change of the angles to first order). */
+static ft_status config_n(const ft_inverse *inv, const ft_chain *c, const double x[2], double *theta)
+{
+	double e[2];
+
+	theta[0] = 0;
+	if (ft_inverse_eval_all(inv, hypot(x[0], x[1]), theta + 1))
+		return FT_EDOM;
+	ft_chain_end(c, theta, e);
+	theta[0] = remainder(atan2(x[1], x[0]) - atan2(e[1], e[0]), 2 * PI);
+	if (!ft_manifold_project(c, x, theta))
+		return FT_EDOM;
+	for (int i = 0; i < c->n; i++)
+		theta[i] = remainder(theta[i], 2 * PI);
+	return FT_OK;
+}
+
 ft_status ft_inverse_config(const ft_inverse *inv, const ft_chain *c, const double x[2], double *theta)
 {
 	double r = hypot(x[0], x[1]), reach = ft_chain_reach(c);
 	double t0[2], t[2], g[2];
 	bool on;
 
+	if (c->n != inv->na + 1)
+		return FT_EINVAL;
+	if (c->n != 3)
+		return config_n(inv, c, x, theta);
 	if (ft_inverse_eval(inv, r, &t0[0], &t0[1]))
 		return FT_EDOM;
 	t[0] = t0[0];
@@ -310,7 +409,7 @@ ft_status ft_inverse_best(ft_eval *e, ft_measure_id m, double r, int scan, const
 }
 
 ft_status ft_inverse_at(const ft_inverse *inv, const ft_chain *c, ft_eval *e, ft_measure_id m,
-                        const double x[2], double theta[3])
+                        const double x[2], double *theta)
 {
 	ft_curve_max cm;
 	int region;
@@ -318,8 +417,18 @@ ft_status ft_inverse_at(const ft_inverse *inv, const ft_chain *c, ft_eval *e, ft
 
 	if (inv)
 		return ft_inverse_config(inv, c, x, theta) ? FT_EINVAL : FT_OK;
-	if (!e || c->n != 3)
+	if (!e || c->n < 3)
 		return FT_EINVAL;
+	if (c->n > 3) {
+		ft_manifold_peaks pk;
+		if ((st = ft_manifold_maxima(e, m, x, NULL, &pk)) != FT_OK)
+			return st;
+		if (pk.count)
+			memcpy(theta, pk.peak[0].theta, sizeof(double) * (size_t)c->n);
+		st = pk.count ? FT_OK : FT_EINVAL;
+		ft_manifold_peaks_free(&pk);
+		return st;
+	}
 	st = ft_inverse_best(e, m, hypot(x[0], x[1]), FT_INVERSE_SCAN, NULL, NULL, 0, &cm, &region);
 	if (st != FT_OK)
 		return st;
@@ -351,6 +460,12 @@ static bool comment_lines(const char *text, bool *marker)
 ft_status ft_inverse_write_header(FILE *f, const ft_inverse_style *s, const char *provenance,
                                   const char *measure)
 {
+	return ft_inverse_write_header_n(f, s, provenance, measure, 3);
+}
+
+ft_status ft_inverse_write_header_n(FILE *f, const ft_inverse_style *s, const char *provenance,
+                                    const char *measure, int links)
+{
 	bool marker = false;
 	char c = s->sep;
 
@@ -366,30 +481,40 @@ ft_status ft_inverse_write_header(FILE *f, const ft_inverse_style *s, const char
 		fputs("# " FT_INVERSE_RADIANS "\n", f);
 	if (c != ',')
 		fputs("# ", f);
-	fprintf(f, "r%ctheta2%ctheta3%c%s%cregion%cties\n", c, c, c, measure, c, c);
+	fputc('r', f);
+	for (int i = 2; i <= links; i++)
+		fprintf(f, "%ctheta%d", c, i);
+	fprintf(f, "%c%s%cregion%cties\n", c, measure, c, c);
 	return FT_OK;
+}
+
+void ft_inverse_write_row_n(FILE *f, const ft_inverse_style *s, double r, const double *theta, int links,
+                            double value, int region, const char *ties)
+{
+	double scale = s->radians ? 1 : 180 / PI;
+	int p = s->precision < 1 ? 1 : s->precision > 17 ? 17 : s->precision;
+
+	fprintf(f, "%.*g", p, r + 0.0);                 /* + 0.0: no "-0" */
+	for (int i = 0; i < links - 1; i++)
+		fprintf(f, "%c%.*g", s->sep, p, theta[i] * scale + 0.0);
+	fprintf(f, "%c%.*g", s->sep, p, value + 0.0);
+	if (region)
+		fprintf(f, "%c%d%c", s->sep, region, s->sep);
+	else
+		fprintf(f, "%c-%c", s->sep, s->sep);
+	fputs(ties && *ties ? ties : "-", f);
+	fputc('\n', f);
 }
 
 void ft_inverse_write_row(FILE *f, const ft_inverse_style *s, const ft_inverse_row *row)
 {
-	double scale = s->radians ? 1 : 180 / PI, xs[4] = {row->r, row->theta2 * scale, row->theta3 * scale,
-	                                                   row->value};
-	int p = s->precision < 1 ? 1 : s->precision > 17 ? 17 : s->precision;
+	double th[2] = {row->theta2, row->theta3};
+	char ties[FT_MAX_LINKS * 12] = "";
+	size_t len = 0;
 
-	for (int q = 0; q < 4; q++) {
-		if (q)
-			fputc(s->sep, f);
-		fprintf(f, "%.*g", p, xs[q] + 0.0);     /* + 0.0: no "-0" */
-	}
-	if (row->region)
-		fprintf(f, "%c%d%c", s->sep, row->region, s->sep);
-	else
-		fprintf(f, "%c-%c", s->sep, s->sep);
-	if (!row->nties)
-		fputc('-', f);
-	for (int t = 0; t < row->nties; t++)
-		fprintf(f, t ? "/%d" : "%d", row->ties[t]);
-	fputc('\n', f);
+	for (int t = 0; t < row->nties && len < sizeof ties; t++)
+		len += (size_t)snprintf(ties + len, sizeof ties - len, t ? "/%d" : "%d", row->ties[t]);
+	ft_inverse_write_row_n(f, s, row->r, th, 3, row->value, row->region, ties);
 }
 
 ft_status ft_inverse_write(FILE *f, const ft_inverse_style *s, const char *provenance, const char *measure,

@@ -2,25 +2,49 @@
 #include <string.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
+#include "ftanalyze/failure.h"
 #include "ftanalyze/jacobian.h"
 #include "ftanalyze/linalg.h"
 #include "ftanalyze/simulate.h"
 
+ft_status ft_simulate_free_rates(const ft_chain *c, const double *theta, unsigned long locked, const double w[2],
+                                 double *rates)
+{
+	double J[2 * FT_MAX_LINKS], F[2 * FT_MAX_LINKS], b[FT_MAX_LINKS] = {w[0], w[1]};
+	int keep[FT_MAX_LINKS], m = 0, n = c->n;
+
+	for (int j = 0; j < n; j++) {
+		rates[j] = 0;
+		if (!(locked >> j & 1))
+			keep[m++] = j;
+	}
+	if (m == 0)
+		return FT_OK;
+	ft_jacobian(c, theta, J);
+	ft_linalg_select_columns(2, J, 2, keep, m, F);
+	if (m == 1) {
+		/* one column f: J+ w = f.w / f.f, the least-squares rate */
+		double ff = F[0] * F[0] + F[1] * F[1];
+		if (!(ff > 0))
+			return FT_ESINGULAR;
+		b[0] = (F[0] * w[0] + F[1] * w[1]) / ff;
+	} else {
+		/* J theta-dot = w, underdetermined: dgels gives the minimum-norm
+		 * solution through an LQ factorization, which is J+ w */
+		int info = ft_linalg_min_norm(m, F, b);
+		if (info == FT_LINALG_NO_LAPACK)
+			return FT_ELAPACK;
+		if (info != 0)
+			return FT_ESINGULAR;    /* J is rank deficient: dgels's info > 0 */
+	}
+	for (int i = 0; i < m; i++)
+		rates[keep[i]] = b[i];
+	return FT_OK;
+}
+
 ft_status ft_simulate_pinv_rates(const ft_chain *c, const double *theta, const double w[2], double *rates)
 {
-	double J[2 * FT_MAX_LINKS], b[FT_MAX_LINKS] = {w[0], w[1]};
-	int n = c->n;
-
-	ft_jacobian(c, theta, J);
-	/* J theta-dot = w, underdetermined: dgels gives the minimum-norm
-	 * solution through an LQ factorization, which is J+ w */
-	int info = ft_linalg_min_norm(n, J, b);
-	if (info == FT_LINALG_NO_LAPACK)
-		return FT_ELAPACK;
-	if (info != 0)
-		return FT_ESINGULAR;    /* J is rank deficient: dgels's info > 0 */
-	memcpy(rates, b, sizeof(double) * (size_t)n);
-	return FT_OK;
+	return ft_simulate_free_rates(c, theta, 0, w, rates);
 }
 
 struct sys {
@@ -28,6 +52,7 @@ struct sys {
 	const ft_path *p;
 	int seg;
 	double gain;
+	unsigned long locked;   /* bit j: joint j's rate is 0 */
 };
 
 static int rhs(double t, const double y[], double dydt[], void *params)
@@ -39,7 +64,7 @@ static int rhs(double t, const double y[], double dydt[], void *params)
 	ft_chain_end(s->c, y, x);
 	w[0] = vd[0] + s->gain * (xd[0] - x[0]);
 	w[1] = vd[1] + s->gain * (xd[1] - x[1]);
-	return ft_simulate_pinv_rates(s->c, y, w, dydt) ? GSL_EBADFUNC : GSL_SUCCESS;
+	return ft_simulate_free_rates(s->c, y, s->locked, w, dydt) ? GSL_EBADFUNC : GSL_SUCCESS;
 }
 
 int ft_simulate_schedule(const ft_path *p, double dt, int (*row)(void *ctx, double t, int segment), void *ctx)
@@ -79,29 +104,46 @@ double ft_simulate_rows(const ft_path *p, double dt)
 	return rows;
 }
 
-struct pinv_run {
-	struct sys s;
-	gsl_odeiv2_driver *d;
+/* A run of either method, with its locks: what the rows share. */
+struct run {
+	struct sys s;           /* the pseudoinverse's system: its segment and locked joints */
+	gsl_odeiv2_driver *d;   /* NULL for the inverse function without locks */
 	const ft_sim_opts *o;
-	double t, y[FT_MAX_LINKS];
+	double t, y[FT_MAX_LINKS];      /* the configuration at t (the inverse's: its last row's) */
+	bool inverse;           /* the inverse function makes the rows (until the first lock) */
+	ft_eval *kfm;
+	const ft_inverse *inv;
+	const ft_sim_lock *locks;
+	int nlocks, next;       /* the next lock to come */
+	ft_locked arm;          /* the arm as the last lock left it */
+	bool any;               /* a row was made, the last at last_t */
+	double last_t;
 	ft_sim_out out;
 	void *ctx;
 	ft_sim_fail *fail;
-	ft_status status;       /* FT_ESTOPPED, or the integration's failure */
+	ft_status status;       /* why a row returned -1 */
 };
 
 /* A row callback's return: non-zero stops the run with FT_ESTOPPED. */
 static int stopped(ft_sim_fail *fail, double t, int code)
 {
 	if (code)
-		*fail = (ft_sim_fail){t, t, t, code, FT_OK};
+		*fail = (ft_sim_fail){t, t, t, code, FT_OK, FT_SIM_FOLLOWS, 0};
 	return code;
+}
+
+/* Stop with status st at t, between the rows from and to: -1. */
+static int fails(struct run *u, ft_status st, double t, double from, double to)
+{
+	*u->fail = (ft_sim_fail){t, from, to, 0, FT_OK, FT_SIM_FOLLOWS, 0};
+	u->status = st;
+	return -1;
 }
 
 /* Integrate from u->t to t1: gsl_odeiv2_driver_apply's loop (with its
  * defaults, no hmin and no hmax, the same steps) taken here so as to count
  * the steps against o->max_steps and report each one. */
-static int advance(struct pinv_run *u, double t1)
+static int advance(struct run *u, double t1)
 {
 	gsl_odeiv2_driver *d = u->d;
 	double from = u->t;
@@ -109,22 +151,46 @@ static int advance(struct pinv_run *u, double t1)
 	for (long n = 0; u->t < t1; n++) {
 		int st = n < u->o->max_steps ? gsl_odeiv2_evolve_apply(d->e, d->c, d->s, d->sys, &u->t, t1, &d->h, u->y)
 		                             : GSL_EMAXITER;
-		if (st != GSL_SUCCESS) {
-			*u->fail = (ft_sim_fail){u->t, from, t1, 0, FT_OK};
-			u->status = st == GSL_EMAXITER ? FT_EMAXITER : FT_ESINGULAR;
-			return -1;
-		}
+		if (st != GSL_SUCCESS)
+			return fails(u, st == GSL_EMAXITER ? FT_EMAXITER : FT_ESINGULAR, u->t, from, t1);
 		if (u->o->progress)
 			u->o->progress(u->ctx, u->t);
 	}
 	return 0;
 }
 
-/* A row of the schedule: integrate to t on its segment (the driver starts
- * afresh on each segment: no step straddles a corner), then emit. */
-static int pinv_row(void *ctx, double t, int seg)
+/* Is a row of the locked arm on the path?  0, or -1 with FT_EDOM. */
+static int check_locked(struct run *u, const ft_sim_row *row)
 {
-	struct pinv_run *u = ctx;
+	double x[2];
+
+	ft_chain_end(u->s.c, row->theta, x);
+	double e = hypot(x[0] - row->xd[0], x[1] - row->xd[1]);
+	ft_sim_lost lost = !ft_failure_reaches(&u->arm, row->xd[0], row->xd[1]) ? FT_SIM_UNREACHABLE
+	                   : e > FT_TRACK_MAX_ERROR ? FT_SIM_OFF_PATH : FT_SIM_FOLLOWS;
+	if (lost == FT_SIM_FOLLOWS)
+		return 0;
+	*u->fail = (ft_sim_fail){row->t, row->t, row->t, 0, FT_OK, lost, e};
+	u->status = FT_EDOM;
+	return -1;
+}
+
+/* Pass a row on (checked first if joints are locked). */
+static int emit(struct run *u, const ft_sim_row *row)
+{
+	int rc;
+
+	if (row->locked && (rc = check_locked(u, row)))
+		return rc;
+	u->any = true;
+	u->last_t = row->t;
+	return stopped(u->fail, row->t, u->out(u->ctx, row));
+}
+
+/* A row of the pseudoinverse: integrate to t on its segment (the driver
+ * starts afresh on each segment: no step straddles a corner), then emit. */
+static int pinv_row(struct run *u, double t, int seg)
+{
 	ft_sim_row row;
 	int rc;
 
@@ -137,50 +203,20 @@ static int pinv_row(void *ctx, double t, int seg)
 	memset(&row, 0, sizeof row);
 	row.t = t;
 	row.segment = seg;
+	row.locked = u->s.locked;
 	ft_path_on(u->s.p, seg, t, row.xd, row.vd);
 	memcpy(row.theta, u->y, sizeof(double) * (size_t)u->s.c->n);
-	if (rhs(t, u->y, row.thetadot, &u->s) != GSL_SUCCESS) {
-		*u->fail = (ft_sim_fail){t, t, t, 0, FT_OK};
-		u->status = FT_ESINGULAR;
-		return -1;
-	}
-	return stopped(u->fail, t, u->out(u->ctx, &row));
+	if (rhs(t, u->y, row.thetadot, &u->s) != GSL_SUCCESS)
+		return fails(u, FT_ESINGULAR, t, t, t);
+	return emit(u, &row);
 }
 
-ft_status ft_simulate_pinv(const ft_chain *c, const ft_path *p, const double *theta0, const ft_sim_opts *o,
-                           ft_sim_out out, void *ctx, ft_sim_fail *fail)
-{
-	struct pinv_run u = {{c, p, 0, o->gain}, NULL, o, p->t[0], {0}, out, ctx, fail, FT_ESTOPPED};
-	gsl_odeiv2_system sys = {rhs, NULL, (size_t)c->n, &u.s};
-	int rc;
-
-	*fail = (ft_sim_fail){p->t[0], p->t[0], p->t[0], 0, FT_OK};
-	if (!(u.d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, o->dt / 10, o->tol, o->tol)))
-		return FT_ENOMEM;
-	memcpy(u.y, theta0, sizeof(double) * (size_t)c->n);
-	rc = ft_simulate_schedule(p, o->dt, pinv_row, &u);
-	gsl_odeiv2_driver_free(u.d);
-	return rc ? u.status : FT_OK;
-}
-
-#define INVERSE_PI FT_PI
-
-struct inverse_run {
-	const ft_chain *c;
-	ft_eval *kfm;
-	const ft_inverse *inv;
-	const ft_path *p;
-	ft_sim_out out;
-	void *ctx;
-	ft_sim_fail *fail;
-};
-
-/* A row of the schedule with the inverse function: its configuration at
- * x_d and the central differences along v_d. */
-static int inverse_row(void *ctx, double t, int seg)
+/* A row of the inverse function: its configuration at x_d and the central
+ * differences along v_d. */
+static int inverse_row(struct run *u, double t, int seg)
 {
 	const double h = 1e-6;
-	struct inverse_run *v = ctx;
+	const ft_chain *c = u->s.c;
 	double xp[2], xm[2], tp[FT_MAX_LINKS], tm[FT_MAX_LINKS];
 	ft_sim_row row;
 	ft_status st;
@@ -188,31 +224,114 @@ static int inverse_row(void *ctx, double t, int seg)
 	memset(&row, 0, sizeof row);
 	row.t = t;
 	row.segment = seg;
-	ft_path_on(v->p, seg, t, row.xd, row.vd);
+	ft_path_on(u->s.p, seg, t, row.xd, row.vd);
 	for (int i = 0; i < 2; i++) {
 		xp[i] = row.xd[i] + h * row.vd[i];
 		xm[i] = row.xd[i] - h * row.vd[i];
 	}
-	if ((st = ft_inverse_at(v->inv, v->c, v->kfm, FT_KFM, row.xd, row.theta)) != FT_OK ||
-	    (st = ft_inverse_at(v->inv, v->c, v->kfm, FT_KFM, xp, tp)) != FT_OK ||
-	    (st = ft_inverse_at(v->inv, v->c, v->kfm, FT_KFM, xm, tm)) != FT_OK) {
-		*v->fail = (ft_sim_fail){t, t, t, 0, st};
+	if ((st = ft_inverse_at(u->inv, c, u->kfm, FT_KFM, row.xd, row.theta)) != FT_OK ||
+	    (st = ft_inverse_at(u->inv, c, u->kfm, FT_KFM, xp, tp)) != FT_OK ||
+	    (st = ft_inverse_at(u->inv, c, u->kfm, FT_KFM, xm, tm)) != FT_OK) {
+		fails(u, FT_EDOM, t, t, t);
+		u->fail->why = st;
 		return -1;
 	}
-	for (int i = 0; i < 3; i++)
-		row.thetadot[i] = remainder(tp[i] - tm[i], 2 * INVERSE_PI) / (2 * h);
-	return stopped(v->fail, t, v->out(v->ctx, &row));
+	for (int i = 0; i < c->n; i++)
+		row.thetadot[i] = remainder(tp[i] - tm[i], 2 * FT_PI) / (2 * h);
+	memcpy(u->y, row.theta, sizeof(double) * (size_t)c->n);
+	u->t = t;
+	return emit(u, &row);
+}
+
+static int method_row(struct run *u, double t, int seg)
+{
+	return u->inverse ? inverse_row(u, t, seg) : pinv_row(u, t, seg);
+}
+
+/* Lock k at its time T: the row of T with the joints locked before (unless
+ * the last row was there), then the pseudoinverse of the joints left from
+ * the configuration at T, and its row. */
+static int lock_row(struct run *u, const ft_sim_lock *k)
+{
+	int seg = ft_path_segment(u->s.p, k->t), rc, idx[FT_MAX_LINKS], m = 0;
+
+	if (!(u->any && u->last_t == k->t) && (rc = method_row(u, k->t, seg)))
+		return rc;
+	u->inverse = false;
+	u->t = k->t;            /* the pseudoinverse's already */
+	u->s.locked |= k->joints;
+	u->s.seg = seg;
+	gsl_odeiv2_driver_reset(u->d);
+	for (int j = 0; j < u->s.c->n; j++)
+		if (u->s.locked >> j & 1)
+			idx[m++] = j;
+	ft_failure_lock_set(u->s.c, u->y, idx, m, &u->arm);
+	return pinv_row(u, k->t, seg);
+}
+
+/* A row of the schedule, after the locks that come before it. */
+static int run_row(void *ctx, double t, int seg)
+{
+	struct run *u = ctx;
+	int rc;
+
+	while (u->next < u->nlocks && u->locks[u->next].t < t)
+		if ((rc = lock_row(u, &u->locks[u->next++])))
+			return rc;
+	return method_row(u, t, seg);
+}
+
+/* Locks in increasing time strictly inside p's, each a non-empty set of
+ * c's joints, none locked twice. */
+static bool locks_ok(const ft_chain *c, const ft_path *p, const ft_sim_lock *locks, int nlocks)
+{
+	unsigned long all = c->n >= (int)(8 * sizeof all) ? ~0UL : (1UL << c->n) - 1, seen = 0;
+
+	if (nlocks < 0 || (nlocks > 0 && !locks))
+		return false;
+	for (int i = 0; i < nlocks; i++) {
+		const ft_sim_lock *k = &locks[i];
+		if (!(k->t > p->t[0] && k->t < p->t[p->n - 1]) || (i > 0 && !(k->t > locks[i - 1].t)) ||
+		    !k->joints || (k->joints & ~all) || (k->joints & seen))
+			return false;
+		seen |= k->joints;
+	}
+	return true;
+}
+
+ft_status ft_simulate_locks(const ft_chain *c, bool inverse, ft_eval *kfm, const ft_inverse *inv, const ft_path *p,
+                            const double *theta0, const ft_sim_opts *o, const ft_sim_lock *locks, int nlocks,
+                            ft_sim_out out, void *ctx, ft_sim_fail *fail)
+{
+	struct run u = {.s = {c, p, 0, o->gain, 0}, .o = o, .t = p->t[0], .inverse = inverse, .kfm = kfm, .inv = inv,
+	                .locks = locks, .nlocks = nlocks, .out = out, .ctx = ctx, .fail = fail, .status = FT_ESTOPPED};
+	gsl_odeiv2_system sys = {rhs, NULL, (size_t)c->n, &u.s};
+	int rc;
+
+	*fail = (ft_sim_fail){p->t[0], p->t[0], p->t[0], 0, FT_OK, FT_SIM_FOLLOWS, 0};
+	if (!locks_ok(c, p, locks, nlocks))
+		return FT_EINVAL;
+	if ((!inverse || nlocks > 0) &&
+	    !(u.d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, o->dt / 10, o->tol, o->tol)))
+		return FT_ENOMEM;
+	if (!inverse)
+		memcpy(u.y, theta0, sizeof(double) * (size_t)c->n);
+	rc = ft_simulate_schedule(p, o->dt, run_row, &u);
+	if (u.d)
+		gsl_odeiv2_driver_free(u.d);
+	return rc ? u.status : FT_OK;
+}
+
+ft_status ft_simulate_pinv(const ft_chain *c, const ft_path *p, const double *theta0, const ft_sim_opts *o,
+                           ft_sim_out out, void *ctx, ft_sim_fail *fail)
+{
+	return ft_simulate_locks(c, false, NULL, NULL, p, theta0, o, NULL, 0, out, ctx, fail);
 }
 
 ft_status ft_simulate_inverse(const ft_chain *c, ft_eval *kfm, const ft_inverse *inv, const ft_path *p, double dt,
                               ft_sim_out out, void *ctx, ft_sim_fail *fail)
 {
-	struct inverse_run v = {c, kfm, inv, p, out, ctx, fail};
-	int rc;
+	ft_sim_opts o = {0, dt, 1e-10, FT_SIM_MAX_STEPS, NULL};
 
-	*fail = (ft_sim_fail){p->t[0], p->t[0], p->t[0], 0, FT_OK};
-	if (c->n != 3)
-		return FT_EINVAL;
-	rc = ft_simulate_schedule(p, dt, inverse_row, &v);
-	return rc == 0 ? FT_OK : rc < 0 ? FT_EDOM : FT_ESTOPPED;
+	return ft_simulate_locks(c, true, kfm, inv, p, NULL, &o, NULL, 0, out, ctx, fail);
 }

@@ -1,13 +1,15 @@
-/* failure: locking a joint of a planar chain at a configuration.
+/* failure: locking joints of a planar chain at a configuration.
  *
- * Locking joint j (1-based) freezes the angle between links j-1 and j.  If
- * j = 1 the first link is fixed and the rest, links 2..n, is a chain whose
- * base is joint 2 at p1 (its first angle free); if j > 1 links j-1 and j
- * merge into one rigid link from joint j-1 to joint j+1, of length
- * |p_j - p_(j-2)|.  Either way the reachable set of the end effector is an
- * annulus about the reduced chain's base: a planar chain of links L_i
- * reaches every distance from sum L - 2 (sum L - max L) clamped at 0, up to
- * sum L. */
+ * A locked joint freezes the angle between the two links it joins, which
+ * then move as one rigid link; locking several merges several.  What is
+ * left is a chain whose joints are the free ones: its base is the first
+ * free joint (the links before it are fixed: locking joint 1 fixes link 1
+ * and moves the base to joint 2), and each of its links runs from a free
+ * joint to the next free one (or to the end effector), the rigid body of
+ * the links between.  The reachable set of the end effector is an annulus
+ * about that base: a planar chain of links L_i reaches every distance from
+ * max(0, max L - (sum L - max L)) up to sum L; one link leaves a circle
+ * (r_min = r_max), none a point (the end effector, r_min = r_max = 0). */
 #ifndef FTANALYZE_FAILURE_H
 #define FTANALYZE_FAILURE_H
 
@@ -18,18 +20,25 @@
 typedef struct {
 	double cx, cy;                  /* centre: the reduced chain's base */
 	double rmin, rmax;
-	ft_chain reduced;               /* its links (masses kept; a merged link's are summed) */
+	ft_chain reduced;               /* its links (masses kept; a merged link's are summed); n may be 0 */
 	double theta[FT_MAX_LINKS];     /* its angles, reproducing the locked configuration */
+	int joint[FT_MAX_LINKS];        /* the chain's joint (0-based) that each of its joints is */
 } ft_locked;
 
-/* Lock joint j (0-based) of chain c at configuration theta (radians). */
+/* Lock the k joints locked[0 .. k-1] (0-based, distinct, in any order; 0 <=
+ * k <= n) of chain c at configuration theta (radians).  FT_OK with *out;
+ * FT_EINVAL (out untouched) for a joint out of range or given twice. */
+ft_status ft_failure_lock_set(const ft_chain *c, const double *theta, const int *locked, int k, ft_locked *out);
+
+/* Lock joint j (0-based, 0 <= j < n) alone: ft_failure_lock_set of {j}. */
 void ft_failure_lock(const ft_chain *c, const double *theta, int j, ft_locked *out);
 
 /* Is (x, y) in the annulus (to 1e-12 m)? */
 int ft_failure_reaches(const ft_locked *l, double x, double y);
 
 /* The guaranteed workspace of section VI: is (x, y) in every one of the n
- * annuli lk[0..n-1] (one per locked joint), to 1e-12 m?  1 or 0. */
+ * annuli lk[0..n-1] (one per locked joint, or per subset of joints locked
+ * at once), to 1e-12 m?  1 or 0. */
 int ft_failure_guaranteed(const ft_locked *lk, int n, double x, double y);
 
 /* The guaranteed workspace's area, m^2: the points of a grid x grid lattice
@@ -63,7 +72,9 @@ ft_status ft_failure_outside(const ft_locked *k, const ft_path *p, double at, in
 /* Tracking the rest of a path with the locked arm (section VI): its
  * pseudoinverse (open loop) along p from time at to the end, in the frame of
  * the reduced chain's base, from k->theta, k being the arm locked at its
- * configuration at time at on p. */
+ * configuration at time at on p.  With one free joint the pseudoinverse is
+ * the least-squares rate, which follows only the path's component along the
+ * circle; with none, nothing moves and the rows are only checked. */
 #define FT_TRACK_MAX_ERROR 1e-6         /* m: an end effector farther from the path has lost it */
 
 typedef enum {

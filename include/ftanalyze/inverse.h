@@ -24,6 +24,18 @@ typedef struct ft_inverse ft_inverse;
 /* Read a table from f (named name in messages: "FILE:LINE: what").  At least
  * two rows, r strictly increasing.  Returns NULL after a message. */
 ft_inverse *ft_inverse_read(FILE *f, const char *name);
+
+/* The same for a chain of links = 3 .. FT_MAX_LINKS links: each row begins
+ * r theta2 .. theta<links> (what follows is not read), the angles unwrapped
+ * and interpolated one by one.  ft_inverse_read is links = 3. */
+ft_inverse *ft_inverse_read_n(FILE *f, const char *name, int links);
+
+/* The number of links of the chains the table is for. */
+int ft_inverse_links(const ft_inverse *inv);
+
+/* theta2 .. theta<links> (radians, in (-pi, pi]) at r into t[0 .. links -
+ * 2]: FT_OK, or FT_EDOM outside the table's radii. */
+ft_status ft_inverse_eval_all(const ft_inverse *inv, double r, double *t);
 void ft_inverse_free(ft_inverse *inv);
 
 /* theta2, theta3 (radians, in (-pi, pi]) at radius r: FT_OK, or FT_EDOM if
@@ -39,7 +51,11 @@ void ft_inverse_range(const ft_inverse *inv, double *rmin, double *rmax);
  * does not converge (full reach, the inner radius), the nearest point of
  * the psi parametrization (selfmotion.h).  theta1 by eq. (17).  The end
  * effector is at x to round-off.  FT_OK, or FT_EDOM if r is outside the
- * table or has no self-motion curve. */
+ * table or has no self-motion curve.  For n >= 4 links (a table of n - 1
+ * angles): the interpolated angles, theta1 by eq. (17), then moved onto
+ * the self-motion manifold of x by Gauss-Newton steps (ft_manifold_project:
+ * the least change of the angles to first order); FT_EINVAL if the table
+ * is for another number of links. */
 ft_status ft_inverse_config(const ft_inverse *inv, const ft_chain *c, const double x[2], double *theta);
 
 /* The maximum an inverse function takes on the self-motion curve of r
@@ -62,11 +78,13 @@ ft_status ft_inverse_best(ft_eval *e, ft_measure_id m, double r, int scan, const
  * of 3-link chain c at x: ft_inverse_config of table inv if inv is not
  * NULL, else the best maximum of measure m (ft_inverse_best, FT_INVERSE_SCAN,
  * every region) on the curve of r = |x| by evaluator e (of c), theta1 by
- * eq. (17).  Returns FT_OK, FT_EINVAL if r is outside the table's radii or
+ * eq. (17); for n >= 4 links, the global maximum on the self-motion
+ * manifold of x (ft_manifold_maxima, the default starts).  theta holds c->n
+ * angles.  Returns FT_OK, FT_EINVAL if r is outside the table's radii or
  * has no self-motion curve (or no maximum), or a failed evaluation's
  * status. */
 ft_status ft_inverse_at(const ft_inverse *inv, const ft_chain *c, ft_eval *e, ft_measure_id m,
-                        const double x[2], double theta[3]);
+                        const double x[2], double *theta);
 
 /* One row of an inverse table as 'ftanalyze inverse' writes it. */
 typedef struct {
@@ -101,6 +119,15 @@ ft_status ft_inverse_write_header(FILE *f, const ft_inverse_style *s, const char
  * unit, region '-' for 0, ties as "1/3" or '-'.  Write errors are left in
  * ferror(f). */
 void ft_inverse_write_row(FILE *f, const ft_inverse_style *s, const ft_inverse_row *row);
+
+/* The header and a row of a table for a chain of links links (>= 3):
+ * columns r theta2 .. theta<links> <measure> region ties; theta holds the
+ * links - 1 angles (radians), ties the text of the ties column ("1/3",
+ * "1+2/3+4"; NULL or empty for '-'). */
+ft_status ft_inverse_write_header_n(FILE *f, const ft_inverse_style *s, const char *provenance,
+                                    const char *measure, int links);
+void ft_inverse_write_row_n(FILE *f, const ft_inverse_style *s, double r, const double *theta, int links,
+                            double value, int region, const char *ties);
 
 /* A whole table: header and rows, n >= 0.  As ft_inverse_write_header. */
 ft_status ft_inverse_write(FILE *f, const ft_inverse_style *s, const char *provenance, const char *measure,

@@ -11,22 +11,30 @@
 #include "ftanalyze/diag.h"
 #include "ftanalyze/inverse.h"
 #include "ftanalyze/io.h"
+#include "ftanalyze/manifold.h"
 #include "ftanalyze/regions.h"
 #include "ftanalyze/selfmotion.h"
 
 void cmd_inverse_usage(FILE *f)
 {
 	fputs("usage: ftanalyze [ROBOT OPTIONS] inverse [OPTIONS]\n\n"
-	      "The optimal inverse function of a 3-link arm: for each radius r, the configuration\n"
-	      "(theta2, theta3) on the self-motion curve of r where a measure is largest, found\n"
-	      "on a scan of each curve and refined by golden section (GSL).  The table it prints\n"
-	      "is an inverse table (ftanalyze(1)) that --table and simulate read.\n\n"
+	      "The optimal inverse function: for each radius r, the configuration (theta2 ..\n"
+	      "thetan) on the self-motion manifold of r where a measure is largest.  3 links: a\n"
+	      "scan of each curve refined by golden section (GSL); more: a Sobol multistart over\n"
+	      "the manifold with local searches, the best maximum followed from radius to radius\n"
+	      "and every jump to another branch reported.  The table it prints is an inverse\n"
+	      "table (ftanalyze(1)) that --table, simulate and failure read.\n\n"
 	      "  -m, --measure M       the measure to maximize (default kfm)\n"
+	      "  -k, --failures K      K joints locked at once for fault measures (default 1)\n"
 	      "      --radii LIST      R1,R2,.. or LO:HI:STEP, sorted, repeats once (default the\n"
 	      "                        workspace, inner radius to the reach, in 300 steps)\n"
-	      "      --region IDS      the best maximum within these regions (ftanalyze regions),\n"
-	      "                        comma-separated: a continuous inverse in one region or a chain\n"
-	      "      --scan N          points scanned on each branch of a curve (default 720)\n"
+	      "      --region IDS      3 links: the best maximum within these regions (ftanalyze\n"
+	      "                        regions), comma-separated: a continuous inverse in one region\n"
+	      "      --start A2,..     4 links or more: the branch of local maxima followed from\n"
+	      "                        the configuration (theta2 .. thetan) nearest these angles\n"
+	      "      --scan N          3 links: points scanned on each branch of a curve (default 720)\n"
+	      "      --starts N        4 links or more: Sobol starts on each manifold (default\n"
+	      "                        4096 (n - 2), at most 32768)\n"
 	      "      --point X,Y       print the whole configuration for the end effector at (X, Y)\n"
 	      "      --table FILE      with --point: interpolate this inverse table instead\n", f);
 	cli_table_options_usage(f, 15, true);
@@ -35,6 +43,10 @@ void cmd_inverse_usage(FILE *f)
 struct mode {
 	int regions[64], nregions;
 	int scan;
+	long starts;            /* n >= 4: 0 for the default */
+	bool follow;            /* n >= 4: --start given */
+	double start[FT_MAX_LINKS];     /* its angles, radians, theta2 .. at [1 ..] */
+	int nstart;
 	ft_measure_id m;
 };
 
@@ -99,7 +111,7 @@ static int check_radii(const struct job *j, double rmin, double rmax)
 		ft_psi_interval iv[2];
 		char what[128], a[32], b[32], d[32];
 		double r = j->radii[i];
-		if (ft_selfmotion_intervals(j->chain, r, iv) > 0)
+		if (j->chain->n == 3 ? ft_selfmotion_intervals(j->chain, r, iv) > 0 : r >= rmin && r <= rmax)
 			continue;
 		if (j->point)
 			snprintf(what, sizeof what, "--point: (%s, %s) is %.17g m from the base", cli_shortest(a, j->pt[0]),
@@ -127,9 +139,28 @@ static int prepare(struct job *j)
 	double rmin, rmax;
 	int rc;
 
-	if (j->chain->n != 3) {
-		ft_error("inverse: inverse functions r -> (theta2, theta3) need a 3-link arm; this robot has %d",
-		         j->chain->n);
+	int n = j->chain->n;
+	if (n < 3) {
+		ft_error("inverse: a robot of %d links has no redundancy: its configurations at a radius are two "
+		         "elbows, not a manifold to optimize over", n);
+		return EXIT_USAGE;
+	}
+	if (n == 3 && (j->md->follow || j->md->starts)) {
+		ft_error("%s: for 4 links or more; the curves of a 3-link arm are scanned (--scan, --region)",
+		         j->md->follow ? "--start" : "--starts");
+		return EXIT_USAGE;
+	}
+	if (n > 3 && j->md->nregions) {
+		ft_error("--region: the regions of inverse functions are those of 3-link arms; "
+		         "for %d links follow a branch with --start", n);
+		return EXIT_USAGE;
+	}
+	if (j->md->follow && j->md->nstart != n - 1) {
+		ft_error("--start: %d angles for a robot of %d joints: give theta2 .. theta%d", j->md->nstart, n, n);
+		return EXIT_USAGE;
+	}
+	if (j->md->follow && j->point) {
+		ft_error("--start goes with a table of radii, not --point");
 		return EXIT_USAGE;
 	}
 	ft_selfmotion_workspace(j->chain, &rmin, &rmax);
@@ -152,7 +183,7 @@ static int prepare(struct job *j)
 		return rc;
 	j->md->m = j->cols->measure[0];
 	j->e = cli_cols_eval(j->cols, j->chain);
-	if (j->cols->k == 1 && !(j->reg = ft_regions_arm(j->chain))) {
+	if (n == 3 && j->cols->k == 1 && !(j->reg = ft_regions_arm(j->chain))) {
 		ft_error("out of memory");
 		return EXIT_DATA;
 	}
@@ -168,7 +199,7 @@ static int prepare(struct job *j)
 			         ft_regions_count(j->reg));
 			return EXIT_USAGE;
 		}
-	if (j->table && !(j->inv = cli_read_inverse(j->table)))
+	if (j->table && !(j->inv = cli_read_inverse_n(j->table, n)))
 		return EXIT_DATA;
 	return 0;
 }
@@ -177,6 +208,18 @@ static int prepare(struct job *j)
 static void describe(FILE *f, const struct job *j)
 {
 	cli_cols_provenance(f, "inverse", j->cols, j->chain);
+	if (j->chain->n > 3) {
+		fprintf(f, "# inverse of %s: %s; each self-motion manifold sampled at %ld Sobol points of "
+		        "theta1 .. theta%d on both elbows of the last two links, local maxima climbed on the manifold "
+		        "(ftanalyze(1), OPTIMA ON A MANIFOLD)%s%s\n", ft_measure_name(j->md->m),
+		        j->md->follow ? "the branch of local maxima followed from --start" :
+		        "the global maximum per radius, ties to the one nearest the previous radius's",
+		        j->md->starts ? j->md->starts : ft_manifold_starts_default(j->chain->n), j->chain->n - 2,
+		        j->inv ? "; interpolated in the inverse table " : "", j->inv ? j->table : "");
+		if (!j->point)
+			fputs("# '# jump' lines: where the best maximum moves to another branch between two radii\n", f);
+		return;
+	}
 	fprintf(f, "# inverse of %s: %s per radius, each self-motion curve scanned at %d points a "
 	        "branch, maxima refined by golden section", ft_measure_name(j->md->m),
 	        j->md->nregions ? "the best maximum in regions" : "the global maximum", j->md->scan);
@@ -200,10 +243,150 @@ static int best_failed(const struct job *j, double r, ft_status st)
 	return EXIT_DATA;
 }
 
+/* The ties column of a peak: the locked sets tied at the minimum, "1/3"
+ * or "1+2/3+4". */
+static void ties_text(const ft_eval *e, int k, const ft_peak *pk, char *buf, size_t size)
+{
+	size_t len = 0;
+
+	buf[0] = 0;
+	for (int t = 0; t < pk->nties && len + 1 < size; t++) {
+		const int *js = ft_measure_eval_subset(e, pk->ties[t]);
+		for (int q = 0; q < k && len + 1 < size; q++)
+			len += (size_t)snprintf(buf + len, size - len, q ? "+%d" : t ? "/%d" : "%d", js[q] + 1);
+	}
+}
+
+static double relative_distance(int n, const double *a, const double *b)
+{
+	double m = 0;
+
+	for (int i = 1; i < n; i++)
+		m = fmax(m, fabs(remainder(a[i] - b[i], 2 * FT_PI)));
+	return m;
+}
+
+/* The best maximum at r for n >= 4 links: of the global maxima (within
+ * 1e-9 of the best), the one nearest prev (relative angles), or the first
+ * with prev NULL.  *jump: whether the branch of prev (climbed to r) ends
+ * elsewhere, 1e-3 rad or more away, with *cont its value.  1 with *out, 0
+ * if r has no maximum, -1 after a message (*rc). */
+static int best_n(const struct job *j, double r, const ft_peak *prev, ft_peak *out, bool *jump, double *cont,
+                  int *rc)
+{
+	int n = j->chain->n;
+	double x[2] = {r, 0};
+	ft_manifold_opts mo = {j->md->starts, false};
+	ft_manifold_peaks pk;
+	ft_status st;
+
+	*jump = false;
+	if (j->md->follow) {
+		st = ft_manifold_climb(j->e, j->md->m, x, prev->theta, out);
+		if (st == FT_EDOM || st == FT_EMAXITER)
+			return 0;
+		if (st != FT_OK) {
+			*rc = best_failed(j, r, st);
+			return -1;
+		}
+		return 1;
+	}
+	if ((st = ft_manifold_maxima(j->e, j->md->m, x, &mo, &pk)) != FT_OK) {
+		*rc = best_failed(j, r, st);
+		return -1;
+	}
+	if (pk.count == 0) {
+		ft_manifold_peaks_free(&pk);
+		return 0;
+	}
+	int pick = 0;
+	if (prev) {
+		double top = pk.peak[0].value, dbest = INFINITY;
+		for (int q = 0; q < pk.count && pk.peak[q].value >= top - 1e-9 * fabs(top); q++) {
+			double d = relative_distance(n, pk.peak[q].theta, prev->theta);
+			if (d < dbest) {
+				dbest = d;
+				pick = q;
+			}
+		}
+		ft_peak c;
+		if (ft_manifold_climb(j->e, j->md->m, x, prev->theta, &c) == FT_OK &&
+		    relative_distance(n, c.theta, pk.peak[pick].theta) >= 1e-3) {
+			*jump = true;
+			*cont = c.value;
+		}
+	}
+	*out = pk.peak[pick];
+	ft_manifold_peaks_free(&pk);
+	return 1;
+}
+
+/* The table for n >= 4 links: a row per radius, '# jump' comment lines
+ * between rows where the best maximum changes branch. */
+static int write_table_n(FILE *f, const struct job *j)
+{
+	ft_inverse_style style = {j->cols->radians, j->cols->precision, cli_cols_sep(j->cols), j->cols->header};
+	char *prov = NULL, ties[FT_MAX_LINKS * 40];
+	size_t len = 0;
+	int n = j->chain->n, rc = 0;
+	ft_peak prev, cur;
+	bool have = false;
+
+	if (j->cols->header) {
+		FILE *mem = open_memstream(&prov, &len);
+		if (!mem) {
+			ft_error("out of memory");
+			return EXIT_DATA;
+		}
+		describe(mem, j);
+		if (fclose(mem) || ft_inverse_write_header_n(f, &style, prov, ft_measure_name(j->md->m), n) != FT_OK) {
+			free(prov);
+			ft_error("inverse: cannot write the table's header");
+			return EXIT_DATA;
+		}
+		free(prov);
+	}
+	if (j->md->follow) {
+		memset(&prev, 0, sizeof prev);
+		memcpy(prev.theta, j->md->start, sizeof prev.theta);
+		have = true;
+	}
+	cli_progress prog;
+	cli_progress_start(&prog, j->cols->progress, "inverse", "radii", j->nr);
+	for (int i = 0; i < j->nr; i++) {
+		bool jump;
+		double cont = 0, r = j->radii[i];
+		cli_progress_step(&prog, i);
+		int got = best_n(j, r, have ? &prev : NULL, &cur, &jump, &cont, &rc);
+		if (got < 0)
+			break;
+		if (got == 0) {
+			fprintf(f, j->md->follow ? "# r = %.17g: the branch followed ends (no local maximum reached)\n"
+			                         : "# r = %.17g: no maximum found\n", r);
+			if (j->md->follow)
+				break;
+			have = false;
+			continue;
+		}
+		if (jump)
+			fprintf(f, "# jump between r = %.17g and r = %.17g: the best maximum moves to another branch; "
+			        "the previous branch continues at %s = %.17g\n", j->radii[i - 1], r,
+			        ft_measure_name(j->md->m), cont);
+		ties_text(j->e, j->cols->k, &cur, ties, sizeof ties);
+		ft_inverse_write_row_n(f, &style, r, cur.theta + 1, n, cur.value, 0, ties);
+		prev = cur;
+		have = true;
+	}
+	cli_progress_end(&prog);
+	return rc;
+}
+
 /* The inverse table, a row per radius (ft_inverse_best; a comment line
  * where there is no maximum in the regions asked for). */
 static int write_table(FILE *f, const struct job *j)
 {
+	if (j->chain->n > 3)
+		return write_table_n(f, j);
 	ft_inverse_style style = {j->cols->radians, j->cols->precision, cli_cols_sep(j->cols), j->cols->header};
 	char *prov = NULL;
 	size_t len = 0;
@@ -253,7 +436,7 @@ static int write_table(FILE *f, const struct job *j)
  * the curve, or the inverse's best maximum there; theta1 by eq. (17).
  * Returns 1 with theta and its value, 0 if no maximum is in the regions, or
  * -1 after a message (*rc its exit status). */
-static int point_config(const struct job *j, double theta[3], double *val, int *rc)
+static int point_config(const struct job *j, double *theta, double *val, int *rc)
 {
 	ft_result res;
 	ft_status st;
@@ -274,6 +457,21 @@ static int point_config(const struct job *j, double theta[3], double *val, int *
 		*val = res.value[j->md->m];
 		return 1;
 	}
+	if (j->chain->n > 3) {
+		ft_manifold_opts mo = {j->md->starts, false};
+		ft_manifold_peaks pk;
+		if ((st = ft_manifold_maxima(j->e, j->md->m, j->pt, &mo, &pk)) != FT_OK) {
+			*rc = best_failed(j, r, st);
+			return -1;
+		}
+		int got = pk.count > 0;
+		if (got) {
+			memcpy(theta, pk.peak[0].theta, sizeof(double) * (size_t)j->chain->n);
+			*val = pk.peak[0].value;
+		}
+		ft_manifold_peaks_free(&pk);
+		return got;
+	}
 	ft_curve_max c;
 	int id;
 	st = ft_inverse_best(j->e, j->md->m, r, j->md->scan, j->reg, j->md->regions, j->md->nregions, &c, &id);
@@ -290,18 +488,21 @@ static int point_config(const struct job *j, double theta[3], double *val, int *
 	return 1;
 }
 
-/* --point: one row, x y theta1 theta2 theta3 and the measure. */
+/* --point: one row, x y theta1 .. thetan and the measure. */
 static int write_point(FILE *f, const struct job *j)
 {
 	char sep = cli_cols_sep(j->cols), num[32];
-	double scale = j->cols->radians ? 1 : 180 / FT_PI, th[3], val;
-	int rc = 0, got;
+	double scale = j->cols->radians ? 1 : 180 / FT_PI, th[FT_MAX_LINKS], val;
+	int rc = 0, got, n = j->chain->n;
 
 	if (j->cols->header) {
 		describe(f, j);
 		if (j->cols->format != CLI_CSV)
 			fputs("# ", f);
-		fprintf(f, "x%cy%ctheta1%ctheta2%ctheta3%c%s\n", sep, sep, sep, sep, sep, ft_measure_name(j->md->m));
+		fprintf(f, "x%cy", sep);
+		for (int i = 1; i <= n; i++)
+			fprintf(f, "%ctheta%d", sep, i);
+		fprintf(f, "%c%s\n", sep, ft_measure_name(j->md->m));
 	}
 	cli_progress prog;
 	cli_progress_start(&prog, j->cols->progress, "inverse", "radii", 1);
@@ -312,8 +513,10 @@ static int write_point(FILE *f, const struct job *j)
 		fprintf(f, "# r = %.17g: no maximum in the regions asked for\n", j->radii[0]);
 	if (got <= 0)
 		return rc;
-	double xs[5] = {j->pt[0], j->pt[1], th[0] * scale, th[1] * scale, th[2] * scale};
-	for (int q = 0; q < 5; q++) {
+	double xs[FT_MAX_LINKS + 2] = {j->pt[0], j->pt[1]};
+	for (int i = 0; i < n; i++)
+		xs[i + 2] = th[i] * scale;
+	for (int q = 0; q < n + 2; q++) {
 		cli_cols_number(num, j->cols, xs[q]);
 		if (q)
 			fputc(sep, f);
@@ -324,7 +527,7 @@ static int write_point(FILE *f, const struct job *j)
 	return 0;
 }
 
-enum { OPT_RADII = OPT_CMD_FIRST, OPT_REGION, OPT_SCAN, OPT_POINT, OPT_TABLE };
+enum { OPT_RADII = OPT_CMD_FIRST, OPT_REGION, OPT_SCAN, OPT_POINT, OPT_TABLE, OPT_START, OPT_STARTS };
 
 struct opts {
 	cli_cols cols;
@@ -359,6 +562,14 @@ static int take(void *ctx, int opt, const char *arg)
 		}
 		return 0;
 	case OPT_TABLE: o->table = arg; return 0;
+	case OPT_STARTS:
+		return cli_parse_int("--starts", arg, 1, 10000000, &o->md.starts) ? EXIT_USAGE : 0;
+	case OPT_START:
+		o->md.follow = true;
+		if ((v = ft_parse_list(arg, o->md.start + 1, FT_MAX_LINKS, "--start")) < 0)
+			return EXIT_USAGE;
+		o->md.nstart = (int)v;         /* in the user's unit until every option is read */
+		return 0;
 	default: return cli_measure_option(&o->cols, opt, arg);
 	}
 }
@@ -373,9 +584,12 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 		{"scan", required_argument, NULL, OPT_SCAN},
 		{"point", required_argument, NULL, OPT_POINT},
 		{"table", required_argument, NULL, OPT_TABLE},
+		{"start", required_argument, NULL, OPT_START},
+		{"starts", required_argument, NULL, OPT_STARTS},
+		{"failures", required_argument, NULL, 'k'},
 		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_LAPACK, CLI_OPT_END,
 	};
-	static const cli_command cmd = {"inverse", ":m:rP:f:o:h", lo, cmd_inverse_usage, false, NULL};
+	static const cli_command cmd = {"inverse", ":m:k:rP:f:o:h", lo, cmd_inverse_usage, false, NULL};
 	struct opts o = {.md = {.scan = FT_INVERSE_SCAN}};
 	int rc;
 	ft_chain chain;
@@ -391,6 +605,8 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 	rc = 0;
 	cli_cols cols = o.cols;
 	struct mode md = o.md;
+	for (int i = 1; i <= md.nstart; i++)
+		md.start[i] = ft_angle_to_rad(md.start[i], cols.radians);
 	double *radii = o.radii, *pt = o.pt;
 	int nr = o.nr;
 	bool point = o.point;

@@ -6,7 +6,10 @@
 #include "cli.h"
 #include "columns.h"
 #include "ftanalyze/diag.h"
+#include "ftanalyze/io.h"
+#include "ftanalyze/manifold.h"
 #include "ftanalyze/optimum.h"
+#include "ftanalyze/selfmotion.h"
 #include "ftanalyze/regions.h"
 
 void cmd_optimum_usage(FILE *f)
@@ -19,6 +22,11 @@ void cmd_optimum_usage(FILE *f)
 	      "  -k, --failures K      K joints locked at once for fault measures (default 1)\n"
 	      "  -l, --local           every local maximum, best first\n"
 	      "  -S, --scan P          grid points per angle (default 360 for 3 links)\n"
+	      "      --point X,Y       the maxima on the self-motion manifold of the end effector\n"
+	      "                        at (X, Y), any n >= 3: a Sobol multistart over the manifold\n"
+	      "      --radius R        the same anywhere at distance R (the end effector at (R, 0))\n"
+	      "      --starts N        with --point or --radius: Sobol starts (default 4096 (n - 2),\n"
+	      "                        at most 32768)\n"
 	      "  -d, --draw FILE       the arm at each maximum printed: joint positions for gnuplot\n", f);
 	cli_table_options_usage(f, 15, true);
 }
@@ -64,12 +72,50 @@ static int draw(const char *path, const ft_chain *c, const ft_peaks *pk, int sho
 	return cli_out_close(&out, 0);
 }
 
+/* The column names. */
+static void write_names(FILE *f, const cli_cols *cols, const ft_chain *chain)
+{
+	char sep = cli_cols_sep(cols);
+
+	if (cols->format != CLI_CSV)
+		fputs("# ", f);
+	fprintf(f, "rank%c%s", sep, ft_measure_name(cols->measure[0]));
+	for (int i = 0; i < chain->n; i++)
+		fprintf(f, "%ctheta%d", sep, i + 1);
+	fprintf(f, "%cr%cties%cmirror%cregion\n", sep, sep, sep, sep);
+}
+
+/* The '#' lines of a table of maxima on the manifold of the point at. */
+static void write_header_manifold(FILE *f, const cli_cols *cols, const ft_chain *chain,
+                                  const ft_manifold_peaks *mp, bool local, const double *at)
+{
+	ft_measure_id m = cols->measure[0];
+	char a[32], b[32], over[32];
+
+	cli_cols_provenance(f, "optimum", cols, chain);
+	if (chain->n == 3)
+		snprintf(over, sizeof over, "theta1");
+	else
+		snprintf(over, sizeof over, "theta1..theta%d", chain->n - 2);
+	fprintf(f, "# maxima of %s on the self-motion manifold of the end effector at (%s, %s): %ld Sobol "
+	        "starts over %s on both elbows, %ld on the manifold, %d local searches, %d of them reaching the "
+	        "best value (within 1e-9 relative), %d local maxima", ft_measure_name(m), cli_shortest(a, at[0]),
+	        cli_shortest(b, at[1]), mp->starts, over, mp->feasible, mp->searches, mp->reached, mp->count);
+	if (mp->dropped)
+		fprintf(f, " (%d searches dropped: no stationary point reached)", mp->dropped);
+	fprintf(f, "\n# %s (ftanalyze(1), OPTIMA ON A MANIFOLD); r: the distance of the end effector; ties: "
+	        "the locked joints within 1e-7 of the minimum; mirror: %s; region: kfm/dfm region "
+	        "(ftanalyze regions)\n", local ? "every local maximum, best first" : "the global maximum",
+	        local ? "the rank of (2 phi - theta1, -theta2, ..), phi the point's angle"
+	              : "yes if (2 phi - theta1, -theta2, ..) is an equal maximum, self if it is the maximum itself");
+	write_names(f, cols, chain);
+}
+
 /* The '#' lines of the table. */
 static void write_header(FILE *f, const cli_cols *cols, const ft_chain *chain, const ft_peaks *pk, long P,
                          bool local)
 {
 	ft_measure_id m = cols->measure[0];
-	char sep = cli_cols_sep(cols);
 
 	cli_cols_provenance(f, "optimum", cols, chain);
 	fprintf(f, "# maxima of %s: grid of %ld points per angle over theta2..theta%d, %d grid "
@@ -78,19 +124,16 @@ static void write_header(FILE *f, const cli_cols *cols, const ft_chain *chain, c
 	if (pk->dropped)
 		fprintf(f, " (%d refinements dropped: no true maximum reached)\n", pk->dropped);
 	fprintf(f, "# %s; theta1 = 0 (no measure depends on it); ties: the locked joints within "
-	        "1e-7 of the minimum; mirror: the rank of (-theta2, ..); region: kfm/dfm region "
-	        "(ftanalyze regions)\n", local ? "every local maximum, best first" : "the global maximum");
-	if (cols->format != CLI_CSV)
-		fputs("# ", f);
-	fprintf(f, "rank%c%s", sep, ft_measure_name(m));
-	for (int i = 0; i < chain->n; i++)
-		fprintf(f, "%ctheta%d", sep, i + 1);
-	fprintf(f, "%cr%cties%cmirror%cregion\n", sep, sep, sep, sep);
+	        "1e-7 of the minimum; mirror: %s; region: kfm/dfm region "
+	        "(ftanalyze regions)\n", local ? "every local maximum, best first" : "the global maximum",
+	        local ? "the rank of (-theta2, ..), self if it is the maximum itself"
+	              : "yes if (-theta2, ..) is an equal maximum, self if it is the maximum itself");
+	write_names(f, cols, chain);
 }
 
 /* Row q: rank, value, angles, radius, ties, mirror, region. */
 static void write_peak(FILE *f, const cli_cols *cols, const ft_chain *chain, const ft_peaks *pk, int q,
-                       const ft_eval *e, const ft_regions *reg)
+                       bool local, const ft_eval *e, const ft_regions *reg)
 {
 	const ft_peak *p = &pk->peak[q];
 	double x[2], scale = cols->radians ? 1 : 180 / FT_PI;
@@ -107,10 +150,14 @@ static void write_peak(FILE *f, const cli_cols *cols, const ft_chain *chain, con
 	cli_cols_number(num, cols, hypot(x[0], x[1]));
 	fprintf(f, "%c%s%c", sep, num, sep);
 	print_ties(f, p, e, cols->k);
+	/* without --local the mirror's rank may not be printed: whether it is
+	 * an equal maximum (it is one by symmetry, so '-' is rare) */
 	if (p->mirror == q)
 		fprintf(f, "%cself", sep);
-	else if (p->mirror >= 0)
+	else if (p->mirror >= 0 && local)
 		fprintf(f, "%c%d", sep, p->mirror + 1);
+	else if (p->mirror >= 0 && fabs(pk->peak[p->mirror].value - p->value) <= 1e-9 * fabs(p->value))
+		fprintf(f, "%cyes", sep);
 	else
 		fprintf(f, "%c-", sep);
 	int id = reg ? ft_regions_locate(reg, p->theta[1], p->theta[2]) : 0;
@@ -120,9 +167,14 @@ static void write_peak(FILE *f, const cli_cols *cols, const ft_chain *chain, con
 		fprintf(f, "%c-\n", sep);
 }
 
+enum { OPT_POINT = OPT_CMD_FIRST, OPT_RADIUS, OPT_STARTS };
+
 struct opts {
 	cli_cols cols;
 	bool local;
+	int where;              /* OPT_POINT, OPT_RADIUS or 0 (c-space) */
+	double pt[2];
+	long starts;
 	long scan;
 	const char *drawing;
 };
@@ -135,8 +187,89 @@ static int take(void *ctx, int opt, const char *arg)
 	case 'l': o->local = true; return 0;
 	case 'S': return cli_parse_int("--scan", arg, 4, 100000, &o->scan) ? EXIT_USAGE : 0;
 	case 'd': o->drawing = arg; return 0;
+	case OPT_POINT: {
+		int v = ft_parse_list(arg, o->pt, 3, "--point");
+		if (v != 2) {
+			if (v >= 0)     /* else ft_parse_list said why */
+				ft_error("--point: '%s' is not X,Y", arg);
+			return EXIT_USAGE;
+		}
+		o->where = opt;
+		return 0;
+	}
+	case OPT_RADIUS:
+		if (ft_parse_number(arg, &o->pt[0]) || !(o->pt[0] >= 0) || !isfinite(o->pt[0])) {
+			ft_error("--radius: '%s' is not a distance (a finite number, at least 0)", arg);
+			return EXIT_USAGE;
+		}
+		o->pt[1] = 0;
+		o->where = opt;
+		return 0;
+	case OPT_STARTS: return cli_parse_int("--starts", arg, 1, 10000000, &o->starts) ? EXIT_USAGE : 0;
 	default: return cli_measure_option(&o->cols, opt, arg);
 	}
+}
+
+/* --point and --radius: the maxima on the self-motion manifold
+ * (ft_manifold_maxima), as the c-space table.  0 or the exit status, after
+ * a message. */
+static int on_manifold(const struct opts *o, const cli_cols *cols, const ft_chain *chain)
+{
+	const char *name = o->where == OPT_POINT ? "--point" : "--radius";
+	double rmin, rmax, r = hypot(o->pt[0], o->pt[1]);
+	char a[32], b[32], c[32];
+	int rc = EXIT_DATA;
+
+	if (chain->n < 3) {
+		ft_error("%s: a robot of %d links has no redundancy: its configurations at a point are two elbows, "
+		         "not a manifold to optimize over", name, chain->n);
+		return EXIT_USAGE;
+	}
+	if (o->scan) {
+		ft_error("%s: --scan is for the c-space grid; on a manifold the search is set by --starts", name);
+		return EXIT_USAGE;
+	}
+	ft_selfmotion_workspace(chain, &rmin, &rmax);
+	if (!(r >= rmin && r <= rmax)) {
+		ft_error("%s: the end effector at %s m from the base is out of the workspace of this arm (radii %s to %s)",
+		         name, cli_shortest(a, r), cli_shortest(b, rmin), cli_shortest(c, rmax));
+		return EXIT_USAGE;
+	}
+	ft_eval *e = cli_cols_eval(cols, chain);
+	if (!e)
+		return EXIT_DATA;
+	ft_manifold_opts mo = {o->starts, o->local};
+	ft_manifold_peaks mp;
+	ft_measure_id m = cols->measure[0];
+	ft_status st = ft_manifold_maxima(e, m, o->pt, &mo, &mp);
+	if (st != FT_OK) {
+		ft_measure_eval_free(e);
+		return cli_eval_failed(NULL, 0, "", st, NULL, chain->n);
+	}
+	if (mp.count == 0) {
+		ft_error("%s: %s has no maximum above zero on the manifold from %ld starts", name, ft_measure_name(m),
+		         mp.starts);
+		goto out;
+	}
+	ft_peaks pk = {.peak = mp.peak, .count = mp.count};
+	ft_regions *reg = cols->k == 1 && chain->n == 3 ? ft_regions_arm(chain) : NULL;
+	cli_out out;
+	FILE *f = cli_out_open(&out, cols->output);
+	if (f) {
+		int shown = o->local ? pk.count : 1;
+		if (cols->header)
+			write_header_manifold(f, cols, chain, &mp, o->local, o->pt);
+		for (int q = 0; q < shown; q++)
+			write_peak(f, cols, chain, &pk, q, o->local, e, reg);
+		rc = cli_out_close(&out, 0);
+		if (rc == 0 && o->drawing)
+			rc = draw(o->drawing, chain, &pk, shown, m, cols);
+	}
+	ft_regions_free(reg);
+out:
+	ft_measure_eval_free(e);
+	ft_manifold_peaks_free(&mp);
+	return rc;
 }
 
 int cmd_optimum(int argc, char **argv, cli_robot *robot)
@@ -148,6 +281,9 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 		{"local", no_argument, NULL, 'l'},
 		{"scan", required_argument, NULL, 'S'},
 		{"draw", required_argument, NULL, 'd'},
+		{"point", required_argument, NULL, OPT_POINT},
+		{"radius", required_argument, NULL, OPT_RADIUS},
+		{"starts", required_argument, NULL, OPT_STARTS},
 		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_LAPACK, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"optimum", ":m:k:lS:d:rP:f:o:h", lo, cmd_optimum_usage, false, NULL};
@@ -171,6 +307,12 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 	if ((rc = cli_load_robot(robot, &chain)) || (rc = cli_cols_check(&cols, &chain)))
 		return rc;
 	int d = chain.n - 1;
+	if (o.where)
+		return on_manifold(&o, &cols, &chain);
+	if (o.starts) {
+		ft_error("--starts goes with --point or --radius; over c-space the search is a grid (--scan)");
+		return EXIT_USAGE;
+	}
 	long P = scan ? scan : ft_optimum_scan_default(d);
 	if (pow((double)P, d) > 2e8) {
 		ft_error("--scan: %ld points per angle over %d angles is %.3g grid points; the limit is 2e8",
@@ -201,7 +343,7 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 	if (cols.header)
 		write_header(f, &cols, &chain, &pk, P, local);
 	for (int q = 0; q < shown; q++)
-		write_peak(f, &cols, &chain, &pk, q, e, reg);
+		write_peak(f, &cols, &chain, &pk, q, local, e, reg);
 	rc = cli_out_close(&out, 0);
 	if (rc == 0 && drawing)
 		rc = draw(drawing, &chain, &pk, shown, m, &cols);

@@ -1,5 +1,6 @@
 /* ftanalyze simulate: track an end-effector path with the pseudoinverse or
- * with an inverse function (section VI of the paper, Figs. 8 and 9). */
+ * with an inverse function (section VI of the paper, Figs. 8 and 9), and
+ * with joints that lock on the way (--lock). */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <math.h>
@@ -8,6 +9,7 @@
 #include "cli.h"
 #include "columns.h"
 #include "ftanalyze/diag.h"
+#include "ftanalyze/failure.h"
 #include "ftanalyze/inverse.h"
 #include "ftanalyze/io.h"
 #include "ftanalyze/jacobian.h"
@@ -22,12 +24,18 @@ void cmd_simulate_usage(FILE *f)
 	      "Track an end-effector path (ftanalyze(1), PATH FILES): with the pseudoinverse,\n"
 	      "theta-dot = J+ x-dot integrated by GSL's odeiv2, or with an inverse function\n"
 	      "(an inverse table of ftanalyze inverse, theta1 by eq. 17).  One row every --dt\n"
-	      "and two at each corner of the path (before and after the turn).\n\n"
+	      "and two at each corner of the path (before and after the turn).  With --lock,\n"
+	      "joints lock on the way: from then on the pseudoinverse of the joints left\n"
+	      "follows the path, until it completes or the locked arm loses it.\n\n"
 	      "      --path FILE       the path to follow (required)\n"
 	      "      --method M        pinv (default) or inverse\n"
 	      "      --table FILE      the inverse table: needed by --method inverse; for pinv it\n"
 	      "                        gives the initial configuration (default: the kfm inverse)\n"
-	      "      --initial A,..    pinv's initial configuration instead (n angles)\n"
+	      "      --initial A,..    pinv's initial configuration instead (n angles; required\n"
+	      "                        unless an inverse table gives the start, or for 3 links\n"
+	      "                        the kfm inverse)\n"
+	      "      --lock J@T        joint J (from 1) locks at time T, s; J+J2+..@T locks\n"
+	      "                        several at once; repeat for one failure after another\n"
 	      "      --gain K          pinv's closed-loop correction K (x_d - x), 1/s (default 0);\n"
 	      "                        K dt / 5 steps between rows at most --max-steps\n"
 	      "      --dt DT           output step, s (default 0.1)\n"
@@ -49,7 +57,19 @@ struct run {
 	double worst;           /* the largest tracking error */
 	double prev[FT_MAX_LINKS];
 	bool have_prev;
+	bool locks;             /* the locked column */
 };
+
+/* A set of joints (bit j: joint j, 0-based) as "1+3", or "-" if empty. */
+static void joints_label(char *buf, size_t size, unsigned long set, int n)
+{
+	size_t w = 0;
+
+	snprintf(buf, size, "-");
+	for (int j = 0; j < n && w < size; j++)
+		if (set >> j & 1)
+			w += (size_t)snprintf(buf + w, size - w, "%s%d", w ? "+" : "", j + 1);
+}
 
 /* Why the inverse function has no configuration at a point (what, in the
  * message): outside the table's radii, outside the workspace, or the
@@ -116,12 +136,25 @@ static int row_out(void *ctx, const ft_sim_row *row)
 		cli_cols_number(num, cols, tail[i]);
 		fprintf(u->f, "%c%s", sep, num);
 	}
+	if (u->locks) {
+		char set[4 * FT_MAX_LINKS];
+		joints_label(set, sizeof set, row->locked, c->n);
+		fprintf(u->f, "%c%s", sep, set);
+	}
 	fputc('\n', u->f);
 	return ferror(u->f) ? EXIT_DATA : 0;
 }
 
-enum { OPT_PATH = OPT_CMD_FIRST, OPT_METHOD, OPT_TABLE, OPT_INITIAL, OPT_GAIN, OPT_DT, OPT_TOL, OPT_MAX_ROWS,
-       OPT_MAX_STEPS };
+enum { OPT_PATH = OPT_CMD_FIRST, OPT_METHOD, OPT_TABLE, OPT_INITIAL, OPT_LOCK, OPT_GAIN, OPT_DT, OPT_TOL,
+       OPT_MAX_ROWS, OPT_MAX_STEPS };
+
+/* One --lock option: its text, the joints (1-based, as given) and the time. */
+struct lock_opt {
+	const char *arg;
+	long joint[FT_MAX_LINKS];
+	int njoints;
+	double t;
+};
 
 struct opts {
 	cli_cols cols;
@@ -129,7 +162,60 @@ struct opts {
 	bool pinv;
 	double gain, dt, tol;
 	long max_rows, max_steps;
+	struct lock_opt lock[FT_MAX_LINKS];
+	int nlocks;
 };
+
+/* --lock J@T, J+J2+..@T: the joints (positive integers, none twice) and a
+ * finite time; their range and the time against the path are checked once
+ * the robot and the path are read (sim_locks).  0 or EXIT_USAGE, after a
+ * message. */
+static int parse_lock(const char *arg, struct lock_opt *k)
+{
+	const char *at = strchr(arg, '@'), *p = arg;
+
+	k->arg = arg;
+	k->njoints = 0;
+	if (!at) {
+		ft_error("--lock: '%s' is not JOINT@TIME (such as 2@40, or 1+3@40 for two joints at once)", arg);
+		return EXIT_USAGE;
+	}
+	for (;;) {
+		char *end = (char *)p;
+		long j = 0;
+		errno = 0;
+		if (*p >= '0' && *p <= '9')     /* no sign, no blanks */
+			j = strtol(p, &end, 10);
+		if (end == p || (*end != '+' && end != at) || errno) {
+			const char *stop = strchr(p, '+');
+			int len = (int)((stop && stop < at ? stop : at) - p);
+			ft_error("--lock: '%s': '%.*s' is not a joint number", arg, len, p);
+			return EXIT_USAGE;
+		}
+		if (j < 1) {
+			ft_error("--lock: '%s': joint %ld is not a joint (they are numbered from 1)", arg, j);
+			return EXIT_USAGE;
+		}
+		for (int i = 0; i < k->njoints; i++)
+			if (k->joint[i] == j) {
+				ft_error("--lock: '%s': joint %ld given twice", arg, j);
+				return EXIT_USAGE;
+			}
+		if (k->njoints == FT_MAX_LINKS) {
+			ft_error("--lock: '%s': more than %d joints", arg, FT_MAX_LINKS);
+			return EXIT_USAGE;
+		}
+		k->joint[k->njoints++] = j;
+		if (end == at)
+			break;
+		p = end + 1;
+	}
+	if (ft_parse_number(at + 1, &k->t)) {
+		ft_error("--lock: '%s': time '%s' %s", arg, at + 1, ft_number_problem(at + 1));
+		return EXIT_USAGE;
+	}
+	return 0;
+}
 
 static int take(void *ctx, int opt, const char *arg)
 {
@@ -146,6 +232,12 @@ static int take(void *ctx, int opt, const char *arg)
 		return 0;
 	case OPT_TABLE: o->table = arg; return 0;
 	case OPT_INITIAL: o->initial = arg; return 0;
+	case OPT_LOCK:
+		if (o->nlocks == FT_MAX_LINKS) {
+			ft_error("--lock: more than %d locks (a joint locks at most once)", FT_MAX_LINKS);
+			return EXIT_USAGE;
+		}
+		return parse_lock(arg, &o->lock[o->nlocks++]);
 	case OPT_GAIN:
 		if (ft_parse_number(arg, &o->gain) || o->gain < 0) {
 			ft_error("--gain: '%s' is not a number at least 0", arg);
@@ -184,6 +276,8 @@ struct sim {
 	ft_eval *kfm;
 	double init[FT_MAX_LINKS + 1];
 	double theta0[FT_MAX_LINKS];
+	ft_sim_lock locks[FT_MAX_LINKS];        /* --lock's, in time, those at one time merged */
+	int nlocks;
 	cli_out out;
 	struct run u;
 };
@@ -205,13 +299,14 @@ static int sim_check(const struct opts *o)
 		return EXIT_USAGE;
 	}
 	const char *no;
-	if (o->pinv && !ft_linalg_lapack(&no)) {
+	bool pinv = o->pinv || o->nlocks;       /* the pseudoinverse runs, if only after a lock */
+	if (pinv && !ft_linalg_lapack(&no)) {
 		ft_error("simulate: the pseudoinverse needs LAPACK, which cannot be loaded: %s", no);
 		return EXIT_DATA;
 	}
 	/* the tracking error decays as exp(-K t): stiff for rk8pd, which is
 	 * explicit and takes steps of at most about 5 / K */
-	if (o->pinv && o->gain * o->dt / FT_SIM_STABLE > (double)o->max_steps) {
+	if (pinv && o->gain * o->dt / FT_SIM_STABLE > (double)o->max_steps) {
 		ft_error("--gain: %g with --dt %g asks for about %.3g integrator steps between rows (gain x dt / 5); "
 		         "the limit is %ld (use a smaller --gain or --dt, or raise --max-steps)", o->gain, o->dt,
 		         o->gain * o->dt / FT_SIM_STABLE, o->max_steps);
@@ -237,9 +332,9 @@ static int sim_load(const struct opts *o, cli_robot *robot, struct sim *s)
 			return EXIT_USAGE;
 		}
 	}
-	if (s->chain.n != 3 && !o->initial) {
-		ft_error("simulate: a robot of %d joints needs --initial (inverse functions are for 3-link arms)",
-		         s->chain.n);
+	if (s->chain.n != 3 && o->pinv && !o->initial && !o->table) {
+		ft_error("simulate: --initial is required for a robot of %d joints unless an inverse table gives the "
+		         "start", s->chain.n);
 		return EXIT_USAGE;
 	}
 	if (!(s->path = cli_read_path(o->pathfile)))
@@ -258,13 +353,71 @@ static int sim_load(const struct opts *o, cli_robot *robot, struct sim *s)
 		         "or raise --max-rows)", path->t[path->n - 1] - path->t[0], o->dt, rows, o->max_rows);
 		return EXIT_USAGE;
 	}
-	if (o->table && !(s->inv = cli_read_inverse(o->table)))
+	if (o->table && !(s->inv = cli_read_inverse_n(o->table, s->chain.n)))
 		return EXIT_DATA;
 	if (s->chain.n == 3 && ft_measure_eval_create(&s->chain, 1, 1u << FT_KFM, &s->kfm) != FT_OK) {
 		ft_error("out of memory");
 		return EXIT_DATA;
 	}
 	return 0;
+}
+
+/* --lock's joints against the robot and times against the path, no joint
+ * locked twice; into s->locks in time order, the locks at one time made
+ * one.  0 or EXIT_USAGE, after a message. */
+static int sim_locks(const struct opts *o, struct sim *s)
+{
+	const struct lock_opt *by[FT_MAX_LINKS];
+	const struct lock_opt *who[FT_MAX_LINKS] = {NULL};
+	double t0 = s->path->t[0], t1 = s->path->t[s->path->n - 1];
+	int n = s->chain.n;
+
+	for (int i = 0; i < o->nlocks; i++) {
+		const struct lock_opt *k = &o->lock[i];
+		for (int q = 0; q < k->njoints; q++) {
+			long j = k->joint[q];
+			if (j > n) {
+				ft_error("--lock: '%s': joint %ld is not a joint of this robot (1 to %d)", k->arg, j, n);
+				return EXIT_USAGE;
+			}
+			if (who[j - 1]) {
+				ft_error("--lock: joint %ld locks twice ('%s' and '%s')", j, who[j - 1]->arg, k->arg);
+				return EXIT_USAGE;
+			}
+			who[j - 1] = k;
+		}
+		if (!(k->t > t0 && k->t < t1)) {
+			ft_error("--lock: '%s': time %g is not inside the path's time %g to %g", k->arg, k->t, t0, t1);
+			return EXIT_USAGE;
+		}
+		/* in time order, stable: insertion */
+		int at = i;
+		while (at > 0 && by[at - 1]->t > k->t) {
+			by[at] = by[at - 1];
+			at--;
+		}
+		by[at] = k;
+	}
+	for (int i = 0; i < o->nlocks; i++) {
+		unsigned long set = 0;
+		for (int q = 0; q < by[i]->njoints; q++)
+			set |= 1UL << (by[i]->joint[q] - 1);
+		if (s->nlocks && s->locks[s->nlocks - 1].t == by[i]->t)
+			s->locks[s->nlocks - 1].joints |= set;
+		else
+			s->locks[s->nlocks++] = (ft_sim_lock){by[i]->t, set};
+	}
+	return 0;
+}
+
+/* The joints locked at time t: those of the locks at or before it. */
+static unsigned long locked_at(const struct sim *s, double t)
+{
+	unsigned long set = 0;
+
+	for (int i = 0; i < s->nlocks && s->locks[i].t <= t; i++)
+		set |= s->locks[i].joints;
+	return set;
 }
 
 /* The initial configuration s->theta0: --initial's angles, or the inverse
@@ -285,11 +438,12 @@ static int sim_initial(const struct opts *o, struct sim *s)
 	return 0;
 }
 
-/* The '#' header lines on f: provenance, the method, the rows and the column
- * names. */
-static void sim_header(FILE *f, const struct opts *o, const ft_chain *chain)
+/* The '#' header lines on f: provenance, the method, the locks, the rows and
+ * the column names. */
+static void sim_header(FILE *f, const struct opts *o, const struct sim *s)
 {
-	char sep = cli_cols_sep(&o->cols);
+	const ft_chain *chain = &s->chain;
+	char sep = cli_cols_sep(&o->cols), set[4 * FT_MAX_LINKS];
 
 	cli_cols_provenance(f, "simulate", &o->cols, chain);
 	if (o->pinv)
@@ -300,6 +454,21 @@ static void sim_header(FILE *f, const struct opts *o, const ft_chain *chain)
 	else
 		fprintf(f, "# path %s: the inverse function of the table %s, theta1 by eq. (17), joint rates by "
 		        "central differences along the path\n", o->pathfile, o->table);
+	if (s->nlocks) {
+		fputs("# locks:", f);
+		for (int i = 0; i < s->nlocks; i++) {
+			char t[CLI_COUNT_MAX];
+			joints_label(set, sizeof set, s->locks[i].joints, chain->n);
+			fprintf(f, "%s joint%s %s at t = %s", i ? ";" : "", strchr(set, '+') ? "s" : "", set,
+			        cli_shortest(t, s->locks[i].t));
+		}
+		fprintf(f, "; from each on the pseudoinverse of the joints left, theta-dot = J_free+ (x-dot_d + %g "
+		        "(x_d - x)), the locked joints' rates 0 and angles frozen, GSL odeiv2 rk8pd, tolerance %g, "
+		        "until the locked arm loses the path (x_d outside its annulus by 1e-12 m, or |x_d - x| > "
+		        "%g m, or a singular configuration)\n", o->gain, o->tol, FT_TRACK_MAX_ERROR);
+		fputs("# the row at a lock's time comes twice: with the joints locked before, then with the new ones; "
+		      "locked: the joints locked at the row ('-' for none)\n", f);
+	}
 	fprintf(f, "# one row every %g s and two at each corner; qdot: |theta-dot| in rad/s; err: |x_d - x| in m\n",
 	        o->dt);
 	if (o->cols.format != CLI_CSV)
@@ -307,7 +476,10 @@ static void sim_header(FILE *f, const struct opts *o, const ft_chain *chain)
 	fprintf(f, "t%csegment%cxd%cyd%cx%cy", sep, sep, sep, sep, sep);
 	for (int i = 0; i < chain->n; i++)
 		fprintf(f, "%ctheta%d", sep, i + 1);
-	fprintf(f, "%cqdot%ckm%ckfm%cerr\n", sep, sep, sep, sep);
+	fprintf(f, "%cqdot%ckm%ckfm%cerr", sep, sep, sep, sep);
+	if (s->nlocks)
+		fprintf(f, "%clocked", sep);
+	fputc('\n', f);
 }
 
 /* Run the method from s->theta0, a row to s->u.f each --dt, with progress;
@@ -323,16 +495,29 @@ static int sim_run(const struct opts *o, struct sim *s)
 	u->t0 = s->path->t[0];
 	u->t1 = s->path->t[s->path->n - 1];
 	cli_progress_start(&u->prog, o->cols.progress, "simulate", "ms of path", (long)(1000 * (u->t1 - u->t0)));
-	ft_status sst = o->pinv ? ft_simulate_pinv(&s->chain, s->path, s->theta0, &opts, row_out, u, &fail)
-	                        : ft_simulate_inverse(&s->chain, s->kfm, s->inv, s->path, o->dt, row_out, u, &fail);
+	ft_status sst = ft_simulate_locks(&s->chain, !o->pinv, s->kfm, s->inv, s->path, s->theta0, &opts, s->locks,
+	                                  s->nlocks, row_out, u, &fail);
+	unsigned long locked = locked_at(s, fail.t);
+	char set[4 * FT_MAX_LINKS];
+	joints_label(set, sizeof set, locked, s->chain.n);
+	const char *js = strchr(set, '+') ? "s" : "";
 	cli_progress_end(&u->prog);
 	if (sst == FT_ESTOPPED) {
 		rc = fail.code;         /* row_out said why */
 	} else if (sst == FT_EMAXITER) {
 		ft_error("simulate: the integrator needed more than %ld steps between t = %.10g and t = %.10g (--gain "
 		         "or --tol too demanding, or --max-steps too low?)", o->max_steps, fail.from, fail.to);
+	} else if (sst == FT_ESINGULAR && locked) {
+		ft_error("simulate: the integration failed at t = %.17g (a singular configuration of the arm with "
+		         "joint%s %s locked?)", fail.t, js, set);
 	} else if (sst == FT_ESINGULAR) {
 		ft_error("simulate: the integration failed at t = %.17g (a singular configuration?)", fail.t);
+	} else if (sst == FT_EDOM && fail.lost == FT_SIM_UNREACHABLE) {
+		ft_error("simulate: t = %.17g: the path leaves the workspace of the arm with joint%s %s locked", fail.t,
+		         js, set);
+	} else if (sst == FT_EDOM && fail.lost == FT_SIM_OFF_PATH) {
+		ft_error("simulate: t = %.17g: the arm with joint%s %s locked is %.3g m off the path, beyond %g m",
+		         fail.t, js, set, fail.err, FT_TRACK_MAX_ERROR);
 	} else if (sst == FT_EDOM) {
 		char when[64];
 		snprintf(when, sizeof when, "simulate: t = %.17g", fail.t);
@@ -353,6 +538,7 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 		{"method", required_argument, NULL, OPT_METHOD},
 		{"table", required_argument, NULL, OPT_TABLE},
 		{"initial", required_argument, NULL, OPT_INITIAL},
+		{"lock", required_argument, NULL, OPT_LOCK},
 		{"gain", required_argument, NULL, OPT_GAIN},
 		{"dt", required_argument, NULL, OPT_DT},
 		{"tol", required_argument, NULL, OPT_TOL},
@@ -369,16 +555,18 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 	cli_cols_init(&o.cols, "km,kfm", 10, false);
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o, &o.cols)) != CLI_GO_ON)
 		return rc;
-	if (!(rc = sim_check(&o)) && !(rc = sim_load(&o, robot, &s)) && !(rc = sim_initial(&o, &s))) {
+	if (!(rc = sim_check(&o)) && !(rc = sim_load(&o, robot, &s)) && !(rc = sim_locks(&o, &s)) &&
+	    !(rc = sim_initial(&o, &s))) {
 		s.u.c = &s.chain;
 		s.u.cols = &o.cols;
+		s.u.locks = s.nlocks > 0;
 		s.u.e = cli_cols_eval(&o.cols, &s.chain);
 		s.u.f = s.u.e ? cli_out_open(&s.out, o.cols.output) : NULL;
 		if (!s.u.f) {
 			rc = EXIT_DATA;
 		} else {
 			if (o.cols.header)
-				sim_header(s.u.f, &o, &s.chain);
+				sim_header(s.u.f, &o, &s);
 			rc = cli_out_close(&s.out, sim_run(&o, &s));
 		}
 	}

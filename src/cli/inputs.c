@@ -9,8 +9,9 @@
 #include "ftanalyze/inverse.h"
 #include "ftanalyze/path.h"
 
-/* Open path, read it with the reader, close it: NULL after a message. */
-static void *read_file(const char *path, void *(*reader)(FILE *f, const char *name))
+/* Open path, read it with the reader (links for inverse tables), close it:
+ * NULL after a message. */
+static void *read_file(const char *path, void *(*reader)(FILE *f, const char *name, int links), int links)
 {
 	FILE *f = fopen(path, "r");
 	void *out;
@@ -19,13 +20,14 @@ static void *read_file(const char *path, void *(*reader)(FILE *f, const char *na
 		ft_error_at(path, 0, "cannot open: %s", strerror(errno));
 		return NULL;
 	}
-	out = reader(f, path);
+	out = reader(f, path, links);
 	fclose(f);
 	return out;
 }
 
-static void *inverse_reader(FILE *f, const char *name) { return ft_inverse_read(f, name); }
-static void *path_reader(FILE *f, const char *name) { return ft_path_read(f, name); }
+static void *inverse_reader(FILE *f, const char *name, int links) { return ft_inverse_read_n(f, name, links); }
+static void *path_reader(FILE *f, const char *name, int links) { (void)links; return ft_path_read(f, name); }
 
-ft_inverse *cli_read_inverse(const char *path) { return read_file(path, inverse_reader); }
-ft_path *cli_read_path(const char *path) { return read_file(path, path_reader); }
+ft_inverse *cli_read_inverse(const char *path) { return read_file(path, inverse_reader, 3); }
+ft_inverse *cli_read_inverse_n(const char *path, int links) { return read_file(path, inverse_reader, links); }
+ft_path *cli_read_path(const char *path) { return read_file(path, path_reader, 0); }

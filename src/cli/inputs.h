@@ -7,6 +7,7 @@
 #include "ftanalyze/path.h"
 
 ft_inverse *cli_read_inverse(const char *path);
+ft_inverse *cli_read_inverse_n(const char *path, int links);       /* a table for links links */
 ft_path *cli_read_path(const char *path);
 
 #endif

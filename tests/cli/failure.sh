@@ -1,6 +1,8 @@
 # ftanalyze failure: each joint locked at t = 75 of the spiral (the paper's
-# outcomes, the annuli derived by hand, Monte Carlo areas), the grid's span
-# for any reach, and bad input.
+# outcomes, the annuli derived by hand, Monte Carlo areas), without a table,
+# a 4-link arm with one and two joints locked at once (annuli derived from
+# the configuration, areas by Monte Carlo), the grid's span for any reach,
+# and bad input.
 . "$(dirname "$0")/lib.sh"
 P="ftanalyze:"
 SPIRAL=$SRC/data/paths/spiral.path
@@ -29,8 +31,131 @@ awk '$1 == "arm" && $2 == 1 { x = $4; y = $5 } END { exit !(x^2 + (y - 1)^2 < 1e
 check "--draw: the kfm inverse's arm ends at x = [0, 1]" test $? -eq 0
 fails 2 "$P --at: 120 is not inside the path's time 0 to 99.5269" "a failure time after the path" \
 	"$FT" failure --path "$SPIRAL" --table "$tmp/inv" --at 120
-fails 2 "$P failure: give the path (--path FILE) and the inverse table (--table FILE)" "failure without a table" \
-	"$FT" failure --path "$SPIRAL"
+fails 2 "$P failure: give the path (--path FILE)" "failure without a path" "$FT" failure --table "$tmp/inv"
+
+# without --table: the pseudoinverse alone, from the kfm inverse's start, as
+# with the table (whose start is the same configuration to interpolation)
+"$FT" failure --path "$SPIRAL" -P 17 --grid "$tmp/gp" >"$tmp/fp"
+awk '!/^#/ { n++; if ($1 != "pinv") bad = 1 } END { exit bad || n != 3 }' "$tmp/fp"
+check "without --table: the three pinv rows alone" test $? -eq 0
+check "without --table: the header says the pseudoinverse only" grep -q '^# path .*, no inverse table: the pseudoinverse only' "$tmp/fp"
+awk '$1 == "pinv" { print $2, $9 }' "$tmp/f" >"$tmp/a"
+awk '$1 == "pinv" { print $2, $9 }' "$tmp/fp" >"$tmp/b"
+awk 'NR == FNR { o[$1] = $2; next } { d = $2 - o[$1]; if (d * d > 1e-8) bad = 1 } END { exit bad }' "$tmp/a" "$tmp/b"
+check "without --table: the pinv rows as with it (outside fractions to 1e-4)" test $? -eq 0
+awk '!/^#/ && NF { if (NF != 3) bad = 1; n++ } END { exit bad || n != 321 * 321 }' "$tmp/gp"
+check "without --table: --grid has the columns x y pinv" test $? -eq 0
+
+# The annuli of a locked arm, derived here from the configuration the header
+# gives: the locked joints' rigid bodies as chords between the free joints'
+# positions, the base the first free joint, and the annulus by induction
+# ([a, b] and a chord L turning at its end reach [max(0, a - L, L - b), b + L]).
+# Prints "set cx cy rmin rmax" for every set the table has (its column 2).
+annuli() {
+	awk -v L="$1" -v who="$2" '
+	BEGIN { n = split(L, len, ","); d = atan2(0, -1) / 180 }
+	$0 ~ "^# " who " at t = " { for (i = 1; i <= NF; i++) if ($i == "theta") { for (j = 1; j <= n; j++) th[j] = $(i + 1 + j) } }
+	!/^#/ && $1 == who { sets[++ns] = $2 }
+	END {
+		a = 0; px[1] = 0; py[1] = 0
+		for (j = 1; j <= n; j++) { a += th[j] * d; px[j + 1] = px[j] + len[j] * cos(a); py[j + 1] = py[j] + len[j] * sin(a) }
+		for (s = 1; s <= ns; s++) {
+			split(sets[s], lk, "+"); for (j = 1; j <= n; j++) locked[j] = 0
+			for (q in lk) locked[lk[q]] = 1
+			f0 = 0; lo = 0; hi = 0
+			for (j = 1; j <= n; j++) {
+				if (locked[j]) continue
+				if (!f0) f0 = j
+				for (nx = j + 1; nx <= n && locked[nx]; nx++) ;
+				c = sqrt((px[nx] - px[j])^2 + (py[nx] - py[j])^2)
+				lo = lo - c > c - hi ? lo - c : c - hi; if (lo < 0) lo = 0; hi += c
+			}
+			printf "%s %.17g %.17g %.17g %.17g\n", sets[s], px[f0], py[f0], lo, hi
+		}
+	}' "$3"
+}
+# the table's annuli against them (1e-9 m: the angles in the header have 10 digits)
+same_annuli() {
+	annuli "$1" "$2" "$3" >"$tmp/want"
+	awk -v who="$2" '!/^#/ && $1 == who { print $2, $4, $5, $6, $7 }' "$3" >"$tmp/got"
+	awk 'NR == FNR { w[$1] = $0; next } { split(w[$1], a, " "); n++
+		for (i = 2; i <= 5; i++) if ((a[i] - $i)^2 > 1e-18) bad = 1 } END { exit bad || n == 0 }' "$tmp/want" "$tmp/got"
+}
+same_annuli 1,1,1 inverse "$tmp/f"
+check "the kfm inverse's annuli at t = 75 derived from its configuration" test $? -eq 0
+
+# a 4-link arm without a table, from --initial: the end effector at the
+# start of the path, every joint locked in turn, then every pair
+R4="--lengths 0.4,0.3,0.2,0.1 --masses 4,3,2,1"
+init4=0,30,60,60
+start4=$(awk 'BEGIN { d = atan2(0, -1) / 180; split("0.4,0.3,0.2,0.1", L, ","); split("0,30,60,60", A, ",")
+	for (i = 1; i <= 4; i++) { a += A[i] * d; x += L[i] * cos(a); y += L[i] * sin(a) } printf "%.17g %.17g", x, y }')
+printf 'speed 0.05\npoint %s\npoint 0.3 0.5\npoint -0.2 0.4\n' "$start4" >"$tmp/p4"
+"$FT" $R4 failure --path "$tmp/p4" --initial $init4 --at 5 -P 17 --draw "$tmp/d4" >"$tmp/f4"
+check "4 links, no table: rows for joints 1 to 4, pinv only" \
+	awk '!/^#/ { s = s " " $1 ":" $2 } END { exit s != " pinv:1 pinv:2 pinv:3 pinv:4" }' "$tmp/f4"
+same_annuli 0.4,0.3,0.2,0.1 pinv "$tmp/f4"
+check "4 links: each locked joint's annulus as derived from the configuration at T" test $? -eq 0
+awk '/^# pinv at t = 5:/ { for (i = 1; i <= NF; i++) if ($i == "theta") for (j = 1; j <= 4; j++) t[j] = $(i + 1 + j) }
+	END { d = atan2(0, -1) / 180; split("0.4,0.3,0.2,0.1", L, ",")
+	      for (i = 1; i <= 4; i++) { a += t[i] * d; x += L[i] * cos(a); y += L[i] * sin(a) }
+	      # the path at t = 5: 0.25 m along the first segment
+	      split(S, s0, " "); dx = 0.3 - s0[1]; dy = 0.5 - s0[2]; l = sqrt(dx * dx + dy * dy)
+	      exit !((x - s0[1] - 0.25 * dx / l)^2 + (y - s0[2] - 0.25 * dy / l)^2 < 1e-16) }' S="$start4" "$tmp/f4"
+check "4 links: the configuration at T puts the end effector on the path" test $? -eq 0
+awk '$1 == "arm" && $2 == 1 { bad = 1 } $1 == "circle" && $3 !~ /^[1-4]$/ { bad = 1 } END { exit bad }' "$tmp/d4"
+check "4 links, --draw: only the pseudoinverse's arm, circles labelled by joint" test $? -eq 0
+"$FT" $R4 failure --path "$tmp/p4" --initial $init4 --at 5 --failures 2 -P 17 --grid "$tmp/g4" >"$tmp/f42"
+check "--failures 2: the six pairs in lexicographic order" \
+	awk '!/^#/ { s = s " " $2 } END { exit s != " 1+2 1+3 1+4 2+3 2+4 3+4" }' "$tmp/f42"
+check "--failures 2: the header names the sets" grep -q '^# path .*; each set of 2 joints locked at once (6 sets) at t = 5$' "$tmp/f42"
+same_annuli 0.4,0.3,0.2,0.1 pinv "$tmp/f42"
+check "--failures 2: each pair's annulus as derived from the configuration at T" test $? -eq 0
+check "--failures 2: two locked angles a row" \
+	awk '!/^#/ { if (split($3, a, ",") != 2) bad = 1 } END { exit bad }' "$tmp/f42"
+# the guaranteed workspace of the pairs: a Monte Carlo estimate on the derived
+# annuli against the reported area (2%), and the grid against membership
+annuli 0.4,0.3,0.2,0.1 pinv "$tmp/f42" >"$tmp/an"
+area=$(awk '/^# pinv at t = 5/ { for (i = 1; i <= NF; i++) if ($i == "workspace") print $(i + 1) }' "$tmp/f42")
+awk -v A="$area" 'NR == FNR { cx[NR] = $2; cy[NR] = $3; lo[NR] = $4; hi[NR] = $5; m = NR; next }
+	END { srand(5); n = 400000
+	      for (i = 0; i < n; i++) { x = 2 * rand() - 1; y = 2 * rand() - 1; in_ = 1
+		for (k = 1; k <= m; k++) { r = sqrt((x - cx[k])^2 + (y - cy[k])^2); if (r < lo[k] || r > hi[k]) { in_ = 0; break } }
+		hit += in_ }
+	      est = 4 * hit / n; exit !(hit > 1000 && (A - est)^2 < (0.02 * est)^2) }' "$tmp/an" /dev/null
+check "--failures 2: the guaranteed workspace ($area m^2) matches Monte Carlo on the derived annuli (2%)" test $? -eq 0
+awk 'NR == FNR { cx[NR] = $2; cy[NR] = $3; lo[NR] = $4; hi[NR] = $5; m = NR; next }
+	!/^#/ && NF == 3 { in_ = 1; edge = 1
+		for (k = 1; k <= m; k++) { r = sqrt(($1 - cx[k])^2 + ($2 - cy[k])^2)
+			if (r < lo[k] || r > hi[k]) in_ = 0
+			e = r - lo[k]; if (e < 0) e = -e; if (e < edge) edge = e; e = r - hi[k]; if (e < 0) e = -e; if (e < edge) edge = e }
+		if (edge > 1e-5) { n++; if (in_ != $3) bad++ } }
+	END { exit bad || n < 100000 }' "$tmp/an" "$tmp/g4"
+check "--failures 2, --grid: 1 exactly where every derived annulus holds the point" test $? -eq 0
+"$FT" $R4 failure --path "$tmp/p4" --initial $init4 --at 5 --failures 3 >"$tmp/f43"
+check "--failures 3 (one joint free): circles, r_min = r_max, which the straight path leaves at once" \
+	awk '!/^#/ { n++; if ($6 != $7 || $10 !~ /^fails:5(\.01)?:unreachable$/) bad = 1 } END { exit bad || n != 4 }' "$tmp/f43"
+
+# bad input: nothing on standard output, no -o file
+fails 2 "$P failure: --initial is required for a robot of 4 joints unless an inverse table gives the start" \
+	"4 links, no table, no --initial" "$FT" $R4 failure --path "$tmp/p4" --at 5 -o "$tmp/no"
+fails 2 "$P --failures: 0 is out of range [1, 31]" "--failures 0" \
+	"$FT" $R4 failure --path "$tmp/p4" --initial $init4 --at 5 --failures 0 -o "$tmp/no"
+fails 2 "$P --failures: 4 locked joints leave no free joint of the 4 (at most 3 for this robot)" "--failures n" \
+	"$FT" $R4 failure --path "$tmp/p4" --initial $init4 --at 5 --failures 4 -o "$tmp/no"
+fails 2 "$P --failures: 3 locked joints leave no free joint of the 3 (at most 2 for this robot)" "--failures 3 of 3" \
+	"$FT" failure --path "$SPIRAL" -k 3 -o "$tmp/no"
+fails 2 "$P --failures: 'two' is not an integer" "--failures two" "$FT" failure --path "$SPIRAL" --failures two
+fails 2 "$P --failures: C(32, 16) locked-joint subsets exceed the limit of 100000" "too many sets" \
+	"$FT" --lengths "$(seq -s, 1 32)" --masses "$(seq -s, 1 32)" failure --path "$SPIRAL" -k 16 --initial "$(seq -s, 1 32)"
+fails 2 "$P --initial: 3 angles for a robot of 4 joints" "--initial of the wrong length" \
+	"$FT" $R4 failure --path "$tmp/p4" --initial 0,30,60 --at 5 -o "$tmp/no"
+printf 'speed 0.05\npoint 0.6 0.2\npoint 0.3 0.5\n' >"$tmp/p4b"
+fails 2 "$P --initial: the end effector is at (0.5732050808, 0.4), 0.201787 m from the start of the path (0.6, 0.2)" \
+	"--initial away from the start of the path" "$FT" $R4 failure --path "$tmp/p4b" --initial $init4 --at 2 -o "$tmp/no"
+fails 2 "$P --at: 50 is not inside the path's time 0 to 16.0167" "4 links, --at after the path" \
+	"$FT" $R4 failure --path "$tmp/p4" --initial $init4 --at 50 -o "$tmp/no"
+check "no -o output after any of these errors" test ! -e "$tmp/no"
 
 # failure --grid spans the arm's reach: lengths 2,2,2 reach 6 (the paper's arm, 3,
 # keeps its [-3.2, 3.2]); no point beyond the reach is in a guaranteed workspace
@@ -47,5 +172,13 @@ printf 'sample 0 1.5 0\nsample 10 0 1.5\n' >"$tmp/p111"
 "$FT" failure --path "$tmp/p111" --table "$tmp/ik111" --at 5 --grid "$tmp/g111" >/dev/null
 awk '!/^#/ && NF { n++; if (n == 1 || $1 < lo) lo = $1; if ($1 > hi) hi = $1 } END { exit n != 321 * 321 || lo != -3.2 || hi != 3.2 }' "$tmp/g111"
 check "failure --grid, the paper's arm: [-3.2, 3.2]" test $? -eq 0
+
+# a 4-link inverse table: both arms analysed, the inverse arm on the path at T
+A4="--lengths 0.4,0.3,0.2,0.1 --masses 4,3,2,1"
+printf 'speed 0.1\npoint 0.5 0.3\npoint 0.3 0.5\npoint -0.2 0.6\npoint 0.5 0.3\n' >"$tmp/p4.path"
+"$FT" $A4 inverse --radii 0:0.99:0.01 -P 17 -o "$tmp/t4"
+"$FT" $A4 failure --path "$tmp/p4.path" --table "$tmp/t4" --at 3 -P 17 >"$tmp/f4"
+awk '!/^#/ && $1 == "inverse" { n++ } END { exit n != 4 }' "$tmp/f4"
+check "4 links with a 4-link table: a row per joint for the inverse" test $? -eq 0
 
 done_testing

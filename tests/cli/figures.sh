@@ -75,4 +75,15 @@ printf '# Contour 0, label: 0.1\n0 0 0.1\n1 1 0.1\n100 0 0.1\n\n# Contour 1, lab
 awk -v same=70 -v any=16 -v margin=0 -f "$FIG/labels.awk" "$tmp/t.dat" >"$tmp/l"
 check "labels.awk keeps labels apart by level and across levels" \
 	test "$(tr '\n' ';' <"$tmp/l")" = "0 0 0.1;100 0 0.1;0 60 0.2;0 150 0.2;"
+# the 4-link example: its data script and figarm.gp
+ARM_STEP=10 sh "$FIG/arm-example.sh" "$FT" kfm 0.5,0.3 "$tmp/arm.draw" "$tmp/arm.map" --lengths 0.4,0.3,0.2,0.1 --masses 4,3,2,1 \
+	>"$tmp/gp.out" 2>&1
+check "arm-example.sh runs silently" test $? -eq 0 -a ! -s "$tmp/gp.out"
+gnuplot -e "draw='$tmp/arm.draw'; map='$tmp/arm.map'; pt='0.5,0.3'; m='kfm'; out='$tmp/arm4'" "$FIG/figarm.gp" >"$tmp/gp.out" 2>&1
+check "figarm.gp runs without a word from gnuplot" test $? -eq 0 -a ! -s "$tmp/gp.out"
+[ -s "$tmp/gp.out" ] && sed 's/^/# /' "$tmp/gp.out"
+check "figarm draws a PNG and a PDF" sh -c 'head -c 4 "$0.png" | grep -q PNG && head -c 5 "$0.pdf" | grep -q "%PDF-"' "$tmp/arm4"
+ls "$tmp" | grep -q '\.tmp$\|\.opt$'
+check "arm-example.sh leaves no temporary file" test $? -ne 0
+
 done_testing

@@ -102,4 +102,60 @@ fails 1 "$P $tmp/bad: radius 2 is outside the table's 0 to 1" "a point outside t
 fails 1 "$P /nonexistent: cannot open: No such file or directory" "a missing table" \
 	"$FT" inverse --point 1,0 --table /nonexistent
 
+# 4 links and more: the best point of each self-motion manifold
+A4="--lengths 0.4,0.3,0.2,0.1 --masses 4,3,2,1"
+"$FT" $A4 inverse --radii 0.1:0.9:0.2 -P 17 --no-header >"$tmp/inv4"
+awk '!/^#/ { n++ } END { exit n != 5 }' "$tmp/inv4"
+check "4 links: a row per radius" test $? -eq 0
+awk '!/^#/ { pi = atan2(0, -1); a = $2 * pi / 180; b = a + $3 * pi / 180; c = b + $4 * pi / 180
+	x = 0.4 + 0.3 * cos(a) + 0.2 * cos(b) + 0.1 * cos(c); y = 0.3 * sin(a) + 0.2 * sin(b) + 0.1 * sin(c)
+	if ((sqrt(x * x + y * y) - $1)^2 > 1e-24) bad = 1 } END { exit bad }' "$tmp/inv4"
+check "4 links: every row's configuration at its radius to 1e-12 (forward kinematics in awk)" test $? -eq 0
+awk '!/^#/ { print 0, $2, $3, $4 }' "$tmp/inv4" | "$FT" $A4 measure -m kfm -P 17 --no-header | paste -d' ' "$tmp/inv4" - |
+	awk '{ if (($5 - $NF)^2 > 1e-30) bad = 1 } END { exit bad }'
+check "4 links: the value column is the measure at the row's configuration" test $? -eq 0
+# the optimum is at least the best of a 1-degree grid of the manifold (selfmotion, another sampler)
+bad=0
+for r in 0.1 0.5 0.9; do
+	grid=$("$FT" $A4 selfmotion --radius $r -m kfm --feasible-only --step 1 -P 17 --no-header |
+		awk '!/^#/ && NF && $NF > m { m = $NF } END { printf "%.17g", m }')
+	awk -v r=$r -v g="$grid" '!/^#/ && $1 == r { found = 1; if ($5 < g - 1e-12) bad = 1 } END { exit bad || !found }' "$tmp/inv4" || bad=1
+done
+check "4 links: each row beats every point of a 1-degree grid of its manifold" test $bad -eq 0
+"$FT" $A4 inverse -P 17 >"$tmp/inv4full"
+grep -q '^# r theta2 theta3 theta4 kfm region ties$' "$tmp/inv4full"
+check "4 links: the column names r theta2 theta3 theta4 kfm region ties" test $? -eq 0
+awk '/^# jump between r = / { n++ } END { exit n < 1 }' "$tmp/inv4full"
+check "4 links: the jumps of the best maximum to another branch are reported" test $? -eq 0
+# the branch through a start: continuous, never above the global best
+"$FT" $A4 inverse --radii 0.3:0.9:0.02 --start=-90,-30,-30 -P 17 --no-header >"$tmp/br"
+"$FT" $A4 inverse --radii 0.3:0.9:0.02 -P 17 --no-header | grep -v '^#' >"$tmp/gl"
+awk 'NR > 1 { d = 0; for (i = 2; i <= 4; i++) { t = $i - p[i]; t -= 360 * int(t / 360); if (t > 180) t -= 360; if (t < -180) t += 360; if (t * t > d) d = t * t }
+	if (d > 10^2) bad = 1 } { for (i = 2; i <= 4; i++) p[i] = $i } END { exit bad || NR < 20 }' "$tmp/br"
+check "--start: the branch followed moves under 10 degrees per 0.02 m" test $? -eq 0
+grep -v '^#' "$tmp/br" | paste -d' ' - "$tmp/gl" | awk '{ if ($5 > $12 + 1e-12) bad = 1 } END { exit bad }'
+check "--start: the branch is nowhere above the global best" test $? -eq 0
+# --point and a 4-link table read back
+"$FT" $A4 inverse --radii 0:0.99:0.01 -P 17 --no-header >"$tmp/t4"
+"$FT" $A4 inverse --point 0.3,0.2 --table "$tmp/t4" -P 17 --no-header >"$tmp/p4"
+awk '{ pi = atan2(0, -1); a = $3 * pi / 180; b = a + $4 * pi / 180; c = b + $5 * pi / 180; d = c + $6 * pi / 180
+	x = 0.4 * cos(a) + 0.3 * cos(b) + 0.2 * cos(c) + 0.1 * cos(d); y = 0.4 * sin(a) + 0.3 * sin(b) + 0.2 * sin(c) + 0.1 * sin(d)
+	exit !((x - 0.3)^2 + (y - 0.2)^2 < 1e-22) }' "$tmp/p4"
+check "4 links, --table: the interpolated configuration reaches the point to 1e-11" test $? -eq 0
+"$FT" $A4 inverse --point 0.3,0.2 -P 17 --no-header >"$tmp/q4"
+paste -d' ' "$tmp/p4" "$tmp/q4" | awk '{ exit !(($7 - $14)^2 < 1e-6) }'
+check "4 links, --table: the value within 1e-3 of the direct optimum's" test $? -eq 0
+fails 2 "$P --start: for 4 links or more; the curves of a 3-link arm are scanned (--scan, --region)" \
+	"--start on a 3-link arm" "$FT" inverse --start 10,20
+fails 2 "$P --starts: for 4 links or more; the curves of a 3-link arm are scanned (--scan, --region)" \
+	"--starts on a 3-link arm" "$FT" inverse --starts 100
+fails 2 "$P --region: the regions of inverse functions are those of 3-link arms; for 4 links follow a branch with --start" \
+	"--region on a 4-link arm" "$FT" $A4 inverse --region 1
+fails 2 "$P --start: 2 angles for a robot of 4 joints: give theta2 .. theta4" \
+	"--start with too few angles" "$FT" $A4 inverse --start 10,20
+fails 2 "$P inverse: a robot of 2 links has no redundancy: its configurations at a radius are two elbows, not a manifold to optimize over" \
+	"a 2-link arm" "$FT" --lengths 1,1 --masses 1,1 inverse -m km
+fails 1 "$P $tmp/inv4full:7: a table for a 4-link arm (its columns r theta2 .. theta4); this robot has 5" \
+	"a 4-link table for a 5-link arm" "$FT" --lengths 1,1,1,1,1 --masses 1,1,1,1,1 inverse --point 1,0 --table "$tmp/inv4full"
+
 done_testing

@@ -6,8 +6,8 @@ no_input
 
 # the isotropic optimum, derived in tests/unit/test_measure.c
 "$FT" optimum -m km -P 17 --no-header >"$tmp/km"
-awk '{ exit !(($2 - sqrt(1.5))^2 < 1e-28 && ($4 - 60)^2 < 1e-16 && ($5 - 120)^2 < 1e-16 && $8 == 2) }' "$tmp/km"
-check "km's global maximum: sqrt(3/2) at (60, 120), its mirror ranked 2" test $? -eq 0
+awk '{ exit !(($2 - sqrt(1.5))^2 < 1e-28 && ($4 - 60)^2 < 1e-16 && ($5 - 120)^2 < 1e-16 && $8 == "yes") }' "$tmp/km"
+check "km's global maximum: sqrt(3/2) at (60, 120), its mirror an equal maximum ('yes': its rank is not printed)" test $? -eq 0
 "$FT" optimum -P 17 --no-header >"$tmp/kfm"
 awk '{ exit !(($2 - sqrt(0.5))^2 < 1e-30 && ($4 - 60)^2 < 1e-10 && $7 == "1/2/3" && $9 == 2) }' "$tmp/kfm"
 check "kfm's global maximum: sqrt(1/2) at (60, 120), all three failures tied, in region 2" test $? -eq 0
@@ -63,5 +63,43 @@ fails 2 "$P --scan: 100000 points per angle over 2 angles is 1e+10 grid points; 
 fails 2 "$P optimum: unexpected argument 'x'" "an argument" "$FT" optimum x
 fails 2 "$P kfm and dfm need a redundant arm of 3 or more joints; this robot has 2 (--measures km,dm,manip,dmanip,cond,dcond work)" \
 	"kfm of a 2-link arm" "$FT" --lengths 1,1 --masses 1,1 optimum
+
+# optima on a self-motion manifold: --point and --radius
+"$FT" optimum --point 0,1 -P 17 --no-header >"$tmp/pt"
+awk '{ exit !(($2 - sqrt(0.5))^2 < 1e-28 && ($3 - 30)^2 < 1e-16 && ($4 - 60)^2 < 1e-16 && ($5 - 120)^2 < 1e-16 && $7 == "1/2/3") }' "$tmp/pt"
+check "--point 0,1: the isotropic optimum of section IV, (30, 60, 120), sqrt(1/2), all three tied" test $? -eq 0
+bad=0
+for m in km kfm dm dfm; do
+	for r in 0.3 1.1 2.2; do
+		"$FT" optimum --radius $r -m $m -P 17 --no-header >"$tmp/or"
+		"$FT" inverse --radii $r -m $m -P 17 --no-header >"$tmp/ir"
+		paste -d' ' "$tmp/or" "$tmp/ir" | awk '{ d2 = ($4 < 0 ? -$4 : $4) - ($11 < 0 ? -$11 : $11); d3 = ($5 < 0 ? -$5 : $5) - ($12 < 0 ? -$12 : $12)
+			exit !(($2 - $13)^2 <= (1e-9 * $13)^2 && d2 * d2 < 1e-6 && d3 * d3 < 1e-6) }' || bad=1
+	done
+done
+check "3 links: --radius R is inverse's maximum at R (value to 1e-9, angles up to the mirror), four measures, three radii" test $bad -eq 0
+A4="--lengths 0.4,0.3,0.2,0.1 --masses 4,3,2,1"
+"$FT" $A4 optimum --point 0.5,0.3 --local -P 17 --no-header >"$tmp/p4"
+awk '{ pi = atan2(0, -1); a = $3 * pi / 180; b = a + $4 * pi / 180; c = b + $5 * pi / 180; d = c + $6 * pi / 180
+	x = 0.4 * cos(a) + 0.3 * cos(b) + 0.2 * cos(c) + 0.1 * cos(d); y = 0.4 * sin(a) + 0.3 * sin(b) + 0.2 * sin(c) + 0.1 * sin(d)
+	if ((x - 0.5)^2 + (y - 0.3)^2 > 1e-24) bad = 1; n++ } END { exit bad || n < 2 }' "$tmp/p4"
+check "4 links, --point: every maximum puts the end effector at (0.5, 0.3) to 1e-12 (forward kinematics in awk)" test $? -eq 0
+awk '{ v[$1] = $2; t1[$1] = $3; t2[$1] = $4; m[$1] = $9 } END {
+	phi = atan2(0.3, 0.5) * 180 / atan2(0, -1)
+	for (q in v) { p = m[q]; if (!(p in v)) exit 1; d = t1[p] - (2 * phi - t1[q]); d -= 360 * int(d / 360)
+		if (d > 180) d -= 360; if (d < -180) d += 360
+		if ((v[p] - v[q])^2 > (1e-7 * v[q])^2 || d * d > 1e-6 || (t2[p] + t2[q])^2 > 1e-6) exit 1 } }' "$tmp/p4"
+check "4 links, --point --local: mirror images (2 phi - theta1, -theta2, ..) paired, equal values" test $? -eq 0
+grid=$("$FT" $A4 selfmotion --radius 0.58309518948453 -m kfm --feasible-only --step 1 -P 17 --no-header |
+	awk '!/^#/ && NF && $NF > m { m = $NF } END { printf "%.17g", m }')
+awk -v g="$grid" 'NR == 1 { exit !($2 >= g - 1e-12) }' "$tmp/p4"
+check "4 links, --point: the optimum beats every point of a 1-degree grid of the manifold (selfmotion)" test $? -eq 0
+fails 2 "$P --point: the end effector at 1.4142135623730951 m from the base is out of the workspace of this arm (radii 0 to 0.9999999999999999)" \
+	"--point out of reach" "$FT" $A4 optimum --point 1,1
+fails 2 "$P --radius: '-1' is not a distance (a finite number, at least 0)" "--radius negative" "$FT" optimum --radius -1
+fails 2 "$P --point: --scan is for the c-space grid; on a manifold the search is set by --starts" \
+	"--point with --scan" "$FT" optimum --point 0,1 --scan 100
+fails 2 "$P --radius: a robot of 2 links has no redundancy: its configurations at a point are two elbows, not a manifold to optimize over" \
+	"--radius on a 2-link arm" "$FT" --lengths 1,1 --masses 1,1 optimum -m km --radius 1
 
 done_testing

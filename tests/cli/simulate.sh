@@ -1,5 +1,6 @@
 # ftanalyze simulate and the path format: the spiral's clues, tracking on the
-# path, the corners, the paper's t = 75 configuration, and bad paths.
+# path, the corners, the paper's t = 75 configuration, locked joints on the
+# way (--lock, 3 and 5 links), and bad paths and options.
 . "$(dirname "$0")/lib.sh"
 P="ftanalyze:"
 SPIRAL=$SRC/data/paths/spiral.path
@@ -86,6 +87,88 @@ fails 2 "$P --method inverse needs an inverse table (--table FILE, from ftanalyz
 fails 2 "$P --initial: 2 angles for a robot of 3 joints" "a short initial configuration" \
 	"$FT" simulate --path "$SPIRAL" --initial 1,2
 fails 2 "$P --dt: '0' is not a positive number" "zero time step" "$FT" simulate --path "$SPIRAL" --dt 0
+fails 2 "$P simulate: --initial is required for a robot of 4 joints unless an inverse table gives the start" \
+	"4 links with the pseudoinverse and neither --initial nor a table" \
+	"$FT" --lengths 1,1,0.5,0.5 --masses 1,1,1,1 simulate --path "$SPIRAL"
+
+# --lock: the kfm inverse, joint 3 locked at t = 75 (a corner of the
+# spiral): the rest of the path completes (section VI), joint 3 frozen
+"$FT" simulate --path "$SPIRAL" --method inverse --table "$tmp/inv" --lock 3@75 --dt 0.5 -P 17 >"$tmp/l3"
+check "--lock 3@75 with the kfm inverse: the run completes" test $? -eq 0
+check "--lock: the header lists the lock" grep -q '^# locks: joint 3 at t = 75; from each on the pseudoinverse' "$tmp/l3"
+check "--lock: the column names end with locked" grep -q '^# t segment xd yd x y theta1 theta2 theta3 qdot km kfm err locked$' "$tmp/l3"
+awk '!/^#/ && $1 == 75 { s = s " " $2 ":" $14 } END { exit s != " 5:- 6:- 6:3" }' "$tmp/l3"
+check "--lock at a corner: the corner's two rows, then the lock's, locked 3" test $? -eq 0
+awk '!/^#/ { if ($14 == "3") { if (v == "") v = $9; if ($9 != v) bad = 1; n++ } else if (n) bad = 1
+	if ($13 > 1e-9) bad = 1; last = $1 } END { exit bad || n < 40 || !(last > 99.52 && last < 99.53) }' "$tmp/l3"
+check "--lock 3@75: from the lock to the end theta3 is exactly the same, the end effector on the path (1e-9)" test $? -eq 0
+"$FT" simulate --path "$SPIRAL" --method inverse --table "$tmp/inv" --dt 0.5 -P 17 --no-header >"$tmp/i3"
+"$FT" simulate --path "$SPIRAL" --method inverse --table "$tmp/inv" --lock 3@75 --dt 0.5 -P 17 --no-header |
+	awk '$1 < 75 || ($1 == 75 && $14 == "-") { NF = 13; print }' >"$tmp/l3b"
+awk '$1 <= 75' "$tmp/i3" >"$tmp/i3b"
+check "--lock: before the lock, the rows of the run without it" cmp "$tmp/i3b" "$tmp/l3b"
+
+# a 5-link arm from --initial: joint 2 at t = 1.25, then joints 1 and 4 at
+# once at t = 3, each row at a lock twice, the locked angles frozen
+R5="--lengths 0.5,0.4,0.3,0.2,0.1 --masses 5,4,3,2,1"
+awk 'BEGIN { d = atan2(0, -1) / 180; split("0.5,0.4,0.3,0.2,0.1", L, ","); split("10,20,30,40,50", A, ",")
+	for (i = 1; i <= 5; i++) { a += A[i] * d; x += L[i] * cos(a); y += L[i] * sin(a) }
+	printf "speed 0.05\npoint %.17g %.17g\npoint %.17g %.17g\npoint %.17g %.17g\n", x, y, x - 0.2, y + 0.1, x - 0.3, y - 0.1 }' >"$tmp/p5"
+"$FT" $R5 simulate --path "$tmp/p5" --initial 10,20,30,40,50 --lock 1+4@3 --lock 2@1.25 --dt 0.25 -P 17 >"$tmp/l5"
+check "5 links, --lock 2@1.25 --lock 1+4@3: the run completes" test $? -eq 0
+check "5 links: the header lists the locks in time" grep -q '^# locks: joint 2 at t = 1.25; joints 1+4 at t = 3; ' "$tmp/l5"
+awk '!/^#/ && ($1 == 1.25 || $1 == 3) { s = s " " $1 ":" $NF } END { exit s != " 1.25:- 1.25:2 3:2 3:1+2+4" }' "$tmp/l5"
+check "5 links: each lock's row twice, before and after" test $? -eq 0
+awk '!/^#/ { if ($NF != "-") { if (t2 == "") t2 = $8; if ($8 != t2) bad = 1 }
+	if ($NF == "1+2+4") { if (t1 == "") { t1 = $7; t4 = $10 } if ($7 != t1 || $10 != t4) bad = 1; n++ }
+	if ($(NF - 1) > 1e-9) bad = 1 } END { exit bad || n < 20 }' "$tmp/l5"
+check "5 links: theta2 frozen from 1.25, theta1 and theta4 from 3, on the path (1e-9)" test $? -eq 0
+
+# the locked arm loses the path: joints 2 and 3 of the kfm inverse locked at
+# t = 75.25 leave the circle about the base through the end effector, which
+# the row of 75.5 is off; every row before it is written
+fails 1 "$P simulate: t = 75.5: the path leaves the workspace of the arm with joints 2+3 locked" \
+	"--lock 2+3 on a 3-link arm: the path leaves the circle at the next row" \
+	"$FT" simulate --path "$SPIRAL" --method inverse --table "$tmp/inv" --lock 2+3@75.25 --dt 0.5 --no-header
+awk 'END { exit !($1 == 75.25 && $NF == "2+3") }' "$tmp/out"
+check "the rows before it written, the last the lock's" test $? -eq 0
+fails 1 "$P simulate: t = 75.5: the path leaves the workspace of the arm with joints 2+3 locked" \
+	"the same with -o: the message, and no file" \
+	"$FT" simulate --path "$SPIRAL" --method inverse --table "$tmp/inv" --lock 2+3@75.25 --dt 0.5 -o "$tmp/lost"
+check "a run that loses the path publishes no -o file" test ! -e "$tmp/lost"
+"$FT" simulate --path "$SPIRAL" --lock 2@40 --dt 1 --no-header >"$tmp/l2" 2>"$tmp/l2e"
+check "the pseudoinverse with joint 2 locked at 40 ends singular (status 1), with a message naming the lock" \
+	sh -c '[ $0 -eq 1 ] && grep -q "^ftanalyze: simulate: the integration failed at t = .* (a singular configuration of the arm with joint 2 locked?)$" "$1"' $? "$tmp/l2e"
+
+# --lock: bad values, each a usage error naming the option, nothing written
+no_output() { check "$1: no -o file" test ! -e "$tmp/no"; }
+fails 2 "$P --lock: '0@1': joint 0 is not a joint (they are numbered from 1)" "--lock 0@1" \
+	"$FT" simulate --path "$SPIRAL" --lock 0@1 -o "$tmp/no"
+fails 2 "$P --lock: '9@1': joint 9 is not a joint of this robot (1 to 3)" "--lock 9@1 on 3 links" \
+	"$FT" simulate --path "$SPIRAL" --lock 9@1 -o "$tmp/no"
+fails 2 "$P --lock: '6@1': joint 6 is not a joint of this robot (1 to 5)" "--lock 6@1 on 5 links" \
+	"$FT" $R5 simulate --path "$tmp/p5" --initial 10,20,30,40,50 --lock 6@1 -o "$tmp/no"
+fails 2 "$P --lock: '2@': time '' is not a finite number" "--lock 2@" "$FT" simulate --path "$SPIRAL" --lock 2@ -o "$tmp/no"
+fails 2 "$P --lock: '2@x': time 'x' is not a finite number" "--lock 2@x" "$FT" simulate --path "$SPIRAL" --lock 2@x
+fails 2 "$P --lock: '2' is not JOINT@TIME (such as 2@40, or 1+3@40 for two joints at once)" "--lock 2" \
+	"$FT" simulate --path "$SPIRAL" --lock 2
+fails 2 "$P --lock: '@40': '' is not a joint number" "--lock @40" "$FT" simulate --path "$SPIRAL" --lock @40
+fails 2 "$P --lock: '1+@40': '' is not a joint number" "--lock 1+@40" "$FT" simulate --path "$SPIRAL" --lock 1+@40
+fails 2 "$P --lock: '-1@40': '-1' is not a joint number" "--lock -1@40" "$FT" simulate --path "$SPIRAL" --lock -1@40
+fails 2 "$P --lock: '1+1@40': joint 1 given twice" "--lock 1+1@40" "$FT" simulate --path "$SPIRAL" --lock 1+1@40
+fails 2 "$P --lock: '2@-1': time -1 is not inside the path's time 0 to 99.5269" "--lock 2@-1, before the path" \
+	"$FT" simulate --path "$SPIRAL" --lock 2@-1 -o "$tmp/no"
+fails 2 "$P --lock: '2@0': time 0 is not inside the path's time 0 to 99.5269" "--lock at the path's start" \
+	"$FT" simulate --path "$SPIRAL" --lock 2@0
+fails 2 "$P --lock: '2@200': time 200 is not inside the path's time 0 to 99.5269" "--lock after the path" \
+	"$FT" simulate --path "$SPIRAL" --lock 2@200
+fails 2 "$P --lock: joint 2 locks twice ('2@40' and '2@50')" "--lock 2@40 --lock 2@50" \
+	"$FT" simulate --path "$SPIRAL" --lock 2@40 --lock 2@50 -o "$tmp/no"
+fails 2 "$P --lock: joint 3 locks twice ('1+3@40' and '3@50')" "--lock 1+3@40 --lock 3@50" \
+	"$FT" simulate --path "$SPIRAL" --lock 1+3@40 --lock 3@50
+fails 2 "$P simulate: option '--lock' needs a value" "--lock without its value" "$FT" simulate --path "$SPIRAL" --lock
+no_output "every bad --lock"
+check "usage errors print nothing on stdout" test ! -s "$tmp/out"
 
 # runs that always end: rows, path times, tolerance, gain and integrator
 # steps are bounded; each case under timeout 10, so that it cannot hang.
@@ -157,5 +240,17 @@ if command -v script >/dev/null 2>&1; then
 else
 	ok "on a terminal too # SKIP script(1) is not installed"
 fi
+
+# the inverse method on a 4-link arm, with a 4-link table from inverse
+A4="--lengths 0.4,0.3,0.2,0.1 --masses 4,3,2,1"
+printf 'speed 0.1\npoint 0.5 0.3\npoint 0.3 0.5\npoint -0.2 0.6\npoint 0.5 0.3\n' >"$tmp/p4.path"
+"$FT" $A4 inverse --radii 0:0.99:0.01 -P 17 -o "$tmp/t4"
+"$FT" $A4 simulate --path "$tmp/p4.path" --method inverse --table "$tmp/t4" --dt 0.25 -P 17 --no-header >"$tmp/s4"
+awk '{ pi = atan2(0, -1); a = $7 * pi / 180; b = a + $8 * pi / 180; c = b + $9 * pi / 180; d = c + $10 * pi / 180
+	x = 0.4 * cos(a) + 0.3 * cos(b) + 0.2 * cos(c) + 0.1 * cos(d); y = 0.4 * sin(a) + 0.3 * sin(b) + 0.2 * sin(c) + 0.1 * sin(d)
+	if ((x - $3)^2 + (y - $4)^2 > 1e-22) bad = 1; n++ } END { exit bad || n < 40 }' "$tmp/s4"
+check "4 links, --method inverse: every row's configuration at the desired point to 1e-11 (forward kinematics in awk)" test $? -eq 0
+fails 2 "$P --method inverse needs an inverse table (--table FILE, from ftanalyze inverse)" \
+	"4 links, --method inverse without a table" "$FT" $A4 simulate --path "$tmp/p4.path" --method inverse
 
 done_testing

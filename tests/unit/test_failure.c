@@ -4,7 +4,9 @@
  * the guaranteed area against exact areas of intersections, the
  * pseudoinverse's configuration against the 2-link arm's closed form, and
  * the verdicts of tracking with a locked arm. */
+#include <stdbool.h>
 #include <stdlib.h>
+#include <string.h>
 #include "testutil.h"
 #include "ftanalyze/failure.h"
 
@@ -94,6 +96,337 @@ static void test_annulus_brute_force(void **state)
 			assert_close(hi, k.rmax, 1e-12 * k.rmax);
 			assert_close(lo, k.rmin, 0.05 * k.rmax);
 		}
+	}
+	gsl_rng_free(g);
+}
+
+/* A random set of k of the n joints (0-based, ascending) into set[], and
+ * its flags into locked[]. */
+static void random_set(gsl_rng *g, int n, int k, int *set, bool *locked)
+{
+	for (int j = 0; j < n; j++)
+		locked[j] = false;
+	for (int i = 0; i < k; i++) {
+		int j;
+		do
+			j = (int)gsl_rng_uniform_int(g, (unsigned long)n);
+		while (locked[j]);
+		locked[j] = true;
+	}
+	for (int j = 0, i = 0; j < n; j++)
+		if (locked[j])
+			set[i++] = j;
+}
+
+/* The end effector's distance from base with the free joints of theta set to
+ * q[0 ..] in order (the locked ones kept): the whole chain's forward
+ * kinematics, nothing of the reduced chain. */
+static double free_distance(const ft_chain *c, const double *theta, const bool *locked, const double *q,
+                            const double base[2])
+{
+	double th[FT_MAX_LINKS], x[2];
+
+	for (int j = 0, i = 0; j < c->n; j++)
+		th[j] = locked[j] ? theta[j] : q[i++];
+	ft_chain_end(c, th, x);
+	return hypot(x[0] - base[0], x[1] - base[1]);
+}
+
+/* The least and greatest distance of the end effector from base over the
+ * m free joints, by brute force: random configurations, then from the best
+ * of each and from 15 random starts a random search that keeps what
+ * improves (a (1+1) evolution strategy: the step grows after a success,
+ * shrinks after a failure), against local extremes.  Every sampled distance is checked against [rmin,
+ * rmax] (1e-12, as ft_failure_reaches). */
+static void free_extremes(gsl_rng *g, const ft_chain *c, const double *theta, const bool *locked, int m,
+                          const double base[2], double rmin, double rmax, int samples, double *lo, double *hi)
+{
+	double best[2][FT_MAX_LINKS], q[FT_MAX_LINKS];
+
+	*lo = INFINITY;
+	*hi = -INFINITY;
+	for (int s = 0; s < samples; s++) {
+		for (int i = 0; i < m; i++)
+			q[i] = uniform(g, -PI, PI);
+		double r = free_distance(c, theta, locked, q, base);
+		assert_true(r >= rmin - 1e-12 && r <= rmax + 1e-12);
+		if (r < *lo) {
+			*lo = r;
+			memcpy(best[0], q, sizeof q);
+		}
+		if (r > *hi) {
+			*hi = r;
+			memcpy(best[1], q, sizeof q);
+		}
+	}
+	for (int side = 0; side < 2 && m > 0; side++) {
+		double *at = side ? hi : lo;
+		for (int start = 0; start < 16; start++) {
+			double p[FT_MAX_LINKS], v, step = 0.5;
+			for (int i = 0; i < m; i++)
+				p[i] = start ? uniform(g, -PI, PI) : best[side][i];
+			v = free_distance(c, theta, locked, p, base);
+			for (int it = 0; it < 3000 && step > 1e-12; it++) {
+				for (int i = 0; i < m; i++)
+					q[i] = p[i] + step * uniform(g, -1, 1);
+				double r = free_distance(c, theta, locked, q, base);
+				assert_true(r >= rmin - 1e-12 && r <= rmax + 1e-12);
+				if (side ? r > v : r < v) {
+					v = r;
+					memcpy(p, q, sizeof p);
+					step *= 1.5;
+				} else {
+					step *= 0.9;
+				}
+			}
+			*at = side ? fmax(*at, v) : fmin(*at, v);
+		}
+	}
+}
+
+/* The chord of the rigid body from free joint a to b (b = n: the end
+ * effector) and the direction of link a, at the locked configuration. */
+static void chord(const ft_chain *c, const double *theta, int a, int b, double *len, double *off)
+{
+	double pos[2 * FT_MAX_LINKS + 2], dir[2 * FT_MAX_LINKS];
+
+	ft_chain_positions(c, theta, pos, dir);
+	double dx = pos[2 * b] - pos[2 * a], dy = pos[2 * b + 1] - pos[2 * a + 1];
+	*len = hypot(dx, dy);
+	*off = atan2(dy, dx) - atan2(dir[2 * a + 1], dir[2 * a]);      /* fixed while a and b are free */
+}
+
+/* Set the free joints so that every rigid body's chord points along phi,
+ * except that of body `against` (>= 0) along phi + pi: each free joint's
+ * link direction is its chord's direction less the chord's fixed offset
+ * from it, the locked joints' relative angles kept. */
+static void aim_chords(const ft_chain *c, const double *theta, const bool *locked, double phi, int against,
+                       double *out)
+{
+	int free_[FT_MAX_LINKS], m = 0;
+	double abs_[FT_MAX_LINKS];
+
+	for (int j = 0; j < c->n; j++)
+		if (!locked[j])
+			free_[m++] = j;
+	double a = 0;
+	for (int j = 0, i = 0; j < c->n; j++) {
+		if (locked[j]) {
+			a += theta[j];
+		} else {
+			double len, off;
+			chord(c, theta, j, i + 1 < m ? free_[i + 1] : c->n, &len, &off);
+			a = phi + (i == against ? PI : 0) - off;
+			i++;
+		}
+		abs_[j] = a;
+	}
+	for (int j = 0; j < c->n; j++)
+		out[j] = locked[j] ? theta[j] : j ? abs_[j] - abs_[j - 1] : abs_[0];
+}
+
+/* The annulus of an arm with a set of locked joints against brute force:
+ * n = 2 .. 8, random lengths, sets of K = 1 .. n - 1 joints (joint 1 among
+ * them or not), random configurations.  The base is the first free joint's
+ * position; every distance the free joints reach lies in [r_min, r_max];
+ * random configurations and a local search reach r_max to 1e-10 of the
+ * reach and r_min to 5e-3 (the least distance is a harder search, with
+ * local minima at folded configurations and a cone at r_min = 0).  Then
+ * exactly: the rigid bodies' chords L_i (from the whole chain's joint
+ * positions) give the annulus by induction, a chain's annulus [a, b] and a
+ * link L turning freely at its end reaching [max(0, a - L, L - b), b + L];
+ * and in closed form, every chord along one direction reaches sum L =
+ * r_max, the longest against the others |2 L_max - sum L|. */
+static void test_lock_set_annulus(void **state)
+{
+	gsl_rng *g = test_rng(73);
+	(void)state;
+	for (int t = 0; t < 140; t++) {
+		int n = 2 + t % 7, k = 1 + (t / 7) % (n - 1), set[FT_MAX_LINKS], m = n - k;
+		bool locked[FT_MAX_LINKS];
+		ft_chain c = random_chain(g, n, 1);
+		double th[FT_MAX_LINKS], pos[2 * FT_MAX_LINKS + 2];
+		for (int i = 0; i < n; i++)
+			th[i] = uniform(g, -PI, PI);
+		random_set(g, n, k, set, locked);
+		if (t % 5 == 0 && !locked[0]) {         /* joint 1 with the others, often */
+			locked[set[k - 1]] = false;
+			locked[0] = true;
+			for (int j = 0, i = 0; j < n; j++)
+				if (locked[j])
+					set[i++] = j;
+		}
+		ft_locked lk;
+		assert_int_equal(ft_failure_lock_set(&c, th, set, k, &lk), FT_OK);
+		assert_int_equal(lk.reduced.n, m);
+		int f0 = 0;
+		while (locked[f0])
+			f0++;
+		ft_chain_positions(&c, th, pos, NULL);
+		double base[2] = {pos[2 * f0], pos[2 * f0 + 1]};
+		assert_close(lk.cx, base[0], 1e-14 * ft_chain_reach(&c));
+		assert_close(lk.cy, base[1], 1e-14 * ft_chain_reach(&c));
+		double lo, hi, reach = ft_chain_reach(&c);
+		free_extremes(g, &c, th, locked, m, base, lk.rmin, lk.rmax, 3000, &lo, &hi);
+		assert_close(hi, lk.rmax, 1e-10 * reach);
+		assert_close(lo, lk.rmin, 5e-3 * reach);
+		/* the chords, by induction and in closed form */
+		double sum = 0, longest = 0, ia = 0, ib = 0, q[FT_MAX_LINKS], x[2];
+		int which = -1;
+		for (int j = 0, i = 0; j < n; j++) {
+			if (locked[j])
+				continue;
+			int next = j + 1;
+			while (next < n && locked[next])
+				next++;
+			double len, off;
+			chord(&c, th, j, next, &len, &off);
+			ia = fmax(0, fmax(ia - len, len - ib));
+			ib += len;
+			sum += len;
+			if (len > longest) {
+				longest = len;
+				which = i;
+			}
+			i++;
+		}
+		assert_close(lk.rmax, ib, 1e-13 * reach);
+		assert_close(lk.rmin, ia, 1e-13 * reach);
+		double phi = uniform(g, -PI, PI);
+		aim_chords(&c, th, locked, phi, -1, q);
+		ft_chain_end(&c, q, x);
+		assert_close(hypot(x[0] - base[0], x[1] - base[1]), lk.rmax, 1e-12 * reach);
+		assert_close(atan2(x[1] - base[1], x[0] - base[0]), phi, 1e-9);
+		aim_chords(&c, th, locked, phi, which, q);
+		ft_chain_end(&c, q, x);
+		assert_close(hypot(x[0] - base[0], x[1] - base[1]), fabs(2 * longest - sum), 1e-12 * reach);
+	}
+	gsl_rng_free(g);
+}
+
+/* The reduced chain against the whole one: the same end effector; its
+ * joints are the free joints (joint[]), so that turning its joint i by d
+ * moves the end effector as turning the chain's joint joint[i] by d does;
+ * its masses are those of the links of each rigid body; one free joint
+ * leaves a circle (r_min = r_max exactly), none the end effector itself. */
+static void test_lock_set_reduced(void **state)
+{
+	gsl_rng *g = test_rng(74);
+	(void)state;
+	for (int t = 0; t < 3000; t++) {
+		int n = 2 + t % 9, k = (int)gsl_rng_uniform_int(g, (unsigned long)n + 1), set[FT_MAX_LINKS];
+		bool locked[FT_MAX_LINKS];
+		ft_chain c = random_chain(g, n, 1);
+		double th[FT_MAX_LINKS], x[2], y[2];
+		for (int i = 0; i < n; i++)
+			th[i] = uniform(g, -PI, PI);
+		random_set(g, n, k, set, locked);
+		ft_locked lk;
+		assert_int_equal(ft_failure_lock_set(&c, th, set, k, &lk), FT_OK);
+		assert_int_equal(lk.reduced.n, n - k);
+		ft_chain_end(&c, th, x);
+		ft_chain_end(&lk.reduced, lk.theta, y);
+		assert_close(y[0] + lk.cx, x[0], 1e-12 * n);
+		assert_close(y[1] + lk.cy, x[1], 1e-12 * n);
+		assert_true(ft_failure_reaches(&lk, x[0], x[1]));
+		double mass = 0;
+		for (int i = 0; i < lk.reduced.n; i++)
+			mass += lk.reduced.mass[i];
+		int f0 = 0;
+		while (f0 < n && locked[f0])
+			f0++;
+		double want = 0;
+		for (int l = f0; l < n; l++)
+			want += c.mass[l];      /* the links before the first free joint are fixed */
+		assert_close(mass, want, 1e-12 * want);
+		for (int i = 0, j = 0; i < lk.reduced.n; i++, j++) {
+			while (locked[j])
+				j++;
+			assert_int_equal(lk.joint[i], j);
+			double d = uniform(g, -1, 1), th2[FT_MAX_LINKS], tr[FT_MAX_LINKS];
+			memcpy(th2, th, sizeof th2);
+			memcpy(tr, lk.theta, sizeof tr);
+			th2[j] += d;
+			tr[i] += d;
+			ft_chain_end(&c, th2, x);
+			ft_chain_end(&lk.reduced, tr, y);
+			assert_close(y[0] + lk.cx, x[0], 1e-12 * n);
+			assert_close(y[1] + lk.cy, x[1], 1e-12 * n);
+		}
+		if (k == n - 1)
+			assert_true(lk.rmin == lk.rmax && lk.rmax > 0);
+		if (k == n) {
+			ft_chain_end(&c, th, x);
+			assert_true(lk.cx == x[0] && lk.cy == x[1] && lk.rmin == 0 && lk.rmax == 0);
+		}
+	}
+	/* the single-joint form is the set of one, and sets out of range fail */
+	ft_chain c = paper_arm(1.0 / 3);
+	double th[3] = {0.3, -1.2, 2.0};
+	ft_locked a, b;
+	int j = 1, bad[2][2] = {{0, 0}, {0, 3}};
+	ft_failure_lock(&c, th, j, &a);
+	assert_int_equal(ft_failure_lock_set(&c, th, &j, 1, &b), FT_OK);
+	assert_memory_equal(&a, &b, sizeof a);
+	assert_int_equal(ft_failure_lock_set(&c, th, bad[0], 2, &b), FT_EINVAL);
+	assert_int_equal(ft_failure_lock_set(&c, th, bad[1], 2, &b), FT_EINVAL);
+	assert_int_equal(ft_failure_lock_set(&c, th, bad[0], 4, &b), FT_EINVAL);
+	assert_int_equal(ft_failure_lock_set(&c, th, bad[0], -1, &b), FT_EINVAL);
+	gsl_rng_free(g);
+}
+
+/* Every 2-subset of the joints of a 4- and a 5-link arm: the guaranteed
+ * workspace against a membership test of the test's own, a point being
+ * reachable with a set locked when its distance from that set's base (the
+ * first free joint) lies within the least and greatest distance the free
+ * joints reach, found by brute force (free_extremes).  Random points off
+ * those boundaries by more than the search's error agree one by one, and
+ * the area agrees with a Monte Carlo estimate of the test's set. */
+static void test_guaranteed_k2(void **state)
+{
+	gsl_rng *g = test_rng(75);
+	(void)state;
+	for (int n = 4; n <= 5; n++) {
+		ft_chain c = random_chain(g, n, 1);
+		double th[FT_MAX_LINKS], reach = ft_chain_reach(&c), pos[2 * FT_MAX_LINKS + 2];
+		for (int i = 0; i < n; i++)
+			th[i] = uniform(g, -PI, PI);
+		ft_chain_positions(&c, th, pos, NULL);
+		ft_locked lk[10];
+		double base[10][2], lo[10], hi[10];
+		int q = 0;
+		for (int a = 0; a < n; a++)
+			for (int b = a + 1; b < n; b++, q++) {
+				int set[2] = {a, b}, f0 = a == 0 ? (b == 1 ? 2 : 1) : 0;
+				bool locked[FT_MAX_LINKS] = {false};
+				locked[a] = locked[b] = true;
+				assert_int_equal(ft_failure_lock_set(&c, th, set, 2, &lk[q]), FT_OK);
+				base[q][0] = pos[2 * f0];
+				base[q][1] = pos[2 * f0 + 1];
+				free_extremes(g, &c, th, locked, n - 2, base[q], lk[q].rmin, lk[q].rmax, 3000, &lo[q], &hi[q]);
+			}
+		long hits = 0, tested = 0, agree = 0;
+		const long N = 200000;
+		for (long s = 0; s < N; s++) {
+			double x = uniform(g, -reach, reach), y = uniform(g, -reach, reach), margin = INFINITY;
+			int mine = 1;
+			for (int i = 0; i < q; i++) {
+				double r = hypot(x - base[i][0], y - base[i][1]);
+				mine = mine && r >= lo[i] && r <= hi[i];
+				margin = fmin(margin, fmin(fabs(r - lo[i]), fabs(r - hi[i])));
+			}
+			hits += mine;
+			if (margin < 1e-5 * reach)
+				continue;       /* within the brute force's error of an edge */
+			tested++;
+			agree += mine == ft_failure_guaranteed(lk, q, x, y);
+		}
+		assert_true(tested > N / 2);
+		assert_int_equal(agree, tested);
+		double area, est = 4 * reach * reach * (double)hits / N, se = 4 * reach * reach * sqrt((double)hits) / N;
+		assert_int_equal(ft_failure_guaranteed_area(lk, q, reach, 1201, &area), FT_OK);
+		assert_true(hits > 100);
+		assert_close(area, est, 4 * se + 0.01 * est);
 	}
 	gsl_rng_free(g);
 }
@@ -406,18 +739,81 @@ static void test_track(void **state)
 	ft_path_free(p);
 }
 
+/* Tracking with an arm locked at a set of joints, n = 3 .. 7: a short
+ * straight path from the end effector, inside the annulus by a margin,
+ * completes on the path to 1e-8 m with two or more joints free; one leaving
+ * the annulus radially at a known time fails there (the arm stretched
+ * straight, singular, or the path out of reach), not before the last 0.1 s;
+ * with one free joint (a circle) or none (a point) the first row after the
+ * lock is out of reach. */
+static void test_track_sets(void **state)
+{
+	gsl_rng *g = test_rng(76);
+	int inside = 0;
+	(void)state;
+	for (int t = 0; t < 60; t++) {
+		int n = 3 + t % 5, k = t < 50 ? 1 + (int)gsl_rng_uniform_int(g, (unsigned long)n - 2) : n - 1 + t % 2;
+		int set[FT_MAX_LINKS];
+		bool locked[FT_MAX_LINKS];
+		ft_chain c = random_chain(g, n, 1);
+		double th[FT_MAX_LINKS], x[2];
+		for (int i = 0; i < n; i++)
+			th[i] = uniform(g, -PI, PI);
+		random_set(g, n, k, set, locked);
+		ft_locked lk;
+		ft_track v;
+		assert_int_equal(ft_failure_lock_set(&c, th, set, k, &lk), FT_OK);
+		ft_chain_end(&c, th, x);
+		double r = hypot(x[0] - lk.cx, x[1] - lk.cy), margin = fmin(r - lk.rmin, lk.rmax - r);
+		double u[2] = {r > 0 ? (x[0] - lk.cx) / r : 1, r > 0 ? (x[1] - lk.cy) / r : 0};
+		if (k >= n - 1) {
+			double xy[4] = {x[0], x[1], x[0] + 0.1 * u[0], x[1] + 0.1 * u[1]};
+			ft_path *p = waypoints(2, xy, 0.1, 0);
+			assert_int_equal(ft_failure_track(&lk, p, 0, 0.01, 1e-10, &v), FT_OK);
+			assert_int_equal(v.end, FT_TRACK_UNREACHABLE);
+			assert_close(v.t, 0.01, 1e-12);
+			ft_path_free(p);
+			continue;
+		}
+		if (margin < 0.02 * lk.rmax)
+			continue;       /* too near an edge for a clean path */
+		double a = uniform(g, -PI, PI), len = 0.3 * margin;
+		double xy[4] = {x[0], x[1], x[0] + len * cos(a), x[1] + len * sin(a)};
+		ft_path *p = waypoints(2, xy, 0.1, 0);
+		assert_int_equal(ft_failure_track(&lk, p, 0, 0.01, 1e-10, &v), FT_OK);
+		assert_int_equal(v.end, FT_TRACK_COMPLETES);
+		assert_true(v.err <= 1e-8);
+		inside++;
+		ft_path_free(p);
+		/* out along the radius, past r_max at t = (r_max - r) / 0.1 */
+		double out = lk.rmax - r + 0.05 * lk.rmax, cross = (lk.rmax - r) / 0.1;
+		double xo[4] = {x[0], x[1], x[0] + out * u[0], x[1] + out * u[1]};
+		p = waypoints(2, xo, 0.1, 0);
+		assert_int_equal(ft_failure_track(&lk, p, 0, 0.01, 1e-10, &v), FT_OK);
+		assert_true(v.end != FT_TRACK_COMPLETES);
+		assert_true(v.t >= cross - 0.1 && v.t <= cross + 0.01 + 1e-9);
+		ft_path_free(p);
+	}
+	assert_true(inside >= 30);
+	gsl_rng_free(g);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_reduced_chain),
 		cmocka_unit_test(test_unit_arm_annuli),
 		cmocka_unit_test(test_annulus_brute_force),
+		cmocka_unit_test(test_lock_set_annulus),
+		cmocka_unit_test(test_lock_set_reduced),
+		cmocka_unit_test(test_guaranteed_k2),
 		cmocka_unit_test(test_path_sub),
 		cmocka_unit_test(test_outside_line),
 		cmocka_unit_test(test_outside_corner),
 		cmocka_unit_test(test_guaranteed_area),
 		cmocka_unit_test(test_pinv_config),
 		cmocka_unit_test(test_track),
+		cmocka_unit_test(test_track_sets),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -333,6 +333,317 @@ static void test_inverse_tracks(void **state)
 	ft_measure_eval_free(e);
 }
 
+/* J_free+ w in closed form, for J_free of full row rank (m >= 2 columns
+ * keep[0 .. m-1] of J): J_f^T (J_f J_f^T)^-1 w, the 2 x 2 inverse by its
+ * adjugate.  The determinant, for the caller to judge the conditioning. */
+static double pinv_closed(const double *J, const int *keep, int m, const double w[2], double *q)
+{
+	double a = 0, b = 0, d = 0;
+
+	for (int i = 0; i < m; i++) {
+		const double *col = J + 2 * keep[i];
+		a += col[0] * col[0];
+		b += col[0] * col[1];
+		d += col[1] * col[1];
+	}
+	double det = a * d - b * b, y0 = (d * w[0] - b * w[1]) / det, y1 = (a * w[1] - b * w[0]) / det;
+	for (int i = 0; i < m; i++)
+		q[i] = J[2 * keep[i]] * y0 + J[2 * keep[i] + 1] * y1;
+	return det;
+}
+
+/* The rates with locked joints: exactly 0 for those; for two or more free
+ * joints the closed-form J_f+ w; for one the least-squares rate, its
+ * residual orthogonal to the column; for none all 0; and a chain of one
+ * link, which dgels alone could not take (its ldb would be 1). */
+static void test_free_rates(void **state)
+{
+	gsl_rng *g = test_rng(61);
+	(void)state;
+	for (int t = 0; t < 20000; t++) {
+		int n = 2 + t % 7, keep[FT_MAX_LINKS], m = 0;
+		ft_chain c = random_chain(g, n, 1);
+		double th[FT_MAX_LINKS], w[2] = {uniform(g, -1, 1), uniform(g, -1, 1)}, q[FT_MAX_LINKS], J[2 * FT_MAX_LINKS];
+		unsigned long locked = gsl_rng_uniform_int(g, 1UL << n);
+		for (int i = 0; i < n; i++)
+			th[i] = uniform(g, -PI, PI);
+		for (int j = 0; j < n; j++)
+			if (!(locked >> j & 1))
+				keep[m++] = j;
+		ft_jacobian(&c, th, J);
+		ft_status st = ft_simulate_free_rates(&c, th, locked, w, q);
+		if (m >= 2 && st == FT_ESINGULAR)
+			continue;       /* exactly rank deficient, as random angles are not */
+		assert_int_equal(st, FT_OK);
+		for (int j = 0; j < n; j++)
+			if (locked >> j & 1)
+				assert_true(q[j] == 0);
+		if (m >= 2) {
+			double want[FT_MAX_LINKS], norm = 0, scale = 0;
+			double det = pinv_closed(J, keep, m, w, want);
+			for (int i = 0; i < m; i++)
+				norm = fmax(norm, fabs(want[i]));
+			for (int i = 0; i < 2 * n; i++)
+				scale = fmax(scale, fabs(J[i]));
+			if (det < 1e-6 * pow(scale, 4))
+				continue;       /* too near a singularity for a clean comparison */
+			for (int i = 0; i < m; i++)
+				assert_close(q[keep[i]], want[i], 1e-9 * (1 + norm));
+		} else if (m == 1) {
+			const double *f = J + 2 * keep[0];
+			double r0 = f[0] * q[keep[0]] - w[0], r1 = f[1] * q[keep[0]] - w[1];
+			assert_close(r0 * f[0] + r1 * f[1], 0, 1e-12 * (1 + fabs(q[keep[0]])) * (f[0] * f[0] + f[1] * f[1] + 1));
+		}
+	}
+	ft_chain one = {.n = 1, .length = {2}, .mass = {1}};
+	double th1 = 0.3, w[2] = {1, 2}, q1;
+	ft_chain_default_rods(&one);
+	assert_int_equal(ft_simulate_pinv_rates(&one, &th1, w, &q1), FT_OK);
+	/* d x / d theta = 2 (-sin, cos): the rate is its dot with w over 4 */
+	assert_close(q1, (-2 * sin(0.3) * 1 + 2 * cos(0.3) * 2) / 4, 1e-15);
+	gsl_rng_free(g);
+}
+
+/* What the rows of a run with locks are checked against. */
+struct lock_check {
+	const ft_chain *c;
+	const ft_sim_lock *locks;
+	int nlocks;
+	long rows, at[2];               /* rows, and those at each lock's time */
+	double last_t, frozen[FT_MAX_LINKS];
+	unsigned long seen;             /* the locks met */
+	double resid, minnorm, off;     /* the largest |J q - v_d|, |q - J_f+ v_d|, |x - x_d| */
+};
+
+static int lock_row_check(void *ctx, const ft_sim_row *row)
+{
+	struct lock_check *k = ctx;
+	const ft_chain *c = k->c;
+	double J[2 * FT_MAX_LINKS], x[2], want[FT_MAX_LINKS];
+	int keep[FT_MAX_LINKS], m = 0;
+
+	assert_true(row->t >= k->last_t);
+	k->last_t = row->t;
+	/* the joints locked: those of the locks before t, and of one at t once
+	 * its second row comes */
+	unsigned long expect = 0;
+	for (int i = 0; i < k->nlocks; i++) {
+		if (row->t == k->locks[i].t)
+			k->at[i]++;
+		if (row->t > k->locks[i].t || (row->t == k->locks[i].t && row->locked & k->locks[i].joints))
+			expect |= k->locks[i].joints;
+	}
+	assert_true(row->locked == expect);
+	for (int j = 0; j < c->n; j++) {
+		if (!(row->locked >> j & 1)) {
+			keep[m++] = j;
+			continue;
+		}
+		if (!(k->seen >> j & 1))
+			k->frozen[j] = row->theta[j];
+		k->seen |= 1UL << j;
+		assert_true(row->theta[j] == k->frozen[j]);        /* exactly */
+		assert_true(row->thetadot[j] == 0);
+	}
+	ft_jacobian(c, row->theta, J);
+	for (int i = 0; i < 2; i++) {
+		double s = 0;
+		for (int j = 0; j < c->n; j++)
+			s += J[2 * j + i] * row->thetadot[j];
+		k->resid = fmax(k->resid, fabs(s - row->vd[i]));
+	}
+	pinv_closed(J, keep, m, row->vd, want);
+	for (int i = 0; i < m; i++)
+		k->minnorm = fmax(k->minnorm, fabs(row->thetadot[keep[i]] - want[i]));
+	ft_chain_end(c, row->theta, x);
+	k->off = fmax(k->off, hypot(x[0] - row->xd[0], x[1] - row->xd[1]));
+	k->rows++;
+	return 0;
+}
+
+/* A path of waypoints xy[0 .. 2n-1] at speed v from t = 0. */
+static ft_path *path_points(const double *xy, int n, double v)
+{
+	char text[1024];
+	int w = snprintf(text, sizeof text, "speed %.17g\n", v);
+	for (int i = 0; i < n; i++)
+		w += snprintf(text + w, sizeof text - (size_t)w, "point %.17g %.17g\n", xy[2 * i], xy[2 * i + 1]);
+	return path_of(text);
+}
+
+/* Locks along a pseudoinverse run, n = 3 .. 7, on a path of two segments
+ * of 1 s: one joint at a grid time (t = 0.5 with dt 1/8: the grid row, then
+ * the lock's) or at the corner (t = 1: the corner's two rows, then the
+ * lock's), then for n >= 4 another 0.3 s later, off the grid (its two
+ * rows), never more than n - 2 in all.
+ * Every row: the locked joints' angles exactly those at the lock and their
+ * rates exactly 0, J theta-dot = v_d, the free rates J_f+ v_d in closed form,
+ * the end effector on the path; the rows those of ft_simulate_rows plus the
+ * locks'. */
+static void test_locks_track(void **state)
+{
+	gsl_rng *g = test_rng(62);
+	(void)state;
+	for (int t = 0; t < 40; t++) {
+		int n = 3 + t % 5, keep[FT_MAX_LINKS], m = 0;
+		ft_chain c = random_chain(g, n, 1);
+		double th0[FT_MAX_LINKS], J[2 * FT_MAX_LINKS], x[2], reach = ft_chain_reach(&c), w[2] = {1, 0};
+		double q[FT_MAX_LINKS];
+		ft_sim_lock locks[2];
+		int nlocks = n >= 4 ? 2 : 1;
+		unsigned long all;
+		/* a configuration well away from the singularities of every
+		 * locked arm the run goes through */
+		for (;;) {
+			for (int i = 0; i < n; i++)
+				th0[i] = uniform(g, -PI, PI);
+			int a = (int)gsl_rng_uniform_int(g, (unsigned long)n), b;
+			do
+				b = (int)gsl_rng_uniform_int(g, (unsigned long)n);
+			while (b == a);
+			locks[0] = (ft_sim_lock){t % 2 ? 1 : 0.5, 1UL << a};
+			locks[1] = (ft_sim_lock){t % 2 ? 1.3 : 0.8, 1UL << b};
+			all = locks[0].joints | (nlocks == 2 ? locks[1].joints : 0);
+			m = 0;
+			for (int j = 0; j < n; j++)
+				if (!(all >> j & 1))
+					keep[m++] = j;
+			/* sigma1^2 sigma2^2 / (sigma1^2 + sigma2^2)^2 of J_f: 1/4 at best */
+			double tr = 0;
+			ft_jacobian(&c, th0, J);
+			for (int i = 0; i < m; i++)
+				tr += J[2 * keep[i]] * J[2 * keep[i]] + J[2 * keep[i] + 1] * J[2 * keep[i] + 1];
+			if (pinv_closed(J, keep, m, w, q) > 0.03 * tr * tr)
+				break;
+		}
+		ft_chain_end(&c, th0, x);
+		double d = 0.03 * reach, a0 = uniform(g, -PI, PI), a1 = uniform(g, -PI, PI);
+		double xy[6] = {x[0], x[1], x[0] + d * cos(a0), x[1] + d * sin(a0), 0, 0};
+		xy[4] = xy[2] + d * cos(a1);
+		xy[5] = xy[3] + d * sin(a1);
+		ft_path *p = path_points(xy, 3, d);    /* 1 s a segment */
+		assert_non_null(p);
+		if (t % 2) {            /* at the corner exactly (1 s to round-off) */
+			locks[0].t = p->t[1];
+			locks[1].t = p->t[1] + 0.3;
+		}
+		struct lock_check k = {&c, locks, nlocks, 0, {0, 0}, -INFINITY, {0}, 0, 0, 0, 0};
+		ft_sim_opts o = {0, 0.125, 1e-11, FT_SIM_MAX_STEPS, NULL};
+		ft_sim_fail fail;
+		assert_int_equal(ft_simulate_locks(&c, false, NULL, NULL, p, th0, &o, locks, nlocks, lock_row_check, &k,
+		                                   &fail), FT_OK);
+		assert_true(k.rows == (long)ft_simulate_rows(p, 0.125) + 1 + (nlocks == 2 ? 2 : 0));
+		assert_true(k.at[0] == (t % 2 ? 3 : 2) && (nlocks == 1 || k.at[1] == 2));
+		assert_true(k.seen == all);
+		assert_true(k.resid <= 1e-10);
+		assert_true(k.minnorm <= 1e-8);
+		assert_true(k.off <= 1e-9);
+		ft_path_free(p);
+	}
+	gsl_rng_free(g);
+}
+
+struct keep_rows {
+	ft_sim_row row[64];
+	int n;
+};
+
+static int keep_row(void *ctx, const ft_sim_row *row)
+{
+	struct keep_rows *k = ctx;
+
+	if (k->n < 64)
+		k->row[k->n++] = *row;
+	return 0;
+}
+
+/* The inverse function before a lock: the rows up to the lock are
+ * ft_simulate_inverse's bit for bit, the lock's first row included; from
+ * there joint 3 keeps the kfm inverse's angle at the lock (ft_inverse_at
+ * there), its rate 0, and the other two follow the path by the
+ * pseudoinverse. */
+static void test_locks_inverse(void **state)
+{
+	ft_chain c = paper_arm(1.0 / 3);
+	ft_eval *e = test_eval(&c, 1, 1u << FT_KFM);
+	ft_path *p = path_of("speed 0.2\npoint 1.5 0.2\npoint 1.2 1.0\npoint 0.6 1.1\n");
+	ft_sim_lock lock = {2.25, 1UL << 2};
+	ft_sim_opts o = {0, 0.5, 1e-11, FT_SIM_MAX_STEPS, NULL};
+	ft_sim_fail fail;
+	struct keep_rows a = {.n = 0}, b = {.n = 0};
+	(void)state;
+	assert_non_null(p);
+	assert_int_equal(ft_simulate_inverse(&c, e, NULL, p, 0.5, keep_row, &a, &fail), FT_OK);
+	assert_int_equal(ft_simulate_locks(&c, true, e, NULL, p, NULL, &o, &lock, 1, keep_row, &b, &fail), FT_OK);
+	int i = 0;
+	for (; a.row[i].t < 2.25; i++)
+		assert_memory_equal(&a.row[i], &b.row[i], sizeof a.row[i]);
+	double x[2], v[2], th[FT_MAX_LINKS];
+	ft_path_on(p, 0, 2.25, x, v);
+	assert_int_equal(ft_inverse_at(NULL, &c, e, FT_KFM, x, th), FT_OK);
+	assert_true(b.row[i].t == 2.25 && b.row[i].locked == 0 && b.row[i + 1].t == 2.25 && b.row[i + 1].locked == 4);
+	for (int j = 0; j < 3; j++)
+		assert_true(b.row[i].theta[j] == th[j] && b.row[i + 1].theta[j] == th[j]);
+	assert_int_equal(b.n, a.n + 2);
+	for (int r = i + 1; r < b.n; r++) {
+		double y[2];
+		assert_true(b.row[r].theta[2] == th[2] && b.row[r].thetadot[2] == 0 && b.row[r].locked == 4);
+		ft_chain_end(&c, b.row[r].theta, y);
+		assert_close(hypot(y[0] - b.row[r].xd[0], y[1] - b.row[r].xd[1]), 0, 1e-9);
+	}
+	ft_path_free(p);
+	ft_measure_eval_free(e);
+}
+
+/* Losing the path after a lock, and locks refused.  The unit arm at (0, 60,
+ * 100) degrees on a path out along the radius: joints 2 and 3 locked at t =
+ * 0.05 leave the circle of |x| about the base, which the row of t = 0.1 is
+ * 0.01 m beyond, unreachable: the rows of 0 and of 0.05 (twice) are made,
+ * no later one.  Starting 1 mm off the path, open loop, the arm stays 1 mm
+ * off, and a lock finds it off the path at its own row. */
+static void test_locks_lost(void **state)
+{
+	ft_chain c = paper_arm(1.0 / 3);
+	double th0[3] = {0, 60 * DEG, 100 * DEG}, x[2];
+	ft_sim_opts o = {0, 0.1, 1e-11, FT_SIM_MAX_STEPS, NULL};
+	ft_sim_fail fail;
+	struct keep_rows k = {.n = 0};
+	(void)state;
+	ft_chain_end(&c, th0, x);
+	double r = hypot(x[0], x[1]), xy[4] = {x[0], x[1], x[0] * (1 + 0.5 / r), x[1] * (1 + 0.5 / r)};
+	ft_path *p = path_points(xy, 2, 0.1);
+	assert_non_null(p);
+	ft_sim_lock two = {0.05, 6};
+	assert_int_equal(ft_simulate_locks(&c, false, NULL, NULL, p, th0, &o, &two, 1, keep_row, &k, &fail), FT_EDOM);
+	assert_int_equal(fail.lost, FT_SIM_UNREACHABLE);
+	assert_true(fail.t == 0.1);
+	assert_int_equal(k.n, 3);
+	assert_true(k.row[0].t == 0 && k.row[1].t == 0.05 && k.row[2].t == 0.05 && k.row[2].locked == 6);
+	/* 1 mm off */
+	double off[4] = {xy[0] + 1e-3, xy[1], xy[2] + 1e-3, xy[3]};
+	ft_path *q = path_points(off, 2, 0.1);
+	ft_sim_lock one = {0.35, 1};
+	k.n = 0;
+	assert_int_equal(ft_simulate_locks(&c, false, NULL, NULL, q, th0, &o, &one, 1, keep_row, &k, &fail), FT_EDOM);
+	assert_int_equal(fail.lost, FT_SIM_OFF_PATH);
+	assert_true(fail.t == 0.35 && fail.err > 0.9e-3 && fail.err < 1.1e-3);
+	assert_int_equal(k.n, 5);      /* 0, 0.1, 0.2, 0.3 and 0.35 before the lock */
+	/* refused: times outside the path or not increasing, no joint, a joint
+	 * beyond the chain's, one joint twice */
+	ft_sim_lock bad[][2] = {
+		{{0, 1}, {1, 2}}, {{5, 1}, {6, 2}}, {{2, 1}, {1, 2}}, {{1, 0}, {2, 2}},
+		{{1, 8}, {2, 2}}, {{1, 3}, {2, 2}}, {{1, 1}, {1, 2}},
+	};
+	for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+		k.n = 0;
+		assert_int_equal(ft_simulate_locks(&c, false, NULL, NULL, p, th0, &o, bad[i], 2, keep_row, &k, &fail),
+		                 FT_EINVAL);
+		assert_int_equal(k.n, 0);
+	}
+	ft_path_free(p);
+	ft_path_free(q);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -345,6 +656,10 @@ int main(void)
 		cmocka_unit_test(test_pinv_stiff_ends),
 		cmocka_unit_test(test_pinv_progress),
 		cmocka_unit_test(test_inverse_tracks),
+		cmocka_unit_test(test_free_rates),
+		cmocka_unit_test(test_locks_track),
+		cmocka_unit_test(test_locks_inverse),
+		cmocka_unit_test(test_locks_lost),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

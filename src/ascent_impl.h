@@ -1,0 +1,89 @@
+/* ascent: a local maximum of f(x) = min_s f_s(x), x in R^d, the f_s smooth
+ * (the fault measures: one piece per locked-joint set; km, dm and the rest:
+ * one piece).  Private to the core: optimum.c (c-space) and manifold.c (on
+ * a self-motion manifold, in a chart) climb with it.
+ *
+ * The method is epsilon-steepest ascent for a minimum of smooth functions
+ * (Lemarechal's epsilon-descent, turned upside down): at x, the pieces
+ * within eps of the minimum are active; their gradients (central
+ * differences of step h) span a convex hull whose least-norm element g is
+ * the steepest ascent direction of the minimum, to first order, when those
+ * pieces are the ones that matter (where several tie, as at the paper's
+ * optimum, the gradient of any single one zigzags; g does not).  A line
+ * search along g tries the lengths eps (1 + |f|) / |g| 2^j (a first-order
+ * rise of eps (1 + |f|) 2^j): j = 0, 1, .. while f rises (at most
+ * step_max), else j = -1 .. -40 until f rises by more than round-off (4
+ * ulps of 1 + |f|); after a step eps grows tenfold (at most eps0), with no
+ * step that raises f it shrinks tenfold, down to eps_min.  At the end |g|
+ * <= gtol at eps_min or no step helps: x is a first-order local maximum
+ * (Clarke-stationary) to that tolerance: f within about eps_min (1 + |f|)
+ * of the maximum at a vertex where pieces tie, x within about 1e-8 along
+ * directions where f is smooth (round-off in f).
+ *
+ * The least-norm point of the hull of m gradients is found by Wolfe's
+ * algorithm (1976, finite, exact up to round-off) on m <= FT_ASCENT_MAX_PIECES
+ * points. */
+#ifndef FTANALYZE_ASCENT_IMPL_H
+#define FTANALYZE_ASCENT_IMPL_H
+
+#include <stdbool.h>
+
+#define FT_ASCENT_MAX_PIECES 64         /* active pieces considered, the lowest kept */
+
+/* f and its pieces at x: *f = min of pieces[0 .. npieces - 1] (for one
+ * piece, pieces[0] = *f).  Returns 0, or non-zero where x is outside the
+ * domain or the evaluation failed: such points never win. */
+typedef int (*ft_ascent_fn)(void *ctx, const double *x, double *pieces, double *f);
+
+typedef struct {
+	int d;                  /* dimensions, 1 .. 32 */
+	int npieces;            /* pieces of each evaluation, 1 .. */
+	ft_ascent_fn fn;
+	void *ctx;
+	double h;               /* central-difference step, in x's units (1e-7 for radians) */
+	double eps0, eps_min;   /* relative to |f|: from eps0 down to eps_min */
+	double gtol;            /* |g| below this (in f per unit x) is stationary */
+	double step_max;        /* no step longer than this (x's units) */
+	int max_iter;           /* line searches at most */
+	int families, family0;  /* families of pieces (below): pieces family0 + 4 q + 0..3, q < families */
+} ft_ascent;
+
+/* A family stands for a continuum of pieces: the smallest singular value
+ * sigma_2 of a 2 x p matrix X(x) is the minimum over unit u of |X^T u| =
+ * sqrt(u^T A u), A = X X^T, each smooth where positive, and sigma_2 has a
+ * kink where it is isotropic (sigma_1 = sigma_2), often at a maximum (the
+ * paper's km optimum), where no finite set of the |X^T u| spans its
+ * subdifferential.  A family is four pieces: sigma_2 itself, then
+ * sqrt(u^T A u) for u at 0, 45 and 90 degrees, which give A and its
+ * gradient, so every member.  Where sigma_2 is within eps of f, the
+ * ascent takes the family's members as they are needed (the member of
+ * least derivative along Wolfe's current point, a one-dimensional
+ * search) in place of the four pieces; elsewhere they are ignored.
+ *
+ * Defaults for angles in radians: h 1e-7, eps0 1e-2, eps_min 1e-10, gtol
+ * 1e-9 (times 1 + |f|), step_max 0.1, max_iter 2000, no families. */
+void ft_ascent_defaults(ft_ascent *a, int d, int npieces, ft_ascent_fn fn, void *ctx);
+
+/* Climb from x (d values) to a first-order local maximum: x and *f receive
+ * it.  Returns true if it got there (stationary as above), false if
+ * max_iter ran out (x and *f the best point so far) or the start itself is
+ * outside the domain, or no memory (*f = -inf). */
+bool ft_ascent_climb(const ft_ascent *a, double *x, double *f);
+
+/* Is x first-order stationary at relative tolerance eps (active pieces
+ * within eps (1 + |f|) of the minimum)?  Yes if the least-norm element g
+ * of the active gradients' hull has |g| <= gtol (1 + |f|), or if no step
+ * along g of length min(step_max, 4 eps (1 + |f|) / |g|), halved down to
+ * 1e-12, raises f by more than 1e-13 (1 + |f|) (the difference quotients
+ * are then round-off, or straddle a kink inside a piece).  f is
+ * re-evaluated at x (the argument is not used).  dir (d values, may be
+ * NULL) receives g if not stationary (an ascent direction: some step along
+ * it raises f), else 0.  False, dir 0, outside the domain. */
+bool ft_ascent_stationary(const ft_ascent *a, const double *x, double f, double eps, double *dir);
+
+/* The least-norm point of the convex hull of the m points g[i * d .. i * d
+ * + d - 1]: lambda (m weights, >= 0, sum 1) and the point p (d values).
+ * Wolfe's algorithm.  Returns false if m < 1 or m > FT_ASCENT_MAX_PIECES. */
+bool ft_ascent_min_norm(const double *g, int m, int d, double *lambda, double *p);
+
+#endif
