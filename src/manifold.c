@@ -89,6 +89,25 @@ bool ft_manifold_project(const ft_chain *c, const double x[2], double *theta)
 	return false;
 }
 
+/* v less its projection on the have orthonormal vectors Q[p * n ..],
+ * twice (modified Gram-Schmidt, repeated for accuracy): returns |v|^2. */
+static double orthogonalize(int n, const double *Q, int have, double *v)
+{
+	double norm = 0;
+
+	for (int pass = 0; pass < 2; pass++)
+		for (int p = 0; p < have; p++) {
+			double dot = 0;
+			for (int j = 0; j < n; j++)
+				dot += Q[p * n + j] * v[j];
+			for (int j = 0; j < n; j++)
+				v[j] -= dot * Q[p * n + j];
+		}
+	for (int j = 0; j < n; j++)
+		norm += v[j] * v[j];
+	return norm;
+}
+
 /* The null space of J0 (2 x n, rank 2) into N: the rows orthonormalized,
  * then n - 2 unit vectors, each time the one farthest from the span so far,
  * orthogonalized twice (modified Gram-Schmidt).  False if J0 is rank
@@ -99,31 +118,21 @@ static bool null_space(int n, const double *J0, double *N)
 	int have = 0;
 	bool used[MAXN] = {false};
 
-	for (int r = 0; r < 2; r++) {
-		double *q = Q + have * n, norm0 = 0, norm = 0;
+	for (int r = 0; r < 2; r++, have++) {
+		double *q = Q + have * n, norm0 = 0;
 		for (int j = 0; j < n; j++) {
 			q[j] = J0[2 * j + r];
 			norm0 += q[j] * q[j];
 		}
-		for (int pass = 0; pass < 2; pass++)
-			for (int p = 0; p < have; p++) {
-				double dot = 0;
-				for (int j = 0; j < n; j++)
-					dot += Q[p * n + j] * q[j];
-				for (int j = 0; j < n; j++)
-					q[j] -= dot * Q[p * n + j];
-			}
-		for (int j = 0; j < n; j++)
-			norm += q[j] * q[j];
+		double norm = orthogonalize(n, Q, have, q);
 		if (!(norm > 1e-20 * norm0) || !(norm0 > 0))
 			return false;
 		for (int j = 0; j < n; j++)
 			q[j] /= sqrt(norm);
-		have++;
 	}
-	for (int k = 0; k < n - 2; k++) {
+	for (int k = 0; k < n - 2; k++, have++) {
 		int best = -1;
-		double bestn = -1, v[MAXN];
+		double bestn = -1, *v = Q + have * n;
 		for (int i = 0; i < n; i++) {
 			if (used[i])
 				continue;
@@ -138,20 +147,9 @@ static bool null_space(int n, const double *J0, double *N)
 		used[best] = true;
 		for (int j = 0; j < n; j++)
 			v[j] = j == best;
-		for (int pass = 0; pass < 2; pass++)
-			for (int p = 0; p < have; p++) {
-				double dot = 0;
-				for (int j = 0; j < n; j++)
-					dot += Q[p * n + j] * v[j];
-				for (int j = 0; j < n; j++)
-					v[j] -= dot * Q[p * n + j];
-			}
-		double norm = 0;
+		double norm = orthogonalize(n, Q, have, v);
 		for (int j = 0; j < n; j++)
-			norm += v[j] * v[j];
-		for (int j = 0; j < n; j++)
-			Q[have * n + j] = v[j] / sqrt(norm);
-		have++;
+			v[j] /= sqrt(norm);
 	}
 	memcpy(N, Q + 2 * n, sizeof(double) * (size_t)(n * (n - 2)));
 	return true;
@@ -324,7 +322,7 @@ static void polish_vertex(chart *ch, double *theta, double *f)
 		return;
 	double u[MAXN] = {0}, t[MAXN];
 	for (int it = 0; it < 30; it++) {
-		double F[MAXN], A[MAXN * MAXN], p0[MAXN + 1], fv, h = 1e-7;
+		double F[MAXN], A[MAXN * MAXN], fv, h = 1e-7;
 		if (!chart_point(ch, u, t) || eval_at(ch, t, &fv))
 			return;
 		for (int i = 0; i < d; i++)
@@ -351,7 +349,6 @@ static void polish_vertex(chart *ch, double *theta, double *f)
 			for (int i = 0; i < d; i++)
 				A[i * d + j] = ((fp[i + 1] - fp[0]) - (fm[i + 1] - fm[0])) / (2 * h);
 		}
-		(void)p0;
 		/* solve A du = -F */
 		for (int c = 0; c < d; c++) {
 			int piv = c;
@@ -420,7 +417,7 @@ static int climb(chart *ch, double *theta, double *f, double h)
 		if (!chart_at(ch, theta))
 			return 0;
 		memset(u, 0, sizeof u);
-		bool still = ft_ascent_climb(&a, u, &g);
+		bool converged = ft_ascent_climb(&a, u, &g);
 		if (!chart_point(ch, u, t))
 			return 0;
 		bool better = g > *f + 1e-13 * (1 + fabs(*f));
@@ -431,7 +428,8 @@ static int climb(chart *ch, double *theta, double *f, double h)
 		if (!better) {
 			polish_vertex(ch, theta, f);
 			memset(u, 0, sizeof u);
-			return chart_at(ch, theta) && ft_ascent_stationary(&a, u, *f, 1e-6, NULL) ? 1 : (still ? 1 : 0);
+			bool stationary = chart_at(ch, theta) && ft_ascent_stationary(&a, u, *f, 1e-6, NULL);
+			return stationary || converged;
 		}
 	}
 	return 0;
