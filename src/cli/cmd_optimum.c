@@ -85,6 +85,22 @@ static void write_names(FILE *f, const cli_cols *cols, const ft_chain *chain)
 	fprintf(f, "%cr%cties%cmirror%cregion\n", sep, sep, sep, sep);
 }
 
+/* The header's last lines: what the table holds (what: after the search's
+ * name), the meaning of ties, mirror (image: the mirror configuration;
+ * note: said after its rank with --local) and region, the column names. */
+static void write_legend(FILE *f, const cli_cols *cols, const ft_chain *chain, bool local, const char *what,
+                         const char *image, const char *note)
+{
+	fprintf(f, "# %s%s; ties: the locked joints within 1e-7 of the minimum; mirror: ",
+	        local ? "every local maximum, best first" : "the global maximum", what);
+	if (local)
+		fprintf(f, "the rank of %s, %s", image, note);
+	else
+		fprintf(f, "yes if %s is an equal maximum, self if it is the maximum itself", image);
+	fputs("; region: kfm/dfm region (ftanalyze regions)\n", f);
+	write_names(f, cols, chain);
+}
+
 /* The '#' lines of a table of maxima on the manifold of the point at. */
 static void write_header_manifold(FILE *f, const cli_cols *cols, const ft_chain *chain,
                                   const ft_manifold_peaks *mp, bool local, const double *at)
@@ -103,12 +119,9 @@ static void write_header_manifold(FILE *f, const cli_cols *cols, const ft_chain 
 	        cli_shortest(b, at[1]), mp->starts, over, mp->feasible, mp->searches, mp->reached, mp->count);
 	if (mp->dropped)
 		fprintf(f, " (%d searches dropped: no stationary point reached)", mp->dropped);
-	fprintf(f, "\n# %s (ftanalyze(1), OPTIMA ON A MANIFOLD); r: the distance of the end effector; ties: "
-	        "the locked joints within 1e-7 of the minimum; mirror: %s; region: kfm/dfm region "
-	        "(ftanalyze regions)\n", local ? "every local maximum, best first" : "the global maximum",
-	        local ? "the rank of (2 phi - theta1, -theta2, ..), phi the point's angle"
-	              : "yes if (2 phi - theta1, -theta2, ..) is an equal maximum, self if it is the maximum itself");
-	write_names(f, cols, chain);
+	fputc('\n', f);
+	write_legend(f, cols, chain, local, " (ftanalyze(1), OPTIMA ON A MANIFOLD); r: the distance of the end effector",
+	             "(2 phi - theta1, -theta2, ..)", "phi the point's angle");
 }
 
 /* The '#' lines of the table. */
@@ -123,12 +136,8 @@ static void write_header(FILE *f, const cli_cols *cols, const ft_chain *chain, c
 	        chain->n, pk->candidates, pk->count, pk->dropped ? "" : "\n");
 	if (pk->dropped)
 		fprintf(f, " (%d refinements dropped: no true maximum reached)\n", pk->dropped);
-	fprintf(f, "# %s; theta1 = 0 (no measure depends on it); ties: the locked joints within "
-	        "1e-7 of the minimum; mirror: %s; region: kfm/dfm region "
-	        "(ftanalyze regions)\n", local ? "every local maximum, best first" : "the global maximum",
-	        local ? "the rank of (-theta2, ..), self if it is the maximum itself"
-	              : "yes if (-theta2, ..) is an equal maximum, self if it is the maximum itself");
-	write_names(f, cols, chain);
+	write_legend(f, cols, chain, local, "; theta1 = 0 (no measure depends on it)", "(-theta2, ..)",
+	             "self if it is the maximum itself");
 }
 
 /* Row q: rank, value, angles, radius, ties, mirror, region. */
@@ -210,6 +219,34 @@ static int take(void *ctx, int opt, const char *arg)
 	}
 }
 
+/* The table of pk (the best maximum, every one with --local) to --output,
+ * its header that of the manifold search mp (at its point) or, with mp
+ * NULL, of the grid of P points per angle; then --draw.  e evaluates the
+ * ties.  0 or the exit status. */
+static int report(const struct opts *o, const cli_cols *cols, const ft_chain *chain, const ft_peaks *pk,
+                  const ft_eval *e, const ft_manifold_peaks *mp, long P)
+{
+	ft_regions *reg = cols->k == 1 && chain->n == 3 ? ft_regions_arm(chain) : NULL;
+	cli_out out;
+	FILE *f = cli_out_open(&out, cols->output);
+	int rc = EXIT_DATA;
+
+	if (f) {
+		int shown = o->local ? pk->count : 1;
+		if (cols->header && mp)
+			write_header_manifold(f, cols, chain, mp, o->local, o->pt);
+		else if (cols->header)
+			write_header(f, cols, chain, pk, P, o->local);
+		for (int q = 0; q < shown; q++)
+			write_peak(f, cols, chain, pk, q, o->local, e, reg);
+		rc = cli_out_close(&out, 0);
+		if (rc == 0 && o->drawing)
+			rc = draw(o->drawing, chain, pk, shown, cols->measure[0], cols);
+	}
+	ft_regions_free(reg);
+	return rc;
+}
+
 /* --point and --radius: the maxima on the self-motion manifold
  * (ft_manifold_maxima), as the c-space table.  0 or the exit status, after
  * a message. */
@@ -246,27 +283,11 @@ static int on_manifold(const struct opts *o, const cli_cols *cols, const ft_chai
 		ft_measure_eval_free(e);
 		return cli_eval_failed(NULL, 0, "", st, NULL, chain->n);
 	}
-	if (mp.count == 0) {
+	if (mp.count == 0)
 		ft_error("%s: %s has no maximum above zero on the manifold from %ld starts", name, ft_measure_name(m),
 		         mp.starts);
-		goto out;
-	}
-	ft_peaks pk = {.peak = mp.peak, .count = mp.count};
-	ft_regions *reg = cols->k == 1 && chain->n == 3 ? ft_regions_arm(chain) : NULL;
-	cli_out out;
-	FILE *f = cli_out_open(&out, cols->output);
-	if (f) {
-		int shown = o->local ? pk.count : 1;
-		if (cols->header)
-			write_header_manifold(f, cols, chain, &mp, o->local, o->pt);
-		for (int q = 0; q < shown; q++)
-			write_peak(f, cols, chain, &pk, q, o->local, e, reg);
-		rc = cli_out_close(&out, 0);
-		if (rc == 0 && o->drawing)
-			rc = draw(o->drawing, chain, &pk, shown, m, cols);
-	}
-	ft_regions_free(reg);
-out:
+	else
+		rc = report(o, cols, chain, &(ft_peaks){.peak = mp.peak, .count = mp.count}, e, &mp, 0);
 	ft_measure_eval_free(e);
 	ft_manifold_peaks_free(&mp);
 	return rc;
@@ -297,9 +318,7 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o, &o.cols)) != CLI_GO_ON)
 		return rc;
 	cli_cols cols = o.cols;
-	bool local = o.local;
 	long scan = o.scan;
-	const char *output = o.cols.output, *drawing = o.drawing;
 	if (cols.nmeasures != 1) {              /* --measure all */
 		ft_error("--measure: one measure at a time");
 		return EXIT_USAGE;
@@ -329,25 +348,8 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 		         ft_measure_name(m), P);
 		return EXIT_DATA;
 	}
-	ft_regions *reg = cols.k == 1 && chain.n == 3 ? ft_regions_arm(&chain) : NULL;
 	ft_eval *e = cli_cols_eval(&cols, &chain);
-	cli_out out;
-	FILE *f = e ? cli_out_open(&out, output) : NULL;
-	if (!f) {
-		ft_regions_free(reg);
-		ft_measure_eval_free(e);
-		ft_optimum_peaks_free(&pk);
-		return EXIT_DATA;
-	}
-	int shown = local ? pk.count : 1;
-	if (cols.header)
-		write_header(f, &cols, &chain, &pk, P, local);
-	for (int q = 0; q < shown; q++)
-		write_peak(f, &cols, &chain, &pk, q, local, e, reg);
-	rc = cli_out_close(&out, 0);
-	if (rc == 0 && drawing)
-		rc = draw(drawing, &chain, &pk, shown, m, &cols);
-	ft_regions_free(reg);
+	rc = e ? report(&o, &cols, &chain, &pk, e, NULL, P) : EXIT_DATA;
 	ft_measure_eval_free(e);
 	ft_optimum_peaks_free(&pk);
 	return rc;
