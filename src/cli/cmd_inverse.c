@@ -243,6 +243,30 @@ static int best_failed(const struct job *j, double r, ft_status st)
 	return EXIT_DATA;
 }
 
+/* The table's header (unless --no-header): describe()'s provenance, then
+ * the column names for the robot's links.  0 or EXIT_DATA after a message. */
+static int table_header(FILE *f, const struct job *j, const ft_inverse_style *style)
+{
+	char *prov = NULL;
+	size_t len = 0;
+	FILE *mem;
+
+	if (!j->cols->header)
+		return 0;
+	if (!(mem = open_memstream(&prov, &len))) {
+		ft_error("out of memory");
+		return EXIT_DATA;
+	}
+	describe(mem, j);
+	int bad = fclose(mem) || ft_inverse_write_header_n(f, style, prov, ft_measure_name(j->md->m), j->chain->n);
+	free(prov);
+	if (bad) {
+		ft_error("inverse: cannot write the table's header");
+		return EXIT_DATA;
+	}
+	return 0;
+}
+
 /* The ties column of a peak: the locked sets tied at the minimum, "1/3"
  * or "1+2/3+4". */
 static void ties_text(const ft_eval *e, int k, const ft_peak *pk, char *buf, size_t size)
@@ -326,26 +350,13 @@ static int best_n(const struct job *j, double r, const ft_peak *prev, ft_peak *o
 static int write_table_n(FILE *f, const struct job *j)
 {
 	ft_inverse_style style = {j->cols->radians, j->cols->precision, cli_cols_sep(j->cols), j->cols->header};
-	char *prov = NULL, ties[FT_MAX_LINKS * 40];
-	size_t len = 0;
-	int n = j->chain->n, rc = 0;
+	char ties[FT_MAX_LINKS * 40];
+	int n = j->chain->n, rc;
 	ft_peak prev, cur;
 	bool have = false;
 
-	if (j->cols->header) {
-		FILE *mem = open_memstream(&prov, &len);
-		if (!mem) {
-			ft_error("out of memory");
-			return EXIT_DATA;
-		}
-		describe(mem, j);
-		if (fclose(mem) || ft_inverse_write_header_n(f, &style, prov, ft_measure_name(j->md->m), n) != FT_OK) {
-			free(prov);
-			ft_error("inverse: cannot write the table's header");
-			return EXIT_DATA;
-		}
-		free(prov);
-	}
+	if ((rc = table_header(f, j, &style)))
+		return rc;
 	if (j->md->follow) {
 		memset(&prev, 0, sizeof prev);
 		memcpy(prev.theta, j->md->start, sizeof prev.theta);
@@ -388,24 +399,10 @@ static int write_table(FILE *f, const struct job *j)
 	if (j->chain->n > 3)
 		return write_table_n(f, j);
 	ft_inverse_style style = {j->cols->radians, j->cols->precision, cli_cols_sep(j->cols), j->cols->header};
-	char *prov = NULL;
-	size_t len = 0;
-	FILE *mem = j->cols->header ? open_memstream(&prov, &len) : NULL;
-	int rc = 0;
+	int rc;
 
-	if (j->cols->header) {
-		if (!mem) {
-			ft_error("out of memory");
-			return EXIT_DATA;
-		}
-		describe(mem, j);
-		if (fclose(mem) || ft_inverse_write_header(f, &style, prov, ft_measure_name(j->md->m)) != FT_OK) {
-			free(prov);
-			ft_error("inverse: cannot write the table's header");
-			return EXIT_DATA;
-		}
-		free(prov);
-	}
+	if ((rc = table_header(f, j, &style)))
+		return rc;
 	cli_progress prog;
 	cli_progress_start(&prog, j->cols->progress, "inverse", "radii", j->nr);
 	for (int i = 0; i < j->nr && rc == 0; i++) {
