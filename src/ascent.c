@@ -514,7 +514,7 @@ static void keep_lowest(int *list, int *n, const double *val, int i)
 		list[high] = i;
 }
 
-/* Is family q near isotropy at x: sigma_1^2 <= 4 sigma_2^2?  Only there
+/* Is family q near isotropy at x: sigma_1^2 <= 1.5 sigma_2^2?  Only there
  * is it taken as a family: far from isotropy its sigma_2 is smooth, and
  * its members' gradients, from those of A's entries, would lose to
  * cancellation the digits that sigma_1 / sigma_2 has. */
@@ -523,7 +523,7 @@ static bool near_isotropic(const ft_ascent *a, const double *px, int q)
 	const double *p = px + a->family0 + 4 * q;
 	double A0 = p[1] * p[1], A90 = p[3] * p[3], m = (A0 + A90) / 2;
 
-	return hypot((A0 - A90) / 2, p[2] * p[2] - m) <= 0.6 * m;
+	return hypot((A0 - A90) / 2, p[2] * p[2] - m) <= 0.2 * m;
 }
 
 /* The active regular pieces and families at x (pieces px, minimum f):
@@ -775,8 +775,14 @@ bool ft_ascent_climb(const ft_ascent *a, double *x, double *f)
 	if (!isfinite(*f))
 		goto out;
 	make_state(a, s, x, *f, eps * (1 + fabs(*f)));
+	double past[16];        /* f at the last 16 iterations */
 	for (int it = 0; it < a->max_iter; it++) {
 		double scale = 1 + fabs(*f);
+		if (it >= 16 && *f - past[it % 16] <= 1e-12 * scale) {
+			ok = true;      /* 16 iterations gained less than 1e-12: a creep along a ridge */
+			break;
+		}
+		past[it % 16] = *f;
 		double gn = least_norm(a, s, gE, ansE);
 		if (gn <= a->gtol * scale) {
 			if (eps <= a->eps_min) {
@@ -801,10 +807,11 @@ bool ft_ascent_climb(const ft_ascent *a, double *x, double *f)
 			memcpy(gl, gE, sizeof gE);
 			memcpy(p, gE, sizeof gE);
 		}
-		double pn = sqrt(dot(p, p, d)), tmax = a->step_max / pn, fbest = *f, tbest = 0;
-		double t0 = fmin(1, tmax);
 		/* t = t0 2^j: j = 0, 1, .. while f rises (to step_max), else j =
-		 * -1 .. -40 until f rises by more than round-off */
+		 * -1 .. -30 until f rises by more than round-off; t0 = 1 for the
+		 * BFGS model's step, for B = I a first-order rise of eps (1 + |f|) */
+		double pn = sqrt(dot(p, p, d)), tmax = a->step_max / pn, fbest = *f, tbest = 0;
+		double t0 = fmin(identity ? eps * scale / dot(gl, p, d) : 1, tmax);
 		for (int j = 0; j < 60; j++) {
 			double tj = fmin(ldexp(t0, j), tmax);
 			for (int q = 0; q < d; q++)
@@ -820,7 +827,7 @@ bool ft_ascent_climb(const ft_ascent *a, double *x, double *f)
 		double noise = 4 * DBL_EPSILON * scale;        /* a smaller rise is round-off */
 		if (!(fbest > *f + noise))
 			fbest = *f, tbest = 0;
-		for (int j = 1; j <= 40 && tbest == 0; j++) {
+		for (int j = 1; j <= 30 && tbest == 0; j++) {
 			double tj = ldexp(t0, -j);
 			for (int q = 0; q < d; q++)
 				y[q] = x[q] + tj * p[q];
@@ -883,10 +890,11 @@ out:
 	return ok;
 }
 
-/* Stationary if the least-norm element g is below gtol, or if no step
- * along g, of lengths from min(step_max, 4 eps (1 + |f|) / |g|) halving
- * down to 1e-12, raises f by more than 1e-13 (1 + |f|): there the
- * difference quotients are round-off or straddle a kink inside a piece. */
+/* Stationary if the least-norm element g of the active hull (families'
+ * members included) is below gtol, or if no step along g, of lengths from
+ * min(step_max, 4 eps (1 + |f|) / |g|) halving down to 1e-12, raises f by
+ * more than 1e-12 (1 + |f|): there the difference quotients are round-off
+ * or straddle a kink inside a piece. */
 bool ft_ascent_stationary(const ft_ascent *a, const double *x, double f, double eps, double *dir)
 {
 	int d = a->d;
@@ -909,7 +917,7 @@ bool ft_ascent_stationary(const ft_ascent *a, const double *x, double f, double 
 	for (double len = fmin(a->step_max, 4 * eps * scale / gn); len >= 1e-12; len /= 2) {
 		for (int q = 0; q < d; q++)
 			y[q] = x[q] + len * g[q] / gn;
-		if (eval(a, y, s->pt) > f0 + 1e-13 * scale) {
+		if (eval(a, y, s->pt) > f0 + 1e-12 * scale) {
 			stationary = false;
 			break;
 		}

@@ -1,28 +1,39 @@
 /* ascent: a local maximum of f(x) = min_s f_s(x), x in R^d, the f_s smooth
  * (the fault measures: one piece per locked-joint set; km, dm and the rest:
- * one piece).  Private to the core: optimum.c (c-space) and manifold.c (on
- * a self-motion manifold, in a chart) climb with it.
+ * one piece; a smallest singular value as a family, below).  Private to
+ * the core: optimum.c (c-space) and manifold.c (on a self-motion manifold,
+ * in a chart) climb with it.
  *
  * The method is epsilon-steepest ascent for a minimum of smooth functions
  * (Lemarechal's epsilon-descent, turned upside down): at x, the pieces
- * within eps of the minimum are active; their gradients (central
+ * within eps (1 + |f|) of the minimum are active; their gradients (central
  * differences of step h) span a convex hull whose least-norm element g is
  * the steepest ascent direction of the minimum, to first order, when those
  * pieces are the ones that matter (where several tie, as at the paper's
- * optimum, the gradient of any single one zigzags; g does not).  A line
- * search along g tries the lengths eps (1 + |f|) / |g| 2^j (a first-order
- * rise of eps (1 + |f|) 2^j): j = 0, 1, .. while f rises (at most
- * step_max), else j = -1 .. -40 until f rises by more than round-off (4
- * ulps of 1 + |f|); after a step eps grows tenfold (at most eps0), with no
- * step that raises f it shrinks tenfold, down to eps_min.  At the end |g|
- * <= gtol at eps_min or no step helps: x is a first-order local maximum
- * (Clarke-stationary) to that tolerance: f within about eps_min (1 + |f|)
- * of the maximum at a vertex where pieces tie, x within about 1e-8 along
- * directions where f is smooth (round-off in f).
+ * optimum, the gradient of any single one zigzags; g does not).  The step
+ * is that of a quadratic model: the dual of max t - p^T B^-1 p / 2 subject
+ * to t <= (f_i - f) + g_i . p over the active pieces, which is the least
+ * over the hull of |L^T G w|^2 / 2 + (f_i - f) . w (B = L L^T), p = B G w:
+ * the offsets f_i - f keep pieces that are not quite tied from pulling as
+ * if they were, and B, a Powell-damped BFGS inverse Hessian of -f's
+ * Lagrangian (from the changes of G w), follows ridges that curve.  B
+ * starts as I.  A line search along p tries t 2^j from t = 1 (B = I: the t
+ * of a first-order rise of eps (1 + |f|)): j = 0, 1, .. while f rises (the
+ * step at most step_max), else j = -1 .. -30 until f rises by more than
+ * round-off (4 ulps of 1 + |f|).  After a step eps grows tenfold (at most
+ * eps0); with no step that raises f, B returns to I, or if it is I, eps
+ * shrinks tenfold, down to eps_min.  The climb ends when |g| <= gtol at
+ * eps_min, or no step helps at eps_min, or 16 line searches gained less
+ * than 1e-12 (1 + |f|) (a creep along a ridge): x is a first-order local
+ * maximum (Clarke-stationary) to that tolerance: f within about
+ * max(eps_min, 1e-12) (1 + |f|) of the maximum at a vertex where pieces
+ * tie, x within about 1e-8 along directions where f is smooth (round-off
+ * in f).
  *
- * The least-norm point of the hull of m gradients is found by Wolfe's
- * algorithm (1976, finite, exact up to round-off) on m <= FT_ASCENT_MAX_PIECES
- * points. */
+ * The minimum over the hull (offsets or none) is found by Wolfe's
+ * least-norm point algorithm (1976, finite, exact up to round-off), the
+ * linear term carried along, on m <= FT_ASCENT_MAX_PIECES points and the
+ * families' members it generates. */
 #ifndef FTANALYZE_ASCENT_IMPL_H
 #define FTANALYZE_ASCENT_IMPL_H
 
@@ -55,10 +66,15 @@ typedef struct {
  * paper's km optimum), where no finite set of the |X^T u| spans its
  * subdifferential.  A family is four pieces: sigma_2 itself, then
  * sqrt(u^T A u) for u at 0, 45 and 90 degrees, which give A and its
- * gradient, so every member.  Where sigma_2 is within eps of f, the
- * ascent takes the family's members as they are needed (the member of
- * least derivative along Wolfe's current point, a one-dimensional
- * search) in place of the four pieces; elsewhere they are ignored.
+ * gradient, so every member.  Where sigma_2 is within eps of f and near
+ * isotropy (sigma_1^2 <= 1.5 sigma_2^2), the ascent takes the members
+ * within eps of f as they are needed (the member of least derivative
+ * along Wolfe's current point, a one-dimensional search over their arc)
+ * in place of the four pieces; farther from isotropy sigma_2 is smooth and
+ * taken as a plain piece (A's entries there lose to cancellation the
+ * digits of sigma_1 / sigma_2), and the other three are ignored.  The
+ * members' values must be at least sigma_2's; where a family cannot be
+ * active they may be anything that is (sigma_2 itself, say).
  *
  * Defaults for angles in radians: h 1e-7, eps0 1e-2, eps_min 1e-10, gtol
  * 1e-9 (times 1 + |f|), step_max 0.1, max_iter 2000, no families. */
@@ -74,7 +90,7 @@ bool ft_ascent_climb(const ft_ascent *a, double *x, double *f);
  * within eps (1 + |f|) of the minimum)?  Yes if the least-norm element g
  * of the active gradients' hull has |g| <= gtol (1 + |f|), or if no step
  * along g of length min(step_max, 4 eps (1 + |f|) / |g|), halved down to
- * 1e-12, raises f by more than 1e-13 (1 + |f|) (the difference quotients
+ * 1e-12, raises f by more than 1e-12 (1 + |f|) (the difference quotients
  * are then round-off, or straddle a kink inside a piece).  f is
  * re-evaluated at x (the argument is not used).  dir (d values, may be
  * NULL) receives g if not stationary (an ascent direction: some step along

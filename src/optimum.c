@@ -1,14 +1,24 @@
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multimin.h>
 #include <gsl/gsl_multiroots.h>
+#include <gsl/gsl_qrng.h>
+#include "ascent_impl.h"
+#include "ftanalyze/inertia.h"
 #include "ftanalyze/jacobian.h"
+#include "ftanalyze/linalg.h"
 #include "ftanalyze/optimum.h"
+#include "ftanalyze/sweep.h"
 
 #define TWO_PI (2 * FT_PI)
 #define MAX_CANDIDATES 20000
+#define STATIONARY_EPS 1e-9    /* pieces this close (relative) to the minimum are active in the final test */
+#define TOP_STARTS 200          /* the multistart refines the best this many starts, */
+#define POOL_GLOBAL 4096        /* and the heads of clusters among the best this many */
+#define POOL_LOCAL 16384        /* (with --local) */
 
 typedef struct {
 	ft_eval *e;
@@ -16,7 +26,11 @@ typedef struct {
 	int n;
 	ft_status st;           /* the first failure */
 	double bad[FT_MAX_LINKS];
+	int k;                  /* locked joints (fault measures) */
+	int blocks;             /* sigma_min measures: subsets (1 for km, dm), else 0 */
+	bool lapack;
 } objective;
+
 
 /* The measure at theta = (0, x[0], .., x[d-1]). */
 static double value(objective *o, const double *x, ft_result *r)
@@ -46,6 +60,12 @@ static double neg(const gsl_vector *v, void *p)
 	return isfinite(f) ? -f : 1e300;
 }
 
+long ft_optimum_starts_default(int d)
+{
+	(void)d;
+	return 32768;
+}
+
 long ft_optimum_scan_default(int d)
 {
 	if (d <= 2)
@@ -54,9 +74,10 @@ long ft_optimum_scan_default(int d)
 	return p < 4 ? 4 : p;
 }
 
-/* Nelder-Mead from x with initial step h, restarted with steps h/100 and
- * h/1e4 from where it stopped; x receives the best point. */
-static double simplex(objective *o, int d, double *x, double h)
+/* Nelder-Mead from x with initial step h, restarted rounds - 1 times with
+ * steps h/100, h/1e4, .. from where it stopped, each round until the
+ * simplex is smaller than tol; x receives the best point. */
+static double simplex_rounds(objective *o, int d, double *x, double h, int rounds, double tol)
 {
 	gsl_multimin_function fn = {neg, (size_t)d, o};
 	gsl_multimin_fminimizer *s = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, (size_t)d);
@@ -65,7 +86,7 @@ static double simplex(objective *o, int d, double *x, double h)
 
 	if (!s || !v || !step)
 		goto out;
-	for (int round = 0; round < 3; round++, h /= 100) {
+	for (int round = 0; round < rounds; round++, h /= 100) {
 		for (int i = 0; i < d; i++)
 			gsl_vector_set(v, (size_t)i, x[i]);
 		gsl_vector_set_all(step, h);
@@ -74,7 +95,7 @@ static double simplex(objective *o, int d, double *x, double h)
 		for (int it = 0; it < 20000; it++) {
 			if (gsl_multimin_fminimizer_iterate(s) != GSL_SUCCESS)
 				break;
-			if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(s), 1e-13) == GSL_SUCCESS)
+			if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(s), tol) == GSL_SUCCESS)
 				break;
 		}
 		if (-s->fval >= best) {
@@ -88,6 +109,12 @@ out:
 	gsl_vector_free(v);
 	gsl_vector_free(step);
 	return best;
+}
+
+/* The grid path's simplex: three rounds, down to 1e-13. */
+static double simplex(objective *o, int d, double *x, double h)
+{
+	return simplex_rounds(o, d, x, h, 3, 1e-13);
 }
 
 /* A step that improves x, into y: along the axes and eight fixed oblique
@@ -331,35 +358,170 @@ static int grid_candidates(const double *v, long total, long P, int d, const lon
 	return ncand;
 }
 
-/* Climb from x (d angles) to a true maximum: the simplex, then the tests of
- * optimum.h, six rounds at most.  Returns false if it did not get there;
- * else x and *f are the maximum, wrapped and polished. */
-static bool climb(objective *o, int d, double *x, double h, double *f)
+static bool verify(const ft_ascent *a, double *x, double *f);
+
+/* Climb from x (2 angles: the 3-link grid) to a true maximum, as it
+ * always did: the simplex, kept if no step of improvable() helps (else on
+ * from there, six rounds at most), then the polish; then, where that is not
+ * first-order stationary, epsilon-steepest ascent (verify) and the polish
+ * again.  Returns false if it did not get there; else x and *f are the
+ * maximum, wrapped. */
+static bool climb(objective *o, const ft_ascent *a, int d, double *x, double h, double *f)
 {
 	double y[FT_MAX_LINKS];
 	bool done = false;
 
 	for (int attempt = 0; attempt < 6 && !done; attempt++) {
 		*f = simplex(o, d, x, attempt ? 1e-3 : h / 2);
-		if (improvable(o, d, x, *f, y)) {
-			memcpy(x, y, sizeof(double) * (size_t)d);
-			continue;
-		}
-		/* a simplex can stall on a ridge that runs obliquely to every
-		 * test direction: a fresh one, 0.02 rad wide, climbs on */
-		memcpy(y, x, sizeof(double) * (size_t)d);
-		if (d > 2 && simplex(o, d, y, 0.02) > *f + 1e-9 * fabs(*f))
+		if (improvable(o, d, x, *f, y))
 			memcpy(x, y, sizeof(double) * (size_t)d);
 		else
 			done = true;
 	}
-	if (!done)
-		return false;
-	if (d == 2)
+	if (done && d == 2)
 		polish(o, x, f);
+	if (!done || !ft_ascent_stationary(a, x, *f, STATIONARY_EPS, NULL)) {
+		if (!verify(a, x, f))
+			return false;
+		if (d == 2)
+			polish(o, x, f);
+	}
 	for (int i = 0; i < d; i++)
 		x[i] = ft_angle_wrap(x[i]);
 	return true;
+}
+
+/* The measure's pieces for ascent_impl.h.  For kdet, manip and the rest:
+ * the per-subset values (|det| for kdet) or the measure itself.  For the
+ * sigma_min measures (km, dm, kfm, dfm), a family (ascent_impl.h) for each
+ * sigma_2 of a 2 x p matrix X: J, J M^-1, or per locked subset FJ, FJ
+ * FM^-1; sigma_2 from the evaluator, the members |X^T u| at 0, 45 and 90
+ * degrees from X computed here (FM^-1 FJ^T by ft_linalg_chol_solve2). */
+static int iso_pieces(objective *o, const double *x, const ft_result *r, double *out)
+{
+	const ft_chain *c = ft_measure_eval_chain(o->e);
+	int n = o->n;
+	bool dyn = ft_measure_dynamic(o->m);
+	double theta[FT_MAX_LINKS] = {0}, pos[2 * FT_MAX_LINKS + 2], dir[2 * FT_MAX_LINKS];
+	double J[2 * FT_MAX_LINKS], M[FT_MAX_LINKS * FT_MAX_LINKS];
+
+	for (int i = 1; i < n; i++)
+		theta[i] = x[i - 1];
+	ft_chain_positions(c, theta, pos, dir);
+	ft_jacobian_from(c, pos, J);
+	if (dyn)
+		ft_inertia_from(c, pos, dir, M);
+	double f = r->value[o->m], near = f + 0.05 * (1 + fabs(f));
+	for (int b = 0; b < o->blocks; b++) {
+		int keep[FT_MAX_LINKS], p = 0;
+		const int *locked = ft_measure_fault(o->m) ? ft_measure_eval_subset(o->e, b) : NULL;
+		double *blk = out + 4 * b;
+		blk[0] = locked ? r->each[o->m][b] : r->value[o->m];
+		if (!(blk[0] <= near)) {        /* never active (eps0 is 1e-2): the members unused */
+			blk[1] = blk[2] = blk[3] = blk[0];
+			continue;
+		}
+		for (int j = 0, q = 0; j < n; j++) {
+			if (locked && q < o->k && locked[q] == j) {
+				q++;
+				continue;
+			}
+			keep[p++] = j;
+		}
+		double X[2 * FT_MAX_LINKS];      /* X^T, p x 2 column-major */
+		for (int i = 0; i < p; i++) {
+			X[i] = J[2 * keep[i]];
+			X[p + i] = J[2 * keep[i] + 1];
+		}
+		if (dyn) {
+			double A[FT_MAX_LINKS * FT_MAX_LINKS];
+			for (int i = 0; i < p; i++)
+				for (int j = 0; j < p; j++)
+					A[j * p + i] = M[keep[j] * n + keep[i]];
+			if (ft_linalg_chol_solve2(p, A, X) != 0)
+				return 1;
+		}
+		double a = 0, bb = 0, cc = 0;
+		for (int i = 0; i < p; i++) {
+			a += X[i] * X[i];
+			bb += X[i] * X[p + i];
+			cc += X[p + i] * X[p + i];
+		}
+		blk[1] = sqrt(a);                               /* u = (1, 0) */
+		blk[2] = sqrt(fmax((a + cc) / 2 + bb, 0));      /* u = (1, 1) / sqrt 2 */
+		blk[3] = sqrt(cc);                              /* u = (0, 1) */
+	}
+	return 0;
+}
+
+static int pieces(void *ctx, const double *x, double *out, double *f)
+{
+	objective *o = ctx;
+	ft_result r;
+	double v = value(o, x, &r);
+
+	if (isnan(v) || v == -INFINITY)
+		return 1;
+	if (o->blocks) {
+		if (iso_pieces(o, x, &r, out))
+			return 1;
+	} else if (ft_measure_fault(o->m)) {
+		for (int s = 0; s < ft_measure_eval_nsubsets(o->e); s++)
+			out[s] = fabs(r.each[o->m][s]);
+	} else {
+		out[0] = v;
+	}
+	*f = v;
+	return 0;
+}
+
+static void ascent_init(objective *o, int d, ft_ascent *a)
+{
+	int np = ft_measure_fault(o->m) ? ft_measure_eval_nsubsets(o->e) : 1;
+
+	o->blocks = 0;
+	if (o->m == FT_KM || o->m == FT_DM || o->m == FT_KFM || o->m == FT_DFM) {
+		o->blocks = np;
+		np *= 4;
+	}
+	ft_ascent_defaults(a, d, np, pieces, o);
+	a->families = o->blocks;
+	a->eps_min = 1e-12;     /* ties to 1e-12: values exact to about that */
+	a->max_iter = 500;      /* more only on the flat ridges of non-isolated maxima */
+}
+
+/* Climb on from x by epsilon-steepest ascent until ft_ascent_stationary
+ * (pieces within STATIONARY_EPS active) agrees, three rounds at most; where
+ * it does not, the step along its ascent direction that raises f is taken
+ * first.  Returns false if no round ends stationary; x and *f are the
+ * highest point reached. */
+static bool verify(const ft_ascent *a, double *x, double *f)
+{
+	int d = a->d;
+	double dir[FT_MAX_LINKS], y[FT_MAX_LINKS];
+
+	for (int round = 0; round < 3; round++) {
+		if (ft_ascent_stationary(a, x, *f, STATIONARY_EPS, dir))
+			return true;
+		double gn = 0, scale = 1 + fabs(*f);
+		for (int i = 0; i < d; i++)
+			gn += dir[i] * dir[i];
+		gn = sqrt(gn);
+		if (!(gn > 0))
+			return false;           /* outside the domain */
+		for (double len = fmin(a->step_max, 4 * STATIONARY_EPS * scale / gn); len >= 1e-12; len /= 2) {
+			for (int i = 0; i < d; i++)
+				y[i] = x[i] + len * dir[i] / gn;
+			double fy = value(a->ctx, y, NULL);
+			if (fy > *f + 1e-13 * scale) {
+				memcpy(x, y, sizeof(double) * (size_t)d);
+				*f = fy;
+				break;
+			}
+		}
+		ft_ascent_climb(a, x, f);
+	}
+	return ft_ascent_stationary(a, x, *f, STATIONARY_EPS, NULL);
 }
 
 /* Two maxima are one: within 1e-4 rad, or within 0.05 rad at values equal
@@ -401,6 +563,17 @@ static void finish_peaks(objective *o, int d, ft_peaks *out)
 					pk->ties[pk->nties++] = s;
 	}
 	qsort(out->peak, (size_t)out->count, sizeof *out->peak, by_value);
+	if (d > 2) {            /* the mirrors made exact may have moved onto lower duplicates */
+		int kept = 0;
+		for (int q = 0; q < out->count; q++) {
+			bool dup = false;
+			for (int r = 0; r < kept && !dup; r++)
+				dup = same_peak(d, out->peak[q].theta + 1, out->peak[q].value, &out->peak[r]);
+			if (!dup)
+				out->peak[kept++] = out->peak[q];
+		}
+		out->count = kept;
+	}
 	for (int q = 0; q < out->count; q++) {
 		double mx[FT_MAX_LINKS], best = 1e9;
 		out->peak[q].mirror = -1;
@@ -416,34 +589,178 @@ static void finish_peaks(objective *o, int d, ft_peaks *out)
 	}
 }
 
-ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, bool lapack,
-                          ft_peaks *out, double *bad)
+/* Mirror images.  The measures are even in theta (the reflected arm has
+ * the same singular values), so the mirror (-theta2, ..) of a maximum is a
+ * maximum of the same value.  Where the search found it (a peak that
+ * same_peak takes for it), beyond 3 links its angles are made the exact
+ * mirror's (on a flat ridge two searches may stop 0.05 rad apart; the
+ * 3-link grid pairs them to 1e-8 rad as it always did); where it did not,
+ * the mirror is added if it is stationary too. */
+static void add_mirrors(objective *o, const ft_ascent *a, int d, ft_peaks *out)
 {
-	int n = c->n, d = n - 1;
-	objective o = {NULL, m, n, FT_OK, {0}};
-	double *v = NULL, *tv = NULL, *row = NULL, h;
+	int count = out->count;
+	bool *done = calloc((size_t)count + 1, sizeof *done);
+
+	if (!done)
+		return;
+	for (int q = 0; q < count; q++) {
+		double mx[FT_MAX_LINKS], best = INFINITY;
+		int found = -1;
+		if (done[q])
+			continue;
+		done[q] = true;
+		for (int i = 0; i < d; i++)
+			mx[i] = ft_angle_wrap(-out->peak[q].theta[i + 1]);
+		for (int r = 0; r < out->count; r++) {
+			double dist = torus_distance(d, mx, out->peak[r].theta + 1);
+			if ((r == q || r >= count || !done[r]) && dist < best &&
+			    same_peak(d, mx, out->peak[q].value, &out->peak[r])) {
+				best = dist;
+				found = r;
+			}
+		}
+		double f = value(o, mx, NULL);
+		if (found == q || !(fabs(f - out->peak[q].value) <= 1e-9 * fabs(f)))
+			continue;               /* its own mirror */
+		if (found >= 0 && found < count) {
+			done[found] = true;
+			if (d > 2) {
+				for (int i = 0; i < d; i++)
+					out->peak[found].theta[i + 1] = mx[i];
+				out->peak[found].value = f;
+			}
+		} else if (found < 0 && ft_ascent_stationary(a, mx, f, STATIONARY_EPS, NULL)) {
+			add_peak(out, d, mx, f);
+		}
+	}
+	free(done);
+}
+
+/* The critical distance of multi-level single linkage (Rinnooy Kan and
+ * Timmer 1987) for N uniform points on the torus of volume (2 pi)^d:
+ * (Gamma(1 + d/2) V sigma log N / N)^(1/d) / sqrt(pi), sigma = 4. */
+static double mlsl_radius(int d, long N)
+{
+	double sigma = 4;
+	double lv = lgamma(1 + d / 2.0) + d * log(TWO_PI) + log(sigma * log((double)N) / (double)N);
+	return exp(lv / d) / sqrt(FT_PI);
+}
+
+/* The climb from x beyond the grid of 3-link arms: one Nelder-Mead round
+ * of initial step h / 2 down to a simplex of 1e-3 rad (it needs no
+ * derivatives and may cross into a better basin), then epsilon-steepest
+ * ascent until verified stationary.  x and *f receive the maximum,
+ * wrapped. */
+enum { WHOLE, FIRST, REST };   /* a whole refinement, or its two stages */
+#define FIRST_ITER 60           /* the first stage's ascent: line searches at most */
+#define FIRST_MARGIN 1e-4       /* relative: the first stages' results the rest refines */
+
+static bool refine(objective *o, const ft_ascent *a, int d, double *x, double h, double *f, int stage)
+{
+	bool ok;
+
+	if (stage != REST)
+		*f = simplex_rounds(o, d, x, h / 2, 1, 1e-3);
+	if (stage == FIRST) {
+		ft_ascent a1 = *a;
+		a1.max_iter = FIRST_ITER;
+		ft_ascent_climb(&a1, x, f);
+		ok = isfinite(*f);
+	} else {
+		ft_ascent_climb(a, x, f);
+		ok = isfinite(*f) && verify(a, x, f);
+	}
+	for (int i = 0; i < d; i++)
+		x[i] = ft_angle_wrap(x[i]);
+	return ok;
+}
+
+/* The refinements, shared by the threads: each takes the next index. */
+typedef struct {
+	const objective *proto;
+	int count, d;
+	double h;
+	double *res;            /* count rows of d angles and the value */
+	bool *ok;
+	int stage;
+	int next;
+	pthread_mutex_t lock;
+} refine_job;
+
+static void refine_run(refine_job *j, objective *o, const ft_ascent *a)
+{
+	for (;;) {
+		pthread_mutex_lock(&j->lock);
+		int c = j->next++;
+		pthread_mutex_unlock(&j->lock);
+		if (c >= j->count)
+			return;
+		double *x = j->res + (size_t)c * (size_t)(j->d + 1);
+		j->ok[c] = j->d <= 2 ? climb(o, a, j->d, x, j->h, &x[j->d])
+		                     : refine(o, a, j->d, x, j->h, &x[j->d], j->stage);
+	}
+}
+
+/* A worker: its own evaluator (they keep state), the same chain and options. */
+static void *refine_worker(void *arg)
+{
+	refine_job *j = arg;
+	objective o = *j->proto;
+	ft_ascent a;
+
+	o.e = NULL;
+	if (ft_measure_eval_create(ft_measure_eval_chain(j->proto->e), o.k, 1u << o.m, &o.e) != FT_OK)
+		return NULL;
+	ft_measure_eval_set_lapack(o.e, o.lapack);
+	ascent_init(&o, j->d, &a);
+	refine_run(j, &o, &a);
+	ft_measure_eval_free(o.e);
+	return NULL;
+}
+
+/* Refine the count points in res (rows of d + 1: the angles, then the
+ * value) on up to threads threads, stage as refine() takes it; ok[c] as
+ * refine() returns.  Each result depends on its start alone: the same
+ * whatever the threads. */
+static void refine_all(objective *o, const ft_ascent *a, int count, double h, int threads, int stage,
+                       double *res, bool *ok)
+{
+	refine_job j = {o, count, o->n - 1, h, res, ok, stage, 0, PTHREAD_MUTEX_INITIALIZER};
+	pthread_t tid[FT_OPTIMUM_MAX_THREADS];
+	int started = 0;
+
+	if (threads > FT_OPTIMUM_MAX_THREADS)
+		threads = FT_OPTIMUM_MAX_THREADS;
+	for (int t = 1; t < threads && t < count; t++)
+		if (pthread_create(&tid[started], NULL, refine_worker, &j) == 0)
+			started++;
+	refine_run(&j, o, a);
+	for (int t = 0; t < started; t++)
+		pthread_join(tid[t], NULL);
+}
+
+/* The grid path: P points per angle scanned a row at a time, every grid
+ * peak climbed. */
+static ft_status grid_search(objective *o, const ft_ascent *a, long P, int threads, ft_peaks *out,
+                             double *bad)
+{
+	int n = o->n, d = n - 1;
+	bool *ok = NULL;
+	double *res = NULL, *v = NULL, *tv = NULL, *row = NULL, h = TWO_PI / (double)P;
 	long total = 1, stride[FT_MAX_LINKS], *cand = NULL;
 	ft_status st = FT_ENOMEM;
 
-	memset(out, 0, sizeof *out);
-	if (P <= 0)
-		P = ft_optimum_scan_default(d);
-	h = TWO_PI / (double)P;
 	out->scan = P;
 	for (int i = d - 1; i >= 0; i--) {
 		stride[i] = total;
 		total *= P;
 	}
-	if ((st = ft_measure_eval_create(c, k, 1u << m, &o.e)) != FT_OK)
-		goto out;
-	st = FT_ENOMEM;
 	v = malloc(sizeof *v * (size_t)total);
 	cand = malloc(sizeof *cand * MAX_CANDIDATES);
 	tv = malloc(sizeof *tv * (size_t)P);
 	row = malloc(sizeof *row * (size_t)P * FT_NMEASURES);
-	if (!o.e || !v || !cand || !tv || !row)
+	if (!v || !cand || !tv || !row)
 		goto out;
-	ft_measure_eval_set_lapack(o.e, lapack);
 	/* the scan a row of the last joint at a time, by the row kernel: the
 	 * values of value() at the same points, bit for bit */
 	for (long j = 0; j < P; j++)
@@ -454,43 +771,224 @@ ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, boo
 		ft_result r;
 		for (int i = 0; i < d - 1; i++)
 			theta[i + 1] = -TWO_PI / 2 + h * (double)((p0 / stride[i]) % P);
-		ft_status rs = ft_measure_eval_row(o.e, theta, n - 1, tv, P, row, &done, &r);
+		ft_status rs = ft_measure_eval_row(o->e, theta, n - 1, tv, P, row, &done, &r);
 		for (long j = 0; j < done; j++)
-			v[p0 + j] = row[j * FT_NMEASURES + m];
+			v[p0 + j] = row[j * FT_NMEASURES + o->m];
 		if (rs != FT_OK) {
 			theta[n - 1] = tv[done];
-			o.st = rs;
-			memcpy(o.bad, theta, sizeof theta);
+			o->st = rs;
+			memcpy(o->bad, theta, sizeof theta);
 			break;
 		}
 	}
-	if (o.st != FT_OK) {
-		st = o.st;
-		memcpy(bad, o.bad, sizeof o.bad);
+	if (o->st != FT_OK) {
+		st = o->st;
+		memcpy(bad, o->bad, sizeof o->bad);
 		goto out;
 	}
 	int ncand = grid_candidates(v, total, P, d, stride, cand);
 	out->candidates = ncand;
-	if (!(out->peak = calloc((size_t)ncand + 1, sizeof *out->peak)))
+	if (!(out->peak = calloc(2 * (size_t)ncand + 1, sizeof *out->peak)))
 		goto out;
-	for (int ci = 0; ci < ncand; ci++) {
-		double x[FT_MAX_LINKS], f;
+	res = malloc(sizeof *res * ((size_t)ncand + 1) * (size_t)(d + 1));
+	ok = malloc(sizeof *ok * ((size_t)ncand + 1));
+	if (!res || !ok)
+		goto out;
+	for (int ci = 0; ci < ncand; ci++)
 		for (int i = 0; i < d; i++)
-			x[i] = -TWO_PI / 2 + h * (double)((cand[ci] / stride[i]) % P);
-		if (climb(&o, d, x, h, &f))
-			add_peak(out, d, x, f);
+			res[(size_t)ci * (size_t)(d + 1) + (size_t)i] = -TWO_PI / 2 + h * (double)((cand[ci] / stride[i]) % P);
+	refine_all(o, a, ncand, h, threads, WHOLE, res, ok);
+	for (int ci = 0; ci < ncand; ci++) {
+		double *x = res + (size_t)ci * (size_t)(d + 1);
+		if (ok[ci])
+			add_peak(out, d, x, x[d]);
 		else
 			out->dropped++;
 	}
-	finish_peaks(&o, d, out);
 	st = FT_OK;
 out:
-	ft_measure_eval_free(o.e);
+	free(res);
+	free(ok);
 	free(v);
 	free(tv);
 	free(row);
 	free(cand);
 	return st;
+}
+
+typedef struct {
+	double f;
+	long i;
+} start_t;
+
+static int by_start(const void *pa, const void *pb)
+{
+	const start_t *a = pa, *b = pb;
+
+	if (a->f != b->f)
+		return a->f > b->f ? -1 : 1;
+	return a->i < b->i ? -1 : a->i > b->i;
+}
+
+/* Euclidean distance on the torus. */
+static double torus_euclid(int d, const double *a, const double *b)
+{
+	double s = 0;
+
+	for (int i = 0; i < d; i++) {
+		double t = ft_angle_wrap(a[i] - b[i]);
+		s += t * t;
+	}
+	return sqrt(s);
+}
+
+/* The multistart path (optimum.h): N Sobol points, the best 200 and the
+ * heads of clusters among the best 4096 (16384 if local) refined. */
+static ft_status multistart(objective *o, const ft_ascent *a, long N, bool local, int threads,
+                            ft_peaks *out, double *bad)
+{
+	int d = o->n - 1;
+	double *X = malloc(sizeof(double) * (size_t)N * (size_t)d);
+	start_t *S = malloc(sizeof *S * (size_t)N);
+	long *chosen = NULL;
+	double *res = NULL;
+	bool *okv = NULL;
+	gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_sobol, (unsigned)d);
+	ft_status st = FT_ENOMEM;
+
+	out->starts = N;
+	if (!X || !S || !q)
+		goto out;
+	for (long i = 0; i < N; i++) {
+		double u[FT_MAX_LINKS];
+		gsl_qrng_get(q, u);
+		for (int j = 0; j < d; j++)
+			X[i * d + j] = -TWO_PI / 2 + TWO_PI * u[j];
+		S[i].f = value(o, X + i * d, NULL);
+		S[i].i = i;
+		if (o->st != FT_OK) {
+			st = o->st;
+			memcpy(bad, o->bad, sizeof o->bad);
+			goto out;
+		}
+	}
+	qsort(S, (size_t)N, sizeof *S, by_start);
+	double vmax = S[0].f;
+	/* the pool: the starts above 1e-9 of the best, the highest POOL of
+	 * them (all for --local); refined: the best TOP, and every start of
+	 * the pool that no higher one lies near (multi-level single linkage) */
+	long pool = 0;
+	while (pool < N && S[pool].f > 1e-9 * vmax && isfinite(S[pool].f))
+		pool++;
+	long cap = local ? POOL_LOCAL : POOL_GLOBAL;
+	if (pool > cap)
+		pool = cap;
+	long top = TOP_STARTS;
+	double r = mlsl_radius(d, N);
+	if (!(chosen = malloc(sizeof *chosen * (size_t)(pool + 1))))
+		goto out;
+	int nchosen = 0;
+	for (long p = 0; p < pool && nchosen < MAX_CANDIDATES; p++) {
+		bool head = p < top;
+		if (!head) {
+			head = true;
+			for (long p2 = 0; p2 < p && head; p2++)
+				head = torus_euclid(d, X + S[p].i * d, X + S[p2].i * d) >= r;
+		}
+		if (head)
+			chosen[nchosen++] = S[p].i;
+	}
+	out->candidates = nchosen;
+	res = malloc(sizeof *res * (size_t)(nchosen + 1) * (size_t)(d + 1));
+	okv = malloc(sizeof *okv * (size_t)(nchosen + 1));
+	if (!res || !okv || !(out->peak = calloc(2 * (size_t)nchosen + 1, sizeof *out->peak)))
+		goto out;
+	for (int c = 0; c < nchosen; c++)
+		memcpy(res + (size_t)c * (size_t)(d + 1), X + chosen[c] * d, sizeof(double) * (size_t)d);
+	double h = TWO_PI / pow((double)N, 1.0 / d);
+	if (local) {
+		refine_all(o, a, nchosen, h, threads, WHOLE, res, okv);
+	} else {
+		/* for the global maximum only: a first stage for all, the rest for
+		 * those within FIRST_MARGIN of the best (the others are dropped
+		 * unverified, and not counted) */
+		refine_all(o, a, nchosen, h, threads, FIRST, res, okv);
+		double top = -INFINITY;
+		for (int c = 0; c < nchosen; c++)
+			if (okv[c])
+				top = fmax(top, res[(size_t)c * (size_t)(d + 1) + (size_t)d]);
+		int kept = 0;
+		for (int c = 0; c < nchosen; c++) {
+			double *x = res + (size_t)c * (size_t)(d + 1);
+			if (okv[c] && x[d] >= top - FIRST_MARGIN * fabs(top))
+				memmove(res + (size_t)kept++ * (size_t)(d + 1), x, sizeof(double) * (size_t)(d + 1));
+		}
+		nchosen = kept;
+		refine_all(o, a, nchosen, h, threads, REST, res, okv);
+	}
+	out->finished = nchosen;
+	double best = -INFINITY;
+	for (int c = 0; c < nchosen; c++)
+		if (okv[c])
+			best = fmax(best, res[(size_t)c * (size_t)(d + 1) + (size_t)d]);
+	for (int c = 0; c < nchosen; c++) {
+		double *x = res + (size_t)c * (size_t)(d + 1);
+		if (!okv[c]) {
+			out->dropped++;
+			continue;
+		}
+		if (x[d] >= best - 1e-9 * fabs(best))
+			out->reached++;
+		add_peak(out, d, x, x[d]);
+	}
+	st = FT_OK;
+out:
+	gsl_qrng_free(q);
+	free(X);
+	free(S);
+	free(chosen);
+	free(res);
+	free(okv);
+	return st;
+}
+
+ft_status ft_optimum_search(const ft_chain *c, ft_measure_id m, int k, const ft_optimum_opts *opt,
+                            ft_peaks *out, double *bad)
+{
+	int n = c->n, d = n - 1;
+	objective o = {NULL, m, n, FT_OK, {0}, k, 0, opt->lapack};
+	ft_ascent a;
+	ft_status st;
+
+	memset(out, 0, sizeof *out);
+	if ((st = ft_measure_eval_create(c, k, 1u << m, &o.e)) != FT_OK)
+		return st;
+	ft_measure_eval_set_lapack(o.e, opt->lapack);
+	ascent_init(&o, d, &a);
+	long P = opt->scan, N = opt->starts;
+	if (P <= 0 && N <= 0) {
+		if (d <= FT_OPTIMUM_GRID_MAX)
+			P = ft_optimum_scan_default(d);
+		else
+			N = ft_optimum_starts_default(d);
+	}
+	st = P > 0 ? grid_search(&o, &a, P, opt->threads, out, bad) : multistart(&o, &a, N, opt->local, opt->threads, out, bad);
+	if (st == FT_OK) {
+		add_mirrors(&o, &a, d, out);
+		finish_peaks(&o, d, out);
+	}
+	ft_measure_eval_free(o.e);
+	if (st != FT_OK)
+		ft_optimum_peaks_free(out);
+	return st;
+}
+
+ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, bool lapack,
+                          ft_peaks *out, double *bad)
+{
+	ft_optimum_opts opt = {P, 0, true, lapack, ft_sweep_processors()};
+
+	return ft_optimum_search(c, m, k, &opt, out, bad);
 }
 
 void ft_optimum_peaks_free(ft_peaks *p)

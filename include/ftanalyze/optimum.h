@@ -2,23 +2,38 @@
  * depend on theta1, so the search runs over theta2..thetan (d = n - 1
  * angles) on the torus.
  *
- * The search is systematic: a periodic grid of P points per angle is
- * scanned; every grid point at least as high as all its neighbours (all
- * 3^d - 1 of them for d <= 3, the 2 d along the axes beyond) and above
- * 1e-9 of the highest is refined by GSL's Nelder-Mead simplex
- * (nmsimplex2, restarted until it stops improving), which needs no
- * derivatives: kfm and dfm are minima of smooth functions, with creases
- * where two of them cross, and km has a kink where sigma1 = sigma2.
- * A refined point is kept only if no step of 1e-4 or 1e-6 radians along
- * any axis or along eight fixed oblique directions improves it, and, for
- * more than two angles, a fresh simplex 0.02 rad wide does not climb more
- * than 1e-9 from it (else the search goes on from there, six times at
- * most; a simplex can stall on a ridge oblique to every test direction):
- * the false peaks that
- * creases and round-off ties make on a grid climb to a true maximum of the
- * continuous function, and the duplicates merge: within 1e-4 rad, or within
- * 0.05 rad at values equal to 1e-6 (on the flat ridges of longer chains the
- * simplex stops anywhere along the ridge). */
+ * Two searches.  The grid (the default for d <= FT_OPTIMUM_GRID_MAX): a
+ * periodic grid of P points per angle is scanned; every grid point at
+ * least as high as all its neighbours (all 3^d - 1 of them for d <= 3, the
+ * 2 d along the axes beyond) and above 1e-9 of the highest is refined.
+ * The multistart (the default beyond): N points of a Sobol sequence (GSL's
+ * gsl_qrng_sobol, deterministic) over the torus are evaluated; refined are
+ * the best 200 of them and every one of the best 4096 (16384 for every
+ * local maximum) that no higher one lies near (multi-level single
+ * linkage, Rinnooy Kan and Timmer 1987: within (Gamma(1 + d/2) (2 pi)^d 4
+ * log N / N)^(1/d) / sqrt(pi)).  For the global maximum alone, each is
+ * first climbed 60 line searches, and only those then within 1e-4
+ * (relative) of the best are carried to the end (finished); the others
+ * are neither verified nor reported. 
+ *
+ * Refinement.  For d = 2 (3-link arms) as it always was: GSL's Nelder-Mead
+ * simplex (nmsimplex2, restarted until it stops improving), kept only if no
+ * step of 1e-4 or 1e-6 radians along any axis or along eight fixed oblique
+ * directions improves it, then polished by the first-order conditions
+ * (polish in optimum.c).  Beyond: one Nelder-Mead round down to 1e-3 rad,
+ * then epsilon-steepest ascent (ascent_impl.h) of the measure as a minimum
+ * of smooth pieces: per locked subset for kfm and dfm, and for every
+ * sigma_2 (km, dm and the subsets' of kfm, dfm) the family of |X^T u| over
+ * unit u, so that the kink where sigma_1 = sigma_2 is a tie like any
+ * other.  In either case a result is reported only if it is first-order
+ * stationary by ft_ascent_stationary (no ascent direction of the minimum
+ * of the pieces within 1e-9 of it, the Clarke test); from a point that is
+ * not, the ascent climbs on (three rounds), else the refinement is dropped
+ * and counted.  Duplicates merge: within 1e-4 rad, or within 0.05 rad at
+ * values equal to 1e-6 (on the flat ridges of longer chains the maxima are
+ * not isolated).  Mirror images (-theta2, ..) have the same value (the
+ * reflected arm has the same singular values): a maximum whose mirror was
+ * not found gets it added. */
 #ifndef FTANALYZE_OPTIMUM_H
 #define FTANALYZE_OPTIMUM_H
 
@@ -35,18 +50,48 @@ typedef struct {
 typedef struct {
 	ft_peak *peak;                  /* best first: value, then theta2, theta3, .. descending */
 	int count;
-	long scan;                      /* P */
-	int candidates;                 /* grid local maxima refined */
+	long scan;                      /* the grid's P, or 0 (the multistart) */
+	int candidates;                 /* grid local maxima, or starts, refined */
 	int dropped;                    /* refinements that did not reach a true maximum */
+	long starts;                    /* the multistart's N, or 0 (the grid) */
+	int finished;                   /* multistart: refinements carried to the end (see below) */
+	int reached;                    /* of them, those that ended at the best value (within 1e-9 relative) */
 } ft_peaks;
+
+/* Up to this many angles (d = n - 1) the default search is the grid: on
+ * 4-link arms it finds more of the local maxima than the multistart, in
+ * about the same time. */
+#define FT_OPTIMUM_GRID_MAX 3
 
 /* The default P for d = n - 1 angles: 360 for d <= 2 (1 degree), then
  * fewer, so that P^d stays near 2e6. */
 long ft_optimum_scan_default(int d);
 
+/* The default number of Sobol starts for d angles: 32768. */
+long ft_optimum_starts_default(int d);
+
+#define FT_OPTIMUM_MAX_THREADS 64
+
+typedef struct {
+	long scan;                      /* > 0: the grid of P points per angle */
+	long starts;                    /* > 0 (and scan 0): the multistart from N points */
+	bool local;                     /* every local maximum wanted: the multistart refines more */
+	bool lapack;                    /* ft_measure_eval_set_lapack */
+	int threads;                    /* refinements on this many threads (< 2: the caller's alone) */
+} ft_optimum_opts;
+
 /* Find the maxima of measure m (k locked joints for fault measures) on
- * chain c with P points per angle (0: the default).  Returns FT_OK,
- * FT_ENOMEM, or FT_EINERTIA (at the configuration in *bad). */
+ * chain c: the grid if opt->scan > 0, the multistart if opt->starts > 0,
+ * else the grid with the default P for d <= FT_OPTIMUM_GRID_MAX and the
+ * multistart with the default N beyond.  The result does not depend on
+ * the threads.  Returns FT_OK (count 0 if no maximum is above zero),
+ * FT_ENOMEM, or a failed evaluation's status (FT_EINERTIA) at the
+ * configuration in *bad (n angles). */
+ft_status ft_optimum_search(const ft_chain *c, ft_measure_id m, int k, const ft_optimum_opts *opt,
+                            ft_peaks *out, double *bad);
+
+/* ft_optimum_search with scan P (0: the default search), every local
+ * maximum, on every processor (ft_sweep_processors). */
 ft_status ft_optimum_find(const ft_chain *c, ft_measure_id m, int k, long P, bool lapack,
                           ft_peaks *out, double *bad);
 void ft_optimum_peaks_free(ft_peaks *p);

@@ -11,22 +11,27 @@
 #include "ftanalyze/optimum.h"
 #include "ftanalyze/selfmotion.h"
 #include "ftanalyze/regions.h"
+#include "ftanalyze/sweep.h"
 
 void cmd_optimum_usage(FILE *f)
 {
 	fputs("usage: ftanalyze [ROBOT OPTIONS] optimum [OPTIONS]\n\n"
 	      "The global maximum of a measure over c-space, or with --local every local\n"
-	      "maximum: a grid scan, each grid peak refined by Nelder-Mead (GSL), checked to\n"
-	      "be a true maximum, duplicates merged, mirror images (-theta2, ..) paired.\n\n"
+	      "maximum.  Up to 4 links a grid scan, each grid peak refined; beyond, a Sobol\n"
+	      "multistart, the best starts refined.  Refined by Nelder-Mead (GSL) and, beyond\n"
+	      "3 links, epsilon-steepest ascent; each checked first-order stationary,\n"
+	      "duplicates merged, mirror images (-theta2, ..) paired.\n\n"
 	      "  -m, --measure M       the measure to maximize (default kfm)\n"
 	      "  -k, --failures K      K joints locked at once for fault measures (default 1)\n"
 	      "  -l, --local           every local maximum, best first\n"
-	      "  -S, --scan P          grid points per angle (default 360 for 3 links)\n"
+	      "  -S, --scan P          the grid, P points per angle (default 360 for 3 links)\n"
 	      "      --point X,Y       the maxima on the self-motion manifold of the end effector\n"
 	      "                        at (X, Y), any n >= 3: a Sobol multistart over the manifold\n"
 	      "      --radius R        the same anywhere at distance R (the end effector at (R, 0))\n"
-	      "      --starts N        with --point or --radius: Sobol starts (default 4096 (n - 2),\n"
+	      "      --starts N        Sobol starts: over c-space the multistart (default 32768\n"
+	      "                        from 5 links); with --point or --radius (default 4096 (n - 2),\n"
 	      "                        at most 32768)\n"
+	      "  -T, --threads N       threads refining (default: every processor)\n"
 	      "  -d, --draw FILE       the arm at each maximum printed: joint positions for gnuplot\n", f);
 	cli_table_options_usage(f, 15, true);
 }
@@ -118,11 +123,18 @@ static void write_header(FILE *f, const cli_cols *cols, const ft_chain *chain, c
 	ft_measure_id m = cols->measure[0];
 
 	cli_cols_provenance(f, "optimum", cols, chain);
-	fprintf(f, "# maxima of %s: grid of %ld points per angle over theta2..theta%d, %d grid "
-	        "peaks refined by Nelder-Mead, %d true local maxima%s", ft_measure_name(m), P,
-	        chain->n, pk->candidates, pk->count, pk->dropped ? "" : "\n");
+	if (P)
+		fprintf(f, "# maxima of %s: grid of %ld points per angle over theta2..theta%d, %d grid "
+		        "peaks refined by Nelder-Mead%s, %d true local maxima", ft_measure_name(m), P,
+		        chain->n, pk->candidates, chain->n > 3 ? " and epsilon-steepest ascent" : "", pk->count);
+	else
+		fprintf(f, "# maxima of %s: %ld Sobol starts over theta2..theta%d, %d refined by "
+		        "Nelder-Mead and epsilon-steepest ascent, %d of them to the end, %d of those reaching "
+		        "the best value (within 1e-9 relative), %d true local maxima", ft_measure_name(m),
+		        pk->starts, chain->n, pk->candidates, pk->finished, pk->reached, pk->count);
 	if (pk->dropped)
-		fprintf(f, " (%d refinements dropped: no true maximum reached)\n", pk->dropped);
+		fprintf(f, " (%d refinements dropped: no true maximum reached)", pk->dropped);
+	fputc('\n', f);
 	fprintf(f, "# %s; theta1 = 0 (no measure depends on it); ties: the locked joints within "
 	        "1e-7 of the minimum; mirror: %s; region: kfm/dfm region "
 	        "(ftanalyze regions)\n", local ? "every local maximum, best first" : "the global maximum",
@@ -175,7 +187,7 @@ struct opts {
 	int where;              /* OPT_POINT, OPT_RADIUS or 0 (c-space) */
 	double pt[2];
 	long starts;
-	long scan;
+	long scan, threads;
 	const char *drawing;
 };
 
@@ -206,6 +218,7 @@ static int take(void *ctx, int opt, const char *arg)
 		o->where = opt;
 		return 0;
 	case OPT_STARTS: return cli_parse_int("--starts", arg, 1, 10000000, &o->starts) ? EXIT_USAGE : 0;
+	case 'T': return cli_parse_int("--threads", arg, 1, FT_OPTIMUM_MAX_THREADS, &o->threads) ? EXIT_USAGE : 0;
 	default: return cli_measure_option(&o->cols, opt, arg);
 	}
 }
@@ -284,9 +297,10 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 		{"point", required_argument, NULL, OPT_POINT},
 		{"radius", required_argument, NULL, OPT_RADIUS},
 		{"starts", required_argument, NULL, OPT_STARTS},
+		{"threads", required_argument, NULL, 'T'},
 		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_LAPACK, CLI_OPT_END,
 	};
-	static const cli_command cmd = {"optimum", ":m:k:lS:d:rP:f:o:h", lo, cmd_optimum_usage, false, NULL};
+	static const cli_command cmd = {"optimum", ":m:k:lS:T:d:rP:f:o:h", lo, cmd_optimum_usage, false, NULL};
 	struct opts o = {0};
 	int rc;
 	ft_chain chain;
@@ -309,24 +323,31 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 	int d = chain.n - 1;
 	if (o.where)
 		return on_manifold(&o, &cols, &chain);
-	if (o.starts) {
-		ft_error("--starts goes with --point or --radius; over c-space the search is a grid (--scan)");
+	if (o.starts && scan) {
+		ft_error("--scan and --starts: one search at a time (the grid or the multistart)");
 		return EXIT_USAGE;
 	}
-	long P = scan ? scan : ft_optimum_scan_default(d);
-	if (pow((double)P, d) > 2e8) {
+	/* the grid up to FT_OPTIMUM_GRID_MAX angles (its results for 3-link
+	 * arms are the paper's), the multistart beyond */
+	long P = scan ? scan : !o.starts && d <= FT_OPTIMUM_GRID_MAX ? ft_optimum_scan_default(d) : 0;
+	if (P && pow((double)P, d) > 2e8) {
 		ft_error("--scan: %ld points per angle over %d angles is %.3g grid points; the limit is 2e8",
 		         P, d, pow((double)P, d));
 		return EXIT_USAGE;
 	}
 	ft_measure_id m = cols.measure[0];
-	ft_status st = ft_optimum_find(&chain, m, cols.k, P, cols.lapack, &pk, bad);
+	ft_optimum_opts opt = {P, P ? 0 : o.starts ? o.starts : ft_optimum_starts_default(d), local, cols.lapack,
+	                       o.threads ? (int)o.threads : ft_sweep_processors()};
+	ft_status st = ft_optimum_search(&chain, m, cols.k, &opt, &pk, bad);
 	if (st != FT_OK)
 		return cli_eval_failed(NULL, 0, "", st, NULL, chain.n);
 	if (pk.count == 0) {
 		ft_optimum_peaks_free(&pk);
-		ft_error("%s has no maximum above zero on a grid of %ld points per angle",
-		         ft_measure_name(m), P);
+		if (P)
+			ft_error("%s has no maximum above zero on a grid of %ld points per angle",
+			         ft_measure_name(m), P);
+		else
+			ft_error("%s has no maximum above zero from %ld starts", ft_measure_name(m), opt.starts);
 		return EXIT_DATA;
 	}
 	ft_regions *reg = cols.k == 1 && chain.n == 3 ? ft_regions_arm(&chain) : NULL;

@@ -102,4 +102,31 @@ fails 2 "$P --point: --scan is for the c-space grid; on a manifold the search is
 fails 2 "$P --radius: a robot of 2 links has no redundancy: its configurations at a point are two elbows, not a manifold to optimize over" \
 	"--radius on a 2-link arm" "$FT" --lengths 1,1 --masses 1,1 optimum -m km --radius 1
 
+# beyond 4 links: the Sobol multistart (ftanalyze(1), optimum)
+R6="--lengths 1,0.9,0.8,0.7,0.6,0.5 --masses 1,1,1,1,1,1"
+"$FT" $R6 optimum -m kfm -P 17 >"$tmp/o6"
+grep -q '^# maxima of kfm: 32768 Sobol starts over theta2\.\.theta6, [0-9]* refined by Nelder-Mead and epsilon-steepest ascent, [0-9]* of them to the end, [1-9][0-9]* of those reaching the best value (within 1e-9 relative), [0-9]* true local maxima' "$tmp/o6"
+check "6 links: the header names the multistart, its starts and how many refinements reached the best value" test $? -eq 0
+awk 'BEGIN { srand(7); for (i = 0; i < 20000; i++) { printf "0"; for (j = 0; j < 5; j++) printf " %.6f", 360 * rand() - 180; printf "\n" } }' |
+	"$FT" $R6 measure -m kfm -P 17 --no-header | awk '$7 > b { b = $7 } END { printf "%.17g\n", b }' >"$tmp/b6"
+awk -v b="$(cat "$tmp/b6")" '!/^#/ { exit !($2 >= b - 1e-13) }' "$tmp/o6"
+check "6 links: the global kfm maximum beats 20000 random configurations" test $? -eq 0
+# the mirror column without --local: never a rank (that row is not printed)
+bad=0
+for args in "optimum" "optimum -m km" "$R4 optimum -m dfm" "$R6 optimum -m km"; do
+	# shellcheck disable=SC2086
+	"$FT" $args --no-header | awk '{ m = $(NF - 1); exit !(m == "yes" || m == "self" || m == "-") }' || bad=1
+done
+check "without --local the mirror column is yes, self or -, never the rank of an unprinted row" test $bad -eq 0
+"$FT" $R6 optimum -m kfm --local --starts 4096 -P 17 --no-header >"$tmp/l6"
+awk '{ v[$1] = $2; m[$1] = $(NF - 1) } END { for (r in v) { q = m[r]; if (q == "self") continue
+	if (!(q in v) || m[q] != r || (v[q] - v[r])^2 > 1e-24 * v[r]^2) exit 1 } exit NR < 2 }' "$tmp/l6"
+check "6 links --local: every mirror names a printed rank, whose mirror is the first, at the same value" test $? -eq 0
+"$FT" $R6 optimum -m kfm --local --starts 4096 -P 17 --no-header --threads 1 >"$tmp/t1"
+cmp -s "$tmp/t1" "$tmp/l6"
+check "--threads 1 and the default threads print the same maxima" test $? -eq 0
+fails 2 "$P --scan and --starts: one search at a time (the grid or the multistart)" "--scan with --starts" \
+	"$FT" optimum --scan 100 --starts 100
+fails 2 "$P --threads: 0 is out of range [1, 64]" "no threads" "$FT" optimum --threads 0
+
 done_testing

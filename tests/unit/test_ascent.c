@@ -3,7 +3,9 @@
  * the optimality certificate and an independent accelerated projected
  * gradient), and climbs on max-min problems whose maxima are known: planes
  * and paraboloids and cones tied at a vertex, a steep ridge oblique to every
- * axis, a smooth concave quadratic, many pieces tied at once. */
+ * axis, a smooth concave quadratic, many pieces tied at once, and the
+ * isotropic kink of a smallest singular value as a family (a cone, and a
+ * ridge to follow). */
 #include <stdlib.h>
 #include <string.h>
 #include <gsl/gsl_linalg.h>
@@ -590,6 +592,76 @@ static void test_stationary(void **state)
 	gsl_rng_free(r);
 }
 
+/* A family (ascent_impl.h): sigma_2 = sqrt(lambda_min(A)) of A = [m + h,
+ * b; b, m - h], lambda_min = m - sqrt(h^2 + b^2), as the exact piece and
+ * the members at 0, 45 and 90 degrees, sqrt(m + h), sqrt(m + b), sqrt(m -
+ * h).  cone: m = 2 - |x|^2, h = x0 + 0.3 x2, b = x1 - 0.2 x2: an isotropic
+ * kink at 0, the maximum sqrt(2).  ridge: m = 2 + 0.1 x2 - |x|^2, h = x0,
+ * b = x1: isotropic along the x2 axis, where sigma_2 = sqrt(2 + 0.1 x2 -
+ * x2^2) rises to sqrt(2.0025) at x2 = 0.05; off the axis it falls
+ * linearly, so that a climb must follow the kink. */
+typedef struct {
+	int ridge;
+} iso_t;
+
+static int iso_pieces(void *ctx, const double *x, double *out, double *f)
+{
+	const iso_t *t = ctx;
+	double m, h, b;
+
+	if (t->ridge) {
+		m = 2 + 0.1 * x[2] - x[0] * x[0] - x[1] * x[1] - x[2] * x[2];
+		h = x[0];
+		b = x[1];
+	} else {
+		m = 2 - x[0] * x[0] - x[1] * x[1] - x[2] * x[2];
+		h = x[0] + 0.3 * x[2];
+		b = x[1] - 0.2 * x[2];
+	}
+	out[0] = sqrt(m - hypot(h, b));
+	out[1] = sqrt(m + h);
+	out[2] = sqrt(m + b);
+	out[3] = sqrt(m - h);
+	*f = out[0];
+	return 0;
+}
+
+static void test_family(void **state)
+{
+	gsl_rng *r = test_rng(31);
+	(void)state;
+	for (int ridge = 0; ridge <= 1; ridge++) {
+		iso_t t = {ridge};
+		ft_ascent a;
+		ft_ascent_defaults(&a, 3, 4, iso_pieces, &t);
+		a.families = 1;
+		a.eps_min = 1e-12;
+		const double want[3] = {0, 0, ridge ? 0.05 : 0}, fmax = ridge ? sqrt(2.0025) : sqrt(2);
+		for (int start = 0; start < 5; start++) {
+			double x[3], f;
+			for (int i = 0; i < 3; i++)
+				x[i] = want[i] + uniform(r, -0.3, 0.3);
+			assert_true(ft_ascent_climb(&a, x, &f));
+			if (!(fabs(f - fmax) <= 1e-11 && fabs(x[0]) <= 1e-8 && fabs(x[1]) <= 1e-8 &&
+			      fabs(x[2] - want[2]) <= (ridge ? 1e-5 : 1e-8))) {
+				print_error("%s, start %d: f - max = %.3g at (%.3g, %.3g, %.3g)\n", ridge ? "ridge" : "cone",
+				            start, f - fmax, x[0], x[1], x[2]);
+				fail();
+			}
+			assert_true(ft_ascent_stationary(&a, x, f, 1e-9, NULL));
+		}
+		/* on the ridge below its top: not stationary, and the direction
+		 * runs along the ridge */
+		if (ridge) {
+			double x[3] = {0, 0, -0.2}, dir[3], f;
+			iso_pieces(&t, x, (double[4]){0}, &f);
+			assert_false(ft_ascent_stationary(&a, x, f, 1e-9, dir));
+			assert_true(dir[2] > 0 && fabs(dir[0]) < 1e-6 * dir[2] && fabs(dir[1]) < 1e-6 * dir[2]);
+		}
+	}
+	gsl_rng_free(r);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -603,6 +675,7 @@ int main(void)
 		cmocka_unit_test(test_quadratic),
 		cmocka_unit_test(test_many_pieces),
 		cmocka_unit_test(test_stationary),
+		cmocka_unit_test(test_family),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

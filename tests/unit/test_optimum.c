@@ -1,9 +1,13 @@
 /* Maxima and regions against independent facts: a fine scan, first-order
  * conditions, the derived isotropic optimum, mirror symmetry, constructed
- * grids with known components, and the region count of the unit arm derived
- * from its singular lines. */
+ * grids with known components, the region count of the unit arm derived
+ * from its singular lines; on random arms of 4 to 8 links, random samples
+ * polished by the test's own compass search, small steps from every
+ * reported maximum, and the mirror pairs; the false maximum of a ridge
+ * once reported on a 4-link arm. */
 #include <stdlib.h>
 #include <string.h>
+#include <gsl/gsl_randist.h>
 #include "testutil.h"
 #include "ftanalyze/optimum.h"
 #include "ftanalyze/regions.h"
@@ -267,6 +271,251 @@ static void test_region_maxima(void **state)
 	ft_regions_free(g);
 }
 
+
+/* The measure at the d = n - 1 angles x (theta1 = 0), by a fresh point
+ * evaluation: independent of the search's code. */
+static double at(ft_eval *e, ft_measure_id m, int n, const double *x)
+{
+	double th[FT_MAX_LINKS] = {0};
+	ft_result r;
+	for (int i = 1; i < n; i++)
+		th[i] = x[i - 1];
+	if (ft_measure_eval_run(e, th, &r) != FT_OK)
+		return -INFINITY;
+	return r.value[m];
+}
+
+/* The test's own polish: compass search, steps 0.1 rad halving to 1e-9
+ * along the axes and the diagonals of axis pairs. */
+static double compass(ft_eval *e, ft_measure_id m, int n, double *x)
+{
+	int d = n - 1;
+	double f = at(e, m, n, x);
+	for (double s = 0.1; s > 1e-9; ) {
+		bool up = false;
+		for (int i = 0; i < d; i++)
+			for (int j = i; j < d; j++)
+				for (int si = -1; si <= 1; si += 2)
+					for (int sj = -1; sj <= (i == j ? -1 : 1); sj += 2) {
+						double y[FT_MAX_LINKS];
+						memcpy(y, x, sizeof(double) * (size_t)d);
+						y[i] += si * s;
+						if (j != i)
+							y[j] += sj * s;
+						double fy = at(e, m, n, y);
+						if (fy > f) {
+							f = fy;
+							memcpy(x, y, sizeof(double) * (size_t)d);
+							up = true;
+						}
+					}
+		if (!up)
+			s /= 2;
+	}
+	return f;
+}
+
+/* Random arms of 4 to 8 links: the global optimum is at least as high as
+ * every point of 20000 configurations from rand(), and as the best five of
+ * them polished by the test's compass search. */
+static void test_random_arms_global(void **state)
+{
+	static const struct { int n; ft_measure_id m; int k; } cases[] = {
+		{4, FT_KFM, 1}, {4, FT_KM, 1}, {5, FT_DFM, 1}, {5, FT_KM, 1}, {6, FT_KFM, 1},
+		{6, FT_DM, 1}, {7, FT_KFM, 2}, {8, FT_KFM, 1}, {8, FT_KM, 1},
+	};
+	gsl_rng *g = test_rng(41);
+	(void)state;
+	srand(43);
+	for (size_t t = 0; t < sizeof cases / sizeof cases[0]; t++) {
+		int n = cases[t].n, d = n - 1;
+		ft_measure_id m = cases[t].m;
+		ft_chain c = random_chain(g, n, 1);
+		ft_optimum_opts opt = {0, 0, false, false, 2};
+		ft_peaks pk;
+		double bad[FT_MAX_LINKS];
+		assert_int_equal(ft_optimum_search(&c, m, cases[t].k, &opt, &pk, bad), FT_OK);
+		assert_true(pk.count >= 1);
+		ft_eval *e = test_eval(&c, cases[t].k, 1u << m);
+		double best[5][FT_MAX_LINKS], bv[5] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY, -INFINITY};
+		for (int i = 0; i < 20000; i++) {
+			double x[FT_MAX_LINKS];
+			for (int j = 0; j < d; j++)
+				x[j] = -PI + 2 * PI * rand() / ((double)RAND_MAX + 1);
+			double f = at(e, m, n, x);
+			int low = 0;
+			for (int q = 1; q < 5; q++)
+				if (bv[q] < bv[low])
+					low = q;
+			if (f > bv[low]) {
+				bv[low] = f;
+				memcpy(best[low], x, sizeof(double) * (size_t)d);
+			}
+		}
+		double top = pk.peak[0].value;
+		assert_close(at(e, m, n, pk.peak[0].theta + 1), top, 1e-15 * top);
+		for (int q = 0; q < 5; q++) {
+			double f = compass(e, m, n, best[q]);
+			if (!(top >= f - 1e-12 * (1 + f))) {
+				print_error("%d links, %s: the optimum %.17g is below a polished sample %.17g\n", n,
+				            ft_measure_name(m), top, f);
+				fail();
+			}
+		}
+		ft_measure_eval_free(e);
+		ft_optimum_peaks_free(&pk);
+	}
+	gsl_rng_free(g);
+}
+
+/* Every local maximum reported on random arms of 4 to 6 links (the grid
+ * for 4, the multistart from 8192 starts beyond): no step of 1e-6 rad in 200 random
+ * directions, nor towards any other reported maximum, raises it by more
+ * than round-off; mirror images pair: the measure is even in theta, the
+ * mirror's mirror is the maximum itself, at (-theta2, ..) and the same
+ * value. */
+static void test_local_maxima_first_order(void **state)
+{
+	static const struct { int n; ft_measure_id m; } cases[] = {
+		{4, FT_KFM}, {4, FT_KM}, {4, FT_DFM}, {5, FT_KFM}, {5, FT_KM}, {6, FT_DFM}, {6, FT_DM},
+	};
+	gsl_rng *g = test_rng(47);
+	(void)state;
+	for (size_t t = 0; t < sizeof cases / sizeof cases[0]; t++) {
+		int n = cases[t].n, d = n - 1;
+		ft_measure_id m = cases[t].m;
+		ft_chain c = random_chain(g, n, t % 2);
+		ft_optimum_opts opt = {0, n > 4 ? 8192 : 0, true, false, 2};
+		ft_peaks pk;
+		double bad[FT_MAX_LINKS];
+		assert_int_equal(ft_optimum_search(&c, m, 1, &opt, &pk, bad), FT_OK);
+		assert_true(pk.count >= 2);
+		ft_eval *e = test_eval(&c, 1, 1u << m);
+		for (int p = 0; p < pk.count; p++) {
+			const ft_peak *k = &pk.peak[p];
+			const double *x = k->theta + 1;
+			double f = at(e, m, n, x), tol = 1e-12 * (1 + fabs(f));
+			assert_close(f, k->value, 1e-15 * (1 + f));
+			for (int q = 0; q < 200 + pk.count; q++) {
+				double u[FT_MAX_LINKS], nn = 0, y[FT_MAX_LINKS];
+				if (q < 200) {
+					for (int i = 0; i < d; i++)
+						u[i] = gsl_ran_gaussian(g, 1);
+				} else if (q - 200 != p) {
+					for (int i = 0; i < d; i++)
+						u[i] = remainder(pk.peak[q - 200].theta[i + 1] - x[i], 2 * PI);
+				} else {
+					continue;
+				}
+				for (int i = 0; i < d; i++)
+					nn += u[i] * u[i];
+				for (int i = 0; i < d; i++)
+					y[i] = x[i] + 1e-6 * u[i] / sqrt(nn);
+				double fy = at(e, m, n, y);
+				if (!(fy <= f + tol)) {
+					print_error("%d links, %s: maximum %d (%.17g) rises by %.3g %s\n", n, ft_measure_name(m), p,
+					            f, fy - f, q < 200 ? "in a random direction" : "towards another maximum");
+					fail();
+				}
+			}
+			assert_true(k->mirror >= 0);
+			const ft_peak *mk = &pk.peak[k->mirror];
+			if (mk->mirror != p) {
+				print_error("%d links, %s: maximum %d's mirror is %d, whose mirror is %d\n", n,
+				            ft_measure_name(m), p, k->mirror, mk->mirror);
+				fail();
+			}
+			assert_rel(mk->value, k->value, 1e-12, 0);
+			/* at (-theta2, ..): to 1e-4 rad, or on a ridge of equal values
+			 * (maxima that are not isolated) to the 0.05 rad of a merge */
+			double neg[FT_MAX_LINKS], dist = 0;
+			for (int i = 0; i < d; i++) {
+				neg[i] = -x[i];
+				dist = fmax(dist, fabs(remainder(mk->theta[i + 1] + x[i], 2 * PI)));
+			}
+			if (k->mirror != p && !(dist < 1e-4 || (dist < 0.05 && fabs(mk->value - f) <= 1e-6 * f))) {
+				print_error("%d links, %s: maximum %d (%.17g) and its mirror %d (%.17g) %.3g rad apart\n",
+				            n, ft_measure_name(m), p, f, k->mirror, mk->value, dist);
+				fail();
+			}
+			assert_rel(at(e, m, n, neg), f, 1e-14, 1e-300);
+		}
+		ft_measure_eval_free(e);
+		ft_optimum_peaks_free(&pk);
+	}
+	gsl_rng_free(g);
+}
+
+/* Defect 1: on the 4-link arm 0.4, 0.3, 0.2, 0.1 m, 4, 3, 2, 1 kg, the
+ * search once listed kfm = 0.231084349 at (-37.14, -100.77, -53.65) deg as
+ * a third local maximum, though kfm rises all along the straight segment
+ * from it to the maximum (-37.166, -100.693, -53.761) beside it.  That
+ * rise is checked here from first principles, then that no maximum is
+ * reported within 0.5 deg of the point except one as high as the true
+ * one, and that every maximum has its mirror. */
+static void test_defect_false_ridge_maximum(void **state)
+{
+	ft_chain c = {.n = 4};
+	const double L[4] = {0.4, 0.3, 0.2, 0.1}, M[4] = {4, 3, 2, 1};
+	(void)state;
+	for (int i = 0; i < 4; i++) {
+		c.length[i] = L[i];
+		c.mass[i] = M[i];
+	}
+	ft_chain_default_rods(&c);
+	ft_eval *e = test_eval(&c, 1, 1u << FT_KFM);
+	const double old[3] = {-37.14 * DEG, -100.77 * DEG, -53.65 * DEG};
+	const double top[3] = {-37.1659576 * DEG, -100.6934867 * DEG, -53.7611453 * DEG};
+	double prev = at(e, FT_KFM, 4, old);
+	for (int s = 1; s <= 20; s++) {
+		double y[3];
+		for (int i = 0; i < 3; i++)
+			y[i] = old[i] + (top[i] - old[i]) * s / 20;
+		double f = at(e, FT_KFM, 4, y);
+		assert_true(f > prev);
+		prev = f;
+	}
+	ft_peaks pk;
+	double bad[FT_MAX_LINKS];
+	assert_int_equal(ft_optimum_find(&c, FT_KFM, 1, 0, false, &pk, bad), FT_OK);
+	double best = pk.peak[0].value;
+	assert_true(best >= prev - 1e-15);
+	for (int p = 0; p < pk.count; p++) {
+		double dist = 0;
+		for (int i = 0; i < 3; i++)
+			dist = fmax(dist, fabs(remainder(pk.peak[p].theta[i + 1] - old[i], 2 * PI)));
+		if (dist < 0.5 * DEG)
+			assert_true(pk.peak[p].value >= best - 1e-12);
+		assert_true(pk.peak[p].mirror >= 0);
+	}
+	ft_measure_eval_free(e);
+	ft_optimum_peaks_free(&pk);
+}
+
+/* The same result on 1 and 2 threads, and the multistart's counts. */
+static void test_threads_alike(void **state)
+{
+	gsl_rng *g = test_rng(53);
+	ft_chain c = random_chain(g, 6, 1);
+	ft_peaks a, b;
+	double bad[FT_MAX_LINKS];
+	(void)state;
+	ft_optimum_opts o1 = {0, 4096, true, false, 1}, o2 = {0, 4096, true, false, 2};
+	assert_int_equal(ft_optimum_search(&c, FT_KFM, 1, &o1, &a, bad), FT_OK);
+	assert_int_equal(ft_optimum_search(&c, FT_KFM, 1, &o2, &b, bad), FT_OK);
+	assert_int_equal(a.count, b.count);
+	assert_int_equal(a.starts, 4096);
+	assert_int_equal(a.scan, 0);
+	assert_true(a.reached >= 1 && a.reached <= a.candidates);
+	for (int p = 0; p < a.count; p++) {
+		assert_true(a.peak[p].value == b.peak[p].value);
+		assert_memory_equal(a.peak[p].theta, b.peak[p].theta, sizeof a.peak[p].theta);
+	}
+	ft_optimum_peaks_free(&a);
+	ft_optimum_peaks_free(&b);
+	gsl_rng_free(g);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -276,6 +525,10 @@ int main(void)
 		cmocka_unit_test(test_torus_components),
 		cmocka_unit_test(test_unit_arm_regions),
 		cmocka_unit_test(test_region_maxima),
+		cmocka_unit_test(test_random_arms_global),
+		cmocka_unit_test(test_local_maxima_first_order),
+		cmocka_unit_test(test_defect_false_ridge_maximum),
+		cmocka_unit_test(test_threads_alike),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
