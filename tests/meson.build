@@ -4,7 +4,7 @@ unit_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP'})
 first = {'optimum' : 18, 'cli-inverse' : 13, 'cli-optimum' : 11, 'manifold' : 8, 'row' : 7, 'cli-outputs' : 6,
          'cli-figures' : 5, 'number' : 5}
 
-foreach t : ['ascent', 'io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion', 'simulate', 'failure', 'sweep', 'inverse', 'path', 'row', 'manifold']
+foreach t : ['ascent', 'gradient', 'io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion', 'simulate', 'failure', 'sweep', 'inverse', 'path', 'row', 'manifold']
   exe = executable('test_' + t, 'unit/test_' + t + '.c',
     dependencies : [core_dep, cmocka_dep])
   test(t, exe, env : unit_env, protocol : 'tap', suite : 'unit', timeout : 120,

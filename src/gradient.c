@@ -1,0 +1,400 @@
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "ascent_impl.h"
+#include "ftanalyze/gradient.h"
+#include "ftanalyze/inertia.h"
+#include "ftanalyze/jacobian.h"
+#include "ftanalyze/linalg.h"
+#include "measure_impl.h"
+
+/* The pieces' A = X X^T and dA / d theta_i, in the evaluator's normalised
+ * units (measure_impl.h), are written here rather than taken from LAPACK:
+ * they are sums of 2-vectors over the links, and the only factorization,
+ * FM's Cholesky, is ft_linalg_chol_solve's. */
+struct ft_grad {
+	ft_eval *e;             /* the measure's values (robot units) and the subsets */
+	ft_measure_id m;
+	bool dyn;
+	int n, p, npieces;
+	const int *keep;        /* npieces rows of p working joints */
+	double *value;          /* npieces */
+	double *A;              /* npieces x 3: A11, A12, A22 (normalised units) */
+	double *dA;             /* npieces x 3 n: dA11, dA12, dA22 per joint */
+	double *dM;             /* n x n x n: dM / d theta_i, column-major, i slowest */
+	double *W;              /* p x (2 + 2 n): the solves */
+	double *F;              /* p x p: FM, then its factor */
+	double *hull;           /* FT_GRAD_HULL_MAX x n: projected, scaled gradients */
+	double *fam;            /* FT_GRAD_HULL_MAX x 3 n: the families' */
+};
+
+ft_status ft_grad_create(const ft_chain *c, ft_measure_id m, int k, ft_grad **out)
+{
+	ft_status st;
+	ft_grad *g;
+	int n = c->n;
+
+	*out = NULL;
+	if (m != FT_KM && m != FT_DM && m != FT_KFM && m != FT_DFM)
+		return FT_EINVAL;
+	bool fault = ft_measure_fault(m);
+	ft_eval_problem why;
+	if ((st = ft_measure_eval_check(c, k, 1u << m, &why)) != FT_OK)
+		return st;
+	if (!(g = calloc(1, sizeof *g)))
+		return FT_ENOMEM;
+	if ((st = ft_measure_eval_create(c, k, 1u << m, &g->e)) != FT_OK) {
+		free(g);
+		return st;
+	}
+	g->m = m;
+	g->dyn = ft_measure_dynamic(m);
+	g->n = n;
+	g->p = fault ? n - k : n;
+	g->npieces = fault ? ft_measure_eval_nsubsets(g->e) : 1;
+	g->keep = fault ? g->e->keep : g->e->all;
+	size_t P = (size_t)g->npieces, N = (size_t)n, p = (size_t)g->p;
+	g->value = malloc(sizeof(double) * P);
+	g->A = malloc(sizeof(double) * 3 * P);
+	g->dA = malloc(sizeof(double) * 3 * N * P);
+	g->dM = g->dyn ? malloc(sizeof(double) * N * N * N) : NULL;
+	g->W = malloc(sizeof(double) * p * (2 + 2 * N));
+	g->F = malloc(sizeof(double) * p * p);
+	g->hull = malloc(sizeof(double) * FT_GRAD_HULL_MAX * N);
+	g->fam = malloc(sizeof(double) * FT_GRAD_HULL_MAX * 3 * N);
+	if (!g->value || !g->A || !g->dA || (g->dyn && !g->dM) || !g->W || !g->F || !g->hull || !g->fam) {
+		ft_grad_free(g);
+		return FT_ENOMEM;
+	}
+	*out = g;
+	return FT_OK;
+}
+
+void ft_grad_free(ft_grad *g)
+{
+	if (!g)
+		return;
+	ft_measure_eval_free(g->e);
+	free(g->value);
+	free(g->A);
+	free(g->dA);
+	free(g->dM);
+	free(g->W);
+	free(g->F);
+	free(g->hull);
+	free(g->fam);
+	free(g);
+}
+
+int ft_grad_npieces(const ft_grad *g) { return g->npieces; }
+
+static double cross(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
+
+/* dM / d theta_i for every i, from M = sum_l m_l Jc_l^T Jc_l + I_l w_l^T w_l
+ * (the second term constant): with column a of Jc_l perp(q_l - p_a) and
+ * its derivative -(q_l - p_max(i, a)), entry (a, b) of dM_i is
+ * sum over l >= max(a, b, i) of m_l (cross(q_l - p_max(i, a), q_l - p_b) -
+ * cross(q_l - p_a, q_l - p_max(i, b))), since perp(x) . y = cross(x, y).
+ * O(n^4) multiply-adds, some 4000 for 8 links. */
+static void inertia_derivatives(const ft_chain *c, const double *pos, const double *dir, double *dM)
+{
+	int n = c->n;
+	double q[2 * FT_MAX_LINKS];
+
+	for (int l = 0; l < n; l++) {
+		q[2 * l] = pos[2 * l] + c->com[l] * dir[2 * l];
+		q[2 * l + 1] = pos[2 * l + 1] + c->com[l] * dir[2 * l + 1];
+	}
+	for (int i = 0; i < n; i++)
+		for (int b = 0; b < n; b++)
+			for (int a = 0; a <= b; a++) {
+				int ia = a > i ? a : i, ib = b > i ? b : i, l0 = ib;
+				double s = 0;
+				for (int l = l0; l < n; l++) {
+					double qx = q[2 * l], qy = q[2 * l + 1];
+					s += c->mass[l] * (cross(qx - pos[2 * ia], qy - pos[2 * ia + 1], qx - pos[2 * b],
+					                         qy - pos[2 * b + 1]) -
+					                   cross(qx - pos[2 * a], qy - pos[2 * a + 1], qx - pos[2 * ib],
+					                         qy - pos[2 * ib + 1]));
+				}
+				dM[(size_t)i * n * n + a + (size_t)n * b] = dM[(size_t)i * n * n + b + (size_t)n * a] = s;
+			}
+}
+
+/* Piece s's A and dA (normalised units) from J, M, dM at pos. */
+static ft_status piece(ft_grad *g, int s, const double *pos, const double *J, const double *M)
+{
+	int n = g->n, p = g->p, ex = 2 * n;
+	const int *keep = g->keep + (size_t)s * p;
+	double *A = g->A + 3 * s, *dA = g->dA + (size_t)3 * n * s, *W = g->W, *F = g->F;
+	double X[2 * FT_MAX_LINKS], D[2 * FT_MAX_LINKS];   /* X and dX_i, as p x 2 (X^T) */
+
+	/* X^T: FJ^T, or FM^-1 FJ^T, p x 2 */
+	for (int b = 0; b < p; b++) {
+		X[b] = J[2 * keep[b]];
+		X[b + p] = J[2 * keep[b] + 1];
+	}
+	if (g->dyn) {
+		for (int b = 0; b < p; b++)
+			for (int a = 0; a < p; a++)
+				F[a + (size_t)p * b] = M[keep[a] + (size_t)n * keep[b]];
+		/* columns 0, 1: FJ^T; then for each i the two columns of
+		 * dFJ_i^T - dFM_i X^T, which need X^T first: two solves */
+		memcpy(W, X, sizeof(double) * 2 * p);
+		int info = ft_linalg_chol_solve(p, F, 2, W);
+		if (info == FT_LINALG_NO_LAPACK)
+			return FT_ELAPACK;
+		if (info != 0)
+			return FT_EINERTIA;
+		memcpy(X, W, sizeof(double) * 2 * p);
+		for (int i = 0; i < n; i++) {
+			const double *dMi = g->dM + (size_t)i * n * n;
+			double *R = W + (size_t)p * (2 + 2 * i);
+			for (int a = 0; a < p; a++) {
+				int ja = keep[a], jm = ja > i ? ja : i;
+				double r0 = -(pos[ex] - pos[2 * jm]), r1 = -(pos[ex + 1] - pos[2 * jm + 1]);
+				/* column ja of dJ_i is -(p_e - p_max(i, ja)): dJ^T's row a */
+				double s0 = r0, s1 = r1;
+				for (int b = 0; b < p; b++) {
+					double mab = dMi[ja + (size_t)n * keep[b]];
+					s0 -= mab * X[b];
+					s1 -= mab * X[b + p];
+				}
+				R[a] = s0;
+				R[a + p] = s1;
+			}
+		}
+		/* the factor is in F: dpotrs through the same call would
+		 * refactor, so solve the 2 n columns against a fresh copy */
+		for (int b = 0; b < p; b++)
+			for (int a = 0; a < p; a++)
+				F[a + (size_t)p * b] = M[keep[a] + (size_t)n * keep[b]];
+		info = ft_linalg_chol_solve(p, F, 2 * n, W + 2 * p);
+		if (info != 0)
+			return info == FT_LINALG_NO_LAPACK ? FT_ELAPACK : FT_EINERTIA;
+	}
+	double a11 = 0, a12 = 0, a22 = 0;
+	for (int b = 0; b < p; b++) {
+		a11 += X[b] * X[b];
+		a12 += X[b] * X[b + p];
+		a22 += X[b + p] * X[b + p];
+	}
+	A[0] = a11;
+	A[1] = a12;
+	A[2] = a22;
+	for (int i = 0; i < n; i++) {
+		if (g->dyn) {
+			memcpy(D, W + (size_t)p * (2 + 2 * i), sizeof(double) * 2 * p);
+		} else {
+			for (int a = 0; a < p; a++) {
+				int jm = keep[a] > i ? keep[a] : i;
+				D[a] = -(pos[ex] - pos[2 * jm]);
+				D[a + p] = -(pos[ex + 1] - pos[2 * jm + 1]);
+			}
+		}
+		/* dA = dX X^T + X dX^T */
+		double d11 = 0, d12 = 0, d22 = 0;
+		for (int b = 0; b < p; b++) {
+			d11 += 2 * D[b] * X[b];
+			d12 += D[b] * X[b + p] + X[b] * D[b + p];
+			d22 += 2 * D[b + p] * X[b + p];
+		}
+		dA[3 * i] = d11;
+		dA[3 * i + 1] = d12;
+		dA[3 * i + 2] = d22;
+	}
+	return FT_OK;
+}
+
+/* The least eigenvector of the 2 x 2 symmetric A: (cos a, sin a). */
+static void least_vector(const double *A, double u[2])
+{
+	double a = 0.5 * atan2(2 * A[1], A[0] - A[2]) + FT_PI / 2;
+	u[0] = cos(a);
+	u[1] = sin(a);
+}
+
+/* Every piece's value (robot units), A and dA (normalised), *f the minimum
+ * and *fx the factor from normalised to robot units. */
+static ft_status all_pieces(ft_grad *g, const double *theta, double *f, double *fx)
+{
+	const ft_chain *cs = &g->e->cs;
+	double pos[2 * FT_MAX_LINKS + 2], dir[2 * FT_MAX_LINKS], J[2 * FT_MAX_LINKS], M[FT_MAX_LINKS * FT_MAX_LINKS];
+	ft_result r;
+	ft_status st;
+
+	if ((st = ft_measure_eval_run(g->e, theta, &r)) != FT_OK)
+		return st;
+	*fx = g->e->fx[g->m];
+	if (!(*fx > 0))
+		return FT_ERANGE;
+	*f = r.value[g->m];
+	if (ft_measure_fault(g->m))
+		memcpy(g->value, r.each[g->m], sizeof(double) * (size_t)g->npieces);
+	else
+		g->value[0] = *f;
+	ft_chain_positions(cs, theta, pos, dir);
+	ft_jacobian_from(cs, pos, J);
+	if (g->dyn) {
+		ft_inertia_from(cs, pos, dir, M);
+		inertia_derivatives(cs, pos, dir, g->dM);
+	}
+	for (int s = 0; s < g->npieces; s++)
+		if ((st = piece(g, s, pos, J, M)) != FT_OK)
+			return st;
+	return FT_OK;
+}
+
+/* Piece s's gradient in robot units: u^T dA u / (2 sigma_2), sigma_2 in
+ * normalised units. */
+static void piece_gradient(const ft_grad *g, int s, double fx, double *grad)
+{
+	const double *dA = g->dA + (size_t)3 * g->n * s;
+	double u[2], sig = g->value[s] / fx;
+
+	least_vector(g->A + 3 * s, u);
+	for (int i = 0; i < g->n; i++) {
+		double q = u[0] * u[0] * dA[3 * i] + 2 * u[0] * u[1] * dA[3 * i + 1] + u[1] * u[1] * dA[3 * i + 2];
+		grad[i] = sig > 0 ? q / (2 * sig) * fx : 0;
+	}
+}
+
+ft_status ft_grad_pieces(ft_grad *g, const double *theta, double *f, double *value, double *grad)
+{
+	double fx, fv;
+	ft_status st = all_pieces(g, theta, &fv, &fx);
+
+	if (st != FT_OK)
+		return st;
+	if (f)
+		*f = fv;
+	if (value)
+		memcpy(value, g->value, sizeof(double) * (size_t)g->npieces);
+	for (int s = 0; grad && s < g->npieces; s++)
+		piece_gradient(g, s, fx, grad + (size_t)s * g->n);
+	return FT_OK;
+}
+
+void ft_grad_project(int n, const double *Q, int r, double *v)
+{
+	for (int pass = 0; pass < 2; pass++)
+		for (int q = 0; q < r; q++) {
+			double s = 0;
+			for (int i = 0; i < n; i++)
+				s += Q[q * n + i] * v[i];
+			for (int i = 0; i < n; i++)
+				v[i] -= s * Q[q * n + i];
+		}
+}
+
+void ft_grad_row_basis(int n, const double *J, double *Q, int *r)
+{
+	double n0 = 0, n1 = 0;
+
+	for (int i = 0; i < n; i++) {
+		n0 += J[2 * i] * J[2 * i];
+		n1 += J[2 * i + 1] * J[2 * i + 1];
+	}
+	int first = n1 > n0;
+	*r = 0;
+	for (int k = 0; k < 2; k++) {
+		int row = k == 0 ? first : 1 - first;
+		double *q = Q + *r * n, s = 0;
+		for (int i = 0; i < n; i++)
+			q[i] = J[2 * i + row];
+		ft_grad_project(n, Q, *r, q);
+		for (int i = 0; i < n; i++)
+			s += q[i] * q[i];
+		/* a second row within round-off of the first's span is none */
+		double scale = k == 0 ? fmax(n0, n1) : fmin(n0, n1);
+		if (!(s > 0) || (k == 1 && s <= 1e-28 * fmax(n0, n1)) || !(scale > 0))
+			continue;
+		s = sqrt(s);
+		for (int i = 0; i < n; i++)
+			q[i] /= s;
+		++*r;
+	}
+}
+
+/* The pieces of the direction, sorted by value: indices into g's. */
+static int by_value_ctx_cmp(const void *a, const void *b, const double *v)
+{
+	double x = v[*(const int *)a], y = v[*(const int *)b];
+	return x < y ? -1 : x > y ? 1 : *(const int *)a - *(const int *)b;
+}
+
+ft_status ft_grad_direction(ft_grad *g, const double *theta, const double *Q, int r, double *d, double *f)
+{
+	int n = g->n, np = 0, nf = 0;
+	double fx, fv;
+	ft_status st;
+
+	memset(d, 0, sizeof(double) * (size_t)n);
+	if ((st = all_pieces(g, theta, &fv, &fx)) != FT_OK)
+		return st;
+	*f = fv;
+	if (!(fv > 0))
+		return FT_ESINGULAR;
+	/* the candidates, lowest first (insertion: there are few) */
+	int order[FT_GRAD_HULL_MAX], cnt = 0;
+	double R2 = 0, scale = 1 / sqrt(fv);
+	for (int s = 0; s < g->npieces; s++) {
+		if (cnt == FT_GRAD_HULL_MAX && !(g->value[s] < g->value[order[cnt - 1]]))
+			continue;
+		int at = cnt < FT_GRAD_HULL_MAX ? cnt++ : cnt - 1;
+		while (at > 0 && by_value_ctx_cmp(&s, &order[at - 1], g->value) < 0) {
+			order[at] = order[at - 1];
+			at--;
+		}
+		order[at] = s;
+	}
+	/* R: the largest projected gradient of the candidates (plain), which
+	 * bounds the offsets that can matter */
+	for (int q = 0; q < cnt; q++) {
+		double *h = g->hull + (size_t)q * n, s2 = 0;
+		piece_gradient(g, order[q], fx, h);
+		ft_grad_project(n, Q, r, h);
+		for (int i = 0; i < n; i++)
+			s2 += h[i] * h[i];
+		R2 = fmax(R2, s2);
+	}
+	double tol = 2 * R2 / fv;       /* f_i - f beyond this cannot be active */
+	double c[FT_GRAD_HULL_MAX];
+	ft_ascent_form F[FT_GRAD_HULL_MAX];
+	for (int q = 0; q < cnt; q++) {
+		int s = order[q];
+		double off = g->value[s] - fv;
+		if (off > tol)
+			break;
+		const double *A = g->A + 3 * s, *dA = g->dA + (size_t)3 * n * s;
+		double tr = A[0] + A[2];
+		double lmin = g->value[s] / fx, lmin2 = lmin * lmin, lmax2 = tr - lmin2;
+		if (lmax2 <= 1.5 * lmin2) {
+			/* near isotropy: the family sqrt(u^T A u), in robot units
+			 * (A scales as fx^2), gradients projected and scaled */
+			double f2 = fx * fx * scale, *gm = g->fam + (size_t)3 * n * nf, *gh = gm + n, *gb = gh + n;
+			for (int i = 0; i < n; i++) {
+				gm[i] = (dA[3 * i] + dA[3 * i + 2]) / 2 * f2;
+				gh[i] = (dA[3 * i] - dA[3 * i + 2]) / 2 * f2;
+				gb[i] = dA[3 * i + 1] * f2;
+			}
+			ft_grad_project(n, Q, r, gm);
+			ft_grad_project(n, Q, r, gh);
+			ft_grad_project(n, Q, r, gb);
+			F[nf++] = (ft_ascent_form){tr / 2 * fx * fx, (A[0] - A[2]) / 2 * fx * fx, A[1] * fx * fx, gm, gh, gb};
+		} else {
+			double *h = g->hull + (size_t)np * n;
+			memmove(h, g->hull + (size_t)q * n, sizeof(double) * (size_t)n);
+			for (int i = 0; i < n; i++)
+				h[i] *= scale;
+			c[np++] = off;
+		}
+	}
+	double p[FT_MAX_LINKS];
+	if (!ft_ascent_hull(g->hull, c, np, n, F, nf, fv, tol, p))
+		return FT_EINVAL;
+	for (int i = 0; i < n; i++)
+		d[i] = p[i] / scale;
+	return FT_OK;
+}
