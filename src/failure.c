@@ -115,7 +115,7 @@ ft_status ft_failure_pinv_config(const ft_chain *c, const ft_path *p, const doub
 
 	if (st)
 		return st;
-	ft_sim_opts o = {0, dt, tol, FT_SIM_MAX_STEPS, NULL};
+	ft_sim_opts o = {.gain = 0, .dt = dt, .tol = tol, .max_steps = FT_SIM_MAX_STEPS, .progress = NULL};
 	ft_sim_fail fail;
 	st = ft_simulate_pinv(c, head, theta0, &o, keep_theta, &k, &fail);
 	ft_path_free(head);
@@ -200,7 +200,7 @@ ft_status ft_failure_track(const ft_locked *k, const ft_path *p, double at, doub
 	ft_path *rest;
 	ft_status st = at >= p->t[0] ? ft_path_sub(p, at, p->t[p->n - 1], k->cx, k->cy, &rest) : FT_EINVAL;
 	struct track u = {k, out};
-	ft_sim_opts o = {0, dt, tol, FT_SIM_MAX_STEPS, NULL};
+	ft_sim_opts o = {.gain = 0, .dt = dt, .tol = tol, .max_steps = FT_SIM_MAX_STEPS, .progress = NULL};
 	ft_sim_fail fail;
 
 	if (st)

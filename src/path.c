@@ -75,7 +75,9 @@ static int take_knot(struct reading *r, bool sample, const double *v, long linen
 		return ft_error_at(r->name, lineno, "'point' and 'sample' lines do not mix");
 	if (grow(p, &r->room))
 		return -1;
-	if (p->n && x == p->x[p->n - 1] && y == p->y[p->n - 1])
+	/* waypoints at a speed cannot repeat (the segment would take no
+	 * time); samples can: the end effector holds still between them */
+	if (!sample && p->n && x == p->x[p->n - 1] && y == p->y[p->n - 1])
 		return ft_error_at(r->name, lineno, "the same point as the line before: a segment of length 0");
 	if (sample && !(fabs(t) <= FT_PATH_MAX_TIME))
 		return ft_error_at(r->name, lineno, "time %g is beyond the limit of %g s on a path's times", t,

@@ -53,7 +53,25 @@ struct sys {
 	int seg;
 	double gain;
 	unsigned long locked;   /* bit j: joint j's rate is 0 */
+	ft_grad *null;          /* the gradient method's null-space term, until a lock */
+	double null_gain;
 };
+
+/* The gradient method's term: K d on the null space of J, added to rates. */
+static ft_status null_term(const struct sys *s, const double *y, double *rates)
+{
+	double J[2 * FT_MAX_LINKS], Q[2 * FT_MAX_LINKS], d[FT_MAX_LINKS], f;
+	int r, n = s->c->n;
+
+	ft_jacobian(s->c, y, J);
+	ft_grad_row_basis(n, J, Q, &r);
+	ft_status st = ft_grad_direction(s->null, y, Q, r, d, &f);
+	if (st != FT_OK)
+		return st;
+	for (int i = 0; i < n; i++)
+		rates[i] += s->null_gain * d[i];
+	return FT_OK;
+}
 
 static int rhs(double t, const double y[], double dydt[], void *params)
 {
@@ -64,7 +82,11 @@ static int rhs(double t, const double y[], double dydt[], void *params)
 	ft_chain_end(s->c, y, x);
 	w[0] = vd[0] + s->gain * (xd[0] - x[0]);
 	w[1] = vd[1] + s->gain * (xd[1] - x[1]);
-	return ft_simulate_free_rates(s->c, y, s->locked, w, dydt) ? GSL_EBADFUNC : GSL_SUCCESS;
+	if (ft_simulate_free_rates(s->c, y, s->locked, w, dydt) != FT_OK)
+		return GSL_EBADFUNC;
+	if (s->null && !s->locked && null_term(s, y, dydt) != FT_OK)
+		return GSL_EBADFUNC;
+	return GSL_SUCCESS;
 }
 
 int ft_simulate_schedule(const ft_path *p, double dt, int (*row)(void *ctx, double t, int segment), void *ctx)
@@ -229,9 +251,10 @@ static int inverse_row(struct run *u, double t, int seg)
 		xp[i] = row.xd[i] + h * row.vd[i];
 		xm[i] = row.xd[i] - h * row.vd[i];
 	}
-	if ((st = ft_inverse_at(u->inv, c, u->kfm, FT_KFM, row.xd, row.theta)) != FT_OK ||
-	    (st = ft_inverse_at(u->inv, c, u->kfm, FT_KFM, xp, tp)) != FT_OK ||
-	    (st = ft_inverse_at(u->inv, c, u->kfm, FT_KFM, xm, tm)) != FT_OK) {
+	ft_measure_id m = u->o->inverse_dfm ? FT_DFM : FT_KFM;
+	if ((st = ft_inverse_at(u->inv, c, u->kfm, m, row.xd, row.theta)) != FT_OK ||
+	    (st = ft_inverse_at(u->inv, c, u->kfm, m, xp, tp)) != FT_OK ||
+	    (st = ft_inverse_at(u->inv, c, u->kfm, m, xm, tm)) != FT_OK) {
 		fails(u, FT_EDOM, t, t, t);
 		u->fail->why = st;
 		return -1;
@@ -303,7 +326,7 @@ ft_status ft_simulate_locks(const ft_chain *c, bool inverse, ft_eval *kfm, const
                             const double *theta0, const ft_sim_opts *o, const ft_sim_lock *locks, int nlocks,
                             ft_sim_out out, void *ctx, ft_sim_fail *fail)
 {
-	struct run u = {.s = {c, p, 0, o->gain, 0}, .o = o, .t = p->t[0], .inverse = inverse, .kfm = kfm, .inv = inv,
+	struct run u = {.s = {c, p, 0, o->gain, 0, o->null, o->null_gain}, .o = o, .t = p->t[0], .inverse = inverse, .kfm = kfm, .inv = inv,
 	                .locks = locks, .nlocks = nlocks, .out = out, .ctx = ctx, .fail = fail, .status = FT_ESTOPPED};
 	gsl_odeiv2_system sys = {rhs, NULL, (size_t)c->n, &u.s};
 	int rc;
@@ -331,7 +354,7 @@ ft_status ft_simulate_pinv(const ft_chain *c, const ft_path *p, const double *th
 ft_status ft_simulate_inverse(const ft_chain *c, ft_eval *kfm, const ft_inverse *inv, const ft_path *p, double dt,
                               ft_sim_out out, void *ctx, ft_sim_fail *fail)
 {
-	ft_sim_opts o = {0, dt, 1e-10, FT_SIM_MAX_STEPS, NULL};
+	ft_sim_opts o = {.gain = 0, .dt = dt, .tol = 1e-10, .max_steps = FT_SIM_MAX_STEPS, .progress = NULL};
 
 	return ft_simulate_locks(c, true, kfm, inv, p, NULL, &o, NULL, 0, out, ctx, fail);
 }

@@ -13,6 +13,7 @@
 
 #include <stdbool.h>
 #include "ftanalyze/chain.h"
+#include "ftanalyze/gradient.h"
 #include "ftanalyze/inverse.h"
 #include "ftanalyze/path.h"
 
@@ -40,6 +41,9 @@ typedef struct {
 	double tol;             /* odeiv2's absolute and relative tolerance */
 	long max_steps;         /* integrator steps allowed between two rows, >= 1 */
 	void (*progress)(void *ctx, double t);  /* after every step, with out's ctx; or NULL */
+	ft_grad *null;          /* the gradient method (below), or NULL: the plain pseudoinverse */
+	double null_gain;       /* its K, 1/s, >= 0 */
+	bool inverse_dfm;       /* the inverse function without a table maximizes dfm (its evaluator passed for kfm's) */
 } ft_sim_opts;
 
 /* Why a locked arm lost the path (ft_simulate_locks' FT_EDOM). */

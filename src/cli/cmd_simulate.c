@@ -22,18 +22,25 @@ void cmd_simulate_usage(FILE *f)
 {
 	fputs("usage: ftanalyze [ROBOT OPTIONS] simulate --path FILE [OPTIONS]\n\n"
 	      "Track an end-effector path (ftanalyze(1), PATH FILES): with the pseudoinverse,\n"
-	      "theta-dot = J+ x-dot integrated by GSL's odeiv2, or with an inverse function\n"
-	      "(an inverse table of ftanalyze inverse, theta1 by eq. 17).  One row every --dt\n"
-	      "and two at each corner of the path (before and after the turn).  With --lock,\n"
-	      "joints lock on the way: from then on the pseudoinverse of the joints left\n"
-	      "follows the path, until it completes or the locked arm loses it.\n\n"
+	      "theta-dot = J+ x-dot integrated by GSL's odeiv2; with the gradient method, the\n"
+	      "pseudoinverse plus K (I - J+ J) grad m, the steepest ascent of a measure on the\n"
+	      "null space; or with an inverse function (an inverse table of ftanalyze inverse,\n"
+	      "or the optimum of kfm or dfm at each point).  One row every --dt and two at each\n"
+	      "corner of the path (before and after the turn).  With --lock, joints lock on\n"
+	      "the way: from then on the pseudoinverse of the joints left follows the path,\n"
+	      "until it completes or the locked arm loses it.\n\n"
 	      "      --path FILE       the path to follow (required)\n"
-	      "      --method M        pinv (default) or inverse\n"
-	      "      --table FILE      the inverse table: needed by --method inverse; for pinv it\n"
-	      "                        gives the initial configuration (default: the kfm inverse)\n"
-	      "      --initial A,..    pinv's initial configuration instead (n angles; required\n"
-	      "                        unless an inverse table gives the start, or for 3 links\n"
-	      "                        the kfm inverse)\n"
+	      "      --method M        pinv (default), gradient or inverse\n"
+	      "      --measure M       the measure the gradient method raises (km, dm, kfm or\n"
+	      "                        dfm) or the inverse function without a table maximizes\n"
+	      "                        (kfm or dfm); default kfm\n"
+	      "      --null-gain K     the gradient method's gain, 1/s (default 1)\n"
+	      "      --table FILE      the inverse table of --method inverse (without one, the\n"
+	      "                        optimum at each row); for pinv and gradient it gives the\n"
+	      "                        initial configuration (default: the kfm inverse)\n"
+	      "      --initial A,..    pinv's or gradient's initial configuration instead (n\n"
+	      "                        angles; required unless an inverse table gives the start,\n"
+	      "                        or for 3 links the kfm inverse)\n"
 	      "      --lock J@T        joint J (from 1) locks at time T, s; J+J2+..@T locks\n"
 	      "                        several at once; repeat for one failure after another\n"
 	      "      --gain K          pinv's closed-loop correction K (x_d - x), 1/s (default 0);\n"
@@ -43,7 +50,11 @@ void cmd_simulate_usage(FILE *f)
 	      "                        (default 1e-10)\n"
 	      "      --max-rows N      refuse a run of more than N rows (default 10000000)\n"
 	      "      --max-steps N     stop if the integrator takes more than N steps between\n"
-	      "                        two rows (default 100000)\n", f);
+	      "                        two rows (default 100000)\n"
+	      "  -m, --measures LIST   the measure columns (default km,kfm; as measure's)\n"
+	      "  -k, --failures K      K joints locked at once for the fault measures and the\n"
+	      "                        methods' kfm and dfm (default 1)\n"
+	      "  -p, --per-failure     also each locked subset's value and the worst subset\n", f);
 	cli_table_options_usage(f, 10, false);
 }
 
@@ -58,6 +69,7 @@ struct run {
 	double prev[FT_MAX_LINKS];
 	bool have_prev;
 	bool locks;             /* the locked column */
+	char *text;             /* the measure columns (cli_cols_text_max) */
 };
 
 /* A set of joints (bit j: joint j, 0-based) as "1+3", or "-" if empty. */
@@ -131,11 +143,12 @@ static int row_out(void *ctx, const ft_sim_row *row)
 		cli_cols_number(num, cols, theta[i] * scale);
 		fprintf(u->f, "%c%s", sep, num);
 	}
-	double tail[4] = {sqrt(q), r.value[FT_KM], r.value[FT_KFM], err};   /* |theta-dot| in rad/s */
-	for (int i = 0; i < 4; i++) {
-		cli_cols_number(num, cols, tail[i]);
-		fprintf(u->f, "%c%s", sep, num);
-	}
+	cli_cols_number(num, cols, sqrt(q));    /* |theta-dot| in rad/s */
+	fprintf(u->f, "%c%s", sep, num);
+	size_t len = cli_cols_text(u->text, cols, u->e, x, &r);
+	fwrite(u->text, 1, len, u->f);
+	cli_cols_number(num, cols, err);
+	fprintf(u->f, "%c%s", sep, num);
 	if (u->locks) {
 		char set[4 * FT_MAX_LINKS];
 		joints_label(set, sizeof set, row->locked, c->n);
@@ -146,7 +159,10 @@ static int row_out(void *ctx, const ft_sim_row *row)
 }
 
 enum { OPT_PATH = OPT_CMD_FIRST, OPT_METHOD, OPT_TABLE, OPT_INITIAL, OPT_LOCK, OPT_GAIN, OPT_DT, OPT_TOL,
-       OPT_MAX_ROWS, OPT_MAX_STEPS };
+       OPT_MAX_ROWS, OPT_MAX_STEPS, OPT_MEASURE, OPT_NULL_GAIN };
+
+enum method { PINV, GRADIENT, INVERSE };
+static const char *const method_name[] = {"pinv", "gradient", "inverse"};
 
 /* One --lock option: its text, the joints (1-based, as given) and the time. */
 struct lock_opt {
@@ -159,8 +175,11 @@ struct lock_opt {
 struct opts {
 	cli_cols cols;
 	const char *pathfile, *table, *initial;
-	bool pinv;
-	double gain, dt, tol;
+	enum method method;
+	bool pinv;              /* the method integrates the pseudoinverse (pinv, gradient) */
+	ft_measure_id measure;  /* --measure */
+	bool measure_set, null_gain_set;
+	double gain, dt, tol, null_gain;
 	long max_rows, max_steps;
 	struct lock_opt lock[FT_MAX_LINKS];
 	int nlocks;
@@ -224,11 +243,30 @@ static int take(void *ctx, int opt, const char *arg)
 	switch (opt) {
 	case OPT_PATH: o->pathfile = arg; return 0;
 	case OPT_METHOD:
-		if (strcmp(arg, "pinv") && strcmp(arg, "inverse")) {
-			ft_error("--method: unknown method '%s' (pinv or inverse)", arg);
+		for (int m = PINV; m <= INVERSE; m++)
+			if (!strcmp(arg, method_name[m])) {
+				o->method = m;
+				o->pinv = m != INVERSE;
+				return 0;
+			}
+		ft_error("--method: unknown method '%s' (pinv, gradient or inverse)", arg);
+		return EXIT_USAGE;
+	case OPT_MEASURE: {
+		int m = ft_measure_lookup(arg);
+		if (m != FT_KM && m != FT_DM && m != FT_KFM && m != FT_DFM) {
+			ft_error("--measure: '%s' is not km, dm, kfm or dfm", arg);
 			return EXIT_USAGE;
 		}
-		o->pinv = !strcmp(arg, "pinv");
+		o->measure = m;
+		o->measure_set = true;
+		return 0;
+	}
+	case OPT_NULL_GAIN:
+		if (ft_parse_number(arg, &o->null_gain) || !(o->null_gain >= 0) || !isfinite(o->null_gain)) {
+			ft_error("--null-gain: '%s' is not a finite number at least 0", arg);
+			return EXIT_USAGE;
+		}
+		o->null_gain_set = true;
 		return 0;
 	case OPT_TABLE: o->table = arg; return 0;
 	case OPT_INITIAL: o->initial = arg; return 0;
@@ -273,7 +311,9 @@ struct sim {
 	ft_chain chain;
 	ft_path *path;
 	ft_inverse *inv;
-	ft_eval *kfm;
+	ft_eval *ie;            /* the inverse function's evaluator without a table (and the 3-link start's) */
+	ft_measure_id im;       /* its measure */
+	ft_grad *grad;          /* the gradient method's */
 	double init[FT_MAX_LINKS + 1];
 	double theta0[FT_MAX_LINKS];
 	ft_sim_lock locks[FT_MAX_LINKS];        /* --lock's, in time, those at one time merged */
@@ -290,12 +330,24 @@ static int sim_check(const struct opts *o)
 		ft_error("simulate: give the path to follow with --path FILE");
 		return EXIT_USAGE;
 	}
-	if (!o->pinv && !o->table) {
-		ft_error("--method inverse needs an inverse table (--table FILE, from ftanalyze inverse)");
+	if (!o->pinv && o->initial) {
+		ft_error("--initial goes with --method pinv or gradient: the inverse function fixes every configuration");
 		return EXIT_USAGE;
 	}
-	if (!o->pinv && o->initial) {
-		ft_error("--initial goes with --method pinv: the inverse function fixes every configuration");
+	if (o->method == INVERSE && o->measure != FT_KFM && o->measure != FT_DFM) {
+		ft_error("--measure: the inverse function maximizes kfm or dfm, not %s", ft_measure_name(o->measure));
+		return EXIT_USAGE;
+	}
+	if (o->method == INVERSE && o->table && o->measure_set) {
+		ft_error("--measure with --table: the table is the inverse function (of the measure it was made with)");
+		return EXIT_USAGE;
+	}
+	if (o->method == PINV && o->measure_set) {
+		ft_error("--measure goes with --method gradient or inverse; the pseudoinverse optimizes nothing");
+		return EXIT_USAGE;
+	}
+	if (o->method != GRADIENT && o->null_gain_set) {
+		ft_error("--null-gain goes with --method gradient");
 		return EXIT_USAGE;
 	}
 	const char *no;
@@ -355,9 +407,22 @@ static int sim_load(const struct opts *o, cli_robot *robot, struct sim *s)
 	}
 	if (o->table && !(s->inv = cli_read_inverse_n(o->table, s->chain.n)))
 		return EXIT_DATA;
-	if (s->chain.n == 3 && ft_measure_eval_create(&s->chain, 1, 1u << FT_KFM, &s->kfm) != FT_OK) {
-		ft_error("out of memory");
-		return EXIT_DATA;
+	/* the inverse function's measure: --measure's for --method inverse,
+	 * else kfm, whose 3-link inverse is the default start */
+	bool inverse = o->method == INVERSE;
+	s->im = inverse ? o->measure : FT_KFM;
+	int k = inverse ? o->cols.k : 1;
+	ft_status st;
+	if ((s->chain.n == 3 || (inverse && !s->inv)) &&
+	    (st = ft_measure_eval_create(&s->chain, k, 1u << s->im, &s->ie)) != FT_OK)
+		return cli_eval_failed(NULL, 0, "--measure", st, NULL, s->chain.n);
+	if (o->method == GRADIENT && (st = ft_grad_create(&s->chain, o->measure, o->cols.k, &s->grad)) != FT_OK) {
+		if (st == FT_EINVAL)
+			ft_error("--failures: %d joints locked at once leave %s of a %d-link arm undefined (1 to %d)",
+			         o->cols.k, ft_measure_name(o->measure), s->chain.n, s->chain.n - 2);
+		else
+			cli_eval_failed(NULL, 0, "--measure", st, NULL, s->chain.n);
+		return st == FT_EINVAL ? EXIT_USAGE : EXIT_DATA;
 	}
 	return 0;
 }
@@ -431,7 +496,7 @@ static int sim_initial(const struct opts *o, struct sim *s)
 	if (o->initial) {
 		for (int i = 0; i < s->chain.n; i++)
 			s->theta0[i] = ft_angle_to_rad(s->init[i], o->cols.radians);
-	} else if ((st = ft_inverse_at(s->inv, &s->chain, s->kfm, FT_KFM, x0, s->theta0)) != FT_OK) {
+	} else if ((st = ft_inverse_at(s->inv, &s->chain, s->ie, s->im, x0, s->theta0)) != FT_OK) {
 		no_inverse(o->pathfile, "the start of the path", s->inv, st);
 		return EXIT_DATA;
 	}
@@ -446,14 +511,24 @@ static void sim_header(FILE *f, const struct opts *o, const struct sim *s)
 	char sep = cli_cols_sep(&o->cols), set[4 * FT_MAX_LINKS];
 
 	cli_cols_provenance(f, "simulate", &o->cols, chain);
-	if (o->pinv)
+	const char *from = o->initial ? "the configuration given" : o->table ? "the inverse table's configuration"
+	                                                                   : "the kfm inverse's configuration";
+	if (o->method == PINV)
 		fprintf(f, "# path %s: the pseudoinverse, theta-dot = J+ (x-dot_d + %g (x_d - x)), GSL odeiv2 "
-		        "rk8pd, tolerance %g; from %s\n", o->pathfile, o->gain, o->tol,
-		        o->initial ? "the configuration given" : o->table ? "the inverse table's configuration" :
-		        "the kfm inverse's configuration");
-	else
+		        "rk8pd, tolerance %g; from %s\n", o->pathfile, o->gain, o->tol, from);
+	else if (o->method == GRADIENT)
+		fprintf(f, "# path %s: the gradient method, theta-dot = J+ (x-dot_d + %g (x_d - x)) + %g d, d the "
+		        "steepest ascent of %s on the null space of J (the projected gradient; where pieces tie, the "
+		        "least-norm element of their hull, offsets weighted: ftanalyze(1), GRADIENT METHOD), GSL odeiv2 "
+		        "rk8pd, tolerance %g; from %s\n", o->pathfile, o->gain, o->null_gain, ft_measure_name(o->measure),
+		        o->tol, from);
+	else if (o->table)
 		fprintf(f, "# path %s: the inverse function of the table %s, theta1 by eq. (17), joint rates by "
 		        "central differences along the path\n", o->pathfile, o->table);
+	else
+		fprintf(f, "# path %s: the %s inverse function, the global maximum of %s at each point (on the "
+		        "self-motion %s of x_d), joint rates by central differences along the path\n", o->pathfile,
+		        ft_measure_name(s->im), ft_measure_name(s->im), s->chain.n == 3 ? "curve" : "manifold");
 	if (s->nlocks) {
 		fputs("# locks:", f);
 		for (int i = 0; i < s->nlocks; i++) {
@@ -476,7 +551,9 @@ static void sim_header(FILE *f, const struct opts *o, const struct sim *s)
 	fprintf(f, "t%csegment%cxd%cyd%cx%cy", sep, sep, sep, sep, sep);
 	for (int i = 0; i < chain->n; i++)
 		fprintf(f, "%ctheta%d", sep, i + 1);
-	fprintf(f, "%cqdot%ckm%ckfm%cerr", sep, sep, sep, sep);
+	fprintf(f, "%cqdot", sep);
+	cli_cols_names(f, &o->cols, s->u.e);
+	fprintf(f, "%cerr", sep);
 	if (s->nlocks)
 		fprintf(f, "%clocked", sep);
 	fputc('\n', f);
@@ -487,7 +564,8 @@ static void sim_header(FILE *f, const struct opts *o, const struct sim *s)
  * EXIT_DATA). */
 static int sim_run(const struct opts *o, struct sim *s)
 {
-	ft_sim_opts opts = {o->gain, o->dt, o->tol, o->max_steps, sim_progress};
+	ft_sim_opts opts = {.gain = o->gain, .dt = o->dt, .tol = o->tol, .max_steps = o->max_steps, .progress = sim_progress,
+	                    .null = s->grad, .null_gain = o->null_gain, .inverse_dfm = s->im == FT_DFM};
 	ft_sim_fail fail;
 	struct run *u = &s->u;
 	int rc = 0;
@@ -495,7 +573,7 @@ static int sim_run(const struct opts *o, struct sim *s)
 	u->t0 = s->path->t[0];
 	u->t1 = s->path->t[s->path->n - 1];
 	cli_progress_start(&u->prog, o->cols.progress, "simulate", "ms of path", (long)(1000 * (u->t1 - u->t0)));
-	ft_status sst = ft_simulate_locks(&s->chain, !o->pinv, s->kfm, s->inv, s->path, s->theta0, &opts, s->locks,
+	ft_status sst = ft_simulate_locks(&s->chain, !o->pinv, s->ie, s->inv, s->path, s->theta0, &opts, s->locks,
 	                                  s->nlocks, row_out, u, &fail);
 	unsigned long locked = locked_at(s, fail.t);
 	char set[4 * FT_MAX_LINKS];
@@ -544,10 +622,15 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 		{"tol", required_argument, NULL, OPT_TOL},
 		{"max-rows", required_argument, NULL, OPT_MAX_ROWS},
 		{"max-steps", required_argument, NULL, OPT_MAX_STEPS},
+		{"measure", required_argument, NULL, OPT_MEASURE},
+		{"null-gain", required_argument, NULL, OPT_NULL_GAIN},
+		{"measures", required_argument, NULL, 'm'},
+		{"failures", required_argument, NULL, 'k'},
+		{"per-failure", no_argument, NULL, 'p'},
 		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
 	};
-	static const cli_command cmd = {"simulate", ":rP:f:o:h", lo, cmd_simulate_usage, false, NULL};
-	struct opts o = {.pinv = true, .dt = 0.1, .tol = 1e-10, .max_rows = FT_SIM_MAX_ROWS,
+	static const cli_command cmd = {"simulate", ":m:k:prP:f:o:h", lo, cmd_simulate_usage, false, NULL};
+	struct opts o = {.pinv = true, .measure = FT_KFM, .null_gain = 1, .dt = 0.1, .tol = 1e-10, .max_rows = FT_SIM_MAX_ROWS,
 	                 .max_steps = FT_SIM_MAX_STEPS};
 	struct sim s = {0};
 	int rc;
@@ -561,7 +644,8 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 		s.u.cols = &o.cols;
 		s.u.locks = s.nlocks > 0;
 		s.u.e = cli_cols_eval(&o.cols, &s.chain);
-		s.u.f = s.u.e ? cli_out_open(&s.out, o.cols.output) : NULL;
+		s.u.text = s.u.e ? malloc(cli_cols_text_max(&o.cols, s.u.e)) : NULL;
+		s.u.f = s.u.text ? cli_out_open(&s.out, o.cols.output) : NULL;
 		if (!s.u.f) {
 			rc = EXIT_DATA;
 		} else {
@@ -572,7 +656,9 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 	}
 	ft_path_free(s.path);
 	ft_inverse_free(s.inv);
-	ft_measure_eval_free(s.kfm);
+	ft_measure_eval_free(s.ie);
+	ft_grad_free(s.grad);
 	ft_measure_eval_free(s.u.e);
+	free(s.u.text);
 	return rc;
 }

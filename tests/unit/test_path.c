@@ -66,6 +66,12 @@ static void test_samples(void **state)
 	assert_close(x[0], 0.5, 1e-15);
 	assert_close(v[0], -1, 1e-15);
 	ft_path_free(p);
+	/* a dwell: two samples at one point, velocity exactly 0 between */
+	p = read_text("sample 0 0 1\nsample 5 0 1\n");
+	assert_non_null(p);
+	ft_path_on(p, 0, 2.5, x, v);
+	assert_true(x[0] == 0 && x[1] == 1 && v[0] == 0 && v[1] == 0);
+	ft_path_free(p);
 }
 
 /* A sub-path shifted by (cx, cy): at every time, the path's point less the

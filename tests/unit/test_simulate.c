@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "testutil.h"
+#include "ftanalyze/gradient.h"
 #include "ftanalyze/inverse.h"
 #include "ftanalyze/jacobian.h"
 #include "ftanalyze/path.h"
@@ -93,7 +94,7 @@ static void test_pinv_tracks(void **state)
 	fclose(f);
 	assert_non_null(p);
 	struct track k = {&c, 0, 0};
-	ft_sim_opts o = {0, 0.1, 1e-11, FT_SIM_MAX_STEPS, NULL};
+	ft_sim_opts o = {.gain = 0, .dt = 0.1, .tol = 1e-11, .max_steps = FT_SIM_MAX_STEPS, .progress = NULL};
 	ft_sim_fail fail;
 	(void)when;
 	assert_int_equal(ft_simulate_pinv(&c, p, th0, &o, track, &k, &fail), FT_OK);
@@ -191,7 +192,7 @@ static void test_pinv_step_limit(void **state)
 	ft_path *p = path_of("speed 1\npoint 1 0\npoint 1 1\n");
 	double th0[3];
 	ft_sim_fail fail;
-	ft_sim_opts o = {0, 0.1, 1e-10, 2, NULL};
+	ft_sim_opts o = {.gain = 0, .dt = 0.1, .tol = 1e-10, .max_steps = 2, .progress = NULL};
 	struct steps s = {0, 0, 0, true};
 	(void)state;
 	assert_non_null(p);
@@ -218,7 +219,7 @@ static void test_pinv_stiff_ends(void **state)
 	struct steps s = {0, 0, 0, true};
 	(void)state;
 	assert_non_null(p);
-	ft_sim_opts o = {1e9, 0.1, 1e-10, FT_SIM_MAX_STEPS, NULL};
+	ft_sim_opts o = {.gain = 1e9, .dt = 0.1, .tol = 1e-10, .max_steps = FT_SIM_MAX_STEPS, .progress = NULL};
 	ft_sim_fail fail;
 	ft_status st = ft_simulate_pinv(&c, p, th0, &o, count_out, &s, &fail);
 	(void)when;
@@ -236,7 +237,7 @@ static void test_pinv_progress(void **state)
 	ft_path *p = path_of("speed 1\npoint 1 0\npoint 1 1\n");
 	double th0[3] = {-90 * DEG, 90 * DEG, 90 * DEG};
 	ft_sim_fail fail;
-	ft_sim_opts o = {1e4, 1, 1e-10, 100000, count_progress};
+	ft_sim_opts o = {.gain = 1e4, .dt = 1, .tol = 1e-10, .max_steps = 100000, .progress = count_progress};
 	struct steps s = {0, 0, 0, true};
 	(void)state;
 	assert_non_null(p);
@@ -528,7 +529,7 @@ static void test_locks_track(void **state)
 			locks[1].t = p->t[1] + 0.3;
 		}
 		struct lock_check k = {&c, locks, nlocks, 0, {0, 0}, -INFINITY, {0}, 0, 0, 0, 0};
-		ft_sim_opts o = {0, 0.125, 1e-11, FT_SIM_MAX_STEPS, NULL};
+		ft_sim_opts o = {.gain = 0, .dt = 0.125, .tol = 1e-11, .max_steps = FT_SIM_MAX_STEPS, .progress = NULL};
 		ft_sim_fail fail;
 		assert_int_equal(ft_simulate_locks(&c, false, NULL, NULL, p, th0, &o, locks, nlocks, lock_row_check, &k,
 		                                   &fail), FT_OK);
@@ -568,7 +569,7 @@ static void test_locks_inverse(void **state)
 	ft_eval *e = test_eval(&c, 1, 1u << FT_KFM);
 	ft_path *p = path_of("speed 0.2\npoint 1.5 0.2\npoint 1.2 1.0\npoint 0.6 1.1\n");
 	ft_sim_lock lock = {2.25, 1UL << 2};
-	ft_sim_opts o = {0, 0.5, 1e-11, FT_SIM_MAX_STEPS, NULL};
+	ft_sim_opts o = {.gain = 0, .dt = 0.5, .tol = 1e-11, .max_steps = FT_SIM_MAX_STEPS, .progress = NULL};
 	ft_sim_fail fail;
 	struct keep_rows a = {.n = 0}, b = {.n = 0};
 	(void)state;
@@ -605,7 +606,7 @@ static void test_locks_lost(void **state)
 {
 	ft_chain c = paper_arm(1.0 / 3);
 	double th0[3] = {0, 60 * DEG, 100 * DEG}, x[2];
-	ft_sim_opts o = {0, 0.1, 1e-11, FT_SIM_MAX_STEPS, NULL};
+	ft_sim_opts o = {.gain = 0, .dt = 0.1, .tol = 1e-11, .max_steps = FT_SIM_MAX_STEPS, .progress = NULL};
 	ft_sim_fail fail;
 	struct keep_rows k = {.n = 0};
 	(void)state;
@@ -644,6 +645,101 @@ static void test_locks_lost(void **state)
 	ft_path_free(q);
 }
 
+/* The gradient method's climb in place (x-dot = 0 at (0, 1) on the
+ * paper's arm, from (0, 90, 90)): kfm, by an evaluator of its own, never
+ * falls from row to row, the end effector stays at (0, 1), and the arm
+ * ends at the isotropic configuration (30, 60, 120) of section IV, where
+ * kfm = sqrt(1/2) in closed form. */
+struct climb {
+	const ft_chain *c;
+	ft_eval *e;
+	double last, worst_fall, worst_err, theta[FT_MAX_LINKS];
+	int rows;
+};
+
+static int climb_row(void *ctx, const ft_sim_row *row)
+{
+	struct climb *k = ctx;
+	ft_result r;
+	double x[2];
+
+	assert_int_equal(ft_measure_eval_run(k->e, row->theta, &r), FT_OK);
+	if (k->rows++)
+		k->worst_fall = fmax(k->worst_fall, k->last - r.value[FT_KFM]);
+	k->last = r.value[FT_KFM];
+	ft_chain_end(k->c, row->theta, x);
+	k->worst_err = fmax(k->worst_err, hypot(x[0] - row->xd[0], x[1] - row->xd[1]));
+	memcpy(k->theta, row->theta, sizeof(double) * (size_t)k->c->n);
+	return 0;
+}
+
+static void test_gradient_climbs(void **state)
+{
+	ft_chain c = paper_arm(1);
+	ft_path *p = path_of("sample 0 0 1\nsample 60 0 1\n");
+	double th0[3] = {0, 90 * DEG, 90 * DEG};
+	ft_grad *g;
+	ft_sim_fail fail;
+	(void)state;
+	assert_non_null(p);
+	assert_int_equal(ft_grad_create(&c, FT_KFM, 1, &g), FT_OK);
+	struct climb k = {.c = &c};
+	assert_int_equal(ft_measure_eval_create(&c, 1, 1u << FT_KFM, &k.e), FT_OK);
+	ft_sim_opts o = {.dt = 0.5, .tol = 1e-11, .max_steps = FT_SIM_MAX_STEPS, .null = g, .null_gain = 1};
+	assert_int_equal(ft_simulate_pinv(&c, p, th0, &o, climb_row, &k, &fail), FT_OK);
+	assert_int_equal(k.rows, 121);
+	assert_true(k.worst_fall <= 1e-13);
+	assert_true(k.worst_err <= 1e-10);
+	assert_close(k.last, sqrt(0.5), 1e-12);
+	assert_close(remainder(k.theta[0] - 30 * DEG, 2 * PI), 0, 1e-6);
+	assert_close(remainder(k.theta[1] - 60 * DEG, 2 * PI), 0, 1e-6);
+	assert_close(remainder(k.theta[2] - 120 * DEG, 2 * PI), 0, 1e-6);
+	ft_measure_eval_free(k.e);
+	ft_grad_free(g);
+	ft_path_free(p);
+}
+
+/* Along a moving path, any n and k, every measure: J theta-dot = v_d at
+ * every row (the null-space term adds nothing to the end effector's
+ * motion), the end effector on the path to the tolerance; with gain 0
+ * the rows are the pseudoinverse's bit for bit. */
+static void test_gradient_tracks(void **state)
+{
+	gsl_rng *rg = test_rng(64);
+	const ft_measure_id ms[] = {FT_KM, FT_DM, FT_KFM, FT_DFM};
+	(void)state;
+	for (int n = 3; n <= 7; n++) {
+		ft_chain c = random_chain(rg, n, n % 2);
+		ft_measure_id m = ms[n % 4];
+		int k = ft_measure_fault(m) && n >= 5 ? 2 : 1;
+		double th0[FT_MAX_LINKS], x[2];
+		for (int i = 0; i < n; i++)
+			th0[i] = uniform(rg, -2, 2);
+		ft_chain_end(&c, th0, x);
+		double xy[6] = {x[0], x[1], x[0] + 0.1, x[1] - 0.05, x[0] + 0.05, x[1] + 0.05};
+		ft_path *p = path_points(xy, 3, 0.05);
+		ft_grad *g;
+		ft_sim_fail fail;
+		assert_non_null(p);
+		assert_int_equal(ft_grad_create(&c, m, k, &g), FT_OK);
+		struct track tk = {&c, 0, 0};
+		ft_sim_opts o = {.dt = 0.25, .tol = 1e-11, .max_steps = FT_SIM_MAX_STEPS, .null = g, .null_gain = 0.5};
+		assert_int_equal(ft_simulate_pinv(&c, p, th0, &o, track, &tk, &fail), FT_OK);
+		assert_true(tk.worst <= 1e-8);
+		assert_true(tk.rate <= 1e-9);
+		struct keep_rows a = {.n = 0}, b = {.n = 0};
+		o.null_gain = 0;
+		assert_int_equal(ft_simulate_pinv(&c, p, th0, &o, keep_row, &a, &fail), FT_OK);
+		o.null = NULL;
+		assert_int_equal(ft_simulate_pinv(&c, p, th0, &o, keep_row, &b, &fail), FT_OK);
+		assert_int_equal(a.n, b.n);
+		assert_memory_equal(a.row, b.row, sizeof(ft_sim_row) * (size_t)a.n);
+		ft_grad_free(g);
+		ft_path_free(p);
+	}
+	gsl_rng_free(rg);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -660,6 +756,8 @@ int main(void)
 		cmocka_unit_test(test_locks_track),
 		cmocka_unit_test(test_locks_inverse),
 		cmocka_unit_test(test_locks_lost),
+		cmocka_unit_test(test_gradient_climbs),
+		cmocka_unit_test(test_gradient_tracks),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
