@@ -95,6 +95,17 @@ foreach m : ['pinv', 'inverse']
     build_by_default : false)}
 endforeach
 
+# kfm along the spiral for the three methods, each locked joint's too
+foreach m : ['pinv', 'gradient', 'inverse']
+  extra = m == 'pinv' ? [] : ['--method', m]
+  data += {'kfm-' + m : custom_target('simulate-paper-kfm-' + m,
+    input : [spiral, data['inverse-paper-kfm']],
+    output : 'simulate-paper-kfm-' + m + '.txt',
+    command : [ftanalyze, '--preset', 'paper', 'simulate', '--path', '@INPUT0@', '--table', '@INPUT1@',
+               '--dt', '0.05', '-m', 'kfm', '--per-failure', '--output', '@OUTPUT@'] + extra,
+    build_by_default : false)}
+endforeach
+
 data += {'failure' : custom_target('failure-paper',
   input : [spiral, data['inverse-paper-kfm']],
   output : ['failure-paper.txt', 'failure-paper.draw', 'failure-paper.grid'],
@@ -189,6 +200,13 @@ if gnuplot.found()
     output : ['fig10.png', 'fig10.pdf'],
     depend_files : fig_scripts + files('../scripts/figures/fig10.gp'),
     command : [gnuplot, '-e', 'draw="@INPUT0@"; grid="@INPUT1@"; out="@OUTDIR@/fig10"', files('../scripts/figures/fig10.gp')],
+    build_by_default : false)
+  fig_targets += custom_target('spiral-kfm',
+    input : [data['kfm-pinv'], data['kfm-gradient'], data['kfm-inverse']],
+    output : ['spiral-kfm.png', 'spiral-kfm.pdf'],
+    depend_files : fig_scripts + files('../scripts/figures/figspiral.gp'),
+    command : [gnuplot, '-e', 'pinv="@INPUT0@"; grad="@INPUT1@"; inv="@INPUT2@"; out="@OUTDIR@/spiral-kfm"',
+               files('../scripts/figures/figspiral.gp')],
     build_by_default : false)
   fig_targets += custom_target('arm4-fig',
     input : [data['arm4'][0], data['arm4'][1]],

@@ -19,7 +19,7 @@ static const struct command {
 	{"regions", cmd_regions, cmd_regions_usage, "the singularity-bounded regions of kfm and dfm"},
 	{"selfmotion", cmd_selfmotion, cmd_selfmotion_usage, "self-motion curves of a given end-effector radius (Fig. 5)"},
 	{"inverse", cmd_inverse, cmd_inverse_usage, "optimal fault-tolerant inverse functions r -> (theta2, theta3) (Figs. 6-7)"},
-	{"simulate", cmd_simulate, cmd_simulate_usage, "track a path with the pseudoinverse or an inverse function (Figs. 8-9)"},
+	{"simulate", cmd_simulate, cmd_simulate_usage, "track a path: pseudoinverse, null-space gradient or inverse function (Figs. 8-9)"},
 	{"failure", cmd_failure, cmd_failure_usage, "lock each joint at a time T: reachable and guaranteed workspace (Fig. 10)"},
 	{"robot", cmd_robot, cmd_robot_usage, "print the robot in effect, or list the presets"},
 };

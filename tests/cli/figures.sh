@@ -55,8 +55,11 @@ done
 "$FT" simulate --path "$SRC/data/paths/spiral.path" --table "$tmp/ik" --dt 1 -o "$tmp/sp"
 "$FT" simulate --path "$SRC/data/paths/spiral.path" --table "$tmp/ik" --method inverse --dt 1 -o "$tmp/si"
 "$FT" failure --path "$SRC/data/paths/spiral.path" --table "$tmp/ik" >/dev/null --draw "$tmp/fd" --grid "$tmp/fg"
+for m in pinv gradient inverse; do
+	"$FT" simulate --path "$SRC/data/paths/spiral.path" --table "$tmp/ik" --method $m --dt 1 -m kfm -p -o "$tmp/k$m"
+done
 for spec in "fig8:path='$SRC/data/paths/spiral.path'; sim='$tmp/si'" "fig9:pinv='$tmp/sp'; inv='$tmp/si'" \
-	"fig10:draw='$tmp/fd'; grid='$tmp/fg'"; do
+	"fig10:draw='$tmp/fd'; grid='$tmp/fg'" "figspiral:pinv='$tmp/kpinv'; grad='$tmp/kgradient'; inv='$tmp/kinverse'"; do
 	name=${spec%%:*}
 	gnuplot -e "${spec#*:}; out='$tmp/$name'" "$FIG/$name.gp" >"$tmp/gp.out" 2>&1
 	check "$name.gp runs without a word from gnuplot" test $? -eq 0 -a ! -s "$tmp/gp.out"

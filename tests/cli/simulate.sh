@@ -81,9 +81,7 @@ fails 1 "$P $tmp/bad.path: segment 1, 1e-12 m long, is too short for its time 10
 fails 1 "$P /nonexistent.path: cannot open: No such file or directory" "a missing path" \
 	"$FT" simulate --path /nonexistent.path
 fails 2 "$P simulate: give the path to follow with --path FILE" "no path" "$FT" simulate
-fails 2 "$P --method: unknown method 'magic' (pinv or inverse)" "unknown method" "$FT" simulate --path "$SPIRAL" --method magic
-fails 2 "$P --method inverse needs an inverse table (--table FILE, from ftanalyze inverse)" "inverse without a table" \
-	"$FT" simulate --path "$SPIRAL" --method inverse
+fails 2 "$P --method: unknown method 'magic' (pinv, gradient or inverse)" "unknown method" "$FT" simulate --path "$SPIRAL" --method magic
 fails 2 "$P --initial: 2 angles for a robot of 3 joints" "a short initial configuration" \
 	"$FT" simulate --path "$SPIRAL" --initial 1,2
 fails 2 "$P --dt: '0' is not a positive number" "zero time step" "$FT" simulate --path "$SPIRAL" --dt 0
@@ -250,7 +248,52 @@ awk '{ pi = atan2(0, -1); a = $7 * pi / 180; b = a + $8 * pi / 180; c = b + $9 *
 	x = 0.4 * cos(a) + 0.3 * cos(b) + 0.2 * cos(c) + 0.1 * cos(d); y = 0.4 * sin(a) + 0.3 * sin(b) + 0.2 * sin(c) + 0.1 * sin(d)
 	if ((x - $3)^2 + (y - $4)^2 > 1e-22) bad = 1; n++ } END { exit bad || n < 40 }' "$tmp/s4"
 check "4 links, --method inverse: every row's configuration at the desired point to 1e-11 (forward kinematics in awk)" test $? -eq 0
-fails 2 "$P --method inverse needs an inverse table (--table FILE, from ftanalyze inverse)" \
-	"4 links, --method inverse without a table" "$FT" $A4 simulate --path "$tmp/p4.path" --method inverse
+# without a table, the inverse function is the global kfm maximum on the
+# manifold of each x_d: the rows' kfm against optimum --point there
+"$FT" $A4 simulate --path "$tmp/p4.path" --method inverse --dt 1 -P 17 --no-header >"$tmp/s4n"
+bad=0
+for row in 1 3; do
+	set -- $(sed -n "${row}p" "$tmp/s4n")
+	v=$("$FT" $A4 optimum --point "$3,$4" -P 17 --no-header | cut -d' ' -f2)
+	awk -v a="${13}" -v b="$v" 'BEGIN { exit !((a - b)^2 <= (1e-9 * b)^2) }' || bad=1
+done
+check "4 links, --method inverse without a table: kfm at each row is optimum --point's maximum there (1e-9)" test $bad -eq 0
+
+# the gradient method: a climb in place (two samples at one point) from
+# (0, 90, 90) at (0, 1) ends at the isotropic configuration of section IV
+printf 'sample 0 0 1\nsample 60 0 1\n' >"$tmp/still.path"
+"$FT" simulate --path "$tmp/still.path" --method gradient --initial 0,90,90 --dt 2 -P 17 --no-header >"$tmp/gc"
+awk 'NR > 1 && $12 < k - 1e-13 { bad = 1 } { k = $12; t1 = $7; t2 = $8; t3 = $9; e = $NF > e ? $NF : e }
+	END { exit bad || (t1 - 30)^2 + (t2 - 60)^2 + (t3 - 120)^2 > 1e-8 || (k - sqrt(0.5))^2 > 1e-22 || e > 1e-10 }' "$tmp/gc"
+check "--method gradient in place at (0, 1): kfm never falls, ends at (30, 60, 120) with kfm = sqrt(1/2), the end effector still" test $? -eq 0
+# along the spiral: on the path open loop, and kfm higher on average than the pseudoinverse's
+"$FT" simulate --path "$SPIRAL" --method gradient -P 17 --no-header >"$tmp/sgr"
+awk '$NF > 1e-9 { bad = 1 } END { exit bad }' "$tmp/sgr"
+check "--method gradient tracks the spiral open loop to 1e-9 m" test $? -eq 0
+paste -d ' ' "$tmp/sgr" "$tmp/sp" >/dev/null
+ma=$(awk '{ s += $12 } END { print s / NR }' "$tmp/sgr"); mb=$(awk '{ s += $12 } END { print s / NR }' "$tmp/sp")
+check "--method gradient: mean kfm along the spiral ($ma) above the pseudoinverse's ($mb)" \
+	awk -v a="$ma" -v b="$mb" 'BEGIN { exit !(a > 2 * b) }'
+# its kfm column is measure's at the row's angles
+awk 'NR % 97 == 1 { print $7, $8, $9 }' "$tmp/sgr" | "$FT" measure -m kfm -P 17 --no-header | cut -d' ' -f4 >"$tmp/mk"
+awk 'NR % 97 == 1 { print $12 }' "$tmp/sgr" >"$tmp/sk"
+paste -d ' ' "$tmp/mk" "$tmp/sk" | awk '($1 - $2)^2 > (1e-13 * $2)^2 { bad = 1 } END { exit bad || NR < 10 }'
+check "its kfm column equals measure's at the rows' angles (1e-13: the angles read back from 17 digits)" test $? -eq 0
+# -m and --per-failure: the columns named as measure names them
+"$FT" simulate --path "$tmp/still.path" --method gradient --initial 0,90,90 --dt 20 -m dfm,km -p >"$tmp/gp"
+check "-m dfm,km -p: the measure columns after qdot, then err" \
+	grep -q '^# t segment xd yd x y theta1 theta2 theta3 qdot dfm dfm_1 dfm_2 dfm_3 dfm_worst km err$' "$tmp/gp"
+# refusals
+for bad in "--method pinv --measure dfm|--measure goes with --method gradient or inverse; the pseudoinverse optimizes nothing" \
+	"--null-gain 2|--null-gain goes with --method gradient" \
+	"--method gradient --measure manip|--measure: 'manip' is not km, dm, kfm or dfm" \
+	"--method gradient --null-gain -1|--null-gain: '-1' is not a finite number at least 0" \
+	"--method inverse --measure km|--measure: the inverse function maximizes kfm or dfm, not km" \
+	"--method inverse --table $tmp/inv --measure dfm|--measure with --table: the table is the inverse function (of the measure it was made with)" \
+	"--method gradient -k 2|--failures: 2 locked joints leave fewer than 2 of the 3 joints (at most 1 for this robot)" \
+	"--method gradient -m km -k 2|--failures: 2 joints locked at once leave kfm of a 3-link arm undefined (1 to 1)" \
+	"--method newton|--method: unknown method 'newton' (pinv, gradient or inverse)"; do
+	fails 2 "$P ${bad#*|}" "simulate ${bad%%|*}" "$FT" simulate --path "$SPIRAL" ${bad%%|*}
+done
 
 done_testing
