@@ -448,23 +448,13 @@ bool ft_ascent_min_norm(const double *g, int m, int d, double *lambda, double *p
 	return true;
 }
 
-bool ft_ascent_hull(const double *g, const double *c, int m, int d, const ft_ascent_form *F, int nf, double f,
-                    double tol, double *p)
+bool ft_ascent_hull(const double *g, const double *c, int m, int d, double *p)
 {
-	static const double none[1] = {0};
-	family fam[FT_ASCENT_MAX_PIECES];
+	hull H = {d, m, 0, g, c, NULL, 0, 0};
 	hull_answer ans;
 
-	if (m < 0 || m > FT_ASCENT_MAX_PIECES || nf < 0 || nf > FT_ASCENT_MAX_PIECES || m + nf < 1 || d < 1 ||
-	    d > MAXD)
+	if (m < 1 || m > FT_ASCENT_MAX_PIECES || d < 1 || d > MAXD)
 		return false;
-	for (int q = 0; q < nf; q++) {
-		fam[q] = (family){q, F[q].m, F[q].h, F[q].b, {0}, {0}, {0}};
-		memcpy(fam[q].gm, F[q].gm, sizeof(double) * (size_t)d);
-		memcpy(fam[q].gh, F[q].gh, sizeof(double) * (size_t)d);
-		memcpy(fam[q].gb, F[q].gb, sizeof(double) * (size_t)d);
-	}
-	hull H = {d, m, nf, m ? g : none, c, fam, f, tol};
 	hull_qp(&H, &ans, p);
 	return true;
 }

@@ -102,23 +102,11 @@ bool ft_ascent_stationary(const ft_ascent *a, const double *x, double f, double 
  * Wolfe's algorithm.  Returns false if m < 1 or m > FT_ASCENT_MAX_PIECES. */
 bool ft_ascent_min_norm(const double *g, int m, int d, double *lambda, double *p);
 
-/* A family by its quadratic form: u^T A u = m + h cos psi + b sin psi over
- * psi = 2 alpha, u = (cos alpha, sin alpha), and the gradients gm, gh, gb
- * (d values each) of m, h and b. */
-typedef struct {
-	double m, h, b;
-	const double *gm, *gh, *gb;
-} ft_ascent_form;
-
 /* The point p = sum w_i P_i (d values) of the weights w >= 0, sum 1, that
  * minimize |sum w_i P_i|^2 / 2 + sum w_i c_i over the points g[i * d ..]
- * (m of them, 0 <= m <= FT_ASCENT_MAX_PIECES) with offsets c (m values,
- * NULL: none) and the members of the families F[0 .. nf - 1] (nf <=
- * FT_ASCENT_MAX_PIECES) whose value sqrt(u^T A u) is within tol of f, each
- * offset by its value - f when c is given: the hull problem of the ascent's
- * step (Wolfe's algorithm, members generated as needed).  False if m + nf
- * < 1, or m, nf or d out of range. */
-bool ft_ascent_hull(const double *g, const double *c, int m, int d, const ft_ascent_form *F, int nf, double f,
-                    double tol, double *p);
+ * (1 <= m <= FT_ASCENT_MAX_PIECES) with offsets c (m values, NULL: none):
+ * the hull problem of the ascent's step, by Wolfe's algorithm.  False if
+ * m or d is out of range. */
+bool ft_ascent_hull(const double *g, const double *c, int m, int d, double *p);
 
 #endif

@@ -13,6 +13,19 @@
  * units (measure_impl.h), are written here rather than taken from LAPACK:
  * they are sums of 2-vectors over the links, and the only factorization,
  * FM's Cholesky, is ft_linalg_chol_solve's. */
+/* Near isotropy (sigma_1^2 <= 1.5 sigma_2^2) a piece also enters the
+ * direction's hull as FT_GRAD_MEMBERS members sqrt(u^T A u), u at fixed
+ * angles j pi / FT_GRAD_MEMBERS: smooth functions at least sigma_2, whose
+ * gradients sample the ellipse that sigma_2's generalized gradient fills
+ * at isotropy.  Fixed members, rather than members generated as the hull
+ * problem needs them (as the optimum searches' ascent does), keep the
+ * direction a smooth function of theta between changes of the hull's
+ * support: generated members move with theta in steps, and an adaptive
+ * integrator following such a direction takes steps of the square root of
+ * its tolerance. */
+#define FT_GRAD_MEMBERS 8
+#define FT_GRAD_POINTS (FT_GRAD_HULL_MAX * (1 + FT_GRAD_MEMBERS))
+
 struct ft_grad {
 	ft_eval *e;             /* the measure's values (robot units) and the subsets */
 	ft_measure_id m;
@@ -25,8 +38,11 @@ struct ft_grad {
 	double *dM;             /* n x n x n: dM / d theta_i, column-major, i slowest */
 	double *W;              /* p x (2 + 2 n): the solves */
 	double *F;              /* p x p: FM, then its factor */
-	double *hull;           /* FT_GRAD_HULL_MAX x n: projected, scaled gradients */
-	double *fam;            /* FT_GRAD_HULL_MAX x 3 n: the families' */
+	double *hull;           /* FT_GRAD_HULL_MAX x n: the hull problem's points */
+	double *pts, *pv;       /* FT_GRAD_POINTS x n gradients and their values: the candidates */
+	int *idx;               /* FT_GRAD_POINTS: the candidates within the band */
+	char *in;               /* FT_GRAD_POINTS: in the working set */
+	double *price;          /* FT_GRAD_POINTS */
 };
 
 ft_status ft_grad_create(const ft_chain *c, ft_measure_id m, int k, ft_grad **out)
@@ -62,8 +78,12 @@ ft_status ft_grad_create(const ft_chain *c, ft_measure_id m, int k, ft_grad **ou
 	g->W = malloc(sizeof(double) * p * (2 + 2 * N));
 	g->F = malloc(sizeof(double) * p * p);
 	g->hull = malloc(sizeof(double) * FT_GRAD_HULL_MAX * N);
-	g->fam = malloc(sizeof(double) * FT_GRAD_HULL_MAX * 3 * N);
-	if (!g->value || !g->A || !g->dA || (g->dyn && !g->dM) || !g->W || !g->F || !g->hull || !g->fam) {
+	g->pts = malloc(sizeof(double) * FT_GRAD_POINTS * N);
+	g->pv = malloc(sizeof(double) * FT_GRAD_POINTS);
+	g->idx = malloc(sizeof(int) * FT_GRAD_POINTS);
+	g->in = malloc(FT_GRAD_POINTS);
+	g->price = malloc(sizeof(double) * FT_GRAD_POINTS);
+	if (!g->idx || !g->in || !g->price || !g->value || !g->A || !g->dA || (g->dyn && !g->dM) || !g->W || !g->F || !g->hull || !g->pts || !g->pv) {
 		ft_grad_free(g);
 		return FT_ENOMEM;
 	}
@@ -83,7 +103,11 @@ void ft_grad_free(ft_grad *g)
 	free(g->W);
 	free(g->F);
 	free(g->hull);
-	free(g->fam);
+	free(g->pts);
+	free(g->pv);
+	free(g->idx);
+	free(g->in);
+	free(g->price);
 	free(g);
 }
 
@@ -317,16 +341,16 @@ void ft_grad_row_basis(int n, const double *J, double *Q, int *r)
 	}
 }
 
-/* The pieces of the direction, sorted by value: indices into g's. */
-static int by_value_ctx_cmp(const void *a, const void *b, const double *v)
+
+/* Is piece a below piece b (by value, then index)? */
+static bool below(const double *v, int a, int b)
 {
-	double x = v[*(const int *)a], y = v[*(const int *)b];
-	return x < y ? -1 : x > y ? 1 : *(const int *)a - *(const int *)b;
+	return v[a] < v[b] || (v[a] == v[b] && a < b);
 }
 
 ft_status ft_grad_direction(ft_grad *g, const double *theta, const double *Q, int r, double *d, double *f)
 {
-	int n = g->n, np = 0, nf = 0;
+	int n = g->n, cnt = 0, npt = 0;
 	double fx, fv;
 	ft_status st;
 
@@ -336,64 +360,120 @@ ft_status ft_grad_direction(ft_grad *g, const double *theta, const double *Q, in
 	*f = fv;
 	if (!(fv > 0))
 		return FT_ESINGULAR;
-	/* the candidates, lowest first (insertion: there are few) */
-	int order[FT_GRAD_HULL_MAX], cnt = 0;
-	double R2 = 0, scale = 1 / sqrt(fv);
+	/* the lowest FT_GRAD_HULL_MAX pieces, lowest first: the lowest points
+	 * (a piece's members are above its sigma_2) are theirs */
+	int order[FT_GRAD_HULL_MAX];
 	for (int s = 0; s < g->npieces; s++) {
-		if (cnt == FT_GRAD_HULL_MAX && !(g->value[s] < g->value[order[cnt - 1]]))
+		if (cnt == FT_GRAD_HULL_MAX && !below(g->value, s, order[cnt - 1]))
 			continue;
 		int at = cnt < FT_GRAD_HULL_MAX ? cnt++ : cnt - 1;
-		while (at > 0 && by_value_ctx_cmp(&s, &order[at - 1], g->value) < 0) {
+		for (; at > 0 && below(g->value, s, order[at - 1]); at--)
 			order[at] = order[at - 1];
-			at--;
-		}
 		order[at] = s;
 	}
-	/* R: the largest projected gradient of the candidates (plain), which
-	 * bounds the offsets that can matter */
+	/* their points: sigma_2 and, near isotropy, the members; values in
+	 * robot units, gradients projected on the null space */
+	double *pv = g->pv, *pg = g->pts, R2 = 0;
 	for (int q = 0; q < cnt; q++) {
-		double *h = g->hull + (size_t)q * n, s2 = 0;
-		piece_gradient(g, order[q], fx, h);
+		int s = order[q];
+		const double *A = g->A + 3 * s, *dA = g->dA + (size_t)3 * n * s;
+		double lmin = g->value[s] / fx, lmax2 = A[0] + A[2] - lmin * lmin;
+		pv[npt] = g->value[s];
+		piece_gradient(g, s, fx, pg + (size_t)npt * n);
+		npt++;
+		for (int j = 0; lmax2 <= 1.5 * lmin * lmin && j < FT_GRAD_MEMBERS; j++) {
+			double a = FT_PI * j / FT_GRAD_MEMBERS, u0 = cos(a), u1 = sin(a), *h = pg + (size_t)npt * n;
+			double v = sqrt(u0 * u0 * A[0] + 2 * u0 * u1 * A[1] + u1 * u1 * A[2]);
+			if (!(v > 0))
+				continue;
+			for (int i = 0; i < n; i++)
+				h[i] = (u0 * u0 * dA[3 * i] + 2 * u0 * u1 * dA[3 * i + 1] + u1 * u1 * dA[3 * i + 2]) / (2 * v) *
+				       fx;
+			pv[npt++] = v * fx;
+		}
+	}
+	for (int q = 0; q < npt; q++) {
+		double *h = pg + (size_t)q * n, s2 = 0;
 		ft_grad_project(n, Q, r, h);
 		for (int i = 0; i < n; i++)
 			s2 += h[i] * h[i];
 		R2 = fmax(R2, s2);
 	}
-	double tol = 2 * R2 / fv;       /* f_i - f beyond this cannot be active */
-	double c[FT_GRAD_HULL_MAX];
-	ft_ascent_form F[FT_GRAD_HULL_MAX];
-	for (int q = 0; q < cnt; q++) {
-		int s = order[q];
-		double off = g->value[s] - fv;
-		if (off > tol)
-			break;
-		const double *A = g->A + 3 * s, *dA = g->dA + (size_t)3 * n * s;
-		double tr = A[0] + A[2];
-		double lmin = g->value[s] / fx, lmin2 = lmin * lmin, lmax2 = tr - lmin2;
-		if (lmax2 <= 1.5 * lmin2) {
-			/* near isotropy: the family sqrt(u^T A u), in robot units
-			 * (A scales as fx^2), gradients projected and scaled */
-			double f2 = fx * fx * scale, *gm = g->fam + (size_t)3 * n * nf, *gh = gm + n, *gb = gh + n;
-			for (int i = 0; i < n; i++) {
-				gm[i] = (dA[3 * i] + dA[3 * i + 2]) / 2 * f2;
-				gh[i] = (dA[3 * i] - dA[3 * i + 2]) / 2 * f2;
-				gb[i] = dA[3 * i + 1] * f2;
-			}
-			ft_grad_project(n, Q, r, gm);
-			ft_grad_project(n, Q, r, gh);
-			ft_grad_project(n, Q, r, gb);
-			F[nf++] = (ft_ascent_form){tr / 2 * fx * fx, (A[0] - A[2]) / 2 * fx * fx, A[1] * fx * fx, gm, gh, gb};
-		} else {
-			double *h = g->hull + (size_t)np * n;
-			memmove(h, g->hull + (size_t)q * n, sizeof(double) * (size_t)n);
+	/* the hull problem in units where the offsets weigh 1: P / sqrt(f);
+	 * points above f + 2 R^2 / f cannot be in its support */
+	double scale = 1 / sqrt(fv), tol = 2 * R2 / fv, c[FT_GRAD_HULL_MAX], p[FT_MAX_LINKS];
+	int cand = 0, *cidx = g->idx, ws[FT_GRAD_HULL_MAX], m = 0;
+	char *in = g->in;
+	double *price = g->price;
+	for (int q = 0; q < npt; q++)
+		if (pv[q] - fv <= tol) {
+			double *h = pg + (size_t)q * n;
 			for (int i = 0; i < n; i++)
 				h[i] *= scale;
-			c[np++] = off;
+			pv[q] -= fv;            /* now the offset */
+			in[cand] = 0;
+			cidx[cand++] = q;
 		}
+	/* Wolfe's algorithm takes FT_GRAD_HULL_MAX points at a time: the
+	 * lowest first; then, while points left out price below the solution's
+	 * level (p . P_j + c_j below the least over the working set, which its
+	 * support attains), the lowest-priced of them replace the working
+	 * set's highest-priced points (column generation).  The answer is the
+	 * one over every candidate, a continuous function of theta however
+	 * many there are. */
+	for (int q = 0; q < cand; q++) {
+		int j = cidx[q];
+		if (m == FT_GRAD_HULL_MAX && !below(pv, j, cidx[ws[m - 1]]))
+			continue;
+		int at = m < FT_GRAD_HULL_MAX ? m++ : m - 1;
+		for (; at > 0 && below(pv, j, cidx[ws[at - 1]]); at--)
+			ws[at] = ws[at - 1];
+		ws[at] = q;
 	}
-	double p[FT_MAX_LINKS];
-	if (!ft_ascent_hull(g->hull, c, np, n, F, nf, fv, tol, p))
-		return FT_EINVAL;
+	for (int q = 0; q < m; q++)
+		in[ws[q]] = 1;
+	for (int round = 0;; round++) {
+		for (int q = 0; q < m; q++) {
+			memcpy(g->hull + (size_t)q * n, pg + (size_t)cidx[ws[q]] * n, sizeof(double) * (size_t)n);
+			c[q] = pv[cidx[ws[q]]];
+		}
+		if (m < 1 || !ft_ascent_hull(g->hull, c, m, n, p))
+			return FT_EINVAL;
+		if (m == cand || round == 32)
+			break;
+		double level = INFINITY, pp = 0;
+		for (int i = 0; i < n; i++)
+			pp += p[i] * p[i];
+		for (int q = 0; q < cand; q++) {
+			const double *h = pg + (size_t)cidx[q] * n;
+			double v = pv[cidx[q]];
+			for (int i = 0; i < n; i++)
+				v += p[i] * h[i];
+			price[q] = v;
+			if (in[q])
+				level = fmin(level, v);
+		}
+		/* up to 8 swaps a round: the lowest-priced outsider below the
+		 * level against the highest-priced insider */
+		int swaps = 0;
+		for (; swaps < 8; swaps++) {
+			int out = -1, hi = 0;
+			for (int q = 0; q < cand; q++)
+				if (!in[q] && price[q] < level - 1e-12 * (1 + pp) && (out < 0 || price[q] < price[out]))
+					out = q;
+			if (out < 0)
+				break;
+			for (int q = 1; q < m; q++)
+				if (price[ws[q]] > price[ws[hi]])
+					hi = q;
+			in[out] = 1;
+			in[ws[hi]] = 0;
+			price[ws[hi]] = -INFINITY;      /* not chosen again this round */
+			ws[hi] = out;
+		}
+		if (swaps == 0)
+			break;
+	}
 	for (int i = 0; i < n; i++)
 		d[i] = p[i] / scale;
 	return FT_OK;

@@ -39,10 +39,11 @@
  * offsets allow, so that d is a continuous function of theta (the argmax
  * of a strongly concave function continuous in theta) and an adaptive
  * integrator meets no jump.  Every piece whose constraint can be active
- * takes part (offset below 2 R^2 / f, R the largest projected gradient),
- * the lowest FT_GRAD_HULL_MAX of them; a piece with sigma_1^2 <= 1.5
- * sigma_2^2 enters as its family of |X^T u| over unit u (ascent_impl.h),
- * which spans sigma_2's generalized gradient at isotropy.  Along d every
+ * takes part (offset below 2 R^2 / f, R the largest projected gradient;
+ * of the pieces the lowest FT_GRAD_HULL_MAX); a piece with sigma_1^2 <=
+ * 1.5 sigma_2^2 also brings members |X^T u| at fixed u (gradient.c), which
+ * sample sigma_2's generalized gradient at isotropy; the hull problem is
+ * solved over every candidate by column generation.  Along d every
  * piece in the hull's support rises at least |d|^2 to first order, so
  * theta-dot = K d raises the measure monotonically, and d = 0 exactly
  * where the measure is first-order stationary on the null space. */

@@ -266,6 +266,13 @@ printf 'sample 0 0 1\nsample 60 0 1\n' >"$tmp/still.path"
 awk 'NR > 1 && $12 < k - 1e-13 { bad = 1 } { k = $12; t1 = $7; t2 = $8; t3 = $9; e = $NF > e ? $NF : e }
 	END { exit bad || (t1 - 30)^2 + (t2 - 60)^2 + (t3 - 120)^2 > 1e-8 || (k - sqrt(0.5))^2 > 1e-22 || e > 1e-10 }' "$tmp/gc"
 check "--method gradient in place at (0, 1): kfm never falls, ends at (30, 60, 120) with kfm = sqrt(1/2), the end effector still" test $? -eq 0
+# km's maximum on the manifold of (1, 0) is isotropic (sigma1 = sigma2, a
+# kink no single gradient resolves): the climb ends at (-60, 60, 120), km = sqrt(3/2)
+printf 'sample 0 1 0\nsample 120 1 0\n' >"$tmp/one.path"
+"$FT" simulate --path "$tmp/one.path" --method gradient --measure km -m km --initial -100.9926466,100.9926466,79.00735341 \
+	--dt 40 -P 17 --no-header | tail -1 >"$tmp/gk"
+awk '{ exit !((($7 + 60)^2 + ($8 - 60)^2 + ($9 - 120)^2) < 1e-12 && ($11 - sqrt(1.5))^2 < 1e-18) }' "$tmp/gk"
+check "--method gradient --measure km at (1, 0): ends at the isotropic (-60, 60, 120), km = sqrt(3/2)" test $? -eq 0
 # along the spiral: on the path open loop, and kfm higher on average than the pseudoinverse's
 "$FT" simulate --path "$SPIRAL" --method gradient -P 17 --no-header >"$tmp/sgr"
 awk '$NF > 1e-9 { bad = 1 } END { exit bad }' "$tmp/sgr"
