@@ -152,91 +152,17 @@ static int failure_load(const struct opts *o, cli_robot *robot, struct failure *
 	return 0;
 }
 
-/* Is the configuration theta of an inverse (what) on the path at x?  An
- * inverse API that does not take this robot gives one that is not.  0 or
- * EXIT_DATA, after a message. */
-static int on_path(const struct opts *o, const struct failure *s, const double *theta, const double x[2],
-                   const char *what)
-{
-	double y[2];
-
-	ft_chain_end(&s->chain, theta, y);
-	double off = hypot(y[0] - x[0], y[1] - x[1]);
-	if (!(off <= 1e-9 * fmax(1, s->reach))) {
-		ft_error_at(o->table, 0, "the inverse table's configuration %s is %g m off the path (a table for "
-		            "another robot?)", what, off);
-		return EXIT_DATA;
-	}
-	return 0;
-}
-
-/* The table's configuration theta at x, the path's point at what (for the
- * message): the path outside the table's radii, a table the inverse API
- * does not take for this robot, and a configuration off the path are
- * errors.  0 or EXIT_DATA, after a message. */
-static int table_config(const struct opts *o, const struct failure *s, const double x[2], double *theta,
-                        const char *what)
-{
-	ft_status st = ft_inverse_config(s->inv, &s->chain, x, theta);
-
-	if (st == FT_EDOM) {
-		ft_error_at(o->table, 0, "the path leaves the table's radii");
-		return EXIT_DATA;
-	}
-	if (st) {
-		ft_error_at(o->table, 0, "the inverse table gives no configuration of this %d-link robot: %s",
-		            s->chain.n, ft_strerror(st));
-		return EXIT_DATA;
-	}
-	return on_path(o, s, theta, x, what);
-}
-
-/* The pseudoinverse's configuration at the start: --initial's (its end
- * effector at the start of the path, to FT_TRACK_MAX_ERROR), the table's or
- * the kfm inverse's.  0 or the exit status, after a message. */
+/* The pseudoinverse's configuration at the start: --initial's, the table's
+ * or the kfm inverse's (cli_start_config).  0 or the exit status, after a
+ * message. */
 static int failure_start(const struct opts *o, struct failure *s, const double x0[2])
 {
-	double y[2];
-	ft_status st;
+	double init[FT_MAX_LINKS];
 
-	if (o->initial) {
-		for (int i = 0; i < s->chain.n; i++)
-			s->conf[0][i] = ft_angle_to_rad(s->init[i], false);
-		ft_chain_end(&s->chain, s->conf[0], y);
-		double off = hypot(y[0] - x0[0], y[1] - x0[1]);
-		if (!(off <= FT_TRACK_MAX_ERROR)) {
-			ft_error("--initial: the end effector is at (%.10g, %.10g), %g m from the start of the path "
-			         "(%.10g, %.10g)", y[0], y[1], off, x0[0], x0[1]);
-			return EXIT_USAGE;
-		}
-		return 0;
-	}
-	if (s->inv)
-		return table_config(o, s, x0, s->conf[0], "at the start");
-	if ((st = ft_inverse_at(NULL, &s->chain, s->kfm, FT_KFM, x0, s->conf[0])) != FT_OK) {
-		if (st == FT_EINVAL)
-			ft_error_at(o->pathfile, 0, "the start of the path has no kfm optimum (outside the workspace)");
-		else
-			ft_error_at(o->pathfile, 0, "the start of the path: the kfm inverse: %s", ft_strerror(st));
-		return EXIT_DATA;
-	}
-	return 0;
-}
-
-/* The next k-subset of 0 .. n-1 after a (ascending) in lexicographic
- * order: 1, or 0 after the last. */
-static int next_set(int *a, int k, int n)
-{
-	int i = k - 1;
-
-	while (i >= 0 && a[i] == n - k + i)
-		i--;
-	if (i < 0)
-		return 0;
-	a[i]++;
-	for (int j = i + 1; j < k; j++)
-		a[j] = a[j - 1] + 1;
-	return 1;
+	for (int i = 0; o->initial && i < s->chain.n; i++)
+		init[i] = ft_angle_to_rad(s->init[i], false);
+	return cli_start_config(&s->chain, o->initial ? init : NULL, o->pathfile, o->table, s->inv, s->kfm, x0,
+	                        s->conf[0]);
 }
 
 /* The configurations at T (the pseudoinverse followed from its start, and
@@ -252,7 +178,7 @@ static int failure_configure(const struct opts *o, struct failure *s)
 	ft_path_on(path, ft_path_segment(path, o->at), o->at, xT, vT);
 	if ((rc = failure_start(o, s, x0)))
 		return rc;
-	if (s->inv && (rc = table_config(o, s, xT, s->conf[1], "at --at")))
+	if (s->inv && (rc = cli_table_config(o->table, s->inv, &s->chain, xT, s->conf[1], "at --at")))
 		return rc;
 	double th[FT_MAX_LINKS];
 	ft_status st = ft_failure_pinv_config(&s->chain, path, s->conf[0], o->at, 0.1, 1e-10, th, &when);
@@ -275,7 +201,7 @@ static int failure_configure(const struct opts *o, struct failure *s)
 		s->sets[i] = i;
 	for (long q = 1; q < s->nsub; q++) {
 		memcpy(s->sets + q * k, s->sets + (q - 1) * k, sizeof(int) * (size_t)k);
-		next_set(s->sets + q * k, k, s->chain.n);
+		cli_next_set(s->sets + q * k, k, s->chain.n);
 	}
 	for (int m = 0; m < s->methods && st == FT_OK; m++) {
 		for (long q = 0; q < s->nsub; q++)
@@ -288,16 +214,6 @@ static int failure_configure(const struct opts *o, struct failure *s)
 		return EXIT_DATA;
 	}
 	return 0;
-}
-
-/* A set of locked joints as "1+3" (1-based). */
-static void set_label(char *buf, size_t size, const int *set, int k)
-{
-	size_t w = 0;
-
-	buf[0] = '\0';
-	for (int i = 0; i < k && w < size; i++)
-		w += (size_t)snprintf(buf + w, size - w, "%s%d", i ? "+" : "", set[i] + 1);
 }
 
 /* The table (to -o or standard output): the header, then for each method and
@@ -356,7 +272,7 @@ static int failure_table(const struct opts *o, const struct failure *s)
 				rc = EXIT_DATA;
 				break;
 			}
-			set_label(label, sizeof label, set, k);
+			cli_set_label(label, sizeof label, set, k);
 			fprintf(f, "%s %s ", name[m], label);
 			for (int i = 0; i < k; i++) {
 				cli_cols_number(num, cols, remainder(s->conf[m][set[i]], 2 * FT_PI) * scale);
@@ -407,7 +323,7 @@ static int failure_draw(const struct opts *o, const struct failure *s)
 		fputc('\n', d);
 		for (long q = 0; q < s->nsub; q++) {
 			const ft_locked *k = &s->lk[m][q];
-			set_label(label, sizeof label, s->sets + q * s->k, s->k);
+			cli_set_label(label, sizeof label, s->sets + q * s->k, s->k);
 			for (int b = 0; b < 2; b++) {
 				double rr = b ? k->rmax : k->rmin;
 				if (rr <= 1e-9 || (b && k->rmax == k->rmin))

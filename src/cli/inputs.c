@@ -2,10 +2,12 @@
  * message that names the file. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include "cli.h"
 #include "ftanalyze/diag.h"
+#include "ftanalyze/failure.h"
 #include "ftanalyze/inverse.h"
 #include "ftanalyze/path.h"
 
@@ -31,3 +33,81 @@ static void *path_reader(FILE *f, const char *name, int links) { (void)links; re
 ft_inverse *cli_read_inverse(const char *path) { return read_file(path, inverse_reader, 3); }
 ft_inverse *cli_read_inverse_n(const char *path, int links) { return read_file(path, inverse_reader, links); }
 ft_path *cli_read_path(const char *path) { return read_file(path, path_reader, 0); }
+
+int cli_table_config(const char *table, const ft_inverse *inv, const ft_chain *c, const double x[2], double *theta,
+                     const char *what)
+{
+	ft_status st = ft_inverse_config(inv, c, x, theta);
+	double y[2];
+
+	if (st == FT_EDOM) {
+		ft_error_at(table, 0, "the path leaves the table's radii");
+		return EXIT_DATA;
+	}
+	if (st) {
+		ft_error_at(table, 0, "the inverse table gives no configuration of this %d-link robot: %s", c->n,
+		            ft_strerror(st));
+		return EXIT_DATA;
+	}
+	/* an inverse API that does not take this robot gives one off the path */
+	ft_chain_end(c, theta, y);
+	double off = hypot(y[0] - x[0], y[1] - x[1]);
+	if (!(off <= 1e-9 * fmax(1, ft_chain_reach(c)))) {
+		ft_error_at(table, 0, "the inverse table's configuration %s is %g m off the path (a table for "
+		            "another robot?)", what, off);
+		return EXIT_DATA;
+	}
+	return 0;
+}
+
+int cli_start_config(const ft_chain *c, const double *initial, const char *pathfile, const char *table,
+                     const ft_inverse *inv, ft_eval *kfm, const double x0[2], double *theta)
+{
+	double y[2];
+	ft_status st;
+
+	if (initial) {
+		memcpy(theta, initial, sizeof(double) * (size_t)c->n);
+		ft_chain_end(c, theta, y);
+		double off = hypot(y[0] - x0[0], y[1] - x0[1]);
+		if (!(off <= FT_TRACK_MAX_ERROR)) {
+			ft_error("--initial: the end effector is at (%.10g, %.10g), %g m from the start of the path "
+			         "(%.10g, %.10g)", y[0], y[1], off, x0[0], x0[1]);
+			return EXIT_USAGE;
+		}
+		return 0;
+	}
+	if (inv)
+		return cli_table_config(table, inv, c, x0, theta, "at the start");
+	if ((st = ft_inverse_at(NULL, c, kfm, FT_KFM, x0, theta)) != FT_OK) {
+		if (st == FT_EINVAL)
+			ft_error_at(pathfile, 0, "the start of the path has no kfm optimum (outside the workspace)");
+		else
+			ft_error_at(pathfile, 0, "the start of the path: the kfm inverse: %s", ft_strerror(st));
+		return EXIT_DATA;
+	}
+	return 0;
+}
+
+int cli_next_set(int *a, int k, int n)
+{
+	int i = k - 1;
+
+	while (i >= 0 && a[i] == n - k + i)
+		i--;
+	if (i < 0)
+		return 0;
+	a[i]++;
+	for (int j = i + 1; j < k; j++)
+		a[j] = a[j - 1] + 1;
+	return 1;
+}
+
+void cli_set_label(char *buf, size_t size, const int *set, int k)
+{
+	size_t w = 0;
+
+	buf[0] = '\0';
+	for (int i = 0; i < k && w < size; i++)
+		w += (size_t)snprintf(buf + w, size - w, "%s%d", i ? "+" : "", set[i] + 1);
+}

@@ -1,13 +1,41 @@
 /* Input files named by options, opened and read with a message naming the
- * file on failure (NULL then). */
+ * file on failure (NULL then); what the path commands (failure, survival)
+ * take from them: the start of the pseudoinverse, an inverse table's
+ * configurations; and the sets of locked joints. */
 #ifndef FTANALYZE_CLI_INPUTS_H
 #define FTANALYZE_CLI_INPUTS_H
 
+#include <stddef.h>
+#include "ftanalyze/chain.h"
 #include "ftanalyze/inverse.h"
+#include "ftanalyze/measure.h"
 #include "ftanalyze/path.h"
 
 ft_inverse *cli_read_inverse(const char *path);
 ft_inverse *cli_read_inverse_n(const char *path, int links);       /* a table for links links */
 ft_path *cli_read_path(const char *path);
+
+/* The configuration theta of the inverse table inv (the file table) at x,
+ * the path's point at what (for messages): a point outside the table's
+ * radii, a table the inverse API does not take for c, and a configuration
+ * more than 1e-9 (the reach, at least 1) m off x (a table for another
+ * robot) are errors.  0 or EXIT_DATA, after a message. */
+int cli_table_config(const char *table, const ft_inverse *inv, const ft_chain *c, const double x[2], double *theta,
+                     const char *what);
+
+/* The pseudoinverse's configuration theta at the start x0 of the path (the
+ * file pathfile): initial (n angles, radians) if not NULL, its end effector
+ * within FT_TRACK_MAX_ERROR of x0 (else EXIT_USAGE); else the table's
+ * (cli_table_config); else the kfm inverse's (kfm, an evaluator of c).  0
+ * or the exit status, after a message. */
+int cli_start_config(const ft_chain *c, const double *initial, const char *pathfile, const char *table,
+                     const ft_inverse *inv, ft_eval *kfm, const double x0[2], double *theta);
+
+/* The next k-subset of 0 .. n-1 after a (ascending) in lexicographic
+ * order: 1, or 0 after the last. */
+int cli_next_set(int *a, int k, int n);
+
+/* A set of k locked joints (0-based) as "1+3" (1-based) in buf. */
+void cli_set_label(char *buf, size_t size, const int *set, int k);
 
 #endif

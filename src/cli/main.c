@@ -21,6 +21,7 @@ static const struct command {
 	{"inverse", cmd_inverse, cmd_inverse_usage, "optimal fault-tolerant inverse functions r -> (theta2, theta3) (Figs. 6-7)"},
 	{"simulate", cmd_simulate, cmd_simulate_usage, "track a path with the pseudoinverse or an inverse function (Figs. 8-9)"},
 	{"failure", cmd_failure, cmd_failure_usage, "lock each joint at a time T: reachable and guaranteed workspace (Fig. 10)"},
+	{"survival", cmd_survival, cmd_survival_usage, "which (time, joint) failures a path survives, for a method"},
 	{"robot", cmd_robot, cmd_robot_usage, "print the robot in effect, or list the presets"},
 };
 #define NCOMMANDS (int)(sizeof commands / sizeof commands[0])
