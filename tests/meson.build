@@ -22,6 +22,12 @@ foreach t : ['measure', 'sweep', 'optimum', 'regions', 'selfmotion', 'inverse', 
     priority : first.get('cli-' + t, 0))
 endforeach
 
+# the survival test reads the paper's spiral
+exe = executable('test_survival', 'unit/test_survival.c',
+  c_args : '-DFT_SPIRAL="@0@"'.format(meson.project_source_root() / 'data' / 'paths' / 'spiral.path'),
+  dependencies : [core_dep, cmocka_dep])
+test('survival', exe, env : unit_env, protocol : 'tap', suite : 'unit', timeout : 120)
+
 test_number = executable('test_number', 'unit/test_number.c',
   include_directories : cli_inc, link_with : number, dependencies : [core_dep, cmocka_dep])
 test('number', test_number, env : unit_env, protocol : 'tap', suite : 'unit', timeout : 120,
