@@ -15,7 +15,7 @@ else
 	ok "mandoc -T lint # SKIP mandoc is not installed"
 fi
 
-for cmd in "" measure sweep optimum regions selfmotion inverse simulate failure robot; do
+for cmd in "" measure sweep optimum regions selfmotion inverse simulate failure survival robot; do
 	"$FT" help $cmd | grep -o -- '--[a-z][a-z-]*' | sort -u >"$tmp/opts"
 	missing=
 	while read -r opt; do
