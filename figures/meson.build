@@ -102,6 +102,17 @@ data += {'failure' : custom_target('failure-paper',
              '--at', '75', '--output', '@OUTPUT0@', '--draw', '@OUTPUT1@', '--grid', '@OUTPUT2@'],
   build_by_default : false)}
 
+# which failures the spiral survives: each joint locked every second, the
+# pseudoinverse and the kfm inverse
+foreach m : ['pinv', 'inverse']
+  data += {'survival-' + m : custom_target('survival-paper-' + m,
+    input : [spiral, data['inverse-paper-kfm']],
+    output : ['survival-paper-' + m + '.txt', 'survival-paper-' + m + '.map'],
+    command : [ftanalyze, '--preset', 'paper', 'survival', '--path', '@INPUT0@', '--table', '@INPUT1@',
+               '--method', m, '--output', '@OUTPUT0@', '--map', '@OUTPUT1@'],
+    build_by_default : false)}
+endforeach
+
 # a 4-link example: the most fault-tolerant configuration with the end
 # effector at (0.5, 0.3), and the kfm map over theta2, theta3 through it
 arm4 = ['--lengths', '0.4,0.3,0.2,0.1', '--masses', '4,3,2,1']
@@ -197,6 +208,16 @@ if gnuplot.found()
     command : [gnuplot, '-e', 'draw="@INPUT0@"; map="@INPUT1@"; pt="0.5,0.3"; m="kfm"; out="@OUTDIR@/arm4"',
                files('../scripts/figures/figarm.gp')],
     build_by_default : false)
+  foreach m : ['pinv', 'inverse']
+    fig_targets += custom_target('survival-' + m,
+      input : data['survival-' + m][1],
+      output : ['survival-' + m + '.png', 'survival-' + m + '.pdf'],
+      depend_files : fig_scripts + files('../scripts/figures/survival.gp'),
+      command : [gnuplot, '-e', 'map="@INPUT0@"; title="the spiral: which failures it survives, ' +
+                 (m == 'pinv' ? 'pseudoinverse' : 'kfm inverse') + '"; out="@OUTDIR@/survival-' + m + '"',
+                 files('../scripts/figures/survival.gp')],
+      build_by_default : false)
+  endforeach
   alias_target('figures', fig_targets + [data['ranges-kfm'], data['ranges-dfm'], data['failure']])
 else
   run_target('figures', command : ['sh', '-c',

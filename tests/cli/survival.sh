@@ -49,6 +49,16 @@ sed -n 's/^# longest stretch survived by every set: t = \([^ ]*\) to \([^,]*\), 
 	s/^# longest stretch survived by every set: none.*/none/p' "$tmp/s" >"$tmp/got"
 check "the longest stretch every joint survives, as recomputed ($(cat "$tmp/want"))" diff -u "$tmp/want" "$tmp/got"
 
+# the map drawn by scripts/figures/survival.gp
+if command -v gnuplot >/dev/null 2>&1; then
+	gnuplot -e "map='$tmp/map'; out='$tmp/surv'" "$SRC/scripts/figures/survival.gp" >"$tmp/gp.out" 2>&1
+	check "survival.gp runs without a word from gnuplot" test $? -eq 0 -a ! -s "$tmp/gp.out"
+	check "survival.png is a PNG image" sh -c 'head -c 8 "$0" | od -A n -t x1 | grep -q "89 50 4e 47 0d 0a 1a 0a"' "$tmp/surv.png"
+	check "survival.pdf is a PDF document" sh -c 'head -c 5 "$0" | grep -q "%PDF-"' "$tmp/surv.pdf"
+else
+	ok "survival.gp # SKIP gnuplot is not installed"
+fi
+
 # threads, csv, the map
 "$FT" survival --path "$SPIRAL" --every 10 -P 17 -T 1 --map "$tmp/map1" >"$tmp/s1"
 check "the same bytes for 1 and 2 threads" cmp "$tmp/s" "$tmp/s1"
