@@ -12,6 +12,7 @@
 #include "columns.h"
 #include "ftanalyze/diag.h"
 #include "ftanalyze/failure.h"
+#include "ftanalyze/gradient.h"
 #include "ftanalyze/inverse.h"
 #include "ftanalyze/io.h"
 #include "ftanalyze/linalg.h"
@@ -33,11 +34,17 @@ void cmd_survival_usage(FILE *f)
 	      "lose it?  One row per event, or with --summary the fraction of events survived\n"
 	      "per set of joints and the worst time to fail.\n\n"
 	      "      --path FILE       the path (required)\n"
-	      "      --method M        pinv (default): the pseudoinverse, open loop; or inverse:\n"
-	      "                        the inverse function of --table\n"
+	      "      --method M        pinv (default): the pseudoinverse, open loop; gradient:\n"
+	      "                        the pseudoinverse plus K d, d the steepest ascent of\n"
+	      "                        --measure on the null space; or inverse: the inverse\n"
+	      "                        function of --table\n"
+	      "      --measure M       the measure the gradient method raises: km, dm, kfm\n"
+	      "                        (default) or dfm, kfm and dfm with K joints locked\n"
+	      "      --null-gain K     the gradient method's gain, 1/s (default 1)\n"
 	      "      --table FILE      the inverse table: needed by --method inverse; for pinv it\n"
 	      "                        gives the initial configuration (default: the kfm inverse)\n"
-	      "      --initial A,..    pinv's initial configuration instead (n angles; required\n"
+	      "      --initial A,..    pinv's or gradient's initial configuration instead (n\n"
+	      "                        angles; required\n"
 	      "                        unless an inverse table gives the start, or for 3 links\n"
 	      "                        the kfm inverse)\n"
 	      "  -k, --failures K      K joints locked at once, each set of K in turn, 1 to\n"
@@ -52,7 +59,7 @@ void cmd_survival_usage(FILE *f)
 }
 
 enum { OPT_PATH = OPT_CMD_FIRST, OPT_METHOD, OPT_TABLE, OPT_INITIAL, OPT_EVERY, OPT_DT, OPT_TOL, OPT_SUMMARY,
-       OPT_MAP };
+       OPT_MAP, OPT_MEASURE, OPT_NULL_GAIN };
 
 struct survival;
 struct opts;
@@ -75,6 +82,9 @@ struct opts {
 	double every, dt, tol;
 	long threads;
 	bool summary;
+	ft_measure_id measure;  /* the gradient method's */
+	double null_gain;
+	bool measure_set, null_gain_set;
 };
 
 /* What the helpers share: the robot, the path, the table and the kfm
@@ -85,6 +95,7 @@ struct survival {
 	ft_path *path;
 	ft_inverse *inv;
 	ft_eval *kfm;
+	ft_grad *grad;          /* the gradient method's evaluator */
 	double init[FT_MAX_LINKS + 1];
 	double theta0[FT_MAX_LINKS];
 	double *times, *theta;
@@ -103,7 +114,24 @@ static void pinv_header(FILE *f, const struct opts *o)
 static ft_status pinv_run(const struct survival *s, const struct opts *o, ft_sim_out out, void *ctx,
                           ft_sim_fail *fail)
 {
-	ft_sim_opts so = {0, o->every, o->tol, FT_SIM_MAX_STEPS, NULL};
+	ft_sim_opts so = {.gain = 0, .dt = o->every, .tol = o->tol, .max_steps = FT_SIM_MAX_STEPS};
+
+	return ft_simulate_pinv(&s->chain, s->path, s->theta0, &so, out, ctx, fail);
+}
+
+static void gradient_header(FILE *f, const struct opts *o)
+{
+	fprintf(f, "# method gradient: the pseudoinverse plus %g d, d the steepest ascent of %s on the null space of J, "
+	        "open loop, GSL odeiv2 rk8pd, tolerance %g; from %s\n", o->null_gain, ft_measure_name(o->measure), o->tol,
+	        o->initial ? "the configuration given" : o->table ? "the inverse table's configuration"
+	        : "the kfm inverse's configuration");
+}
+
+static ft_status gradient_run(const struct survival *s, const struct opts *o, ft_sim_out out, void *ctx,
+                              ft_sim_fail *fail)
+{
+	ft_sim_opts so = {.gain = 0, .dt = o->every, .tol = o->tol, .max_steps = FT_SIM_MAX_STEPS, .null = s->grad,
+	                  .null_gain = o->null_gain};
 
 	return ft_simulate_pinv(&s->chain, s->path, s->theta0, &so, out, ctx, fail);
 }
@@ -121,6 +149,7 @@ static ft_status inverse_run(const struct survival *s, const struct opts *o, ft_
 
 static const method methods[] = {
 	{"pinv", false, true, pinv_header, pinv_run},
+	{"gradient", false, true, gradient_header, gradient_run},
 	{"inverse", true, false, inverse_header, inverse_run},
 };
 #define NMETHODS (int)(sizeof methods / sizeof methods[0])
@@ -138,7 +167,7 @@ static int take(void *ctx, int opt, const char *arg)
 				o->m = &methods[i];
 				return 0;
 			}
-		ft_error("--method: unknown method '%s' (pinv or inverse)", arg);
+		ft_error("--method: unknown method '%s' (pinv, gradient or inverse)", arg);
 		return EXIT_USAGE;
 	case OPT_TABLE: o->table = arg; return 0;
 	case OPT_INITIAL: o->initial = arg; return 0;
@@ -163,6 +192,23 @@ static int take(void *ctx, int opt, const char *arg)
 		return 0;
 	case 'T': return cli_parse_int("--threads", arg, 1, FT_SURVIVAL_MAX_THREADS, &o->threads) ? EXIT_USAGE : 0;
 	case OPT_SUMMARY: o->summary = true; return 0;
+	case OPT_MEASURE: {
+		int m = ft_measure_lookup(arg);
+		if (m != FT_KM && m != FT_DM && m != FT_KFM && m != FT_DFM) {
+			ft_error("--measure: '%s' is not km, dm, kfm or dfm", arg);
+			return EXIT_USAGE;
+		}
+		o->measure = m;
+		o->measure_set = true;
+		return 0;
+	}
+	case OPT_NULL_GAIN:
+		if (ft_parse_number(arg, &o->null_gain) || !(o->null_gain >= 0) || !isfinite(o->null_gain)) {
+			ft_error("--null-gain: '%s' is not a finite number at least 0", arg);
+			return EXIT_USAGE;
+		}
+		o->null_gain_set = true;
+		return 0;
 	case OPT_MAP: o->mapfile = arg; return 0;
 	default: return cli_measure_option(&o->cols, opt, arg);
 	}
@@ -183,7 +229,11 @@ static int survival_check(const struct opts *o)
 		return EXIT_USAGE;
 	}
 	if (!o->m->start && o->initial) {
-		ft_error("--initial goes with --method pinv: the inverse function fixes every configuration");
+		ft_error("--initial goes with --method pinv or gradient: the inverse function fixes every configuration");
+		return EXIT_USAGE;
+	}
+	if (o->m->run != gradient_run && (o->measure_set || o->null_gain_set)) {
+		ft_error("%s goes with --method gradient", o->measure_set ? "--measure" : "--null-gain");
 		return EXIT_USAGE;
 	}
 	if (!ft_linalg_lapack(&no)) {
@@ -243,6 +293,15 @@ static int survival_load(const struct opts *o, cli_robot *robot, struct survival
 	if (n == 3 && ft_measure_eval_create(&s->chain, 1, 1u << FT_KFM, &s->kfm) != FT_OK) {
 		ft_error("out of memory");
 		return EXIT_DATA;
+	}
+	ft_status st;
+	if (o->m->run == gradient_run && (st = ft_grad_create(&s->chain, o->measure, k, &s->grad)) != FT_OK) {
+		if (st == FT_EINVAL)
+			ft_error("--measure: %s with %d locked joints needs 1 to %d for this %d-link robot (--failures)",
+			         ft_measure_name(o->measure), k, n - 2, n);
+		else
+			cli_eval_failed(NULL, 0, "--measure", st, NULL, n);
+		return st == FT_EINVAL ? EXIT_USAGE : EXIT_DATA;
 	}
 	long max = (long)count + 1;
 	s->times = malloc(sizeof(double) * (size_t)max);
@@ -498,10 +557,12 @@ int cmd_survival(int argc, char **argv, cli_robot *robot)
 		{"threads", required_argument, NULL, 'T'},
 		{"summary", no_argument, NULL, OPT_SUMMARY},
 		{"map", required_argument, NULL, OPT_MAP},
+		{"measure", required_argument, NULL, OPT_MEASURE},
+		{"null-gain", required_argument, NULL, OPT_NULL_GAIN},
 		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"survival", ":k:T:rP:f:o:h", lo, cmd_survival_usage, false, NULL};
-	struct opts o = {.m = &methods[0], .every = 1, .dt = 0.01, .tol = 1e-10};
+	struct opts o = {.m = &methods[0], .every = 1, .dt = 0.01, .tol = 1e-10, .measure = FT_KFM, .null_gain = 1};
 	struct survival s = {0};
 	int rc;
 
@@ -515,6 +576,7 @@ int cmd_survival(int argc, char **argv, cli_robot *robot)
 	ft_path_free(s.path);
 	ft_inverse_free(s.inv);
 	ft_measure_eval_free(s.kfm);
+	ft_grad_free(s.grad);
 	free(s.times);
 	free(s.theta);
 	free(s.sets);

@@ -82,6 +82,21 @@ awk '$1 == 75 { v[$2] = $3 } END { exit !(v[1] == "survived" && v[2] != "survive
 check "--method inverse, t = 75: joints 1 and 3 survive, joint 2 does not (section VI)" test $? -eq 0
 check "--method inverse: the header names the table" grep -q "^# method inverse: the inverse function of the table $tmp/inv\$" "$tmp/i"
 
+# the gradient method: with --null-gain 0 it is the pseudoinverse, event for
+# event; with gain 1 it runs other configurations, the same columns
+"$FT" survival --path "$SPIRAL" --method gradient --null-gain 0 --every 10 -P 17 >"$tmp/g0"
+grep -v '^#' "$tmp/g0" >"$tmp/g0.rows"
+grep -v '^#' "$tmp/s" >"$tmp/s.rows"
+check "--method gradient --null-gain 0: the events of pinv" cmp "$tmp/g0.rows" "$tmp/s.rows"
+"$FT" survival --path "$SPIRAL" --method gradient --measure kfm --every 10 -P 17 >"$tmp/g1"
+grep -q '^# method gradient: the pseudoinverse plus 1 d, d the steepest ascent of kfm on the null space of J' "$tmp/g1"
+check "--method gradient: the header names the measure and the gain" test $? -eq 0
+awk -v T1="$T1" '!/^#/ { n++; if (($6 - (T1 - $1) / T1)^2 > 1e-24) bad = 1; if ($3 != "survived" && ($5 - (T1 - $4))^2 > 1e-20) bad = 1 }
+	END { exit bad || n != 27 }' "$tmp/g1"
+check "--method gradient: 27 events, remaining and lost as derived" test $? -eq 0
+grep -v '^#' "$tmp/g1" | cmp -s - "$tmp/s.rows"
+check "--method gradient (gain 1): events other than pinv's" test $? -ne 0
+
 # k = 2 on a 4-link arm: the six pairs in lexicographic order at each time
 A4="--lengths 1,1,1,1 --masses 1,1,1,1"
 printf 'speed 0.2\npoint -0.6339745962155614 2.366025403784439\npoint 1.5 0.5\n' >"$tmp/p4"
@@ -108,10 +123,18 @@ check "-o to a FIFO: the table through it" cmp "$tmp/fromfifo" "$tmp/s"
 
 # bad input
 fails 2 "$P survival: give the path (--path FILE)" "no path" "$FT" survival
-fails 2 "$P --method: unknown method 'foo' (pinv or inverse)" "an unknown method" "$FT" survival --path "$SPIRAL" --method foo
+fails 2 "$P --method: unknown method 'foo' (pinv, gradient or inverse)" "an unknown method" "$FT" survival --path "$SPIRAL" --method foo
 fails 2 "$P --method inverse needs an inverse table (--table FILE, from ftanalyze inverse)" "inverse without a table" \
 	"$FT" survival --path "$SPIRAL" --method inverse
-fails 2 "$P --initial goes with --method pinv: the inverse function fixes every configuration" "--initial with inverse" \
+fails 2 "$P --null-gain goes with --method gradient" "--null-gain with pinv" "$FT" survival --path "$SPIRAL" --null-gain 2
+fails 2 "$P --measure goes with --method gradient" "--measure with inverse" \
+	"$FT" survival --path "$SPIRAL" --method inverse --table "$tmp/inv" --measure km
+fails 2 "$P --measure: 'cond' is not km, dm, kfm or dfm" "--measure cond" "$FT" survival --path "$SPIRAL" --method gradient --measure cond
+fails 2 "$P --null-gain: '-1' is not a finite number at least 0" "--null-gain negative" \
+	"$FT" survival --path "$SPIRAL" --method gradient --null-gain -1
+fails 2 "$P --measure: kfm with 2 locked joints needs 1 to 1 for this 3-link robot (--failures)" "gradient kfm with k = 2 on 3 links" \
+	"$FT" survival --path "$SPIRAL" --method gradient -k 2
+fails 2 "$P --initial goes with --method pinv or gradient: the inverse function fixes every configuration" "--initial with inverse" \
 	"$FT" survival --path "$SPIRAL" --method inverse --table "$tmp/inv" --initial 1,2,3
 fails 2 "$P --every: '0' is not a positive number" "--every 0" "$FT" survival --path "$SPIRAL" --every 0
 fails 2 "$P --every: 'abc' is not a positive number" "--every not a number" "$FT" survival --path "$SPIRAL" --every abc

@@ -97,7 +97,7 @@ static long pinv_configs(const ft_chain *c, const ft_path *p, const double *thet
 	*theta = malloc(sizeof(double) * (size_t)(count * c->n));
 	assert_non_null(*theta);
 	ft_survival_recorder rec = {c->n, count, 0, *times, *theta};
-	ft_sim_opts o = {0, every, 1e-10, FT_SIM_MAX_STEPS, NULL};
+	ft_sim_opts o = {.dt = every, .tol = 1e-10, .max_steps = FT_SIM_MAX_STEPS};
 	ft_sim_fail fail;
 	assert_int_equal(ft_simulate_pinv(c, p, theta0, &o, ft_survival_record, &rec, &fail), FT_OK);
 	assert_int_equal(rec.next, count);
