@@ -16,11 +16,17 @@ cli_env = environment({
   'FTANALYZE' : ftanalyze.full_path(),
   'SRCDIR' : meson.project_source_root(),
 })
-foreach t : ['measure', 'sweep', 'optimum', 'regions', 'selfmotion', 'inverse', 'simulate', 'failure', 'progress', 'errors', 'robot', 'docs', 'figures', 'outputs', 'numbers']
+foreach t : ['measure', 'sweep', 'optimum', 'regions', 'selfmotion', 'inverse', 'simulate', 'failure', 'survival', 'progress', 'errors', 'robot', 'docs', 'figures', 'outputs', 'numbers']
   test('cli-' + t, sh, args : [files('cli/' + t + '.sh')],
     env : cli_env, depends : ftanalyze, suite : 'cli', protocol : 'tap', timeout : 180,
     priority : first.get('cli-' + t, 0))
 endforeach
+
+# the survival test reads the paper's spiral
+exe = executable('test_survival', 'unit/test_survival.c',
+  c_args : '-DFT_SPIRAL="@0@"'.format(meson.project_source_root() / 'data' / 'paths' / 'spiral.path'),
+  dependencies : [core_dep, cmocka_dep])
+test('survival', exe, env : unit_env, protocol : 'tap', suite : 'unit', timeout : 120)
 
 test_number = executable('test_number', 'unit/test_number.c',
   include_directories : cli_inc, link_with : number, dependencies : [core_dep, cmocka_dep])
