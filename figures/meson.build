@@ -114,8 +114,8 @@ data += {'failure' : custom_target('failure-paper',
   build_by_default : false)}
 
 # which failures the spiral survives: each joint locked every second, the
-# pseudoinverse and the kfm inverse
-foreach m : ['pinv', 'inverse']
+# pseudoinverse, the gradient method and the kfm inverse
+foreach m : ['pinv', 'gradient', 'inverse']
   data += {'survival-' + m : custom_target('survival-paper-' + m,
     input : [spiral, data['inverse-paper-kfm']],
     output : ['survival-paper-' + m + '.txt', 'survival-paper-' + m + '.map'],
@@ -226,13 +226,14 @@ if gnuplot.found()
     command : [gnuplot, '-e', 'draw="@INPUT0@"; map="@INPUT1@"; pt="0.5,0.3"; m="kfm"; out="@OUTDIR@/arm4"',
                files('../scripts/figures/figarm.gp')],
     build_by_default : false)
-  foreach m : ['pinv', 'inverse']
+  foreach m : ['pinv', 'gradient', 'inverse']
     fig_targets += custom_target('survival-' + m,
       input : data['survival-' + m][1],
       output : ['survival-' + m + '.png', 'survival-' + m + '.pdf'],
       depend_files : fig_scripts + files('../scripts/figures/survival.gp'),
       command : [gnuplot, '-e', 'map="@INPUT0@"; title="the spiral: which failures it survives, ' +
-                 (m == 'pinv' ? 'pseudoinverse' : 'kfm inverse') + '"; out="@OUTDIR@/survival-' + m + '"',
+                 {'pinv' : 'pseudoinverse', 'gradient' : 'gradient method (kfm)', 'inverse' : 'kfm inverse'}[m] +
+                 '"; out="@OUTDIR@/survival-' + m + '"',
                  files('../scripts/figures/survival.gp')],
       build_by_default : false)
   endforeach
