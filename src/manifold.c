@@ -7,6 +7,7 @@
 #include <gsl/gsl_qrng.h>
 #include <gsl/gsl_sf_gamma.h>
 #include "ascent_impl.h"
+#include "ftanalyze/gradient.h"
 #include "ftanalyze/inertia.h"
 #include "ftanalyze/jacobian.h"
 #include "ftanalyze/linalg.h"
@@ -95,14 +96,7 @@ static double orthogonalize(int n, const double *Q, int have, double *v)
 {
 	double norm = 0;
 
-	for (int pass = 0; pass < 2; pass++)
-		for (int p = 0; p < have; p++) {
-			double dot = 0;
-			for (int j = 0; j < n; j++)
-				dot += Q[p * n + j] * v[j];
-			for (int j = 0; j < n; j++)
-				v[j] -= dot * Q[p * n + j];
-		}
+	ft_grad_project(n, Q, have, v);
 	for (int j = 0; j < n; j++)
 		norm += v[j] * v[j];
 	return norm;

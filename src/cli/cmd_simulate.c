@@ -251,23 +251,12 @@ static int take(void *ctx, int opt, const char *arg)
 			}
 		ft_error("--method: unknown method '%s' (pinv, gradient or inverse)", arg);
 		return EXIT_USAGE;
-	case OPT_MEASURE: {
-		int m = ft_measure_lookup(arg);
-		if (m != FT_KM && m != FT_DM && m != FT_KFM && m != FT_DFM) {
-			ft_error("--measure: '%s' is not km, dm, kfm or dfm", arg);
-			return EXIT_USAGE;
-		}
-		o->measure = m;
+	case OPT_MEASURE:
 		o->measure_set = true;
-		return 0;
-	}
+		return cli_parse_method_measure(arg, &o->measure);
 	case OPT_NULL_GAIN:
-		if (ft_parse_number(arg, &o->null_gain) || !(o->null_gain >= 0) || !isfinite(o->null_gain)) {
-			ft_error("--null-gain: '%s' is not a finite number at least 0", arg);
-			return EXIT_USAGE;
-		}
 		o->null_gain_set = true;
-		return 0;
+		return cli_parse_null_gain(arg, &o->null_gain);
 	case OPT_TABLE: o->table = arg; return 0;
 	case OPT_INITIAL: o->initial = arg; return 0;
 	case OPT_LOCK:
@@ -288,13 +277,7 @@ static int take(void *ctx, int opt, const char *arg)
 			return EXIT_USAGE;
 		}
 		return 0;
-	case OPT_TOL:
-		/* below 1e-14 the steps shrink toward an ulp of t without ever meeting it */
-		if (ft_parse_number(arg, &o->tol) || !(o->tol >= FT_SIM_TOL_MIN) || o->tol > 1e-2) {
-			ft_error("--tol: '%s' is not a tolerance between 1e-14 and 1e-2", arg);
-			return EXIT_USAGE;
-		}
-		return 0;
+	case OPT_TOL: return cli_parse_tol(arg, &o->tol);
 	case OPT_MAX_ROWS:
 		return cli_parse_int("--max-rows", arg, 1, 1000000000000000L, &o->max_rows) ? EXIT_USAGE : 0;
 	case OPT_MAX_STEPS:

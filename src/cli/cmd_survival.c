@@ -183,31 +183,15 @@ static int take(void *ctx, int opt, const char *arg)
 			return EXIT_USAGE;
 		}
 		return 0;
-	case OPT_TOL:
-		if (ft_parse_number(arg, &o->tol) || !(o->tol >= FT_SIM_TOL_MIN) || o->tol > 1e-2) {
-			ft_error("--tol: '%s' is not a tolerance between 1e-14 and 1e-2", arg);
-			return EXIT_USAGE;
-		}
-		return 0;
+	case OPT_TOL: return cli_parse_tol(arg, &o->tol);
 	case 'T': return cli_parse_int("--threads", arg, 1, FT_SURVIVAL_MAX_THREADS, &o->threads) ? EXIT_USAGE : 0;
 	case OPT_SUMMARY: o->summary = true; return 0;
-	case OPT_MEASURE: {
-		int m = ft_measure_lookup(arg);
-		if (m != FT_KM && m != FT_DM && m != FT_KFM && m != FT_DFM) {
-			ft_error("--measure: '%s' is not km, dm, kfm or dfm", arg);
-			return EXIT_USAGE;
-		}
-		o->measure = m;
+	case OPT_MEASURE:
 		o->measure_set = true;
-		return 0;
-	}
+		return cli_parse_method_measure(arg, &o->measure);
 	case OPT_NULL_GAIN:
-		if (ft_parse_number(arg, &o->null_gain) || !(o->null_gain >= 0) || !isfinite(o->null_gain)) {
-			ft_error("--null-gain: '%s' is not a finite number at least 0", arg);
-			return EXIT_USAGE;
-		}
 		o->null_gain_set = true;
-		return 0;
+		return cli_parse_null_gain(arg, &o->null_gain);
 	case OPT_MAP: o->mapfile = arg; return 0;
 	default: return cli_measure_option(&o->cols, opt, arg);
 	}

@@ -9,7 +9,9 @@
 #include "ftanalyze/diag.h"
 #include "ftanalyze/failure.h"
 #include "ftanalyze/inverse.h"
+#include "ftanalyze/io.h"
 #include "ftanalyze/path.h"
+#include "ftanalyze/simulate.h"
 
 /* Open path, read it with the reader (links for inverse tables), close it:
  * NULL after a message. */
@@ -110,4 +112,35 @@ void cli_set_label(char *buf, size_t size, const int *set, int k)
 	buf[0] = '\0';
 	for (int i = 0; i < k && w < size; i++)
 		w += (size_t)snprintf(buf + w, size - w, "%s%d", i ? "+" : "", set[i] + 1);
+}
+
+int cli_parse_method_measure(const char *arg, ft_measure_id *m)
+{
+	int id = ft_measure_lookup(arg);
+
+	if (id != FT_KM && id != FT_DM && id != FT_KFM && id != FT_DFM) {
+		ft_error("--measure: '%s' is not km, dm, kfm or dfm", arg);
+		return EXIT_USAGE;
+	}
+	*m = id;
+	return 0;
+}
+
+int cli_parse_null_gain(const char *arg, double *k)
+{
+	if (ft_parse_number(arg, k) || !(*k >= 0) || !isfinite(*k)) {
+		ft_error("--null-gain: '%s' is not a finite number at least 0", arg);
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
+int cli_parse_tol(const char *arg, double *tol)
+{
+	/* below 1e-14 the steps shrink toward an ulp of t without ever meeting it */
+	if (ft_parse_number(arg, tol) || !(*tol >= FT_SIM_TOL_MIN) || *tol > 1e-2) {
+		ft_error("--tol: '%s' is not a tolerance between 1e-14 and 1e-2", arg);
+		return EXIT_USAGE;
+	}
+	return 0;
 }

@@ -35,6 +35,13 @@ int cli_start_config(const ft_chain *c, const double *initial, const char *pathf
  * order: 1, or 0 after the last. */
 int cli_next_set(int *a, int k, int n);
 
+/* The options of the path-following methods that simulate and survival
+ * share: --measure (km, dm, kfm or dfm), --null-gain (finite, >= 0) and
+ * --tol (FT_SIM_TOL_MIN to 1e-2).  0 or EXIT_USAGE, after a message. */
+int cli_parse_method_measure(const char *arg, ft_measure_id *m);
+int cli_parse_null_gain(const char *arg, double *k);
+int cli_parse_tol(const char *arg, double *tol);
+
 /* A set of k locked joints (0-based) as "1+3" (1-based) in buf. */
 void cli_set_label(char *buf, size_t size, const int *set, int k);
 
