@@ -431,26 +431,6 @@ static void test_guaranteed_k2(void **state)
 	gsl_rng_free(g);
 }
 
-/* A path of n waypoints at constant speed, times from t0 (as ft_path_read
- * makes them), for the tests. */
-static ft_path *waypoints(int n, const double *xy, double speed, double t0)
-{
-	ft_path *p = calloc(1, sizeof *p);
-	assert_non_null(p);
-	p->t = malloc(sizeof(double) * (size_t)n);
-	p->x = malloc(sizeof(double) * (size_t)n);
-	p->y = malloc(sizeof(double) * (size_t)n);
-	assert_true(p->t && p->x && p->y);
-	p->n = n;
-	p->speed = speed;
-	for (int i = 0; i < n; i++) {
-		p->x[i] = xy[2 * i];
-		p->y[i] = xy[2 * i + 1];
-		p->t[i] = i ? p->t[i - 1] + hypot(p->x[i] - p->x[i - 1], p->y[i] - p->y[i - 1]) / speed : t0;
-	}
-	return p;
-}
-
 /* The sub-path against the path itself: at every time of [a, b] the same
  * point less (cx, cy), knots strictly increasing from a to b, and p's knots
  * inside (a, b) kept; a and b on knots, and refusals. */
@@ -463,7 +443,7 @@ static void test_path_sub(void **state)
 		double xy[2 * 12];
 		for (int i = 0; i < 2 * n; i++)
 			xy[i] = uniform(g, -3, 3);
-		ft_path *p = waypoints(n, xy, uniform(g, 0.05, 2), uniform(g, -50, 50)), *q;
+		ft_path *p = waypoints_path(n, xy, uniform(g, 0.05, 2), uniform(g, -50, 50)), *q;
 		double t0 = p->t[0], t1 = p->t[n - 1], a = uniform(g, t0, t1), b = uniform(g, t0, t1);
 		double cx = uniform(g, -2, 2), cy = uniform(g, -2, 2);
 		if (trial % 5 == 0)
@@ -520,7 +500,7 @@ static void test_outside_line(void **state)
 	(void)state;
 	for (int shift = 0; shift < 2; shift++) {
 		double ox = shift ? 2 : 0, oy = shift ? -1 : 0, xy[4] = {-3 + ox, 0.5 + oy, 3 + ox, 0.5 + oy};
-		ft_path *p = waypoints(2, xy, 1, 0);
+		ft_path *p = waypoints_path(2, xy, 1, 0);
 		ft_locked k = {.cx = ox, .cy = oy, .rmin = 1, .rmax = 2};
 		ft_outside o;
 		const int steps = 100000;
@@ -556,7 +536,7 @@ static void test_outside_line(void **state)
 static void test_outside_corner(void **state)
 {
 	double xy[6] = {0, -2, 0, 2, 4, 2};
-	ft_path *p = waypoints(3, xy, 2, 10);
+	ft_path *p = waypoints_path(3, xy, 2, 10);
 	ft_locked k = {.cx = 0, .cy = 1, .rmin = 0, .rmax = 1};
 	ft_outside o;
 	(void)state;
@@ -662,7 +642,7 @@ static void test_pinv_config(void **state)
 {
 	ft_chain c = {.n = 2, .length = {1, 1}, .mass = {1, 1}};
 	double xy[6] = {1.2, 0.3, 0.4, 1.3, -0.6, 1.1}, th0[2], th[2], want[2], when;
-	ft_path *p = waypoints(3, xy, 0.1, 5);
+	ft_path *p = waypoints_path(3, xy, 0.1, 5);
 	(void)state;
 	ft_chain_default_rods(&c);
 	ik2(xy[0], xy[1], th0);
@@ -693,7 +673,7 @@ static ft_path *radial(const ft_locked *k, double to, double *x0)
 	}
 	x0[0] = xy[2];
 	x0[1] = xy[3];
-	return waypoints(3, xy, 0.1, 0);
+	return waypoints_path(3, xy, 0.1, 0);
 }
 
 static void test_track(void **state)
@@ -768,7 +748,7 @@ static void test_track_sets(void **state)
 		double u[2] = {r > 0 ? (x[0] - lk.cx) / r : 1, r > 0 ? (x[1] - lk.cy) / r : 0};
 		if (k >= n - 1) {
 			double xy[4] = {x[0], x[1], x[0] + 0.1 * u[0], x[1] + 0.1 * u[1]};
-			ft_path *p = waypoints(2, xy, 0.1, 0);
+			ft_path *p = waypoints_path(2, xy, 0.1, 0);
 			assert_int_equal(ft_failure_track(&lk, p, 0, 0.01, 1e-10, &v), FT_OK);
 			assert_int_equal(v.end, FT_TRACK_UNREACHABLE);
 			assert_close(v.t, 0.01, 1e-12);
@@ -779,7 +759,7 @@ static void test_track_sets(void **state)
 			continue;       /* too near an edge for a clean path */
 		double a = uniform(g, -PI, PI), len = 0.3 * margin;
 		double xy[4] = {x[0], x[1], x[0] + len * cos(a), x[1] + len * sin(a)};
-		ft_path *p = waypoints(2, xy, 0.1, 0);
+		ft_path *p = waypoints_path(2, xy, 0.1, 0);
 		assert_int_equal(ft_failure_track(&lk, p, 0, 0.01, 1e-10, &v), FT_OK);
 		assert_int_equal(v.end, FT_TRACK_COMPLETES);
 		assert_true(v.err <= 1e-8);
@@ -788,7 +768,7 @@ static void test_track_sets(void **state)
 		/* out along the radius, past r_max at t = (r_max - r) / 0.1 */
 		double out = lk.rmax - r + 0.05 * lk.rmax, cross = (lk.rmax - r) / 0.1;
 		double xo[4] = {x[0], x[1], x[0] + out * u[0], x[1] + out * u[1]};
-		p = waypoints(2, xo, 0.1, 0);
+		p = waypoints_path(2, xo, 0.1, 0);
 		assert_int_equal(ft_failure_track(&lk, p, 0, 0.01, 1e-10, &v), FT_OK);
 		assert_true(v.end != FT_TRACK_COMPLETES);
 		assert_true(v.t >= cross - 0.1 && v.t <= cross + 0.01 + 1e-9);

@@ -15,24 +15,6 @@
 #include "ftanalyze/simulate.h"
 #include "ftanalyze/survival.h"
 
-static ft_path *waypoints(int n, const double *xy, double speed)
-{
-	ft_path *p = calloc(1, sizeof *p);
-	assert_non_null(p);
-	p->t = malloc(sizeof(double) * (size_t)n);
-	p->x = malloc(sizeof(double) * (size_t)n);
-	p->y = malloc(sizeof(double) * (size_t)n);
-	assert_true(p->t && p->x && p->y);
-	p->n = n;
-	p->speed = speed;
-	for (int i = 0; i < n; i++) {
-		p->x[i] = xy[2 * i];
-		p->y[i] = xy[2 * i + 1];
-		p->t[i] = i ? p->t[i - 1] + hypot(p->x[i] - p->x[i - 1], p->y[i] - p->y[i - 1]) / speed : 0;
-	}
-	return p;
-}
-
 /* The point of p at t: the segment holding t, by linear interpolation of
  * the knots (written here, not ft_path_on). */
 static void point_at(const ft_path *p, double t, double x[2])
@@ -157,7 +139,7 @@ static void test_times(void **state)
 	/* knots at t = 0, 2.5, 10 (speed 1): every 1 gives 1..9, every 0.5
 	 * gives 0.5..9.5 with the corner 2.5 among them */
 	double xy[6] = {0, 0, 2.5, 0, 2.5, 7.5}, t[64];
-	ft_path *p = waypoints(3, xy, 1);
+	ft_path *p = waypoints_path(3, xy, 1, 0);
 	assert_int_equal((long)ft_survival_times(p, 1, t, 64), 9);
 	for (int i = 0; i < 9; i++)
 		assert_true(t[i] == i + 1);
@@ -206,7 +188,7 @@ static void radial_case(bool outward, long *lost, long *kept)
 	ft_chain c = paper_arm(1.0 / 3);
 	double r0 = outward ? 0.5 : 2.9, r1 = outward ? 2.9 : 0.1, v = 0.1, dt = 0.01;
 	double xy[4] = {r0, 0, r1, 0};
-	ft_path *p = waypoints(2, xy, v);
+	ft_path *p = waypoints_path(2, xy, v, 0);
 	/* theta2 = theta3 = phi: |1 + e^(i phi) + e^(2 i phi)| = 1 + 2 cos phi = r0,
 	 * at the angle phi, so theta1 = -phi puts it on the x axis */
 	double phi = acos((r0 - 1) / 2), th0[3] = {-phi, phi, phi}, *times, *theta;
@@ -364,7 +346,7 @@ static void many_links(int n, int k, unsigned long seed, long *counts)
 		th0[i] = uniform(g, -2.5, 2.5);
 	ft_chain_end(&c, th0, x0);
 	double a = atan2(x0[1], x0[0]), xy[4] = {x0[0], x0[1], 0.95 * reach * cos(a + 0.3), 0.95 * reach * sin(a + 0.3)};
-	ft_path *p = waypoints(2, xy, 0.1 * reach);
+	ft_path *p = waypoints_path(2, xy, 0.1 * reach, 0);
 	double *times, *theta;
 	long nt = pinv_configs(&c, p, th0, p->t[1] / 7, &times, &theta);
 	int sets[70 * 4];
@@ -406,7 +388,7 @@ static void test_two_links(void **state)
 	(void)state;
 	ft_chain_end(&c, th0, x0);
 	double xy[4] = {x0[0], x0[1], x0[0] - 0.3, x0[1] + 0.2};
-	ft_path *p = waypoints(2, xy, 0.05);
+	ft_path *p = waypoints_path(2, xy, 0.05, 0);
 	long nt = pinv_configs(&c, p, th0, 0.5, &times, &theta);
 	ft_survival_event *ev = malloc(sizeof *ev * (size_t)(nt * 2));
 	ft_survival_opts o = {0.01, 1e-10, 1};
@@ -446,7 +428,7 @@ static void test_summary_threads(void **state)
 	double *times, *theta;
 	int sets[3] = {0, 1, 2};
 	(void)state;
-	ft_path *p = waypoints(3, xy, 0.2);
+	ft_path *p = waypoints_path(3, xy, 0.2, 0);
 	long nt = pinv_configs(&c, p, th0, 0.5, &times, &theta);
 	size_t bytes = sizeof(ft_survival_event) * (size_t)(nt * 3);
 	ft_survival_event *a = malloc(bytes), *b = malloc(bytes);

@@ -9,10 +9,12 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <cmocka.h>
 #include <gsl/gsl_rng.h>
 #include "ftanalyze/chain.h"
 #include "ftanalyze/measure.h"
+#include "ftanalyze/path.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180)
@@ -93,6 +95,27 @@ static inline ft_eval *test_eval(const ft_chain *c, int k, unsigned want)
 
 	assert_int_equal(ft_measure_eval_create(c, k, want, &e), FT_OK);
 	return e;
+}
+
+
+/* A path of n waypoints at constant speed, times from t0 (as ft_path_read
+ * makes them); free with ft_path_free. */
+static inline ft_path *waypoints_path(int n, const double *xy, double speed, double t0)
+{
+	ft_path *p = calloc(1, sizeof *p);
+	assert_non_null(p);
+	p->t = malloc(sizeof(double) * (size_t)n);
+	p->x = malloc(sizeof(double) * (size_t)n);
+	p->y = malloc(sizeof(double) * (size_t)n);
+	assert_true(p->t && p->x && p->y);
+	p->n = n;
+	p->speed = speed;
+	for (int i = 0; i < n; i++) {
+		p->x[i] = xy[2 * i];
+		p->y[i] = xy[2 * i + 1];
+		p->t[i] = i ? p->t[i - 1] + hypot(p->x[i] - p->x[i - 1], p->y[i] - p->y[i - 1]) / speed : t0;
+	}
+	return p;
 }
 
 #endif
