@@ -30,9 +30,41 @@ ft_status ft_chain_check(const ft_chain *c, int *link, ft_chain_field *what)
 			return *what = FT_FIELD_COM, FT_EINVAL;
 		if (!isfinite(c->inertia[i]) || c->inertia[i] < 0)
 			return *what = FT_FIELD_INERTIA, FT_EINVAL;
+		if (c->limited[i] && !(c->lo[i] >= -2 * FT_PI && c->hi[i] <= 2 * FT_PI && c->lo[i] < c->hi[i] &&
+		                       c->hi[i] - c->lo[i] < 2 * FT_PI))
+			return *what = FT_FIELD_LIMIT, FT_EINVAL;
 	}
 	*link = -1;
 	return FT_OK;
+}
+
+bool ft_chain_limited(const ft_chain *c)
+{
+	for (int i = 0; i < c->n; i++)
+		if (c->limited[i])
+			return true;
+	return false;
+}
+
+bool ft_chain_joint_within(const ft_chain *c, int j, double theta)
+{
+	if (!c->limited[j])
+		return true;
+	if (!isfinite(theta))
+		return false;
+	/* theta's representative in [lo, lo + 2 pi) */
+	double w = fmod(theta - c->lo[j], 2 * FT_PI);
+	if (w < 0)
+		w += 2 * FT_PI;
+	return c->lo[j] + w <= c->hi[j];
+}
+
+int ft_chain_outside(const ft_chain *c, const double *theta)
+{
+	for (int i = 0; i < c->n; i++)
+		if (!ft_chain_joint_within(c, i, theta[i]))
+			return i;
+	return -1;
 }
 
 int ft_chain_last_massive(const ft_chain *c)

@@ -155,8 +155,48 @@ int ft_parse_list(const char *s, double *out, int max, const char *what)
 
 /* The robot file format: see ftanalyze-robot(5). */
 
-enum { K_NAME, K_LENGTH, K_MASS, K_COM, K_INERTIA, NKEYS };
-static const char *const keys[NKEYS] = {"name", "length", "mass", "com", "inertia"};
+enum { K_NAME, K_LENGTH, K_MASS, K_COM, K_INERTIA, K_LIMITS, NKEYS };
+static const char *const keys[NKEYS] = {"name", "length", "mass", "com", "inertia", "limits"};
+
+ft_status ft_parse_limit(const char *s, bool *limited, double *lo, double *hi, const char **why)
+{
+	char buf[64];
+	const char *colon = strchr(s, ':');
+	double a, b;
+
+	*why = NULL;
+	if (strcmp(s, "-") == 0) {
+		*limited = false;
+		*lo = *hi = 0;
+		return FT_OK;
+	}
+	if (!colon || strchr(colon + 1, ':') || (size_t)(colon - s) >= sizeof buf) {
+		*why = "is not LO:HI (degrees) or - (no limit)";
+		return FT_EINVAL;
+	}
+	memcpy(buf, s, (size_t)(colon - s));
+	buf[colon - s] = 0;
+	if (ft_parse_number(buf, &a) || ft_parse_number(colon + 1, &b)) {
+		*why = "is not LO:HI with two finite numbers (degrees)";
+		return FT_EINVAL;
+	}
+	if (!(a < b)) {
+		*why = "has LO not below HI";
+		return FT_EINVAL;
+	}
+	if (!(a >= -360 && b <= 360)) {
+		*why = "reaches beyond -360 to 360 degrees";
+		return FT_EINVAL;
+	}
+	if (!(b - a < 360)) {
+		*why = "spans a whole turn or more: give - for a joint without limits";
+		return FT_EINVAL;
+	}
+	*limited = true;
+	*lo = a * (FT_PI / 180);
+	*hi = b * (FT_PI / 180);
+	return FT_OK;
+}
 
 static int check_values(const char *file, long line, int key, const double *v, int n)
 {
@@ -181,7 +221,7 @@ struct robot_reading {
  * message. */
 static int robot_line(struct robot_reading *r, char **tok, int nt, long lineno)
 {
-	double *dest[NKEYS] = {NULL, r->c->length, r->c->mass, r->c->com, r->c->inertia};
+	double *dest[NKEYS] = {NULL, r->c->length, r->c->mass, r->c->com, r->c->inertia, NULL};
 	const char *file = r->file;
 	int key;
 
@@ -204,11 +244,19 @@ static int robot_line(struct robot_reading *r, char **tok, int nt, long lineno)
 	if (nt == FT_LINES_TOO_MANY || nt - 1 > FT_MAX_LINKS)
 		return ft_error_at(file, lineno, "'%s' has more than %d values: a chain has at most %d links",
 		                   keys[key], FT_MAX_LINKS, FT_MAX_LINKS);
+	r->count[key] = nt - 1;
+	if (key == K_LIMITS) {
+		for (int i = 1; i < nt; i++) {
+			const char *why;
+			if (ft_parse_limit(tok[i], &r->c->limited[i - 1], &r->c->lo[i - 1], &r->c->hi[i - 1], &why))
+				return ft_error_at(file, lineno, "'limits' value %d: '%s' %s", i, tok[i], why);
+		}
+		return 0;
+	}
 	for (int i = 1; i < nt; i++)
 		if (ft_parse_number(tok[i], &dest[key][i - 1]))
 			return ft_error_at(file, lineno, "'%s' value %d: '%s' %s", keys[key], i, tok[i],
 			                   ft_number_problem(tok[i]));
-	r->count[key] = nt - 1;
 	return check_values(file, lineno, key, dest[key], r->count[key]);
 }
 
@@ -282,6 +330,10 @@ ft_status ft_robot_check(const ft_chain *c, const char *where)
 		else
 			ft_error_at(where, 0, "link %d: inertia %g is negative", i + 1, c->inertia[i]);
 		break;
+	case FT_FIELD_LIMIT:
+		ft_error_at(where, 0, "joint %d: limits %g:%g degrees are not LO < HI within -360 to 360 and less than a "
+		            "turn apart", i + 1, c->lo[i] * (180 / FT_PI), c->hi[i] * (180 / FT_PI));
+		break;
 	}
 	return FT_EINVAL;
 }
@@ -301,6 +353,15 @@ ft_status ft_robot_write(FILE *f, const ft_chain *c)
 	write_row(f, "mass", c->mass, c->n);
 	write_row(f, "com", c->com, c->n);
 	write_row(f, "inertia", c->inertia, c->n);
+	if (ft_chain_limited(c)) {
+		fprintf(f, "%-8s", "limits");
+		for (int i = 0; i < c->n; i++)
+			if (c->limited[i])
+				fprintf(f, " %.17g:%.17g", c->lo[i] * (180 / FT_PI), c->hi[i] * (180 / FT_PI));
+			else
+				fputs(" -", f);
+		fputc('\n', f);
+	}
 	return ferror(f) ? FT_EIO : FT_OK;
 }
 

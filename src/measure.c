@@ -454,6 +454,20 @@ ft_status ft_measure_eval_run(ft_eval *e, const double *theta, ft_result *r)
 	return unscale_all(e, r);
 }
 
+void ft_measure_mark_outside(ft_eval *e, ft_result *r)
+{
+	for (int m = 0; m < FT_NMEASURES; m++) {
+		r->value[m] = NAN;
+		r->worst[m] = -1;
+		r->each[m] = NULL;
+		if (measures[m].fault && (e->want & 1u << m)) {
+			for (int f = 0; f < e->nsub; f++)
+				e->each[m][f] = NAN;
+			r->each[m] = e->each[m];
+		}
+	}
+}
+
 /* One configuration at a time: the LAPACK path, and an evaluator without
  * a row kernel (see ft_measure_eval_create). */
 static ft_status row_by_points(ft_eval *e, const double *theta, int j, const double *t, long count,

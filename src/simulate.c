@@ -144,21 +144,35 @@ struct run {
 	void *ctx;
 	ft_sim_fail *fail;
 	ft_status status;       /* why a row returned -1 */
+	bool limited;           /* the chain has joint limits */
 };
 
 /* A row callback's return: non-zero stops the run with FT_ESTOPPED. */
 static int stopped(ft_sim_fail *fail, double t, int code)
 {
 	if (code)
-		*fail = (ft_sim_fail){t, t, t, code, FT_OK, FT_SIM_FOLLOWS, 0};
+		*fail = (ft_sim_fail){t, t, t, code, FT_OK, FT_SIM_FOLLOWS, 0, -1, 0};
 	return code;
 }
 
 /* Stop with status st at t, between the rows from and to: -1. */
 static int fails(struct run *u, ft_status st, double t, double from, double to)
 {
-	*u->fail = (ft_sim_fail){t, from, to, 0, FT_OK, FT_SIM_FOLLOWS, 0};
+	*u->fail = (ft_sim_fail){t, from, to, 0, FT_OK, FT_SIM_FOLLOWS, 0, -1, 0};
 	u->status = st;
+	return -1;
+}
+
+/* Stop at t if theta leaves the joint limits (within them at from): -1
+ * with FT_EDOM, else 0. */
+static int check_limits(struct run *u, const double *theta, double from, double t)
+{
+	int j = ft_chain_outside(u->s.c, theta);
+
+	if (j < 0)
+		return 0;
+	*u->fail = (ft_sim_fail){t, from, t, 0, FT_OK, FT_SIM_LIMIT, 0, j, theta[j]};
+	u->status = FT_EDOM;
 	return -1;
 }
 
@@ -171,10 +185,13 @@ static int advance(struct run *u, double t1)
 	double from = u->t;
 
 	for (long n = 0; u->t < t1; n++) {
+		double before = u->t;
 		int st = n < u->o->max_steps ? gsl_odeiv2_evolve_apply(d->e, d->c, d->s, d->sys, &u->t, t1, &d->h, u->y)
 		                             : GSL_EMAXITER;
 		if (st != GSL_SUCCESS)
 			return fails(u, st == GSL_EMAXITER ? FT_EMAXITER : FT_ESINGULAR, u->t, from, t1);
+		if (u->limited && check_limits(u, u->y, before, u->t))
+			return -1;
 		if (u->o->progress)
 			u->o->progress(u->ctx, u->t);
 	}
@@ -192,7 +209,7 @@ static int check_locked(struct run *u, const ft_sim_row *row)
 	                   : e > FT_TRACK_MAX_ERROR ? FT_SIM_OFF_PATH : FT_SIM_FOLLOWS;
 	if (lost == FT_SIM_FOLLOWS)
 		return 0;
-	*u->fail = (ft_sim_fail){row->t, row->t, row->t, 0, FT_OK, lost, e};
+	*u->fail = (ft_sim_fail){row->t, row->t, row->t, 0, FT_OK, lost, e, -1, 0};
 	u->status = FT_EDOM;
 	return -1;
 }
@@ -203,6 +220,8 @@ static int emit(struct run *u, const ft_sim_row *row)
 	int rc;
 
 	if (row->locked && (rc = check_locked(u, row)))
+		return rc;
+	if (u->limited && (rc = check_limits(u, row->theta, u->any ? u->last_t : row->t, row->t)))
 		return rc;
 	u->any = true;
 	u->last_t = row->t;
@@ -327,11 +346,12 @@ ft_status ft_simulate_locks(const ft_chain *c, bool inverse, ft_eval *kfm, const
                             ft_sim_out out, void *ctx, ft_sim_fail *fail)
 {
 	struct run u = {.s = {c, p, 0, o->gain, 0, o->null, o->null_gain}, .o = o, .t = p->t[0], .inverse = inverse, .kfm = kfm, .inv = inv,
-	                .locks = locks, .nlocks = nlocks, .out = out, .ctx = ctx, .fail = fail, .status = FT_ESTOPPED};
+	                .locks = locks, .nlocks = nlocks, .out = out, .ctx = ctx, .fail = fail, .status = FT_ESTOPPED,
+	                .limited = ft_chain_limited(c)};
 	gsl_odeiv2_system sys = {rhs, NULL, (size_t)c->n, &u.s};
 	int rc;
 
-	*fail = (ft_sim_fail){p->t[0], p->t[0], p->t[0], 0, FT_OK, FT_SIM_FOLLOWS, 0};
+	*fail = (ft_sim_fail){p->t[0], p->t[0], p->t[0], 0, FT_OK, FT_SIM_FOLLOWS, 0, -1, 0};
 	if (!locks_ok(c, p, locks, nlocks))
 		return FT_EINVAL;
 	if ((!inverse || nlocks > 0) &&

@@ -300,6 +300,7 @@ static int gfill(void *state, long i, char *buf, size_t *len)
 	ft_result r;
 	ft_status st = FT_OK;
 	long cols = g->ax[1].count, j = 0;
+	bool limited = ft_chain_limited(g->chain);
 
 	for (int q = 0; q < g->chain->n; q++)
 		theta[q] = g->at[q];
@@ -323,6 +324,8 @@ static int gfill(void *state, long i, char *buf, size_t *len)
 			} else {
 				memcpy(r.value, w->v + (j - j0) * FT_NMEASURES, sizeof r.value);
 			}
+			if (limited && ft_chain_outside(g->chain, theta) >= 0)
+				ft_measure_mark_outside(w->e, &r);
 			if (s->end)
 				ft_chain_end(g->chain, theta, x);
 			p += s->point(w->user, j, a, w->b[j], x, &r, p);

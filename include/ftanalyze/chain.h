@@ -24,6 +24,12 @@ typedef struct {
 	double inertia[FT_MAX_LINKS];   /* moment of inertia about the centre of mass, >= 0 */
 	bool com_given;                 /* com[] came from the robot file, not the thin-rod default */
 	bool inertia_given;             /* likewise inertia[] */
+	/* Joint limits (physical, always in force): joint i keeps lo[i] <=
+	 * theta[i] <= hi[i] modulo 2 pi (radians, lo < hi, hi - lo < 2 pi,
+	 * both within +-2 pi) where limited[i]; a joint not limited turns
+	 * freely (a zeroed chain has no limits). */
+	bool limited[FT_MAX_LINKS];
+	double lo[FT_MAX_LINKS], hi[FT_MAX_LINKS];
 } ft_chain;
 
 /* The field of a chain that ft_chain_check() found wrong. */
@@ -33,6 +39,7 @@ typedef enum {
 	FT_FIELD_MASS,          /* a mass not finite or < 0 */
 	FT_FIELD_COM,           /* a centre-of-mass offset not finite */
 	FT_FIELD_INERTIA,       /* an inertia not finite or < 0 */
+	FT_FIELD_LIMIT,         /* a joint limit not finite, lo >= hi, hi - lo >= 2 pi, or beyond +-2 pi */
 } ft_chain_field;
 
 /* Fill com[] and inertia[] for those not given explicitly: thin uniform rods,
@@ -42,6 +49,17 @@ void ft_chain_default_rods(ft_chain *c);
 /* Validate every field: FT_OK, or FT_EINVAL with the field in *what and
  * the offending link (0-based; -1 for n) in *link. */
 ft_status ft_chain_check(const ft_chain *c, int *link, ft_chain_field *what);
+
+/* Does some joint have a limit? */
+bool ft_chain_limited(const ft_chain *c);
+
+/* Is angle theta (radians, any value: taken modulo 2 pi) within joint j's
+ * limits (always, for a joint not limited)?  The ends are within. */
+bool ft_chain_joint_within(const ft_chain *c, int j, double theta);
+
+/* The first joint (0-based) of configuration theta outside its limits, or
+ * -1 if every one is within. */
+int ft_chain_outside(const ft_chain *c, const double *theta);
 
 /* The last link whose mass or inertia is non-zero, or -1 if none.  If it is
  * not n-1, the inertia matrix is singular at every configuration. */

@@ -64,6 +64,12 @@ int ft_parse_list(const char *s, double *out, int max, const char *what);
  * message naming the file and line. */
 ft_status ft_robot_read(FILE *f, const char *name, ft_chain *c);
 
+/* One joint's limits as the robot file and --limits give them: "LO:HI" in
+ * degrees (-360 <= LO < HI <= 360, HI - LO < 360) into radians, or "-" for
+ * none.  FT_OK, or FT_EINVAL with *why the words that follow the value in
+ * a message. */
+ft_status ft_parse_limit(const char *s, bool *limited, double *lo, double *hi, const char **why);
+
 /* Print c in the robot file format, every number exact (%.17g).  FT_OK or
  * FT_EIO. */
 ft_status ft_robot_write(FILE *f, const ft_chain *c);

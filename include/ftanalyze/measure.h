@@ -97,6 +97,13 @@ const int *ft_measure_eval_subset(const ft_eval *e, int s);
  * in a double. */
 ft_status ft_measure_eval_run(ft_eval *e, const double *theta, ft_result *r);
 
+/* Mark r as that of a configuration outside the chain's joint limits
+ * (ft_chain_outside): every measure NaN, each subset's value NaN (each[]
+ * pointing into the evaluator, as after a run) and no worst subset (-1).
+ * The analyses that respect the limits call it where a configuration is
+ * outside; ft_measure_eval_run itself computes the measures anywhere. */
+void ft_measure_mark_outside(ft_eval *e, ft_result *r);
+
 /* ft_measure_eval_run at the count configurations that differ only in
  * joint j, which takes the angles t[0 .. count-1] (radians; theta gives the
  * others): values[i * FT_NMEASURES + m] receives measure m at configuration

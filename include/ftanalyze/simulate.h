@@ -51,6 +51,7 @@ typedef enum {
 	FT_SIM_FOLLOWS,         /* it did not: the inverse function had no configuration */
 	FT_SIM_UNREACHABLE,     /* x_d is outside the locked arm's annulus (by 1e-12 m) */
 	FT_SIM_OFF_PATH,        /* the end effector is farther than FT_TRACK_MAX_ERROR (failure.h) from x_d */
+	FT_SIM_LIMIT,           /* a joint left its limits (chain.h): fail->joint, at fail->t */
 } ft_sim_lost;
 
 /* Where and why a simulation stopped. */
@@ -61,6 +62,8 @@ typedef struct {
 	ft_status why;          /* with FT_EDOM: the inverse function's status at t */
 	ft_sim_lost lost;       /* with FT_EDOM after a lock: why the locked arm lost the path */
 	double err;             /* and then |x_d - x| at t, m */
+	int joint;              /* with FT_SIM_LIMIT: the joint (0-based) */
+	double angle;           /* and its angle there, radians */
 } ft_sim_fail;
 
 /* The times of a simulation's rows: the path's start, every dt from it, and
@@ -118,6 +121,12 @@ typedef struct {
 	double t;               /* s */
 	unsigned long joints;
 } ft_sim_lock;
+
+/* Joint limits.  With a chain that has them, every method stops where a
+ * joint leaves its limits: the pseudoinverse at the first integrator step
+ * beyond (fail->t that step's time), the inverse function at the first row
+ * beyond; FT_EDOM with fail->lost FT_SIM_LIMIT, fail->joint and
+ * fail->angle, the row not passed to out. */
 
 /* Track path p as ft_simulate_pinv (inverse false: from theta0, with o) or
  * ft_simulate_inverse (inverse true: kfm, inv, o->dt; theta0 unused) do, up

@@ -42,9 +42,12 @@ static int evaluate(struct run *u, const double *angles, const char *where, long
 
 	for (int i = 0; i < u->n; i++)
 		theta[i] = ft_angle_to_rad(angles[i], u->cols->radians);
-	if ((st = ft_measure_eval_run(u->e, theta, &r)) != FT_OK)
+	const ft_chain *chain = ft_measure_eval_chain(u->e);
+	if (ft_chain_outside(chain, theta) >= 0)
+		ft_measure_mark_outside(u->e, &r);      /* not a configuration of this arm */
+	else if ((st = ft_measure_eval_run(u->e, theta, &r)) != FT_OK)
 		return cli_eval_failed(where, line, "", st, &r, u->n);
-	ft_chain_end(ft_measure_eval_chain(u->e), theta, x);
+	ft_chain_end(chain, theta, x);
 	char *p = u->buf;
 	for (int i = 0; i < u->n; i++) {
 		if (i)

@@ -576,6 +576,12 @@ static int sim_run(const struct opts *o, struct sim *s)
 	} else if (sst == FT_EDOM && fail.lost == FT_SIM_UNREACHABLE) {
 		ft_error("simulate: t = %.17g: the path leaves the workspace of the arm with joint%s %s locked", fail.t,
 		         js, set);
+	} else if (sst == FT_EDOM && fail.lost == FT_SIM_LIMIT) {
+		const ft_chain *c = &s->chain;
+		int j = fail.joint;
+		ft_error("simulate: joint %d leaves its limits (%.17g to %.17g degrees) between t = %.17g and t = %.17g "
+		         "(%.17g degrees there)", j + 1, c->lo[j] * (180 / FT_PI), c->hi[j] * (180 / FT_PI), fail.from,
+		         fail.to, remainder(fail.angle, 2 * FT_PI) * (180 / FT_PI));
 	} else if (sst == FT_EDOM && fail.lost == FT_SIM_OFF_PATH) {
 		ft_error("simulate: t = %.17g: the arm with joint%s %s locked is %.3g m off the path, beyond %g m",
 		         fail.t, js, set, fail.err, FT_TRACK_MAX_ERROR);

@@ -140,6 +140,9 @@ void cli_cols_provenance(FILE *f, const char *cmd, const cli_cols *c, const ft_c
 	fprintf(f, "# angles in %s; %d joint%s locked at once for fault-tolerance measures; %s\n",
 	        c->radians ? "radians" : "degrees", c->k, c->k == 1 ? "" : "s",
 	        c->lapack ? "LAPACK path" : "fast path");
+	if (ft_chain_limited(chain))
+		fputs("# joint limits in force: a configuration outside them has every measure nan (and worst subset -)\n",
+		      f);
 }
 
 static void subset_name(FILE *f, const char *measure, const ft_eval *e, int s, int k)
@@ -216,12 +219,13 @@ size_t cli_cols_text(char *buf, const cli_cols *c, const ft_eval *e, const doubl
 		int m = c->measure[i];
 		p = put(p, c, sep, r->value[m]);
 		if (expanded(c, m)) {
-			const int *j = ft_measure_eval_subset(e, r->worst[m]);
 			for (int s = 0; s < ft_measure_eval_nsubsets(e); s++)
 				p = put(p, c, sep, r->each[m][s]);
 			*p++ = sep;
-			for (int q = 0; q < c->k; q++)
-				p += sprintf(p, q ? "+%d" : "%d", j[q] + 1);
+			if (r->worst[m] < 0)    /* outside the joint limits: no worst subset */
+				*p++ = '-';
+			for (int q = 0; r->worst[m] >= 0 && q < c->k; q++)
+				p += sprintf(p, q ? "+%d" : "%d", ft_measure_eval_subset(e, r->worst[m])[q] + 1);
 		}
 	}
 	*p = '\0';
@@ -242,7 +246,7 @@ void cli_cols_values(double *out, const cli_cols *c, const ft_eval *e, const dou
 		if (expanded(c, m)) {
 			for (int s = 0; s < ft_measure_eval_nsubsets(e); s++)
 				*out++ = r->each[m][s];
-			*out++ = r->worst[m] + 1;
+			*out++ = r->worst[m] >= 0 ? r->worst[m] + 1 : NAN;
 		}
 	}
 }

@@ -16,6 +16,7 @@ bool cli_robot_option(cli_robot *r, int opt, const char *arg)
 	case OPT_PRESET: r->preset = arg; return true;
 	case OPT_LENGTHS: r->lengths = arg; return true;
 	case OPT_MASSES: r->masses = arg; return true;
+	case OPT_LIMITS: r->limits = arg; return true;
 	case OPT_QUIET: r->progress = 0; return true;
 	case OPT_PROGRESS: r->progress = 1; return true;
 	}
@@ -55,6 +56,40 @@ static int override(const char *opt, const char *list, ft_chain *c, double *dest
 	return 0;
 }
 
+/* --limits: one LO:HI (degrees) or - per joint, comma-separated. */
+static int override_limits(const char *list, ft_chain *c)
+{
+	char buf[4096], *save = NULL;
+	int n = 0;
+
+	if (strlen(list) >= sizeof buf) {
+		ft_error("--limits: longer than %zu characters", sizeof buf - 1);
+		return EXIT_USAGE;
+	}
+	if (!list[0] || strstr(list, ",,") || list[0] == ',' || list[strlen(list) - 1] == ',') {
+		ft_error("--limits: empty entry in '%s'", list);
+		return EXIT_USAGE;
+	}
+	strcpy(buf, list);
+	for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+		const char *why;
+		if (n == FT_MAX_LINKS) {
+			ft_error("--limits: more than %d values", FT_MAX_LINKS);
+			return EXIT_USAGE;
+		}
+		if (ft_parse_limit(t, &c->limited[n], &c->lo[n], &c->hi[n], &why)) {
+			ft_error("--limits: joint %d: '%s' %s", n + 1, t, why);
+			return EXIT_USAGE;
+		}
+		n++;
+	}
+	if (n != c->n) {
+		ft_error("--limits: %d values but the robot has %d joints", n, c->n);
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
 int cli_load_robot(const cli_robot *r, ft_chain *c)
 {
 	int n0, rc;
@@ -87,13 +122,20 @@ int cli_load_robot(const cli_robot *r, ft_chain *c)
 		ft_error("--lengths: %d links but the robot has %d masses: give --masses too", c->n, n0);
 		return EXIT_USAGE;
 	}
-	if (c->n != n0)
+	if (c->n != n0) {
 		c->com_given = c->inertia_given = false;
-	if (r->lengths || r->masses) {
+		if (ft_chain_limited(c) && !r->limits) {
+			ft_error("--lengths: %d links but the robot has limits for %d joints: give --limits too", c->n, n0);
+			return EXIT_USAGE;
+		}
+	}
+	if (r->limits && (rc = override_limits(r->limits, c)))
+		return rc;
+	if (r->lengths || r->masses || r->limits) {
 		char base[FT_NAME_MAX];
 		snprintf(base, sizeof base, "%s", c->name);
-		snprintf(c->name, sizeof c->name, "%.40s%s%s", base, r->lengths ? "+lengths" : "",
-		         r->masses ? "+masses" : "");
+		snprintf(c->name, sizeof c->name, "%.40s%s%s%s", base, r->lengths ? "+lengths" : "",
+		         r->masses ? "+masses" : "", r->limits ? "+limits" : "");
 	}
 	ft_chain_default_rods(c);
 	if (ft_robot_check(c, r->lengths || r->masses ? "--lengths/--masses" : c->name))
@@ -115,6 +157,14 @@ void cli_print_robot_header(FILE *f, const ft_chain *c)
 	print_row(f, "mass", c->mass, c->n);
 	print_row(f, "com", c->com, c->n);
 	print_row(f, "inertia", c->inertia, c->n);
+	if (ft_chain_limited(c)) {
+		fputs("; limits (degrees)", f);
+		for (int i = 0; i < c->n; i++)
+			if (c->limited[i])
+				fprintf(f, " %.17g:%.17g", c->lo[i] * (180 / FT_PI), c->hi[i] * (180 / FT_PI));
+			else
+				fputs(" -", f);
+	}
 	fputc('\n', f);
 }
 

@@ -42,4 +42,33 @@ check "--version names the version, LAPACK and GSL" grep -q '^ftanalyze [0-9.]* 
 "$FT" >"$tmp/out" 2>"$tmp/err"
 check "no command: usage on stderr, exit 2" sh -c '[ $0 -eq 2 ] && grep -q "^usage: ftanalyze" "$1"' $? "$tmp/err"
 
+# joint limits: --limits and the robot file's 'limits' key
+P="ftanalyze:"
+"$FT" --limits -,-90:90,10:350 robot >"$tmp/rl"
+check "--limits: the robot prints them, degrees, - for a free joint" grep -q '^limits   - -90:90 10:350$' "$tmp/rl"
+"$FT" --robot "$tmp/rl" robot | tail -1 >"$tmp/rl2"
+check "a robot file with limits reads back the same" sh -c 'tail -1 "$0" | cmp -s - "$1"' "$tmp/rl" "$tmp/rl2"
+for bad in "-,90:-90,-|joint 2: '90:-90' has LO not below HI" "-,-180:180,-|joint 2: '-180:180' spans a whole turn or more: give - for a joint without limits" \
+	"-,-90:90|2 values but the robot has 3 joints" "-,-400:0,-|joint 2: '-400:0' reaches beyond -360 to 360 degrees" \
+	"-,a:b,-|joint 2: 'a:b' is not LO:HI with two finite numbers (degrees)" "-,,-|empty entry in '-,,-'"; do
+	fails 2 "$P --limits: ${bad#*|}" "--limits ${bad%%|*}" "$FT" --limits "${bad%%|*}" robot
+done
+printf 'length 1 1 1\nmass 1 1 1\nlimits - 0 -\n' >"$tmp/bl.robot"
+fails 1 "$P $tmp/bl.robot:3: 'limits' value 2: '0' is not LO:HI (degrees) or - (no limit)" "a bad limit in a robot file" \
+	"$FT" --robot "$tmp/bl.robot" robot
+printf 'length 1 1 1\nmass 1 1 1\nlimits - -\n' >"$tmp/bl.robot"
+fails 1 "$P $tmp/bl.robot:3: 'limits' has 2 values but 'length' has 3" "too few limits in a robot file" \
+	"$FT" --robot "$tmp/bl.robot" robot
+# measure and sweep mark the configurations outside them nan, and only those
+"$FT" --limits -,-90:90,10:350 measure -P 17 --no-header 0,30,60 0,100,60 0,30,5 0,-450,-360 >"$tmp/ml"
+check "measure: within the limits, values; outside, nan (100 beyond 90, 5 in the gap, -450 = -90 within but -360 = 0 not)" \
+	test "$(awk '{ print ($4 == "nan") }' "$tmp/ml" | tr -d '\n')" = "0111"
+"$FT" --limits -,-90:90,10:350 sweep --step 5 -m kfm --no-header >"$tmp/sl"
+awk 'NF { a = $2 % 360; if (a < 0) a += 360; b = $1; out = (b < -90 || b > 90) || (a < 10 || a > 350)
+	if (out != ($3 == "nan")) bad++; n++ } END { exit bad || n != 73 * 73 }' "$tmp/sl"
+check "sweep: nan exactly at the grid points outside the limits (awk's own test)" test $? -eq 0
+"$FT" --limits -,-150:150,-150:150 simulate --path "$SRC/data/paths/spiral.path" -o "$tmp/none" >/dev/null 2>"$tmp/se"
+check "simulate stops at a limit: status 1, the joint, the limits and the bracket of times named" \
+	sh -c '[ $0 -eq 1 ] && grep -q "^ftanalyze: simulate: joint 2 leaves its limits (-150 to 150 degrees) between t = 75.2.* and t = 75.2.*" "$1" && [ ! -e "$2" ]' $? "$tmp/se" "$tmp/none"
+
 done_testing

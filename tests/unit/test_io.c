@@ -152,6 +152,58 @@ static void test_robot_roundtrip(void **state)
 	}
 }
 
+/* Joint limits: parsed in degrees into radians, '-' for none, refused
+ * when not lo < hi within +-360 and less than a turn apart; the within
+ * test modulo a turn, against angles shifted by whole turns; written and
+ * read back. */
+static void test_robot_limits(void **state)
+{
+	ft_chain c, d;
+	char buf[4096];
+	(void)state;
+	assert_int_equal(read_text("length 1 1 1\nmass 1 1 1\nlimits - -90:90 10:350\n", &c), 0);
+	assert_false(c.limited[0]);
+	assert_true(c.limited[1] && c.lo[1] == -90 * (PI / 180) && c.hi[1] == 90 * (PI / 180));
+	assert_true(ft_chain_limited(&c));
+	for (int turn = -3; turn <= 3; turn++) {
+		double w = 2 * PI * turn;
+		assert_true(ft_chain_joint_within(&c, 0, 1e6 + w));
+		assert_true(ft_chain_joint_within(&c, 1, 0.5 + w));
+		assert_true(ft_chain_joint_within(&c, 1, -89.9 * DEG + w));
+		assert_false(ft_chain_joint_within(&c, 1, 90.1 * DEG + w));
+		assert_false(ft_chain_joint_within(&c, 1, 180 * DEG + w));
+		assert_false(ft_chain_joint_within(&c, 2, 5 * DEG + w));      /* the 20-degree gap about 0 */
+		assert_true(ft_chain_joint_within(&c, 2, 180 * DEG + w));
+	}
+	assert_false(ft_chain_joint_within(&c, 1, NAN));
+	double th[3] = {3, 0.2, 4}, out[3] = {3, 2, 4};
+	assert_int_equal(ft_chain_outside(&c, th), -1);
+	assert_int_equal(ft_chain_outside(&c, out), 1);
+	FILE *f = fmemopen(buf, sizeof buf, "w");
+	assert_int_equal(ft_robot_write(f, &c), FT_OK);
+	fclose(f);
+	assert_int_equal(read_text(buf, &d), 0);
+	for (int i = 0; i < 3; i++) {
+		assert_true(c.limited[i] == d.limited[i]);
+		if (c.limited[i]) {
+			assert_close(d.lo[i], c.lo[i], 1e-15);
+			assert_close(d.hi[i], c.hi[i], 1e-15);
+		}
+	}
+	const char *bad[] = {
+		"length 1 1\nmass 1 1\nlimits 90:-90 -\n",          /* lo above hi */
+		"length 1 1\nmass 1 1\nlimits -180:180 -\n",        /* a whole turn */
+		"length 1 1\nmass 1 1\nlimits -400:0 -\n",          /* beyond -360 */
+		"length 1 1\nmass 1 1\nlimits 0:x -\n",             /* not a number */
+		"length 1 1\nmass 1 1\nlimits 0:10:20 -\n",         /* three parts */
+		"length 1 1\nmass 1 1\nlimits 0 -\n",               /* no colon */
+		"length 1 1\nmass 1 1\nlimits -\n",                 /* one value for two joints */
+		"length 1 1\nmass 1 1\nlimits nan:1 -\n",           /* not finite */
+	};
+	for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++)
+		assert_int_not_equal(read_text(bad[i], &d), 0);
+}
+
 static void test_presets(void **state)
 {
 	ft_chain c;
@@ -174,6 +226,7 @@ int main(void)
 		cmocka_unit_test(test_robot_defaults),
 		cmocka_unit_test(test_robot_explicit),
 		cmocka_unit_test(test_robot_roundtrip),
+		cmocka_unit_test(test_robot_limits),
 		cmocka_unit_test(test_presets),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -740,6 +740,59 @@ static void test_gradient_tracks(void **state)
 	gsl_rng_free(rg);
 }
 
+/* Joint limits: the pseudoinverse stops where a joint leaves them, at the
+ * integrator step beyond; the crossing, by linear interpolation of an
+ * unlimited run's dense rows, lies inside the reported bracket (to a row),
+ * and every row passed on is within the limits. */
+struct angle_rows {
+	double t[4096], v[4096];
+	int n;
+};
+
+static int keep_theta3(void *ctx, const ft_sim_row *row)
+{
+	struct angle_rows *k = ctx;
+
+	if (k->n < 4096) {
+		k->t[k->n] = row->t;
+		k->v[k->n++] = row->theta[2];
+	}
+	return 0;
+}
+
+static void test_limits_stop(void **state)
+{
+	ft_chain c = paper_arm(1.0 / 3);
+	double th0[3] = {0, 60 * DEG, 100 * DEG}, x[2], lo = 85 * DEG, cross = NAN;
+	ft_sim_opts o = {.dt = 0.01, .tol = 1e-11, .max_steps = FT_SIM_MAX_STEPS};
+	ft_sim_fail fail;
+	static struct angle_rows k;
+	(void)state;
+	ft_chain_end(&c, th0, x);
+	double xy[4] = {x[0], x[1], x[0] * 1.6, x[1] * 1.6};   /* outward: theta3 falls as the arm unfolds */
+	ft_path *p = path_points(xy, 2, 0.5);
+	assert_non_null(p);
+	k.n = 0;
+	assert_int_equal(ft_simulate_pinv(&c, p, th0, &o, keep_theta3, &k, &fail), FT_OK);
+	for (int i = 1; i < k.n && isnan(cross); i++)
+		if (k.v[i] < lo)
+			cross = k.t[i - 1] + (k.t[i] - k.t[i - 1]) * (k.v[i - 1] - lo) / (k.v[i - 1] - k.v[i]);
+	assert_false(isnan(cross));
+	c.limited[2] = true;
+	c.lo[2] = lo;
+	c.hi[2] = 170 * DEG;
+	k.n = 0;
+	assert_int_equal(ft_simulate_pinv(&c, p, th0, &o, keep_theta3, &k, &fail), FT_EDOM);
+	assert_int_equal(fail.lost, FT_SIM_LIMIT);
+	assert_int_equal(fail.joint, 2);
+	assert_true(fail.angle < lo && fail.from < fail.to);
+	assert_true(cross >= fail.from - 0.01 && cross <= fail.to + 1e-9);
+	assert_true(k.n > 0 && k.t[k.n - 1] <= fail.to);
+	for (int i = 0; i < k.n; i++)
+		assert_true(k.v[i] >= lo);
+	ft_path_free(p);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -758,6 +811,7 @@ int main(void)
 		cmocka_unit_test(test_locks_lost),
 		cmocka_unit_test(test_gradient_climbs),
 		cmocka_unit_test(test_gradient_tracks),
+		cmocka_unit_test(test_limits_stop),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
