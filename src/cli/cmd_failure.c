@@ -111,7 +111,7 @@ static int failure_load(const struct opts *o, cli_robot *robot, struct failure *
 		ft_error("failure: give the path (--path FILE)");
 		return EXIT_USAGE;
 	}
-	if ((rc = cli_load_robot(robot, &s->chain)))
+	if ((rc = cli_load_robot(robot, &s->chain)) || (rc = cli_refuse_limits(&s->chain, "failure")))
 		return rc;
 	n = s->chain.n;
 	if (k > n - 1) {

@@ -616,7 +616,8 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 		ft_error("--table goes with --point");
 		rc = EXIT_USAGE;
 	}
-	if (rc || (rc = cli_load_robot(robot, &chain)) || (rc = cli_cols_check(&cols, &chain)))
+	if (rc || (rc = cli_load_robot(robot, &chain)) || (rc = cli_refuse_limits(&chain, "inverse")) ||
+	    (rc = cli_cols_check(&cols, &chain)))
 		goto done;
 	struct job j = {&chain, &cols, &md, radii, nr, {pt[0], pt[1]}, point, table, NULL, NULL, NULL};
 	rc = prepare(&j);

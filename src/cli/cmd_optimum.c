@@ -337,7 +337,8 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 		ft_error("--measure: one measure at a time");
 		return EXIT_USAGE;
 	}
-	if ((rc = cli_load_robot(robot, &chain)) || (rc = cli_cols_check(&cols, &chain)))
+	if ((rc = cli_load_robot(robot, &chain)) || (rc = cli_refuse_limits(&chain, "optimum")) ||
+	    (rc = cli_cols_check(&cols, &chain)))
 		return rc;
 	int d = chain.n - 1;
 	if (o.where)

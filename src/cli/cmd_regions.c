@@ -162,7 +162,8 @@ static int run(struct opts *o, cli_robot *robot)
 	double theta[FT_MAX_LINKS], bad[2];
 	int rc;
 
-	if ((rc = cli_load_robot(robot, &chain)) || (rc = check_run(o, &chain)))
+	if ((rc = cli_load_robot(robot, &chain)) || (rc = cli_refuse_limits(&chain, "regions")) ||
+	    (rc = check_run(o, &chain)))
 		return rc;
 	for (int j = 0; j < chain.n; j++)
 		theta[j] = ft_angle_from_deg(o->at[j]);

@@ -475,7 +475,7 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 		ft_error("selfmotion: give --radius R or --radii LIST");
 		rc = EXIT_USAGE;
 	}
-	if (rc || (rc = cli_load_robot(robot, &chain)))
+	if (rc || (rc = cli_load_robot(robot, &chain)) || (rc = cli_refuse_limits(&chain, "selfmotion")))
 		goto done;
 	if (chain.n == 2 && !o.have_measures)   /* kfm, the default, needs redundancy */
 		cli_cols_measures(&cols, "km");

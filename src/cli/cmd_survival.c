@@ -233,7 +233,7 @@ static int survival_load(const struct opts *o, cli_robot *robot, struct survival
 {
 	int rc, n, k = o->cols.k, ninit;
 
-	if ((rc = cli_load_robot(robot, &s->chain)))
+	if ((rc = cli_load_robot(robot, &s->chain)) || (rc = cli_refuse_limits(&s->chain, "survival")))
 		return rc;
 	n = s->chain.n;
 	if (k > n - 1) {
