@@ -13,18 +13,20 @@
  * units (measure_impl.h), are written here rather than taken from LAPACK:
  * they are sums of 2-vectors over the links, and the only factorization,
  * FM's Cholesky, is ft_linalg_chol_solve's. */
-/* Near isotropy (sigma_1^2 <= 1.5 sigma_2^2) a piece also enters the
- * direction's hull as FT_GRAD_MEMBERS members sqrt(u^T A u), u at fixed
- * angles j pi / FT_GRAD_MEMBERS: smooth functions at least sigma_2, whose
- * gradients sample the ellipse that sigma_2's generalized gradient fills
- * at isotropy.  Fixed members, rather than members generated as the hull
- * problem needs them (as the optimum searches' ascent does), keep the
- * direction a smooth function of theta between changes of the hull's
- * support: generated members move with theta in steps, and an adaptive
- * integrator following such a direction takes steps of the square root of
- * its tolerance. */
+/* Every piece enters the direction's hull as FT_GRAD_MEMBERS points: its
+ * sigma_2 and the members sqrt(u^T A u) at u turned j pi / FT_GRAD_MEMBERS
+ * (j = 1 .. FT_GRAD_MEMBERS - 1) from the least eigenvector: smooth
+ * functions at least sigma_2 whose gradients sample the ellipse that
+ * sigma_2's generalized gradient fills at isotropy, and which, far from
+ * it, lie well above sigma_2 and drop out of the band.  Members tied to
+ * the eigenvector move smoothly with theta wherever sigma_1 > sigma_2,
+ * and taken always (not from a threshold of sigma_1 / sigma_2 on) they
+ * enter the hull only through the band, continuously: the direction stays
+ * smooth between changes of the hull's support.  (Members generated as the
+ * hull problem needs them, as the optimum searches' ascent does, move in
+ * steps, and an adaptive integrator following such a direction crawls.) */
 #define FT_GRAD_MEMBERS 8
-#define FT_GRAD_POINTS (FT_GRAD_HULL_MAX * (1 + FT_GRAD_MEMBERS))
+#define FT_GRAD_POINTS (FT_GRAD_HULL_MAX * FT_GRAD_MEMBERS)
 
 struct ft_grad {
 	ft_eval *e;             /* the measure's values (robot units) and the subsets */
@@ -377,12 +379,14 @@ ft_status ft_grad_direction(ft_grad *g, const double *theta, const double *Q, in
 	for (int q = 0; q < cnt; q++) {
 		int s = order[q];
 		const double *A = g->A + 3 * s, *dA = g->dA + (size_t)3 * n * s;
-		double lmin = g->value[s] / fx, lmax2 = A[0] + A[2] - lmin * lmin;
 		pv[npt] = g->value[s];
 		piece_gradient(g, s, fx, pg + (size_t)npt * n);
 		npt++;
-		for (int j = 0; lmax2 <= 1.5 * lmin * lmin && j < FT_GRAD_MEMBERS; j++) {
-			double a = FT_PI * j / FT_GRAD_MEMBERS, u0 = cos(a), u1 = sin(a), *h = pg + (size_t)npt * n;
+		double u[2], a2;
+		least_vector(A, u);
+		a2 = atan2(u[1], u[0]);
+		for (int j = 1; j < FT_GRAD_MEMBERS; j++) {
+			double a = a2 + FT_PI * j / FT_GRAD_MEMBERS, u0 = cos(a), u1 = sin(a), *h = pg + (size_t)npt * n;
 			double v = sqrt(u0 * u0 * A[0] + 2 * u0 * u1 * A[1] + u1 * u1 * A[2]);
 			if (!(v > 0))
 				continue;

@@ -341,6 +341,14 @@ static int sim_check(const struct opts *o)
 	}
 	/* the tracking error decays as exp(-K t): stiff for rk8pd, which is
 	 * explicit and takes steps of at most about 5 / K */
+	/* the null-space climb is as stiff as K_n times the measure's
+	 * curvature, about 1 per radian squared: the same bound */
+	if (o->method == GRADIENT && o->null_gain * o->dt / FT_SIM_STABLE > (double)o->max_steps) {
+		ft_error("--null-gain: %g with --dt %g asks for about %.3g integrator steps between rows (null gain x dt / "
+		         "5); the limit is %ld (use a smaller --null-gain or --dt, or raise --max-steps)", o->null_gain,
+		         o->dt, o->null_gain * o->dt / FT_SIM_STABLE, o->max_steps);
+		return EXIT_USAGE;
+	}
 	if (pinv && o->gain * o->dt / FT_SIM_STABLE > (double)o->max_steps) {
 		ft_error("--gain: %g with --dt %g asks for about %.3g integrator steps between rows (gain x dt / 5); "
 		         "the limit is %ld (use a smaller --gain or --dt, or raise --max-steps)", o->gain, o->dt,
@@ -393,6 +401,11 @@ static int sim_load(const struct opts *o, cli_robot *robot, struct sim *s)
 	/* the inverse function's measure: --measure's for --method inverse,
 	 * else kfm, whose 3-link inverse is the default start */
 	bool inverse = o->method == INVERSE;
+	if (inverse && !s->inv && s->chain.n < 3) {
+		ft_error("--method inverse: a robot of %d links has no redundancy: its configurations at a point are two "
+		         "elbows, no optimum to choose among", s->chain.n);
+		return EXIT_USAGE;
+	}
 	s->im = inverse ? o->measure : FT_KFM;
 	int k = inverse ? o->cols.k : 1;
 	ft_status st;
@@ -566,8 +579,9 @@ static int sim_run(const struct opts *o, struct sim *s)
 	if (sst == FT_ESTOPPED) {
 		rc = fail.code;         /* row_out said why */
 	} else if (sst == FT_EMAXITER) {
-		ft_error("simulate: the integrator needed more than %ld steps between t = %.10g and t = %.10g (--gain "
-		         "or --tol too demanding, or --max-steps too low?)", o->max_steps, fail.from, fail.to);
+		ft_error("simulate: the integrator needed more than %ld steps between t = %.10g and t = %.10g (%s or --tol "
+		         "too demanding, or --max-steps too low?)", o->max_steps, fail.from, fail.to,
+		         o->method == GRADIENT ? "--gain, --null-gain" : "--gain");
 	} else if (sst == FT_ESINGULAR && locked) {
 		ft_error("simulate: the integration failed at t = %.17g (a singular configuration of the arm with "
 		         "joint%s %s locked?)", fail.t, js, set);

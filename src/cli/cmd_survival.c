@@ -22,6 +22,7 @@
 #include "ftanalyze/sweep.h"
 
 #define MAX_EVENTS 10000000L    /* events of one run: time x sets */
+#define MAX_ROWS 1e9            /* the locked arms' rows of one run, in all */
 
 void cmd_survival_usage(FILE *f)
 {
@@ -219,6 +220,10 @@ static int survival_check(const struct opts *o)
 		ft_error("%s goes with --method gradient", o->measure_set ? "--measure" : "--null-gain");
 		return EXIT_USAGE;
 	}
+	if (o->mapfile && cli_same_output(o->cols.output, o->mapfile)) {
+		ft_error("--map: '%s' is also the output (-o): the map and the table need two files", o->mapfile);
+		return EXIT_USAGE;
+	}
 	if (!ft_linalg_lapack(&no)) {
 		ft_error("survival: the locked arm's pseudoinverse needs LAPACK, which cannot be loaded: %s", no);
 		return EXIT_DATA;
@@ -269,6 +274,17 @@ static int survival_load(const struct opts *o, cli_robot *robot, struct survival
 		char c[CLI_COUNT_MAX];
 		ft_error("--every: %s failure events (%g s apart, %ld sets of joints); the limit is %ld (use a larger "
 		         "--every)", cli_count(c, count * (double)s->nsets), o->every, s->nsets, MAX_EVENTS);
+		return EXIT_USAGE;
+	}
+	/* the locked arms' rows, counted before any is made: the rest of the
+	 * path from each failure time, every --dt (some 5 microseconds a row
+	 * on the 3-link arm) */
+	double per = (t1 - t0) / o->dt, total = count * (double)s->nsets * (t1 - t0 - o->every * (count - 1) / 2) / o->dt;
+	if (per > (double)FT_SIM_MAX_ROWS || total > MAX_ROWS) {
+		char c[CLI_COUNT_MAX];
+		ft_error("--dt: the locked arms' rows every %g s over the rest of the path come to about %s in all (up to "
+		         "%.3g an event); the limit is %.3g an event and %.3g in all (use a larger --dt or --every)", o->dt,
+		         cli_count(c, total), per, (double)FT_SIM_MAX_ROWS, MAX_ROWS);
 		return EXIT_USAGE;
 	}
 	if (o->table && !(s->inv = cli_read_inverse_n(o->table, n)))
@@ -503,8 +519,9 @@ static int survival_map(const struct opts *o, const struct survival *s)
 		cli_set_label(label, sizeof label, s->sets + q * o->cols.k, o->cols.k);
 		for (long i = 0; i < s->ntimes; i++) {
 			const ft_survival_event *v = &s->ev[i * s->nsets + q];
-			fprintf(m, "%.10g %ld %s %d %.10g %.10g %.10g\n", v->t, q + 1, label, v->end == FT_TRACK_COMPLETES,
-			        v->remaining, v->lost / dur, o->every / 2);
+			int P = o->cols.precision;
+			fprintf(m, "%.*g %ld %s %d %.*g %.*g %.*g\n", P, v->t, q + 1, label, v->end == FT_TRACK_COMPLETES,
+			        P, v->remaining, P, v->lost / dur, P, o->every / 2);
 		}
 		fputc('\n', m);
 	}

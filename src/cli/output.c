@@ -352,3 +352,15 @@ int cli_out_commit(int rc)
 	}
 	return rc;
 }
+
+bool cli_same_output(const char *a, const char *b)
+{
+	bool sa = !a || !strcmp(a, "-"), sb = !b || !strcmp(b, "-");
+	struct stat x, y;
+
+	if (sa || sb)
+		return sa && sb;
+	if (!strcmp(a, b))
+		return true;
+	return stat(a, &x) == 0 && stat(b, &y) == 0 && x.st_dev == y.st_dev && x.st_ino == y.st_ino;
+}

@@ -43,6 +43,11 @@ int cli_out_close(cli_out *o, int rc);
  * when a rename failed. */
 int cli_out_commit(int rc);
 
+/* Do the output paths a and b (NULL or "-": standard output) name one
+ * file: the same name, or the same existing file (device and inode)?  Two
+ * outputs of one command into one file would leave only the last. */
+bool cli_same_output(const char *a, const char *b);
+
 /* Flush stdout and report a write failure.  Returns 0 or EXIT_DATA. */
 int cli_finish_stdout(void);
 

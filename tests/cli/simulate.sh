@@ -303,4 +303,10 @@ for bad in "--method pinv --measure dfm|--measure goes with --method gradient or
 	fails 2 "$P ${bad#*|}" "simulate ${bad%%|*}" "$FT" simulate --path "$SPIRAL" ${bad%%|*}
 done
 
+fails 2 "$P --null-gain: 1e+07 with --dt 0.1 asks for about 2e+05 integrator steps between rows (null gain x dt / 5); the limit is 100000 (use a smaller --null-gain or --dt, or raise --max-steps)" \
+	"a --null-gain too stiff" "$FT" simulate --path "$SPIRAL" --method gradient --null-gain 1e7
+printf 'speed 0.2\npoint 1.5 0.2\npoint 0.5 1.2\n' >"$tmp/p2.path"
+fails 2 "$P --method inverse: a robot of 2 links has no redundancy: its configurations at a point are two elbows, no optimum to choose among" \
+	"--method inverse on a 2-link arm" "$FT" --lengths 1,1 --masses 1,1 simulate --path "$tmp/p2.path" --method inverse -m km
+
 done_testing
