@@ -355,14 +355,19 @@ ft_status ft_robot_write(FILE *f, const ft_chain *c)
 	write_row(f, "inertia", c->inertia, c->n);
 	if (ft_chain_limited(c)) {
 		fprintf(f, "%-8s", "limits");
-		for (int i = 0; i < c->n; i++)
-			if (c->limited[i])
-				fprintf(f, " %.17g:%.17g", c->lo[i] * (180 / FT_PI), c->hi[i] * (180 / FT_PI));
-			else
-				fputs(" -", f);
+		ft_limits_write(f, c);
 		fputc('\n', f);
 	}
 	return ferror(f) ? FT_EIO : FT_OK;
+}
+
+void ft_limits_write(FILE *f, const ft_chain *c)
+{
+	for (int i = 0; i < c->n; i++)
+		if (c->limited[i])
+			fprintf(f, " %.17g:%.17g", c->lo[i] * (180 / FT_PI), c->hi[i] * (180 / FT_PI));
+		else
+			fputs(" -", f);
 }
 
 ft_status ft_robot_preset(const char *name, ft_chain *c)

@@ -70,6 +70,10 @@ ft_status ft_robot_read(FILE *f, const char *name, ft_chain *c);
  * a message. */
 ft_status ft_parse_limit(const char *s, bool *limited, double *lo, double *hi, const char **why);
 
+/* The joints' limits as ft_parse_limit reads them, each after a blank:
+ * " LO:HI" in degrees (17 digits) or " -". */
+void ft_limits_write(FILE *f, const ft_chain *c);
+
 /* Print c in the robot file format, every number exact (%.17g).  FT_OK or
  * FT_EIO. */
 ft_status ft_robot_write(FILE *f, const ft_chain *c);

@@ -168,11 +168,7 @@ void cli_print_robot_header(FILE *f, const ft_chain *c)
 	print_row(f, "inertia", c->inertia, c->n);
 	if (ft_chain_limited(c)) {
 		fputs("; limits (degrees)", f);
-		for (int i = 0; i < c->n; i++)
-			if (c->limited[i])
-				fprintf(f, " %.17g:%.17g", c->lo[i] * (180 / FT_PI), c->hi[i] * (180 / FT_PI));
-			else
-				fputs(" -", f);
+		ft_limits_write(f, c);
 	}
 	fputc('\n', f);
 }
