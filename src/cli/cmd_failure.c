@@ -395,6 +395,13 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 	cli_cols_init(&o.cols, "km", 10, false);
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o, &o.cols)) != CLI_GO_ON)
 		return rc;
+	const char *outs[3] = {o.cols.output, o.drawfile, o.gridfile}, *names[3] = {"-o", "--draw", "--grid"};
+	for (int a = 0; a < 3; a++)
+		for (int b = a + 1; b < 3; b++)
+			if ((a == 0 || outs[a]) && outs[b] && cli_same_output(outs[a], outs[b])) {
+				ft_error("%s: '%s' is also %s's file: each output needs its own", names[b], outs[b], names[a]);
+				return EXIT_USAGE;
+			}
 	if (!(rc = failure_load(&o, robot, &s)) && !(rc = failure_configure(&o, &s)) &&
 	    !(rc = failure_table(&o, &s)) && o.drawfile)
 		rc = failure_draw(&o, &s);

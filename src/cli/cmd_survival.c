@@ -221,7 +221,7 @@ static int survival_check(const struct opts *o)
 		return EXIT_USAGE;
 	}
 	if (o->mapfile && cli_same_output(o->cols.output, o->mapfile)) {
-		ft_error("--map: '%s' is also the output (-o): the map and the table need two files", o->mapfile);
+		ft_error("--map: '%s' is also -o's file: each output needs its own", o->mapfile);
 		return EXIT_USAGE;
 	}
 	if (!ft_linalg_lapack(&no)) {

@@ -182,4 +182,19 @@ for spec in "HUP:nohup" "HUP:trap '' HUP;" "INT:trap '' INT;"; do
 		sh -c '[ "$0" -eq 0 ] && cmp -s "$1" "$2"' $rc "$tmp/short.want" "$d/out"
 done
 
+# two outputs of one command into one file: refused before anything runs
+printf 'keep\n' >"$tmp/one"
+ln -sf "$tmp/one" "$tmp/one-alias"
+for spec in "optimum|--draw|-o $tmp/one --draw $tmp/one-alias|$tmp/one-alias|-o" \
+	"failure --path $SRC/data/paths/spiral.path|--grid|--draw $tmp/one --grid $tmp/one|$tmp/one|--draw" \
+	"failure --path $SRC/data/paths/spiral.path|--draw|-o $tmp/one --draw $tmp/one|$tmp/one|-o" \
+	"survival --path $SRC/data/paths/spiral.path|--map|-o $tmp/one --map $tmp/one-alias|$tmp/one-alias|-o"; do
+	IFS='|' read -r cmd opt args file first <<EOF2
+$spec
+EOF2
+	fails 2 "ftanalyze: $opt: '$file' is also $first's file: each output needs its own" "${cmd%% *} $args" \
+		"$FT" $cmd $args
+done
+check "... and the file is untouched" test "$(cat "$tmp/one")" = keep
+
 done_testing

@@ -178,11 +178,11 @@ check "-o a directory: status 1, a message naming it" sh -c 'test $0 -eq 1 && gr
 fails 2 "ftanalyze: --dt: the locked arms' rows every 1e-09 s over the rest of the path come to about 298580742948 in all (up to 9.95e+10 an event); the limit is 1e+07 an event and 1e+09 in all (use a larger --dt or --every)" \
 	"survival --dt 1e-9" "$FT" survival --path "$SRC/data/paths/spiral.path" --every 50 --dt 1e-9
 printf 'keep\n' >"$tmp/same"
-fails 2 "ftanalyze: --map: '$tmp/same' is also the output (-o): the map and the table need two files" \
+fails 2 "ftanalyze: --map: '$tmp/same' is also -o's file: each output needs its own" \
 	"-o and --map one file" "$FT" survival --path "$SRC/data/paths/spiral.path" -o "$tmp/same" --map "$tmp/same"
 check "... and the file is untouched" test "$(cat "$tmp/same")" = keep
 ln -s "$tmp/same" "$tmp/alias"
-fails 2 "ftanalyze: --map: '$tmp/alias' is also the output (-o): the map and the table need two files" \
+fails 2 "ftanalyze: --map: '$tmp/alias' is also -o's file: each output needs its own" \
 	"-o and --map one file by a symlink" "$FT" survival --path "$SRC/data/paths/spiral.path" -o "$tmp/same" --map "$tmp/alias"
 
 done_testing
