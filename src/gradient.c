@@ -12,7 +12,7 @@
 /* The pieces' A = X X^T and dA / d theta_i, in the evaluator's normalised
  * units (measure_impl.h), are written here rather than taken from LAPACK:
  * they are sums of 2-vectors over the links, and the only factorization,
- * FM's Cholesky, is ft_linalg_chol_solve's. */
+ * FM's Cholesky, is the evaluator's own (ft_linalg_chol_factor). */
 /* Every piece enters the direction's hull as FT_GRAD_MEMBERS points: its
  * sigma_2 and the members sqrt(u^T A u) at u turned j pi / FT_GRAD_MEMBERS
  * (j = 1 .. FT_GRAD_MEMBERS - 1) from the least eigenvector: smooth
@@ -38,7 +38,7 @@ struct ft_grad {
 	double *A;              /* npieces x 3: A11, A12, A22 (normalised units) */
 	double *dA;             /* npieces x 3 n: dA11, dA12, dA22 per joint */
 	double *dM;             /* n x n x n: dM / d theta_i, column-major, i slowest */
-	double *W;              /* p x (2 + 2 n): the solves */
+	double *W;              /* p x 2 n: the solves */
 	double *F;              /* p x p: FM, then its factor */
 	double *hull;           /* FT_GRAD_HULL_MAX x n: the hull problem's points */
 	double *pts, *pv;       /* FT_GRAD_POINTS x n gradients and their values: the candidates */
@@ -77,7 +77,7 @@ ft_status ft_grad_create(const ft_chain *c, ft_measure_id m, int k, ft_grad **ou
 	g->A = malloc(sizeof(double) * 3 * P);
 	g->dA = malloc(sizeof(double) * 3 * N * P);
 	g->dM = g->dyn ? malloc(sizeof(double) * N * N * N) : NULL;
-	g->W = malloc(sizeof(double) * p * (2 + 2 * N));
+	g->W = malloc(sizeof(double) * p * 2 * N);
 	g->F = malloc(sizeof(double) * p * p);
 	g->hull = malloc(sizeof(double) * FT_GRAD_HULL_MAX * N);
 	g->pts = malloc(sizeof(double) * FT_GRAD_POINTS * N);
@@ -165,23 +165,18 @@ static ft_status piece(ft_grad *g, int s, const double *pos, const double *J, co
 		for (int b = 0; b < p; b++)
 			for (int a = 0; a < p; a++)
 				F[a + (size_t)p * b] = M[keep[a] + (size_t)n * keep[b]];
-		/* columns 0, 1: FJ^T; then for each i the two columns of
-		 * dFJ_i^T - dFM_i X^T, which need X^T first: two solves */
-		memcpy(W, X, sizeof(double) * 2 * p);
-		int info = ft_linalg_chol_solve(p, F, 2, W);
-		if (info == FT_LINALG_NO_LAPACK)
-			return FT_ELAPACK;
-		if (info != 0)
+		/* X^T = FM^-1 FJ^T, then for each i the two columns of
+		 * FM^-1 (dFJ_i^T - dFM_i X^T): one factor, every solve */
+		if (ft_linalg_chol_factor(p, F) != 0)
 			return FT_EINERTIA;
-		memcpy(X, W, sizeof(double) * 2 * p);
+		ft_linalg_chol_subst(p, F, 2, X);
 		for (int i = 0; i < n; i++) {
 			const double *dMi = g->dM + (size_t)i * n * n;
-			double *R = W + (size_t)p * (2 + 2 * i);
+			double *R = W + (size_t)p * 2 * i;
 			for (int a = 0; a < p; a++) {
 				int ja = keep[a], jm = ja > i ? ja : i;
-				double r0 = -(pos[ex] - pos[2 * jm]), r1 = -(pos[ex + 1] - pos[2 * jm + 1]);
 				/* column ja of dJ_i is -(p_e - p_max(i, ja)): dJ^T's row a */
-				double s0 = r0, s1 = r1;
+				double s0 = -(pos[ex] - pos[2 * jm]), s1 = -(pos[ex + 1] - pos[2 * jm + 1]);
 				for (int b = 0; b < p; b++) {
 					double mab = dMi[ja + (size_t)n * keep[b]];
 					s0 -= mab * X[b];
@@ -191,14 +186,7 @@ static ft_status piece(ft_grad *g, int s, const double *pos, const double *J, co
 				R[a + p] = s1;
 			}
 		}
-		/* the factor is in F: dpotrs through the same call would
-		 * refactor, so solve the 2 n columns against a fresh copy */
-		for (int b = 0; b < p; b++)
-			for (int a = 0; a < p; a++)
-				F[a + (size_t)p * b] = M[keep[a] + (size_t)n * keep[b]];
-		info = ft_linalg_chol_solve(p, F, 2 * n, W + 2 * p);
-		if (info != 0)
-			return info == FT_LINALG_NO_LAPACK ? FT_ELAPACK : FT_EINERTIA;
+		ft_linalg_chol_subst(p, F, 2 * n, W);
 	}
 	double a11 = 0, a12 = 0, a22 = 0;
 	for (int b = 0; b < p; b++) {
@@ -211,7 +199,7 @@ static ft_status piece(ft_grad *g, int s, const double *pos, const double *J, co
 	A[2] = a22;
 	for (int i = 0; i < n; i++) {
 		if (g->dyn) {
-			memcpy(D, W + (size_t)p * (2 + 2 * i), sizeof(double) * 2 * p);
+			memcpy(D, W + (size_t)p * 2 * i, sizeof(double) * 2 * p);
 		} else {
 			for (int a = 0; a < p; a++) {
 				int jm = keep[a] > i ? keep[a] : i;

@@ -126,3 +126,13 @@ int ft_linalg_chol_solve2(int p, double *A, double *B)
 {
 	return chol_solve2_small(p, A, B);
 }
+
+int ft_linalg_chol_factor(int p, double *A)
+{
+	return chol_factor(p, A);
+}
+
+void ft_linalg_chol_subst(int p, const double *L, int nrhs, double *B)
+{
+	chol_subst(p, L, nrhs, B);
+}

@@ -105,7 +105,10 @@ FT_INLINE void sv2(int p, const double *r0, const double *r1, int stride, double
 		sv2_scaled(p, r0, r1, stride, s);
 }
 
-FT_INLINE int chol_solve2(int p, double *A, double *B)
+/* The Cholesky factor L of the s.p.d. p x p A (column-major, lower
+ * triangle read and overwritten): 0, or the order of the first leading
+ * minor that is not positive definite. */
+FT_INLINE int chol_factor(int p, double *A)
 {
 	for (int j = 0; j < p; j++) {
 		double djj = A[j + p * j];
@@ -122,7 +125,13 @@ FT_INLINE int chol_solve2(int p, double *A, double *B)
 			A[i + p * j] = v / djj;
 		}
 	}
-	for (int c = 0; c < 2; c++) {   /* L y = b, then L^T x = y */
+	return 0;
+}
+
+/* Solve L L^T X = B for the nrhs columns of B (p x nrhs), L from chol_factor. */
+FT_INLINE void chol_subst(int p, const double *A, int nrhs, double *B)
+{
+	for (int c = 0; c < nrhs; c++) {   /* L y = b, then L^T x = y */
 		double *b = B + p * c;
 		for (int i = 0; i < p; i++) {
 			double v = b[i];
@@ -137,7 +146,15 @@ FT_INLINE int chol_solve2(int p, double *A, double *B)
 			b[i] = v / A[i + p * i];
 		}
 	}
-	return 0;
+}
+
+FT_INLINE int chol_solve2(int p, double *A, double *B)
+{
+	int info = chol_factor(p, A);
+
+	if (info == 0)
+		chol_subst(p, A, 2, B);
+	return info;
 }
 
 /* sv2 and chol_solve2 with the sizes of small arms as constants */

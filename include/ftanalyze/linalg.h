@@ -55,4 +55,10 @@ void ft_linalg_sv2(int p, const double *r0, const double *r1, int stride, double
  * dpotrf does.  Written by hand for the same reason as ft_linalg_sv2. */
 int ft_linalg_chol_solve2(int p, double *A, double *B);
 
+/* Its two halves, for one factor and several solves: the factor L of A
+ * (as above, 0 or the order of the failing minor), then L L^T X = B for
+ * the nrhs columns of B (p x nrhs). */
+int ft_linalg_chol_factor(int p, double *A);
+void ft_linalg_chol_subst(int p, const double *L, int nrhs, double *B);
+
 #endif
