@@ -130,5 +130,7 @@ int cli_options(int argc, char **argv, const cli_command *cmd, cli_robot *robot,
 	}
 	if (cols)
 		cols->progress = robot->progress;
+	if (cols && (rc = cli_cols_check_provenance(cols)))
+		return rc;
 	return CLI_GO_ON;
 }

@@ -25,7 +25,7 @@ struct cli_cols;         /* columns.h */
  * -m -k -p -e -r -P, --no-header, --lapack. */
 struct cli_cols;
 #define CLI_MEASURE_SHORT "m:k:perP:"
-enum { OPT_NO_HEADER = OPT_FIRST_FREE, OPT_LAPACK, OPT_CMD_FIRST };
+enum { OPT_NO_HEADER = OPT_FIRST_FREE, OPT_LAPACK, OPT_PROVENANCE, OPT_CMD_FIRST };
 #define CLI_MEASURE_OPTIONS \
 	{"measures", required_argument, NULL, 'm'}, \
 	{"failures", required_argument, NULL, 'k'}, \
@@ -41,6 +41,7 @@ enum { OPT_NO_HEADER = OPT_FIRST_FREE, OPT_LAPACK, OPT_CMD_FIRST };
 #define CLI_OPT_LAPACK {"lapack", no_argument, NULL, OPT_LAPACK}
 #define CLI_OPT_FORMAT {"format", required_argument, NULL, 'f'}
 #define CLI_OPT_OUTPUT {"output", required_argument, NULL, 'o'}
+#define CLI_OPT_PROVENANCE {"provenance", required_argument, NULL, OPT_PROVENANCE}
 #define CLI_OPT_END {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}
 
 /* Take one of those; returns 0, EXIT_USAGE after a message, or -1 if opt is

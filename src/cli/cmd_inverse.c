@@ -610,7 +610,7 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 		{"start", required_argument, NULL, OPT_START},
 		{"starts", required_argument, NULL, OPT_STARTS},
 		{"failures", required_argument, NULL, 'k'},
-		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_LAPACK, CLI_OPT_END,
+		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_PROVENANCE, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_LAPACK, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"inverse", ":m:k:rP:f:o:h", lo, cmd_inverse_usage, false, NULL};
 	struct opts o = {.md = {.scan = FT_INVERSE_SCAN}};
@@ -633,7 +633,7 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 	double *radii = o.radii, *pt = o.pt;
 	int nr = o.nr;
 	bool point = o.point;
-	const char *output = o.cols.output, *table = o.table;
+	const char *table = o.table;
 	if (rc == 0 && point && radii) {
 		ft_error("--point and --radii exclude each other");
 		rc = EXIT_USAGE;
@@ -653,7 +653,7 @@ int cmd_inverse(int argc, char **argv, cli_robot *robot)
 	if (rc)
 		goto done;
 	cli_out out;
-	FILE *f = cli_out_open(&out, output);
+	FILE *f = cli_cols_open(&out, &cols);
 	if (!f) {
 		rc = EXIT_DATA;
 		goto done;

@@ -20,6 +20,7 @@ void cmd_measure_usage(FILE *f)
 	fputs("  -i, --input FILE      read configurations from FILE (default standard input)\n"
 	      "  -o, --output FILE     write to FILE, whole or not at all (default standard output)\n"
 	      "  -f, --format FMT      text (default, gnuplot-ready columns) or csv\n"
+	      CLI_PROVENANCE_USAGE
 	      "  -h, --help            this help\n", f);
 }
 
@@ -178,7 +179,7 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 		CLI_ROBOT_OPTIONS,
 		CLI_MEASURE_OPTIONS,
 		{"input", required_argument, NULL, 'i'},
-		CLI_OPT_OUTPUT, CLI_OPT_FORMAT, CLI_OPT_END,
+		CLI_OPT_OUTPUT, CLI_OPT_FORMAT, CLI_OPT_PROVENANCE, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"measure", ":" CLI_MEASURE_SHORT "i:o:f:h", lo, cmd_measure_usage, true, NULL};
 	struct opts o = {0};
@@ -202,7 +203,7 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 	}
 	rc = 0;
 	cli_cols cols = o.cols;
-	const char *input = o.input, *output = o.cols.output;
+	const char *input = o.input;
 	if (rc || (rc = cli_load_robot(robot, &chain)) || (rc = cli_cols_check(&cols, &chain)))
 		goto done;
 	if (optind < ac && input) {
@@ -219,7 +220,7 @@ int cmd_measure(int argc, char **argv, cli_robot *robot)
 		goto done;
 	}
 	struct run u = {&cols, e, NULL, chain.n, malloc(cli_cols_text_max(&cols, e) + 26 * FT_MAX_LINKS)};
-	if (!u.buf || !(u.out = cli_out_open(&out, output))) {
+	if (!u.buf || !(u.out = cli_cols_open(&out, &cols))) {
 		free(u.buf);
 		rc = EXIT_DATA;
 		goto done;

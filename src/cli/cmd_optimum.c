@@ -289,7 +289,7 @@ static int report(const struct opts *o, const cli_cols *cols, const ft_chain *ch
 {
 	ft_regions *reg = cols->k == 1 && chain->n == 3 ? ft_regions_arm(chain) : NULL;
 	cli_out out;
-	FILE *f = cli_out_open(&out, cols->output);
+	FILE *f = cli_cols_open(&out, cols);
 	int rc = EXIT_DATA;
 
 	if (f) {
@@ -370,7 +370,7 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 		{"radius", required_argument, NULL, OPT_RADIUS},
 		{"starts", required_argument, NULL, OPT_STARTS},
 		{"threads", required_argument, NULL, 'T'},
-		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_LAPACK, CLI_OPT_END,
+		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_PROVENANCE, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_LAPACK, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"optimum", ":m:k:lS:T:d:rP:f:o:h", lo, cmd_optimum_usage, false, NULL};
 	struct opts o = {0};

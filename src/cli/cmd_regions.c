@@ -27,6 +27,7 @@ void cmd_regions_usage(FILE *f)
 	      "                        -1: outside the joint limits)\n"
 	      "  -P, --precision N     significant digits, 1 to 17 (default 10)\n"
 	      "  -f, --format FMT      text (default) or csv\n"
+	      CLI_PROVENANCE_USAGE
 	      "  -o, --output FILE     write the table to FILE, whole or not at all\n"
 	      "      --no-header       omit the '#' header lines (and the csv column names)\n"
 	      "  -h, --help            this help\n", f);
@@ -283,7 +284,7 @@ static int run(struct opts *o, cli_robot *robot)
 		rc = cli_eval_failed(NULL, 0, what, st, NULL, chain.n);
 		goto done;
 	}
-	if (!(f = cli_out_open(&out, o->cols.output))) {
+	if (!(f = cli_cols_open(&out, &o->cols))) {
 		rc = EXIT_DATA;
 		goto done;
 	}
@@ -312,7 +313,7 @@ int cmd_regions(int argc, char **argv, cli_robot *robot)
 		{"at", required_argument, NULL, 't'},
 		{"step", required_argument, NULL, 's'},
 		{"grid", required_argument, NULL, 'g'},
-		CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
+		CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_PROVENANCE, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"regions", ":m:a:t:s:g:P:f:o:h", lo, cmd_regions_usage, false, NULL};
 	struct opts o = {.axis = {1, 2}, .step = 1};

@@ -46,13 +46,16 @@ void cmd_selfmotion_usage(FILE *f)
 	      "                        (and the blank lines within blocks), for scatter plots\n", f);
 	cli_measure_options_usage(f);
 	fputs("  -f, --format FMT      text (default) or csv\n"
+	      CLI_PROVENANCE_USAGE
 	      "  -o, --output FILE     write to FILE, whole or not at all\n"
 	      "  -h, --help            this help\n", f);
 }
 
 /* The points of one resampled curve, with the measures at each: a blank
- * line where an angle wraps.  0 or the exit status after a message. */
-static int print_curve(FILE *f, const cli_cols *cols, const ft_chain *c, ft_eval *e, double r,
+ * line where an angle wraps; in csv, which has no blank lines, the curve's
+ * number within its radius after r.  0 or the exit status after a
+ * message. */
+static int print_curve(FILE *f, const cli_cols *cols, const ft_chain *c, ft_eval *e, double r, int curve,
                        const double (*pts)[3], long npts, char *buf)
 {
 	char sep = cli_cols_sep(cols);
@@ -76,7 +79,11 @@ static int print_curve(FILE *f, const cli_cols *cols, const ft_chain *c, ft_eval
 		for (int q = 0; q < 3; q++)
 			cli_cols_number(num[q + 1], cols, th[q] * scale);
 		cli_cols_text(buf, cols, e, x, &res);
-		fprintf(f, "%s%c%s%c%s%c%s%s\n", num[0], sep, num[1], sep, num[2], sep, num[3], buf);
+		if (cols->format == CLI_CSV)
+			fprintf(f, "%s%c%d", num[0], sep, curve);
+		else
+			fputs(num[0], f);
+		fprintf(f, "%c%s%c%s%c%s%s\n", sep, num[1], sep, num[2], sep, num[3], buf);
 	}
 	return 0;
 }
@@ -112,10 +119,14 @@ static void write_header(FILE *f, const cli_cols *cols, const ft_chain *chain, c
 	cli_cols_provenance(f, "selfmotion", cols, chain);
 	fprintf(f, "# self-motion curves: end effector at (r, 0); each closed curve %ld points evenly "
 	        "spaced along its length in the theta2-theta3 plane, repeating its first point last; "
-	        "a blank line where an angle wraps at +-180, two between curves\n", npts);
+	        "%s\n", npts, cols->format == CLI_CSV ? "one row per point, no blank lines; curve: the curve's "
+	        "number within its radius, 1 .. the curves of r" : "a blank line where an angle wraps at +-180, two "
+	        "between curves");
 	if (cols->format != CLI_CSV)
-		fputs("# ", f);
-	fprintf(f, "r%ctheta1%ctheta2%ctheta3", sep, sep, sep);
+		fprintf(f, "# r%ctheta1", sep);
+	else
+		fprintf(f, "r%ccurve%ctheta1", sep, sep);
+	fprintf(f, "%ctheta2%ctheta3", sep, sep);
 	cli_cols_names(f, cols, e);
 	fputc('\n', f);
 }
@@ -145,7 +156,7 @@ static int write_curves(FILE *f, const cli_cols *cols, const ft_chain *chain, ft
 			fprintf(f, "%s# r = %.17g: curve %d of %d, length %.17g rad in the theta2-theta3 plane\n",
 			        first ? "" : "\n\n", r, k + 1, nc, total);
 			first = false;
-			rc = print_curve(f, cols, chain, e, r, (const double (*)[3])pts, npts, buf);
+			rc = print_curve(f, cols, chain, e, r, k + 1, (const double (*)[3])pts, npts, buf);
 		}
 	}
 	free(buf);
@@ -458,7 +469,7 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 		{"points", required_argument, NULL, 'n'},
 		{"step", required_argument, NULL, 's'},
 		{"feasible-only", no_argument, NULL, OPT_FEASIBLE},
-		CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_END,
+		CLI_OPT_FORMAT, CLI_OPT_PROVENANCE, CLI_OPT_OUTPUT, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"selfmotion", ":" CLI_MEASURE_SHORT "R:n:s:f:o:h", lo, cmd_selfmotion_usage,
 	                                false, NULL};
@@ -490,7 +501,7 @@ int cmd_selfmotion(int argc, char **argv, cli_robot *robot)
 	if (chain.n != 3 && (rc = make_grid(&g, &chain, o.step, o.nr)))
 		goto done;
 	cli_out out;
-	FILE *f = (e = cli_cols_eval(&cols, &chain)) ? cli_out_open(&out, cols.output) : NULL;
+	FILE *f = (e = cli_cols_eval(&cols, &chain)) ? cli_cols_open(&out, &cols) : NULL;
 	if (!f) {
 		rc = EXIT_DATA;
 		goto done;

@@ -630,7 +630,7 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 		{"measures", required_argument, NULL, 'm'},
 		{"failures", required_argument, NULL, 'k'},
 		{"per-failure", no_argument, NULL, 'p'},
-		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
+		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_PROVENANCE, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"simulate", ":m:k:prP:f:o:h", lo, cmd_simulate_usage, false, NULL};
 	struct opts o = {.pinv = true, .measure = FT_KFM, .null_gain = 1, .dt = 0.1, .tol = 1e-10, .max_rows = FT_SIM_MAX_ROWS,
@@ -648,7 +648,7 @@ int cmd_simulate(int argc, char **argv, cli_robot *robot)
 		s.u.locks = s.nlocks > 0;
 		s.u.e = cli_cols_eval(&o.cols, &s.chain);
 		s.u.text = s.u.e ? malloc(cli_cols_text_max(&o.cols, s.u.e)) : NULL;
-		s.u.f = s.u.text ? cli_out_open(&s.out, o.cols.output) : NULL;
+		s.u.f = s.u.text ? cli_cols_open(&s.out, &o.cols) : NULL;
 		if (!s.u.f) {
 			rc = EXIT_DATA;
 		} else {

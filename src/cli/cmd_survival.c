@@ -474,7 +474,7 @@ static int survival_table(const struct opts *o, const struct survival *s)
 	const cli_cols *cols = &o->cols;
 	char sep = cli_cols_sep(cols), num[32], label[4 * FT_MAX_LINKS];
 	cli_out out;
-	FILE *f = cli_out_open(&out, cols->output);
+	FILE *f = cli_cols_open(&out, cols);
 
 	if (!f)
 		return EXIT_DATA;
@@ -568,7 +568,7 @@ int cmd_survival(int argc, char **argv, cli_robot *robot)
 		{"map", required_argument, NULL, OPT_MAP},
 		{"measure", required_argument, NULL, OPT_MEASURE},
 		{"null-gain", required_argument, NULL, OPT_NULL_GAIN},
-		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
+		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_PROVENANCE, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"survival", ":k:T:rP:f:o:h", lo, cmd_survival_usage, false, NULL};
 	struct opts o = {.m = &methods[0], .every = 1, .dt = 0.01, .tol = 1e-10, .measure = FT_KFM, .null_gain = 1};

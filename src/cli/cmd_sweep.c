@@ -26,6 +26,7 @@ void cmd_sweep_usage(FILE *f)
 	      "  -n, --points N[,N]    number of points instead, both ends included\n", f);
 	cli_measure_options_usage(f);
 	fputs("  -f, --format FMT      text (default), csv, or binary (float64, see ftanalyze(1))\n"
+	      CLI_PROVENANCE_USAGE
 	      "  -o, --output FILE     write to FILE, whole or not at all (default standard output)\n"
 	      "  -T, --threads N       threads computing rows (default: every processor)\n"
 	      "      --shard K/N       only the K-th of N parts of the rows; the parts concatenated\n"
@@ -415,7 +416,7 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 		{"range", required_argument, NULL, 'R'},
 		{"step", required_argument, NULL, 's'},
 		{"points", required_argument, NULL, 'n'},
-		CLI_OPT_FORMAT, CLI_OPT_OUTPUT,
+		CLI_OPT_FORMAT, CLI_OPT_PROVENANCE, CLI_OPT_OUTPUT,
 		{"threads", required_argument, NULL, 'T'},
 		{"shard", required_argument, NULL, OPT_CMD_FIRST},
 		CLI_OPT_END,
@@ -444,7 +445,7 @@ int cmd_sweep(int argc, char **argv, cli_robot *robot)
 	/* shard K of N: rows [ceil((K-1) R / N), ceil(K R / N)); the header with the first */
 	long R = o.g.ax[0].count, K = o.shard, N = o.nshards;
 	long first = ((K - 1) * R + N - 1) / N, last = (K * R + N - 1) / N;
-	if (!(f = cli_out_open(&out, o.cols.output)))
+	if (!(f = cli_cols_open(&out, &o.cols)))
 		return EXIT_DATA;
 	if (K == 1 && (cols->header || cols->format == CLI_BINARY)) {
 		ft_eval *e = cli_cols_eval(cols, &chain);

@@ -40,6 +40,7 @@ void cmd_workspace_usage(FILE *f)
 	      "                        where they apply, else grid)\n"
 	      "      --depth D         the cells' quadtree depth, 1 to 14 (default 8)\n"
 	      "  -f, --format F        text (default) or csv\n"
+	      CLI_PROVENANCE_USAGE
 	      "  -P, --precision N     significant digits, 1 to 17 (default 10)\n"
 	      "  -o, --output FILE     write the table to FILE, whole or not at all\n"
 	      "      --no-header       omit the '#' header lines\n"
@@ -338,7 +339,7 @@ static int grid_run(const struct opts *o, const ft_chain *c, const ft_ranges *ar
 	if (rc)
 		goto out;
 	cli_out out;
-	FILE *f = cli_out_open(&out, o->cols.output);
+	FILE *f = cli_cols_open(&out, &o->cols);
 	if (!f) {
 		rc = EXIT_DATA;
 		goto out;
@@ -363,8 +364,8 @@ static int grid_run(const struct opts *o, const ft_chain *c, const ft_ranges *ar
 		        "area(UNKNOWN)], area_error its half-width (the error bound)\n", set[0].depth, set[0].half,
 		        set[0].half, side, set[0].classified + set[1].classified + set[2].classified + set[3].classified);
 		char sep = cli_cols_sep(&o->cols);
-		fprintf(f, "# set%carea%carea_error%carea_lo%carea_hi%cin_cells%cunknown_cells\n", sep, sep, sep, sep, sep,
-		        sep);
+		fprintf(f, "%sset%carea%carea_error%carea_lo%carea_hi%cin_cells%cunknown_cells\n",
+		        o->cols.format == CLI_CSV ? "" : "# ", sep, sep, sep, sep, sep, sep);
 	}
 	for (int i = 0; i < 4; i++)
 		if (i != 2 || nlock)
@@ -408,7 +409,7 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 		{"boundary", required_argument, NULL, OPT_BOUNDARY},
 		{"method", required_argument, NULL, OPT_METHOD},
 		{"depth", required_argument, NULL, OPT_DEPTH},
-		CLI_OPT_FORMAT, CLI_OPT_PRECISION, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
+		CLI_OPT_FORMAT, CLI_OPT_PROVENANCE, CLI_OPT_PRECISION, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"workspace", ":k:f:P:o:h", lo, cmd_workspace_usage, false, NULL};
 	struct opts o = {.starts = 16, .depth = FT_WSG_DEPTH_DEFAULT};
@@ -477,7 +478,7 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 	}
 
 	cli_out out;
-	FILE *f = cli_out_open(&out, o.cols.output);
+	FILE *f = cli_cols_open(&out, &o.cols);
 	if (!f)
 		return EXIT_DATA;
 	bool exact = reach.exact && pre.exact && tol.exact && (!nlock || lk.exact);
@@ -501,8 +502,8 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 			fputs(" degrees\n", f);
 		}
 		char sep = cli_cols_sep(&o.cols);
-		fprintf(f, "# set%cannulus%ccentre_x%ccentre_y%cr_in%cr_out%carea%carea_error\n", sep, sep, sep, sep, sep,
-		        sep, sep);
+		fprintf(f, "%sset%cannulus%ccentre_x%ccentre_y%cr_in%cr_out%carea%carea_error\n",
+		        o.cols.format == CLI_CSV ? "" : "# ", sep, sep, sep, sep, sep, sep, sep);
 	}
 	rows(f, &o.cols, "reachable", &reach);
 	rows(f, &o.cols, "prefailure", &pre);

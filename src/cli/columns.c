@@ -295,12 +295,35 @@ int cli_eval_failed(const char *where, long line, const char *what, ft_status st
 	return EXIT_DATA;
 }
 
+FILE *cli_cols_open(cli_out *o, const cli_cols *c)
+{
+	if (c->format == CLI_CSV)
+		return cli_out_open_csv(o, c->output, c->provenance);
+	return cli_out_open(o, c->output);
+}
+
+int cli_cols_check_provenance(const cli_cols *c)
+{
+	if (!c->provenance)
+		return 0;
+	if (c->format != CLI_CSV)
+		ft_error("--provenance: only with --format csv (text keeps its '#' lines)");
+	else if (!c->header)
+		ft_error("--provenance: not with --no-header, which writes no '#' lines");
+	else if (cli_same_output(c->output, c->provenance))
+		ft_error("--provenance and --output name the same file");
+	else
+		return 0;
+	return EXIT_USAGE;
+}
+
 void cli_table_options_usage(FILE *f, int precision, bool lapack)
 {
 	fprintf(f, "  -r, --radians         angles in radians (default degrees)\n"
 	        "  -P, --precision N     significant digits, 1 to 17 (default %d)\n"
 	        "  -f, --format FMT      text (default) or csv\n"
 	        "  -o, --output FILE     write to FILE, whole or not at all\n"
+	        CLI_PROVENANCE_USAGE
 	        "      --no-header       omit the '#' header lines (and the csv column names)\n", precision);
 	if (lapack)
 		fputs("      --lapack          LAPACK for every matrix instead of the fast path\n", f);
@@ -337,6 +360,7 @@ int cli_measure_option(cli_cols *c, int opt, const char *arg)
 	switch (opt) {
 	case 'm': return (c->one_measure ? cli_one_measure(c, arg) : cli_cols_measures(c, arg)) ? EXIT_USAGE : 0;
 	case 'o': c->output = arg; return 0;
+	case OPT_PROVENANCE: c->provenance = arg; return 0;
 	case 'f': return cli_cols_format_name(c, arg, c->binary_ok) ? EXIT_USAGE : 0;
 	case 'k':
 		if (cli_parse_int("--failures", arg, 1, FT_MAX_LINKS - 2, &v))

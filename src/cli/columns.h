@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <stdio.h>
 #include "ftanalyze/measure.h"
+#include "output.h"
 
 enum cli_format { CLI_TEXT, CLI_CSV, CLI_BINARY };
 
@@ -18,6 +19,7 @@ typedef struct cli_cols {
 	bool per_failure, end, radians, lapack, header;
 	enum cli_format format;
 	const char *output;     /* -o, --output: NULL for standard output */
+	const char *provenance; /* --provenance: csv's '#' lines, or NULL */
 	bool one_measure;       /* -m takes one measure (optimum, regions, inverse) */
 	bool binary_ok;         /* -f binary is offered (sweep) */
 	int progress;           /* the robot options' progress mode (progress.h) */
@@ -62,6 +64,18 @@ void cli_cols_values(double *out, const cli_cols *c, const ft_eval *e, const dou
 /* Report a failed evaluation at where:line ("" what). Returns EXIT_DATA. */
 int cli_eval_failed(const char *where, long line, const char *what, ft_status st,
                     const ft_result *r, int n);
+
+/* Open the table's output, c->output: as text, or for csv through the
+ * filter that sends the '#' lines to --provenance (cli_out_open_csv). */
+FILE *cli_cols_open(cli_out *o, const cli_cols *c);
+
+/* --provenance: with -f csv only, not with --no-header, not the file of
+ * -o.  Returns 0 or EXIT_USAGE after a message. */
+int cli_cols_check_provenance(const cli_cols *c);
+
+/* The usage line of --provenance. */
+#define CLI_PROVENANCE_USAGE \
+	"      --provenance FILE with -f csv, write the '#' lines to FILE\n"
 
 /* The usage lines of -r, -P (with its default), -f, -o, --no-header,
  * --lapack (if offered) and -h, for a command printing a table. */

@@ -262,6 +262,7 @@ FILE *cli_out_open(cli_out *o, const char *path)
 
 	o->f = NULL;
 	o->slot = -1;
+	o->csv = NULL;
 	if (!path || strcmp(path, "-") == 0)
 		return o->f = stdout;
 	for (i = 0; i < MAX_OUTS && outs[i].state != FREE; i++)
@@ -299,11 +300,91 @@ static void slot_drop(int i)
 	slot_free(&outs[i]);
 }
 
+/* The csv filter of cli_out_open_csv: each line goes, as it is written, to
+ * dst (data and the header row), to prov (a '#' line; NULL: nowhere), or
+ * nowhere (a blank line). */
+struct cli_csv {
+	cli_out dst, prov;
+	enum { LINE_START, LINE_DATA, LINE_COMMENT } state;
+};
+
+static ssize_t csv_write(void *cookie, const char *buf, size_t size)
+{
+	struct cli_csv *c = cookie;
+	const char *p = buf, *end = buf + size;
+
+	while (p < end) {
+		if (c->state == LINE_START) {
+			if (*p == '\n') {       /* a blank line */
+				p++;
+				continue;
+			}
+			c->state = *p == '#' ? LINE_COMMENT : LINE_DATA;
+		}
+		const char *nl = memchr(p, '\n', (size_t)(end - p));
+		size_t n = nl ? (size_t)(nl - p) + 1 : (size_t)(end - p);
+		FILE *to = c->state == LINE_DATA ? c->dst.f : c->prov.f;
+		if (to && fwrite(p, 1, n, to) != n)
+			return -1;
+		if (nl)
+			c->state = LINE_START;
+		p += n;
+	}
+	return (ssize_t)size;
+}
+
+FILE *cli_out_open_csv(cli_out *o, const char *path, const char *provenance)
+{
+	static const cookie_io_functions_t io = {.write = csv_write};
+	struct cli_csv *c = calloc(1, sizeof *c);
+	FILE *f;
+
+	o->f = NULL;
+	o->slot = -1;
+	o->csv = NULL;
+	if (!c) {
+		ft_error("out of memory");
+		return NULL;
+	}
+	c->prov.slot = -1;
+	if (!cli_out_open(&c->dst, path)) {
+		free(c);
+		return NULL;
+	}
+	if (provenance && !cli_out_open(&c->prov, provenance)) {
+		cli_out_close(&c->dst, EXIT_DATA);
+		free(c);
+		return NULL;
+	}
+	if (!(f = fopencookie(c, "w", io))) {
+		ft_error("out of memory");
+		if (c->prov.f)
+			cli_out_close(&c->prov, EXIT_DATA);
+		cli_out_close(&c->dst, EXIT_DATA);
+		free(c);
+		return NULL;
+	}
+	setvbuf(f, NULL, _IONBF, 0);    /* the files behind it are buffered */
+	o->csv = c;
+	return o->f = f;
+}
+
 int cli_out_close(cli_out *o, int rc)
 {
 	struct slot *s;
 	int w;
 
+	if (o->csv) {
+		struct cli_csv *c = o->csv;
+		fclose(o->f);   /* unbuffered; a failed write is the file's, reported below */
+		o->f = NULL;
+		o->csv = NULL;
+		if (c->prov.f)
+			rc = cli_out_close(&c->prov, rc);
+		rc = cli_out_close(&c->dst, rc);
+		free(c);
+		return rc;
+	}
 	if (o->slot < 0) {
 		w = cli_finish_stdout();    /* a failed write is reported whatever rc says */
 		return rc ? rc : w;
@@ -332,7 +413,7 @@ int cli_out_commit(int rc)
 {
 	for (int i = 0; i < MAX_OUTS; i++) {
 		if (outs[i].state == OPEN) {    /* a command that returned without closing */
-			cli_out o = {outs[i].f, i};
+			cli_out o = {outs[i].f, i, NULL};
 			rc = cli_out_close(&o, rc);
 		}
 	}

@@ -22,6 +22,7 @@
 typedef struct cli_out {
 	FILE *f;
 	int slot;       /* index into the run's table; -1 for standard output */
+	struct cli_csv *csv;    /* cli_out_open_csv's filter, or NULL */
 } cli_out;
 
 /* Install the signal handlers (keeping any signal the process inherited as
@@ -33,6 +34,16 @@ void cli_output_init(void);
  * or NULL after a message ("FILE: cannot create: REASON", "FILE: is a
  * directory"). */
 FILE *cli_out_open(cli_out *o, const char *path);
+
+/* The same for csv that other programs read as they are (a header row, then
+ * rows): f is a filter in front of PATH that passes every line through but
+ * those starting with '#', which go to the file PROVENANCE (opened as PATH
+ * is, with cli_out_open; NULL: dropped), and blank lines, which are dropped.
+ * A command writes its csv as it writes text, comment lines included; where
+ * its blank or comment lines carry structure, the csv has a column for it.
+ * The filter is unbuffered (the file behind it is not), so a command that
+ * returns without closing loses nothing.  NULL after a message. */
+FILE *cli_out_open_csv(cli_out *o, const char *path, const char *provenance);
 
 /* Finish writing: flush and close, report a write error.  With rc != 0 the
  * output is dropped.  Returns rc, or EXIT_DATA after a write error. */

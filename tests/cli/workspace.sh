@@ -54,8 +54,9 @@ check "the optimal limits ($lim) read back give the same area ($a1)" test $? -eq
 
 # csv and the boundary circles
 "$FT" workspace --artificial -,90:105,90:115 -f csv --boundary "$tmp/b" >"$tmp/c"
-awk -F, '!/^#/ { if (NF != 8) bad = 1; n++ } END { exit bad || n != 3 }' "$tmp/c"
-check "csv: 8 fields a row, 3 rows" test $? -eq 0
+awk -F, 'NR == 1 { if ($0 != "set,annulus,centre_x,centre_y,r_in,r_out,area,area_error") bad = 1; next }
+	{ if (NF != 8) bad = 1; n++ } END { exit bad || n != 3 }' "$tmp/c"
+check "csv: the header row, then 3 rows of 8 fields" test $? -eq 0
 awk '!/^#/ && NF == 4 { r = sqrt($3^2 + $4^2); if ($1 == "tolerant" && (r - 1)^2 > 1e-18 && (r - (sqrt(2) - 1))^2 > 1e-18) bad = 1; n++ }
 	END { exit bad || n == 0 }' "$tmp/b"
 check "--boundary: the tolerant circles have radii 1 and sqrt 2 - 1" test $? -eq 0
