@@ -1,0 +1,91 @@
+# -f csv as other programs read it as it is: for every command with csv,
+# the csv read back with Python's csv module (tests/cli/csvcheck.py: the
+# header row first, no '#' or blank lines, every row as many fields, the
+# same numbers as the text output of the same run), and --provenance: the
+# '#' lines to a file of their own, under the rules of -o.
+. "$(dirname "$0")/lib.sh"
+# Debian's python3 first: the one python3-numpy is for, and it starts fast
+PY=$(command -v /usr/bin/python3 || command -v python3) || { echo "1..0 # SKIP python3 is not installed"; exit 0; }
+A4="--lengths 1,1,1,1 --masses 1,1,1,1"
+printf 'speed 1\npoint 1.5 0\npoint 1.5 0.3\npoint 1.2 0.3\n' >"$tmp/p.path"
+
+# both NAME EXTRA... -- CMD...: CMD as text and as csv (with --provenance),
+# compared by csvcheck.py; EXTRA the csv-only columns
+both() {
+	name=$1; shift
+	extra=
+	while [ "$1" != -- ]; do extra="$extra $1"; shift; done
+	shift
+	"$@" >"$tmp/$name.txt" 2>"$tmp/err" &&
+		"$@" -f csv --provenance "$tmp/$name.prov" >"$tmp/$name.csv" 2>>"$tmp/err"
+	rc=$?
+	# shellcheck disable=SC2086
+	if [ $rc -eq 0 ] && [ ! -s "$tmp/err" ] && "$PY" "$SRC/tests/cli/csvcheck.py" "$tmp/$name.txt" "$tmp/$name.csv" $extra 2>"$tmp/err"; then
+		ok "$name: the csv reads back with Python's csv module, the text output's columns and numbers"
+	else
+		not_ok "$name: the csv reads back with Python's csv module, the text output's columns and numbers" "$tmp/err"
+	fi
+	# the provenance: '#' lines only, the text output's own first three
+	head -3 "$tmp/$name.txt" >"$tmp/want"
+	head -3 "$tmp/$name.prov" >"$tmp/got"
+	check "$name: --provenance holds the '#' lines, the text header's first" \
+		sh -c 'test -s "$0" && ! grep -v "^#" "$0" && cmp -s "$1" "$2"' "$tmp/$name.prov" "$tmp/want" "$tmp/got"
+}
+
+both measure -- "$FT" measure -p -e -m km,kfm,kdet 0,60,120 10,20,30
+both sweep -- "$FT" sweep -p -e -m kfm -n 4,3
+both optimum -- "$FT" optimum -S 36 --local
+both regions -- "$FT" regions -s 10
+both selfmotion curve -- "$FT" selfmotion --radii 1,2 -n 7
+# the curve column: the K of the text's '# r = R: curve K of N' line above the row
+awk '/^# r = .*: curve [0-9]+ of/ { k = $6 } !/^#/ && NF { print k }' "$tmp/selfmotion.txt" >"$tmp/want"
+awk -F, 'NR > 1 { print $2 }' "$tmp/selfmotion.csv" >"$tmp/got"
+check "selfmotion: csv's curve column is the curve of the text's comment line (2 curves at r = 1, 1 at r = 2)" \
+	sh -c 'cmp -s "$0" "$1" && [ "$(sort -u "$0" | tr -d "\n")" = 12 ]' "$tmp/want" "$tmp/got"
+both selfmotion4 -- "$FT" $A4 selfmotion --radii 2,3 -s 120 -m km
+both inverse -- "$FT" inverse --radii 0.5:2.5:0.5 --scan 72
+both inverse-point -- "$FT" inverse --point 1,1 --scan 72
+both simulate -- "$FT" simulate --path "$tmp/p.path" --dt 0.2 --lock 2@0.3 -m km,kfm
+both survival -- "$FT" survival --path "$tmp/p.path" --every 0.2
+both survival-summary -- "$FT" survival --path "$tmp/p.path" --every 0.2 --summary
+both workspace -- "$FT" workspace --lock 2@30
+
+# --provenance follows the rules of -o (ftanalyze(1), OUTPUT FILES)
+P=ftanalyze:
+fails 2 "$P --provenance: only with --format csv (text keeps its '#' lines)" "--provenance without csv: refused" \
+	"$FT" measure --provenance "$tmp/p" 0,0,0
+fails 2 "$P --provenance: not with --no-header, which writes no '#' lines" "--provenance with --no-header: refused" \
+	"$FT" measure -f csv --no-header --provenance "$tmp/p" 0,0,0
+fails 2 "$P --provenance and --output name the same file" "--provenance and -o one file: refused" \
+	"$FT" sweep -f csv -n 2 -o "$tmp/same" --provenance "$tmp/same"
+fails 2 "$P --provenance and --output name the same file" "--provenance and standard output: refused" \
+	"$FT" sweep -f csv -n 2 --provenance -
+check "... and nothing written" test ! -e "$tmp/p" -a ! -e "$tmp/same"
+fails 1 "$P $tmp/no/p: cannot create: No such file or directory" "--provenance in a missing directory: status 1" \
+	"$FT" measure -f csv -o "$tmp/o" --provenance "$tmp/no/p" 0,0,0
+check "... and -o's file not created" test ! -e "$tmp/o"
+echo old >"$tmp/p"; echo old >"$tmp/o"
+input '0 60 120\n1 2\n'
+fails 1 "$P <stdin>:2: expected 3 angles, found 2" "a bad input line with -o and --provenance: status 1" \
+	"$FT" measure -f csv -o "$tmp/o" --provenance "$tmp/p"
+no_input
+check "... and both files as they were, no temporary left" \
+	sh -c '[ "$(cat "$0" "$1")" = "old
+old" ] && [ $(ls "$2" | grep -c tmp) -eq 0 ]' "$tmp/p" "$tmp/o" "$tmp"
+# to standard output, a FIFO and through a symbolic link, the same lines
+"$FT" measure -f csv -o "$tmp/o" --provenance - 0,60,120 >"$tmp/s" 2>"$tmp/err"
+check "--provenance -: the '#' lines on standard output, the table in -o's file" \
+	sh -c 'grep -q "^# ftanalyze" "$0" && ! grep -v "^#" "$0" && ! grep "^#" "$1" && [ ! -s "$2" ]' \
+	"$tmp/s" "$tmp/o" "$tmp/err"
+mkfifo "$tmp/fifo"
+cat "$tmp/fifo" >"$tmp/f" &
+"$FT" measure -f csv -o "$tmp/o2" --provenance "$tmp/fifo" 0,60,120
+rc=$?
+wait
+check "--provenance FIFO: written through, the same lines" sh -c '[ $0 -eq 0 ] && cmp -s "$1" "$2"' $rc "$tmp/s" "$tmp/f"
+ln -s target "$tmp/link"
+"$FT" measure -f csv -o "$tmp/o2" --provenance "$tmp/link" 0,60,120
+check "--provenance through a link: the link kept, its target written" \
+	sh -c 'test -L "$0" && cmp -s "$1" "$2"' "$tmp/link" "$tmp/s" "$tmp/target"
+
+done_testing
