@@ -5,7 +5,7 @@ MAN1=$SRC/man/ftanalyze.1
 MAN5=$SRC/man/ftanalyze-robot.5
 
 if command -v mandoc >/dev/null 2>&1; then
-	for page in "$MAN1" "$MAN5"; do
+	for page in "$SRC"/man/*.[1-9]; do
 		mandoc -T lint -W warning "$page" >"$tmp/lint" 2>&1
 		rc=$?
 		check "$(basename "$page") is clean under mandoc -T lint" sh -c '[ $0 -eq 0 ] && [ ! -s "$1" ]' $rc "$tmp/lint"
@@ -15,14 +15,28 @@ else
 	ok "mandoc -T lint # SKIP mandoc is not installed"
 fi
 
-for cmd in "" measure sweep optimum regions selfmotion inverse simulate failure survival robot; do
-	"$FT" help $cmd | grep -o -- '--[a-z][a-z-]*' | sort -u >"$tmp/opts"
-	missing=
-	while read -r opt; do
-		grep -q -- "Fl -${opt#--}\\b" "$MAN1" || missing="$missing $opt"
-	done <"$tmp/opts"
-	check "every option of 'ftanalyze help $cmd' is in ftanalyze(1)${missing:+ (missing:$missing)}" test -z "$missing"
-done
+"$FT" help | grep -o -- '--[a-z][a-z-]*' | sort -u >"$tmp/opts"
+missing=
+while read -r opt; do
+	grep -q -- "Fl -${opt#--}\\b" "$MAN1" || missing="$missing $opt"
+done <"$tmp/opts"
+check "every option of 'ftanalyze help' is in ftanalyze(1)${missing:+ (missing:$missing)}" test -z "$missing"
+
+# each command of 'ftanalyze help': the options of its help in its SYNOPSIS and section of
+# ftanalyze(1), and the options that section documents in its help
+# (tests/cli/mancheck.py)
+"$FT" help | awk '/^Commands:/ { on = 1; next } on && /^  [a-z]/ { print $1 } on && /^$/ { exit }' >"$tmp/cmds"
+check "'ftanalyze help' lists the commands" test -s "$tmp/cmds"
+PY=$(command -v /usr/bin/python3 || command -v python3)
+while read -r cmd; do
+	if [ -z "$PY" ]; then
+		ok "$cmd: its options and its section of ftanalyze(1) # SKIP no python3"
+	elif "$PY" "$SRC/tests/cli/mancheck.py" "$FT" "$MAN1" "$cmd" >"$tmp/mc" 2>&1; then
+		ok "$cmd: every option of 'ftanalyze help $cmd' is in its SYNOPSIS and section of ftanalyze(1), and every option documented there in the help"
+	else
+		not_ok "$cmd: every option of 'ftanalyze help $cmd' is in its SYNOPSIS and section of ftanalyze(1), and every option documented there in the help" "$tmp/mc"
+	fi
+done <"$tmp/cmds"
 for m in km dm kfm dfm manip dmanip cond dcond kdet; do
 	grep -q "^\\.It Cm $m\$" "$MAN1" || missing="$missing $m"
 done
