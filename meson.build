@@ -69,7 +69,7 @@ ftanalyze = executable('ftanalyze',
   dependencies : core_dep,
   install : true)
 
-install_man('man/ftanalyze.1', 'man/ftanalyze-robot.5')
+install_man('man/ftanalyze.1', 'man/ftanalyze-robot.5', 'man/ftanalyze-path.5', 'man/ftanalyze-inverse.5')
 install_data('data/robots/paper.robot', 'data/robots/paper-heavy.robot',
   install_dir : get_option('datadir') / 'ftanalyze' / 'robots')
 

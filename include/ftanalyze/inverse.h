@@ -1,5 +1,5 @@
 /* inverse: inverse-function tables r -> (theta2, theta3) of a 3-link arm, as
- * 'ftanalyze inverse' writes them (ftanalyze(1), INVERSE TABLES), read back
+ * 'ftanalyze inverse' writes them (ftanalyze-inverse(5)), read back
  * and interpolated with GSL's Steffen interpolation (monotone between the
  * rows, so no overshoot), the angles unwrapped to be continuous in r. */
 #ifndef FTANALYZE_INVERSE_H

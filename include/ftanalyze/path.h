@@ -1,6 +1,6 @@
 /* path: end-effector paths, piecewise straight, as knots (t_i, x_i, y_i)
  * with the end effector moving at constant velocity between knots.  A path
- * file (ftanalyze(1), PATH FILES) gives either waypoints and a constant
+ * file (ftanalyze-path(5)) gives either waypoints and a constant
  * speed, the knot times following from the lengths, or time-stamped
  * samples.  Corners are discontinuities of the velocity: at a knot the
  * velocity is that of the segment that starts there (of the last segment

@@ -23,7 +23,7 @@ void cmd_inverse_usage(FILE *f)
 	      "scan of each curve refined by golden section (GSL); more: a Sobol multistart over\n"
 	      "the manifold with local searches, the best maximum followed from radius to radius\n"
 	      "and every jump to another branch reported.  The table it prints is an inverse\n"
-	      "table (ftanalyze(1)) that --table, simulate and failure read.\n\n"
+	      "table (ftanalyze-inverse(5)) for --table, simulate, failure, survival.\n\n"
 	      "  -m, --measure M       the measure to maximize (default kfm)\n"
 	      "  -k, --failures K      K joints locked at once for fault measures (default 1)\n"
 	      "      --radii LIST      R1,R2,.. or LO:HI:STEP, sorted, repeats once (default the\n"

@@ -21,7 +21,7 @@
 void cmd_simulate_usage(FILE *f)
 {
 	fputs("usage: ftanalyze [ROBOT OPTIONS] simulate --path FILE [OPTIONS]\n\n"
-	      "Track an end-effector path (ftanalyze(1), PATH FILES): with the pseudoinverse,\n"
+	      "Track an end-effector path (ftanalyze-path(5)): with the pseudoinverse,\n"
 	      "theta-dot = J+ x-dot integrated by GSL's odeiv2; with the gradient method, the\n"
 	      "pseudoinverse plus K (I - J+ J) grad m, the steepest ascent of a measure on the\n"
 	      "null space; or with an inverse function (an inverse table of ftanalyze inverse,\n"

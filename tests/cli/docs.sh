@@ -45,6 +45,19 @@ for key in name length mass com inertia; do
 	grep -q "^\\.It Ic $key" "$MAN5" || missing="$missing $key"
 done
 check "every robot key is in ftanalyze-robot(5)${missing:+ (missing:$missing)}" test -z "$missing"
+# the keys src/path.c reads
+missing=
+keys=$(grep -o 'strcmp([a-z0-9]*\(\[0\]\)*, "[a-z]*")' "$SRC/src/path.c" | sed 's/.*"\([a-z]*\)")/\1/' | sort -u)
+check "src/path.c reads 4 keys ($(echo $keys))" test "$(echo $keys | wc -w)" -eq 4
+for key in $keys; do
+	grep -q "^\\.It Ic $key" "$SRC/man/ftanalyze-path.5" || missing="$missing $key"
+done
+check "every path key of src/path.c is in ftanalyze-path(5)${missing:+ (missing:$missing)}" test -z "$missing"
+missing=
+for page in path inverse robot; do
+	grep -q "^\\.Xr ftanalyze-$page 5" "$MAN1" || missing="$missing $page"
+done
+check "ftanalyze(1) refers to each section-5 page${missing:+ (missing:$missing)}" test -z "$missing"
 for p in paper paper-heavy; do
 	[ -f "$SRC/data/robots/$p.robot" ] && grep -q "^\\.It Cm $p\$" "$MAN1" || missing="$missing $p"
 done
