@@ -222,7 +222,9 @@ static void describe(FILE *f, const struct job *j)
 		        j->md->starts ? j->md->starts : ft_manifold_starts_default(j->chain->n), j->chain->n - 2,
 		        j->inv ? "; interpolated in the inverse table " : "", j->inv ? j->table : "");
 		if (!j->point)
-			fputs("# '# jump' lines: where the best maximum moves to another branch between two radii\n", f);
+			fputs(j->cols->format == CLI_CSV ? "# branch: 1, then one more at each '# jump' line, where the best "
+			      "maximum moves to another branch between two radii\n" : "# '# jump' lines: where the best "
+			      "maximum moves to another branch between two radii\n", f);
 		return;
 	}
 	fprintf(f, "# inverse of %s: %s per radius, each self-motion curve scanned at %d points a "
@@ -248,23 +250,50 @@ static int best_failed(const struct job *j, double r, ft_status st)
 	return EXIT_DATA;
 }
 
+/* Whether the table has csv's column branch (n >= 4 links): where the text
+ * has a '# jump' line, csv, which has no comment lines, counts branches. */
+static bool branch_column(const struct job *j)
+{
+	return j->cols->format == CLI_CSV && j->chain->n > 3;
+}
+
+/* Copy text (len bytes, a last line ending in a newline) to f, the last
+ * line with one more csv field, field, before its newline. */
+static void append_field(FILE *f, const char *text, size_t len, const char *field)
+{
+	if (len && text[len - 1] == '\n')
+		len--;
+	fwrite(text, 1, len, f);
+	fprintf(f, ",%s\n", field);
+}
+
 /* The table's header (unless --no-header): describe()'s provenance, then
- * the column names for the robot's links.  0 or EXIT_DATA after a message. */
+ * the column names for the robot's links (and branch).  0 or EXIT_DATA
+ * after a message. */
 static int table_header(FILE *f, const struct job *j, const ft_inverse_style *style)
 {
-	char *prov = NULL;
-	size_t len = 0;
-	FILE *mem;
+	char *prov = NULL, *head = NULL;
+	size_t len = 0, hlen = 0;
+	FILE *mem, *hmem = NULL;
 
 	if (!j->cols->header)
 		return 0;
-	if (!(mem = open_memstream(&prov, &len))) {
+	if (!(mem = open_memstream(&prov, &len)) || !(hmem = open_memstream(&head, &hlen))) {
+		if (mem)
+			fclose(mem);
+		free(prov);
 		ft_error("out of memory");
 		return EXIT_DATA;
 	}
 	describe(mem, j);
-	int bad = fclose(mem) || ft_inverse_write_header_n(f, style, prov, ft_measure_name(j->md->m), j->chain->n);
+	int bad = fclose(mem) || ft_inverse_write_header_n(hmem, style, prov, ft_measure_name(j->md->m), j->chain->n);
+	bad |= fclose(hmem) != 0;
+	if (!bad && branch_column(j))
+		append_field(f, head, hlen, "branch");
+	else if (!bad)
+		fwrite(head, 1, hlen, f);
 	free(prov);
+	free(head);
 	if (bad) {
 		ft_error("inverse: cannot write the table's header");
 		return EXIT_DATA;
@@ -353,12 +382,13 @@ static int best_n(const struct job *j, double r, const ft_peak *prev, ft_peak *o
 }
 
 /* The table for n >= 4 links: a row per radius, '# jump' comment lines
- * between rows where the best maximum changes branch. */
+ * between rows where the best maximum changes branch (csv: the column
+ * branch, 1 at the first row, one more at each jump). */
 static int write_table_n(FILE *f, const struct job *j)
 {
 	ft_inverse_style style = {j->cols->radians, j->cols->precision, cli_cols_sep(j->cols), j->cols->header};
 	char ties[FT_MAX_LINKS * 40];
-	int n = j->chain->n, rc;
+	int n = j->chain->n, rc, branch = 1;
 	ft_peak prev, cur;
 	bool have = false;
 
@@ -396,7 +426,24 @@ static int write_table_n(FILE *f, const struct job *j)
 			        "the previous branch continues at %s = %.17g\n", j->radii[i - 1], r,
 			        ft_measure_name(j->md->m), cont);
 		ties_text(j->e, j->cols->k, &cur, ties, sizeof ties);
-		ft_inverse_write_row_n(f, &style, r, cur.theta + 1, n, cur.value, 0, ties);
+		branch += jump;
+		if (branch_column(j)) {
+			char *row = NULL, num[16];
+			size_t len = 0;
+			FILE *mem = open_memstream(&row, &len);
+			if (!mem) {
+				ft_error("out of memory");
+				rc = EXIT_DATA;
+				break;
+			}
+			ft_inverse_write_row_n(mem, &style, r, cur.theta + 1, n, cur.value, 0, ties);
+			fclose(mem);
+			snprintf(num, sizeof num, "%d", branch);
+			append_field(f, row, len, num);
+			free(row);
+		} else {
+			ft_inverse_write_row_n(f, &style, r, cur.theta + 1, n, cur.value, 0, ties);
+		}
 		prev = cur;
 		have = true;
 	}

@@ -44,6 +44,12 @@ check "selfmotion: csv's curve column is the curve of the text's comment line (2
 	sh -c 'cmp -s "$0" "$1" && [ "$(sort -u "$0" | tr -d "\n")" = 12 ]' "$tmp/want" "$tmp/got"
 both selfmotion4 -- "$FT" $A4 selfmotion --radii 2,3 -s 120 -m km
 both inverse -- "$FT" inverse --radii 0.5:2.5:0.5 --scan 72
+# 4 links: a jump to another branch between r = 0.025 and 0.03 (tests/cli/inverse.sh)
+both inverse4 branch -- "$FT" --lengths 0.4,0.3,0.2,0.1 --masses 4,3,2,1 inverse --starts 64 --radii 0.02,0.025,0.03,0.035
+awk '/^# jump between/ { b++ } !/^#/ && NF { print b + 1 }' "$tmp/inverse4.txt" >"$tmp/want"
+awk -F, 'NR > 1 { print $NF }' "$tmp/inverse4.csv" >"$tmp/got"
+check "inverse, 4 links: csv's branch column is 1, then one more after each '# jump' line of the text (1 1 2 2)" \
+	sh -c 'cmp -s "$0" "$1" && [ "$(tr -d "\n" <"$0")" = 1122 ]' "$tmp/want" "$tmp/got"
 both inverse-point -- "$FT" inverse --point 1,1 --scan 72
 both simulate -- "$FT" simulate --path "$tmp/p.path" --dt 0.2 --lock 2@0.3 -m km,kfm
 both survival -- "$FT" survival --path "$tmp/p.path" --every 0.2
