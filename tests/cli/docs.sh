@@ -15,6 +15,25 @@ else
 	ok "mandoc -T lint # SKIP mandoc is not installed"
 fi
 
+# the page as mandoc and groff render it (overstrikes removed): the glitches
+# of issue 18 stay away ("silenta closed pipe", "(`2; `1+3'')",
+# "fails:t`:reason''", the citation's "3, 20"), and every example header
+# of a measure has today's '; fast path'
+for r in "mandoc -T ascii" "groff -mdoc -Tascii -P-c"; do
+	if ! command -v "${r%% *}" >/dev/null 2>&1; then
+		ok "rendered by ${r%% *} # SKIP ${r%% *} is not installed"
+		continue
+	fi
+	$r "$MAN1" 2>/dev/null | sed 's/.\x08//g' >"$tmp/render"
+	bad=
+	grep -q 'SIGPIPE (141), silent   *a closed pipe' "$tmp/render" || bad="$bad silent"
+	grep -q "[\`']fails:T:REASON'" "$tmp/render" || bad="$bad fails"
+	grep -q "such as [\`']2', or [\`']1+3' for two" "$tmp/render" || bad="$bad worst-set"
+	grep -q 'Engineering, 20(3), 273' "$tmp/render" || bad="$bad citation"
+	! grep -q '# angles in .*fault-tolerance measures$' "$tmp/render" || bad="$bad fast-path"
+	check "rendered by ${r%% *}: none of the glitches${bad:+ (found:$bad)}" test -z "$bad"
+done
+
 "$FT" help | grep -o -- '--[a-z][a-z-]*' | sort -u >"$tmp/opts"
 missing=
 while read -r opt; do
