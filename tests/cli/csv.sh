@@ -78,6 +78,11 @@ no_input
 check "... and both files as they were, no temporary left" \
 	sh -c '[ "$(cat "$0" "$1")" = "old
 old" ] && [ $(ls "$2" | grep -c tmp) -eq 0 ]' "$tmp/p" "$tmp/o" "$tmp"
+input '0 60 120\n1 2\n'
+fails 1 "$P <stdin>:2: expected 3 angles, found 2" "a bad input line, csv to standard output: status 1" \
+	"$FT" measure -f csv
+no_input
+check "... after the header row and the row before it" sh -c '[ "$(cut -d, -f1-3 "$0" | tr "\n" " ")" = "theta1,theta2,theta3 0,60,120 " ]' "$tmp/out"
 # to standard output, a FIFO and through a symbolic link, the same lines
 "$FT" measure -f csv -o "$tmp/o" --provenance - 0,60,120 >"$tmp/s" 2>"$tmp/err"
 check "--provenance -: the '#' lines on standard output, the table in -o's file" \
