@@ -10,31 +10,29 @@ A4="--lengths 1,1,1,1 --masses 1,1,1,1"
 printf 'speed 1\npoint 1.5 0\npoint 1.5 0.3\npoint 1.2 0.3\n' >"$tmp/p.path"
 
 # both NAME EXTRA... -- CMD...: CMD as text and as csv (with --provenance),
-# compared by csvcheck.py; EXTRA the csv-only columns
+# and the provenance checked; the csv is compared with the text by
+# csvcheck.py below (EXTRA: the csv-only columns)
+: >"$tmp/jobs"
 both() {
 	name=$1; shift
 	extra=
 	while [ "$1" != -- ]; do extra="$extra $1"; shift; done
 	shift
-	"$@" >"$tmp/$name.txt" 2>"$tmp/err" &&
-		"$@" -f csv --provenance "$tmp/$name.prov" >"$tmp/$name.csv" 2>>"$tmp/err"
+	echo "$name$extra" >>"$tmp/jobs"
+	"$@" >"$tmp/$name.txt" 2>"$tmp/$name.err" &&
+		"$@" -f csv --provenance "$tmp/$name.prov" >"$tmp/$name.csv" 2>>"$tmp/$name.err"
 	rc=$?
-	# shellcheck disable=SC2086
-	if [ $rc -eq 0 ] && [ ! -s "$tmp/err" ] && "$PY" "$SRC/tests/cli/csvcheck.py" "$tmp/$name.txt" "$tmp/$name.csv" $extra 2>"$tmp/err"; then
-		ok "$name: the csv reads back with Python's csv module, the text output's columns and numbers"
-	else
-		not_ok "$name: the csv reads back with Python's csv module, the text output's columns and numbers" "$tmp/err"
-	fi
+	[ $rc -eq 0 ] || echo "$name: exit status $rc" >>"$tmp/$name.err"
 	# the provenance: '#' lines only, the text output's own first three
 	head -3 "$tmp/$name.txt" >"$tmp/want"
-	head -3 "$tmp/$name.prov" >"$tmp/got"
+	head -3 "$tmp/$name.prov" >"$tmp/got" 2>/dev/null
 	check "$name: --provenance holds the '#' lines, the text header's first" \
 		sh -c 'test -s "$0" && ! grep -v "^#" "$0" && cmp -s "$1" "$2"' "$tmp/$name.prov" "$tmp/want" "$tmp/got"
 }
 
 both measure -- "$FT" measure -p -e -m km,kfm,kdet 0,60,120 10,20,30
 both sweep -- "$FT" sweep -p -e -m kfm -n 4,3
-both optimum -- "$FT" optimum -S 36 --local
+both optimum -- "$FT" optimum -S 24 --local
 both regions -- "$FT" regions -s 10
 both selfmotion curve -- "$FT" selfmotion --radii 1,2 -n 7
 # the curve column: the K of the text's '# r = R: curve K of N' line above the row
@@ -45,7 +43,7 @@ check "selfmotion: csv's curve column is the curve of the text's comment line (2
 both selfmotion4 -- "$FT" $A4 selfmotion --radii 2,3 -s 120 -m km
 both inverse -- "$FT" inverse --radii 0.5:2.5:0.5 --scan 72
 # 4 links: a jump to another branch between r = 0.025 and 0.03 (tests/cli/inverse.sh)
-both inverse4 branch -- "$FT" --lengths 0.4,0.3,0.2,0.1 --masses 4,3,2,1 inverse --starts 64 --radii 0.02,0.025,0.03,0.035
+both inverse4 branch -- "$FT" --lengths 0.4,0.3,0.2,0.1 --masses 4,3,2,1 inverse --starts 32 --radii 0.02,0.025,0.03,0.035
 awk '/^# jump between/ { b++ } !/^#/ && NF { print b + 1 }' "$tmp/inverse4.txt" >"$tmp/want"
 awk -F, 'NR > 1 { print $NF }' "$tmp/inverse4.csv" >"$tmp/got"
 check "inverse, 4 links: csv's branch column is 1, then one more after each '# jump' line of the text (1 1 2 2)" \
@@ -55,6 +53,14 @@ both simulate -- "$FT" simulate --path "$tmp/p.path" --dt 0.2 --lock 2@0.3 -m km
 both survival -- "$FT" survival --path "$tmp/p.path" --every 0.2
 both survival-summary -- "$FT" survival --path "$tmp/p.path" --every 0.2 --summary
 both workspace -- "$FT" workspace --lock 2@30
+
+# every csv read back, in one python
+"$PY" "$SRC/tests/cli/csvcheck.py" "$tmp" "$tmp/jobs" >"$tmp/results" 2>&1
+while read -r name extra; do
+	desc="$name: the csv reads back with Python's csv module, the text output's columns and numbers"
+	if grep -qx "ok $name" "$tmp/results" && [ ! -s "$tmp/$name.err" ]; then ok "$desc"
+	else grep -E "^(not )?ok $name(:|$)" "$tmp/results" >>"$tmp/$name.err"; not_ok "$desc" "$tmp/$name.err"; fi
+done <"$tmp/jobs"
 
 # --provenance follows the rules of -o (ftanalyze(1), OUTPUT FILES)
 P=ftanalyze:

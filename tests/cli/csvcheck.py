@@ -1,13 +1,14 @@
-"""Read a csv output of ftanalyze back with Python's csv module and compare it
-with the text output of the same run: csvcheck.py TEXT CSV [COLUMN ...].
+"""Read csv outputs of ftanalyze back with Python's csv module and compare
+each with the text output of the same run: csvcheck.py DIR LIST, LIST a file
+of lines 'NAME [COLUMN ...]' for DIR/NAME.txt and DIR/NAME.csv; prints
+'ok NAME' or 'not ok NAME: WHY' for each.
 
 The csv must be a pure table (the header row first, no '#' lines, no blank
 lines, every row as many fields as the header); its column names, without the
 csv-only COLUMNs, must be the text output's column-name comment line, and its
 rows, without those columns, the text output's rows field by field: numbers
 equal as numbers (nan equal to nan), other fields as text.  With pandas
-installed, pandas.read_csv must read the same shape.  Exits 0 or 1 with a
-message on stderr."""
+installed, pandas.read_csv must read the same shape and names."""
 import csv
 import math
 import sys
@@ -72,7 +73,12 @@ def main(text_path, csv_path, extra):
 
 
 if __name__ == "__main__":
-    why = main(sys.argv[1], sys.argv[2], sys.argv[3:])
-    if why:
-        print("csvcheck: %s: %s" % (sys.argv[2], why), file=sys.stderr)
-        sys.exit(1)
+    with open(sys.argv[2]) as f:
+        jobs = [line.split() for line in f if line.strip()]
+    for name, *extra in jobs:
+        base = sys.argv[1] + "/" + name
+        try:
+            why = main(base + ".txt", base + ".csv", extra)
+        except Exception as e:      # a csv that breaks the reader is a failure too
+            why = repr(e)
+        print("ok " + name if not why else "not ok %s: %s" % (name, why))
