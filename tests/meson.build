@@ -3,7 +3,7 @@ unit_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP'})
 # parallel run does not end waiting on one of them
 first = {'optimum' : 18, 'cli-optimum' : 10, 'manifold' : 8, 'cli-inverse' : 7, 'row' : 5, 'cli-survival' : 5, 'workspace' : 3,
          'cli-outputs' : 5, 'cli-figures' : 4, 'number' : 5, 'cli-failure' : 3, 'cli-simulate' : 4, 'failure' : 5,
-         'survival' : 3, 'cli-sweep' : 3, 'selfmotion' : 3, 'cli-design' : 2, 'cli-regions' : 2, 'measure' : 2, 'wsgrid' : 2}
+         'survival' : 3, 'cli-sweep' : 3, 'selfmotion' : 3, 'cli-design' : 2, 'cli-csv' : 2, 'cli-regions' : 2, 'measure' : 2, 'wsgrid' : 2}
 
 foreach t : ['ascent', 'gradient', 'io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion', 'simulate', 'failure', 'sweep', 'inverse', 'path', 'row', 'manifold', 'workspace', 'rfm', 'wsgrid', 'swing']
   exe = executable('test_' + t, 'unit/test_' + t + '.c',
