@@ -382,10 +382,8 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 	cli_cols_init(&o.cols, "kfm", 15, true);
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o, &o.cols)) != CLI_GO_ON)
 		return rc;
-	if (o.drawing && cli_same_output(o.cols.output, o.drawing)) {
-		ft_error("--draw: '%s' is also -o's file: each output needs its own", o.drawing);
-		return EXIT_USAGE;
-	}
+	if ((rc = cli_cols_side_output(&o.cols, "--draw", o.drawing)))
+		return rc;
 	cli_cols cols = o.cols;
 	long scan = o.scan;
 	if (cols.nmeasures != 1) {              /* --measure all */

@@ -322,5 +322,7 @@ int cmd_regions(int argc, char **argv, cli_robot *robot)
 	cli_cols_init(&o.cols, "kfm", 10, true);
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o, &o.cols)) != CLI_GO_ON)
 		return rc;
+	if ((rc = cli_cols_side_output(&o.cols, "--grid", o.gridfile)))
+		return rc;
 	return run(&o, robot);
 }

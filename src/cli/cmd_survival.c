@@ -203,6 +203,7 @@ static int take(void *ctx, int opt, const char *arg)
 static int survival_check(const struct opts *o)
 {
 	const char *no;
+	int rc;
 
 	if (!o->pathfile) {
 		ft_error("survival: give the path (--path FILE)");
@@ -220,10 +221,8 @@ static int survival_check(const struct opts *o)
 		ft_error("%s goes with --method gradient", o->measure_set ? "--measure" : "--null-gain");
 		return EXIT_USAGE;
 	}
-	if (o->mapfile && cli_same_output(o->cols.output, o->mapfile)) {
-		ft_error("--map: '%s' is also -o's file: each output needs its own", o->mapfile);
-		return EXIT_USAGE;
-	}
+	if ((rc = cli_cols_side_output(&o->cols, "--map", o->mapfile)))
+		return rc;
 	if (!ft_linalg_lapack(&no)) {
 		ft_error("survival: the locked arm's pseudoinverse needs LAPACK, which cannot be loaded: %s", no);
 		return EXIT_DATA;

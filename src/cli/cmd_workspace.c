@@ -425,10 +425,8 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 	cli_cols_init(&o.cols, "km", 10, false);
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o, &o.cols)) != CLI_GO_ON)
 		return rc;
-	if (o.boundary && cli_same_output(o.cols.output, o.boundary)) {
-		ft_error("--boundary: '%s' is also -o's file: each output needs its own", o.boundary);
-		return EXIT_USAGE;
-	}
+	if ((rc = cli_cols_side_output(&o.cols, "--boundary", o.boundary)))
+		return rc;
 	if (o.optimize && o.artificial) {
 		ft_error("workspace: --optimize finds the artificial limits: give it or --artificial, not both");
 		return EXIT_USAGE;

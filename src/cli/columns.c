@@ -317,6 +317,22 @@ int cli_cols_check_provenance(const cli_cols *c)
 	return EXIT_USAGE;
 }
 
+int cli_cols_side_output(const cli_cols *c, const char *opt, const char *path)
+{
+	const char *which;
+
+	if (!path)
+		return 0;
+	if (cli_same_output(c->output, path))
+		which = "-o";
+	else if (c->provenance && cli_same_output(c->provenance, path))
+		which = "--provenance";
+	else
+		return 0;
+	ft_error("%s: '%s' is also %s's file: each output needs its own", opt, path, which);
+	return EXIT_USAGE;
+}
+
 void cli_table_options_usage(FILE *f, int precision, bool lapack)
 {
 	fprintf(f, "  -r, --radians         angles in radians (default degrees)\n"

@@ -73,6 +73,11 @@ FILE *cli_cols_open(cli_out *o, const cli_cols *c);
  * -o.  Returns 0 or EXIT_USAGE after a message. */
 int cli_cols_check_provenance(const cli_cols *c);
 
+/* A command's file for gnuplot (opt: "--draw", "--grid", ...) against -o
+ * and --provenance: 0, or EXIT_USAGE after a message when it names the
+ * same file as one of them. */
+int cli_cols_side_output(const cli_cols *c, const char *opt, const char *path);
+
 /* The usage line of --provenance. */
 #define CLI_PROVENANCE_USAGE \
 	"      --provenance FILE with -f csv, write the '#' lines to FILE\n"

@@ -434,6 +434,31 @@ int cli_out_commit(int rc)
 	return rc;
 }
 
+/* The file a write to path creates or replaces, spelt one way: its
+ * links followed (resolve), its directory's real path and its last name;
+ * NULL where the directory cannot be resolved (or out of memory). */
+static char *spelling(const char *path)
+{
+	char *target = resolve(path), *slash, *dir, *out = NULL;
+
+	if (!target)
+		return NULL;
+	slash = strrchr(target, '/');
+	if (slash == target)
+		dir = realpath("/", NULL);
+	else if (slash) {
+		*slash = '\0';
+		dir = realpath(target, NULL);
+		*slash = '/';
+	} else
+		dir = realpath(".", NULL);
+	if (dir && (out = malloc(strlen(dir) + strlen(target) + 2)))
+		sprintf(out, "%s/%s", dir, slash ? slash + 1 : target);
+	free(dir);
+	free(target);
+	return out;
+}
+
 bool cli_same_output(const char *a, const char *b)
 {
 	bool sa = !a || !strcmp(a, "-"), sb = !b || !strcmp(b, "-");
@@ -443,5 +468,12 @@ bool cli_same_output(const char *a, const char *b)
 		return sa && sb;
 	if (!strcmp(a, b))
 		return true;
-	return stat(a, &x) == 0 && stat(b, &y) == 0 && x.st_dev == y.st_dev && x.st_ino == y.st_ino;
+	if (stat(a, &x) == 0 && stat(b, &y) == 0)
+		return x.st_dev == y.st_dev && x.st_ino == y.st_ino;
+	/* not both there yet: "x" and "./x", or a dangling link and its target */
+	char *p = spelling(a), *q = spelling(b);
+	bool same = p && q && !strcmp(p, q);
+	free(p);
+	free(q);
+	return same;
 }

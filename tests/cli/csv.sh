@@ -72,6 +72,14 @@ fails 2 "$P --provenance and --output name the same file" "--provenance and -o o
 	"$FT" sweep -f csv -n 2 -o "$tmp/same" --provenance "$tmp/same"
 fails 2 "$P --provenance and --output name the same file" "--provenance and standard output: refused" \
 	"$FT" sweep -f csv -n 2 --provenance -
+fails 2 "$P --provenance and --output name the same file" "--provenance and -o one file spelt two ways: refused" \
+	"$FT" measure -f csv -o "$tmp/same" --provenance "$tmp/./same" 0,0,0
+fails 2 "$P --grid: '$tmp/same' is also --provenance's file: each output needs its own" \
+	"--provenance and regions --grid one file: refused" "$FT" regions -s 30 -f csv --provenance "$tmp/same" -g "$tmp/same"
+fails 2 "$P --grid: '$tmp/./same' is also -o's file: each output needs its own" \
+	"regions -o and --grid one file: refused" "$FT" regions -s 30 -o "$tmp/same" -g "$tmp/./same"
+fails 2 "$P --draw: '$tmp/same' is also --provenance's file: each output needs its own" \
+	"--provenance and optimum --draw one file: refused" "$FT" optimum -S 24 -f csv --provenance "$tmp/same" -d "$tmp/same"
 check "... and nothing written" test ! -e "$tmp/p" -a ! -e "$tmp/same"
 fails 1 "$P $tmp/no/p: cannot create: No such file or directory" "--provenance in a missing directory: status 1" \
 	"$FT" measure -f csv -o "$tmp/o" --provenance "$tmp/no/p" 0,0,0
