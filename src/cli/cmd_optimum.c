@@ -289,7 +289,7 @@ static int report(const struct opts *o, const cli_cols *cols, const ft_chain *ch
 {
 	ft_regions *reg = cols->k == 1 && chain->n == 3 ? ft_regions_arm(chain) : NULL;
 	cli_out out;
-	FILE *f = cli_out_open(&out, cols->output);
+	FILE *f = cli_cols_open(&out, cols);
 	int rc = EXIT_DATA;
 
 	if (f) {
@@ -370,7 +370,7 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 		{"radius", required_argument, NULL, OPT_RADIUS},
 		{"starts", required_argument, NULL, OPT_STARTS},
 		{"threads", required_argument, NULL, 'T'},
-		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_LAPACK, CLI_OPT_END,
+		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_PROVENANCE, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_LAPACK, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"optimum", ":m:k:lS:T:d:rP:f:o:h", lo, cmd_optimum_usage, false, NULL};
 	struct opts o = {0};
@@ -382,10 +382,8 @@ int cmd_optimum(int argc, char **argv, cli_robot *robot)
 	cli_cols_init(&o.cols, "kfm", 15, true);
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o, &o.cols)) != CLI_GO_ON)
 		return rc;
-	if (o.drawing && cli_same_output(o.cols.output, o.drawing)) {
-		ft_error("--draw: '%s' is also -o's file: each output needs its own", o.drawing);
-		return EXIT_USAGE;
-	}
+	if ((rc = cli_cols_side_output(&o.cols, "--draw", o.drawing)))
+		return rc;
 	cli_cols cols = o.cols;
 	long scan = o.scan;
 	if (cols.nmeasures != 1) {              /* --measure all */

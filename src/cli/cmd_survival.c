@@ -203,6 +203,7 @@ static int take(void *ctx, int opt, const char *arg)
 static int survival_check(const struct opts *o)
 {
 	const char *no;
+	int rc;
 
 	if (!o->pathfile) {
 		ft_error("survival: give the path (--path FILE)");
@@ -220,10 +221,8 @@ static int survival_check(const struct opts *o)
 		ft_error("%s goes with --method gradient", o->measure_set ? "--measure" : "--null-gain");
 		return EXIT_USAGE;
 	}
-	if (o->mapfile && cli_same_output(o->cols.output, o->mapfile)) {
-		ft_error("--map: '%s' is also -o's file: each output needs its own", o->mapfile);
-		return EXIT_USAGE;
-	}
+	if ((rc = cli_cols_side_output(&o->cols, "--map", o->mapfile)))
+		return rc;
 	if (!ft_linalg_lapack(&no)) {
 		ft_error("survival: the locked arm's pseudoinverse needs LAPACK, which cannot be loaded: %s", no);
 		return EXIT_DATA;
@@ -474,7 +473,7 @@ static int survival_table(const struct opts *o, const struct survival *s)
 	const cli_cols *cols = &o->cols;
 	char sep = cli_cols_sep(cols), num[32], label[4 * FT_MAX_LINKS];
 	cli_out out;
-	FILE *f = cli_out_open(&out, cols->output);
+	FILE *f = cli_cols_open(&out, cols);
 
 	if (!f)
 		return EXIT_DATA;
@@ -568,7 +567,7 @@ int cmd_survival(int argc, char **argv, cli_robot *robot)
 		{"map", required_argument, NULL, OPT_MAP},
 		{"measure", required_argument, NULL, OPT_MEASURE},
 		{"null-gain", required_argument, NULL, OPT_NULL_GAIN},
-		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
+		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_PROVENANCE, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"survival", ":k:T:rP:f:o:h", lo, cmd_survival_usage, false, NULL};
 	struct opts o = {.m = &methods[0], .every = 1, .dt = 0.01, .tol = 1e-10, .measure = FT_KFM, .null_gain = 1};
