@@ -29,15 +29,17 @@ if fuzz_opt.allowed()
   add_project_arguments('-fsanitize=fuzzer-no-link', language : 'c')
 endif
 
+python3 = find_program('python3')
+preset_files = files('data/robots/paper.robot', 'data/robots/paper-heavy.robot')
 presets = custom_target('presets',
-  input : files('data/robots/paper.robot', 'data/robots/paper-heavy.robot'),
+  input : preset_files,
   output : 'presets.c',
-  command : [find_program('python3'), files('scripts/embed-presets.py'), '@OUTPUT@', '@INPUT@'])
+  command : [python3, files('scripts/embed-presets.py'), '@OUTPUT@', '@INPUT@'])
 
 # printf's %.Ng for the text tables, several times faster (src/cli/number.c)
 pow10 = custom_target('pow10',
   output : 'pow10.h',
-  command : [find_program('python3'), files('scripts/pow10-table.py'), '@OUTPUT@'])
+  command : [python3, files('scripts/pow10-table.py'), '@OUTPUT@'])
 number = static_library('ftnumber', 'src/cli/number.c', pow10)
 cli_inc = include_directories('src/cli')
 
@@ -69,9 +71,18 @@ ftanalyze = executable('ftanalyze',
   dependencies : core_dep,
   install : true)
 
-install_man('man/ftanalyze.1', 'man/ftanalyze-robot.5')
-install_data('data/robots/paper.robot', 'data/robots/paper-heavy.robot',
-  install_dir : get_option('datadir') / 'ftanalyze' / 'robots')
+# meson install: the binary (above), the man pages, the presets as files to
+# copy and edit (they are also compiled in) and the shell completions
+fs = import('fs')
+man_pages = ['man/ftanalyze.1', 'man/ftanalyze-robot.5']
+foreach page : ['man/ftanalyze-path.5', 'man/ftanalyze-inverse.5']
+  if fs.exists(page)
+    man_pages += page
+  endif
+endforeach
+install_man(man_pages)
+install_data(preset_files, install_dir : get_option('datadir') / 'ftanalyze' / 'robots')
+subdir('completions')
 
 cmocka_dep = dependency('cmocka', required : get_option('tests'))
 if cmocka_dep.found()
