@@ -23,6 +23,17 @@ foreach t : ['measure', 'sweep', 'optimum', 'regions', 'selfmotion', 'inverse', 
     priority : first.get('cli-' + t, 0))
 endforeach
 
+# meson install into a temporary DESTDIR, without rebuilding: every target
+# installed must be built first
+install_env = environment({
+  'FTANALYZE' : ftanalyze.full_path(),
+  'SRCDIR' : meson.project_source_root(),
+  'BUILDDIR' : meson.project_build_root(),
+  'MESON' : find_program('meson').full_path(),
+})
+test('cli-install', sh, args : [files('cli/install.sh')],
+  env : install_env, depends : [ftanalyze, completions], suite : 'cli', protocol : 'tap', timeout : 180)
+
 # the survival test reads the paper's spiral
 exe = executable('test_survival', 'unit/test_survival.c',
   c_args : '-DFT_SPIRAL="@0@"'.format(meson.project_source_root() / 'data' / 'paths' / 'spiral.path'),
