@@ -58,18 +58,24 @@ for page in "$SRC"/man/*.[1-9]; do
 		continue
 	fi
 	ok "man page $name installed in $mandir/man$sec"
-	MANPAGER=cat MANWIDTH=80 man --warnings -l -Tutf8 "$inst" >"$tmp/man" 2>"$tmp/manerr"
-	rc=$?
-	check "man -l $name renders with no warning" sh -c '[ $0 -eq 0 ] && [ -s "$1" ] && [ ! -s "$2" ]' \
-		$rc "$tmp/man" "$tmp/manerr"
-	[ -s "$tmp/manerr" ] && sed 's/^/# /' "$tmp/manerr"
+	if command -v man >/dev/null 2>&1; then
+		MANPAGER=cat MANWIDTH=80 man --warnings -l -Tutf8 "$inst" >"$tmp/man" 2>"$tmp/manerr"
+		rc=$?
+		check "man -l $name renders with no warning" sh -c '[ $0 -eq 0 ] && [ -s "$1" ] && [ ! -s "$2" ]' \
+			$rc "$tmp/man" "$tmp/manerr"
+		[ -s "$tmp/manerr" ] && sed 's/^/# /' "$tmp/manerr"
+	else
+		ok "man -l $name # SKIP man is not installed"
+	fi
 	if command -v mandoc >/dev/null 2>&1; then
 		check "installed $name is clean under mandoc -T lint" sh -c \
 			'out=$(mandoc -T lint -W warning "$0" 2>&1) && [ -z "$out" ]' "$inst"
 	fi
 done
-check "man -M finds ftanalyze(1) and ftanalyze-robot(5) in the installed tree" sh -c \
-	'man -M "$0" -w ftanalyze && man -M "$0" -w 5 ftanalyze-robot' "$dest$mandir"
+if command -v man >/dev/null 2>&1; then
+	check "man -M finds ftanalyze(1) and ftanalyze-robot(5) in the installed tree" sh -c \
+		'man -M "$0" -w ftanalyze && man -M "$0" -w 5 ftanalyze-robot' "$dest$mandir"
+fi
 
 # the presets: each of data/robots/, and the same robot as the compiled-in preset
 for robot in "$SRC"/data/robots/*.robot; do
