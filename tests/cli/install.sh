@@ -87,6 +87,21 @@ for robot in "$SRC"/data/robots/*.robot; do
 	check "the installed $name.robot is the robot of --preset $name" cmp "$tmp/a" "$tmp/b"
 done
 
+# plot, where the build has it: its gnuplot style and scripts found from the
+# installed tree (beside the binary, under DESTDIR), not the source tree
+if "$FT" help plot >/dev/null 2>&1; then
+	if command -v gnuplot >/dev/null 2>&1; then
+		(cd "$tmp" && "$ft" sweep --step 30 -m km -o "$tmp/plot.dat" &&
+			env -u FTANALYZE_DATADIR "$ft" plot -o "$tmp/plot.png" "$tmp/plot.dat") >"$tmp/log" 2>&1
+		rc=$?
+		check "the installed plot finds its data in the DESTDIR install" sh -c \
+			'[ $0 -eq 0 ] && [ -s "$1" ] && ! grep -q "data directory" "$2"' $rc "$tmp/plot.png" "$tmp/log"
+		[ $rc -ne 0 ] && sed 's/^/# /' "$tmp/log"
+	else
+		ok "the installed plot finds its data # SKIP gnuplot is not installed"
+	fi
+fi
+
 # the completions: bash's in bash-completion's directory (under the prefix),
 # zsh's in Debian's vendor-completions
 bashc=$dest$datadir/bash-completion/completions/ftanalyze
