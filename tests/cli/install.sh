@@ -67,10 +67,7 @@ for page in "$SRC"/man/*.[1-9]; do
 	else
 		ok "man -l $name # SKIP man is not installed"
 	fi
-	if command -v mandoc >/dev/null 2>&1; then
-		check "installed $name is clean under mandoc -T lint" sh -c \
-			'out=$(mandoc -T lint -W warning "$0" 2>&1) && [ -z "$out" ]' "$inst"
-	fi
+	check "installed $name is man/$name (which cli-docs lints)" cmp "$page" "$inst"
 done
 if command -v man >/dev/null 2>&1; then
 	check "man -M finds ftanalyze(1) and ftanalyze-robot(5) in the installed tree" sh -c \
