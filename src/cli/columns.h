@@ -80,7 +80,8 @@ int cli_cols_side_output(const cli_cols *c, const char *opt, const char *path);
 
 /* The usage line of --provenance. */
 #define CLI_PROVENANCE_USAGE \
-	"      --provenance FILE with -f csv, write the '#' lines to FILE\n"
+	"      --provenance FILE\n" \
+	"                        with -f csv, write the '#' lines to FILE\n"
 
 /* The usage lines of -r, -P (with its default), -f, -o, --no-header,
  * --lapack (if offered) and -h, for a command printing a table. */
