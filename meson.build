@@ -65,6 +65,10 @@ ftanalyze = executable('ftanalyze',
   'src/cli/cmd_measure.c', 'src/cli/cmd_sweep.c', 'src/cli/cmd_optimum.c',
   'src/cli/cmd_regions.c', 'src/cli/cmd_selfmotion.c', 'src/cli/cmd_inverse.c',
   'src/cli/cmd_simulate.c', 'src/cli/cmd_failure.c', 'src/cli/cmd_survival.c', 'src/cli/cmd_workspace.c', 'src/cli/cmd_design.c', 'src/cli/cmd_robot.c',
+  'src/cli/cmd_plot.c', 'src/cli/datadir.c',
+  c_args : ['-DFT_DATADIR="@0@"'.format(get_option('prefix') / get_option('datadir') / 'ftanalyze'),
+            '-DFT_BUILD_DIR="@0@"'.format(meson.current_build_dir()),
+            '-DFT_SOURCE_DIR="@0@"'.format(meson.current_source_dir())],
   link_with : number,
   dependencies : core_dep,
   install : true)
@@ -72,6 +76,9 @@ ftanalyze = executable('ftanalyze',
 install_man('man/ftanalyze.1', 'man/ftanalyze-robot.5')
 install_data('data/robots/paper.robot', 'data/robots/paper-heavy.robot',
   install_dir : get_option('datadir') / 'ftanalyze' / 'robots')
+# plot's gnuplot files (src/cli/datadir.c finds them), shared with the paper's figures
+install_data('scripts/figures/style.gp', 'scripts/figures/labels.awk',
+  install_dir : get_option('datadir') / 'ftanalyze' / 'plot')
 
 cmocka_dep = dependency('cmocka', required : get_option('tests'))
 if cmocka_dep.found()

@@ -67,6 +67,8 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot);
 void cmd_workspace_usage(FILE *f);
 int cmd_design(int argc, char **argv, cli_robot *robot);
 void cmd_design_usage(FILE *f);
+int cmd_plot(int argc, char **argv, cli_robot *robot);
+void cmd_plot_usage(FILE *f);
 void cmd_simulate_usage(FILE *f);
 void cmd_inverse_usage(FILE *f);
 void cmd_regions_usage(FILE *f);

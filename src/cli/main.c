@@ -24,6 +24,7 @@ static const struct command {
 	{"survival", cmd_survival, cmd_survival_usage, "which (time, joint) failures a path survives, for a method"},
 	{"workspace", cmd_workspace, cmd_workspace_usage, "reachable, post-failure and failure-tolerant workspaces; optimal artificial limits"},
 	{"design", cmd_design, cmd_design_usage, "a figure of merit over the link lengths, in shards that merge"},
+	{"plot", cmd_plot, cmd_plot_usage, "any output of the commands above as PNG, PDF or SVG through gnuplot"},
 	{"robot", cmd_robot, cmd_robot_usage, "print the robot in effect, or list the presets"},
 };
 #define NCOMMANDS (int)(sizeof commands / sizeof commands[0])
