@@ -221,7 +221,7 @@ struct input {
 	int x, y, z;            /* 0-based columns; z: the measure, -1 none */
 	int x2, y2;             /* K_PATH: the desired path; K_ANNULI: r_in, r_out */
 	int nsing, sing[MAX_COLS];      /* K_MAP: the kdet_SET columns */
-	double lo[2], hi[2];    /* the range of x and y */
+	double lo[3], hi[3];    /* the range of x, y and z */
 	long rows;
 	int nkept;
 	char kept[MAX_ROWS_KEPT][64];
@@ -274,6 +274,8 @@ static int read_header_line(struct input *in, const char *line, long lineno)
 		}
 		in->links = n;
 	}
+	if (!strncmp(line, "# layout: binary", 16))
+		return ft_error_at(in->name, lineno, "binary data: plot reads the text format (--format text)"), EXIT_DATA;
 	if (strstr(line, "angles in radians"))
 		in->radians = true;
 	return 0;
@@ -412,8 +414,8 @@ static int read_input(FILE *f, struct input *in, const struct opts *o)
 
 	if (!out)
 		return ft_error_at(tmppaths[0], 0, "cannot create: %s", strerror(errno)), EXIT_DATA;
-	in->lo[0] = in->lo[1] = INFINITY;
-	in->hi[0] = in->hi[1] = -INFINITY;
+	in->lo[0] = in->lo[1] = in->lo[2] = INFINITY;
+	in->hi[0] = in->hi[1] = in->hi[2] = -INFINITY;
 	(void)last;
 	(void)nlast;
 	char **hdrs = NULL;
@@ -427,7 +429,7 @@ static int read_input(FILE *f, struct input *in, const struct opts *o)
 		if (lineno == 1 || line[0] == '#') {
 			if ((rc = read_header_line(in, line, lineno)))
 				break;
-			if (!in->ncols) {
+			if (!in->ncols && lineno > 1) {
 				char **h = realloc(hdrs, (size_t)(nhdrs + 1) * sizeof *h);
 				if (!h || !(h[nhdrs] = strdup(line + 1))) {
 					rc = (ft_error("out of memory"), EXIT_DATA);
@@ -485,8 +487,8 @@ static int read_input(FILE *f, struct input *in, const struct opts *o)
 			rc = check_number(in, lineno, in->sing[i], w[in->sing[i]], &v[4]);
 		if (rc)
 			break;
-		for (int a = 0; a < 2; a++)
-			if (isfinite(v[a])) {
+		for (int a = 0; a < 3; a++)
+			if (used[a] >= 0 && isfinite(v[a])) {
 				in->lo[a] = fmin(in->lo[a], v[a]);
 				in->hi[a] = fmax(in->hi[a], v[a]);
 			}
@@ -707,7 +709,7 @@ static void script(FILE *g, const struct input *in, const struct opts *o, const 
 	else if (fmt == FMT_SVG)
 		fprintf(g, "\nset terminal svg size %.0f,%.0f font 'Sans,%d' linewidth 1.2 enhanced\n", w, h, font);
 	else
-		fprintf(g, "\nset terminal pdfcairo size %.3gcm,%.3gcm font 'Sans,%d' linewidth 1 enhanced\n", w, h, font);
+		fprintf(g, "\nset terminal pdfcairo size %.6gcm,%.6gcm font 'Sans,%d' linewidth 1 enhanced\n", w, h, font);
 	fprintf(g, "small = ',%d'\nset output 'image'\nset datafile missing '-'\n", font * 3 / 4 > 4 ? font * 3 / 4 : 4);
 	fputs("set lmargin 10\nset rmargin 12\nset tmargin 3\nset bmargin 4\nset title ", g);
 	gq(g, title);
@@ -731,6 +733,13 @@ static void script(FILE *g, const struct input *in, const struct opts *o, const 
 			fprintf(g, "set %srange [%.17g:%.17g]\nset %stics autofreq\nunset m%stics\n", ax,
 			        in->lo[a] - (span > 0 ? 0 : 1), in->hi[a] + (span > 0 ? 0 : 1), ax, ax);
 	}
+	/* a range of one value: gnuplot would warn and widen it */
+	for (int a = 0; a < 3; a++)
+		if (in->lo[a] == in->hi[a] && (a < 2 ? !cspace : in->z >= 0)) {
+			double d = in->lo[a] ? fabs(in->lo[a]) / 10 : 1;
+			fprintf(g, "set %srange [%.17g:%.17g]\n", a == 0 ? "x" : a == 1 ? "y" : "cb", in->lo[a] - d,
+			        in->lo[a] + d);
+		}
 	if (!cspace)
 		fputs("set size noratio\n", g);
 	if (in->kind == K_ANNULI || in->kind == K_PATH)

@@ -1,0 +1,164 @@
+# ftanalyze plot: every kind of input gives an image of the requested size,
+# not one flat colour (tests/cli/png.py decodes the PNG itself), silently,
+# leaving nothing but the image; bad input of each kind a message and its
+# status; gnuplot missing a message and status 1.
+. "$(dirname "$0")/lib.sh"
+no_input
+if ! command -v gnuplot >/dev/null 2>&1; then
+	ok "plot # SKIP gnuplot is not installed"
+	done_testing
+	exit
+fi
+P=ftanalyze:
+PNG="python3 $SRC/tests/cli/png.py"
+SPIRAL=$SRC/data/paths/spiral.path
+# plot's temporary directories go here, and nothing may stay
+export TMPDIR=$tmp/tmpdir
+mkdir "$TMPDIR" "$tmp/inputs" "$tmp/img"
+empty() { [ -z "$(ls -A "$1")" ]; }
+
+# the checker itself: a flat image, a wrong size and a non-PNG are refused
+gnuplot -e "set terminal pngcairo size 64,48; set output '$tmp/flat.png'; unset border; unset tics; unset key; set yrange [0:1]; plot [0:1] 2 lc rgb 'white'"
+cp "$tmp/flat.png" "$tmp/flat2.png"
+printf 'x' | dd of="$tmp/flat2.png" bs=1 seek=19 conv=notrunc 2>/dev/null     # width 64 -> 120
+$PNG 64 48 "$tmp/flat.png" "$tmp/flat2.png" "$SPIRAL" >"$tmp/why"
+check "png.py refuses one flat colour, another size, a file that is not a PNG" test $? -eq 1 -a "$(cut -d: -f2- "$tmp/why" | tr '\n' ';')" = \
+	" one flat colour (1 distinct); size 120x48, not 64x48; not a PNG (signature);"
+
+# one input of each kind, small
+I=$tmp/inputs
+"$FT" sweep -s 15 -m kfm,kdet -p -o "$I/sweep.txt"
+"$FT" --lengths 1,1,1,1 --masses 1,1,1,1 sweep -s 20 -m kfm,kdet -k 2 -p -o "$I/sweep4.txt"
+"$FT" selfmotion --radii 0.5,2.5 -n 30 -o "$I/selfmotion.txt"
+"$FT" inverse --radii 0:3:0.5 --scan 18 -o "$I/inverse.txt"
+printf 'speed 0.5\npoint 1.5 0\npoint 1.5 1\npoint 0.5 1\n' >"$tmp/short.path"
+"$FT" simulate --path "$tmp/short.path" --dt 0.5 -o "$I/simulate.txt"
+"$FT" failure --path "$tmp/short.path" --at 1 -o "$I/failure.txt"
+"$FT" survival --path "$tmp/short.path" --every 1 -o "$I/survival.txt"
+"$FT" workspace -o "$I/workspace.txt"
+"$FT" design --divisions 5 --figure mean-kfm -o "$I/design.txt"
+"$FT" optimum --scan 18 -o "$I/optimum.txt"
+"$FT" regions -s 30 -o "$I/regions.txt"
+"$FT" measure -o "$I/measure.txt" 0,60,120 0,30,90 0,-60,-120
+kinds=
+for kind in sweep sweep4 selfmotion inverse simulate failure survival workspace design optimum regions measure; do
+	case $kind in
+	simulate|failure|workspace) arm="--arm 0,60,120;30,-40,50" ;;
+	sweep|selfmotion|optimum|regions|measure) arm="--arm 60,60,120" ;;
+	sweep4) arm="--arm 0,30,60,90" ;;
+	*) arm= ;;
+	esac
+	"$FT" plot -S 320x240 $arm -o "$tmp/img/$kind.png" "$I/$kind.txt" >"$tmp/out-$kind" 2>"$tmp/err-$kind"
+	echo "exit status $?" >"$tmp/rc-$kind"
+	kinds="$kinds $kind"
+done
+# one decoder run for all (python starts slowly)
+(cd "$tmp/img" && $PNG 320 240 *.png) >"$tmp/why"
+for kind in $kinds; do
+	grep "^$kind.png:" "$tmp/why" >"$tmp/why-$kind"
+	if grep -q '^exit status 0$' "$tmp/rc-$kind" && [ ! -s "$tmp/out-$kind" ] && [ ! -s "$tmp/err-$kind" ] &&
+	   [ ! -s "$tmp/why-$kind" ]; then
+		ok "plot $kind: a 320x240 PNG, not flat, silently"
+	else
+		not_ok "plot $kind: a 320x240 PNG, not flat, silently" "$tmp/rc-$kind" "$tmp/err-$kind" "$tmp/why-$kind"
+	fi
+done
+check "nothing left in TMPDIR" empty "$TMPDIR"
+check "nothing in the output directory but the images" \
+	test "$(ls -A "$tmp/img" | tr '\n' ' ')" = "design.png failure.png inverse.png measure.png optimum.png regions.png selfmotion.png simulate.png survival.png sweep.png sweep4.png workspace.png "
+
+# standard input, --measure, --levels, --title; the format from the suffix
+mkdir "$tmp/more"
+"$FT" plot -m kdet_2 -l 0 -t 'joint 2 locked' -S 400x300 -o "$tmp/more/in.png" <"$I/sweep.txt" 2>"$tmp/err"
+check "standard input, --measure kdet_2 --levels 0 --title, --size 400x300: silently" test $? -eq 0 -a ! -s "$tmp/err"
+for lv in 0.1,0.3,0.5 0.1:0.7:0.2; do
+	"$FT" plot -l "$lv" -S 400x300 -o "$tmp/more/lv-$lv.png" "$I/sweep.txt" 2>"$tmp/err"
+	check "--levels $lv: silently" test $? -eq 0 -a ! -s "$tmp/err"
+done
+"$FT" plot -o "$tmp/img/sweep.pdf" "$I/sweep.txt" 2>"$tmp/err"
+check "-o x.pdf: a PDF, silently" sh -c '[ $0 -eq 0 ] && [ ! -s "$1" ] && head -c 5 "$2" | grep -q "^%PDF-"' $? "$tmp/err" "$tmp/img/sweep.pdf"
+"$FT" plot -S 6x4.5 -f pdf -o "$tmp/img/size.pdf" "$I/sweep.txt" 2>"$tmp/err"
+# 6 x 4.5 inches: the MediaBox of 432 x 324 points
+check "--size 6x4.5 for pdf: a page of 432 x 324 points" \
+	sh -c '[ $0 -eq 0 ] && [ ! -s "$1" ] && grep -a -q "MediaBox *\[ *0 0 432 324 *\]" "$2"' $? "$tmp/err" "$tmp/img/size.pdf"
+"$FT" plot -S 16cmx12cm -f pdf -o "$tmp/img/cm.pdf" "$I/sweep.txt" 2>"$tmp/err"
+# 16 cm = 16 / 2.54 * 72 = 453.5 points, 12 cm 340.2, whole points in cairo's MediaBox
+check "--size 16cmx12cm for pdf: a page of 453 x 340 points" \
+	sh -c '[ $0 -eq 0 ] && grep -a -q "MediaBox *\[ *0 0 45[34] 340 *\]" "$1"' $? "$tmp/img/cm.pdf"
+"$FT" plot -S 300x200 -f svg -o "$tmp/img/sweep.svg" "$I/sweep.txt" 2>"$tmp/err"
+check "--format svg: an SVG of 300 x 200, silently" \
+	sh -c '[ $0 -eq 0 ] && [ ! -s "$1" ] && head -c 200 "$2" | grep -q "<svg" && grep -q "width=\"300\" height=\"200\"" "$2"' \
+	$? "$tmp/err" "$tmp/img/sweep.svg"
+cp "$I/workspace.txt" "$tmp/inputs/ws.data"
+"$FT" plot -S 400x300 "$tmp/inputs/ws.data" 2>"$tmp/err"
+check "no -o: the image beside the input, its suffix replaced (ws.png), silently" test $? -eq 0 -a ! -s "$tmp/err"
+mv "$tmp/inputs/ws.png" "$tmp/more/"
+"$FT" plot -S 400x300 -f png -o - "$I/regions.txt" >"$tmp/more/stdout.png" 2>"$tmp/err"
+check "-o -: the PNG on standard output, silently" test $? -eq 0 -a ! -s "$tmp/err"
+(cd "$tmp/more" && $PNG 400 300 in.png lv-*.png ws.png stdout.png) >"$tmp/why"
+check "... each a 400x300 PNG, not flat" test $? -eq 0 -a ! -s "$tmp/why"
+[ -s "$tmp/why" ] && sed 's/^/# /' "$tmp/why"
+check "still nothing left in TMPDIR" empty "$TMPDIR"
+
+# bad input: a message with file and line, the documented status, nothing written
+printf 'keep\n' >"$tmp/keep.png"
+input '0 1 2\n'
+fails 1 "$P <stdin>:1: not the text output of an ftanalyze command (it starts with '# ftanalyze VERSION COMMAND')" \
+	"plain numbers: status 1" "$FT" plot -o "$tmp/keep.png"
+input '# ftanalyze 0.1.0 sweep\n# a b c\n1 2 3\n1 2\n'
+fails 1 "$P <stdin>:4: 2 columns, the header names 3" "a short row: status 1" "$FT" plot -o "$tmp/keep.png"
+input '# ftanalyze 0.1.0 sweep\n# a b c\n1 2 3\n1 x 3\n'
+fails 1 "$P <stdin>:4: column 2 (b): 'x' is not a number" "a word for a number: status 1" "$FT" plot -o "$tmp/keep.png"
+input '# ftanalyze 0.1.0 sweep\n1 2 3\n'
+fails 1 "$P <stdin>:2: no header line names its 3 columns" "no column names: status 1" "$FT" plot -o "$tmp/keep.png"
+input '# ftanalyze 0.1.0 sweep\n# a b c\n'
+fails 1 "$P <stdin>:2: no data rows to draw" "no rows: status 1" "$FT" plot -o "$tmp/keep.png"
+input ''
+fails 1 "$P <stdin>: empty input" "empty input: status 1" "$FT" plot -o "$tmp/keep.png"
+no_input
+"$FT" sweep -s 30 -f binary -o "$tmp/sweep.bin"
+fails 1 "$P $tmp/sweep.bin:5: binary data: plot reads the text format (--format text)" "a binary sweep: status 1" \
+	"$FT" plot -o "$tmp/keep.png" "$tmp/sweep.bin"
+fails 1 "$P $tmp/none.txt: cannot open: No such file or directory" "a missing input: status 1" \
+	"$FT" plot -o "$tmp/keep.png" "$tmp/none.txt"
+fails 2 "$P --measure: no column 'dm' to draw in $I/sweep.txt (its columns: theta2 theta3 kfm kfm_1 kfm_2 kfm_3 kfm_worst kdet kdet_1 kdet_2 kdet_3 kdet_worst)" \
+	"--measure not a column: status 2" "$FT" plot -m dm -o "$tmp/keep.png" "$I/sweep.txt"
+fails 2 "$P --size: '10' is not WxH (900x700; for pdf 6x4.5 inches or 16cmx12cm)" "--size 10: status 2" \
+	"$FT" plot -S 10 -o "$tmp/keep.png" "$I/sweep.txt"
+fails 2 "$P --size: png takes whole pixels, at most 20000 (WxH without a unit)" "--size in cm for png: status 2" \
+	"$FT" plot -S 10cmx5cm -o "$tmp/keep.png" "$I/sweep.txt"
+fails 2 "$P --format: 'gif' is not png, pdf or svg" "--format gif: status 2" \
+	"$FT" plot -f gif -o "$tmp/keep.png" "$I/sweep.txt"
+fails 2 "$P --levels: '1,,2' is not a count, a list a,b,c or LO:HI:STEP" "--levels 1,,2: status 2" \
+	"$FT" plot -l 1,,2 -o "$tmp/keep.png" "$I/sweep.txt"
+fails 2 "$P --arm: '0,60' is not configurations of 3 angles each (t1,..,t3;t1,..)" "--arm with 2 angles for 3 links: status 2" \
+	"$FT" plot --arm 0,60 -o "$tmp/keep.png" "$I/sweep.txt"
+fails 2 "$P plot: -o FILE is needed when the input is standard input" "standard input without -o: status 2" \
+	"$FT" plot
+fails 2 "$P -o: '$I/sweep.txt' is also the input" "-o the input: status 2" \
+	"$FT" plot -o "$I/sweep.txt" "$I/sweep.txt"
+check "a failed plot leaves the existing output as it was" test "$(cat "$tmp/keep.png")" = keep
+check "and nothing in TMPDIR" empty "$TMPDIR"
+
+# gnuplot missing: PATH without it
+fails 1 "$P plot: gnuplot not found: install it (Debian: apt-get install gnuplot-nox) or put it on PATH" \
+	"gnuplot not on PATH: status 1" env PATH="$tmp/nowhere" "$FT" plot -o "$tmp/img/none.png" "$I/sweep.txt"
+check "... no image, nothing in TMPDIR" sh -c '[ ! -e "$0" ] && [ -z "$(ls -A "$1")" ]' "$tmp/img/none.png" "$TMPDIR"
+
+# a signal while reading removes the temporary directory
+mkfifo "$tmp/fifo"
+mkdir "$tmp/sig"
+env --default-signal "$FT" plot -o "$tmp/sig/x.png" "$tmp/fifo" 2>/dev/null &
+pid=$!
+exec 3>"$tmp/fifo"
+printf '# ftanalyze 0.1.0 sweep\n# a b c\n' >&3
+i=0
+while [ $i -lt 500 ] && empty "$TMPDIR"; do sleep 0.01; i=$((i + 1)); done
+kill -TERM $pid
+wait $pid 2>/dev/null
+rc=$?
+exec 3>&-
+check "SIGTERM while reading: status 143, no image, nothing in TMPDIR" \
+	sh -c '[ $0 -eq 143 ] && [ -z "$(ls -A "$1")" ] && [ -z "$(ls -A "$2")" ]' $rc "$tmp/sig" "$TMPDIR"
+
+done_testing

@@ -1,0 +1,77 @@
+#!/usr/bin/env python3
+"""Check PNG images independently of gnuplot: png.py W H FILE...
+
+Each FILE must be a PNG (signature, IHDR) of W x H pixels whose decoded
+pixels (zlib on the IDAT chunks, the five row filters undone) are not all one
+colour.  Prints one line per failure; exits 1 if any."""
+import struct
+import sys
+import zlib
+
+
+def check(path, want_w, want_h):
+    data = open(path, 'rb').read()
+    if data[:8] != b'\x89PNG\r\n\x1a\n':
+        return 'not a PNG (signature)'
+    pos, idat, ihdr = 8, b'', None
+    while pos + 8 <= len(data):
+        length, kind = struct.unpack('>I4s', data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + length]
+        if kind == b'IHDR':
+            ihdr = struct.unpack('>IIBBBBB', body)
+        elif kind == b'IDAT':
+            idat += body
+        elif kind == b'IEND':
+            break
+        pos += 12 + length
+    if not ihdr:
+        return 'no IHDR chunk'
+    w, h, depth, ctype, _, _, interlace = ihdr
+    if (w, h) != (want_w, want_h):
+        return 'size %dx%d, not %dx%d' % (w, h, want_w, want_h)
+    channels = {0: 1, 2: 3, 4: 2, 6: 4}.get(ctype)
+    if depth != 8 or not channels or interlace:
+        return 'unexpected PNG form (depth %d, colour type %d, interlace %d)' % (depth, ctype, interlace)
+    raw = zlib.decompress(idat)
+    bpp, stride = channels, w * channels
+    if len(raw) != h * (stride + 1):
+        return 'decoded %d bytes, not %d' % (len(raw), h * (stride + 1))
+    prev = bytearray(stride)
+    colours = set()
+    for y in range(h):
+        f = raw[y * (stride + 1)]
+        line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - bpp] if i >= bpp else 0
+            b = prev[i]
+            c = prev[i - bpp] if i >= bpp else 0
+            if f == 1:
+                line[i] = (line[i] + a) & 255
+            elif f == 2:
+                line[i] = (line[i] + b) & 255
+            elif f == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+            elif f != 0:
+                return 'row %d: unknown filter %d' % (y, f)
+        for x in range(0, stride, bpp):
+            colours.add(bytes(line[x:x + bpp]))
+        if len(colours) >= 3:
+            return None
+        prev = line
+    if len(colours) < 3:
+        return 'one flat colour (%d distinct)' % len(colours)
+    return None
+
+
+bad = 0
+w, h = int(sys.argv[1]), int(sys.argv[2])
+for path in sys.argv[3:]:
+    why = check(path, w, h)
+    if why:
+        print('%s: %s' % (path, why))
+        bad = 1
+sys.exit(bad)
