@@ -221,6 +221,7 @@ struct input {
 	int x, y, z;            /* 0-based columns; z: the measure, -1 none */
 	int x2, y2;             /* K_PATH: the desired path; K_ANNULI: r_in, r_out */
 	int nsing, sing[MAX_COLS];      /* K_MAP: the kdet_SET columns */
+	double singmax[MAX_COLS];       /* the largest |kdet| of each */
 	double lo[3], hi[3];    /* the range of x, y and z */
 	long rows;
 	int nkept;
@@ -483,8 +484,11 @@ static int read_input(FILE *f, struct input *in, const struct opts *o)
 		for (int i = 0; i < 5; i++)
 			if (used[i] >= 0 && (rc = check_number(in, lineno, used[i], w[used[i]], &v[i])))
 				break;
-		for (int i = 0; i < in->nsing && !rc; i++)
-			rc = check_number(in, lineno, in->sing[i], w[in->sing[i]], &v[4]);
+		for (int i = 0; i < in->nsing && !rc; i++) {
+			double d;
+			if (!(rc = check_number(in, lineno, in->sing[i], w[in->sing[i]], &d)) && isfinite(d))
+				in->singmax[i] = fmax(in->singmax[i], fabs(d));
+		}
 		if (rc)
 			break;
 		for (int a = 0; a < 3; a++)
@@ -516,17 +520,17 @@ static int read_input(FILE *f, struct input *in, const struct opts *o)
 	return rc;
 }
 
-/* A gnuplot string in single quotes ('' for a quote). */
+/* A gnuplot string in double quotes (\\ and \" escaped). */
 static void gq(FILE *f, const char *s)
 {
-	fputc('\'', f);
+	fputc('"', f);
 	for (; *s; s++) {
-		if (*s == '\'')
-			fputc('\'', f);
+		if (*s == '"' || *s == '\\')
+			fputc('\\', f);
 		if (*s != '\n')
 			fputc(*s, f);
 	}
-	fputc('\'', f);
+	fputc('"', f);
 }
 
 /* A string in gnuplot's enhanced text: _ ^ { } @ & ~ escaped. */
@@ -535,7 +539,7 @@ static void enhanced(char *buf, size_t size, const char *s)
 	size_t n = 0;
 	for (; *s && n + 3 < size; s++) {
 		if (strchr("_^{}@&~\\", *s))
-			buf[n++] = '\\', buf[n++] = '\\';
+			buf[n++] = '\\';
 		buf[n++] = *s;
 	}
 	buf[n] = 0;
@@ -745,43 +749,79 @@ static void script(FILE *g, const struct input *in, const struct opts *o, const 
 	if (in->kind == K_ANNULI || in->kind == K_PATH)
 		fputs("set size ratio -1\n", g);
 	if (in->kind == K_MAP) {
+		/* contour tables in datablocks; one with no line is left out of the
+		 * plot (gnuplot would warn of data without points) */
 		fprintf(g, "set cblabel '%s'\nset contour base\nunset surface\nset view map\n"
-		        "set cntrparam levels %s\nset table 'cont'\nsplot 'data' using %d:%d:%d\nunset table\n",
+		        "set cntrparam levels %s\nset table $C\nsplot 'data' using %d:%d:%d\nunset table\n",
 		        zl, lv, in->x + 1, in->y + 1, in->z + 1);
+		fputs("set print 'cont'\nprint $C\nunset print\n", g);
+		fputs("nC = 0\ndo for [i=1:|$C|] { l = $C[i]; if (words(l) > 0 && l[1:1] ne '#') { nC = nC + 1 } }\n", g);
 		fputs("set cntrparam levels discrete 0\n", g);
+		/* a set singular on the whole grid (|det| at round-off, as for two
+		 * aligned links) has no line: its zero contour would trace noise */
+		double top = 0;
 		for (int i = 0; i < in->nsing; i++)
-			fprintf(g, "set table $Z%d\nsplot 'data' using %d:%d:%d\nunset table\n", i, in->x + 1, in->y + 1,
-			        in->sing[i] + 1);
+			top = fmax(top, in->singmax[i]);
+		for (int i = 0; i < in->nsing; i++)
+			if (in->singmax[i] > 1e-9 * top)
+				fprintf(g, "set table $Z%d\nsplot 'data' using %d:%d:%d\nunset table\nn%d = 0\n"
+				        "do for [i=1:|$Z%d|] { l = $Z%d[i]; if (words(l) > 0 && l[1:1] ne '#') { n%d = n%d + 1 } }\n",
+				        i, in->x + 1, in->y + 1, in->sing[i] + 1, i, i, i, i, i);
 		fputs("unset contour\nset surface\n", g);
 		double span = fmax(in->hi[0] - in->lo[0], in->hi[1] - in->lo[1]);
-		char cmd[PATH_MAX + 200];
+		char cmd[PATH_MAX + 200], frag[512];
 		/* labels.awk spreads the level labels out (in plot units) */
 		snprintf(cmd, sizeof cmd, "< awk -v same=%g -v any=%g -v margin=%g -v lo=%.17g -v hi=%.17g -f '%s' cont",
 		         span * 0.21, span * 0.055, span * 0.02, fmin(in->lo[0], in->lo[1]), fmax(in->hi[0], in->hi[1]),
 		         labels);
-		fputs(in->nsing ? "set bmargin 7\n" : "unset key\n", g);
+		if (in->nsing)
+			fprintf(g, "set key maxrows %d\nset bmargin %d\n", (in->nsing + 2) / 3, 6 + (in->nsing + 2) / 3);
+		else
+			fputs("unset key\n", g);
 		fputs("labels = ", g);
 		gq(g, cmd);
-		fprintf(g, "\nplot 'data' using %d:%d:%d with image notitle, 'cont' using 1:2 with lines ls 20 notitle, "
-		        "labels using 1:2:(sprintf('%%.2g', $3)) with labels boxed font small notitle",
-		        in->x + 1, in->y + 1, in->z + 1);
+		snprintf(frag, sizeof frag, "'data' using %d:%d:%d with image notitle", in->x + 1, in->y + 1, in->z + 1);
+		fputs("\np = ", g);
+		gq(g, frag);
+		fputs("\nif (nC > 0) { p = p . ", g);
+		gq(g, ", $C using 1:2 with lines ls 20 notitle, "
+		      "labels using 1:2:(sprintf('%.2g', $3)) with labels boxed font small notitle");
+		fputs(" }\n", g);
 		for (int i = 0; i < in->nsing; i++) {
-			char t[96];
+			char t[96], line[256];
 			const char *set = in->cols[in->sing[i]] + 5;
 			snprintf(t, sizeof t, "%s %s", strchr(set, '_') ? "joints" : "joint", set);
-			for (char *p = t; *p; p++)
-				if (*p == '_')
-					*p = '+';
-			fprintf(g, ", $Z%d using 1:2 with lines lc rgb '#c0392b' lw 1.6 dt %d title ", i, i % 5 + 1);
-			gq(g, t);
+			for (char *q = t; *q; q++)
+				if (*q == '_')
+					*q = '+';
+			if (in->singmax[i] > 1e-9 * top) {
+				/* a set without a zero on the grid: the key still names it */
+				snprintf(line, sizeof line, ", $Z%d using 1:2 with lines lc rgb '#c0392b' lw 1.6 dt %d title '%s'",
+				         i, i % 5 + 1, t);
+				fprintf(g, "if (n%d > 0) { p = p . ", i);
+				gq(g, line);
+				snprintf(line, sizeof line, ", keyentry with lines lc rgb '#c0392b' lw 1.6 dt %d title '%s: none'",
+				         i % 5 + 1, t);
+				fputs(" } else { p = p . ", g);
+				gq(g, line);
+				fputs(" }\n", g);
+			} else {
+				snprintf(line, sizeof line, ", keyentry with lines lc rgb '#c0392b' lw 5 title '%s: everywhere'", t);
+				fputs("p = p . ", g);
+				gq(g, line);
+				fputc('\n', g);
+			}
 		}
-		if (arm)
-			fputs(", 'arm' using 1:2:3 with labels point pt 7 ps 1.2 lc rgb '#1a5276' offset 0.8,0.8 "
-			      "tc rgb '#1a5276' notitle", g);
-		fputc('\n', g);
+		if (arm) {
+			fputs("p = p . ", g);
+			gq(g, ", 'arm' using 1:2:3 with labels point pt 7 ps 1.2 lc rgb '#1a5276' offset 0.8,0.8 "
+			      "tc rgb '#1a5276' notitle");
+			fputc('\n', g);
+		}
+		fputs("eval 'plot ' . p\n", g);
 	} else if (in->kind == K_CURVES || in->kind == K_POINTS) {
 		/* on white, a palette that starts dark (viridis) */
-		fputs("set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n", g);
+		fputs("set palette positive defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n", g);
 		fputs(in->z >= 0 ? "" : "unset colorbox\n", g);
 		fputs("unset key\n", g);
 		if (in->z >= 0)

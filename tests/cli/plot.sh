@@ -28,7 +28,9 @@ check "png.py refuses one flat colour, another size, a file that is not a PNG" t
 # one input of each kind, small
 I=$tmp/inputs
 "$FT" sweep -s 15 -m kfm,kdet -p -o "$I/sweep.txt"
-"$FT" --lengths 1,1,1,1 --masses 1,1,1,1 sweep -s 20 -m kfm,kdet -k 2 -p -o "$I/sweep4.txt"
+"$FT" --lengths 1,1,1,1 --masses 1,1,1,1 sweep -s 20 -m kfm,kdet -k 2 -p -t 4=45 -o "$I/sweep4.txt"
+# theta4 = 0: links 3 and 4 aligned, joints 1+2 locked singular everywhere (no line drawn)
+"$FT" --lengths 1,1,1,1 --masses 1,1,1,1 sweep -s 20 -m kfm,kdet -k 2 -p -o "$I/sweep4z.txt"
 "$FT" selfmotion --radii 0.5,2.5 -n 30 -o "$I/selfmotion.txt"
 "$FT" inverse --radii 0:3:0.5 --scan 18 -o "$I/inverse.txt"
 printf 'speed 0.5\npoint 1.5 0\npoint 1.5 1\npoint 0.5 1\n' >"$tmp/short.path"
@@ -41,11 +43,11 @@ printf 'speed 0.5\npoint 1.5 0\npoint 1.5 1\npoint 0.5 1\n' >"$tmp/short.path"
 "$FT" regions -s 30 -o "$I/regions.txt"
 "$FT" measure -o "$I/measure.txt" 0,60,120 0,30,90 0,-60,-120
 kinds=
-for kind in sweep sweep4 selfmotion inverse simulate failure survival workspace design optimum regions measure; do
+for kind in sweep sweep4 sweep4z selfmotion inverse simulate failure survival workspace design optimum regions measure; do
 	case $kind in
 	simulate|failure|workspace) arm="--arm 0,60,120;30,-40,50" ;;
 	sweep|selfmotion|optimum|regions|measure) arm="--arm 60,60,120" ;;
-	sweep4) arm="--arm 0,30,60,90" ;;
+	sweep4) arm="--arm 0,30,60,45" ;;
 	*) arm= ;;
 	esac
 	"$FT" plot -S 320x240 $arm -o "$tmp/img/$kind.png" "$I/$kind.txt" >"$tmp/out-$kind" 2>"$tmp/err-$kind"
@@ -65,7 +67,7 @@ for kind in $kinds; do
 done
 check "nothing left in TMPDIR" empty "$TMPDIR"
 check "nothing in the output directory but the images" \
-	test "$(ls -A "$tmp/img" | tr '\n' ' ')" = "design.png failure.png inverse.png measure.png optimum.png regions.png selfmotion.png simulate.png survival.png sweep.png sweep4.png workspace.png "
+	test "$(ls -A "$tmp/img" | tr '\n' ' ')" = "design.png failure.png inverse.png measure.png optimum.png regions.png selfmotion.png simulate.png survival.png sweep.png sweep4.png sweep4z.png workspace.png "
 
 # standard input, --measure, --levels, --title; the format from the suffix
 mkdir "$tmp/more"
@@ -144,6 +146,21 @@ check "and nothing in TMPDIR" empty "$TMPDIR"
 fails 1 "$P plot: gnuplot not found: install it (Debian: apt-get install gnuplot-nox) or put it on PATH" \
 	"gnuplot not on PATH: status 1" env PATH="$tmp/nowhere" "$FT" plot -o "$tmp/img/none.png" "$I/sweep.txt"
 check "... no image, nothing in TMPDIR" sh -c '[ ! -e "$0" ] && [ -z "$(ls -A "$1")" ]' "$tmp/img/none.png" "$TMPDIR"
+
+# the data directory: $FTANALYZE_DATADIR first; an installed copy beside
+# the executable (<bin>/../share/ftanalyze/plot) when the executable is not
+# the build's
+mkdir -p "$tmp/data/plot" "$tmp/prefix/bin" "$tmp/prefix/share/ftanalyze/plot"
+fails 1 "$P $tmp/data/plot/style.gp: cannot open: No such file or directory (the data directory is $tmp/data)" \
+	"FTANALYZE_DATADIR without plot/style.gp: status 1" env FTANALYZE_DATADIR="$tmp/data" "$FT" plot -o "$tmp/img/d.png" "$I/regions.txt"
+cp "$SRC/scripts/figures/style.gp" "$SRC/scripts/figures/labels.awk" "$tmp/data/plot/"
+FTANALYZE_DATADIR="$tmp/data" "$FT" plot -o "$tmp/img/d.png" "$I/sweep.txt" 2>"$tmp/err"
+check "FTANALYZE_DATADIR with plot's files: an image, silently" test $? -eq 0 -a ! -s "$tmp/err" -a -s "$tmp/img/d.png"
+cp "$FT" "$tmp/prefix/bin/ftanalyze"
+cp "$SRC/scripts/figures/style.gp" "$SRC/scripts/figures/labels.awk" "$tmp/prefix/share/ftanalyze/plot/"
+"$tmp/prefix/bin/ftanalyze" plot -o "$tmp/img/i.png" "$I/sweep.txt" 2>"$tmp/err"
+check "an installed copy finds <bin>/../share/ftanalyze/plot, silently" test $? -eq 0 -a ! -s "$tmp/err" -a -s "$tmp/img/i.png"
+rm -f "$tmp/img/d.png" "$tmp/img/i.png"
 
 # a signal while reading removes the temporary directory
 mkfifo "$tmp/fifo"
