@@ -1,11 +1,16 @@
-# The shared style of every figure: fonts, palette, axes, keys.
-# Loaded by fig*.gp after they set 'term' to "png" or "pdf".  The grids of
-# the data (points per axis) may be given with -e: grid (default 721, the
-# 0.5-degree sweep) and zgrid (default 365, the 1-degree sweep of kdet over
-# [-182, 182]).
+# The shared style of every figure, and of 'ftanalyze plot': fonts, palette,
+# axes, keys.  Loaded by fig*.gp after they set 'term' to "png" or "pdf"
+# (default png); plot sets its own terminal and size after it.  The grids of
+# binary sweeps are read from their headers (panel.gp), never assumed.
 
-if (!exists("grid")) { grid = 721 }
-if (!exists("zgrid")) { zgrid = 365 }
+if (!exists("term")) { term = "png" }
+
+# A binary output of ftanalyze describes itself: its '# gnuplot:' header line
+# gives the words of gnuplot's binary keyword (skip, record, format), its
+# last '# ' line the column names.  "" if the file has none.
+ft_header(f, pat) = system(sprintf("head -c 4096 '%s' | tr -d '\\000' | grep '%s' | tail -n 1", f, pat))
+ft_binary(f) = (ft_h = ft_header(f, "^# gnuplot: "), \
+	strstrt(ft_h, "binary ") ? ft_h[strstrt(ft_h, "binary "):strstrt(ft_h, " using ") - 1] : "")
 
 set encoding utf8
 if (term eq "png") {
@@ -47,7 +52,8 @@ set bmargin 7
 set key at graph 0.5, graph -0.2 center top horizontal maxrows 1 samplen 3 width 1 \
 	title "singular if locked:"
 
-# the singular lines: one dash pattern per locked joint
+# the singular lines: one dash pattern per locked joint (panel.gp: further
+# failure sets take gnuplot's dash types 4, 5, ...)
 set style line 11 lc rgb "#c0392b" lw 1.6 dt 1
 set style line 12 lc rgb "#c0392b" lw 1.6 dt (8, 4)
 set style line 13 lc rgb "#c0392b" lw 1.6 dt (2, 3)

@@ -1,12 +1,16 @@
 # One workspace panel: the contours of a measure mapped into the workspace
 # with theta1 = 0, and inverse curves mapped there.
 #   call 'workspace.gp' WS COLUMN TITLE LEVELS
-# WS: 'ftanalyze sweep -s 1 -e -m kfm,dfm -f binary' (361 x 361 points; the
-# columns theta2 theta3 x y r kfm dfm): gnuplot contours the measure on the
-# mesh of end-effector positions.  Curves to add come in 'wsextra'.
-if (!exists("wsgrid")) { wsgrid = 361 }
-ws_fmt = sprintf("binary skip=4096 record=(%d,%d) format='%%7float64'", wsgrid, wsgrid)
-ws_cont = tmp . "-ws-" . ARG2 . ".dat"
+# WS: 'ftanalyze sweep -s 1 -e -m kfm,dfm -f binary' (its grid read from its
+# header; the columns theta2 theta3 x y r kfm dfm): gnuplot contours the
+# measure on the mesh of end-effector positions.  Curves to add come in
+# 'wsextra'.  The contour table is a temporary file, removed after the plot.
+ws_fmt = ft_binary(ARG1)
+if (strlen(ws_fmt) == 0) {
+	print sprintf("workspace.gp: %s: not a binary sweep of ftanalyze (no '# gnuplot:' header line)", ARG1)
+	exit status 1
+}
+ws_cont = system("mktemp")
 set contour base
 unset surface
 set view map
@@ -31,4 +35,5 @@ if (exists("wsextra") && strlen(wsextra) > 0) {
 }
 set key at graph 0.5, graph -0.2 center top horizontal maxrows 1 samplen 3 width 1 title ""
 eval "plot " . plots
+system(sprintf("rm -f '%s'", ws_cont))
 set colorbox

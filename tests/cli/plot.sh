@@ -147,6 +147,18 @@ fails 1 "$P plot: gnuplot not found: install it (Debian: apt-get install gnuplot
 	"gnuplot not on PATH: status 1" env PATH="$tmp/nowhere" "$FT" plot -o "$tmp/img/none.png" "$I/sweep.txt"
 check "... no image, nothing in TMPDIR" sh -c '[ ! -e "$0" ] && [ -z "$(ls -A "$1")" ]' "$tmp/img/none.png" "$TMPDIR"
 
+# the paper's panel.gp, shared style: any grid (read from the binary
+# header, no grid= given), the singular lines of 4 links with 2 locked (6
+# sets, one without a zero), no temporary file left anywhere
+mkdir "$tmp/fig"
+"$FT" sweep -s 10 -f binary -o "$tmp/fig/s.bin"
+"$FT" --lengths 1,1,1,1 --masses 1,1,1,1 sweep -R -182:182 -s 10 -t 4=45 -m kdet -k 2 -p -f binary -o "$tmp/fig/z.bin"
+(cd "$tmp/fig" && gnuplot -e "data='s.bin'; zero='z.bin'; out='f'" "$SRC/scripts/figures/fig2.gp") >"$tmp/err" 2>&1
+check "fig2.gp on a 10-degree sweep and 6 failure sets, nothing else given: silently" test $? -eq 0 -a ! -s "$tmp/err"
+[ -s "$tmp/err" ] && sed 's/^/# /' "$tmp/err"
+check "... writes f.png and f.pdf and nothing else, nothing in TMPDIR" \
+	sh -c '[ "$(ls "$0" | tr "\n" " ")" = "f.pdf f.png s.bin z.bin " ] && [ -z "$(ls -A "$1")" ]' "$tmp/fig" "$TMPDIR"
+
 # the data directory: $FTANALYZE_DATADIR first; an installed copy beside
 # the executable (<bin>/../share/ftanalyze/plot) when the executable is not
 # the build's
