@@ -405,20 +405,18 @@ static int check_number(const struct input *in, long lineno, int col, const char
 /* Read the input, check it and copy its rows to the data file. */
 static int read_input(FILE *f, struct input *in, const struct opts *o)
 {
-	char *line = NULL, *copy = NULL, *w[MAX_COLS + 1], *last[MAX_COLS];
+	char *line = NULL, *copy = NULL, *w[MAX_COLS + 1];
 	char *header = NULL;    /* the latest '#' line, as candidates for the columns */
 	size_t cap = 0;
 	ssize_t len;
 	long lineno = 0;
-	int rc = 0, nlast = 0;
+	int rc = 0;
 	FILE *out = fopen(tmppaths[0], "w");
 
 	if (!out)
 		return ft_error_at(tmppaths[0], 0, "cannot create: %s", strerror(errno)), EXIT_DATA;
 	in->lo[0] = in->lo[1] = in->lo[2] = INFINITY;
 	in->hi[0] = in->hi[1] = in->hi[2] = -INFINITY;
-	(void)last;
-	(void)nlast;
 	char **hdrs = NULL;
 	long nhdrs = 0;
 	while ((len = getline(&line, &cap, f)) > 0) {
@@ -683,13 +681,16 @@ static void script(FILE *g, const struct input *in, const struct opts *o, const 
 		snprintf(yl, sizeof yl, "y (m)"), snprintf(xl, sizeof xl, "x (m)");
 	if (in->z >= 0)
 		enhanced(zl, sizeof zl, in->cols[in->z]);
-	if (o->title)
+	if (o->title) {
 		snprintf(title, sizeof title, "%s", o->title);
-	else
-		snprintf(title, sizeof title, "%s%s%s%s", in->command,
-		         in->kind == K_MAP || in->kind == K_CURVES || in->kind == K_POINTS ? ": " : "",
-		         in->kind == K_MAP || in->kind == K_CURVES || in->kind == K_POINTS ? zl : "",
-		         in->robot[0] ? "" : "");
+	} else {
+		char drawn[128] = "";
+		if (in->kind == K_XY)
+			enhanced(drawn, sizeof drawn, in->cols[in->y]);
+		else if (in->z >= 0)
+			snprintf(drawn, sizeof drawn, "%s", zl);
+		snprintf(title, sizeof title, "%s%s%s", in->command, drawn[0] ? ": " : "", drawn);
+	}
 	if (!o->title && in->robot[0]) {
 		char r[300];
 		enhanced(r, sizeof r, in->robot);
@@ -834,8 +835,10 @@ static void script(FILE *g, const struct input *in, const struct opts *o, const 
 			        in->z >= 0 ? "lc palette" : "lc rgb 'black'");
 		else
 			fprintf(g, "plot 'data' using %d:%d%s with points pt 7 ps 1.5 %s notitle, "
-			        "'data' using %d:%d:1 with labels offset 0.9,0.9 font small notitle", in->x + 1, in->y + 1,
-			        zc, in->z >= 0 ? "lc palette" : "lc rgb 'black'", in->x + 1, in->y + 1);
+			        "'data' using %d:%d:%s with labels offset 0.9,0.9 font small notitle", in->x + 1, in->y + 1,
+			        zc, in->z >= 0 ? "lc palette" : "lc rgb 'black'", in->x + 1, in->y + 1,
+			        /* optima and regions by their rank or id, configurations by row */
+			        strcmp(in->command, "measure") ? "1" : "(sprintf('%d', $0 + 1))");
 		if (arm)
 			fputs(", 'arm' using 1:2:3 with labels point pt 6 ps 2 lc rgb '#c0392b' offset 1,-1 "
 			      "tc rgb '#c0392b' notitle", g);
