@@ -21,9 +21,6 @@ empty() { [ -z "$(ls -A "$1")" ]; }
 gnuplot -e "set terminal pngcairo size 64,48; set output '$tmp/flat.png'; unset border; unset tics; unset key; set yrange [0:1]; plot [0:1] 2 lc rgb 'white'"
 cp "$tmp/flat.png" "$tmp/flat2.png"
 printf 'x' | dd of="$tmp/flat2.png" bs=1 seek=19 conv=notrunc 2>/dev/null     # width 64 -> 120
-$PNG 64 48 "$tmp/flat.png" "$tmp/flat2.png" "$SPIRAL" >"$tmp/why"
-check "png.py refuses one flat colour, another size, a file that is not a PNG" test $? -eq 1 -a "$(cut -d: -f2- "$tmp/why" | tr '\n' ';')" = \
-	" one flat colour (1 distinct); size 120x48, not 64x48; not a PNG (signature);"
 
 # one input of each kind, small
 I=$tmp/inputs
@@ -53,17 +50,6 @@ for kind in sweep sweep4 sweep4z selfmotion inverse simulate failure survival wo
 	"$FT" plot -S 320x240 $arm -o "$tmp/img/$kind.png" "$I/$kind.txt" >"$tmp/out-$kind" 2>"$tmp/err-$kind"
 	echo "exit status $?" >"$tmp/rc-$kind"
 	kinds="$kinds $kind"
-done
-# one decoder run for all (python starts slowly)
-(cd "$tmp/img" && $PNG 320 240 *.png) >"$tmp/why"
-for kind in $kinds; do
-	grep "^$kind.png:" "$tmp/why" >"$tmp/why-$kind"
-	if grep -q '^exit status 0$' "$tmp/rc-$kind" && [ ! -s "$tmp/out-$kind" ] && [ ! -s "$tmp/err-$kind" ] &&
-	   [ ! -s "$tmp/why-$kind" ]; then
-		ok "plot $kind: a 320x240 PNG, not flat, silently"
-	else
-		not_ok "plot $kind: a 320x240 PNG, not flat, silently" "$tmp/rc-$kind" "$tmp/err-$kind" "$tmp/why-$kind"
-	fi
 done
 check "nothing left in TMPDIR" empty "$TMPDIR"
 check "nothing in the output directory but the images" \
@@ -97,9 +83,25 @@ check "no -o: the image beside the input, its suffix replaced (ws.png), silently
 mv "$tmp/inputs/ws.png" "$tmp/more/"
 "$FT" plot -S 400x300 -f png -o - "$I/regions.txt" >"$tmp/more/stdout.png" 2>"$tmp/err"
 check "-o -: the PNG on standard output, silently" test $? -eq 0 -a ! -s "$tmp/err"
-(cd "$tmp/more" && $PNG 400 300 in.png lv-*.png ws.png stdout.png) >"$tmp/why"
-check "... each a 400x300 PNG, not flat" test $? -eq 0 -a ! -s "$tmp/why"
-[ -s "$tmp/why" ] && sed 's/^/# /' "$tmp/why"
+
+# one decoder run for every PNG (python starts slowly), the checker's own
+# test cases first
+(cd "$tmp" && $PNG 64x48 flat.png flat2.png "$SPIRAL" 320x240 img/*.png 400x300 more/*.png) >"$tmp/why"
+grep -v '^img/\|^more/' "$tmp/why" | cut -d: -f2- | tr '\n' ';' >"$tmp/self"
+check "png.py refuses one flat colour, another size, a file that is not a PNG" test "$(cat "$tmp/self")" = \
+	" one flat colour (1 distinct); size 120x48, not 64x48; not a PNG (signature);"
+for kind in $kinds; do
+	grep "^img/$kind.png:" "$tmp/why" >"$tmp/why-$kind"
+	if grep -q '^exit status 0$' "$tmp/rc-$kind" && [ ! -s "$tmp/out-$kind" ] && [ ! -s "$tmp/err-$kind" ] &&
+	   [ ! -s "$tmp/why-$kind" ]; then
+		ok "plot $kind: a 320x240 PNG, not flat, silently"
+	else
+		not_ok "plot $kind: a 320x240 PNG, not flat, silently" "$tmp/rc-$kind" "$tmp/err-$kind" "$tmp/why-$kind"
+	fi
+done
+grep '^more/' "$tmp/why" >"$tmp/why-more"
+check "stdin, levels, no -o, -o -: each a 400x300 PNG, not flat" test ! -s "$tmp/why-more"
+[ -s "$tmp/why-more" ] && sed 's/^/# /' "$tmp/why-more"
 check "still nothing left in TMPDIR" empty "$TMPDIR"
 
 # bad input: a message with file and line, the documented status, nothing written
@@ -166,11 +168,11 @@ mkdir -p "$tmp/data/plot" "$tmp/prefix/bin" "$tmp/prefix/share/ftanalyze/plot"
 fails 1 "$P $tmp/data/plot/style.gp: cannot open: No such file or directory (the data directory is $tmp/data)" \
 	"FTANALYZE_DATADIR without plot/style.gp: status 1" env FTANALYZE_DATADIR="$tmp/data" "$FT" plot -o "$tmp/img/d.png" "$I/regions.txt"
 cp "$SRC/scripts/figures/style.gp" "$SRC/scripts/figures/labels.awk" "$tmp/data/plot/"
-FTANALYZE_DATADIR="$tmp/data" "$FT" plot -o "$tmp/img/d.png" "$I/sweep.txt" 2>"$tmp/err"
+FTANALYZE_DATADIR="$tmp/data" "$FT" plot -o "$tmp/img/d.png" "$I/regions.txt" 2>"$tmp/err"
 check "FTANALYZE_DATADIR with plot's files: an image, silently" test $? -eq 0 -a ! -s "$tmp/err" -a -s "$tmp/img/d.png"
 cp "$FT" "$tmp/prefix/bin/ftanalyze"
 cp "$SRC/scripts/figures/style.gp" "$SRC/scripts/figures/labels.awk" "$tmp/prefix/share/ftanalyze/plot/"
-"$tmp/prefix/bin/ftanalyze" plot -o "$tmp/img/i.png" "$I/sweep.txt" 2>"$tmp/err"
+"$tmp/prefix/bin/ftanalyze" plot -o "$tmp/img/i.png" "$I/regions.txt" 2>"$tmp/err"
 check "an installed copy finds <bin>/../share/ftanalyze/plot, silently" test $? -eq 0 -a ! -s "$tmp/err" -a -s "$tmp/img/i.png"
 rm -f "$tmp/img/d.png" "$tmp/img/i.png"
 

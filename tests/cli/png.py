@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Check PNG images independently of gnuplot: png.py W H FILE...
+"""Check PNG images independently of gnuplot: png.py WxH FILE... [WxH FILE...]
 
-Each FILE must be a PNG (signature, IHDR) of W x H pixels whose decoded
+Each FILE must be a PNG (signature, IHDR) of the size before it whose decoded
 pixels (zlib on the IDAT chunks, the five row filters undone) are not all one
 colour.  Prints one line per failure; exits 1 if any."""
 import struct
@@ -68,10 +68,14 @@ def check(path, want_w, want_h):
 
 
 bad = 0
-w, h = int(sys.argv[1]), int(sys.argv[2])
-for path in sys.argv[3:]:
-    why = check(path, w, h)
+w = h = None
+for arg in sys.argv[1:]:
+    size = arg.split('x')
+    if len(size) == 2 and size[0].isdigit() and size[1].isdigit():
+        w, h = int(size[0]), int(size[1])
+        continue
+    why = check(arg, w, h)
     if why:
-        print('%s: %s' % (path, why))
+        print('%s: %s' % (arg, why))
         bad = 1
 sys.exit(bad)
