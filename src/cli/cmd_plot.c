@@ -450,6 +450,10 @@ static int read_input(FILE *f, struct input *in, const struct opts *o)
 			fputc('\n', out);
 			continue;
 		}
+		if (!in->ncols && n == 1 && strchr(w[0], ',')) {
+			rc = (ft_error_at(in->name, lineno, "csv: plot reads the text format (--format text)"), EXIT_DATA);
+			break;
+		}
 		if (!in->ncols) {
 			/* the columns: the latest '#' line with n words */
 			for (long i = nhdrs - 1; i >= 0 && !in->ncols; i--) {

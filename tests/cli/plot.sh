@@ -123,6 +123,9 @@ no_input
 "$FT" sweep -s 30 -f binary -o "$tmp/sweep.bin"
 fails 1 "$P $tmp/sweep.bin:5: binary data: plot reads the text format (--format text)" "a binary sweep: status 1" \
 	"$FT" plot -o "$tmp/keep.png" "$tmp/sweep.bin"
+"$FT" sweep -s 90 -f csv -o "$tmp/sweep.csv"
+fails 1 "$P $tmp/sweep.csv:6: csv: plot reads the text format (--format text)" "a csv sweep: status 1" \
+	"$FT" plot -o "$tmp/keep.png" "$tmp/sweep.csv"
 fails 1 "$P $tmp/none.txt: cannot open: No such file or directory" "a missing input: status 1" \
 	"$FT" plot -o "$tmp/keep.png" "$tmp/none.txt"
 fails 2 "$P --measure: no column 'dm' to draw in $I/sweep.txt (its columns: theta2 theta3 kfm kfm_1 kfm_2 kfm_3 kfm_worst kdet kdet_1 kdet_2 kdet_3 kdet_worst)" \
