@@ -679,10 +679,8 @@ static void script(FILE *g, const struct input *in, const struct opts *o, const 
 	double w = o->w, h = o->h;
 	int fmt = o->format, font;
 
-	axis_label(xl, sizeof xl, in, in->x);
-	axis_label(yl, sizeof yl, in, in->kind == K_ANNULI ? in->y : in->y);
-	if (in->kind == K_ANNULI)
-		snprintf(yl, sizeof yl, "y (m)"), snprintf(xl, sizeof xl, "x (m)");
+	axis_label(xl, sizeof xl, in, in->x);   /* the annuli: centre_x, centre_y -> x (m), y (m) */
+	axis_label(yl, sizeof yl, in, in->y);
 	if (in->z >= 0)
 		enhanced(zl, sizeof zl, in->cols[in->z]);
 	if (o->title) {
@@ -700,13 +698,15 @@ static void script(FILE *g, const struct input *in, const struct opts *o, const 
 		enhanced(r, sizeof r, in->robot);
 		snprintf(title + strlen(title), sizeof title - strlen(title), ", robot %s (%d links)", r, in->links);
 	}
+	/* o->w, o->h: cm (> 0), a number without a unit (< 0: pixels, or
+	 * inches for pdf), or 0 for the default */
 	if (fmt == FMT_PDF) {
 		w = w > 0 ? w : w < 0 ? -w * 2.54 : 16;
 		h = h > 0 ? h : h < 0 ? -h * 2.54 : 12;
 		font = (int)fmax(5, fmin(14, h / 1.4));
 	} else {
-		w = w < 0 ? -w : w > 0 ? w / 2.54 * 96 : 900;
-		h = h < 0 ? -h : h > 0 ? h / 2.54 * 96 : 700;
+		w = w < 0 ? -w : 900;
+		h = h < 0 ? -h : 700;
 		font = (int)fmax(6, fmin(24, h / 48));
 	}
 	fputs("term = ", g);
