@@ -223,6 +223,7 @@ struct input {
 	int nsing, sing[MAX_COLS];      /* K_MAP: the kdet_SET columns */
 	double singmax[MAX_COLS];       /* the largest |kdet| of each */
 	double lo[3], hi[3];    /* the range of x, y and z */
+	double box[4];          /* K_PATH, K_ANNULI: what is drawn in the plane, x0 x1 y0 y1 */
 	long rows;
 	int nkept;
 	char kept[MAX_ROWS_KEPT][64];
@@ -402,6 +403,14 @@ static int check_number(const struct input *in, long lineno, int col, const char
 	return 0;
 }
 
+static void extend(struct input *in, double x, double y)
+{
+	in->box[0] = fmin(in->box[0], x);
+	in->box[1] = fmax(in->box[1], x);
+	in->box[2] = fmin(in->box[2], y);
+	in->box[3] = fmax(in->box[3], y);
+}
+
 /* Read the input, check it and copy its rows to the data file. */
 static int read_input(FILE *f, struct input *in, const struct opts *o)
 {
@@ -415,6 +424,8 @@ static int read_input(FILE *f, struct input *in, const struct opts *o)
 
 	if (!out)
 		return ft_error_at(tmppaths[0], 0, "cannot create: %s", strerror(errno)), EXIT_DATA;
+	in->box[0] = in->box[2] = INFINITY;
+	in->box[1] = in->box[3] = -INFINITY;
 	in->lo[0] = in->lo[1] = in->lo[2] = INFINITY;
 	in->hi[0] = in->hi[1] = in->hi[2] = -INFINITY;
 	char **hdrs = NULL;
@@ -498,6 +509,13 @@ static int read_input(FILE *f, struct input *in, const struct opts *o)
 				in->lo[a] = fmin(in->lo[a], v[a]);
 				in->hi[a] = fmax(in->hi[a], v[a]);
 			}
+		/* the plane's extent: gnuplot's autoscale takes a circle's centre only */
+		if (in->kind == K_ANNULI && isfinite(v[0]) && isfinite(v[1]) && isfinite(v[4]))
+			extend(in, v[0] - v[4], v[1] - v[4]), extend(in, v[0] + v[4], v[1] + v[4]);
+		if (in->kind == K_PATH && isfinite(v[3]) && isfinite(v[4]))
+			extend(in, v[3], v[4]);
+		if (in->kind == K_PATH && isfinite(v[0]) && isfinite(v[1]))
+			extend(in, v[0], v[1]);
 		if (in->kind == K_ANNULI && in->nkept < MAX_ROWS_KEPT)
 			snprintf(in->kept[in->nkept++], sizeof in->kept[0], "%s%s%s", w[0],
 			         in->ncols > 4 && in->x != 1 ? " " : "", in->ncols > 4 && in->x != 1 ? w[1] : "");
@@ -602,7 +620,7 @@ static int parse_arm(const char *arg, int n, double **out, int *count)
 
 /* The arm file: in the plane, the joints of each configuration (a blank
  * line between); in c-space, the point of the two axes and its number. */
-static int write_arm(const struct input *in, const double *q, int m, bool plane)
+static int write_arm(struct input *in, const double *q, int m, bool plane)
 {
 	FILE *f = fopen(tmppaths[2], "w");
 	ft_chain c;
@@ -623,8 +641,10 @@ static int write_arm(const struct input *in, const double *q, int m, bool plane)
 			th[i] = in->radians ? q[k * c.n + i] : q[k * c.n + i] * M_PI / 180;
 		if (plane) {
 			ft_chain_positions(&c, th, pos, NULL);
-			for (int i = 0; i <= c.n; i++)
+			for (int i = 0; i <= c.n; i++) {
 				fprintf(f, "%.17g %.17g %d\n", pos[2 * i], pos[2 * i + 1], k + 1);
+				extend(in, pos[2 * i], pos[2 * i + 1]);
+			}
 			fputs("\n\n", f);
 		} else {
 			fprintf(f, "%.17g %.17g %d\n", q[k * c.n + jx - 1], q[k * c.n + jy - 1], k + 1);
@@ -751,8 +771,11 @@ static void script(FILE *g, const struct input *in, const struct opts *o, const 
 		}
 	if (!cspace)
 		fputs("set size noratio\n", g);
-	if (in->kind == K_ANNULI || in->kind == K_PATH)
-		fputs("set size ratio -1\n", g);
+	if ((in->kind == K_ANNULI || in->kind == K_PATH) && isfinite(in->box[0]) && isfinite(in->box[2])) {
+		double m = 0.05 * fmax(fmax(in->box[1] - in->box[0], in->box[3] - in->box[2]), 1e-3);
+		fprintf(g, "set size ratio -1\nset xrange [%.17g:%.17g]\nset yrange [%.17g:%.17g]\n", in->box[0] - m,
+		        in->box[1] + m, in->box[2] - m, in->box[3] + m);
+	}
 	if (in->kind == K_MAP) {
 		/* contour tables in datablocks; one with no line is left out of the
 		 * plot (gnuplot would warn of data without points) */

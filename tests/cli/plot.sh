@@ -104,6 +104,35 @@ check "stdin, levels, no -o, -o -: each a 400x300 PNG, not flat" test ! -s "$tmp
 [ -s "$tmp/why-more" ] && sed 's/^/# /' "$tmp/why-more"
 check "still nothing left in TMPDIR" empty "$TMPDIR"
 
+# the arm where forward kinematics puts it: an SVG of a 0.5, 1, 1.5 m arm at
+# (0,0,0), (90,0,0) and (30,60,-45); the first two fix the scale and origin
+# of the page, the third's joints must be at the closed form
+# sum_i l_i (cos, sin)(theta_1 + .. + theta_i) within 0.05 pixels
+"$FT" --lengths 0.5,1,1.5 --masses 1,1,1 workspace -o "$I/ws3.txt"
+"$FT" plot -f svg -S 600x500 --arm '0,0,0;90,0,0;30,60,-45' -o "$tmp/arm.svg" "$I/ws3.txt" 2>"$tmp/err"
+awk '/<title>arm<\/title>/ { on = 1 } on && /d=\047/ { d = 1 } on && d { p = p " " $0 } on && d && /\047\/>/ { exit }
+	END {
+		sub(/.*d=\047/, "", p); sub(/\047.*/, "", p); gsub(/[ML]/, " & ", p); gsub(/,/, " ", p)
+		n = split(p, w, " ")
+		for (i = 1; i <= n; i++) {      # subpaths: the key sample, then one per arm
+			if (w[i] == "M") k++
+			if (w[i] == "M" || w[i] == "L") { m[k]++; X[k, m[k]] = w[i + 1]; Y[k, m[k]] = w[i + 2]; i += 2 }
+		}
+		if (k != 4 || m[2] != 4 || m[3] != 4 || m[4] != 4) { print "subpaths:", k, m[2], m[3], m[4]; exit 1 }
+		x0 = X[2, 1]; y0 = Y[2, 1]; sx = (X[2, 4] - x0) / 3; sy = (Y[3, 4] - y0) / 3
+		pi = atan2(0, -1); split("0.5 1 1.5", l, " "); split("30 60 -45", t, " ")
+		x = 0; y = 0; a = 0; bad = 0
+		for (j = 1; j <= 3; j++) {
+			a += t[j] * pi / 180; x += l[j] * cos(a); y += l[j] * sin(a)
+			ex = x0 + sx * x; ey = y0 + sy * y
+			if ((X[4, j + 1] - ex)^2 + (Y[4, j + 1] - ey)^2 > 0.05^2) { print "joint", j + 1, X[4, j + 1], Y[4, j + 1], "not", ex, ey; bad = 1 }
+		}
+		if (sx <= 0 || sy >= 0 || (sx + sy)^2 > 0.02^2) { print "scale", sx, sy; bad = 1 }
+		exit bad
+	}' "$tmp/arm.svg" >"$tmp/why"
+check "--arm in the plane: the joints at the closed form, equal scales on x and y" test $? -eq 0 -a ! -s "$tmp/err"
+[ -s "$tmp/why" ] && sed 's/^/# /' "$tmp/why"
+
 # bad input: a message with file and line, the documented status, nothing written
 printf 'keep\n' >"$tmp/keep.png"
 input '0 1 2\n'
