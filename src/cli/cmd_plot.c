@@ -34,9 +34,10 @@ void cmd_plot_usage(FILE *f)
 	fputs("usage: ftanalyze plot [OPTIONS] [INPUT]\n\n"
 	      "Draw the text output of another command (INPUT, or standard input) with\n"
 	      "gnuplot in the shared style: a sweep as a c-space map with labelled contours\n"
-	      "and the singular lines of each failure (its kdet_* columns), self-motion\n"
-	      "curves, a simulated path, the annuli of workspace and failure, optima and\n"
-	      "regions as points, any other table as a measure against its first column.\n\n"
+	      "and the singular lines of each failure (its kdet_* columns, or computed),\n"
+	      "self-motion curves, a simulated path, the annuli of workspace and failure,\n"
+	      "optima and regions as points, any other table as a measure against its\n"
+	      "first column.\n\n"
 	      "  -o, --output FILE     the image, whole or not at all (default: INPUT with\n"
 	      "                        the format's suffix; - for standard output)\n"
 	      "  -f, --format FMT      png, pdf or svg (default: -o's suffix, else png)\n"
@@ -125,7 +126,7 @@ static int take(void *ctx, int opt, const char *arg)
 
 /* The private directory and its files, for the signal handler too. */
 static char tmpdir[PATH_MAX];
-static const char *const tmpnames[] = {"data", "cont", "arm", "image"};
+static const char *const tmpnames[] = {"data", "cont", "arm", "image", "kdet"};
 #define NTMP (int)(sizeof tmpnames / sizeof tmpnames[0])
 static char tmppaths[NTMP][PATH_MAX + 8];
 static volatile pid_t gnuplot_pid;
@@ -221,6 +222,13 @@ struct input {
 	int x, y, z;            /* 0-based columns; z: the measure, -1 none */
 	int x2, y2;             /* K_PATH: the desired path; K_ANNULI: r_in, r_out */
 	int nsing, sing[MAX_COLS];      /* K_MAP: the kdet_SET columns */
+	char singlabel[MAX_COLS][48];   /* "joint 1", "joints 1+2" */
+	/* a sweep without kdet columns, n - k = 2: the core's kdet per set at
+	 * each row, in the file kdet (theta_i theta_j det...) */
+	int k;                  /* joints locked at once (header), 0 unknown */
+	double fixed[FT_MAX_LINKS];     /* the other joints' angles (header) */
+	ft_eval *eval;
+	FILE *kdet;
 	double singmax[MAX_COLS];       /* the largest |kdet| of each */
 	double lo[3], hi[3];    /* the range of x, y and z */
 	double box[4];          /* K_PATH, K_ANNULI: what is drawn in the plane, x0 x1 y0 y1 */
@@ -276,6 +284,24 @@ static int read_header_line(struct input *in, const char *line, long lineno)
 		}
 		in->links = n;
 	}
+	const char *lk = strstr(line, " locked at once");
+	if (lk && !in->k) {
+		const char *b = lk;
+		while (b > line && b[-1] != ';')
+			b--;
+		if (sscanf(b, " %d joint", &in->k) != 1)
+			in->k = 0;
+	}
+	const char *fx = !strncmp(line, "# grid:", 7) ? strstr(line, "fixed: ") : NULL;
+	for (fx = fx ? fx + 7 : NULL; fx && *fx;) {
+		int j, used;
+		double v;
+		if (sscanf(fx, "theta%d = %lf%n", &j, &v, &used) != 2 || j < 1 || j > FT_MAX_LINKS)
+			break;
+		in->fixed[j - 1] = v;
+		fx += used;
+		fx += strspn(fx, ", \n");
+	}
 	if (!strncmp(line, "# layout: binary", 16))
 		return ft_error_at(in->name, lineno, "binary data: plot reads the text format (--format text)"), EXIT_DATA;
 	if (strstr(line, "angles in radians"))
@@ -305,6 +331,8 @@ static int first_measure(const struct input *in, int from)
 	return -1;
 }
 
+static int kdet_start(struct input *in);
+
 /* Choose the kind and the columns, once the columns are known. */
 static int choose(struct input *in, const struct opts *o)
 {
@@ -321,8 +349,15 @@ static int choose(struct input *in, const struct opts *o)
 		in->x = 0;
 		in->y = 1;
 		for (int i = 2; i < in->ncols; i++)
-			if (!strncmp(in->cols[i], "kdet_", 5) && strcmp(in->cols[i], "kdet_worst"))
+			if (!strncmp(in->cols[i], "kdet_", 5) && strcmp(in->cols[i], "kdet_worst")) {
+				const char *set = in->cols[i] + 5;
+				char *t = in->singlabel[in->nsing];
+				snprintf(t, sizeof in->singlabel[0], "%s %s", strchr(set, '_') ? "joints" : "joint", set);
+				for (; *t; t++)
+					if (*t == '_')
+						*t = '+';
 				in->sing[in->nsing++] = i;
+			}
 		for (int i = 2; i < in->ncols && in->z < 0; i++)
 			if (strcmp(in->cols[i], "x") && strcmp(in->cols[i], "y") && strcmp(in->cols[i], "r") &&
 			    strncmp(in->cols[i], "kdet_", 5))
@@ -382,6 +417,71 @@ static int choose(struct input *in, const struct opts *o)
 	}
 	if (in->kind == K_MAP && in->z < 0)
 		return ft_error_at(in->name, 0, "a sweep without a measure column"), EXIT_DATA;
+	if (in->kind == K_MAP && !in->nsing)
+		return kdet_start(in);
+	return 0;
+}
+
+/* A sweep without kdet columns whose failure Jacobians are square (n - k =
+ * 2, from the header): the evaluator of kdet per locked set, the rows
+ * written to the file kdet by kdet_row.  Otherwise (and for axes other
+ * than joint angles) no singular lines.  0 or EXIT_DATA. */
+static int kdet_start(struct input *in)
+{
+	ft_chain c;
+	ft_eval_problem why;
+	int jx, jy;
+
+	if (!in->links || in->k < 1 || in->links - in->k != 2 || !is_theta(in->cols[in->x], &jx) ||
+	    !is_theta(in->cols[in->y], &jy) || jx > in->links || jy > in->links)
+		return 0;
+	memset(&c, 0, sizeof c);
+	c.n = in->links;
+	memcpy(c.length, in->length, sizeof c.length);
+	if (ft_measure_eval_check(&c, in->k, 1u << FT_KDET, &why) != FT_OK ||
+	    ft_measure_eval_create(&c, in->k, 1u << FT_KDET, &in->eval) != FT_OK)
+		return 0;       /* too many sets: drawn without the lines */
+	if (!(in->kdet = fopen(tmppaths[4], "w")))
+		return ft_error_at(tmppaths[4], 0, "cannot create: %s", strerror(errno)), EXIT_DATA;
+	in->nsing = ft_measure_eval_nsubsets(in->eval);
+	if (in->nsing > MAX_COLS)
+		in->nsing = MAX_COLS;
+	for (int s = 0; s < in->nsing; s++) {
+		const int *set = ft_measure_eval_subset(in->eval, s);
+		char *t = in->singlabel[s];
+		size_t size = sizeof in->singlabel[0];
+		int len = snprintf(t, size, "%s ", in->k > 1 ? "joints" : "joint");
+		for (int i = 0; i < in->k && len < (int)size; i++)
+			len += snprintf(t + len, size - (size_t)len, "%s%d", i ? "+" : "", set[i] + 1);
+		in->sing[s] = -1;
+	}
+	return 0;
+}
+
+/* One row's kdet per set (x, y: the swept joints' angles). */
+static int kdet_row(struct input *in, long lineno, double x, double y)
+{
+	double th[FT_MAX_LINKS];
+	int jx, jy;
+	ft_result r;
+
+	is_theta(in->cols[in->x], &jx);
+	is_theta(in->cols[in->y], &jy);
+	for (int i = 0; i < in->links; i++)
+		th[i] = in->fixed[i];
+	th[jx - 1] = x;
+	th[jy - 1] = y;
+	for (int i = 0; i < in->links; i++)
+		th[i] *= in->radians ? 1 : M_PI / 180;
+	if (ft_measure_eval_run(in->eval, th, &r) != FT_OK)
+		return ft_error_at(in->name, lineno, "kdet: %s", "cannot evaluate"), EXIT_DATA;
+	fprintf(in->kdet, "%.17g %.17g", x, y);
+	for (int s = 0; s < in->nsing; s++) {
+		fprintf(in->kdet, " %.17g", r.each[FT_KDET][s]);
+		if (isfinite(r.each[FT_KDET][s]))
+			in->singmax[s] = fmax(in->singmax[s], fabs(r.each[FT_KDET][s]));
+	}
+	fputc('\n', in->kdet);
 	return 0;
 }
 
@@ -459,6 +559,8 @@ static int read_input(FILE *f, struct input *in, const struct opts *o)
 		int n = split(copy, w, MAX_COLS);
 		if (n == 0) {
 			fputc('\n', out);
+			if (in->kdet)
+				fputc('\n', in->kdet);
 			continue;
 		}
 		if (!in->ncols && n == 1 && strchr(w[0], ',')) {
@@ -497,11 +599,13 @@ static int read_input(FILE *f, struct input *in, const struct opts *o)
 		for (int i = 0; i < 5; i++)
 			if (used[i] >= 0 && (rc = check_number(in, lineno, used[i], w[used[i]], &v[i])))
 				break;
-		for (int i = 0; i < in->nsing && !rc; i++) {
+		for (int i = 0; i < in->nsing && !rc && !in->kdet; i++) {
 			double d;
 			if (!(rc = check_number(in, lineno, in->sing[i], w[in->sing[i]], &d)) && isfinite(d))
 				in->singmax[i] = fmax(in->singmax[i], fabs(d));
 		}
+		if (!rc && in->kdet && isfinite(v[0]) && isfinite(v[1]))
+			rc = kdet_row(in, lineno, v[0], v[1]);
 		if (rc)
 			break;
 		for (int a = 0; a < 3; a++)
@@ -530,6 +634,11 @@ static int read_input(FILE *f, struct input *in, const struct opts *o)
 		rc = (ft_error_at(in->name, lineno, "no data rows to draw"), EXIT_DATA);
 	if (!rc && !(in->lo[0] <= in->hi[0] && in->lo[1] <= in->hi[1]))
 		rc = (ft_error_at(in->name, 0, "no finite point to draw"), EXIT_DATA);
+	if (in->kdet && fclose(in->kdet) != 0 && !rc)
+		rc = (ft_error_at(tmppaths[4], 0, "write error: %s", strerror(errno)), EXIT_DATA);
+	in->kdet = NULL;
+	ft_measure_eval_free(in->eval);
+	in->eval = NULL;
 	if (fclose(out) != 0 && !rc)
 		rc = (ft_error_at(tmppaths[0], 0, "write error: %s", strerror(errno)), EXIT_DATA);
 	for (long i = 0; i < nhdrs; i++)
@@ -792,9 +901,10 @@ static void script(FILE *g, const struct input *in, const struct opts *o, const 
 			top = fmax(top, in->singmax[i]);
 		for (int i = 0; i < in->nsing; i++)
 			if (in->singmax[i] > 1e-9 * top)
-				fprintf(g, "set table $Z%d\nsplot 'data' using %d:%d:%d\nunset table\nn%d = 0\n"
+				fprintf(g, "set table $Z%d\nsplot '%s' using %d:%d:%d\nunset table\nn%d = 0\n"
 				        "do for [i=1:|$Z%d|] { l = $Z%d[i]; if (words(l) > 0 && l[1:1] ne '#') { n%d = n%d + 1 } }\n",
-				        i, in->x + 1, in->y + 1, in->sing[i] + 1, i, i, i, i, i);
+				        i, in->sing[i] < 0 ? "kdet" : "data", in->sing[i] < 0 ? 1 : in->x + 1,
+				        in->sing[i] < 0 ? 2 : in->y + 1, in->sing[i] < 0 ? i + 3 : in->sing[i] + 1, i, i, i, i, i);
 		fputs("unset contour\nset surface\n", g);
 		double span = fmax(in->hi[0] - in->lo[0], in->hi[1] - in->lo[1]);
 		char cmd[PATH_MAX + 200], frag[512];
@@ -803,7 +913,7 @@ static void script(FILE *g, const struct input *in, const struct opts *o, const 
 		         span * 0.21, span * 0.055, span * 0.02, fmin(in->lo[0], in->lo[1]), fmax(in->hi[0], in->hi[1]),
 		         labels);
 		if (in->nsing)
-			fprintf(g, "set key maxrows %d\nset bmargin %d\n", (in->nsing + 2) / 3, 6 + (in->nsing + 2) / 3);
+			fprintf(g, "set key maxrows %d\nset bmargin %d\n", (in->nsing + 2) / 3, 7 + (in->nsing + 2) / 3);
 		else
 			fputs("unset key\n", g);
 		fputs("labels = ", g);
@@ -816,12 +926,8 @@ static void script(FILE *g, const struct input *in, const struct opts *o, const 
 		      "labels using 1:2:(sprintf('%.2g', $3)) with labels boxed font small notitle");
 		fputs(" }\n", g);
 		for (int i = 0; i < in->nsing; i++) {
-			char t[96], line[256];
-			const char *set = in->cols[in->sing[i]] + 5;
-			snprintf(t, sizeof t, "%s %s", strchr(set, '_') ? "joints" : "joint", set);
-			for (char *q = t; *q; q++)
-				if (*q == '_')
-					*q = '+';
+			char line[256];
+			const char *t = in->singlabel[i];
 			if (in->singmax[i] > 1e-9 * top) {
 				/* a set without a zero on the grid: the key still names it */
 				snprintf(line, sizeof line, ", $Z%d using 1:2 with lines lc rgb '#c0392b' lw 1.6 dt %d title '%s'",

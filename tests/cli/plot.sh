@@ -133,6 +133,41 @@ awk '/<title>arm<\/title>/ { on = 1 } on && /d=\047/ { d = 1 } on && d { p = p "
 check "--arm in the plane: the joints at the closed form, equal scales on x and y" test $? -eq 0 -a ! -s "$tmp/err"
 [ -s "$tmp/why" ] && sed 's/^/# /' "$tmp/why"
 
+# a sweep without kdet columns: the core's kdet per failure set, computed by
+# plot.  Locking joint 1 leaves det FJ = l2 l3 sin theta3: its line is
+# theta3 = 0 across the map (the grid's +-2 degrees about it symmetric, so
+# that the contour is there exactly), in the SVG's axes (the border: left,
+# top, bottom, right) within 0.05 degrees
+"$FT" sweep -R -178:178 -s 4 -m kfm -o "$I/kfm-only.txt"
+"$FT" plot -f svg -S 600x500 -o "$tmp/k.svg" "$I/kfm-only.txt" 2>"$tmp/err"
+awk -v lo=-178 -v hi=178 '
+	function points(d, X, Y,   n, w, i, k) {     # the subpaths after the first (the key sample)
+		gsub(/[ML]/, " & ", d); gsub(/,/, " ", d); n = split(d, w, " "); k = 0
+		for (i = 1; i <= n; i++) if (w[i] == "M" || w[i] == "L") { if (w[i] == "M") m++; if (m > 1) { X[++k] = w[i + 1]; Y[k] = w[i + 2] } i += 2 }
+		return k
+	}
+	!box && match($0, /d=\047M[0-9.]+,[0-9.]+ L[0-9.]+,[0-9.]+ L[0-9.]+,[0-9.]+ M/) {
+		bs = substr($0, RSTART + 3, RLENGTH - 4); gsub(/[ML,]/, " ", bs); split(bs, b, " ")
+		left = b[1]; top = b[2]; bottom = b[4]; right = b[5]; box = 1
+	}
+	/<title>joint 1<\/title>/ { on = 1 } on && /d=\047/ { d = 1 } on && d { p = p " " $0 } on && d && /\047\/>/ { on = 0 }
+	END {
+		sub(/.*d=\047/, "", p); sub(/\047.*/, "", p); m = 0; n = points(p, X, Y)
+		if (!box || n < 10) { print "border", box, "points", n; exit 1 }
+		min = 1e9; max = -1e9; bad = 0
+		for (i = 1; i <= n; i++) {
+			t2 = lo + (hi - lo) * (X[i] - left) / (right - left); t3 = lo + (hi - lo) * (bottom - Y[i]) / (bottom - top)
+			if (t3^2 > 0.05^2) { print "point", X[i], Y[i], "at theta3 =", t3; bad = 1 }
+			if (t2 < min) min = t2; if (t2 > max) max = t2
+		}
+		if (min > lo + 1 || max < hi - 1) { print "spans", min, max; bad = 1 }
+		exit bad
+	}' "$tmp/k.svg" >"$tmp/why"
+check "no kdet columns: joint 1's singular line, computed by the core, at theta3 = 0 across the map" test $? -eq 0 -a ! -s "$tmp/err"
+[ -s "$tmp/why" ] && sed 's/^/# /' "$tmp/why"
+grep -q "<title>joint 3</title>" "$tmp/k.svg"
+check "... and one line for each of the 3 failures (joint 3 in the key)" test $? -eq 0
+
 # bad input: a message with file and line, the documented status, nothing written
 printf 'keep\n' >"$tmp/keep.png"
 input '0 1 2\n'
