@@ -262,6 +262,8 @@ static int read_header_line(struct input *in, const char *line, long lineno)
 	char version[64];
 
 	if (lineno == 1) {
+		if (line[0] != '#' && strchr(line, ',') && !strpbrk(line, " \t"))
+			return ft_error_at(in->name, 1, "csv: plot reads the text format (--format text)"), EXIT_DATA;
 		if (sscanf(line, "# ftanalyze %63s %31s", version, in->command) != 2)
 			return ft_error_at(in->name, 1, "not the text output of an ftanalyze command "
 			                   "(it starts with '# ftanalyze VERSION COMMAND')"), EXIT_DATA;

@@ -188,7 +188,7 @@ no_input
 fails 1 "$P $tmp/sweep.bin:5: binary data: plot reads the text format (--format text)" "a binary sweep: status 1" \
 	"$FT" plot -o "$tmp/keep.png" "$tmp/sweep.bin"
 "$FT" sweep -s 90 -f csv -o "$tmp/sweep.csv"
-fails 1 "$P $tmp/sweep.csv:6: csv: plot reads the text format (--format text)" "a csv sweep: status 1" \
+fails 1 "$P $tmp/sweep.csv:1: csv: plot reads the text format (--format text)" "a csv sweep: status 1" \
 	"$FT" plot -o "$tmp/keep.png" "$tmp/sweep.csv"
 fails 1 "$P $tmp/none.txt: cannot open: No such file or directory" "a missing input: status 1" \
 	"$FT" plot -o "$tmp/keep.png" "$tmp/none.txt"
