@@ -33,6 +33,8 @@ ft_status ft_chain_check(const ft_chain *c, int *link, ft_chain_field *what)
 		if (c->limited[i] && !(c->lo[i] >= -2 * FT_PI && c->hi[i] <= 2 * FT_PI && c->lo[i] < c->hi[i] &&
 		                       c->hi[i] - c->lo[i] < 2 * FT_PI))
 			return *what = FT_FIELD_LIMIT, FT_EINVAL;
+		if (c->pfail_given && !(c->pfail[i] >= 0 && c->pfail[i] <= 1))
+			return *what = FT_FIELD_PFAIL, FT_EINVAL;
 	}
 	*link = -1;
 	return FT_OK;

@@ -155,8 +155,9 @@ int ft_parse_list(const char *s, double *out, int max, const char *what)
 
 /* The robot file format: see ftanalyze-robot(5). */
 
-enum { K_NAME, K_LENGTH, K_MASS, K_COM, K_INERTIA, K_LIMITS, NKEYS };
-static const char *const keys[NKEYS] = {"name", "length", "mass", "com", "inertia", "limits"};
+enum { K_NAME, K_LENGTH, K_MASS, K_COM, K_INERTIA, K_LIMITS, K_PFAIL, NKEYS };
+static const char *const keys[NKEYS] = {"name", "length", "mass", "com", "inertia", "limits",
+                                        "failure-probability"};
 
 ft_status ft_parse_limit(const char *s, bool *limited, double *lo, double *hi, const char **why)
 {
@@ -205,6 +206,8 @@ static int check_values(const char *file, long line, int key, const double *v, i
 			return ft_error_at(file, line, "link %d: length %g is not positive", i + 1, v[i]);
 		if ((key == K_MASS || key == K_INERTIA) && v[i] < 0)
 			return ft_error_at(file, line, "link %d: %s %g is negative", i + 1, keys[key], v[i]);
+		if (key == K_PFAIL && !(v[i] >= 0 && v[i] <= 1))
+			return ft_error_at(file, line, "joint %d: failure probability %g is not in [0, 1]", i + 1, v[i]);
 	}
 	return 0;
 }
@@ -221,7 +224,7 @@ struct robot_reading {
  * message. */
 static int robot_line(struct robot_reading *r, char **tok, int nt, long lineno)
 {
-	double *dest[NKEYS] = {NULL, r->c->length, r->c->mass, r->c->com, r->c->inertia, NULL};
+	double *dest[NKEYS] = {NULL, r->c->length, r->c->mass, r->c->com, r->c->inertia, NULL, r->c->pfail};
 	const char *file = r->file;
 	int key;
 
@@ -279,6 +282,7 @@ static int robot_finish(struct robot_reading *r)
 			                   keys[key], r->count[key], c->n);
 	c->com_given = r->seen[K_COM] != 0;
 	c->inertia_given = r->seen[K_INERTIA] != 0;
+	c->pfail_given = r->seen[K_PFAIL] != 0;
 	ft_chain_default_rods(c);
 	return 0;
 }
@@ -334,6 +338,9 @@ ft_status ft_robot_check(const ft_chain *c, const char *where)
 		ft_error_at(where, 0, "joint %d: limits %g:%g degrees are not LO < HI within -360 to 360 and less than a "
 		            "turn apart", i + 1, c->lo[i] * (180 / FT_PI), c->hi[i] * (180 / FT_PI));
 		break;
+	case FT_FIELD_PFAIL:
+		ft_error_at(where, 0, "joint %d: failure probability %g is not in [0, 1]", i + 1, c->pfail[i]);
+		break;
 	}
 	return FT_EINVAL;
 }
@@ -358,6 +365,8 @@ ft_status ft_robot_write(FILE *f, const ft_chain *c)
 		ft_limits_write(f, c);
 		fputc('\n', f);
 	}
+	if (c->pfail_given)
+		write_row(f, "failure-probability", c->pfail, c->n);
 	return ferror(f) ? FT_EIO : FT_OK;
 }
 

@@ -13,6 +13,7 @@
 static const struct {
 	const char *name, *title;
 	bool dynamic, fault;
+	ft_measure_id base;     /* an expected measure's fault measure, else 0 */
 } measures[FT_NMEASURES] = {
 	[FT_KM] = {"km", "worst-case kinematic dexterity sigma_min(J), eq. (3)", false, false},
 	[FT_DM] = {"dm", "worst-case dynamic dexterity sigma_min(J M^-1), eq. (7)", true, false},
@@ -26,12 +27,22 @@ static const struct {
 	[FT_RFM] = {"rfm", "relative manipulability min_F sqrt(det FJ FJ^T / det J J^T)", false, true},
 	[FT_SFM] = {"sfm", "free-swinging fault tolerance min_F sigma_min(J_a - J_f M_ff^-1 M_fa)", true, true},
 	[FT_SDFM] = {"sdfm", "dynamic free-swinging fault tolerance min_F sigma_min((J M^-1)_a)", true, true},
+	[FT_EKFM] = {"ekfm", "expected kinematic fault tolerance sum_F w_F sigma_min(FJ)", false, false, FT_KFM},
+	[FT_EDFM] = {"edfm", "expected dynamic fault tolerance sum_F w_F sigma_min(FJ FM^-1)", true, false, FT_DFM},
+	[FT_ERFM] = {"erfm", "expected relative manipulability sum_F w_F sqrt(det FJ FJ^T / det J J^T)", false, false,
+	             FT_RFM},
+	[FT_ESFM] = {"esfm", "expected free-swinging fault tolerance sum_F w_F sigma_min(SJ_F)", true, false, FT_SFM},
+	[FT_ESDFM] = {"esdfm", "expected dynamic free-swinging fault tolerance sum_F w_F sigma_min((J M^-1)_a)", true,
+	              false, FT_SDFM},
 };
 
 const char *ft_measure_name(ft_measure_id id) { return measures[id].name; }
 const char *ft_measure_title(ft_measure_id id) { return measures[id].title; }
 bool ft_measure_dynamic(ft_measure_id id) { return measures[id].dynamic; }
 bool ft_measure_fault(ft_measure_id id) { return measures[id].fault; }
+bool ft_measure_expected(ft_measure_id id) { return measures[id].base != 0; }
+bool ft_measure_subsets(ft_measure_id id) { return measures[id].fault || measures[id].base != 0; }
+ft_measure_id ft_measure_base(ft_measure_id id) { return measures[id].base ? measures[id].base : id; }
 
 int ft_measure_lookup(const char *name)
 {
@@ -76,10 +87,82 @@ double ft_measure_rfm_bound(int n, int k)
 	return sqrt((double)(n - k) * (n - k - 1) / ((double)n * (n - 1)));
 }
 
-/* The fault measures' bits. */
-#define FAULT_BITS (1u << FT_KFM | 1u << FT_DFM | 1u << FT_KDET | 1u << FT_RFM | 1u << FT_SFM | 1u << FT_SDFM)
+/* The expected measures' bits. */
+#define EXPECT_BITS (1u << FT_EKFM | 1u << FT_EDFM | 1u << FT_ERFM | 1u << FT_ESFM | 1u << FT_ESDFM)
+/* The bits of the measures over the subsets: the fault measures and the expected ones. */
+#define FAULT_BITS (1u << FT_KFM | 1u << FT_DFM | 1u << FT_KDET | 1u << FT_RFM | 1u << FT_SFM | 1u << FT_SDFM | \
+                    EXPECT_BITS)
 /* The free-swinging measures', done one configuration at a time. */
 #define SWING_BITS (1u << FT_SFM | 1u << FT_SDFM)
+
+/* want with the base measures of the expected ones in it: what a run computes. */
+static unsigned calc_bits(unsigned want)
+{
+	for (int m = 0; m < FT_NMEASURES; m++)
+		if ((want & 1u << m) && measures[m].base)
+			want |= 1u << measures[m].base;
+	return want;
+}
+
+/* One factor into a product kept as mantissa *m (in [0.5, 1) once
+ * non-zero) and binary exponent *x. */
+static void times(double *m, long *x, double f)
+{
+	int e;
+
+	*m = frexp(*m * f, &e);
+	*x += e;
+}
+
+ft_status ft_measure_weights(const ft_chain *c, int k, double *w)
+{
+	int n = c->n, a[MAXN];
+	long nsub = ft_measure_subset_count(n, k), xmax = LONG_MIN, *xs;
+
+	if (k < 1 || k > n || n > MAXN)
+		return FT_EINVAL;
+	if (nsub < 0)
+		return FT_ELIMIT;
+	if (!c->pfail_given) {
+		for (long s = 0; s < nsub; s++)
+			w[s] = 1.0 / (double)nsub;
+		return FT_OK;
+	}
+	if (!(xs = malloc(sizeof *xs * (size_t)nsub)))
+		return FT_ENOMEM;
+	for (int i = 0; i < k; i++)
+		a[i] = i;
+	/* the product of p_i over F and 1 - p_j over the rest, as w[s] 2^xs[s] */
+	for (long s = 0; s < nsub; s++) {
+		double m = 1;
+		long x = 0;
+		for (int j = 0, q = 0; j < n; j++) {
+			bool in = q < k && a[q] == j;
+			q += in;
+			times(&m, &x, in ? c->pfail[j] : 1 - c->pfail[j]);
+		}
+		w[s] = m;
+		xs[s] = x;
+		if (m != 0 && x > xmax)
+			xmax = x;
+		ft_measure_next_subset(a, k, n);
+	}
+	if (xmax == LONG_MIN) {         /* every product 0: k failures at once are impossible */
+		free(xs);
+		return FT_EINVAL;
+	}
+	double sum = 0;
+	for (long s = 0; s < nsub; s++) {
+		/* relative to the largest (|d| < 32 * 1100: an int); one that
+		 * underflows is below 2^-1022 of it, nothing beside it */
+		w[s] = w[s] == 0 ? 0 : ldexp(w[s], (int)(xs[s] - xmax));
+		sum += w[s];
+	}
+	for (long s = 0; s < nsub; s++)
+		w[s] /= sum;
+	free(xs);
+	return FT_OK;
+}
 
 static int max_exponent(int x, double v)
 {
@@ -136,7 +219,8 @@ static void set_exponents(ft_eval *e, int a, int b)
 	};
 
 	for (int m = 0; m < FT_NMEASURES; m++) {
-		long x = (long)len[m] * a + (long)mass[m] * b;
+		int q = ft_measure_base(m);     /* an expected measure scales as its base */
+		long x = (long)len[q] * a + (long)mass[q] * b;
 		e->ex[m] = (int)x;
 		e->fx[m] = x >= DBL_MIN_EXP && x < DBL_MAX_EXP ? ldexp(1, (int)x) : 0;
 	}
@@ -154,6 +238,15 @@ static ft_status check_shape(const ft_chain *c, int k, unsigned want, ft_eval_pr
 		return *why = FT_EVAL_KDET_SQUARE, FT_EINVAL;
 	if (fault && ft_measure_subset_count(n, k) < 0)
 		return *why = FT_EVAL_SUBSETS, FT_ELIMIT;
+	if (want & EXPECT_BITS) {
+		double *w = malloc(sizeof(double) * (size_t)ft_measure_subset_count(n, k));
+		ft_status st = w ? ft_measure_weights(c, k, w) : FT_ENOMEM;
+		free(w);
+		if (st == FT_EINVAL)
+			return *why = FT_EVAL_IMPOSSIBLE, FT_EINVAL;
+		if (st != FT_OK)
+			return st;
+	}
 	return FT_OK;
 }
 
@@ -188,6 +281,7 @@ static ft_eval *eval_alloc(const ft_chain *c, int k, unsigned want)
 	set_exponents(e, a, b);
 	e->k = k;
 	e->want = want;
+	e->calc = calc_bits(want);
 	e->nsub = (int)nsub;
 	for (int j = 0; j < n; j++)
 		e->all[j] = j;
@@ -198,6 +292,9 @@ static ft_eval *eval_alloc(const ft_chain *c, int k, unsigned want)
 			nsub = -1;
 	if (nsub >= FT_SCREEN_MIN && !(e->screen = aligned_alloc(64, sizeof(double) * FT_ROW_LANES * 2 * (size_t)nsub)))
 		nsub = -1;
+	if ((want & EXPECT_BITS) && nsub >= 0 &&
+	    (!(e->weight = malloc(sizeof(double) * (size_t)nsub)) || ft_measure_weights(c, k, e->weight) != FT_OK))
+		nsub = -1;      /* ft_measure_eval_create's check_shape has made sure of the weights */
 	if (!e->locked || !e->keep || nsub < 0) {
 		ft_measure_eval_free(e);
 		return NULL;
@@ -257,6 +354,9 @@ ft_status ft_measure_eval_create(const ft_chain *c, int k, unsigned want, ft_eva
 	 * a time is the same bits by construction (sweeps of them are slower) */
 	if (want & SWING_BITS)
 		(*out)->row = NULL;
+	/* nor the expected ones: every set, no screening, one at a time */
+	if (want & EXPECT_BITS)
+		(*out)->row = NULL;
 	return FT_OK;
 }
 
@@ -270,6 +370,7 @@ void ft_measure_eval_free(ft_eval *e)
 		free(e->each[m]);
 	free(e->work);
 	free(e->screen);
+	free(e->weight);
 	free(e);
 }
 
@@ -556,6 +657,28 @@ static ft_status sdfm_run(ft_eval *e, int n, int p, ft_result *r)
 	return FT_OK;
 }
 
+/* The expected measures wanted: the weighted sums of their bases'
+ * per-set values (in cs's units, as those), in subset order, the sets of
+ * weight 0 left out; then the bases not wanted themselves forgotten. */
+static void expect_all(ft_eval *e, ft_result *r)
+{
+	for (int m = 0; m < FT_NMEASURES; m++) {
+		if (!(e->want & 1u << m) || !measures[m].base)
+			continue;
+		const double *v = e->each[measures[m].base];
+		double sum = 0;
+		for (int f = 0; f < e->nsub; f++)
+			if (e->weight[f] != 0)
+				sum += e->weight[f] * v[f];
+		r->value[m] = sum;
+	}
+	for (int m = 0; m < FT_NMEASURES; m++)
+		if ((e->calc & ~e->want) & 1u << m) {
+			r->each[m] = NULL;
+			r->worst[m] = -1;
+		}
+}
+
 ft_status ft_measure_eval_run(ft_eval *e, const double *theta, ft_result *r)
 {
 	const unsigned kin = 1u << FT_KM | 1u << FT_MANIP | 1u << FT_COND;
@@ -572,7 +695,7 @@ ft_status ft_measure_eval_run(ft_eval *e, const double *theta, ft_result *r)
 	double pos[2 * MAXN + 2], dir[2 * MAXN];
 	ft_chain_positions(&e->cs, theta, pos, dir);
 	ft_jacobian_from(&e->cs, pos, e->J);
-	if (e->want & (dyn | 1u << FT_DFM | SWING_BITS))
+	if (e->calc & (dyn | 1u << FT_DFM | SWING_BITS))
 		ft_inertia_from(&e->cs, pos, dir, e->M);
 
 	if (e->want & kin) {
@@ -586,7 +709,7 @@ ft_status ft_measure_eval_run(ft_eval *e, const double *theta, ft_result *r)
 			return st;
 		set_whole(r, e->want, FT_DM, FT_DMANIP, FT_DCOND, s);
 	}
-	if (e->want & 1u << FT_KFM) {
+	if (e->calc & 1u << FT_KFM) {
 		for (int f = 0; f < e->nsub; f++) {
 			ft_linalg_select_columns(2, e->J, 2, e->keep + f * p, p, Jr);
 			if (svals_2xp(e, Jr, p, s) != 0)
@@ -603,9 +726,9 @@ ft_status ft_measure_eval_run(ft_eval *e, const double *theta, ft_result *r)
 		}
 		set_min_abs(r, FT_KDET, e->each[FT_KDET], e->nsub);
 	}
-	if (e->want & 1u << FT_RFM)
+	if (e->calc & 1u << FT_RFM)
 		rfm_run(e, n, p, r);
-	if (e->want & 1u << FT_DFM) {
+	if (e->calc & 1u << FT_DFM) {
 		for (int f = 0; f < e->nsub; f++) {
 			const int *keep = e->keep + f * p;
 			int minor = 0;
@@ -618,10 +741,12 @@ ft_status ft_measure_eval_run(ft_eval *e, const double *theta, ft_result *r)
 		}
 		set_min(r, FT_DFM, e->each[FT_DFM], e->nsub);
 	}
-	if ((e->want & 1u << FT_SFM) && (st = sfm_run(e, n, e->k, p, r)) != FT_OK)
+	if ((e->calc & 1u << FT_SFM) && (st = sfm_run(e, n, e->k, p, r)) != FT_OK)
 		return st;
-	if ((e->want & 1u << FT_SDFM) && (st = sdfm_run(e, n, p, r)) != FT_OK)
+	if ((e->calc & 1u << FT_SDFM) && (st = sdfm_run(e, n, p, r)) != FT_OK)
 		return st;
+	if (e->want & EXPECT_BITS)
+		expect_all(e, r);
 	return unscale_all(e, r);
 }
 

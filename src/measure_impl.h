@@ -27,6 +27,7 @@ struct ft_eval {
 	double fx[FT_NMEASURES]; /* 2^ex[m] if a normal double, else 0 */
 	int k;
 	unsigned want;
+	unsigned calc;          /* want and the base measures of the expected ones wanted */
 	int nsub;
 	int *locked;            /* nsub rows of k locked joints */
 	int *keep;              /* nsub rows of n-k working joints */
@@ -39,6 +40,7 @@ struct ft_eval {
 	bool lapack;            /* the general LAPACK path instead of the fast one */
 	ft_row_kernel row;      /* the row kernel for this machine, or NULL: one configuration at a time */
 	double *screen;         /* the row kernel's bounds: 2 nsub vectors (aligned to 64 bytes) */
+	double *weight;         /* nsub: ft_measure_weights, with an expected measure wanted */
 };
 
 #endif

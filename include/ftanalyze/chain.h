@@ -30,6 +30,13 @@ typedef struct {
 	 * freely (a zeroed chain has no limits). */
 	bool limited[FT_MAX_LINKS];
 	double lo[FT_MAX_LINKS], hi[FT_MAX_LINKS];
+	/* Failure probabilities: pfail[i] in [0, 1], the probability that
+	 * joint i fails during the task, the joints independently; they
+	 * weigh the failure sets of the expected measures (measure.h,
+	 * ft_measure_weights).  Where !pfail_given every joint is equally
+	 * likely to fail (pfail[] unused). */
+	bool pfail_given;
+	double pfail[FT_MAX_LINKS];
 } ft_chain;
 
 /* The field of a chain that ft_chain_check() found wrong. */
@@ -40,6 +47,7 @@ typedef enum {
 	FT_FIELD_COM,           /* a centre-of-mass offset not finite */
 	FT_FIELD_INERTIA,       /* an inertia not finite or < 0 */
 	FT_FIELD_LIMIT,         /* a joint limit not finite, lo >= hi, hi - lo >= 2 pi, or beyond +-2 pi */
+	FT_FIELD_PFAIL,         /* a failure probability (pfail_given) outside [0, 1] */
 } ft_chain_field;
 
 /* Fill com[] and inertia[] for those not given explicitly: thin uniform rods,

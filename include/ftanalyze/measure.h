@@ -38,7 +38,23 @@
  * is kfm with the failed joints free instead of locked (SJ_F = FJ where
  * M_fa = 0: a free joint the others do not drive stays put), and sdfm
  * dfm (FJ FM^-1, FM = M_aa) with the failed joints' reaction.  Both need M
- * (they count as dynamic); sfm scales as l, sdfm as 1 / (m l). */
+ * (they count as dynamic); sfm scales as l, sdfm as 1 / (m l).
+ *
+ *   ekfm = sum_F w_F sigma_min(FJ),  likewise edfm, erfm, esfm, esdfm
+ *
+ * the expected values of kfm, dfm, rfm, sfm and sdfm's per-set values
+ * when the joints fail independently with the robot's failure
+ * probabilities p_i (ft_chain.pfail) and exactly k of them have failed:
+ * w_F = P(F | k failed) = prod_F p_i prod_~F (1 - p_j) / (the same summed
+ * over all k-sets), ft_measure_weights; with equal probabilities (the
+ * default) the mean over the C(n, k) sets.  Weighing failures by how
+ * likely each joint is to fail is the direction of the group's later work
+ * (issue 16); this form, independent joints conditioned on exactly k
+ * failures, is this tool's own (no equation of a paper).
+ * Every set enters (no screening), sets of weight 0 are left out (a NaN or
+ * infinite value of theirs too).  Each scales as its base measure.  Not
+ * fault measures in the sense of ft_measure_fault: their value is no
+ * minimum over the sets, so ft_result has no each[] or worst[] for them. */
 #ifndef FTANALYZE_MEASURE_H
 #define FTANALYZE_MEASURE_H
 
@@ -50,6 +66,7 @@ typedef enum {
 	FT_KM, FT_DM, FT_KFM, FT_DFM,
 	FT_MANIP, FT_DMANIP, FT_COND, FT_DCOND, FT_KDET, FT_RFM,
 	FT_SFM, FT_SDFM,
+	FT_EKFM, FT_EDFM, FT_ERFM, FT_ESFM, FT_ESDFM,
 	FT_NMEASURES
 } ft_measure_id;
 
@@ -61,6 +78,22 @@ const char *ft_measure_title(ft_measure_id id);   /* one line, for help */
 int ft_measure_lookup(const char *name);           /* id, or -1 */
 bool ft_measure_dynamic(ft_measure_id id);         /* needs M */
 bool ft_measure_fault(ft_measure_id id);           /* a minimum over locked subsets */
+bool ft_measure_expected(ft_measure_id id);        /* an expectation over them (ekfm ..) */
+bool ft_measure_subsets(ft_measure_id id);         /* either: needs k and the subsets */
+/* The fault measure whose per-set values an expected one weighs (ekfm:
+ * kfm), or id itself for any other. */
+ft_measure_id ft_measure_base(ft_measure_id id);
+
+/* The weights w[s] = P(F_s | exactly k failed) of the k-subsets F_s of the
+ * n = c->n joints, in lexicographic order (as the evaluator's), the joints
+ * failing independently with probabilities c->pfail (equal if
+ * !c->pfail_given: w = 1 / C(n, k)).  Each product is formed as a
+ * mantissa and a binary exponent, so none under- or overflows; a factor
+ * 0 (p_i = 0 for i in F, p_j = 1 for j not in F) makes the weight exactly
+ * 0.  FT_OK; FT_EINVAL if k is outside 1 .. n or every product is 0 (no k
+ * joints can fail together: fewer than k joints with p > 0, or more than
+ * k with p = 1), w then unset; FT_ELIMIT if C(n, k) > FT_MAX_SUBSETS. */
+ft_status ft_measure_weights(const ft_chain *c, int k, double *w);
 
 /* Number of k-subsets of n joints, or -1 if it exceeds FT_MAX_SUBSETS. */
 long ft_measure_subset_count(int n, int k);
@@ -94,16 +127,17 @@ typedef struct {
 
 /* Why an evaluator cannot be made for (chain, k, want). */
 typedef enum {
-	FT_EVAL_K_RANGE,        /* k outside 1 .. n - 2 for a fault measure (or n out of range) */
+	FT_EVAL_K_RANGE,        /* k outside 1 .. n - 2 for a fault or expected measure (or n out of range) */
 	FT_EVAL_KDET_SQUARE,    /* kdet with k != n - 2: the failure Jacobians are not square */
 	FT_EVAL_SUBSETS,        /* C(n, k) > FT_MAX_SUBSETS */
 	FT_EVAL_MASSLESS,       /* a dynamic measure, and the last link has neither mass nor inertia */
+	FT_EVAL_IMPOSSIBLE,     /* an expected measure, and no k joints can fail together (ft_measure_weights) */
 } ft_eval_problem;
 
 /* Can an evaluator be made for chain c, k simultaneously locked joints
  * (1 <= k <= n-2, ignored unless a fault measure is wanted; kdet needs
  * k = n-2) and the measures whose bits (1u << id) are set in want?  FT_OK;
- * FT_EINVAL (K_RANGE, KDET_SQUARE), FT_ELIMIT (SUBSETS) or FT_EINERTIA
+ * FT_EINVAL (K_RANGE, KDET_SQUARE, IMPOSSIBLE), FT_ELIMIT (SUBSETS) or FT_EINERTIA
  * (MASSLESS: M is singular at every configuration), with *why. */
 ft_status ft_measure_eval_check(const ft_chain *c, int k, unsigned want, ft_eval_problem *why);
 
@@ -151,8 +185,9 @@ void ft_measure_mark_outside(ft_eval *e, ft_result *r);
  * several configurations at a time (the per-subset values are not kept).
  * FT_OK with *done = count; or the status of the first configuration that
  * fails, *done its index and *r its ft_result (bad_joint), the values
- * before it filled.  With sfm or sdfm requested the row is done one
- * configuration at a time by ft_measure_eval_run (so bit for bit too). */
+ * before it filled.  With sfm, sdfm or an expected measure requested the
+ * row is done one configuration at a time by ft_measure_eval_run (so bit
+ * for bit too). */
 ft_status ft_measure_eval_row(ft_eval *e, const double *theta, int j, const double *t, long count,
                               double *values, long *done, ft_result *r);
 

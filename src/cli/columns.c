@@ -36,17 +36,17 @@ int cli_cols_measures(cli_cols *c, const char *list)
 		return ft_error("--measures: '%s' is not a list of measures", list);
 	for (int i = 0; i < n && n > 1; i++)
 		if (strcmp(tok[i], "all") == 0)
-			return ft_error("--measures: 'all' stands alone (it is every measure but kdet, rfm, sfm "
-			                "and sdfm)");
+			return ft_error("--measures: 'all' stands alone (it is every measure but kdet, rfm, sfm, "
+			                "sdfm and the expected ones)");
 	c->nmeasures = 0;
 	c->want = 0;
 	if (n == 1 && strcmp(tok[0], "all") == 0) {
 		/* not kdet, only defined for square failure Jacobians, nor rfm, nan
 		 * at every singular configuration a grid holds (and 'all' meant
 		 * these eight before rfm came), nor the free-swinging sfm and sdfm
-		 * (the same eight still) */
+		 * (the same eight still), nor the expected measures (likewise) */
 		for (int m = 0; m < FT_NMEASURES; m++)
-			if (m != FT_KDET && m != FT_RFM && m != FT_SFM && m != FT_SDFM) {
+			if (m != FT_KDET && m != FT_RFM && m != FT_SFM && m != FT_SDFM && !ft_measure_expected(m)) {
 				c->measure[c->nmeasures++] = m;
 				c->want |= 1u << m;
 			}
@@ -56,7 +56,8 @@ int cli_cols_measures(cli_cols *c, const char *list)
 		int m = ft_measure_lookup(tok[i]);
 		if (m < 0)
 			return ft_error("--measures: unknown measure '%s' (km, dm, kfm, dfm, manip, "
-			                "dmanip, cond, dcond, kdet, rfm, sfm, sdfm or all)", tok[i]);
+			                "dmanip, cond, dcond, kdet, rfm, sfm, sdfm, ekfm, edfm, erfm, esfm, esdfm "
+			                "or all)", tok[i]);
 		if (c->want & 1u << m)
 			return ft_error("--measures: '%s' given twice", tok[i]);
 		c->want |= 1u << m;
@@ -98,9 +99,9 @@ int cli_cols_check(const cli_cols *c, const ft_chain *chain)
 			char names[128] = "";
 			int count = 0, total = 0;
 			for (int m = 0; m < FT_NMEASURES; m++)
-				total += (c->want >> m & 1) && ft_measure_fault(m);
+				total += (c->want >> m & 1) && ft_measure_subsets(m);
 			for (int m = 0; m < FT_NMEASURES; m++)
-				if ((c->want >> m & 1) && ft_measure_fault(m)) {
+				if ((c->want >> m & 1) && ft_measure_subsets(m)) {
 					size_t w = strlen(names);
 					snprintf(names + w, sizeof names - w, "%s%s", count == 0 ? "" :
 					         count == total - 1 ? " and " : ", ", ft_measure_name(m));
@@ -128,6 +129,15 @@ int cli_cols_check(const cli_cols *c, const ft_chain *chain)
 				return ft_error_at(chain->name, 0, "link %d has neither mass nor inertia, so the "
 				                   "inertia matrix is singular and %s is undefined", n,
 				                   ft_measure_name(c->measure[i])), EXIT_DATA;
+		break;
+	case FT_EVAL_IMPOSSIBLE:
+		for (int i = 0; i < c->nmeasures; i++)
+			if (ft_measure_expected(c->measure[i]))
+				return ft_error_at(chain->name, 0, "no %d joint%s can fail together with these failure "
+				                   "probabilities (fewer than %d with p > 0, or more than %d with p = 1), "
+				                   "so %s is undefined", c->k, c->k == 1 ? "" : "s", c->k, c->k,
+				                   ft_measure_name(c->measure[i])), EXIT_DATA;
+		break;
 	}
 	return EXIT_DATA;
 }

@@ -114,6 +114,11 @@ int cli_parse_method_measure(const char *arg, ft_measure_id *m)
 		         "dfm, the inverse function kfm or dfm); print %s with -m %s", arg, arg, arg);
 		return EXIT_USAGE;
 	}
+	if (id >= 0 && ft_measure_expected(id)) {      /* a weighted sum: its generalized gradient is not the hull of the sets' */
+		ft_error("--measure: %s has no analytic gradient here (the gradient method raises km, dm, kfm or "
+		         "dfm, the inverse function kfm or dfm); print %s with -m %s", arg, arg, arg);
+		return EXIT_USAGE;
+	}
 	if (id != FT_KM && id != FT_DM && id != FT_KFM && id != FT_DFM) {
 		ft_error("--measure: '%s' is not km, dm, kfm or dfm", arg);
 		return EXIT_USAGE;

@@ -31,7 +31,8 @@ static const struct command {
 static void usage(FILE *f)
 {
 	fputs("usage: ftanalyze [--robot FILE | --preset NAME] [--lengths L,..] [--masses M,..]\n"
-	      "                 [--limits LO:HI,..] COMMAND [OPTIONS] [ARGS]\n"
+	      "                 [--limits LO:HI,..] [--failure-probability P,..]\n"
+	      "                 COMMAND [OPTIONS] [ARGS]\n"
 	      "       ftanalyze help [COMMAND] | --help | --version\n\n"
 	      "Fault tolerance of redundant planar arms (Lewis & Maciejewski, 1994).\n\n"
 	      "Commands:\n", f);
@@ -44,6 +45,9 @@ static void usage(FILE *f)
 	      "  --masses M,..     replace the link masses (kg)\n"
 	      "  --limits L,..     replace the joint limits: LO:HI in degrees, or - for none,\n"
 	      "                    one per joint\n"
+	      "  --failure-probability P,..\n"
+	      "                    each joint's probability of failing during the task, in\n"
+	      "                    [0, 1]: the weights of the expected measures (ekfm, ..)\n"
 	      "  --progress        show progress on stderr even when it is not a terminal\n"
 	      "  --quiet           never show progress (default: when stderr is a terminal)\n\n"
 	      "Exit status: 0 success, 1 data, numeric or I/O failure, 2 usage error.\n"

@@ -17,6 +17,7 @@ bool cli_robot_option(cli_robot *r, int opt, const char *arg)
 	case OPT_LENGTHS: r->lengths = arg; return true;
 	case OPT_MASSES: r->masses = arg; return true;
 	case OPT_LIMITS: r->limits = arg; return true;
+	case OPT_PFAIL: r->pfail = arg; return true;
 	case OPT_QUIET: r->progress = 0; return true;
 	case OPT_PROGRESS: r->progress = 1; return true;
 	}
@@ -90,6 +91,29 @@ static int override_limits(const char *list, ft_chain *c)
 	return 0;
 }
 
+/* --failure-probability: one probability in [0, 1] per joint. */
+static int override_pfail(const char *list, ft_chain *c)
+{
+	double v[FT_MAX_LINKS + 1];
+	int n = ft_parse_list(list, v, FT_MAX_LINKS + 1, "--failure-probability");
+
+	if (n < 0)
+		return EXIT_USAGE;
+	if (n != c->n) {
+		ft_error("--failure-probability: %d values but the robot has %d joints", n, c->n);
+		return EXIT_USAGE;
+	}
+	for (int i = 0; i < n; i++) {
+		if (!(v[i] >= 0 && v[i] <= 1)) {
+			ft_error("--failure-probability: joint %d: %g is not a probability in [0, 1]", i + 1, v[i]);
+			return EXIT_USAGE;
+		}
+		c->pfail[i] = v[i];
+	}
+	c->pfail_given = true;
+	return 0;
+}
+
 int cli_load_robot(const cli_robot *r, ft_chain *c)
 {
 	int n0, rc;
@@ -128,14 +152,21 @@ int cli_load_robot(const cli_robot *r, ft_chain *c)
 			ft_error("--lengths: %d links but the robot has limits for %d joints: give --limits too", c->n, n0);
 			return EXIT_USAGE;
 		}
+		if (c->pfail_given && !r->pfail) {
+			ft_error("--lengths: %d links but the robot has failure probabilities for %d joints: give "
+			         "--failure-probability too", c->n, n0);
+			return EXIT_USAGE;
+		}
 	}
 	if (r->limits && (rc = override_limits(r->limits, c)))
 		return rc;
-	if (r->lengths || r->masses || r->limits) {
+	if (r->pfail && (rc = override_pfail(r->pfail, c)))
+		return rc;
+	if (r->lengths || r->masses || r->limits || r->pfail) {
 		char base[FT_NAME_MAX];
 		snprintf(base, sizeof base, "%s", c->name);
-		snprintf(c->name, sizeof c->name, "%.40s%s%s%s", base, r->lengths ? "+lengths" : "",
-		         r->masses ? "+masses" : "", r->limits ? "+limits" : "");
+		snprintf(c->name, sizeof c->name, "%.40s%s%s%s%s", base, r->lengths ? "+lengths" : "",
+		         r->masses ? "+masses" : "", r->limits ? "+limits" : "", r->pfail ? "+pfail" : "");
 	}
 	ft_chain_default_rods(c);
 	if (ft_robot_check(c, r->lengths || r->masses ? "--lengths/--masses" : c->name))
@@ -161,6 +192,8 @@ void cli_print_robot_header(FILE *f, const ft_chain *c)
 		fputs("; limits (degrees)", f);
 		ft_limits_write(f, c);
 	}
+	if (c->pfail_given)
+		print_row(f, "failure-probability", c->pfail, c->n);
 	fputc('\n', f);
 }
 

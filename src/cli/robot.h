@@ -13,10 +13,11 @@ typedef struct {
 	const char *lengths;    /* --lengths L,.. */
 	const char *masses;     /* --masses M,.. */
 	const char *limits;     /* --limits LO:HI|-,.. */
+	const char *pfail;      /* --failure-probability P,.. */
 	int progress;           /* -1 on a terminal (the default), 0 never (--quiet), 1 always (--progress) */
 } cli_robot;
 
-enum { OPT_ROBOT = 0x100, OPT_PRESET, OPT_LENGTHS, OPT_MASSES, OPT_LIMITS, OPT_QUIET, OPT_PROGRESS, OPT_FIRST_FREE };
+enum { OPT_ROBOT = 0x100, OPT_PRESET, OPT_LENGTHS, OPT_MASSES, OPT_LIMITS, OPT_PFAIL, OPT_QUIET, OPT_PROGRESS, OPT_FIRST_FREE };
 
 /* The robot options, and --quiet and --progress: accepted everywhere. */
 #define CLI_ROBOT_OPTIONS \
@@ -25,6 +26,7 @@ enum { OPT_ROBOT = 0x100, OPT_PRESET, OPT_LENGTHS, OPT_MASSES, OPT_LIMITS, OPT_Q
 	{"lengths", required_argument, NULL, OPT_LENGTHS}, \
 	{"masses", required_argument, NULL, OPT_MASSES}, \
 	{"limits", required_argument, NULL, OPT_LIMITS}, \
+	{"failure-probability", required_argument, NULL, OPT_PFAIL}, \
 	{"quiet", no_argument, NULL, OPT_QUIET}, \
 	{"progress", no_argument, NULL, OPT_PROGRESS}
 
