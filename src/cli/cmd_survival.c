@@ -101,6 +101,7 @@ struct survival {
 	double *times, *theta;
 	long ntimes, nsets;
 	int *sets;
+	double *weight;         /* the sets' P(F | k failed), with failure probabilities only */
 	ft_survival_event *ev;
 };
 
@@ -249,6 +250,19 @@ static int survival_load(const struct opts *o, cli_robot *robot, struct survival
 	if ((s->nsets = ft_measure_subset_count(n, k)) < 0) {
 		ft_error("--failures: C(%d, %d) locked-joint subsets exceed the limit of %ld", n, k, FT_MAX_SUBSETS);
 		return EXIT_USAGE;
+	}
+	/* the expected fraction's weights (ft_measure_weights), in the sets' lexicographic order */
+	if (s->chain.pfail_given) {
+		ft_status ws = (s->weight = malloc(sizeof(double) * (size_t)s->nsets)) ? ft_measure_weights(&s->chain, k, s->weight)
+		               : FT_ENOMEM;
+		if (ws == FT_EINVAL)
+			return ft_error_at(s->chain.name, 0, "no %d joint%s can fail together with these failure probabilities "
+			                   "(fewer than %d with p > 0, or more than %d with p = 1)", k, k == 1 ? "" : "s", k, k),
+			       EXIT_DATA;
+		if (ws != FT_OK) {
+			ft_error("survival: %s", ft_strerror(ws));
+			return EXIT_DATA;
+		}
 	}
 	if (o->initial) {
 		if ((ninit = ft_parse_list(o->initial, s->init, FT_MAX_LINKS + 1, "--initial")) < 0)
@@ -464,6 +478,13 @@ static int survival_summary(FILE *f, const struct opts *o, const struct survival
 		cli_cols_number(num, cols, w->lost);
 		fprintf(f, "%c%s\n", sep, num);
 	}
+	if (s->weight) {        /* the fraction of events survived, each set weighed by its likelihood */
+		double e = 0;
+		for (long q = 0; q < s->nsets; q++)
+			e += s->weight[q] * per[q].fraction;
+		cli_cols_number(num, cols, e);
+		fprintf(f, "%sexpected%c-%c-%c%s%c-%c-%c-%c-\n", pre, sep, sep, sep, num, sep, sep, sep, sep);
+	}
 	free(per);
 	return 0;
 }
@@ -589,6 +610,7 @@ int cmd_survival(int argc, char **argv, cli_robot *robot)
 	free(s.times);
 	free(s.theta);
 	free(s.sets);
+	free(s.weight);
 	free(s.ev);
 	return rc;
 }
