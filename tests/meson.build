@@ -5,7 +5,7 @@ first = {'optimum' : 18, 'cli-optimum' : 10, 'manifold' : 8, 'cli-inverse' : 7, 
          'cli-outputs' : 5, 'cli-figures' : 4, 'number' : 5, 'cli-failure' : 3, 'cli-simulate' : 4, 'failure' : 5,
          'survival' : 3, 'cli-sweep' : 3, 'selfmotion' : 3, 'cli-design' : 2, 'cli-regions' : 2, 'measure' : 2, 'wsgrid' : 2}
 
-foreach t : ['ascent', 'gradient', 'io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion', 'simulate', 'failure', 'sweep', 'inverse', 'path', 'row', 'manifold', 'workspace', 'rfm', 'wsgrid', 'swing']
+foreach t : ['ascent', 'gradient', 'io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion', 'simulate', 'failure', 'sweep', 'inverse', 'path', 'row', 'manifold', 'workspace', 'rfm', 'wsgrid', 'swing', 'prob']
   exe = executable('test_' + t, 'unit/test_' + t + '.c',
     dependencies : [core_dep, cmocka_dep])
   test(t, exe, env : unit_env, protocol : 'tap', suite : 'unit', timeout : 120,
@@ -17,7 +17,7 @@ cli_env = environment({
   'FTANALYZE' : ftanalyze.full_path(),
   'SRCDIR' : meson.project_source_root(),
 })
-foreach t : ['measure', 'sweep', 'optimum', 'regions', 'selfmotion', 'inverse', 'simulate', 'failure', 'survival', 'progress', 'errors', 'robot', 'docs', 'figures', 'outputs', 'numbers', 'workspace', 'design']
+foreach t : ['measure', 'sweep', 'optimum', 'regions', 'selfmotion', 'inverse', 'simulate', 'failure', 'survival', 'progress', 'errors', 'robot', 'docs', 'figures', 'outputs', 'numbers', 'workspace', 'design', 'prob']
   test('cli-' + t, sh, args : [files('cli/' + t + '.sh')],
     env : cli_env, depends : ftanalyze, suite : 'cli', protocol : 'tap', timeout : 180,
     priority : first.get('cli-' + t, 0))

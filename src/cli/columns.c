@@ -320,7 +320,8 @@ void cli_table_options_usage(FILE *f, int precision, bool lapack)
 void cli_measure_options_usage(FILE *f)
 {
 	fputs("  -m, --measures LIST   measures to print (default km,dm,kfm,dfm; 'all', alone, for\n"
-	      "                        every one but kdet, rfm, sfm and sdfm):\n", f);
+	      "                        every one but kdet, rfm, sfm and sdfm, nor the expected\n"
+	      "                        ones e.., weighed by the failure probabilities):\n", f);
 	for (int i = 0; i < FT_NMEASURES; i++)
 		fprintf(f, "                          %-7s %s\n", ft_measure_name(i), ft_measure_title(i));
 	fputs("  -k, --failures K      K joints locked at once for the fault measures (default 1)\n"

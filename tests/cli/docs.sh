@@ -26,8 +26,11 @@ done
 for m in km dm kfm dfm manip dmanip cond dcond kdet; do
 	grep -q "^\\.It Cm $m\$" "$MAN1" || missing="$missing $m"
 done
+for m in ekfm edfm erfm esfm esdfm; do
+	grep "^\\.It Cm ekfm " "$MAN1" | grep -qw "$m" || missing="$missing $m"
+done
 check "every measure is in ftanalyze(1)${missing:+ (missing:$missing)}" test -z "$missing"
-for key in name length mass com inertia; do
+for key in name length mass com inertia limits failure-probability; do
 	grep -q "^\\.It Ic $key" "$MAN5" || missing="$missing $key"
 done
 check "every robot key is in ftanalyze-robot(5)${missing:+ (missing:$missing)}" test -z "$missing"

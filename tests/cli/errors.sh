@@ -11,7 +11,7 @@ fails 2 "$P measure: unknown option '--bogus' (ftanalyze help measure)" "unknown
 fails 2 "$P measure: option '--failures' needs a value" "option without its value" "$FT" measure --failures
 fails 2 "$P option '--robot' needs a value" "global option without its value" "$FT" --robot
 fails 2 "$P help: unknown command 'frob'" "help for an unknown command" "$FT" help frob
-fails 2 "$P --measures: unknown measure 'xyz' (km, dm, kfm, dfm, manip, dmanip, cond, dcond, kdet, rfm, sfm, sdfm or all)" \
+fails 2 "$P --measures: unknown measure 'xyz' (km, dm, kfm, dfm, manip, dmanip, cond, dcond, kdet, rfm, sfm, sdfm, ekfm, edfm, erfm, esfm, esdfm or all)" \
 	"unknown measure" "$FT" measure -m km,xyz 0 0 0
 fails 2 "$P --measures: 'km' given twice" "measure given twice" "$FT" measure -m km,km 0 0 0
 fails 2 "$P --measures: '' is not a list of measures" "empty measure list" "$FT" measure -m '' 0 0 0
@@ -143,9 +143,9 @@ fails 1 "$P <stdin>:1: inertia matrix singular at this configuration (its leadin
 
 
 # messages: the exact wording, singular and plural
-fails 2 "$P --measures: 'all' stands alone (it is every measure but kdet, rfm, sfm and sdfm)" "'all' with other measures" \
+fails 2 "$P --measures: 'all' stands alone (it is every measure but kdet, rfm, sfm, sdfm and the expected ones)" "'all' with other measures" \
 	"$FT" measure -m all,km 0 0 0
-fails 2 "$P --measures: 'all' stands alone (it is every measure but kdet, rfm, sfm and sdfm)" "'all' twice" \
+fails 2 "$P --measures: 'all' stands alone (it is every measure but kdet, rfm, sfm, sdfm and the expected ones)" "'all' twice" \
 	"$FT" measure -m all,all 0 0 0
 fails 2 "$P kdet needs square failure Jacobians: 1 locked joint of 4 leaves 3, not 2 (use --failures 2)" \
 	"one locked joint: singular" "$FT" --lengths 1,1,1,1 --masses 1,1,1,1 measure -m kdet 0 0 0 0

@@ -55,7 +55,7 @@ check "--draw: joint positions with the links' lengths and the end effector by t
 
 # bad input
 fails 2 "$P --measure: one measure at a time ('km,kfm')" "two measures" "$FT" optimum -m km,kfm
-fails 2 "$P --measures: unknown measure 'xx' (km, dm, kfm, dfm, manip, dmanip, cond, dcond, kdet, rfm, sfm, sdfm or all)" \
+fails 2 "$P --measures: unknown measure 'xx' (km, dm, kfm, dfm, manip, dmanip, cond, dcond, kdet, rfm, sfm, sdfm, ekfm, edfm, erfm, esfm, esdfm or all)" \
 	"unknown measure" "$FT" optimum -m xx
 fails 2 "$P --scan: 3 is out of range [4, 100000]" "too coarse a scan" "$FT" optimum --scan 3
 fails 2 "$P --scan: 100000 points per angle over 2 angles is 1e+10 grid points; the limit is 2e8" \
