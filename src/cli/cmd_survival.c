@@ -256,9 +256,9 @@ static int survival_load(const struct opts *o, cli_robot *robot, struct survival
 		ft_status ws = (s->weight = malloc(sizeof(double) * (size_t)s->nsets)) ? ft_measure_weights(&s->chain, k, s->weight)
 		               : FT_ENOMEM;
 		if (ws == FT_EINVAL)
-			return ft_error_at(s->chain.name, 0, "no %d joint%s can fail together with these failure probabilities "
-			                   "(fewer than %d with p > 0, or more than %d with p = 1)", k, k == 1 ? "" : "s", k, k),
-			       EXIT_DATA;
+			return (k == 1 ? ft_error_at(s->chain.name, 0, "every failure probability is 0: no joint can fail")
+			        : ft_error_at(s->chain.name, 0, "no %d joints can fail together with these failure probabilities "
+			                      "(fewer than %d with p > 0, or more than %d with p = 1)", k, k, k)), EXIT_DATA;
 		if (ws != FT_OK) {
 			ft_error("survival: %s", ft_strerror(ws));
 			return EXIT_DATA;

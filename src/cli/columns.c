@@ -133,10 +133,12 @@ int cli_cols_check(const cli_cols *c, const ft_chain *chain)
 	case FT_EVAL_IMPOSSIBLE:
 		for (int i = 0; i < c->nmeasures; i++)
 			if (ft_measure_expected(c->measure[i]))
-				return ft_error_at(chain->name, 0, "no %d joint%s can fail together with these failure "
-				                   "probabilities (fewer than %d with p > 0, or more than %d with p = 1), "
-				                   "so %s is undefined", c->k, c->k == 1 ? "" : "s", c->k, c->k,
-				                   ft_measure_name(c->measure[i])), EXIT_DATA;
+				return (c->k == 1 ? ft_error_at(chain->name, 0, "every failure probability is 0: no joint "
+				                                "can fail, so %s is undefined", ft_measure_name(c->measure[i]))
+				        : ft_error_at(chain->name, 0, "no %d joints can fail together with these failure "
+				                      "probabilities (fewer than %d with p > 0, or more than %d with p = 1), "
+				                      "so %s is undefined", c->k, c->k, c->k, ft_measure_name(c->measure[i]))),
+				       EXIT_DATA;
 		break;
 	}
 	return EXIT_DATA;

@@ -35,6 +35,9 @@ bad 'failure-probability' "'failure-probability' needs a value" "an empty key is
 printf 'length 1 1 1\nfailure-probability 0 0 0\nmass 1 1 1\nfailure-probability 0 0 0\n' >"$tmp/b.robot"
 fails 1 "ftanalyze: $tmp/b.robot:4: 'failure-probability' given twice (first on line 2)" "a key given twice is refused" \
 	"$FT" --robot "$tmp/b.robot" robot
+echo keep >"$tmp/old"
+"$FT" --robot "$tmp/b.robot" measure -m ekfm -o "$tmp/old" 0 90 90 2>/dev/null
+check "a refused robot leaves -o as it was" sh -c 'test $0 -eq 1 && test "$(cat "$1")" = keep' $? "$tmp/old"
 fails 2 "ftanalyze: --failure-probability: 2 values but the robot has 3 joints" "--failure-probability: the count must be n" \
 	"$FT" --failure-probability 0.1,0.2 robot
 fails 2 "ftanalyze: --failure-probability: joint 2: 2 is not a probability in [0, 1]" "--failure-probability: each in [0, 1]" \
@@ -43,6 +46,12 @@ fails 2 "ftanalyze: --lengths: 4 links but the robot has failure probabilities f
 	"--lengths changing n needs the probabilities again" "$FT" --robot "$tmp/p.robot" --lengths 1,1,1,1 --masses 1,1,1,1 robot
 fails 1 "ftanalyze: paper+lengths+masses+pfail: no 2 joints can fail together with these failure probabilities (fewer than 2 with p > 0, or more than 2 with p = 1), so ekfm is undefined" \
 	"two failures with one joint that can fail: ekfm refused" "$FT" --lengths 1,1,1,1 --masses 1,1,1,1 --failure-probability 0,0.5,0,0 measure -k 2 -m ekfm 0 90 90 90
+fails 2 "ftanalyze: ekfm needs a redundant arm of 3 or more joints; this robot has 2 (--measures km,dm,manip,dmanip,cond,dcond work)" \
+	"a 2-link arm: ekfm refused as kfm is" "$FT" --lengths 1,1 --masses 1,1 measure -m ekfm 0 90
+fails 1 "ftanalyze: paper+pfail: every failure probability is 0: no joint can fail" \
+	"survival refuses probabilities with which no joint can fail" "$FT" --failure-probability 0,0,0 survival --path "$SRC/data/paths/spiral.path"
+fails 1 "ftanalyze: paper+pfail: every failure probability is 0: no joint can fail, so esfm is undefined" \
+	"one failure, every probability 0: esfm refused" "$FT" --failure-probability 0,0,0 measure -m km,esfm 0 90 90
 check "the same probabilities leave kfm defined" "$FT" --lengths 1,1,1,1 --masses 1,1,1,1 --failure-probability 0,0.5,0,0 measure -k 2 -m kfm 0 90 90 90
 fails 2 "ftanalyze: --measure: ekfm has no analytic gradient here (the gradient method raises km, dm, kfm or dfm, the inverse function kfm or dfm); print ekfm with -m ekfm" \
 	"the gradient method refuses ekfm" "$FT" simulate --path "$SRC/data/paths/spiral.path" --method gradient --measure ekfm
