@@ -364,12 +364,46 @@ static void test_refusals_and_base(void **state)
 	ft_measure_eval_free(e2);
 }
 
+/* A row (the sweeps' path) gives ft_measure_eval_run's values bit for
+ * bit, and the base measure beside an expected one is the row kernel's. */
+static void test_row(void **state)
+{
+	gsl_rng *r = test_rng(7);
+	ft_chain c = random_chain(r, 5, 0);
+	double theta[5] = {0.1, 0.7, -1.2, 2.0, 0.4}, t[9], v[9 * FT_NMEASURES], vk[9 * FT_NMEASURES];
+	unsigned want = 1u << FT_KFM | 1u << FT_EKFM | 1u << FT_EDFM | 1u << FT_ERFM;
+	ft_result res;
+	long done;
+
+	(void)state;
+	c.pfail_given = true;
+	for (int j = 0; j < 5; j++)
+		c.pfail[j] = uniform(r, 0, 1);
+	for (int i = 0; i < 9; i++)
+		t[i] = uniform(r, -PI, PI);
+	ft_eval *e = test_eval(&c, 2, want), *ek = test_eval(&c, 2, 1u << FT_KFM);
+	assert_int_equal(ft_measure_eval_row(e, theta, 2, t, 9, v, &done, &res), FT_OK);
+	assert_int_equal(ft_measure_eval_row(ek, theta, 2, t, 9, vk, &done, &res), FT_OK);
+	for (int i = 0; i < 9; i++) {
+		theta[2] = t[i];
+		assert_int_equal(ft_measure_eval_run(e, theta, &res), FT_OK);
+		for (int m = 0; m < FT_NMEASURES; m++)
+			if (want & 1u << m)
+				assert_true(memcmp(&v[i * FT_NMEASURES + m], &res.value[m], sizeof(double)) == 0);
+		assert_true(v[i * FT_NMEASURES + FT_KFM] == vk[i * FT_NMEASURES + FT_KFM]);
+	}
+	ft_measure_eval_free(e);
+	ft_measure_eval_free(ek);
+	gsl_rng_free(r);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_weights),
 		cmocka_unit_test(test_expected),
 		cmocka_unit_test(test_refusals_and_base),
+		cmocka_unit_test(test_row),
 	};
 	return cmocka_run_group_tests(tests, setup, NULL);
 }
