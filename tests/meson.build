@@ -5,7 +5,7 @@ first = {'optimum' : 18, 'cli-optimum' : 10, 'manifold' : 8, 'cli-inverse' : 7, 
          'cli-outputs' : 5, 'cli-figures' : 4, 'number' : 5, 'cli-failure' : 3, 'cli-simulate' : 4, 'failure' : 5,
          'survival' : 3, 'cli-sweep' : 3, 'selfmotion' : 3, 'cli-design' : 2, 'cli-regions' : 2, 'measure' : 2, 'wsgrid' : 2}
 
-foreach t : ['ascent', 'gradient', 'io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion', 'simulate', 'failure', 'sweep', 'inverse', 'path', 'row', 'manifold', 'workspace', 'rfm', 'wsgrid', 'swing']
+foreach t : ['ascent', 'gradient', 'io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion', 'simulate', 'failure', 'sweep', 'inverse', 'path', 'row', 'manifold', 'workspace', 'rfm', 'wsgrid', 'swing', 'dynamics']
   exe = executable('test_' + t, 'unit/test_' + t + '.c',
     dependencies : [core_dep, cmocka_dep])
   test(t, exe, env : unit_env, protocol : 'tap', suite : 'unit', timeout : 120,
