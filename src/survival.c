@@ -32,8 +32,13 @@ int ft_survival_record(void *ctx, const ft_sim_row *row)
 {
 	ft_survival_recorder *r = ctx;
 
+	/* a corner's second row: the rates of the segment that starts there */
+	if (r->thetadot && r->next > 0 && row->t == r->times[r->next - 1])
+		memcpy(r->thetadot + (r->next - 1) * r->n, row->thetadot, sizeof(double) * (size_t)r->n);
 	if (r->next < r->count && row->t == r->times[r->next]) {
 		memcpy(r->theta + r->next * r->n, row->theta, sizeof(double) * (size_t)r->n);
+		if (r->thetadot)
+			memcpy(r->thetadot + r->next * r->n, row->thetadot, sizeof(double) * (size_t)r->n);
 		r->next++;
 	}
 	return 0;
@@ -55,7 +60,8 @@ struct job {
 };
 
 /* Event e: lock set q at times[i] at the method's configuration there, and
- * follow the rest of the path with the locked arm. */
+ * follow the rest of the path with the locked arm; or let it swing free
+ * from the method's state there. */
 static ft_status one_event(const struct job *j, long e)
 {
 	long i = e / j->nsets, q = e % j->nsets;
@@ -67,8 +73,19 @@ static ft_status one_event(const struct job *j, long e)
 	ft_status st;
 
 	*v = (ft_survival_event){i, q, t, FT_TRACK_COMPLETES, t1, 0, (t1 - t) / (t1 - t0), 0};
-	if ((st = ft_failure_lock_set(j->c, j->theta + i * j->c->n, j->sets + q * j->k, j->k, &lk)) ||
-	    (st = ft_failure_track(&lk, p, t, j->o->dt, j->o->tol, &tr)))
+	if (j->o->swing) {
+		ft_swing_opts so = *j->o->swing;
+		unsigned long failed = 0;
+		so.dt = j->o->dt;
+		so.tol = j->o->tol;
+		for (int a = 0; a < j->k; a++)
+			failed |= 1UL << j->sets[q * j->k + a];
+		st = ft_swing_track(j->c, p, t, j->theta + i * j->c->n, j->o->thetadot + i * j->c->n, failed, &so, NULL,
+		                    NULL, &tr);
+	} else if ((st = ft_failure_lock_set(j->c, j->theta + i * j->c->n, j->sets + q * j->k, j->k, &lk)) == FT_OK) {
+		st = ft_failure_track(&lk, p, t, j->o->dt, j->o->tol, &tr);
+	}
+	if (st)
 		return st;
 	v->end = tr.end;
 	v->err = tr.err;
@@ -97,7 +114,8 @@ static void *worker(void *arg)
 static bool args_ok(const ft_chain *c, const ft_path *p, const double *times, long ntimes, const int *sets, int k,
                     long nsets, const ft_survival_opts *o)
 {
-	if (ntimes < 0 || nsets < 0 || k < 1 || k >= c->n || !(o->dt > 0) || !(o->tol > 0))
+	if (ntimes < 0 || nsets < 0 || k < 1 || k >= c->n || !(o->dt > 0) || !(o->tol > 0) ||
+	    (o->swing && !o->thetadot))
 		return false;
 	for (long i = 0; i < ntimes; i++)
 		if (!(times[i] > p->t[0] && times[i] < p->t[p->n - 1]))

@@ -3,7 +3,8 @@
  * (or each set of K joints at once) there: the reachable workspace
  * afterwards, the guaranteed workspace, and whether the rest of the path can
  * be tracked (section VI, Fig. 10).  Any chain: the locked arm's annulus is
- * exact for every chain (failure.h). */
+ * exact for every chain (failure.h).  With --failure-mode free the failed
+ * joints swing free instead (swing.h): no annulus, the tracking only. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <math.h>
@@ -17,6 +18,8 @@
 #include "ftanalyze/io.h"
 #include "ftanalyze/path.h"
 #include "ftanalyze/selfmotion.h"
+#include "ftanalyze/simulate.h"
+#include "ftanalyze/swing.h"
 
 #define GRID 1201       /* the guaranteed workspace's area on a 1201 x 1201 grid */
 
@@ -39,6 +42,13 @@ void cmd_failure_usage(FILE *f)
 	      "      --at T            the time of the failure, s (default 75)\n"
 	      "  -k, --failures K      K joints locked at once, each set of K in turn, 1 to\n"
 	      "                        n - 1 (default 1)\n"
+	      "      --failure-mode M  locked (default): the failed joints lock; free: they swing\n"
+	      "                        free with the dynamics, the healthy ones follow the rest\n"
+	      "                        by resolved acceleration (no annulus, no workspace)\n"
+	      "      --gains KP,KD     free mode: the feedback gains, 1/s^2 and 1/s (default 100,20)\n"
+	      "      --max-error E     free mode: the end-effector error that loses the path, m\n"
+	      "                        (default 0.01)\n"
+	      "      --trace FILE      free mode: every row of each run (angles, rates, torques)\n"
 	      "      --draw FILE       the arms at T, the annuli and the rest of the path, for gnuplot\n"
 	      "      --grid FILE       the guaranteed workspace of each inverse on a grid, for gnuplot\n"
 	      "  -P, --precision N     significant digits, 1 to 17 (default 10)\n"
@@ -47,12 +57,14 @@ void cmd_failure_usage(FILE *f)
 	      "  -h, --help            this help\n", f);
 }
 
-enum { OPT_PATH = OPT_CMD_FIRST, OPT_TABLE, OPT_INITIAL, OPT_AT, OPT_DRAW, OPT_GRID };
+enum { OPT_PATH = OPT_CMD_FIRST, OPT_TABLE, OPT_INITIAL, OPT_AT, OPT_DRAW, OPT_GRID, OPT_MODE, OPT_GAINS,
+       OPT_MAX_ERROR, OPT_TRACE };
 
 struct opts {
 	cli_cols cols;          /* cols.k: the joints locked at once */
-	const char *pathfile, *table, *initial, *drawfile, *gridfile;
+	const char *pathfile, *table, *initial, *drawfile, *gridfile, *tracefile;
 	double at;
+	cli_swing swing;        /* the failure mode */
 };
 
 static int take(void *ctx, int opt, const char *arg)
@@ -77,6 +89,10 @@ static int take(void *ctx, int opt, const char *arg)
 		return 0;
 	case OPT_DRAW: o->drawfile = arg; return 0;
 	case OPT_GRID: o->gridfile = arg; return 0;
+	case OPT_MODE: return cli_parse_failure_mode(arg, &o->swing);
+	case OPT_GAINS: return cli_parse_gains(arg, &o->swing);
+	case OPT_MAX_ERROR: return cli_parse_max_error(arg, &o->swing);
+	case OPT_TRACE: o->tracefile = arg; return 0;
 	default: return cli_measure_option(&o->cols, opt, arg);
 	}
 }
@@ -98,6 +114,7 @@ struct failure {
 	double init[FT_MAX_LINKS + 1];
 	double reach;
 	double conf[2][FT_MAX_LINKS];
+	double rate[2][FT_MAX_LINKS];   /* free mode: the methods' joint rates at T */
 	double area[2];
 };
 
@@ -127,7 +144,7 @@ static int failure_load(const struct opts *o, cli_robot *robot, struct failure *
 	/* the first free joint of each locked arm is its base: with a limit
 	 * on it the arm reaches part of its annulus, which ft_failure_reaches
 	 * decides in closed form for one or two free joints only */
-	for (int j = 0; j <= k && j < n && n - k > 2; j++)
+	for (int j = 0; !o->swing.free && j <= k && j < n && n - k > 2; j++)
 		if (s->chain.limited[j]) {
 			ft_error("failure: joint %d has limits, and with %d joint%s locked it can be the base of a locked arm "
 			         "of %d free joints, whose reach failure decides only for one or two free joints: joints 1 "
@@ -186,6 +203,33 @@ static int failure_start(const struct opts *o, struct failure *s, const double x
 	                        s->conf[0]);
 }
 
+/* Free mode: the methods' joint rates at T, as their rows there have them:
+ * the pseudoinverse's J+ x'_d (open loop), the inverse function's central
+ * differences along x'_d, (theta(x_d + h x'_d) - theta(x_d - h x'_d)) / 2h,
+ * h = 1e-6 s (ft_simulate_inverse's).  0 or EXIT_DATA, after a message. */
+static int failure_rates(const struct opts *o, struct failure *s, const double xT[2], const double vT[2])
+{
+	const ft_chain *c = &s->chain;
+	ft_status st = ft_simulate_pinv_rates(c, s->conf[0], vT, s->rate[0]);
+
+	if (st) {
+		ft_error("failure: the pseudoinverse's rates at t = %g: %s", o->at, ft_strerror(st));
+		return EXIT_DATA;
+	}
+	if (s->inv) {
+		const double h = 1e-6;
+		double xp[2] = {xT[0] + h * vT[0], xT[1] + h * vT[1]}, xm[2] = {xT[0] - h * vT[0], xT[1] - h * vT[1]};
+		double tp[FT_MAX_LINKS], tm[FT_MAX_LINKS];
+		int rc;
+		if ((rc = cli_table_config(o->table, s->inv, c, xp, tp, "at --at")) ||
+		    (rc = cli_table_config(o->table, s->inv, c, xm, tm, "at --at")))
+			return rc;
+		for (int i = 0; i < c->n; i++)
+			s->rate[1][i] = remainder(tp[i] - tm[i], 2 * FT_PI) / (2 * h);
+	}
+	return 0;
+}
+
 /* The configurations at T (the pseudoinverse followed from its start, and
  * the table's inverse function), each set of K joints of each locked, and
  * the guaranteed workspaces.  0 or the exit status, after a message. */
@@ -217,6 +261,8 @@ static int failure_configure(const struct opts *o, struct failure *s)
 		return EXIT_DATA;
 	}
 	memcpy(s->conf[0], th, sizeof(double) * (size_t)s->chain.n);
+	if (o->swing.free && (rc = failure_rates(o, s, xT, vT)))
+		return rc;
 	if (!(s->sets = malloc(sizeof(int) * (size_t)(s->nsub * k))) ||
 	    !(s->lk[0] = malloc(sizeof(ft_locked) * (size_t)(s->methods * s->nsub)))) {
 		ft_error("out of memory");
@@ -229,7 +275,7 @@ static int failure_configure(const struct opts *o, struct failure *s)
 		memcpy(s->sets + q * k, s->sets + (q - 1) * k, sizeof(int) * (size_t)k);
 		ft_measure_next_subset(s->sets + q * k, k, s->chain.n);
 	}
-	for (int m = 0; m < s->methods && st == FT_OK; m++) {
+	for (int m = 0; m < s->methods && st == FT_OK && !o->swing.free; m++) {
 		for (long q = 0; q < s->nsub; q++)
 			ft_failure_lock_set(&s->chain, s->conf[m], s->sets + q * k, k, &s->lk[m][q]);
 		/* the guaranteed workspace: inside every annulus, on a grid */
@@ -325,6 +371,147 @@ static int failure_table(const struct opts *o, const struct failure *s)
 				        tr.end == FT_TRACK_UNREACHABLE ? "unreachable" : tr.end == FT_TRACK_LIMIT ? "limit" : "off-path");
 		}
 	}
+	return cli_out_close(&out, rc);
+}
+
+/* Free mode: the rows of a run to --trace (or none), and the first row's
+ * sigma_min(SJ_F). */
+struct trace {
+	FILE *f;
+	const char *method, *label;
+	int n;
+	double sigma;
+	bool first;
+};
+
+static int trace_row(void *ctx, const ft_swing_row *r)
+{
+	struct trace *u = ctx;
+	double scale = 180 / FT_PI;
+
+	if (u->first) {
+		u->sigma = r->sigma;
+		u->first = false;
+	}
+	if (!u->f)
+		return 0;
+	fprintf(u->f, "%s %s %.10g", u->method, u->label, r->t);
+	for (int i = 0; i < u->n; i++)
+		fprintf(u->f, " %.10g", r->theta[i] * scale);
+	for (int i = 0; i < u->n; i++)
+		fprintf(u->f, " %.10g", r->thetadot[i] * scale);
+	for (int i = 0; i < u->n; i++)
+		fprintf(u->f, " %.10g", r->tau[i]);
+	fprintf(u->f, " %.10g %.10g %.10g\n", r->err, r->sigma, r->energy);
+	return 0;
+}
+
+/* Free mode: the table and the --trace file.  For each method and set the
+ * failed joints' angles and rates at T, sigma_min(SJ_F) there, and the
+ * tracking of the rest.  0 or the exit status, after a message. */
+static int failure_free(const struct opts *o, const struct failure *s)
+{
+	static const char *name[2] = {"pinv", "inverse"};
+	const cli_cols *cols = &o->cols;
+	const ft_chain *chain = &s->chain;
+	double scale = 180 / FT_PI;
+	char num[32], label[4 * FT_MAX_LINKS];
+	int rc = 0, k = s->k, n = chain->n;
+	ft_swing_opts so = {o->swing.kp, o->swing.kd, o->swing.max_error, 0.01, 1e-10, FT_SIM_MAX_STEPS};
+	cli_out out, tout;
+	FILE *f = cli_out_open(&out, cols->output), *t = NULL;
+
+	if (!f)
+		return EXIT_DATA;
+	if (o->tracefile && !(t = cli_out_open(&tout, o->tracefile)))
+		return cli_out_close(&out, EXIT_DATA);
+	if (cols->header) {
+		cli_cols_provenance(f, "failure", cols, chain);
+		fprintf(f, "# path %s, %s; %s at t = %g\n", o->pathfile, s->inv ? "inverse table" : "no inverse table: "
+		        "the pseudoinverse only (no inverse rows)", k == 1 ? "each joint failed" : "each set of joints "
+		        "failed at once", o->at);
+		if (s->inv)
+			fprintf(f, "# inverse table %s\n", o->table);
+		fprintf(f, "# the pseudoinverse from %s at the start of the path\n",
+		        o->initial ? "the configuration given (--initial)" : s->inv ? "the inverse table's configuration"
+		        : "the kfm inverse's configuration");
+		for (int m = 0; m < s->methods; m++) {
+			fprintf(f, "# %s at t = %g: theta =", name[m], o->at);
+			for (int i = 0; i < n; i++)
+				fprintf(f, " %.10g", remainder(s->conf[m][i], 2 * FT_PI) * scale);
+			fputs(" degrees, rates", f);
+			for (int i = 0; i < n; i++)
+				fprintf(f, " %.10g", s->rate[m][i] * scale);
+			fputs(" degrees/s\n", f);
+		}
+		cli_swing_header(f, &o->swing, so.dt, so.tol, s->reach);
+		fprintf(f, "# joint: the failed joint%s; angle, rate: %s at the failure, degrees and degrees/s; sigma: "
+		        "sigma_min(SJ_F) there, m; tracking: the healthy joints along the rest; error: the largest "
+		        "end-effector error over its rows, m (no annulus, unreachable or outside columns: a free-swinging "
+		        "arm has no fixed workspace)\n", k == 1 ? "" : "s, joined by '+'",
+		        k == 1 ? "its" : "theirs, joined by ','");
+		fputs("# method joint angle rate sigma tracking error\n", f);
+	}
+	if (t) {
+		fprintf(t, "# ftanalyze %s failure --trace: a block per method and set of failed joints, a row every %g "
+		        "s; angles in degrees, rates in degrees/s, torques in N m (the failed joints' 0 to rounding), "
+		        "error and sigma_min(SJ_F) in m, the kinetic energy in J\n# method joint t", FTANALYZE_VERSION,
+		        so.dt);
+		for (int i = 1; i <= n; i++)
+			fprintf(t, " theta%d", i);
+		for (int i = 1; i <= n; i++)
+			fprintf(t, " rate%d", i);
+		for (int i = 1; i <= n; i++)
+			fprintf(t, " tau%d", i);
+		fputs(" error sigma energy\n", t);
+	}
+	for (int m = 0; m < s->methods && rc == 0; m++) {
+		for (long q = 0; q < s->nsub; q++) {
+			const int *set = s->sets + q * k;
+			unsigned long failed = 0;
+			for (int i = 0; i < k; i++)
+				failed |= 1UL << set[i];
+			cli_set_label(label, sizeof label, set, k);
+			struct trace u = {t, name[m], label, n, NAN, true};
+			ft_track tr;
+			ft_status st = ft_swing_track(chain, s->path, o->at, s->conf[m], s->rate[m], failed, &so, trace_row, &u,
+			                              &tr);
+			if (st == FT_EINERTIA) {
+				ft_error("failure: --failure-mode free: joint%s %s cannot swing free: the links beyond %s no "
+				         "mass or inertia (M_ff is singular)", k == 1 ? "" : "s", label, k == 1 ? "it have" :
+				         "them have");
+				rc = EXIT_DATA;
+				break;
+			}
+			if (st) {
+				ft_error("failure: %s", ft_strerror(st));
+				rc = EXIT_DATA;
+				break;
+			}
+			if (t)
+				fputc('\n', t);
+			fprintf(f, "%s %s ", name[m], label);
+			for (int i = 0; i < k; i++) {
+				cli_cols_number(num, cols, remainder(s->conf[m][set[i]], 2 * FT_PI) * scale);
+				fprintf(f, "%s%s", i ? "," : "", num);
+			}
+			for (int i = 0; i < k; i++) {
+				cli_cols_number(num, cols, s->rate[m][set[i]] * scale);
+				fprintf(f, "%s%s", i ? "," : " ", num);
+			}
+			cli_cols_number(num, cols, u.sigma);
+			fprintf(f, " %s", num);
+			if (tr.end == FT_TRACK_COMPLETES)
+				fputs(" completes", f);
+			else
+				fprintf(f, " fails:%.6g:%s", tr.t, tr.end == FT_TRACK_SINGULAR ? "singular" :
+				        tr.end == FT_TRACK_LIMIT ? "limit" : "off-path");
+			cli_cols_number(num, cols, tr.err);
+			fprintf(f, " %s\n", num);
+		}
+	}
+	if (t)
+		rc = cli_out_close(&tout, rc);
 	return cli_out_close(&out, rc);
 }
 
@@ -461,6 +648,10 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 		{"failures", required_argument, NULL, 'k'},
 		{"draw", required_argument, NULL, OPT_DRAW},
 		{"grid", required_argument, NULL, OPT_GRID},
+		{"failure-mode", required_argument, NULL, OPT_MODE},
+		{"gains", required_argument, NULL, OPT_GAINS},
+		{"max-error", required_argument, NULL, OPT_MAX_ERROR},
+		{"trace", required_argument, NULL, OPT_TRACE},
 		CLI_OPT_PRECISION, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"failure", ":k:P:o:h", lo, cmd_failure_usage, false, NULL};
@@ -469,17 +660,31 @@ int cmd_failure(int argc, char **argv, cli_robot *robot)
 	int rc;
 
 	cli_cols_init(&o.cols, "km", 10, false);
+	cli_swing_init(&o.swing);
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o, &o.cols)) != CLI_GO_ON)
 		return rc;
-	const char *outs[3] = {o.cols.output, o.drawfile, o.gridfile}, *names[3] = {"-o", "--draw", "--grid"};
-	for (int a = 0; a < 3; a++)
-		for (int b = a + 1; b < 3; b++)
+	if ((rc = cli_swing_check(&o.swing)))
+		return rc;
+	if (!o.swing.free && o.tracefile) {
+		ft_error("--trace goes with --failure-mode free");
+		return EXIT_USAGE;
+	}
+	if (o.swing.free && (o.drawfile || o.gridfile)) {
+		ft_error("%s goes with --failure-mode locked: a free-swinging arm has no annulus or guaranteed workspace",
+		         o.drawfile ? "--draw" : "--grid");
+		return EXIT_USAGE;
+	}
+	const char *outs[4] = {o.cols.output, o.drawfile, o.gridfile, o.tracefile};
+	const char *names[4] = {"-o", "--draw", "--grid", "--trace"};
+	for (int a = 0; a < 4; a++)
+		for (int b = a + 1; b < 4; b++)
 			if ((a == 0 || outs[a]) && outs[b] && cli_same_output(outs[a], outs[b])) {
 				ft_error("%s: '%s' is also %s's file: each output needs its own", names[b], outs[b], names[a]);
 				return EXIT_USAGE;
 			}
-	if (!(rc = failure_load(&o, robot, &s)) && !(rc = failure_configure(&o, &s)) &&
-	    !(rc = failure_table(&o, &s)) && o.drawfile)
+	if (!(rc = failure_load(&o, robot, &s)) && !(rc = failure_configure(&o, &s)) && o.swing.free)
+		rc = failure_free(&o, &s);
+	else if (rc == 0 && !(rc = failure_table(&o, &s)) && o.drawfile)
 		rc = failure_draw(&o, &s);
 	if (rc == 0 && o.gridfile)
 		rc = failure_grid(&o, &s);

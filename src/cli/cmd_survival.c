@@ -2,8 +2,9 @@
  * of the method along the whole path gives its configuration at each
  * failure time; at each of them each joint (or each set of K joints) locks
  * there, and the locked arm's pseudoinverse follows the rest of the path
- * (survival.h).  The table, the summary and the map are the CLI's; the
- * events are the core's. */
+ * (survival.h); with --failure-mode free the failed joints swing free
+ * instead (swing.h).  The table, the summary and the map are the CLI's;
+ * the events are the core's. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdlib.h>
@@ -49,6 +50,12 @@ void cmd_survival_usage(FILE *f)
 	      "                        start, or for 3 links the kfm inverse)\n"
 	      "  -k, --failures K      K joints locked at once, each set of K in turn, 1 to\n"
 	      "                        n - 1 (default 1)\n"
+	      "      --failure-mode M  locked (default): the failed joints lock; free: they swing\n"
+	      "                        free with the dynamics from the method's rates, the\n"
+	      "                        healthy ones follow by resolved acceleration\n"
+	      "      --gains KP,KD     free mode: the feedback gains, 1/s^2 and 1/s (default 100,20)\n"
+	      "      --max-error E     free mode: the end-effector error that loses the path, m\n"
+	      "                        (default 0.01)\n"
 	      "      --every DT        the spacing of the failure times, s (default 1)\n"
 	      "      --dt DT           the locked arm's rows, each checked, s (default 0.01)\n"
 	      "      --tol TOL         odeiv2's tolerance, 1e-14 to 1e-2 (default 1e-10)\n"
@@ -59,7 +66,7 @@ void cmd_survival_usage(FILE *f)
 }
 
 enum { OPT_PATH = OPT_CMD_FIRST, OPT_METHOD, OPT_TABLE, OPT_INITIAL, OPT_EVERY, OPT_DT, OPT_TOL, OPT_SUMMARY,
-       OPT_MAP, OPT_MEASURE, OPT_NULL_GAIN };
+       OPT_MAP, OPT_MEASURE, OPT_NULL_GAIN, OPT_MODE, OPT_GAINS, OPT_MAX_ERROR };
 
 struct survival;
 struct opts;
@@ -85,6 +92,7 @@ struct opts {
 	ft_measure_id measure;  /* the gradient method's */
 	double null_gain;
 	bool measure_set, null_gain_set;
+	cli_swing swing;        /* the failure mode */
 };
 
 /* What the helpers share: the robot, the path, the table and the kfm
@@ -98,7 +106,7 @@ struct survival {
 	ft_grad *grad;          /* the gradient method's evaluator */
 	double init[FT_MAX_LINKS + 1];
 	double theta0[FT_MAX_LINKS];
-	double *times, *theta;
+	double *times, *theta, *thetadot;      /* thetadot: the free mode's */
 	long ntimes, nsets;
 	int *sets;
 	ft_survival_event *ev;
@@ -194,6 +202,9 @@ static int take(void *ctx, int opt, const char *arg)
 		o->null_gain_set = true;
 		return cli_parse_null_gain(arg, &o->null_gain);
 	case OPT_MAP: o->mapfile = arg; return 0;
+	case OPT_MODE: return cli_parse_failure_mode(arg, &o->swing);
+	case OPT_GAINS: return cli_parse_gains(arg, &o->swing);
+	case OPT_MAX_ERROR: return cli_parse_max_error(arg, &o->swing);
 	default: return cli_measure_option(&o->cols, opt, arg);
 	}
 }
@@ -220,6 +231,8 @@ static int survival_check(const struct opts *o)
 		ft_error("%s goes with --method gradient", o->measure_set ? "--measure" : "--null-gain");
 		return EXIT_USAGE;
 	}
+	if (cli_swing_check(&o->swing))
+		return EXIT_USAGE;
 	if (o->mapfile && cli_same_output(o->cols.output, o->mapfile)) {
 		ft_error("--map: '%s' is also -o's file: each output needs its own", o->mapfile);
 		return EXIT_USAGE;
@@ -312,7 +325,9 @@ static int survival_load(const struct opts *o, cli_robot *robot, struct survival
 	s->ntimes = (long)ft_survival_times(p, o->every, s->times, max);
 	s->theta = malloc(sizeof(double) * (size_t)(s->ntimes * n));
 	s->ev = malloc(sizeof *s->ev * (size_t)(s->ntimes * s->nsets));
-	if (!s->theta || !s->ev) {
+	if (o->swing.free)
+		s->thetadot = malloc(sizeof(double) * (size_t)(s->ntimes * n));
+	if (!s->theta || !s->ev || (o->swing.free && !s->thetadot)) {
 		ft_error("out of memory");
 		return EXIT_DATA;
 	}
@@ -332,7 +347,7 @@ static int survival_method(const struct opts *o, struct survival *s)
 {
 	const ft_path *p = s->path;
 	double x0[2] = {p->x[0], p->y[0]}, init[FT_MAX_LINKS];
-	ft_survival_recorder rec = {s->chain.n, s->ntimes, 0, s->times, s->theta};
+	ft_survival_recorder rec = {s->chain.n, s->ntimes, 0, s->times, s->theta, s->thetadot};
 	ft_sim_fail fail;
 	int rc;
 
@@ -397,13 +412,18 @@ static void survival_header(FILE *f, const struct opts *o, const struct survival
 	cli_cols_provenance(f, "survival", &o->cols, &s->chain);
 	fprintf(f, "# path %s, t = %s to %s s\n", o->pathfile, cli_shortest(a, p->t[0]), cli_shortest(b, p->t[p->n - 1]));
 	o->m->header(f, o);
+	const char *how = o->swing.free ? "failed" : "locked";
 	if (o->cols.k == 1)
-		fprintf(f, "# events: each joint locked");
+		fprintf(f, "# events: each joint %s", how);
 	else
-		fprintf(f, "# events: each set of %d joints locked at once (%ld sets)", o->cols.k, s->nsets);
+		fprintf(f, "# events: each set of %d joints %s at once (%ld sets)", o->cols.k, how, s->nsets);
 	fprintf(f, " at each of %ld failure times t = t0 + i %g s (not the start or the end; a corner within 1e-9 of "
 	        "the spacing replaces the time), at the method's configuration there (one run, rows every %g s)\n",
 	        s->ntimes, o->every, o->every);
+	if (o->swing.free) {
+		cli_swing_header(f, &o->swing, o->dt, o->tol, ft_chain_reach(&s->chain));
+		return;
+	}
 	fprintf(f, "# then the locked arm's pseudoinverse, open loop, rows every %g s, tolerance %g: survived if it "
 	        "completes the path; else it loses the path where x_d leaves its annulus by 1e-12 m (unreachable), "
 	        "the end effector is more than %g m off (off-path), or the integration stops (singular)%s\n", o->dt,
@@ -540,10 +560,16 @@ static int survival_map(const struct opts *o, const struct survival *s)
 /* The events, on the threads. */
 static int survival_events(const struct opts *o, struct survival *s)
 {
-	ft_survival_opts so = {o->dt, o->tol, (int)o->threads};
+	ft_swing_opts sw = {o->swing.kp, o->swing.kd, o->swing.max_error, o->dt, o->tol, FT_SIM_MAX_STEPS};
+	ft_survival_opts so = {o->dt, o->tol, (int)o->threads, o->swing.free ? &sw : NULL, s->thetadot};
 	ft_status st = ft_survival_run(&s->chain, s->path, s->times, s->theta, s->ntimes, s->sets, o->cols.k,
 	                               s->nsets, &so, s->ev);
 
+	if (st == FT_EINERTIA) {
+		ft_error("survival: --failure-mode free: a set of joints cannot swing free: the links beyond it have no "
+		         "mass or inertia (M_ff is singular)");
+		return EXIT_DATA;
+	}
 	if (st) {
 		ft_error("survival: %s", ft_strerror(st));
 		return EXIT_DATA;
@@ -568,6 +594,9 @@ int cmd_survival(int argc, char **argv, cli_robot *robot)
 		{"map", required_argument, NULL, OPT_MAP},
 		{"measure", required_argument, NULL, OPT_MEASURE},
 		{"null-gain", required_argument, NULL, OPT_NULL_GAIN},
+		{"failure-mode", required_argument, NULL, OPT_MODE},
+		{"gains", required_argument, NULL, OPT_GAINS},
+		{"max-error", required_argument, NULL, OPT_MAX_ERROR},
 		CLI_OPT_RADIANS, CLI_OPT_PRECISION, CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"survival", ":k:T:rP:f:o:h", lo, cmd_survival_usage, false, NULL};
@@ -576,6 +605,7 @@ int cmd_survival(int argc, char **argv, cli_robot *robot)
 	int rc;
 
 	cli_cols_init(&o.cols, "km", 10, false);
+	cli_swing_init(&o.swing);
 	o.threads = ft_sweep_processors();
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o, &o.cols)) != CLI_GO_ON)
 		return rc;
@@ -588,6 +618,7 @@ int cmd_survival(int argc, char **argv, cli_robot *robot)
 	ft_grad_free(s.grad);
 	free(s.times);
 	free(s.theta);
+	free(s.thetadot);
 	free(s.sets);
 	free(s.ev);
 	return rc;

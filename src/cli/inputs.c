@@ -12,6 +12,7 @@
 #include "ftanalyze/io.h"
 #include "ftanalyze/path.h"
 #include "ftanalyze/simulate.h"
+#include "ftanalyze/swing.h"
 
 /* Open path, read it with the reader (links for inverse tables), close it:
  * NULL after a message. */
@@ -139,4 +140,65 @@ int cli_parse_tol(const char *arg, double *tol)
 		return EXIT_USAGE;
 	}
 	return 0;
+}
+
+void cli_swing_init(cli_swing *w)
+{
+	*w = (cli_swing){false, FT_SWING_KP, FT_SWING_KD, FT_SWING_MAX_ERROR, NULL};
+}
+
+int cli_parse_failure_mode(const char *arg, cli_swing *w)
+{
+	if (strcmp(arg, "locked") && strcmp(arg, "free")) {
+		ft_error("--failure-mode: unknown mode '%s' (locked or free)", arg);
+		return EXIT_USAGE;
+	}
+	w->free = !strcmp(arg, "free");
+	return 0;
+}
+
+int cli_parse_gains(const char *arg, cli_swing *w)
+{
+	double g[3];
+	int n = ft_parse_list(arg, g, 3, "--gains");
+
+	if (n < 0)
+		return EXIT_USAGE;
+	if (n != 2 || !(g[0] >= 0 && g[1] >= 0) || !isfinite(g[0]) || !isfinite(g[1])) {
+		ft_error("--gains: '%s' is not two finite gains KP,KD at least 0", arg);
+		return EXIT_USAGE;
+	}
+	w->kp = g[0];
+	w->kd = g[1];
+	w->given = "--gains";
+	return 0;
+}
+
+int cli_parse_max_error(const char *arg, cli_swing *w)
+{
+	if (ft_parse_number(arg, &w->max_error) || !(w->max_error > 0) || !isfinite(w->max_error)) {
+		ft_error("--max-error: '%s' is not a positive finite number of metres", arg);
+		return EXIT_USAGE;
+	}
+	w->given = "--max-error";
+	return 0;
+}
+
+int cli_swing_check(const cli_swing *w)
+{
+	if (!w->free && w->given) {
+		ft_error("%s goes with --failure-mode free", w->given);
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
+void cli_swing_header(FILE *f, const cli_swing *w, double dt, double tol, double reach)
+{
+	fprintf(f, "# failure mode free: the failed joints swing free (no torque) from the method's configuration and "
+	        "rates at the failure, the full dynamics without gravity (Coriolis terms included); the healthy "
+	        "joints by resolved acceleration, theta''_a = SJ_F+ (Kd (x'_d - x') + Kp (x_d - x) - J' theta' + J_f "
+	        "M_ff^-1 h_f), Kp %g 1/s^2, Kd %g 1/s; GSL odeiv2 rk8pd, tolerance %g, rows every %g s: completes if "
+	        "every row is within %g m of the path; else off-path, singular (sigma_min(SJ_F) below %g m, 1e-4 of "
+	        "the reach, or the integration stops) or limit\n", w->kp, w->kd, tol, dt, w->max_error, FT_SWING_MIN_SIGMA * reach);
 }

@@ -5,7 +5,9 @@
 #ifndef FTANALYZE_CLI_INPUTS_H
 #define FTANALYZE_CLI_INPUTS_H
 
+#include <stdbool.h>
 #include <stddef.h>
+#include <stdio.h>
 #include "ftanalyze/chain.h"
 #include "ftanalyze/inverse.h"
 #include "ftanalyze/measure.h"
@@ -38,6 +40,25 @@ int cli_start_config(const ft_chain *c, const double *initial, const char *pathf
 int cli_parse_method_measure(const char *arg, ft_measure_id *m);
 int cli_parse_null_gain(const char *arg, double *k);
 int cli_parse_tol(const char *arg, double *tol);
+
+/* The failure mode of failure and survival: --failure-mode locked (the
+ * default) or free (swing.h), and the free mode's --gains KP,KD (finite,
+ * >= 0) and --max-error E (m, finite, > 0).  0 or EXIT_USAGE, after a
+ * message; cli_swing_check refuses the free mode's options in locked mode. */
+typedef struct {
+	bool free;
+	double kp, kd, max_error;
+	const char *given;      /* a free-mode option given, for the message */
+} cli_swing;
+
+void cli_swing_init(cli_swing *w);
+int cli_parse_failure_mode(const char *arg, cli_swing *w);
+int cli_parse_gains(const char *arg, cli_swing *w);
+int cli_parse_max_error(const char *arg, cli_swing *w);
+int cli_swing_check(const cli_swing *w);
+
+/* The '#' line that says how free-swinging failures are followed. */
+void cli_swing_header(FILE *f, const cli_swing *w, double dt, double tol, double reach);
 
 /* A set of k locked joints (0-based) as "1+3" (1-based) in buf. */
 void cli_set_label(char *buf, size_t size, const int *set, int k);

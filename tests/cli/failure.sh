@@ -204,4 +204,100 @@ check "--draw with the bases limited: arcs for every locked arm, no full circles
 "$FT" --limits -60:120,-90:90,-,- --lengths 0.4,0.3,0.2,0.1 --masses 4,3,2,1 failure --path "$tmp/p4" --initial $init4 --at 5 --failures 2 >"$tmp/fl4"
 check "4 links, joints 1 and 2 limited, 2 locked at once: every pair analysed" \
 	awk '!/^#/ { n++ } END { exit n != 6 }' "$tmp/fl4"
+# --failure-mode free: the failed joint swings free (swing.h).  On the
+# spiral from t = 75 with joint 3 free, resolved acceleration makes the
+# error obey e'' + Kd e' + Kp e = 0 exactly; the arm starts on the path at
+# the path's velocity, so the error comes from the corners alone, where x'_d
+# jumps by dv: critically damped, e = dv t exp(-w t) peaks at dv / (e w),
+# w = sqrt(Kp).  The largest is the corner at t = 95 (the earlier ones turn
+# by 19 degrees), derived here from the path file.
+dv=$(awk '$1 == "speed" { s = $2 } $1 == "point" { n++; x[n] = $2; y[n] = $3 }
+	END { a = n - 2; b = n - 1; ux = x[b] - x[a]; uy = y[b] - y[a]; l = sqrt(ux * ux + uy * uy)
+		vx = x[n] - x[b]; vy = y[n] - y[b]; m = sqrt(vx * vx + vy * vy)
+		printf "%.17g", s * sqrt((vx / m - ux / l)^2 + (vy / m - uy / l)^2) }' "$SPIRAL")
+for g in 100,20 400,40; do
+	"$FT" failure --path "$SPIRAL" --failure-mode free --max-error 0.05 --gains $g -P 17 --trace "$tmp/tr$g" >"$tmp/fr$g"
+	w=${g%,*}
+	awk -v dv="$dv" -v w="$w" '$1 == "pinv" && $2 == 3 { want = dv / (exp(1) * sqrt(w)); n++
+		exit !(NF == 7 && $6 == "completes" && ($7 - want)^2 < (1e-3 * want)^2) } END { exit n != 1 }' "$tmp/fr$g"
+	check "free joint 3 at t = 75, gains $g: completes, its largest error dv / (e sqrt(Kp)) at the corner at t = 95 (0.1%)" test $? -eq 0
+done
+awk '/^# pinv at t = 75/ { for (j = 1; j <= 3; j++) { a[j] = $(8 + j); r[j] = $(13 + j) } }
+	$1 == "pinv" { n++; if (($3 - a[$2])^2 > 1e-16 * a[$2]^2 || ($4 - r[$2])^2 > 1e-16 * r[$2]^2) bad = 1 }
+	END { exit bad || n != 3 }' "$tmp/fr100,20"
+check "free mode: the failed joint's angle and rate are the pseudoinverse's at T (the header's, 10 digits)" test $? -eq 0
+# between corners the error is the last corner's decaying response: before
+# t = 95, that of the corner at t = 93.33 (the one before has decayed by
+# exp(-33)), dv' s exp(-10 s) a time s after it; and 0 before the first corner
+awk '$1 == "speed" { v = $2 } $1 == "point" { n++; x[n] = $2; y[n] = $3; if (n > 1) tk[n] = tk[n - 1] + sqrt((x[n] - x[n - 1])^2 + (y[n] - y[n - 1])^2) / v }
+	FNR != NR && !/^#/ && NF && $2 == 3 && $3 > 94.85 && $3 < 94.95 {
+		if (!dv) { a = n - 3; b = n - 2; c = n - 1; ux = x[b] - x[a]; uy = y[b] - y[a]; l = sqrt(ux * ux + uy * uy)
+			wx = x[c] - x[b]; wy = y[c] - y[b]; m = sqrt(wx * wx + wy * wy); dv = v * sqrt((wx / m - ux / l)^2 + (wy / m - uy / l)^2)
+			tc = tk[b] }
+		k++; s = $3 - tc; want = dv * s * exp(-10 * s); if (($13 - want)^2 > (0.01 * want)^2) bad = 1 }
+	FNR != NR && !/^#/ && NF && $2 == 3 && $3 < 76.6 && $13 > 1e-12 { bad = 1 }
+	END { exit bad || k != 9 }' "$SPIRAL" "$tmp/tr100,20"
+check "--trace: the error between corners is the decaying response of the last one (1%), 0 before the first" test $? -eq 0
+# the trace: the free joint's torque 0 (Newton-Euler from the rows' state
+# and accelerations), and the kinetic energy changes by the torques' work
+# (trapezoid on the rows, a corner's two rows of the same time joined)
+awk '!/^#/ && NF { if ($12 * $12 > 1e-20 && $2 == 3) bad = 1; if (NF != 15) bad = 1; n[$2]++ } END { exit bad || !n[1] || !n[2] || n[3] < 2400 }' "$tmp/tr100,20"
+check "--trace: 15 columns, a block per failed joint; joint 3's torque 0 on every row (1e-10 N m)" test $? -eq 0
+awk '!/^#/ && NF && $2 == 3 { d = atan2(0, -1) / 180; p = 0; for (i = 0; i < 3; i++) p += $(10 + i) * $(7 + i) * d
+	if (n++) w += (p + pp) / 2 * ($3 - tp); else e0 = $15; pp = p; tp = $3; e1 = $15 }
+	END { exit !(e1 - e0 > 0.01 && (e1 - e0 - w)^2 < (0.01 * (e1 - e0))^2) }' "$tmp/tr100,20"
+check "--trace: the kinetic energy's change is the healthy torques' work (1%)" test $? -eq 0
+# sigma_min(SJ_F) at T against measure's sfm per failure at the header's configuration
+conf=$(sed -n 's/^# pinv at t = 75: theta = \([-0-9.e ]*\) degrees.*/\1/p' "$tmp/fr100,20")
+"$FT" measure -m sfm --per-failure -P 17 --no-header $conf >"$tmp/sfm"
+awk 'NR == FNR { for (j = 1; j <= 3; j++) s[j] = $(4 + j); next } $1 == "pinv" { if (($5 - s[$2])^2 > 1e-16 * s[$2]^2) bad = 1; n++ }
+	END { exit bad || n != 3 }' "$tmp/sfm" "$tmp/fr100,20"
+check "free mode: sigma at T is measure's sfm of each failed joint there (1e-8, the header's 10 digits)" test $? -eq 0
+# K = 2 on a 4-link arm, both methods: the same against measure --failures 2
+"$FT" $A4 failure --path "$tmp/p4.path" --table "$tmp/t4" --at 3 -P 17 --failure-mode free -k 2 >"$tmp/f4free"
+for m in pinv inverse; do
+	c4=$(sed -n "s/^# $m at t = 3: theta = \([-0-9.e ]*\) degrees.*/\1/p" "$tmp/f4free")
+	"$FT" $A4 measure -m sfm --failures 2 --per-failure -P 17 --no-header $c4 >"$tmp/sfm4"
+	awk -v m=$m 'NR == FNR { for (j = 1; j <= 6; j++) s[j] = $(5 + j); next }
+		$1 == m { n++; if (($5 - s[n])^2 > 1e-16 * s[n]^2 || $6 !~ /^(completes|fails:[0-9.]*:(singular|off-path))$/) bad = 1 }
+		END { exit bad || n != 6 }' "$tmp/sfm4" "$tmp/f4free"
+	check "4 links, 2 joints free at once, $m: six sets, sigma at T measure's sfm per pair, a verdict each" test $? -eq 0
+done
+# at rest: the path holds still from t = 2 on, and the failure comes at t = 3:
+# no velocity, no error, nothing moves
+printf 'sample 0 1.5 0.5\nsample 2 1.2 1\nsample 4 1.2 1\n' >"$tmp/still"
+"$FT" failure --path "$tmp/still" --at 3 --failure-mode free -P 17 --trace "$tmp/trs" >"$tmp/fs"
+awk '$1 == "pinv" { n++; if ($4 * $4 > 1e-20 || $6 != "completes" || $7 > 1e-9) bad = 1 } END { exit bad || n != 3 }' "$tmp/fs"
+check "at rest at the failure: zero rates, every joint free completes, error below 1e-9 m" test $? -eq 0
+awk '!/^#/ && NF { if (!($2 in a)) for (i = 4; i <= 9; i++) a[$2, i] = $i; a[$2] = 1; r[$2]++
+	for (i = 4; i <= 9; i++) if (($i - a[$2, i])^2 > 1e-14) bad = 1 } END { exit bad || r[1] != 101 || r[3] != 101 }' "$tmp/trs"
+check "at rest: every row's angles and rates as at T (1e-7 degrees), t = 3 to 4 every 0.01 s" test $? -eq 0
+# a point mass on a massless last link swings only along it: sigma_min(SJ_3) = 0, singular at once
+printf 'length 1 1 1\nmass 1/3 1/3 0.5\ncom 0.5 0.5 1\ninertia 1/36 1/36 0\n' >"$tmp/pm.robot"
+"$FT" --robot "$tmp/pm.robot" failure --path "$SPIRAL" --at 98 --failure-mode free >"$tmp/fpm"
+awk '$1 == "pinv" && $2 == 3 { n++; if (!($5 < 1e-12 && $6 == "fails:98:singular")) bad = 1 } END { exit bad || n != 1 }' "$tmp/fpm"
+check "a point mass on a massless free last link: sigma 0, fails:98:singular" test $? -eq 0
+# what the free mode refuses
+fails 2 "$P --failure-mode: unknown mode 'swing' (locked or free)" "--failure-mode swing" \
+	"$FT" failure --path "$SPIRAL" --failure-mode swing
+fails 2 "$P --gains goes with --failure-mode free" "--gains in locked mode" "$FT" failure --path "$SPIRAL" --gains 1,2
+fails 2 "$P --max-error goes with --failure-mode free" "--max-error in locked mode" \
+	"$FT" failure --path "$SPIRAL" --failure-mode locked --max-error 0.1
+fails 2 "$P --trace goes with --failure-mode free" "--trace in locked mode" "$FT" failure --path "$SPIRAL" --trace "$tmp/no"
+fails 2 "$P --draw goes with --failure-mode locked: a free-swinging arm has no annulus or guaranteed workspace" \
+	"--draw in free mode" "$FT" failure --path "$SPIRAL" --failure-mode free --draw "$tmp/no"
+fails 2 "$P --grid goes with --failure-mode locked: a free-swinging arm has no annulus or guaranteed workspace" \
+	"--grid in free mode" "$FT" failure --path "$SPIRAL" --failure-mode free --grid "$tmp/no"
+fails 2 "$P --gains: '100' is not two finite gains KP,KD at least 0" "--gains of one value" \
+	"$FT" failure --path "$SPIRAL" --failure-mode free --gains 100
+fails 2 "$P --gains: '100,-1' is not two finite gains KP,KD at least 0" "a negative gain" \
+	"$FT" failure --path "$SPIRAL" --failure-mode free --gains 100,-1
+fails 2 "$P --max-error: '0' is not a positive finite number of metres" "--max-error 0" \
+	"$FT" failure --path "$SPIRAL" --failure-mode free --max-error 0
+fails 2 "$P --trace: '$tmp/no' is also -o's file: each output needs its own" "--trace and -o the same file" \
+	"$FT" failure --path "$SPIRAL" --failure-mode free --trace "$tmp/no" -o "$tmp/no"
+printf 'length 1 1 1\nmass 1/3 1/3 0\ninertia 1/36 1/36 0\n' >"$tmp/ml.robot"
+fails 1 "$P failure: --failure-mode free: joint 3 cannot swing free: the links beyond it have no mass or inertia (M_ff is singular)" \
+	"a massless free last link" "$FT" --robot "$tmp/ml.robot" failure --path "$SPIRAL" --at 98 --failure-mode free -o "$tmp/no"
+check "no output after any of these errors" test ! -e "$tmp/no"
 done_testing

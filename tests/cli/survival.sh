@@ -185,4 +185,36 @@ ln -s "$tmp/same" "$tmp/alias"
 fails 2 "ftanalyze: --map: '$tmp/alias' is also -o's file: each output needs its own" \
 	"-o and --map one file by a symlink" "$FT" survival --path "$SRC/data/paths/spiral.path" -o "$tmp/same" --map "$tmp/alias"
 
+# --failure-mode free (swing.h): the path moves to (1.2, 1) by t = 2 and holds
+# still there; events every 0.5 s.  From t = 2 on the arm is at rest (at the
+# corner, the outgoing segment's rates), so nothing moves and every event
+# survives.  Before, the healthy joints' error obeys e'' + Kd e' + Kp e = 0
+# exactly, and at the corner x'_d drops by the path's speed v: e = v s
+# exp(-w s) a time s after it (w = 10), which first exceeds 0.01 m on the
+# row at 2.07 s, derived here; the events not singular before lose it there.
+printf 'sample 0 1.5 0.5\nsample 2 1.2 1\nsample 4 1.2 1\n' >"$tmp/still"
+"$FT" survival --path "$tmp/still" --every 0.5 --failure-mode free -P 17 -T 2 >"$tmp/sf"
+check "free mode: the header says how the failed joints swing" grep -q '^# failure mode free: the failed joints swing free' "$tmp/sf"
+lose=$(awk 'BEGIN { v = sqrt(0.3^2 + 0.5^2) / 2; for (k = 1; v * k / 100 * exp(-k / 10) <= 0.01; k++); printf "%.17g", 2 + k / 100 }')
+awk -v lose="$lose" '!/^#/ { n++; if ($1 >= 2) { if ($3 != "survived") bad = 1 }
+	else if ($3 == "off-path") { o++; if (($4 - lose)^2 > 1e-18) bad = 1 } else if ($3 != "singular" || $4 >= lose) bad = 1 }
+	END { exit bad || n != 21 || o < 3 }' "$tmp/sf"
+check "free mode: at rest from t = 2 every event survives; before, off-path at t = $lose, as derived, or singular earlier" test $? -eq 0
+"$FT" survival --path "$tmp/still" --every 0.5 -P 17 -T 2 >"$tmp/sdefault"
+"$FT" survival --path "$tmp/still" --every 0.5 -P 17 -T 2 --failure-mode locked >"$tmp/slocked"
+check "--failure-mode locked: the bytes of the default" cmp "$tmp/sdefault" "$tmp/slocked"
+# a point mass on a massless free last link: sigma_min(SJ_3) = 0, singular at once
+printf 'length 1 1 1\nmass 1/3 1/3 0.5\ncom 0.5 0.5 1\ninertia 1/36 1/36 0\n' >"$tmp/pm.robot"
+"$FT" --robot "$tmp/pm.robot" survival --path "$tmp/still" --every 0.5 --failure-mode free -P 17 -T 2 >"$tmp/spm"
+awk '!/^#/ && $2 == 3 { n++; if ($3 != "singular" || $4 != $1) bad = 1 } END { exit bad || n != 7 }' "$tmp/spm"
+check "free mode, a point mass on a massless last link: joint 3 singular at each failure time" test $? -eq 0
+fails 2 "$P --failure-mode: unknown mode 'loose' (locked or free)" "--failure-mode loose" \
+	"$FT" survival --path "$SPIRAL" --failure-mode loose
+fails 2 "$P --gains goes with --failure-mode free" "--gains in locked mode" "$FT" survival --path "$SPIRAL" --gains 1,2
+fails 2 "$P --max-error goes with --failure-mode free" "--max-error in locked mode" \
+	"$FT" survival --path "$SPIRAL" --max-error 1
+printf 'length 1 1 1\nmass 1/3 1/3 0\ninertia 1/36 1/36 0\n' >"$tmp/ml.robot"
+fails 1 "$P survival: --failure-mode free: a set of joints cannot swing free: the links beyond it have no mass or inertia (M_ff is singular)" \
+	"free mode, a massless free last link" "$FT" --robot "$tmp/ml.robot" survival --path "$tmp/still" --failure-mode free -o "$tmp/no"
+check "no output after it" test ! -e "$tmp/no"
 done_testing
