@@ -32,15 +32,22 @@ int ft_survival_record(void *ctx, const ft_sim_row *row)
 {
 	ft_survival_recorder *r = ctx;
 
-	/* a corner's second row: the rates of the segment that starts there */
-	if (r->thetadot && r->next > 0 && row->t == r->times[r->next - 1])
-		memcpy(r->thetadot + (r->next - 1) * r->n, row->thetadot, sizeof(double) * (size_t)r->n);
 	if (r->next < r->count && row->t == r->times[r->next]) {
 		memcpy(r->theta + r->next * r->n, row->theta, sizeof(double) * (size_t)r->n);
-		if (r->thetadot)
-			memcpy(r->thetadot + r->next * r->n, row->thetadot, sizeof(double) * (size_t)r->n);
 		r->next++;
 	}
+	return 0;
+}
+
+/* Every row at a recorded time overwrites its rates: the last one stays. */
+int ft_survival_record_rates(void *ctx, const ft_sim_row *row)
+{
+	ft_survival_rate_recorder *u = ctx;
+	ft_survival_recorder *r = &u->rec;
+
+	(void)ft_survival_record(r, row);
+	if (r->next > 0 && row->t == r->times[r->next - 1])
+		memcpy(u->thetadot + (r->next - 1) * r->n, row->thetadot, sizeof(double) * (size_t)r->n);
 	return 0;
 }
 
@@ -57,6 +64,8 @@ struct job {
 	ft_survival_event *ev;
 	ft_status *st;
 	pthread_mutex_t lock;
+	const double *thetadot;         /* free-swinging failures: the rates, and */
+	const ft_swing_opts *swing;     /* the tracking (NULL: locked joints) */
 };
 
 /* Event e: lock set q at times[i] at the method's configuration there, and
@@ -73,14 +82,14 @@ static ft_status one_event(const struct job *j, long e)
 	ft_status st;
 
 	*v = (ft_survival_event){i, q, t, FT_TRACK_COMPLETES, t1, 0, (t1 - t) / (t1 - t0), 0};
-	if (j->o->swing) {
-		ft_swing_opts so = *j->o->swing;
+	if (j->swing) {
+		ft_swing_opts so = *j->swing;
 		unsigned long failed = 0;
 		so.dt = j->o->dt;
 		so.tol = j->o->tol;
 		for (int a = 0; a < j->k; a++)
 			failed |= 1UL << j->sets[q * j->k + a];
-		st = ft_swing_track(j->c, p, t, j->theta + i * j->c->n, j->o->thetadot + i * j->c->n, failed, &so, NULL,
+		st = ft_swing_track(j->c, p, t, j->theta + i * j->c->n, j->thetadot + i * j->c->n, failed, &so, NULL,
 		                    NULL, &tr);
 	} else if ((st = ft_failure_lock_set(j->c, j->theta + i * j->c->n, j->sets + q * j->k, j->k, &lk)) == FT_OK) {
 		st = ft_failure_track(&lk, p, t, j->o->dt, j->o->tol, &tr);
@@ -114,8 +123,7 @@ static void *worker(void *arg)
 static bool args_ok(const ft_chain *c, const ft_path *p, const double *times, long ntimes, const int *sets, int k,
                     long nsets, const ft_survival_opts *o)
 {
-	if (ntimes < 0 || nsets < 0 || k < 1 || k >= c->n || !(o->dt > 0) || !(o->tol > 0) ||
-	    (o->swing && !o->thetadot))
+	if (ntimes < 0 || nsets < 0 || k < 1 || k >= c->n || !(o->dt > 0) || !(o->tol > 0))
 		return false;
 	for (long i = 0; i < ntimes; i++)
 		if (!(times[i] > p->t[0] && times[i] < p->t[p->n - 1]))
@@ -132,13 +140,16 @@ static bool args_ok(const ft_chain *c, const ft_path *p, const double *times, lo
 	return true;
 }
 
-ft_status ft_survival_run(const ft_chain *c, const ft_path *p, const double *times, const double *theta, long ntimes,
-                          const int *sets, int k, long nsets, const ft_survival_opts *o, ft_survival_event *ev)
+static ft_status run(const ft_chain *c, const ft_path *p, const double *times, const double *theta,
+                     const double *thetadot, long ntimes, const int *sets, int k, long nsets, const ft_survival_opts *o,
+                     const ft_swing_opts *swing, ft_survival_event *ev)
 {
 	if (!args_ok(c, p, times, ntimes, sets, k, nsets, o))
 		return FT_EINVAL;
 	long count = ntimes * nsets;
-	struct job j = {c, p, times, theta, sets, k, nsets, count, 0, o, ev, NULL, PTHREAD_MUTEX_INITIALIZER};
+	struct job j = {.c = c, .p = p, .times = times, .theta = theta, .sets = sets, .k = k, .nsets = nsets,
+	                .count = count, .next = 0, .o = o, .ev = ev, .st = NULL, .lock = PTHREAD_MUTEX_INITIALIZER,
+	                .thetadot = thetadot, .swing = swing};
 	pthread_t tid[FT_SURVIVAL_MAX_THREADS];
 	int threads = o->threads < 1 ? 1 : o->threads > FT_SURVIVAL_MAX_THREADS ? FT_SURVIVAL_MAX_THREADS : o->threads;
 	int started = 0;
@@ -158,6 +169,21 @@ ft_status ft_survival_run(const ft_chain *c, const ft_path *p, const double *tim
 		st = j.st[e];
 	free(j.st);
 	return st;
+}
+
+ft_status ft_survival_run(const ft_chain *c, const ft_path *p, const double *times, const double *theta, long ntimes,
+                          const int *sets, int k, long nsets, const ft_survival_opts *o, ft_survival_event *ev)
+{
+	return run(c, p, times, theta, NULL, ntimes, sets, k, nsets, o, NULL, ev);
+}
+
+ft_status ft_survival_run_free(const ft_chain *c, const ft_path *p, const double *times, const double *theta,
+                               const double *thetadot, long ntimes, const int *sets, int k, long nsets,
+                               const ft_survival_opts *o, const ft_swing_opts *swing, ft_survival_event *ev)
+{
+	if (!thetadot || !swing)
+		return FT_EINVAL;
+	return run(c, p, times, theta, thetadot, ntimes, sets, k, nsets, o, swing, ev);
 }
 
 /* Count event e into tally s: the worst the one that lost the most time,

@@ -34,33 +34,34 @@ double ft_survival_times(const ft_path *p, double every, double *times, long max
 
 /* A row recorder for the method's run (an ft_sim_out): the configuration of
  * the first row at each of the count times times[] (increasing), in
- * theta[i * n .. i * n + n - 1] (radians, count x n, the caller's), and
- * unless thetadot is NULL the joint rates of the last row there likewise
- * (at a corner the outgoing segment's, as the path's velocity); next is the
- * number recorded so far (all of them when next == count after a complete
- * run).  Returns 0: the run goes on. */
+ * theta[i * n .. i * n + n - 1] (radians, count x n, the caller's); next is
+ * the number recorded so far (all of them when next == count after a
+ * complete run).  Returns 0: the run goes on. */
 typedef struct {
 	int n;
 	long count, next;
 	const double *times;
 	double *theta;
-	double *thetadot;       /* or NULL */
 } ft_survival_recorder;
 
 int ft_survival_record(void *ctx, const ft_sim_row *row);
 
-/* The locked arm's tracking (ft_failure_track) and the threads; or, with
- * swing not NULL, free-swinging failures instead: the failed joints swing
- * free from the method's configuration and rates at the failure time
- * (thetadot, laid out as theta), the healthy ones following the rest of
- * the path (ft_swing_track with swing's gains, error and steps, and dt and
- * tol from here). */
+/* The same with the joint rates (for free-swinging failures): rec's
+ * configurations, and in thetadot (count x n, the caller's) the rates of
+ * the last row at each time: at a corner the outgoing segment's, as the
+ * path's velocity there. */
+typedef struct {
+	ft_survival_recorder rec;
+	double *thetadot;
+} ft_survival_rate_recorder;
+
+int ft_survival_record_rates(void *ctx, const ft_sim_row *row);
+
+/* The locked arm's tracking (ft_failure_track) and the threads. */
 typedef struct {
 	double dt;              /* rows every dt s, each checked */
 	double tol;             /* odeiv2's tolerance */
 	int threads;            /* events on this many threads (< 2: the caller's alone) */
-	const ft_swing_opts *swing;     /* NULL: locked joints */
-	const double *thetadot; /* with swing: the method's rates, ntimes x n */
 } ft_survival_opts;
 
 /* One event: the failure at times[time] of the set of joints sets[set]. */
@@ -81,9 +82,19 @@ typedef struct {
  * times[i] of set q.  Each event is computed alone, so the results are the
  * same for every thread count.  FT_OK; FT_EINVAL for arguments not so
  * (nothing computed); FT_ENOMEM; else the first failing event's status (in
- * event order) from ft_failure_track or ft_swing_track. */
+ * event order) from ft_failure_track. */
 ft_status ft_survival_run(const ft_chain *c, const ft_path *p, const double *times, const double *theta, long ntimes,
                           const int *sets, int k, long nsets, const ft_survival_opts *o, ft_survival_event *ev);
+
+/* The same with free-swinging failures (swing.h): at each event the set's
+ * joints swing free from the method's configuration and rates there
+ * (thetadot, laid out as theta), the healthy ones following the rest of
+ * the path (ft_swing_track with swing's gains, max_error and max_steps, o's
+ * dt and tol); the statuses of ft_swing_track (FT_EINERTIA: a set whose
+ * M_ff is singular). */
+ft_status ft_survival_run_free(const ft_chain *c, const ft_path *p, const double *times, const double *theta,
+                               const double *thetadot, long ntimes, const int *sets, int k, long nsets,
+                               const ft_survival_opts *o, const ft_swing_opts *swing, ft_survival_event *ev);
 
 /* A summary of some events. */
 typedef struct {

@@ -347,7 +347,7 @@ static int survival_method(const struct opts *o, struct survival *s)
 {
 	const ft_path *p = s->path;
 	double x0[2] = {p->x[0], p->y[0]}, init[FT_MAX_LINKS];
-	ft_survival_recorder rec = {s->chain.n, s->ntimes, 0, s->times, s->theta, s->thetadot};
+	ft_survival_rate_recorder rec = {{s->chain.n, s->ntimes, 0, s->times, s->theta}, s->thetadot};
 	ft_sim_fail fail;
 	int rc;
 
@@ -358,7 +358,8 @@ static int survival_method(const struct opts *o, struct survival *s)
 		                           x0, s->theta0)))
 			return rc;
 	}
-	ft_status st = o->m->run(s, o, ft_survival_record, &rec, &fail);
+	ft_status st = s->thetadot ? o->m->run(s, o, ft_survival_record_rates, &rec, &fail)
+	               : o->m->run(s, o, ft_survival_record, &rec.rec, &fail);
 	if (st == FT_EDOM && fail.why == FT_EINVAL && s->inv) {
 		ft_error_at(o->table, 0, "the path leaves the inverse table's radii at t = %.10g (--method %s)", fail.t,
 		            o->m->name);
@@ -561,9 +562,11 @@ static int survival_map(const struct opts *o, const struct survival *s)
 static int survival_events(const struct opts *o, struct survival *s)
 {
 	ft_swing_opts sw = {o->swing.kp, o->swing.kd, o->swing.max_error, o->dt, o->tol, FT_SIM_MAX_STEPS};
-	ft_survival_opts so = {o->dt, o->tol, (int)o->threads, o->swing.free ? &sw : NULL, s->thetadot};
-	ft_status st = ft_survival_run(&s->chain, s->path, s->times, s->theta, s->ntimes, s->sets, o->cols.k,
-	                               s->nsets, &so, s->ev);
+	ft_survival_opts so = {o->dt, o->tol, (int)o->threads};
+	ft_status st = o->swing.free ? ft_survival_run_free(&s->chain, s->path, s->times, s->theta, s->thetadot,
+	                                                    s->ntimes, s->sets, o->cols.k, s->nsets, &so, &sw, s->ev)
+	               : ft_survival_run(&s->chain, s->path, s->times, s->theta, s->ntimes, s->sets, o->cols.k,
+	                                 s->nsets, &so, s->ev);
 
 	if (st == FT_EINERTIA) {
 		ft_error("survival: --failure-mode free: a set of joints cannot swing free: the links beyond it have no "
