@@ -445,11 +445,11 @@ static int failure_free(const struct opts *o, const struct failure *s)
 			fputs(" degrees/s\n", f);
 		}
 		cli_swing_header(f, &o->swing, so.dt, so.tol, s->reach);
-		fprintf(f, "# joint: the failed joint%s; angle, rate: %s at the failure, degrees and degrees/s; sigma: "
+		fprintf(f, "# joint: the failed joint%s; angle, rate: %s at the failure (degrees, degrees/s%s); sigma: "
 		        "sigma_min(SJ_F) there, m; tracking: the healthy joints along the rest; error: the largest "
 		        "end-effector error over its rows, m (no annulus, unreachable or outside columns: a free-swinging "
 		        "arm has no fixed workspace)\n", k == 1 ? "" : "s, joined by '+'",
-		        k == 1 ? "its" : "theirs, joined by ','");
+		        k == 1 ? "the failed joint's" : "the failed joints'", k == 1 ? "" : ", joined by ','");
 		fputs("# method joint angle rate sigma tracking error\n", f);
 	}
 	if (t) {
