@@ -37,7 +37,7 @@ static ft_status accel(const struct swing *s, double t, const double *y, double 
 	const ft_chain *c = s->c;
 	int n = c->n, m = s->healthy;
 	double SJ[2 * FT_MAX_LINKS], bias[2], J[2 * FT_MAX_LINKS], xd[2], vd[2], v[2] = {0, 0}, sv[2];
-	double b[FT_MAX_LINKS], qa[FT_MAX_LINKS];
+	double b[FT_MAX_LINKS] = {0}, qa[FT_MAX_LINKS];     /* dgels reads all n of b */
 	const double *qd = y + n;
 	ft_status st = ft_dyn_swing(c, y, qd, s->failed, SJ, bias, NULL, NULL, NULL);
 
