@@ -247,6 +247,24 @@ awk '!/^#/ && NF && $2 == 3 { d = atan2(0, -1) / 180; p = 0; for (i = 0; i < 3; 
 	if (n++) w += (p + pp) / 2 * ($3 - tp); else e0 = $15; pp = p; tp = $3; e1 = $15 }
 	END { exit !(e1 - e0 > 0.01 && (e1 - e0 - w)^2 < (0.01 * (e1 - e0))^2) }' "$tmp/tr100,20"
 check "--trace: the kinetic energy's change is the healthy torques' work (1%)" test $? -eq 0
+# a free base joint has no torque, and the others' are internal: the arm's
+# angular momentum about the base, sum m (c x v) + I w from the trace's
+# angles and rates (the thin rods of 1/3 kg here), stays as it was; with
+# joint 2 free it does not
+momentum() {
+	awk -v J="$1" '!/^#/ && NF && $2 == J { d = atan2(0, -1) / 180; phi = 0; px[0] = 0; py[0] = 0; w = 0; L = 0
+		for (i = 1; i <= 3; i++) { phi += $(3 + i) * d; q[i] = $(6 + i) * d; ux = cos(phi); uy = sin(phi)
+			cx = px[i - 1] + 0.5 * ux; cy = py[i - 1] + 0.5 * uy; px[i] = px[i - 1] + ux; py[i] = py[i - 1] + uy
+			w += q[i]; vx = 0; vy = 0
+			for (j = 1; j <= i; j++) { vx -= q[j] * (cy - py[j - 1]); vy += q[j] * (cx - px[j - 1]) }
+			L += (cx * vy - cy * vx) / 3 + w / 36 }
+		if (!n++) L0 = L; if ((L - L0)^2 > m) m = (L - L0)^2 }
+		END { printf "%d %.17g\n", n, sqrt(m) / L0 }' "$tmp/tr100,20"
+}
+check "--trace, joint 1 free: the angular momentum about the base constant (1e-8) over $(momentum 1 | cut -d' ' -f1) rows" \
+	awk -v r="$(momentum 1)" 'BEGIN { split(r, a, " "); exit !(a[1] > 400 && a[2] < 1e-8) }'
+check "--trace, joint 2 free: the angular momentum changes (the check above can fail)" \
+	awk -v r="$(momentum 2)" 'BEGIN { split(r, a, " "); exit !(a[2] > 0.1) }'
 # sigma_min(SJ_F) at T against measure's sfm per failure at the header's configuration
 conf=$(sed -n 's/^# pinv at t = 75: theta = \([-0-9.e ]*\) degrees.*/\1/p' "$tmp/fr100,20")
 "$FT" measure -m sfm --per-failure -P 17 --no-header $conf >"$tmp/sfm"
