@@ -17,7 +17,9 @@
  *  - the tracking: at rest nothing moves; a free joint's torque zero, and
  *    the change of kinetic energy the work of the torques along the run;
  *    a point mass on a massless free last link singular at once; the
- *    verdicts off-path and limit.
+ *    verdicts off-path and limit; survival's free mode: the method's
+ *    rates at the events (a corner's the outgoing J+ v) and its events
+ *    those of the tracking.
  * n from 2 to 8 and K from 1 to 3 (K < n) throughout. */
 #include <string.h>
 #include <gsl/gsl_errno.h>
@@ -26,6 +28,7 @@
 #include "testutil.h"
 #include "ftanalyze/dynamics.h"
 #include "ftanalyze/linalg.h"
+#include "ftanalyze/survival.h"
 #include "ftanalyze/swing.h"
 
 #define MAXN 8
@@ -572,6 +575,55 @@ static void test_verdicts(void **state)
 	ft_path_free(p);
 }
 
+/* survival's free mode: the rate recorder keeps at each time the rates of
+ * the last row there (at a corner, the outgoing segment's: the test's own
+ * minimum-norm J+ v), and each event of ft_survival_run_free is
+ * ft_swing_track's from the recorded state. */
+static void test_survival_free(void **state)
+{
+	(void)state;
+	if (!ft_linalg_lapack(NULL))
+		skip();
+	ft_chain c = paper_arm(1.0 / 3);
+	double theta0[3] = {0.2, 1.1, 1.6}, x0[2];
+	ft_chain_end(&c, theta0, x0);
+	double xy[6] = {x0[0], x0[1], x0[0] - 0.2, x0[1] + 0.1, x0[0] - 0.3, x0[1] - 0.1};
+	ft_path *p = waypoints_path(3, xy, 0.1, 0);
+	double times[4], th[4 * 3], rates[4 * 3], every = p->t[1] / 2;
+	long nt = (long)ft_survival_times(p, every, times, 4);
+	assert_true(nt >= 3 && times[1] == p->t[1]);    /* the corner is an event */
+	ft_survival_rate_recorder rec = {{3, nt, 0, times, th}, rates};
+	ft_sim_opts so = {.gain = 0, .dt = every, .tol = 1e-10, .max_steps = 100000};
+	ft_sim_fail fail;
+	assert_int_equal(ft_simulate_pinv(&c, p, theta0, &so, ft_survival_record_rates, &rec, &fail), FT_OK);
+	assert_int_equal(rec.rec.next, nt);
+	for (long i = 0; i < nt; i++) {
+		double J[2 * MAXN], x[2], v[2], want[MAXN];
+		ft_path_on(p, ft_path_segment(p, times[i]), times[i], x, v);
+		dynamics(&c, th + 3 * i, J, NULL, NULL, NULL);
+		min_norm_rates(3, J, v, want);
+		for (int j = 0; j < 3; j++)
+			assert_close(rates[3 * i + j], want[j], 1e-9);
+	}
+	int sets[3] = {0, 1, 2};
+	ft_survival_opts o = {0.01, 1e-10, 2};
+	ft_swing_opts sw = opts(0.01);
+	ft_survival_event ev[4 * 3];
+	assert_int_equal(ft_survival_run_free(&c, p, times, th, rates, nt, sets, 1, 3, &o, &sw, ev), FT_OK);
+	for (long i = 0; i < nt; i++)
+		for (int q = 0; q < 3; q++) {
+			ft_track tr;
+			assert_int_equal(ft_swing_track(&c, p, times[i], th + 3 * i, rates + 3 * i, 1UL << q, &sw, NULL, NULL,
+			                                &tr), FT_OK);
+			const ft_survival_event *e = &ev[i * 3 + q];
+			assert_int_equal(e->end, tr.end);
+			assert_true(e->t == times[i] && e->err == tr.err);
+			assert_true(e->lost_at == (tr.end == FT_TRACK_COMPLETES ? p->t[2] : tr.t));
+		}
+	assert_int_equal(ft_survival_run_free(&c, p, times, th, NULL, nt, sets, 1, 3, &o, &sw, ev), FT_EINVAL);
+	ft_path_free(p);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -581,6 +633,7 @@ int main(void)
 		cmocka_unit_test(test_swing_in_motion),
 		cmocka_unit_test(test_track),
 		cmocka_unit_test(test_verdicts),
+		cmocka_unit_test(test_survival_free),
 	};
 	gsl_set_error_handler_off();
 	return cmocka_run_group_tests(tests, NULL, NULL);
