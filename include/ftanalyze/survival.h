@@ -22,6 +22,7 @@
 #include "ftanalyze/path.h"
 #include "ftanalyze/simulate.h"
 #include "ftanalyze/status.h"
+#include "ftanalyze/swing.h"
 
 #define FT_SURVIVAL_MAX_THREADS 256
 
@@ -44,6 +45,17 @@ typedef struct {
 } ft_survival_recorder;
 
 int ft_survival_record(void *ctx, const ft_sim_row *row);
+
+/* The same with the joint rates (for free-swinging failures): rec's
+ * configurations, and in thetadot (count x n, the caller's) the rates of
+ * the last row at each time: at a corner the outgoing segment's, as the
+ * path's velocity there. */
+typedef struct {
+	ft_survival_recorder rec;
+	double *thetadot;
+} ft_survival_rate_recorder;
+
+int ft_survival_record_rates(void *ctx, const ft_sim_row *row);
 
 /* The locked arm's tracking (ft_failure_track) and the threads. */
 typedef struct {
@@ -73,6 +85,16 @@ typedef struct {
  * event order) from ft_failure_track. */
 ft_status ft_survival_run(const ft_chain *c, const ft_path *p, const double *times, const double *theta, long ntimes,
                           const int *sets, int k, long nsets, const ft_survival_opts *o, ft_survival_event *ev);
+
+/* The same with free-swinging failures (swing.h): at each event the set's
+ * joints swing free from the method's configuration and rates there
+ * (thetadot, laid out as theta), the healthy ones following the rest of
+ * the path (ft_swing_track with swing's gains, max_error and max_steps, o's
+ * dt and tol); the statuses of ft_swing_track (FT_EINERTIA: a set whose
+ * M_ff is singular). */
+ft_status ft_survival_run_free(const ft_chain *c, const ft_path *p, const double *times, const double *theta,
+                               const double *thetadot, long ntimes, const int *sets, int k, long nsets,
+                               const ft_survival_opts *o, const ft_swing_opts *swing, ft_survival_event *ev);
 
 /* A summary of some events. */
 typedef struct {
