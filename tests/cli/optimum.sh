@@ -20,16 +20,19 @@ awk '{ v[$1] = $2; m[$1] = $8; t2[$1] = $4; t3[$1] = $5; reg[$9]++ }
 	                     (t2[q] + t2[r])^2 > 1e-8 || (t3[q] + t3[r])^2 > 1e-8) exit 1 }
 	      n = 0; for (g in reg) { n++; if (reg[g] != 1) exit 1 } exit n != 12 }' "$tmp/loc"
 check "mirror pairs at (-theta2, -theta3) with equal values, one maximum in each of 12 regions" test $? -eq 0
-"$FT" optimum --local -P 17 --no-header | awk '{ print $2 }' >"$tmp/v"
+awk '{ print $2 }' "$tmp/loc" >"$tmp/v"
 awk 'NR > 1 && $1 > p + 1e-12 * p { bad = 1 } { p = $1 } END { exit bad }' "$tmp/v"
 check "--local is sorted best first (values within 1e-12 count as tied)" test $? -eq 0
 "$FT" optimum -m kfm --radians -P 17 --no-header | awk '{ exit !(($4 - atan2(0, -1) / 3)^2 < 1e-14) }'
 check "--radians: theta2 = pi/3" test $? -eq 0
 
-# every maximum is at least every measure value of a 0.5-degree sweep
+# every maximum is at least every measure value of a 0.5-degree sweep (km's
+# and kfm's optimum from above)
+"$FT" optimum -m dm -P 17 --no-header >"$tmp/dm"
+"$FT" optimum -m dfm -P 17 --no-header >"$tmp/dfm"
 for m in km dm kfm dfm; do
 	best=$("$FT" sweep -m $m -s 0.5 -P 17 --no-header | awk 'NF && $3 > b { b = $3 } END { printf "%.17g", b }')
-	"$FT" optimum -m $m -P 17 --no-header | awk -v b="$best" '{ exit !($2 >= b - 1e-13) }'
+	awk -v b="$best" '{ exit !($2 >= b - 1e-13) }' "$tmp/$m"
 	check "$m: the optimum beats every point of a 0.5-degree sweep" test $? -eq 0
 done
 

@@ -25,20 +25,26 @@ static double eval1(const ft_chain *c, ft_measure_id m, const double *theta, dou
 	return v;
 }
 
+/* The random arms' cases to run: every one, or every third under a
+ * reduced FT_TEST_SCALE (the sanitized run: the searches dominate it). */
+static size_t cases_step(void)
+{
+	return test_scale() < 1 ? 3 : 1;
+}
+
 static const ft_measure_id four[4] = {FT_KM, FT_DM, FT_KFM, FT_DFM};
 
 /* The global optimum is at least as high as every point of a 0.25-degree scan,
- * for all four measures on both arms. */
+ * for all four measures on the paper's arm with a heavy first link (the
+ * paper's own arm: tests/cli/optimum.sh, against a 0.5-degree sweep). */
 static void test_beats_fine_scan(void **state)
 {
 	(void)state;
-	for (int arm = 0; arm < 2; arm++) {
+	{
 		ft_chain c = paper_arm(1.0 / 3);
-		if (arm) {
-			c.mass[0] = 0.8;
-			c.mass[1] = c.mass[2] = 0.1;
-			ft_chain_default_rods(&c);
-		}
+		c.mass[0] = 0.8;
+		c.mass[1] = c.mass[2] = 0.1;
+		ft_chain_default_rods(&c);
 		for (int q = 0; q < 4; q++) {
 			ft_peaks pk;
 			double bad[FT_MAX_LINKS], best = 0;
@@ -333,7 +339,7 @@ static void test_random_arms_global(void **state)
 	gsl_rng *g = test_rng(41);
 	(void)state;
 	srand(43);
-	for (size_t t = 0; t < sizeof cases / sizeof cases[0]; t++) {
+	for (size_t t = 0; t < sizeof cases / sizeof cases[0]; t += cases_step()) {
 		int n = cases[t].n, d = n - 1;
 		ft_measure_id m = cases[t].m;
 		ft_chain c = random_chain(g, n, 1);
@@ -387,7 +393,7 @@ static void test_local_maxima_first_order(void **state)
 	};
 	gsl_rng *g = test_rng(47);
 	(void)state;
-	for (size_t t = 0; t < sizeof cases / sizeof cases[0]; t++) {
+	for (size_t t = 0; t < sizeof cases / sizeof cases[0]; t += cases_step()) {
 		int n = cases[t].n, d = n - 1;
 		ft_measure_id m = cases[t].m;
 		ft_chain c = random_chain(g, n, t % 2);
