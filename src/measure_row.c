@@ -525,7 +525,11 @@ INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const
 {
 	struct prefix pre = {0};
 	double th[MAXN];
+	int wm[FT_NMEASURES], nw = 0;   /* the requested measures: a row stores those only */
 
+	for (int m = 0; m < FT_NMEASURES; m++)
+		if (e->want & 1u << m)
+			wm[nw++] = m;
 	memcpy(th, theta, sizeof(double) * (size_t)n);
 	for (int i = 0; i < j; i++) {   /* ft_chain_positions up to joint j */
 		pre.a += theta[i];
@@ -554,8 +558,9 @@ INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const
 					return st;
 				}
 			}
-			for (int m = 0; m < FT_NMEASURES; m++)
-				out[m] = !(e->want & 1u << m) ? 0 : bad[l] ? r->value[m] : v[m][l];
+			memset(out, 0, sizeof(double) * FT_NMEASURES);
+			for (int k = 0; k < nw; k++)
+				out[wm[k]] = bad[l] ? r->value[wm[k]] : v[wm[k]][l];
 		}
 	}
 	*done = count;
