@@ -13,7 +13,7 @@ for arm in paper paper-heavy; do
 done
 for spec in fig1:paper fig2:paper fig3:paper-heavy; do
 	name=${spec%%:*} arm=${spec#*:}
-	gnuplot -e "grid=91; zgrid=92; data='$tmp/sweep-$arm.bin'; zero='$tmp/zero-$arm.bin'; out='$tmp/$name'" \
+	gnuplot -e "data='$tmp/sweep-$arm.bin'; zero='$tmp/zero-$arm.bin'; out='$tmp/$name'" \
 		"$FIG/$name.gp" >"$tmp/gp.out" 2>&1
 	check "$name.gp runs without a word from gnuplot" test $? -eq 0 -a ! -s "$tmp/gp.out"
 	[ -s "$tmp/gp.out" ] && sed 's/^/# /' "$tmp/gp.out"
@@ -37,7 +37,7 @@ for spec in paper:km paper:kfm paper:dm paper:dfm paper-heavy:dm paper-heavy:dfm
 	draws="$draws $f"
 done
 set -- $draws
-S="grid=91; zgrid=92; wsgrid=37; data='$tmp/sweep-paper.bin'; zero='$tmp/zero-paper.bin'; ws='$tmp/ws.bin'"
+S="data='$tmp/sweep-paper.bin'; zero='$tmp/zero-paper.bin'; ws='$tmp/ws.bin'"
 for spec in \
 	"fig4:a='$1'; b='$2'; c='$3'; d='$4'; e='$5'; f='$6'" \
 	"fig5:curves='$tmp/curves'; optima='$tmp/optima'" \
