@@ -19,7 +19,7 @@ struct opts {
 };
 
 /* What the input is and how to draw it. */
-enum kind { K_MAP, K_CURVES, K_PATH, K_ANNULI, K_POINTS, K_XY };
+enum kind { K_MAP, K_CURVES, K_PATH, K_ANNULI, K_POINTS, K_SURVIVAL, K_XY };
 #define MAX_COLS 1024
 #define MAX_ROWS_KEPT 64        /* annuli: the rows' names, for the key */
 
@@ -34,7 +34,11 @@ struct input {
 	char *cols[MAX_COLS];
 	enum kind kind;
 	int x, y, z;            /* 0-based columns; z: the measure, -1 none */
-	int x2, y2;             /* K_PATH: the desired path; K_ANNULI: r_in, r_out */
+	int x2, y2;             /* K_PATH: the desired path; K_ANNULI: r_in, r_out;
+	                         * K_SURVIVAL: survived, half */
+	int label;              /* K_SURVIVAL: the joints column (the y tics) */
+	int group;              /* K_XY: a column of words (failure's method),
+	                         * one line per value in kept; -1 none */
 	int nsing, sing[MAX_COLS];      /* K_MAP: the kdet_SET columns */
 	char singlabel[MAX_COLS][48];   /* "joint 1", "joints 1+2" */
 	/* a sweep without kdet columns, n - k = 2: the core's kdet per set at
@@ -48,7 +52,7 @@ struct input {
 	double box[4];          /* K_PATH, K_ANNULI: what is drawn in the plane, x0 x1 y0 y1 */
 	long rows;
 	int nkept;
-	char kept[MAX_ROWS_KEPT][64];
+	char kept[MAX_ROWS_KEPT][64];  /* K_ANNULI's rows, K_XY's groups */
 };
 
 /* The files in the private directory (plot_run.c), by job. */

@@ -111,8 +111,18 @@ static int first_measure(const struct input *in, int from)
 
 static int kdet_start(struct input *in);
 
-/* Choose the kind and the columns, once the columns are known. */
-static int choose(struct input *in, const struct opts *o)
+static bool is_number(const char *s)
+{
+	char *end;
+	if (!strcmp(s, "-"))
+		return true;
+	strtod(s, &end);
+	return end != s && !*end;
+}
+
+/* Choose the kind and the columns, once the columns are known (w: the
+ * first data row's fields). */
+static int choose(struct input *in, const struct opts *o, char **w)
 {
 	const char *c = in->command;
 	int cx = find_col(in, "centre_x"), cy = find_col(in, "centre_y");
@@ -121,7 +131,7 @@ static int choose(struct input *in, const struct opts *o)
 	int t2 = find_col(in, "theta2"), t3 = find_col(in, "theta3");
 
 	in->z = -1;
-	in->x2 = in->y2 = -1;
+	in->x2 = in->y2 = in->label = in->group = -1;
 	if (!strcmp(c, "sweep") && in->ncols >= 3) {
 		in->kind = K_MAP;
 		in->x = 0;
@@ -166,12 +176,31 @@ static int choose(struct input *in, const struct opts *o)
 		in->x = t2;
 		in->y = t3;
 		in->z = find_col(in, "max") >= 0 ? find_col(in, "max") : first_measure(in, 0);
+	} else if (!strcmp(c, "survival") && find_col(in, "survived") >= 0 && find_col(in, "half") >= 0 &&
+	           find_col(in, "row") >= 0 && find_col(in, "joints") >= 0 && find_col(in, "unfinished") >= 0) {
+		/* survival --map: a cell per (failure time, set) */
+		in->kind = K_SURVIVAL;
+		in->x = find_col(in, "t");
+		in->y = find_col(in, "row");
+		in->z = find_col(in, "unfinished");
+		in->x2 = find_col(in, "survived");
+		in->y2 = find_col(in, "half");
+		in->label = find_col(in, "joints");
 	} else {
 		in->kind = K_XY;
 		in->x = 0;
-		in->y = first_measure(in, 1);
+		/* a first column of words (failure's method): a line for each */
+		if (!is_number(w[0]) && in->ncols > 2) {
+			in->group = 0;
+			for (in->x = 1; in->x < in->ncols - 1 && !is_number(w[in->x]); in->x++)
+				;
+		}
+		in->y = first_measure(in, in->x + 1);
 		if (in->y < 0)
 			in->y = find_col(in, "lost");
+		for (int i = in->ncols - 1; in->y < 0 && i > in->x; i--)
+			if (is_number(w[i]))
+				in->y = i;
 		if (in->y < 0)
 			in->y = in->ncols - 1;
 	}
@@ -188,8 +217,8 @@ static int choose(struct input *in, const struct opts *o)
 		}
 		if (in->kind == K_XY)
 			in->y = m;
-		else if (in->kind == K_ANNULI)
-			;       /* the annuli have no measure */
+		else if (in->kind == K_ANNULI || in->kind == K_SURVIVAL)
+			;       /* the annuli and the survival map have no measure */
 		else
 			in->z = m;
 	}
@@ -365,12 +394,22 @@ int plot_read_input(FILE *f, struct input *in, const struct opts *o)
 				rc = (ft_error_at(in->name, lineno, "no header line names its %d columns", n), EXIT_DATA);
 				break;
 			}
-			if ((rc = choose(in, o)))
+			if ((rc = choose(in, o, w)))
 				break;
 		} else if (n != in->ncols) {
 			rc = (ft_error_at(in->name, lineno, "%d columns, the header names %d", n > MAX_COLS ? MAX_COLS : n,
 			                 in->ncols), EXIT_DATA);
 			break;
+		}
+		if (in->group >= 0) {
+			/* a new value of the group column: a new data set (two
+			 * blank lines, gnuplot's index) */
+			if (!in->nkept || (strncmp(in->kept[in->nkept - 1], w[in->group], sizeof in->kept[0] - 1) &&
+			                    in->nkept < MAX_ROWS_KEPT)) {
+				if (in->nkept)
+					fputs("\n\n", out);
+				snprintf(in->kept[in->nkept++], sizeof in->kept[0], "%s", w[in->group]);
+			}
 		}
 		int used[] = {in->x, in->y, in->z, in->x2, in->y2};
 		double v[5];

@@ -104,9 +104,10 @@ void plot_script(FILE *g, const struct input *in, const struct opts *o, const ch
 		char drawn[128] = "";
 		if (in->kind == K_XY)
 			enhanced(drawn, sizeof drawn, in->cols[in->y]);
-		else if (in->z >= 0)
+		else if (in->z >= 0 && in->kind != K_SURVIVAL)
 			snprintf(drawn, sizeof drawn, "%s", zl);
-		snprintf(title, sizeof title, "%s%s%s", in->command, drawn[0] ? ": " : "", drawn);
+		snprintf(title, sizeof title, "%s%s%s%s", in->command, in->kind == K_SURVIVAL ? " map" : "",
+		         drawn[0] ? ": " : "", drawn);
 	}
 	if (!o->title && in->robot[0]) {
 		char r[300];
@@ -263,16 +264,29 @@ void plot_script(FILE *g, const struct input *in, const struct opts *o, const ch
 			      "tc rgb '#c0392b' notitle", g);
 		fputc('\n', g);
 	} else if (in->kind == K_PATH) {
-		fputs("unset colorbox\nset key default outside right top\n", g);
-		fprintf(g, "plot 'data' using %d:%d with lines lw 3 lc rgb '#b0b0b0' title 'desired', "
-		        "'data' using %d:%d with lines lw 1.2 lc rgb '#1a5276' title 'end effector'",
-		        in->x2 + 1, in->y2 + 1, in->x + 1, in->y + 1);
+		/* the end effector's trace coloured by the measure, if any */
+		if (in->z >= 0)
+			fprintf(g, "set palette positive defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', "
+			        "4 '#fde725')\nset cblabel '%s'\nset colorbox\n", zl);
+		else
+			fputs("unset colorbox\n", g);
+		fputs("set key default outside center bottom horizontal\nset bmargin 6\n", g);
+		fprintf(g, "plot 'data' using %d:%d with lines lw 3 lc rgb '#b0b0b0' title 'desired', ", in->x2 + 1,
+		        in->y2 + 1);
+		if (in->z >= 0)
+			fprintf(g, "'data' using %d:%d:%d with lines lw 1.6 lc palette title 'end effector'", in->x + 1,
+			        in->y + 1, in->z + 1);
+		else
+			fprintf(g, "'data' using %d:%d with lines lw 1.2 lc rgb '#1a5276' title 'end effector'", in->x + 1,
+			        in->y + 1);
 	} else if (in->kind == K_ANNULI) {
 		fputs("unset colorbox\nset key default outside right top\nset style fill transparent solid 0.12 noborder\n", g);
 		fputs("plot ", g);
 		for (int i = 0; i < in->nkept; i++) {
-			fprintf(g, "%s'data' every ::%d::%d using %d:%d:%d with circles lc %d title ", i ? ", " : "", i, i,
-			        in->x + 1, in->y + 1, in->y2 + 1, i + 1);
+			/* the key's sample a line: the transparent fill's is too faint */
+			fprintf(g, "%s'data' every ::%d::%d using %d:%d:%d with circles lc %d notitle, "
+			        "keyentry with lines lw 4 lc %d title ", i ? ", " : "", i, i, in->x + 1, in->y + 1,
+			        in->y2 + 1, i + 1, i + 1);
 			char t[160];
 			enhanced(t, sizeof t, in->kept[i]);
 			gq(g, t);
@@ -280,9 +294,34 @@ void plot_script(FILE *g, const struct input *in, const struct opts *o, const ch
 			        ", 'data' every ::%d::%d using %d:%d:%d with circles fs empty lc %d dt 2 notitle",
 			        i, i, in->x + 1, in->y + 1, in->y2 + 1, i + 1, i, i, in->x + 1, in->y + 1, in->x2 + 1, i + 1);
 		}
+	} else if (in->kind == K_SURVIVAL) {
+		/* as scripts/figures/survival.gp: a failure time across, the
+		 * locked set down, green if the locked arm completes the path */
+		fprintf(g, "set size noratio\nset xrange [0:%.17g]\nset yrange [%.17g:0.5]\nset xtics autofreq\n"
+		        "set ytics out nomirror\nunset mxtics\nunset mytics\nset xlabel 'failure time t (s)'\n"
+		        "set ylabel 'locked joint(s)'\n"
+		        "set palette positive defined (0 '#fdebd0', 0.5 '#e67e22', 1 '#922b21')\nset cbrange [0:1]\n"
+		        "set cblabel 'part of the path left unfinished'\n"
+		        "set key default outside center bottom horizontal\nset bmargin 6\n",
+		        in->hi[0] + in->lo[0], in->hi[1] + 0.5);
+		fprintf(g, "plot 'data' using %d:($%d > 0.5 ? $%d : NaN):%d:(0.5) with boxxyerror fs solid 1.0 noborder "
+		        "lc rgb '#27ae60' title 'survived', "
+		        "'data' using %d:($%d > 0.5 ? NaN : $%d):%d:(0.5):%d with boxxyerror fs solid 1.0 noborder "
+		        "lc palette title 'lost the path', "
+		        "'data' every ::0::0 using %d:%d:ytic(%d) with dots lc rgb '#ff000000' notitle\n",
+		        in->x + 1, in->x2 + 1, in->y + 1, in->y2 + 1, in->x + 1, in->x2 + 1, in->y + 1, in->y2 + 1,
+		        in->z + 1, in->x + 1, in->y + 1, in->label + 1);
+	} else if (in->group >= 0) {
+		/* a line for each value of the group column, named in the key */
+		fputs("unset colorbox\nset key default outside right top\nplot ", g);
+		for (int i = 0; i < in->nkept; i++) {
+			char t[160];
+			fprintf(g, "%s'data' index %d using %d:%d with linespoints pt 7 ps 0.6 lw 1.4 lc %d title ",
+			        i ? ", " : "", i, in->x + 1, in->y + 1, i + 1);
+			enhanced(t, sizeof t, in->kept[i]);
+			gq(g, t);
+		}
 	} else {
-		char yname[128];
-		axis_label(yname, sizeof yname, in, in->y);
 		fputs("unset colorbox\nunset key\n", g);
 		fprintf(g, "plot 'data' using %d:%d with linespoints pt 7 ps 0.6 lw 1.4 lc rgb '#1a5276' notitle",
 		        in->x + 1, in->y + 1);

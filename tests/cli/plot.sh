@@ -34,13 +34,18 @@ printf 'speed 0.5\npoint 1.5 0\npoint 1.5 1\npoint 0.5 1\n' >"$tmp/short.path"
 "$FT" simulate --path "$tmp/short.path" --dt 0.5 -o "$I/simulate.txt"
 "$FT" failure --path "$tmp/short.path" --at 1 -o "$I/failure.txt"
 "$FT" survival --path "$tmp/short.path" --every 1 -o "$I/survival.txt"
+# a path that some locked arms lose: cells of both kinds in the map
+printf 'speed 1\npoint 2.5 0\npoint 0 2.5\npoint -1 1\n' >"$tmp/far.path"
+"$FT" survival --path "$tmp/far.path" --every 0.5 --map "$I/survmap.txt" -o /dev/null
+"$FT" failure --path "$tmp/short.path" --at 1 --failure-mode free -o "$I/freefail.txt"
 "$FT" workspace -o "$I/workspace.txt"
 "$FT" design --divisions 5 --figure mean-kfm -o "$I/design.txt"
 "$FT" optimum --scan 18 -o "$I/optimum.txt"
 "$FT" regions -s 30 -o "$I/regions.txt"
 "$FT" measure -o "$I/measure.txt" 0,60,120 0,30,90 0,-60,-120
 kinds=
-for kind in sweep sweep4 sweep4z selfmotion inverse simulate failure survival workspace design optimum regions measure; do
+for kind in sweep sweep4 sweep4z selfmotion inverse simulate failure freefail survival survmap workspace design optimum regions \
+	measure; do
 	case $kind in
 	simulate|failure|workspace) arm="--arm 0,60,120;30,-40,50" ;;
 	sweep|selfmotion|optimum|regions|measure) arm="--arm 60,60,120" ;;
@@ -53,7 +58,7 @@ for kind in sweep sweep4 sweep4z selfmotion inverse simulate failure survival wo
 done
 check "nothing left in TMPDIR" empty "$TMPDIR"
 check "nothing in the output directory but the images" \
-	test "$(ls -A "$tmp/img" | tr '\n' ' ')" = "design.png failure.png inverse.png measure.png optimum.png regions.png selfmotion.png simulate.png survival.png sweep.png sweep4.png sweep4z.png workspace.png "
+	test "$(ls -A "$tmp/img" | tr '\n' ' ')" = "design.png failure.png freefail.png inverse.png measure.png optimum.png regions.png selfmotion.png simulate.png survival.png survmap.png sweep.png sweep4.png sweep4z.png workspace.png "
 
 # standard input, --measure, --levels, --title; the format from the suffix
 mkdir "$tmp/more"
@@ -167,6 +172,56 @@ check "no kdet columns: joint 1's singular line, computed by the core, at theta3
 [ -s "$tmp/why" ] && sed 's/^/# /' "$tmp/why"
 grep -q "<title>joint 3</title>" "$tmp/k.svg"
 check "... and one line for each of the 3 failures (joint 3 in the key)" test $? -eq 0
+
+# survival --map: a cell per (failure time, locked set), green where the
+# locked arm survived; in the SVG, per row of cells (top to bottom, joint 1
+# first), as many green cells and cells of the palette as the map's rows
+# of that set with survived 1 and 0 (the colour box's polygons after the
+# plots not counted)
+"$FT" plot -f svg -S 400x300 -o "$tmp/map.svg" "$I/survmap.txt" 2>"$tmp/err"
+awk '!/^#/ && NF { n[$2, $4]++; if ($2 > rows) rows = $2 } END { for (r = 1; r <= rows; r++) print n[r, 1] + 0, n[r, 0] + 0 }' \
+	"$I/survmap.txt" >"$tmp/want"
+awk '/<g id="gnuplot_plot_/ { g = "" } /<title>survived<\/title>/ { g = 1 } /<title>lost the path<\/title>/ { g = 0 }
+	/<polygon fill/ && g != "" { split($0, a, "\047"); split(a[4], p, "[ ,]"); y = (p[2] + p[6]) / 2
+		if (seen[g]++) { c[g, y]++; ys[y] = 1 } }     # the first of each: the key sample
+	/<\/svg>/ { n = 0; for (y in ys) Y[++n] = y + 0
+		for (i = 1; i <= n; i++) for (j = i + 1; j <= n; j++) if (Y[j] < Y[i]) { t = Y[i]; Y[i] = Y[j]; Y[j] = t }
+		for (i = 1; i <= n; i++) print c[1, Y[i]] + 0, c[0, Y[i]] + 0 }' "$tmp/map.svg" >"$tmp/got"
+check "survival --map: per locked joint, the green and the shaded cells of the map's rows, silently" \
+	sh -c '[ ! -s "$0" ] && grep -q " 0$" "$1" && grep -q "[1-9]$" "$1" && cmp -s "$1" "$2"' "$tmp/err" "$tmp/want" "$tmp/got"
+# failure --failure-mode free: a first column of words (the method), a line
+# per method against the joint; its points where (joint, error) maps them
+# linearly (the scale of x from joints 1 and 3, of y from two errors)
+"$FT" plot -f svg -S 400x300 -o "$tmp/free.svg" "$I/freefail.txt" 2>"$tmp/err"
+awk '!/^#/ && NF && $1 == "pinv" { print $2, $NF }' "$I/freefail.txt" >"$tmp/want"
+awk '/<title>pinv<\/title>/ { on = 1 } on && /<path stroke/ { d = $0; sub(/.* d=\047/, "", d); sub(/\047.*/, "", d)
+		gsub(/[ML]/, " ", d); gsub(/,/, " ", d); n = split(d, w, " "); for (i = 5; i < n; i += 2) print w[i], w[i + 1]; exit }' \
+	"$tmp/free.svg" >"$tmp/got"
+paste -d' ' "$tmp/want" "$tmp/got" | awk '{ j[NR] = $1; e[NR] = $2; X[NR] = $3; Y[NR] = $4 }
+	END { if (NR != 3 || e[1] == e[2]) { print "points", NR; exit 1 }
+		sx = (X[3] - X[1]) / (j[3] - j[1]); sy = (Y[2] - Y[1]) / (e[2] - e[1])
+		for (i = 1; i <= NR; i++)
+			if ((X[1] + sx * (j[i] - j[1]) - X[i])^2 + (Y[1] + sy * (e[i] - e[1]) - Y[i])^2 > 0.02^2) { print "point", i; exit 1 }
+		exit !(sx > 0 && sy < 0) }' >"$tmp/why"
+check "failure --failure-mode free: pinv's line at (joint, error) of each row, silently" \
+	sh -c '[ $0 -eq 0 ] && [ ! -s "$1" ]' $? "$tmp/err"
+[ -s "$tmp/why" ] && sed 's/^/# /' "$tmp/why"
+# simulate: the end effector coloured by the measure (-m km), its name on
+# the colour box; without a measure column one colour
+"$FT" plot -f svg -S 400x300 -m km -o "$tmp/sim.svg" "$I/simulate.txt" 2>"$tmp/err"
+colours() { awk '/<title>end effector<\/title>/ { on = 1 } on && /<\/g>$/ && ++closed == 4 { exit }
+	on { while (match($0, /<path stroke=\047[^\047]*\047/)) { print substr($0, RSTART, RLENGTH); $0 = substr($0, RSTART + RLENGTH) } }' "$1" |
+	sort -u | wc -l; }
+check "simulate -m km: the end effector's trace in the palette's colours, km on the colour box, silently" \
+	sh -c '[ ! -s "$0" ] && [ "$1" -ge 3 ] && grep -q "<tspan font-family=\"Sans\" >km</tspan>" "$2"' "$tmp/err" \
+	"$(colours "$tmp/sim.svg")" "$tmp/sim.svg"
+# the annuli's key: a line in each annulus's colour (the transparent fill
+# is too faint a sample)
+"$FT" plot -f svg -S 400x300 -o "$tmp/ws.svg" "$I/workspace.txt" 2>"$tmp/err"
+awk '/<title>(reachable|prefailure|tolerant) [0-9]+<\/title>/ { on = 1; n++ }
+	on && /<path stroke=/ { if ($0 ~ /d=\047M[0-9.]+,[0-9.]+ L[0-9.]+,[0-9.]+ +\047/) good++; on = 0 }
+	END { exit !(n == 3 && good == 3) }' "$tmp/ws.svg"
+check "workspace: the key's sample of each annulus a line, silently" sh -c '[ $0 -eq 0 ] && [ ! -s "$1" ]' $? "$tmp/err"
 
 # bad input: a message with file and line, the documented status, nothing written
 printf 'keep\n' >"$tmp/keep.png"
