@@ -86,6 +86,9 @@ bad:
 	return EXIT_USAGE;
 }
 
+/* More failure sets than this: one key entry for all their lines. */
+#define KEY_SETS 24
+
 /* The gnuplot script. */
 void plot_script(FILE *g, const struct input *in, const struct opts *o, const char *style, const char *labels,
                    const char *lv, bool arm)
@@ -199,8 +202,15 @@ void plot_script(FILE *g, const struct input *in, const struct opts *o, const ch
 		snprintf(cmd, sizeof cmd, "< awk -v same=%g -v any=%g -v margin=%g -v lo=%.17g -v hi=%.17g -f '%s' cont",
 		         span * 0.21, span * 0.055, span * 0.02, fmin(in->lo[0], in->lo[1]), fmax(in->hi[0], in->hi[1]),
 		         labels);
+		/* the key below the map, at most three columns (the map's width):
+		 * beyond three sets the entries are the joints alone, the key's
+		 * title saying what they are; beyond KEY_SETS one entry for all */
+		bool terse = in->nsing > 3, one = in->nsing > KEY_SETS;
+		int cols = in->nsing < 3 ? in->nsing : 3, rows = one ? 1 : (in->nsing + 2) / 3, everywhere = 0;
 		if (in->nsing)
-			fprintf(g, "set key maxrows %d\nset bmargin %d\n", (in->nsing + 2) / 3, 7 + (in->nsing + 2) / 3);
+			fprintf(g, "set key maxcols %d maxrows %d\nset bmargin %d\n%s", cols, rows,
+			        7 + (terse ? (rows * 3 + 3) / 4 : rows),
+			        terse ? "set key title 'singular if these joints lock:'\nset key font small samplen 2\n" : "");
 		else
 			fputs("unset key\n", g);
 		fputs("labels = ", g);
@@ -213,25 +223,42 @@ void plot_script(FILE *g, const struct input *in, const struct opts *o, const ch
 		      "labels using 1:2:(sprintf('%.2g', $3)) with labels boxed font small notitle");
 		fputs(" }\n", g);
 		for (int i = 0; i < in->nsing; i++) {
-			char line[256];
+			char line[256], title[80];
 			const char *t = in->singlabel[i];
+			if (terse && strchr(t, ' '))
+				t = strchr(t, ' ') + 1;         /* "joints 1+2" -> "1+2" */
 			if (in->singmax[i] > 1e-9 * top) {
 				/* a set without a zero on the grid: the key still names it */
-				snprintf(line, sizeof line, ", $Z%d using 1:2 with lines lc rgb '#c0392b' lw 1.6 dt %d title '%s'",
-				         i, i % 5 + 1, t);
+				snprintf(title, sizeof title, one ? "notitle" : "title '%s'", t);
+				snprintf(line, sizeof line, ", $Z%d using 1:2 with lines lc rgb '#c0392b' lw 1.6 dt %d %s",
+				         i, i % 5 + 1, title);
 				fprintf(g, "if (n%d > 0) { p = p . ", i);
 				gq(g, line);
 				snprintf(line, sizeof line, ", keyentry with lines lc rgb '#c0392b' lw 1.6 dt %d title '%s: none'",
 				         i % 5 + 1, t);
-				fputs(" } else { p = p . ", g);
-				gq(g, line);
-				fputs(" }\n", g);
+				fputs(" }", g);
+				if (!one) {
+					fputs(" else { p = p . ", g);
+					gq(g, line);
+					fputs(" }", g);
+				}
+				fputc('\n', g);
+			} else if (one) {
+				everywhere++;
 			} else {
 				snprintf(line, sizeof line, ", keyentry with lines lc rgb '#c0392b' lw 5 title '%s: everywhere'", t);
 				fputs("p = p . ", g);
 				gq(g, line);
 				fputc('\n', g);
 			}
+		}
+		if (one) {
+			char line[256];
+			snprintf(line, sizeof line, ", keyentry with lines lc rgb '#c0392b' lw 1.6 title "
+			         "'the zeros of det FJ of %d sets (%d singular everywhere)'", in->nsing, everywhere);
+			fputs("p = p . ", g);
+			gq(g, line);
+			fputc('\n', g);
 		}
 		if (arm) {
 			fputs("p = p . ", g);

@@ -223,6 +223,21 @@ awk '/<title>(reachable|prefailure|tolerant) [0-9]+<\/title>/ { on = 1; n++ }
 	END { exit !(n == 3 && good == 3) }' "$tmp/ws.svg"
 check "workspace: the key's sample of each annulus a line, silently" sh -c '[ $0 -eq 0 ] && [ ! -s "$1" ]' $? "$tmp/err"
 
+# 6 links, 4 locked: the key of the 15 failure sets inside the image, in
+# three columns, each set named by its joints (the 4-subsets of 1..6 in
+# order)
+"$FT" --lengths 1,1,1,1,1,1 --masses 1,1,1,1,1,1 sweep -s 30 -m kfm,kdet -k 4 -p -t 4=45,5=-20,6=60 -o "$I/sweep6.txt"
+"$FT" plot -f svg -S 900x700 -o "$tmp/k15.svg" "$I/sweep6.txt" 2>"$tmp/err"
+awk 'BEGIN { for (a = 1; a <= 6; a++) for (b = a + 1; b <= 6; b++) for (c = b + 1; c <= 6; c++)
+	for (d = c + 1; d <= 6; d++) print a "+" b "+" c "+" d }' >"$tmp/want"
+awk '/<g transform="translate\(/ { t = $0; sub(/.*translate\(/, "", t); sub(/\).*/, "", t) }
+	/<tspan/ { s = $0; sub(/.*<tspan[^>]*>/, "", s); sub(/<\/tspan>.*/, "", s)
+		if (s ~ /^(joints )?[0-9]+(\+[0-9]+)+(: none|: everywhere)?$/) { split(t, xy, ","); sub(/^joints /, "", s); sub(/:.*/, "", s)
+			if (xy[2] > 700 - 5) s = s " below the image"; print s; x[xy[1]] = 1 } }
+	END { n = 0; for (i in x) n++; if (n != 3) print "columns:", n }' "$tmp/k15.svg" >"$tmp/got"
+check "15 failure sets: the key in three columns inside the image, each set by its joints, silently" \
+	sh -c '[ ! -s "$0" ] && cmp -s "$1" "$2"' "$tmp/err" "$tmp/want" "$tmp/got"
+
 # bad input: a message with file and line, the documented status, nothing written
 printf 'keep\n' >"$tmp/keep.png"
 input '0 1 2\n'
