@@ -69,6 +69,18 @@ if (ARGC >= 7 && strlen(ARG7) > 0) {
 if (exists("extra") && strlen(extra) > 0) {
 	plots = plots . ", " . extra
 }
+# the style's key is one row, room for three sets: more take up to three
+# columns in a smaller font, the bottom margin grown to hold their rows
+panel_sets = has_zero ? words(zcols) - 5 : 0
+if (panel_sets > 3) {
+	panel_rows = (panel_sets + 2) / 3
+	set key maxrows panel_rows maxcols 3 font small samplen 2
+	eval sprintf("set bmargin %d", 7 + (panel_rows * 3 + 3) / 4)
+}
 if (has_zero) { set key } else { unset key }
 eval "plot " . plots
+if (panel_sets > 3) {
+	set key maxrows 1 maxcols auto font "" samplen 3
+	set bmargin 7
+}
 system(sprintf("rm -f '%s'", panel_cont))

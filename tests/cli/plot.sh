@@ -95,6 +95,11 @@ check "-o -: the PNG on standard output, silently" test $? -eq 0 -a ! -s "$tmp/e
 grep -v '^img/\|^more/' "$tmp/why" | cut -d: -f2- | tr '\n' ';' >"$tmp/self"
 check "png.py refuses one flat colour, another size, a file that is not a PNG" test "$(cat "$tmp/self")" = \
 	" one flat colour (1 distinct); size 120x48, not 64x48; not a PNG (signature);"
+# --bottom: a plot drawn to the last row refused, the flat image's blank rows not
+gnuplot -e "set terminal pngcairo size 64,48; set output '$tmp/low.png'; unset border; unset tics; unset key; set margins 0,0,0,0; set yrange [0:1]; plot [0:1] 0 lw 8 lc rgb 'black'"
+(cd "$tmp" && $PNG --bottom 3 flat.png low.png) >"$tmp/self"
+check "png.py --bottom 3: refuses a line along the bottom, takes a blank image" test "$(cat "$tmp/self")" = \
+	"low.png: drawn in the last 3 rows"
 for kind in $kinds; do
 	grep "^img/$kind.png:" "$tmp/why" >"$tmp/why-$kind"
 	if grep -q '^exit status 0$' "$tmp/rc-$kind" && [ ! -s "$tmp/out-$kind" ] && [ ! -s "$tmp/err-$kind" ] &&
@@ -297,6 +302,9 @@ check "fig2.gp on a 10-degree sweep and 6 failure sets, nothing else given: sile
 [ -s "$tmp/err" ] && sed 's/^/# /' "$tmp/err"
 check "... writes f.png and f.pdf and nothing else, nothing in TMPDIR" \
 	sh -c '[ "$(ls "$0" | tr "\n" " ")" = "f.pdf f.png s.bin z.bin " ] && [ -z "$(ls -A "$1")" ]' "$tmp/fig" "$TMPDIR"
+(cd "$tmp/fig" && $PNG --bottom 3 f.png) >"$tmp/why"
+check "... the key of the 6 sets inside the image (its last rows blank)" test $? -eq 0
+[ -s "$tmp/why" ] && sed 's/^/# /' "$tmp/why"
 
 # the data directory: $FTANALYZE_DATADIR first; an installed copy beside
 # the executable (<bin>/../share/ftanalyze/plot) when the executable is not

@@ -3,13 +3,15 @@
 
 Each FILE must be a PNG (signature, IHDR) of the size before it whose decoded
 pixels (zlib on the IDAT chunks, the five row filters undone) are not all one
-colour.  Prints one line per failure; exits 1 if any."""
+colour.  Prints one line per failure; exits 1 if any.  With --bottom N
+before them (any size), the files' last N pixel rows must instead be one
+colour: nothing drawn runs off the bottom of the image."""
 import struct
 import sys
 import zlib
 
 
-def check(path, want_w, want_h):
+def check(path, want_w, want_h, bottom=0):
     data = open(path, 'rb').read()
     if data[:8] != b'\x89PNG\r\n\x1a\n':
         return 'not a PNG (signature)'
@@ -27,7 +29,7 @@ def check(path, want_w, want_h):
     if not ihdr:
         return 'no IHDR chunk'
     w, h, depth, ctype, _, _, interlace = ihdr
-    if (w, h) != (want_w, want_h):
+    if not bottom and (w, h) != (want_w, want_h):
         return 'size %dx%d, not %dx%d' % (w, h, want_w, want_h)
     channels = {0: 1, 2: 3, 4: 2, 6: 4}.get(ctype)
     if depth != 8 or not channels or interlace:
@@ -57,11 +59,16 @@ def check(path, want_w, want_h):
                 line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
             elif f != 0:
                 return 'row %d: unknown filter %d' % (y, f)
-        for x in range(0, stride, bpp):
-            colours.add(bytes(line[x:x + bpp]))
-        if len(colours) >= 3:
+        if not bottom or y >= h - bottom:
+            for x in range(0, stride, bpp):
+                colours.add(bytes(line[x:x + bpp]))
+        if bottom and len(colours) > 1:
+            return 'drawn in the last %d rows' % bottom
+        if not bottom and len(colours) >= 3:
             return None
         prev = line
+    if bottom:
+        return None
     if len(colours) < 3:
         return 'one flat colour (%d distinct)' % len(colours)
     return None
@@ -69,12 +76,16 @@ def check(path, want_w, want_h):
 
 bad = 0
 w = h = None
-for arg in sys.argv[1:]:
+bottom = 0
+args = sys.argv[1:]
+if args[:1] == ['--bottom']:
+    bottom, args = int(args[1]), args[2:]
+for arg in args:
     size = arg.split('x')
     if len(size) == 2 and size[0].isdigit() and size[1].isdigit():
         w, h = int(size[0]), int(size[1])
         continue
-    why = check(arg, w, h)
+    why = check(arg, w, h, bottom)
     if why:
         print('%s: %s' % (arg, why))
         bad = 1
