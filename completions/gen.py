@@ -9,8 +9,11 @@ come from 'ftanalyze help' and 'ftanalyze help CMD', the preset names from
 An argument whose name holds FILE completes file names (FILE... every word
 after it); --preset completes the presets; --measures a comma-separated list
 of the measures of 'help measure', --measure those its text names (all when
-it names fewer than two); --format, --method and --figure the words of
-VALUES that their text names.
+it names fewer than two); --format, --method, --figure and --failure-mode
+the words of VALUES that their text names.  A command whose usage line
+('help CMD') lacks [ROBOT OPTIONS] is offered none (plot takes its robot
+from its input), and one whose usage ends in [INPUT] completes a file name
+as its argument.
 """
 import re
 import subprocess
@@ -21,6 +24,7 @@ VALUES = {
     '--format': ['text', 'csv', 'binary', 'png', 'pdf', 'svg'],
     '--method': ['pinv', 'gradient', 'inverse', 'annuli', 'grid', 'auto'],
     '--figure': ['area', 'kfm', 'dfm', 'mean-kfm'],
+    '--failure-mode': ['locked', 'free'],
 }
 
 # '  -m, --measures LIST   text' or '      --no-header       text'
@@ -86,10 +90,19 @@ def first_line(text):
     return text.split('\n')[0].strip()
 
 
-def bash(cmds, glob, robot, per_cmd, measures, presets):
+def takes_robot(usage):
+    return '[ROBOT OPTIONS]' in usage
+
+
+def takes_input(usage):
+    return usage.rstrip().endswith('[INPUT]')
+
+
+def bash(cmds, glob, robot, per_cmd, measures, presets, usage):
     out = ['# bash completion for ftanalyze(1); generated from its help by completions/gen.py',
            '',
            f"_ftanalyze_commands='{' '.join(c for c, _ in cmds)} help'",
+           f"_ftanalyze_inputs=' {' '.join(c for c, _ in cmds if takes_input(usage[c]))} '",
            f"_ftanalyze_measures='{' '.join(measures)}'",
            f"_ftanalyze_presets='{' '.join(presets)}'",
            '',
@@ -100,7 +113,8 @@ def bash(cmds, glob, robot, per_cmd, measures, presets):
     robot_longs = ' '.join(o[1] for o in robot)
     out.append(f"\t'') echo '{' '.join(o[1] for o in glob)}' ;;")
     for c, opts in per_cmd.items():
-        out.append(f"\t{c}) echo '{' '.join(o[1] for o in opts)} {robot_longs}' ;;")
+        extra = ' ' + robot_longs if takes_robot(usage[c]) else ''
+        out.append(f"\t{c}) echo '{' '.join(o[1] for o in opts)}{extra}' ;;")
     out += ['\tesac', '}', '',
             '# _ftanalyze_arg CMD OPTION: what the argument of OPTION completes, nothing',
             '# when it takes none',
@@ -161,7 +175,7 @@ def bash(cmds, glob, robot, per_cmd, measures, presets):
 	if [[ $cur == -* ]]; then
 		[[ $cmd == help ]] ||
 			COMPREPLY=($(compgen -W "$(_ftanalyze_opts "$cmd")" -- "$cur"))
-	elif [[ -n $files ]]; then
+	elif [[ -n $files || ( -n $cmd && $_ftanalyze_inputs == *" $cmd "* ) ]]; then
 		_filedir
 	elif [[ -z $cmd ]]; then
 		COMPREPLY=($(compgen -W "$_ftanalyze_commands" -- "$cur"))
@@ -179,7 +193,7 @@ def zq(s):
     return s.replace("'", "'\\''")
 
 
-def zsh(cmds, glob, robot, per_cmd, measures, presets):
+def zsh(cmds, glob, robot, per_cmd, measures, presets, usage):
     def action(k):
         if k == 'file' or k == 'files':
             return '_files'
@@ -234,8 +248,10 @@ def zsh(cmds, glob, robot, per_cmd, measures, presets):
             "\thelp) _describe -t commands 'ftanalyze command' commands && ret=0 ;;"]
     for c, opts in per_cmd.items():
         out.append(f'\t{c})')
-        out.append('\t\t_arguments $robot \\')
+        out.append('\t\t_arguments' + (' $robot' if takes_robot(usage[c]) else '') + ' \\')
         out += [s + ' \\' for s in specs(opts, '\t\t\t')]
+        if takes_input(usage[c]):
+            out.append("\t\t\t':input:_files' \\")
         out[-1] = out[-1][:-2] + ' && ret=0 ;;'
     out += ['\tesac ;;', 'esac', 'return ret']
     return '\n'.join(out) + '\n'
@@ -248,7 +264,9 @@ def main():
     robot = [o for o in options(top) if o[1] not in ('--help', '--version')]
     glob = robot + [[None, '--help', None, 'this help'],
                     [None, '--version', None, 'the version and the libraries']]
-    per_cmd = {c: options(run(ft, 'help', c)) for c, _ in cmds}
+    helps = {c: run(ft, 'help', c) for c, _ in cmds}
+    per_cmd = {c: options(helps[c]) for c, _ in cmds}
+    usage = {c: first_line(helps[c]) for c, _ in cmds}
     measures, inside = [], False
     for line in run(ft, 'help', 'measure').splitlines():
         if OPTION.match(line):
@@ -259,9 +277,9 @@ def main():
     if not cmds or not measures or not presets:
         sys.exit('gen.py: no commands, measures or presets in the help of ' + ft)
     with open(bash_out, 'w') as f:
-        f.write(bash(cmds, glob, robot, per_cmd, measures, presets))
+        f.write(bash(cmds, glob, robot, per_cmd, measures, presets, usage))
     with open(zsh_out, 'w') as f:
-        f.write(zsh(cmds, glob, robot, per_cmd, measures, presets))
+        f.write(zsh(cmds, glob, robot, per_cmd, measures, presets, usage))
 
 
 main()

@@ -199,6 +199,14 @@ int cmd_plot(int argc, char **argv, cli_robot *robot)
 
 	if ((rc = cli_options(argc, argv, &cmd, robot, take, &o, NULL)) != CLI_GO_ON)
 		return rc;
+	/* the robot drawn is the input's: a robot option would be ignored */
+	const char *given = robot->robot ? "--robot" : robot->preset ? "--preset" : robot->lengths ? "--lengths" :
+	                    robot->masses ? "--masses" : robot->limits ? "--limits" :
+	                    robot->pfail ? "--failure-probability" : NULL;
+	if (given) {
+		ft_error("plot: %s is not taken: the robot is the input's (its '# robot' line)", given);
+		return EXIT_USAGE;
+	}
 	if (argc - optind > 1) {
 		ft_error("plot: one input at most, not '%s' too (ftanalyze help plot)", argv[optind + 1]);
 		return EXIT_USAGE;

@@ -149,6 +149,11 @@ ftanalyze regions --measure
 ftanalyze design --merge part1 p
 ftanalyze help 
 ftanalyze --preset paper measure --lengths 1,1,1 -
+ftanalyze plot -f 
+ftanalyze plot --size 640x480 p
+ftanalyze failure --failure-mode 
+ftanalyze survival --failure-mode=f
+ftanalyze failure --trace p
 EOF
 (cd "$tmp/cwd" && bash --norc --noprofile -c '
 	. "$1"; . "$2"
@@ -178,7 +183,10 @@ answer() {   # answer N: what the bash completion offered for query N
 words() { printf '%s\n' "$@" | sort | tr '\n' ' '; }
 for c in $(cat "$tmp/cmds"); do
 	n=$((n + 1))
-	want=$(words $(options "$c") $(cat "$tmp/robotopts"))
+	# the robot options where the usage line takes them (not plot's)
+	robot=
+	"$FT" help "$c" | head -1 | grep -q '\[ROBOT OPTIONS\]' && robot=$(cat "$tmp/robotopts")
+	want=$(words $(options "$c") $robot)
 	check "bash completes the options of $c as its help lists them" test "$(answer $n)" = "$want"
 done
 presets=$(for r in "$SRC"/data/robots/*.robot; do basename "$r" .robot; done)
@@ -195,7 +203,12 @@ for want in \
 	"dfm kdet kfm :regions --measure: the measures of its help" \
 	"part1 :design --merge: files after the first" \
 	"$(words $(cat "$tmp/cmds")):help: the commands" \
-	"$(words $(options measure) $(cat "$tmp/robotopts")):measure's options after robot options and their arguments"; do
+	"$(words $(options measure) $(cat "$tmp/robotopts")):measure's options after robot options and their arguments" \
+	"pdf png svg :plot -f: png, pdf and svg" \
+	"part1 :plot's input: files, after an option and its argument" \
+	"free locked :--failure-mode: locked and free" \
+	"free :--failure-mode=f: free" \
+	"part1 :failure --trace: files"; do
 	n=$((n + 1))
 	desc=${want#*:} want=${want%%:*}
 	check "bash completes $desc" test "$(answer $n)" = "$want"

@@ -283,6 +283,13 @@ fails 2 "$P plot: -o FILE is needed when the input is standard input" "standard 
 	"$FT" plot
 fails 2 "$P -o: '$I/sweep.txt' is also the input" "-o the input: status 2" \
 	"$FT" plot -o "$I/sweep.txt" "$I/sweep.txt"
+# the robot drawn is the input's: robot options are refused, not ignored
+fails 2 "$P plot: --lengths is not taken: the robot is the input's (its '# robot' line)" \
+	"--lengths to plot: status 2" "$FT" plot --lengths 2,2,2 -o "$tmp/keep.png" "$I/sweep.txt"
+fails 2 "$P plot: --preset is not taken: the robot is the input's (its '# robot' line)" \
+	"--preset before plot: status 2" "$FT" --preset paper-heavy plot -o "$tmp/keep.png" "$I/sweep.txt"
+fails 2 "$P plot: --failure-probability is not taken: the robot is the input's (its '# robot' line)" \
+	"--failure-probability to plot: status 2" "$FT" plot --failure-probability 0.1,0.1,0.1 -o "$tmp/keep.png" "$I/sweep.txt"
 check "a failed plot leaves the existing output as it was" test "$(cat "$tmp/keep.png")" = keep
 check "and nothing in TMPDIR" empty "$TMPDIR"
 
