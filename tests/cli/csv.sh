@@ -53,6 +53,13 @@ both simulate -- "$FT" simulate --path "$tmp/p.path" --dt 0.2 --lock 2@0.3 -m km
 both survival -- "$FT" survival --path "$tmp/p.path" --every 0.2
 both survival-summary -- "$FT" survival --path "$tmp/p.path" --every 0.2 --summary
 both workspace -- "$FT" workspace --lock 2@30
+# the expected measures (weights from --failure-probability), the survival
+# summary's expected row, and free-swinging failures
+both measure-expected -- "$FT" --failure-probability 0.1,0.2,0.3 measure -p -m ekfm,edfm,erfm,esfm,esdfm,rfm,sfm,sdfm \
+	0,60,120 10,20,30
+both sweep-expected -- "$FT" --failure-probability 0.1,0.2,0.3 sweep -n 4,3 -m ekfm,esdfm
+both survival-expected -- "$FT" --failure-probability 0.1,0.2,0.3 survival --path "$tmp/p.path" --every 0.2 --summary
+both survival-free -- "$FT" survival --path "$tmp/p.path" --every 0.2 --failure-mode free
 
 # every csv read back, in one python
 "$PY" "$SRC/tests/cli/csvcheck.py" "$tmp" "$tmp/jobs" >"$tmp/results" 2>&1
