@@ -199,7 +199,7 @@ static int choose(struct input *in, const struct opts *o, char **w)
 		if (in->y < 0)
 			in->y = find_col(in, "lost");
 		for (int i = in->ncols - 1; in->y < 0 && i > in->x; i--)
-			if (is_number(w[i]))
+			if (is_number(w[i]) && strcmp(w[i], "-"))
 				in->y = i;
 		if (in->y < 0)
 			in->y = in->ncols - 1;
@@ -411,6 +411,9 @@ int plot_read_input(FILE *f, struct input *in, const struct opts *o)
 				snprintf(in->kept[in->nkept++], sizeof in->kept[0], "%s", w[in->group]);
 			}
 		}
+		/* survival --summary's rows over all sets: not points of the line */
+		if (in->kind == K_XY && in->group < 0 && (!strcmp(w[in->x], "all") || !strcmp(w[in->x], "expected")))
+			continue;
 		int used[] = {in->x, in->y, in->z, in->x2, in->y2};
 		double v[5];
 		for (int i = 0; i < 5; i++)

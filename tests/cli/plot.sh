@@ -211,6 +211,14 @@ paste -d' ' "$tmp/want" "$tmp/got" | awk '{ j[NR] = $1; e[NR] = $2; X[NR] = $3; 
 check "failure --failure-mode free: pinv's line at (joint, error) of each row, silently" \
 	sh -c '[ $0 -eq 0 ] && [ ! -s "$1" ]' $? "$tmp/err"
 [ -s "$tmp/why" ] && sed 's/^/# /' "$tmp/why"
+# survival --summary: a point per joint (its fraction survived), the rows
+# over all sets (all, expected) left out
+"$FT" --failure-probability 0.1,0.2,0.3 survival --path "$tmp/short.path" --every 1 --summary -o "$I/summary.txt"
+"$FT" plot -f svg -S 400x300 -o "$tmp/sum.svg" "$I/summary.txt" 2>"$tmp/err"
+rc=$?
+n=$(awk '/gnuplot_plot_1/ { on = 1 } on && /d=\047/ { d = $0; sub(/.*d=\047/, "", d); sub(/\047.*/, "", d); print gsub(/[ML]/, "", d); exit }' "$tmp/sum.svg")
+check "survival --summary: 3 points, one per joint, without the all and expected rows, silently" \
+	sh -c '[ $0 -eq 0 ] && [ ! -s "$1" ] && [ "$2" = 3 ]' $rc "$tmp/err" "$n"
 # simulate: the end effector coloured by the measure (-m km), its name on
 # the colour box; without a measure column one colour
 "$FT" plot -f svg -S 400x300 -m km -o "$tmp/sim.svg" "$I/simulate.txt" 2>"$tmp/err"
