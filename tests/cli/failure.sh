@@ -6,6 +6,10 @@
 . "$(dirname "$0")/lib.sh"
 P="ftanalyze:"
 SPIRAL=$SRC/data/paths/spiral.path
+# the first reconstruction, for the tests of features calibrated on it
+OLD=$SRC/tests/cli/spiral-v1.path
+END=$(awk '$1 == "speed" { v = $2 } $1 == "point" { n++; if (n > 1) t += sqrt(($2 - x)^2 + ($3 - y)^2) / v; x = $2; y = $3 } END { printf "%.17g", t }' "$SPIRAL")
+END6=$(awk -v t="$END" 'BEGIN { printf "%.6g", t }')
 no_input
 "$FT" inverse --radii 0:3:0.01 -o "$tmp/inv"
 
@@ -18,8 +22,11 @@ check "joint 1 locked: the circle of radius 2 about the end of link 1 (at 30 deg
 awk '$2 == 2 && $10 ~ /^fails/ { n++ } END { exit n != 2 }' "$tmp/f"
 check "joint 2 locked: neither inverse completes the path (section VI)" test $? -eq 0
 awk '$1 == "pinv" || $1 == "inverse" { if ($10 == "completes" && ($8 != "-" || $9 > 0)) bad = 1
-	if ($10 ~ /^fails/) { split($10, f, ":"); if ($8 == "-" || f[2] < $8 - 0.1) bad = 1 } n++ } END { exit bad || n != 6 }' "$tmp/f"
-check "a locked arm completes exactly when the rest of the path stays in its annulus, else fails where it leaves" test $? -eq 0
+	# at t = 75 the end effector is at (0, 1): on the boundary of its annulus the
+	# locked arm starts singular (stretched or folded) and fails at once
+	d = sqrt($4^2 + ($5 - 1)^2); edge = (d - $6)^2 < 1e-18 || (d - $7)^2 < 1e-18
+	if ($10 ~ /^fails/) { split($10, f, ":"); if ($8 == "-" || (f[2] < $8 - 0.1 && !(edge && f[2] == 75 && f[3] == "singular"))) bad = 1 } n++ } END { exit bad || n != 6 }' "$tmp/f"
+check "a locked arm completes exactly when the rest of the path stays in its annulus, else fails where it leaves, or at once from its annulus's boundary" test $? -eq 0
 # the guaranteed workspace's area against an independent Monte Carlo estimate
 area=$(awk '/^# inverse at t = 75/ { for (i = 1; i <= NF; i++) if ($i == "workspace") print $(i + 1) }' "$tmp/f")
 awk -v A="$area" 'BEGIN { srand(3); n = 400000; c1 = sqrt(3) / 2; s1 = 0.5
@@ -29,7 +36,7 @@ awk -v A="$area" 'BEGIN { srand(3); n = 400000; c1 = sqrt(3) / 2; s1 = 0.5
 check "the guaranteed workspace of the kfm inverse ($area m^2) matches Monte Carlo on its derived annuli (2%)" test $? -eq 0
 awk '$1 == "arm" && $2 == 1 { x = $4; y = $5 } END { exit !(x^2 + (y - 1)^2 < 1e-18) }' "$tmp/draw"
 check "--draw: the kfm inverse's arm ends at x = [0, 1]" test $? -eq 0
-fails 2 "$P --at: 120 is not inside the path's time 0 to 99.5269" "a failure time after the path" \
+fails 2 "$P --at: 120 is not inside the path's time 0 to $END6" "a failure time after the path" \
 	"$FT" failure --path "$SPIRAL" --table "$tmp/inv" --at 120
 fails 2 "$P failure: give the path (--path FILE)" "failure without a path" "$FT" failure --table "$tmp/inv"
 
@@ -189,12 +196,12 @@ check "4 links with a 4-link table: a row per joint for the inverse" test $? -eq
 # from the failure to then certified in, by brute force over joints 1 and
 # 2 (reach-locked3.awk, independent of the tool)
 LIM="--limits 20:305,0:160,-"
-"$FT" $LIM failure --path "$SPIRAL" -P 17 --draw "$tmp/dl" >"$tmp/fl"
+"$FT" $LIM failure --path "$OLD" -P 17 --draw "$tmp/dl" >"$tmp/fl"
 check "limits on the locked arms' bases: the header says the reach is the part of the annulus they sweep" \
 	grep -q "(where the locked arm's base joint has limits, the part of it they sweep)" "$tmp/fl"
 lock3=$(awk '$1 == "pinv" && $2 == 3 { print $3 }' "$tmp/fl")
 T3=$(awk '$1 == "pinv" && $2 == 3 { print $8 }' "$tmp/fl")
-brute() { awk -v T="$1" -v G=300 -v A1=20 -v B1=305 -v A2=0 -v B2=160 -v L3="$lock3" -f "$SRC/tests/cli/reach-locked3.awk" "$SPIRAL"; }
+brute() { awk -v T="$1" -v G=300 -v A1=20 -v B1=305 -v A2=0 -v B2=160 -v L3="$lock3" -f "$SRC/tests/cli/reach-locked3.awk" "$OLD"; }
 check "joint 3 locked at t = 75 with the base limited: the path leaves the reach (T = $T3), and a second later it is out" \
 	test "$(awk -v t="$T3" 'BEGIN { exit !(t > 75 && t < 99) }' && brute "$(awk -v t="$T3" 'BEGIN { print t + 1 }')")" = out
 check "joint 3 locked: halfway from the failure to T the path is in reach" \
@@ -214,9 +221,9 @@ check "4 links, joints 1 and 2 limited, 2 locked at once: every pair analysed" \
 dv=$(awk '$1 == "speed" { s = $2 } $1 == "point" { n++; x[n] = $2; y[n] = $3 }
 	END { a = n - 2; b = n - 1; ux = x[b] - x[a]; uy = y[b] - y[a]; l = sqrt(ux * ux + uy * uy)
 		vx = x[n] - x[b]; vy = y[n] - y[b]; m = sqrt(vx * vx + vy * vy)
-		printf "%.17g", s * sqrt((vx / m - ux / l)^2 + (vy / m - uy / l)^2) }' "$SPIRAL")
+		printf "%.17g", s * sqrt((vx / m - ux / l)^2 + (vy / m - uy / l)^2) }' "$OLD")
 for g in 100,20 400,40; do
-	"$FT" failure --path "$SPIRAL" --failure-mode free --max-error 0.05 --gains $g -P 17 --trace "$tmp/tr$g" >"$tmp/fr$g"
+	"$FT" failure --path "$OLD" --failure-mode free --max-error 0.05 --gains $g -P 17 --trace "$tmp/tr$g" >"$tmp/fr$g"
 	w=${g%,*}
 	awk -v dv="$dv" -v w="$w" '$1 == "pinv" && $2 == 3 { want = dv / (exp(1) * sqrt(w)); n++
 		exit !(NF == 7 && $6 == "completes" && ($7 - want)^2 < (1e-3 * want)^2) } END { exit n != 1 }' "$tmp/fr$g"
@@ -236,7 +243,7 @@ awk '$1 == "speed" { v = $2 } $1 == "point" { n++; x[n] = $2; y[n] = $3; if (n >
 			tc = tk[b] }
 		k++; s = $3 - tc; want = dv * s * exp(-10 * s); if (($13 - want)^2 > (0.01 * want)^2) bad = 1 }
 	FNR != NR && !/^#/ && NF && $2 == 3 && $3 < 76.6 && $13 > 1e-12 { bad = 1 }
-	END { exit bad || k != 9 }' "$SPIRAL" "$tmp/tr100,20"
+	END { exit bad || k != 9 }' "$OLD" "$tmp/tr100,20"
 check "--trace: the error between corners is the decaying response of the last one (1%), 0 before the first" test $? -eq 0
 # the trace: the free joint's torque 0 (Newton-Euler from the rows' state
 # and accelerations), and the kinetic energy changes by the torques' work
@@ -292,7 +299,7 @@ awk '!/^#/ && NF { if (!($2 in a)) for (i = 4; i <= 9; i++) a[$2, i] = $i; a[$2]
 check "at rest: every row's angles and rates as at T (1e-7 degrees), t = 3 to 4 every 0.01 s" test $? -eq 0
 # a point mass on a massless last link swings only along it: sigma_min(SJ_3) = 0, singular at once
 printf 'length 1 1 1\nmass 1/3 1/3 0.5\ncom 0.5 0.5 1\ninertia 1/36 1/36 0\n' >"$tmp/pm.robot"
-"$FT" --robot "$tmp/pm.robot" failure --path "$SPIRAL" --at 98 --failure-mode free >"$tmp/fpm"
+"$FT" --robot "$tmp/pm.robot" failure --path "$OLD" --at 98 --failure-mode free >"$tmp/fpm"
 awk '$1 == "pinv" && $2 == 3 { n++; if (!($5 < 1e-12 && $6 == "fails:98:singular")) bad = 1 } END { exit bad || n != 1 }' "$tmp/fpm"
 check "a point mass on a massless free last link: sigma 0, fails:98:singular" test $? -eq 0
 # what the free mode refuses

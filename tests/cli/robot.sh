@@ -67,7 +67,7 @@ check "measure: within the limits, values; outside, nan (100 beyond 90, 5 in the
 awk 'NF { a = $2 % 360; if (a < 0) a += 360; b = $1; out = (b < -90 || b > 90) || (a < 10 || a > 350)
 	if (out != ($3 == "nan")) bad++; n++ } END { exit bad || n != 73 * 73 }' "$tmp/sl"
 check "sweep: nan exactly at the grid points outside the limits (awk's own test)" test $? -eq 0
-"$FT" --limits -,-150:150,-150:150 simulate --path "$SRC/data/paths/spiral.path" -o "$tmp/none" >/dev/null 2>"$tmp/se"
+"$FT" --limits -,-150:150,-150:150 simulate --path "$SRC/tests/cli/spiral-v1.path" -o "$tmp/none" >/dev/null 2>"$tmp/se"
 check "simulate stops at a limit: status 1, the joint, the limits and the bracket of times named" \
 	sh -c '[ $0 -eq 1 ] && grep -q "^ftanalyze: simulate: joint 2 leaves its limits (-150 to 150 degrees) between t = 75.2.* and t = 75.2.*" "$1" && [ ! -e "$2" ]' $? "$tmp/se" "$tmp/none"
 
@@ -76,10 +76,10 @@ check "regions takes a robot with limits (tests/cli/regions.sh tests what it mak
 	sh -c '[ $0 -eq 0 ] && [ ! -s "$1" ] && [ -s "$2" ]' $? "$tmp/rle" "$tmp/rl"
 fails 2 "$P failure: joint 2 has limits, and with 1 joint locked it can be the base of a locked arm of 3 free joints, whose reach failure decides only for one or two free joints: joints 1 to 2 must turn freely, or lock 2 joints (survival takes any limits)" \
 	"failure refuses a limit on the base of a locked arm of three free joints" \
-	"$FT" --lengths 1,1,1,1 --masses 1,1,1,1 --limits -,-90:90,-,- failure --path "$SRC/data/paths/spiral.path"
+	"$FT" --lengths 1,1,1,1 --masses 1,1,1,1 --limits -,-90:90,-,- failure --path "$SRC/tests/cli/spiral-v1.path"
 # joint 3 within [-150, 150]: after joint 1 locks at t = 75 the locked
 # arm's pseudoinverse reaches joint 3's limit (a verdict of its own)
-"$FT" --limits -,-,-150:150 failure --path "$SRC/data/paths/spiral.path" -P 17 >"$tmp/fl"
+"$FT" --limits -,-,-150:150 failure --path "$SRC/tests/cli/spiral-v1.path" -P 17 >"$tmp/fl"
 awk '$1 == "pinv" && $2 == 1 { if ($NF !~ /^fails:[0-9.]*:limit$/) bad = 1; n++ } END { exit bad || n != 1 }' "$tmp/fl"
 check "failure with joint 3 limited: joint 1's locked arm stops at joint 3's limit (fails:T:limit)" test $? -eq 0
 # the reduced chain's radii with a limit beyond its base: links 2 and 3
@@ -88,14 +88,14 @@ awk '$1 == "pinv" && $2 == 1 { r = sqrt((1 + cos(150 * atan2(0, -1) / 180))^2 + 
 	if (($6 - r)^2 > 1e-16 || ($7 - 2)^2 > 1e-16) bad = 1; n++ } END { exit bad || n != 1 }' "$tmp/fl"
 check "its annulus: [|1 + e(150 deg)|, 2], the least distance inside joint 3's limits" test $? -eq 0
 fails 1 "$P failure: the pseudoinverse leaves the joint limits at t = 96.9, before the failure at t = 97: the task is not feasible for it inside the limits" \
-	"failure after the pseudoinverse left the limits" "$FT" --limits -,-,-100:100 failure --path "$SRC/data/paths/spiral.path" --at 97
-"$FT" --limits -,-,-150:150 survival --path "$SRC/data/paths/spiral.path" --every 10 >"$tmp/sv"
+	"failure after the pseudoinverse left the limits" "$FT" --limits -,-,-100:100 failure --path "$SRC/tests/cli/spiral-v1.path" --at 97
+"$FT" --limits -,-,-150:150 survival --path "$SRC/tests/cli/spiral-v1.path" --every 10 >"$tmp/sv"
 awk '!/^#/ { v[$3]++; n++ } END { exit !(n == 27 && v["limit"] + v["singular"] + v["unreachable"] + v["off-path"] + v["survived"] == 27) }' "$tmp/sv"
 check "survival takes limits: 27 events with their verdicts" test $? -eq 0
 grep -q 'or a joint leaves its limits (limit)$' "$tmp/sv"
 check "survival's header names the limit verdict" test $? -eq 0
 # (the integrator's step times, which the last digits of floating point move: a pattern)
-"$FT" --limits -,-,-100:100 survival --path "$SRC/data/paths/spiral.path" --every 10 -o "$tmp/none" 2>"$tmp/se"
+"$FT" --limits -,-,-100:100 survival --path "$SRC/tests/cli/spiral-v1.path" --every 10 -o "$tmp/none" 2>"$tmp/se"
 check "survival when the method leaves the limits: status 1, the joint, its limits and the times named, nothing written" \
 	sh -c '[ $0 -eq 1 ] && grep -q "^ftanalyze: survival: --method pinv: joint 3 leaves its limits (-100 to 100 degrees) between t = 96\.07.* and t = 97\.34.*, before any failure: the task is not feasible for this method inside the limits$" "$1" && [ ! -e "$2" ]' $? "$tmp/se" "$tmp/none"
 "$FT" --limits -,-,- optimum --no-header >"$tmp/o1"

@@ -4,6 +4,11 @@
 . "$(dirname "$0")/lib.sh"
 P="ftanalyze:"
 SPIRAL=$SRC/data/paths/spiral.path
+# the first reconstruction, for the tests of features calibrated on it
+OLD=$SRC/tests/cli/spiral-v1.path
+# the path's end time, from its waypoints and speed
+END=$(awk '$1 == "speed" { v = $2 } $1 == "point" { n++; if (n > 1) t += sqrt(($2 - x)^2 + ($3 - y)^2) / v; x = $2; y = $3 } END { printf "%.17g", t }' "$SPIRAL")
+END6=$(awk -v t="$END" 'BEGIN { printf "%.6g", t }')
 no_input
 "$FT" inverse --radii 0:3:0.01 -o "$tmp/inv"
 
@@ -97,8 +102,8 @@ check "--lock: the header lists the lock" grep -q '^# locks: joint 3 at t = 75; 
 check "--lock: the column names end with locked" grep -q '^# t segment xd yd x y theta1 theta2 theta3 qdot km kfm err locked$' "$tmp/l3"
 awk '!/^#/ && $1 == 75 { s = s " " $2 ":" $14 } END { exit s != " 5:- 6:- 6:3" }' "$tmp/l3"
 check "--lock at a corner: the corner's two rows, then the lock's, locked 3" test $? -eq 0
-awk '!/^#/ { if ($14 == "3") { if (v == "") v = $9; if ($9 != v) bad = 1; n++ } else if (n) bad = 1
-	if ($13 > 1e-9) bad = 1; last = $1 } END { exit bad || n < 40 || !(last > 99.52 && last < 99.53) }' "$tmp/l3"
+awk -v E="$END" '!/^#/ { if ($14 == "3") { if (v == "") v = $9; if ($9 != v) bad = 1; n++ } else if (n) bad = 1
+	if ($13 > 1e-9) bad = 1; last = $1 } END { exit bad || n < 40 || (last - E)^2 > 1e-12 }' "$tmp/l3"
 check "--lock 3@75: from the lock to the end theta3 is exactly the same, the end effector on the path (1e-9)" test $? -eq 0
 "$FT" simulate --path "$SPIRAL" --method inverse --table "$tmp/inv" --dt 0.5 -P 17 --no-header >"$tmp/i3"
 "$FT" simulate --path "$SPIRAL" --method inverse --table "$tmp/inv" --lock 3@75 --dt 0.5 -P 17 --no-header |
@@ -154,11 +159,11 @@ fails 2 "$P --lock: '@40': '' is not a joint number" "--lock @40" "$FT" simulate
 fails 2 "$P --lock: '1+@40': '' is not a joint number" "--lock 1+@40" "$FT" simulate --path "$SPIRAL" --lock 1+@40
 fails 2 "$P --lock: '-1@40': '-1' is not a joint number" "--lock -1@40" "$FT" simulate --path "$SPIRAL" --lock -1@40
 fails 2 "$P --lock: '1+1@40': joint 1 given twice" "--lock 1+1@40" "$FT" simulate --path "$SPIRAL" --lock 1+1@40
-fails 2 "$P --lock: '2@-1': time -1 is not inside the path's time 0 to 99.5269" "--lock 2@-1, before the path" \
+fails 2 "$P --lock: '2@-1': time -1 is not inside the path's time 0 to $END6" "--lock 2@-1, before the path" \
 	"$FT" simulate --path "$SPIRAL" --lock 2@-1 -o "$tmp/no"
-fails 2 "$P --lock: '2@0': time 0 is not inside the path's time 0 to 99.5269" "--lock at the path's start" \
+fails 2 "$P --lock: '2@0': time 0 is not inside the path's time 0 to $END6" "--lock at the path's start" \
 	"$FT" simulate --path "$SPIRAL" --lock 2@0
-fails 2 "$P --lock: '2@200': time 200 is not inside the path's time 0 to 99.5269" "--lock after the path" \
+fails 2 "$P --lock: '2@200': time 200 is not inside the path's time 0 to $END6" "--lock after the path" \
 	"$FT" simulate --path "$SPIRAL" --lock 2@200
 fails 2 "$P --lock: joint 2 locks twice ('2@40' and '2@50')" "--lock 2@40 --lock 2@50" \
 	"$FT" simulate --path "$SPIRAL" --lock 2@40 --lock 2@50 -o "$tmp/no"
@@ -274,7 +279,8 @@ printf 'sample 0 1 0\nsample 120 1 0\n' >"$tmp/one.path"
 awk '{ exit !((($7 + 60)^2 + ($8 - 60)^2 + ($9 - 120)^2) < 1e-12 && ($11 - sqrt(1.5))^2 < 1e-18) }' "$tmp/gk"
 check "--method gradient --measure km at (1, 0): ends at the isotropic (-60, 60, 120), km = sqrt(3/2)" test $? -eq 0
 # along the spiral: on the path open loop, and kfm higher on average than the pseudoinverse's
-"$FT" simulate --path "$SPIRAL" --method gradient -P 17 --no-header >"$tmp/sgr"
+"$FT" simulate --path "$OLD" --method gradient -P 17 --no-header >"$tmp/sgr"
+"$FT" simulate --path "$OLD" --dt 0.05 -P 17 --no-header >"$tmp/sp"
 awk '$NF > 1e-9 { bad = 1 } END { exit bad }' "$tmp/sgr"
 check "--method gradient tracks the spiral open loop to 1e-9 m" test $? -eq 0
 paste -d ' ' "$tmp/sgr" "$tmp/sp" >/dev/null

@@ -5,7 +5,7 @@
 # and bad input of every kind.
 . "$(dirname "$0")/lib.sh"
 P="ftanalyze:"
-SPIRAL=$SRC/data/paths/spiral.path
+SPIRAL=$SRC/tests/cli/spiral-v1.path  # the first reconstruction, on which these were calibrated
 no_input
 "$FT" inverse --radii 0:3:0.01 -o "$tmp/inv"
 
@@ -176,14 +176,14 @@ check "-o a directory: status 1, a message naming it" sh -c 'test $0 -eq 1 && gr
 
 # run sizes refused before any row is made, and one file for two outputs
 fails 2 "ftanalyze: --dt: the locked arms' rows every 1e-09 s over the rest of the path come to about 298580742948 in all (up to 9.95e+10 an event); the limit is 1e+07 an event and 1e+09 in all (use a larger --dt or --every)" \
-	"survival --dt 1e-9" "$FT" survival --path "$SRC/data/paths/spiral.path" --every 50 --dt 1e-9
+	"survival --dt 1e-9" "$FT" survival --path "$SRC/tests/cli/spiral-v1.path" --every 50 --dt 1e-9
 printf 'keep\n' >"$tmp/same"
 fails 2 "ftanalyze: --map: '$tmp/same' is also -o's file: each output needs its own" \
-	"-o and --map one file" "$FT" survival --path "$SRC/data/paths/spiral.path" -o "$tmp/same" --map "$tmp/same"
+	"-o and --map one file" "$FT" survival --path "$SRC/tests/cli/spiral-v1.path" -o "$tmp/same" --map "$tmp/same"
 check "... and the file is untouched" test "$(cat "$tmp/same")" = keep
 ln -s "$tmp/same" "$tmp/alias"
 fails 2 "ftanalyze: --map: '$tmp/alias' is also -o's file: each output needs its own" \
-	"-o and --map one file by a symlink" "$FT" survival --path "$SRC/data/paths/spiral.path" -o "$tmp/same" --map "$tmp/alias"
+	"-o and --map one file by a symlink" "$FT" survival --path "$SRC/tests/cli/spiral-v1.path" -o "$tmp/same" --map "$tmp/alias"
 
 # --failure-mode free (swing.h): the path moves to (1.2, 1) by t = 2 and holds
 # still there; events every 0.5 s.  From t = 2 on the arm is at rest (at the
