@@ -17,7 +17,7 @@ cli_env = environment({
   'FTANALYZE' : ftanalyze.full_path(),
   'SRCDIR' : meson.project_source_root(),
 })
-foreach t : ['measure', 'sweep', 'optimum', 'regions', 'selfmotion', 'inverse', 'simulate', 'failure', 'survival', 'progress', 'errors', 'robot', 'docs', 'figures', 'outputs', 'numbers', 'workspace', 'design', 'csv', 'numpy', 'plot', 'prob']
+foreach t : ['measure', 'sweep', 'optimum', 'regions', 'selfmotion', 'inverse', 'simulate', 'failure', 'spiral', 'survival', 'progress', 'errors', 'robot', 'docs', 'figures', 'outputs', 'numbers', 'workspace', 'design', 'csv', 'numpy', 'plot', 'prob']
   test('cli-' + t, sh, args : [files('cli/' + t + '.sh')],
     env : cli_env, depends : ftanalyze, suite : 'cli', protocol : 'tap', timeout : 180,
     priority : first.get('cli-' + t, 0))
