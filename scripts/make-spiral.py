@@ -9,8 +9,9 @@ usage:
   make-spiral.py score [--ftanalyze FT] [NAME=VALUE ...]
       every checkable statement of section VI on that path, with its number
   make-spiral.py search [--shard K/N] [--ftanalyze FT] > shard-K.tsv
-      the systematic search (a grid, then a coordinate search): shard K of N
-      takes every Nth candidate of each grid, so N shards can run in parallel
+      the systematic search (two grids, then a coordinate search): shard K
+      of N takes every Nth candidate of the first grid, so N shards can run
+      in parallel
   make-spiral.py merge shard-*.tsv
       the best candidate over the shards' results, as NAME=VALUE arguments
 
@@ -44,11 +45,12 @@ import sys
 import tempfile
 
 # the best path of the search (see 'search' and the README)
-BEST = dict(R0=2.9, SHRINK=0.95, PHI0=270.0, ALPHA=45.0, BEND=45.0, RP=1.25, KLO=11.0, KHI=11.0, R95=0.7)
+BEST = dict(R0=2.9, SHRINK=0.96, PHI0=270.0, ALPHA=45.0, BEND=45.0, RP=1.25, KLO=11.0, KHI=11.0, R95=0.7)
 GRID_A = dict(PHI0=list(range(0, 360, 15)), SHRINK=[0.92, 0.95, 0.98], ALPHA=[45],
               BEND=[-45, -30, -15, 0, 15, 30, 45])
 GRID_B = dict(RP=[1.15, 1.25, 1.35], KLO=[10, 11], KHI=[11], R95=[0.7, 1.0, 1.3])
 TOP = 4
+STEPS = dict(SHRINK=0.01, PHI0=5, BEND=5, RP=0.05, R95=0.05)
 
 
 def polar(p):
@@ -343,7 +345,8 @@ def search(ft, table, tmp, shard, base):
     configuration at t = 75, scored by its |theta3| there (folded: 180),
     those with 60 < |theta2| < 160 first (see folded()).
     Stage 2: every statement, on the grid GRID_B over the polygon after
-    t = 75, from each of the shard's TOP best of stage 1.  Each shard takes
+    t = 75, from each of the shard's TOP best of stage 1.  Stage 3: one pass
+    of a coordinate search (STEPS) from the shard's best.  Each shard takes
     every Nth candidate of stage 1 (merge the shards' stage-2 lines)."""
     k, n = shard
     print(f"# make-spiral.py search, shard {k}/{n}: statements met, margin, parameters, verdicts")
@@ -365,15 +368,33 @@ def search(ft, table, tmp, shard, base):
         if t3s:
             print(f"# stage 1: {len(t3s)} paths {'dipping inside' if inside else 'staying at or outside'} r = 1 "
                   f"before t = 75: the largest |theta3(75)| of the pseudoinverse {max(t3s):.4f}", flush=True)
+    def scored(P):
+        try:
+            S = evaluate(ft, table, P, tmp)
+        except (ValueError, RuntimeError, KeyError, IndexError, ZeroDivisionError) as e:
+            print(f"# {fmt(P)}: {e}", flush=True)
+            return None
+        s = score(S)
+        print(f"{s[0]}\t{s[1]:.6f}\t{fmt(P)}\t" + " ".join("1" if ok else "0" for _, ok, _ in S), flush=True)
+        return s
+
+    best = None
     for t3, B in sorted(stage1, key=lambda e: e[0], reverse=True)[:TOP]:
         for P in candidates(GRID_B, B):
-            try:
-                S = evaluate(ft, table, P, tmp)
-            except (ValueError, RuntimeError, KeyError, IndexError, ZeroDivisionError) as e:
-                print(f"# {fmt(P)}: {e}", flush=True)
-                continue
-            s = score(S)
-            print(f"{s[0]}\t{s[1]:.6f}\t{fmt(P)}\t" + " ".join("1" if ok else "0" for _, ok, _ in S), flush=True)
+            s = scored(P)
+            if s and (best is None or s > best[0]):
+                best = (s, P)
+    # stage 3: one pass of a coordinate search from the shard's best, a step
+    # either way along each parameter, kept where it scores higher
+    if best is None:
+        return
+    for key, step in STEPS.items():
+        for sign in (1, -1):
+            P = dict(best[1])
+            P[key] = round(P[key] + sign * step, 10)
+            s = scored(P)
+            if s and s > best[0]:
+                best = (s, P)
 
 
 HEADER = """\
@@ -381,11 +402,12 @@ HEADER = """\
 # the figure is lost.  Written by scripts/make-spiral.py, the best path of its
 # family for the statements of section VI, found by 'make-spiral.py search'
 # (a grid of 504 starts and first parts, then 18 polygons after t = 75 on each
-# of the 4 whose pseudoinverse ends most folded; some 2 minutes of CPU):
+# of the 4 whose pseudoinverse ends most folded, then a pass of a coordinate
+# search; some 20 s of CPU):
 #   {params}
-# It meets 11 of the 13 statements the search scores (the README lists them);
-# not the kfm inverse's lower |theta-dot| in the second half (ratio 1.10, the
-# lowest in the family) and not a small jump at t = 40 (0.20 against 0.2).
+# It meets 12 of the 13 statements the search scores (the README lists them),
+# all but the kfm inverse's lower |theta-dot| in the second half (ratio 1.11
+# here, 1.07 at best over the family: the README says why it cannot be low).
 # Format: ftanalyze(1), PATH FILES.
 #
 # - constant end-effector speed (the 'speed' line), corners where the direction

@@ -21,7 +21,7 @@ verdict U-1 yes "U-shaped |theta-dot| on t = 0-20 for both inverses (ends over 1
 verdict U-2 yes "U-shaped on t = 20-40"
 verdict U-3 yes "U-shaped on t = 40-55"
 verdict no-jump-20 yes "no significant jump at t = 20 (relative change below 0.2 for both)"
-verdict no-jump-40 no "no significant jump at t = 40: missed"
+verdict no-jump-40 yes "no significant jump at t = 40"
 verdict jump-95 yes "a pronounced jump at t = 95 (above 0.3 for both)"
 verdict first-half yes "first half similar (mean ratio within 0.8-1.25)"
 verdict second-half no "second half lower for the kfm inverse: missed (mean ratio over 1)"
