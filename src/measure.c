@@ -688,6 +688,7 @@ ft_status ft_measure_eval_run(ft_eval *e, const double *theta, ft_result *r)
 	ft_status st;
 
 	for (int m = 0; m < FT_NMEASURES; m++) {
+		r->value[m] = 0;        /* the measures not requested: 0, as in a row */
 		r->each[m] = NULL;
 		r->worst[m] = -1;
 	}

@@ -161,7 +161,8 @@ const ft_chain *ft_measure_eval_chain(const ft_eval *e);
 int ft_measure_eval_nsubsets(const ft_eval *e);
 const int *ft_measure_eval_subset(const ft_eval *e, int s);
 
-/* Evaluate at theta (radians).  The evaluator works in units of length
+/* Evaluate at theta (radians): r->value[m] for every requested m, 0 for
+ * the others (as in a row, ft_measure_eval_row).  The evaluator works in units of length
  * and mass that are powers of two near the robot's largest length and mass
  * (exact: the results are bit for bit those in the robot's own units
  * wherever these do not under- or overflow), so any robot with finite
