@@ -31,8 +31,9 @@ void cmd_simulate_usage(FILE *f)
 	      "until it completes or the locked arm loses it.\n\n"
 	      "      --path FILE       the path to follow (required)\n"
 	      "      --method M        pinv (default), gradient or inverse\n"
-	      "      --measure M       the measure the gradient method raises (km, dm, kfm or\n"
-	      "                        dfm) or the inverse function without a table maximizes\n"
+	      "      --measure M       the measure the gradient method raises (km, dm, kfm,\n"
+	      "                        dfm, rfm, sfm, sdfm, ekfm, edfm, erfm, esfm or esdfm)\n"
+	      "                        or the inverse function without a table maximizes\n"
 	      "                        (kfm or dfm); default kfm\n"
 	      "      --null-gain K     the gradient method's gain, 1/s (default 1)\n"
 	      "      --table FILE      the inverse table of --method inverse (without one, the\n"
@@ -413,6 +414,8 @@ static int sim_load(const struct opts *o, cli_robot *robot, struct sim *s)
 	    (st = ft_measure_eval_create(&s->chain, k, 1u << s->im, &s->ie)) != FT_OK)
 		return cli_eval_failed(NULL, 0, "--measure", st, NULL, s->chain.n);
 	if (o->method == GRADIENT && (st = ft_grad_create(&s->chain, o->measure, o->cols.k, &s->grad)) != FT_OK) {
+		if (st == FT_EINVAL && cli_grad_impossible(&s->chain, o->measure, o->cols.k))
+			return EXIT_DATA;
 		if (st == FT_EINVAL)
 			ft_error("--failures: %d joints locked at once leave %s of a %d-link arm undefined (1 to %d)",
 			         o->cols.k, ft_measure_name(o->measure), s->chain.n, s->chain.n - 2);

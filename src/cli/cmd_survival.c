@@ -41,7 +41,8 @@ void cmd_survival_usage(FILE *f)
 	      "                        --measure on the null space; or inverse: the inverse\n"
 	      "                        function of --table\n"
 	      "      --measure M       the measure the gradient method raises: km, dm, kfm\n"
-	      "                        (default) or dfm, kfm and dfm with K joints locked\n"
+	      "                        (default), dfm, rfm, sfm, sdfm, ekfm, edfm, erfm, esfm\n"
+	      "                        or esdfm, those of sets with K joints locked\n"
 	      "      --null-gain K     the gradient method's gain, 1/s (default 1)\n"
 	      "      --table FILE      the inverse table: needed by --method inverse; for pinv it\n"
 	      "                        gives the initial configuration (default: the kfm inverse)\n"
@@ -321,6 +322,8 @@ static int survival_load(const struct opts *o, cli_robot *robot, struct survival
 	}
 	ft_status st;
 	if (o->m->run == gradient_run && (st = ft_grad_create(&s->chain, o->measure, k, &s->grad)) != FT_OK) {
+		if (st == FT_EINVAL && cli_grad_impossible(&s->chain, o->measure, k))
+			return EXIT_DATA;
 		if (st == FT_EINVAL)
 			ft_error("--measure: %s with %d locked joints needs 1 to %d for this %d-link robot (--failures)",
 			         ft_measure_name(o->measure), k, n - 2, n);

@@ -105,27 +105,30 @@ int cli_parse_method_measure(const char *arg, ft_measure_id *m)
 {
 	int id = ft_measure_lookup(arg);
 
-	if (id == FT_RFM) {     /* a measure elsewhere, but the gradient is sigma_min's */
-		ft_error("--measure: rfm has no analytic gradient (the gradient method raises km, dm, kfm or "
-		         "dfm, the inverse function kfm or dfm); print rfm with -m rfm");
-		return EXIT_USAGE;
-	}
-	if (id == FT_SFM || id == FT_SDFM) {    /* likewise: no gradient of the free-swinging Jacobian */
-		ft_error("--measure: %s has no analytic gradient (the gradient method raises km, dm, kfm or "
-		         "dfm, the inverse function kfm or dfm); print %s with -m %s", arg, arg, arg);
-		return EXIT_USAGE;
-	}
-	if (id >= 0 && ft_measure_expected(id)) {      /* a weighted sum: its generalized gradient is not the hull of the sets' */
-		ft_error("--measure: %s has no analytic gradient here (the gradient method raises km, dm, kfm or "
-		         "dfm, the inverse function kfm or dfm); print %s with -m %s", arg, arg, arg);
-		return EXIT_USAGE;
-	}
-	if (id != FT_KM && id != FT_DM && id != FT_KFM && id != FT_DFM) {
-		ft_error("--measure: '%s' is not km, dm, kfm or dfm", arg);
+	/* the measures ft_grad_create takes (gradient.h): the inverse
+	 * function's kfm or dfm is simulate's own check */
+	if (id != FT_KM && id != FT_DM && id != FT_KFM && id != FT_DFM && id != FT_RFM && id != FT_SFM &&
+	    id != FT_SDFM && !(id >= 0 && ft_measure_expected(id))) {
+		ft_error("--measure: '%s' is not km, dm, kfm, dfm, rfm, sfm, sdfm, ekfm, edfm, erfm, esfm or esdfm", arg);
 		return EXIT_USAGE;
 	}
 	*m = id;
 	return 0;
+}
+
+bool cli_grad_impossible(const ft_chain *c, ft_measure_id m, int k)
+{
+	ft_eval_problem why;
+
+	if (ft_measure_eval_check(c, k, 1u << m, &why) != FT_EINVAL || why != FT_EVAL_IMPOSSIBLE)
+		return false;
+	if (k == 1)
+		ft_error_at(c->name, 0, "every failure probability is 0: no joint can fail, so %s is undefined",
+		            ft_measure_name(m));
+	else
+		ft_error_at(c->name, 0, "no %d joints can fail together with these failure probabilities (fewer than "
+		            "%d with p > 0, or more than %d with p = 1), so %s is undefined", k, k, k, ft_measure_name(m));
+	return true;
 }
 
 int cli_parse_null_gain(const char *arg, double *k)

@@ -35,9 +35,14 @@ int cli_start_config(const ft_chain *c, const double *initial, const char *pathf
 
 
 /* The options of the path-following methods that simulate and survival
- * share: --measure (km, dm, kfm or dfm), --null-gain (finite, >= 0) and
+ * share: --measure (km, dm, kfm, dfm, rfm, sfm, sdfm or an expected
+ * measure, those of ft_grad_create), --null-gain (finite, >= 0) and
  * --tol (FT_SIM_TOL_MIN to 1e-2).  0 or EXIT_USAGE, after a message. */
 int cli_parse_method_measure(const char *arg, ft_measure_id *m);
+/* Is the gradient method's expected measure m undefined for chain c with
+ * k failures because no k joints can fail together (ft_measure_weights)?
+ * Then true, after a message naming the robot. */
+bool cli_grad_impossible(const ft_chain *c, ft_measure_id m, int k);
 int cli_parse_null_gain(const char *arg, double *k);
 int cli_parse_tol(const char *arg, double *tol);
 

@@ -53,8 +53,8 @@ fails 1 "ftanalyze: paper+pfail: every failure probability is 0: no joint can fa
 fails 1 "ftanalyze: paper+pfail: every failure probability is 0: no joint can fail, so esfm is undefined" \
 	"one failure, every probability 0: esfm refused" "$FT" --failure-probability 0,0,0 measure -m km,esfm 0 90 90
 check "the same probabilities leave kfm defined" "$FT" --lengths 1,1,1,1 --masses 1,1,1,1 --failure-probability 0,0.5,0,0 measure -k 2 -m kfm 0 90 90 90
-fails 2 "ftanalyze: --measure: ekfm has no analytic gradient here (the gradient method raises km, dm, kfm or dfm, the inverse function kfm or dfm); print ekfm with -m ekfm" \
-	"the gradient method refuses ekfm" "$FT" simulate --path "$SRC/data/paths/spiral.path" --method gradient --measure ekfm
+check "the gradient method takes ekfm (simulate.sh checks what it does)" "$FT" --failure-probability 0.1,0.3,0.05 \
+	simulate --path "$SRC/data/paths/spiral.path" --method gradient --measure ekfm
 
 # ekfm against the closed form: per-set kfm_f of the unit arm, weighed
 cat >"$tmp/ekfm.awk" <<'EOF'

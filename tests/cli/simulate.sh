@@ -293,7 +293,7 @@ check "-m dfm,km -p: the measure columns after qdot, then err" \
 # refusals
 for bad in "--method pinv --measure dfm|--measure goes with --method gradient or inverse; the pseudoinverse optimizes nothing" \
 	"--null-gain 2|--null-gain goes with --method gradient" \
-	"--method gradient --measure manip|--measure: 'manip' is not km, dm, kfm or dfm" \
+	"--method gradient --measure manip|--measure: 'manip' is not km, dm, kfm, dfm, rfm, sfm, sdfm, ekfm, edfm, erfm, esfm or esdfm" \
 	"--method gradient --null-gain -1|--null-gain: '-1' is not a finite number at least 0" \
 	"--method inverse --measure km|--measure: the inverse function maximizes kfm or dfm, not km" \
 	"--method inverse --table $tmp/inv --measure dfm|--measure with --table: the table is the inverse function (of the measure it was made with)" \
@@ -309,11 +309,53 @@ printf 'speed 0.2\npoint 1.5 0.2\npoint 0.5 1.2\n' >"$tmp/p2.path"
 fails 2 "$P --method inverse: a robot of 2 links has no redundancy: its configurations at a point are two elbows, no optimum to choose among" \
 	"--method inverse on a 2-link arm" "$FT" --lengths 1,1 --masses 1,1 simulate --path "$tmp/p2.path" --method inverse -m km
 
-fails 2 "$P --measure: rfm has no analytic gradient (the gradient method raises km, dm, kfm or dfm, the inverse function kfm or dfm); print rfm with -m rfm" \
-	"the gradient method refuses rfm" "$FT" simulate --path "$SRC/data/paths/spiral.path" --method gradient --measure rfm
-fails 2 "$P --measure: sfm has no analytic gradient (the gradient method raises km, dm, kfm or dfm, the inverse function kfm or dfm); print sfm with -m sfm" \
-	"the gradient method refuses sfm" "$FT" simulate --path "$SRC/data/paths/spiral.path" --method gradient --measure sfm
-fails 2 "$P --measure: sdfm has no analytic gradient (the gradient method raises km, dm, kfm or dfm, the inverse function kfm or dfm); print sdfm with -m sdfm" \
+fails 2 "$P --measure: the inverse function maximizes kfm or dfm, not sdfm" \
 	"the inverse function refuses sdfm" "$FT" simulate --path "$SRC/data/paths/spiral.path" --method inverse --measure sdfm
+
+# the gradient method for issue 16's measures (man: GRADIENT METHOD).  On a
+# short path from the kfm inverse's start, with --null-gain 5: at the end
+# the gradient method's configuration has the higher rfm, and ekfm with
+# failure probabilities, than the pseudoinverse's, by measure at the
+# printed angles
+printf 'speed 0.5\npoint 1.6 0.6\npoint 0.6 1.6\n' >"$tmp/short.path"
+PF="--failure-probability 0.1,0.3,0.05"
+for m in rfm ekfm; do
+	"$FT" $PF simulate --path "$tmp/short.path" -P 17 --no-header | tail -1 | cut -d' ' -f7-9 >"$tmp/e-pinv"
+	"$FT" $PF simulate --path "$tmp/short.path" --method gradient --measure $m --null-gain 5 -m $m -P 17 --no-header \
+		>"$tmp/e-grad-all"
+	tail -1 "$tmp/e-grad-all" | cut -d' ' -f7-9 >"$tmp/e-grad"
+	a=$("$FT" $PF measure -m $m -P 17 --no-header $(cat "$tmp/e-grad") | cut -d' ' -f4)
+	b=$("$FT" $PF measure -m $m -P 17 --no-header $(cat "$tmp/e-pinv") | cut -d' ' -f4)
+	check "--method gradient --measure $m: $m at the end ($a) above the pseudoinverse's ($b), by measure" \
+		awk -v a="$a" -v b="$b" 'BEGIN { exit !(a > b + 0.005) }'
+	awk '$NF > 1e-9 { bad = 1 } END { exit bad || NR < 20 }' "$tmp/e-grad-all"
+	check "--method gradient --measure $m stays on the path (1e-9 m)" test $? -eq 0
+done
+# climbs in place at (0, 1) from (0, 90, 90): the measure never falls,
+# rises, the end effector stays put; the free-swinging ones and an
+# expected dynamic measure with failure probabilities (rfm is at its
+# bound sqrt(1/3) there already: d = 0, the arm stays)
+for m in sfm sdfm edfm rfm; do
+	"$FT" $PF simulate --path "$tmp/still.path" --method gradient --measure $m -m $m --initial 0,90,90 --dt 4 \
+		-P 17 --no-header >"$tmp/e-still"
+	v0=$("$FT" $PF measure -m $m -P 17 --no-header 0 90 90 | cut -d' ' -f4)
+	v1=$("$FT" $PF measure -m $m -P 17 --no-header $(tail -1 "$tmp/e-still" | cut -d' ' -f7-9) | cut -d' ' -f4)
+	awk -v m=$m 'NR > 1 && $11 < k - 1e-13 { bad = 1 } { k = $11; e = $NF > e ? $NF : e }
+		END { exit bad || e > 1e-10 || NR < 10 }' "$tmp/e-still"
+	check "--method gradient --measure $m in place: $m never falls, the end effector still" test $? -eq 0
+	if [ $m = rfm ]; then
+		check "rfm at (0, 90, 90) is its bound sqrt(1/3) ($v0): the arm stays ($v1)" \
+			awk -v a="$v0" -v b="$v1" 'BEGIN { exit !((a - sqrt(1/3))^2 < 1e-28 && (b - a)^2 < 1e-28) }'
+	else
+		check "--method gradient --measure $m in place: $m rises from $v0 to $v1 (by measure)" \
+			awk -v a="$v0" -v b="$v1" 'BEGIN { exit !(b > 1.1 * a) }'
+	fi
+done
+fails 1 "$P paper+pfail: every failure probability is 0: no joint can fail, so ekfm is undefined" \
+	"the gradient method: ekfm with no joint able to fail" "$FT" --failure-probability 0,0,0 simulate \
+	--path "$tmp/short.path" --method gradient --measure ekfm
+fails 2 "$P --failures: 2 joints locked at once leave esfm of a 3-link arm undefined (1 to 1)" \
+	"the gradient method: esfm with 2 of 3 joints locked" "$FT" simulate --path "$tmp/short.path" --method gradient \
+	--measure esfm -k 2 -m km
 
 done_testing

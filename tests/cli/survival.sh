@@ -129,7 +129,7 @@ fails 2 "$P --method inverse needs an inverse table (--table FILE, from ftanalyz
 fails 2 "$P --null-gain goes with --method gradient" "--null-gain with pinv" "$FT" survival --path "$SPIRAL" --null-gain 2
 fails 2 "$P --measure goes with --method gradient" "--measure with inverse" \
 	"$FT" survival --path "$SPIRAL" --method inverse --table "$tmp/inv" --measure km
-fails 2 "$P --measure: 'cond' is not km, dm, kfm or dfm" "--measure cond" "$FT" survival --path "$SPIRAL" --method gradient --measure cond
+fails 2 "$P --measure: 'cond' is not km, dm, kfm, dfm, rfm, sfm, sdfm, ekfm, edfm, erfm, esfm or esdfm" "--measure cond" "$FT" survival --path "$SPIRAL" --method gradient --measure cond
 fails 2 "$P --null-gain: '-1' is not a finite number at least 0" "--null-gain negative" \
 	"$FT" survival --path "$SPIRAL" --method gradient --null-gain -1
 fails 2 "$P --measure: kfm with 2 locked joints needs 1 to 1 for this 3-link robot (--failures)" "gradient kfm with k = 2 on 3 links" \
