@@ -337,8 +337,9 @@ static void test_expected(void **state)
 	gsl_rng_free(r);
 }
 
-/* The gradient method refuses them (no hull form for a weighted sum), and
- * an expected measure with its base asked for too leaves the base as it was. */
+/* The gradient method takes them as one piece (test_gradient checks its
+ * gradients), and refuses probabilities with which no joint can fail; an
+ * expected measure with its base asked for too leaves the base as it was. */
 static void test_refusals_and_base(void **state)
 {
 	ft_chain c = paper_arm(1.0 / 3);
@@ -347,10 +348,12 @@ static void test_refusals_and_base(void **state)
 	ft_result a, b;
 
 	(void)state;
-	assert_int_equal(ft_grad_create(&c, FT_EKFM, 1, &g), FT_EINVAL);
-	assert_null(g);
 	c.pfail_given = true;
+	assert_int_equal(ft_grad_create(&c, FT_EKFM, 1, &g), FT_EINVAL);   /* every p 0 */
+	assert_null(g);
 	c.pfail[0] = 0.1, c.pfail[1] = 0.2, c.pfail[2] = 0.3;
+	assert_int_equal(ft_grad_create(&c, FT_EKFM, 1, &g), FT_OK);
+	assert_int_equal(ft_grad_npieces(g), 1);
 	ft_eval *e1 = test_eval(&c, 1, 1u << FT_KFM), *e2 = test_eval(&c, 1, 1u << FT_KFM | 1u << FT_EKFM);
 	assert_int_equal(ft_measure_eval_run(e1, theta, &a), FT_OK);
 	assert_int_equal(ft_measure_eval_run(e2, theta, &b), FT_OK);
@@ -360,6 +363,11 @@ static void test_refusals_and_base(void **state)
 	/* p = (0.1, 0.2, 0.3): the products 0.056, 0.126, 0.216 over 0.398 */
 	double ref = (0.056 * a.each[FT_KFM][0] + 0.126 * a.each[FT_KFM][1] + 0.216 * a.each[FT_KFM][2]) / 0.398;
 	assert_rel(b.value[FT_EKFM], ref, 1e-14, 0);
+	double f, v;
+	assert_int_equal(ft_grad_pieces(g, theta, &f, &v, NULL), FT_OK);
+	assert_true(f == v);
+	assert_rel(f, ref, 1e-14, 0);
+	ft_grad_free(g);
 	ft_measure_eval_free(e1);
 	ft_measure_eval_free(e2);
 }
