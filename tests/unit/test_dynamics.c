@@ -100,28 +100,6 @@ static void christoffel_h(const ft_chain *c, const double *theta, const double *
 	}
 }
 
-/* B := P^-1 B for q x q P (column-major), nb columns, by LU (GSL). */
-static void lu_solve(int q, const double *P, int nb, double *B)
-{
-	gsl_matrix *G = gsl_matrix_alloc((size_t)q, (size_t)q);
-	gsl_permutation *perm = gsl_permutation_alloc((size_t)q);
-	gsl_vector *x = gsl_vector_alloc((size_t)q);
-	int sign;
-
-	for (int a = 0; a < q; a++)
-		for (int b = 0; b < q; b++)
-			gsl_matrix_set(G, (size_t)a, (size_t)b, P[a + q * b]);
-	gsl_linalg_LU_decomp(G, perm, &sign);
-	for (int col = 0; col < nb; col++) {
-		gsl_vector_view v = gsl_vector_view_array(B + q * col, (size_t)q);
-		gsl_linalg_LU_solve(G, perm, &v.vector, x);
-		gsl_vector_memcpy(&v.vector, x);
-	}
-	gsl_vector_free(x);
-	gsl_permutation_free(perm);
-	gsl_matrix_free(G);
-}
-
 static double mnorm(int n, const double *M)
 {
 	double s = 0;
@@ -175,7 +153,7 @@ static void test_newton_euler(void **state)
 			memcpy(Mc, M, sizeof Mc);
 			for (int i = 0; i < n; i++)
 				x[i] = tau[i] - h[i];
-			lu_solve(n, Mc, 1, x);
+			test_lu_solve(n, Mc, 1, x);
 			for (int i = 0; i < n; i++)
 				assert_rel(back[i], x[i], 1e-8, 1);
 			/* J' theta': the second difference along theta + theta' s */
@@ -294,7 +272,7 @@ static void full_solve(int n, const double *M, const double *h, unsigned long fa
 		for (int j = 0; j < k; j++)
 			Mff[i + k * j] = M[F[i] + n * F[j]];
 	}
-	lu_solve(k, Mff, 1, rhs);
+	test_lu_solve(k, Mff, 1, rhs);
 	for (int i = 0; i < k; i++)
 		qdd[F[i]] = rhs[i];
 	for (int i = 0; i < n; i++) {

@@ -184,28 +184,6 @@ static double smin(int p, const double *X)
 	return s[1];
 }
 
-/* B := P^-1 B for the q x q matrix P (column-major) and B q x nb, by LU. */
-static void lu_solve(int q, const double *P, int nb, double *B)
-{
-	gsl_matrix *G = gsl_matrix_alloc((size_t)q, (size_t)q);
-	gsl_permutation *perm = gsl_permutation_alloc((size_t)q);
-	gsl_vector *x = gsl_vector_alloc((size_t)q);
-	int sign;
-
-	for (int a = 0; a < q; a++)
-		for (int b = 0; b < q; b++)
-			gsl_matrix_set(G, (size_t)a, (size_t)b, P[a + q * b]);
-	gsl_linalg_LU_decomp(G, perm, &sign);
-	for (int c = 0; c < nb; c++) {
-		gsl_vector_view v = gsl_vector_view_array(B + q * c, (size_t)q);
-		gsl_linalg_LU_solve(G, perm, &v.vector, x);
-		gsl_vector_memcpy(&v.vector, x);
-	}
-	gsl_vector_free(x);
-	gsl_permutation_free(perm);
-	gsl_matrix_free(G);
-}
-
 /* The five per-set values of the failed set mask: kfm, dfm, rfm, sfm, sdfm. */
 static void per_set(int n, const double *J, const double *M, unsigned mask, double v[5])
 {
@@ -233,7 +211,7 @@ static void per_set(int n, const double *J, const double *M, unsigned mask, doub
 		for (int r = 0; r < p; r++)
 			FM[r + p * q] = M[a[r] + n * a[q]];
 	}
-	lu_solve(p, FM, 2, B);
+	test_lu_solve(p, FM, 2, B);
 	double X[2 * MAXN];
 	for (int q = 0; q < p; q++) {
 		X[2 * q] = B[q];
@@ -248,7 +226,7 @@ static void per_set(int n, const double *J, const double *M, unsigned mask, doub
 		for (int q = 0; q < p; q++)
 			H[r + k * q] = M[f[r] + n * a[q]];
 	}
-	lu_solve(k, Mff, p, H);
+	test_lu_solve(k, Mff, p, H);
 	for (int q = 0; q < p; q++)
 		for (int c = 0; c < 2; c++) {
 			double y = J[2 * a[q] + c];
@@ -260,7 +238,7 @@ static void per_set(int n, const double *J, const double *M, unsigned mask, doub
 	/* sdfm: the columns a of J M^-1, from M^-1 by LU */
 	for (int i = 0; i < n * n; i++)
 		Mi[i] = i % (n + 1) == 0;
-	lu_solve(n, M, n, Mi);
+	test_lu_solve(n, M, n, Mi);
 	for (int q = 0; q < p; q++)
 		for (int c = 0; c < 2; c++) {
 			double y = 0;

@@ -63,28 +63,6 @@ static double smin(int p, const double *X)
 	return s[1];
 }
 
-/* B := P^-1 B for the q x q matrix P (column-major) and B q x nb, by LU. */
-static void lu_solve(int q, const double *P, int nb, double *B)
-{
-	gsl_matrix *G = gsl_matrix_alloc((size_t)q, (size_t)q);
-	gsl_permutation *perm = gsl_permutation_alloc((size_t)q);
-	gsl_vector *x = gsl_vector_alloc((size_t)q);
-	int sign;
-
-	for (int a = 0; a < q; a++)
-		for (int b = 0; b < q; b++)
-			gsl_matrix_set(G, (size_t)a, (size_t)b, P[a + q * b]);
-	gsl_linalg_LU_decomp(G, perm, &sign);
-	for (int c = 0; c < nb; c++) {
-		gsl_vector_view v = gsl_vector_view_array(B + q * c, (size_t)q);
-		gsl_linalg_LU_solve(G, perm, &v.vector, x);
-		gsl_vector_memcpy(&v.vector, x);
-	}
-	gsl_vector_free(x);
-	gsl_permutation_free(perm);
-	gsl_matrix_free(G);
-}
-
 /* A random angle, or for a nearly singular J 0 or pi moved by as little
  * as 1e-12. */
 static double angle(gsl_rng *r, bool near)
@@ -144,7 +122,7 @@ static void test_full_dynamics(void **state)
 			for (int b = 0; b < p; b++) {
 				double acc[MAXN] = {0};
 				acc[keep[b]] = 1;
-				lu_solve(n, M, 1, acc);
+				test_lu_solve(n, M, 1, acc);
 				D[2 * b] = D[2 * b + 1] = 0;
 				for (int q = 0; q < n; q++) {
 					D[2 * b] += J[2 * q] * acc[q];
@@ -162,7 +140,7 @@ static void test_full_dynamics(void **state)
 				Dt[b] = D[2 * b];
 				Dt[b + p] = D[2 * b + 1];
 			}
-			lu_solve(p, At, 2, Dt);
+			test_lu_solve(p, At, 2, Dt);
 			for (int b = 0; b < p; b++) {
 				SJ[2 * b] = Dt[b];
 				SJ[2 * b + 1] = Dt[b + p];
@@ -175,7 +153,7 @@ static void test_full_dynamics(void **state)
 			for (int i = 0; i < k; i++)
 				for (int b = 0; b < p; b++)
 					Y[i + k * b] = M[lock[i] + n * keep[b]];
-			lu_solve(k, Mff, p, Y);         /* M_ff^-1 M_fa */
+			test_lu_solve(k, Mff, p, Y);         /* M_ff^-1 M_fa */
 			for (int b = 0; b < p; b++) {
 				for (int d = 0; d < 2; d++) {
 					double v = J[2 * keep[b] + d];
@@ -195,7 +173,7 @@ static void test_full_dynamics(void **state)
 				St[b] = FS[2 * b];
 				St[b + p] = FS[2 * b + 1];
 			}
-			lu_solve(p, S, 2, St);
+			test_lu_solve(p, S, 2, St);
 			/* M's conditioning enters through the solves */
 			double tol = 1e-9 * (1 + norm2(p, FS)), tdyn = 1e-9 * (norm2(p, D) + norm2(n, J) / Mn);
 			for (int b = 0; b < p; b++)

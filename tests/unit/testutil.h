@@ -11,6 +11,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <cmocka.h>
+#include <gsl/gsl_linalg.h>
 #include <gsl/gsl_rng.h>
 #include "ftanalyze/chain.h"
 #include "ftanalyze/measure.h"
@@ -42,6 +43,29 @@ static inline double test_scale(void)
 	const char *s = getenv("FT_TEST_SCALE");
 	double v = s ? atof(s) : 1;
 	return v > 0 ? v : 1;
+}
+
+/* B := P^-1 B for the q x q matrix P (column-major) and B q x nb, by LU
+ * (GSL): the tests' own solver, independent of the code under test. */
+static inline void test_lu_solve(int q, const double *P, int nb, double *B)
+{
+	gsl_matrix *G = gsl_matrix_alloc((size_t)q, (size_t)q);
+	gsl_permutation *perm = gsl_permutation_alloc((size_t)q);
+	gsl_vector *x = gsl_vector_alloc((size_t)q);
+	int sign;
+
+	for (int a = 0; a < q; a++)
+		for (int b = 0; b < q; b++)
+			gsl_matrix_set(G, (size_t)a, (size_t)b, P[a + q * b]);
+	gsl_linalg_LU_decomp(G, perm, &sign);
+	for (int c = 0; c < nb; c++) {
+		gsl_vector_view v = gsl_vector_view_array(B + q * c, (size_t)q);
+		gsl_linalg_LU_solve(G, perm, &v.vector, x);
+		gsl_vector_memcpy(&v.vector, x);
+	}
+	gsl_vector_free(x);
+	gsl_permutation_free(perm);
+	gsl_matrix_free(G);
 }
 
 static inline gsl_rng *test_rng(unsigned long seed)
