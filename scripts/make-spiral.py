@@ -40,6 +40,7 @@ and failure take from an inverse table), the natural reading of the paper.
 """
 import math
 import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -433,4 +434,10 @@ HEADER = """\
 """
 
 if __name__ == "__main__":
+    # a TERM or HUP unwinds like an interrupt, so the scoring's temporary
+    # directory is removed then too
+    def _exit(signum, frame):
+        raise SystemExit(128 + signum)
+    signal.signal(signal.SIGTERM, _exit)
+    signal.signal(signal.SIGHUP, _exit)
     main(sys.argv[1:])
