@@ -36,7 +36,7 @@ printf 'speed 0.5\npoint 1.5 0\npoint 1.5 1\npoint 0.5 1\n' >"$tmp/short.path"
 "$FT" survival --path "$tmp/short.path" --every 1 -o "$I/survival.txt"
 # a path that some locked arms lose: cells of both kinds in the map
 printf 'speed 1\npoint 2.5 0\npoint 0 2.5\npoint -1 1\n' >"$tmp/far.path"
-"$FT" survival --path "$tmp/far.path" --every 0.5 --map "$I/survmap.txt" -o /dev/null
+"$FT" survival --path "$tmp/far.path" --every 0.5 --map "$I/survmap.txt" -o "$tmp/far.events"
 "$FT" failure --path "$tmp/short.path" --at 1 --failure-mode free -o "$I/freefail.txt"
 "$FT" workspace -o "$I/workspace.txt"
 "$FT" design --divisions 5 --figure mean-kfm -o "$I/design.txt"
