@@ -33,46 +33,10 @@
 
 #define MAXN 8
 
-/* The test's kinematics: joint positions p, centres of mass cm, J and M. */
-static void dynamics(const ft_chain *c, const double *theta, double *J, double *M, double *p, double *cm)
-{
-	int n = c->n;
-	double px[MAXN + 1], py[MAXN + 1], cx[MAXN], cy[MAXN], phi = 0;
-
-	px[0] = py[0] = 0;
-	for (int i = 0; i < n; i++) {
-		phi += theta[i];
-		px[i + 1] = px[i] + c->length[i] * cos(phi);
-		py[i + 1] = py[i] + c->length[i] * sin(phi);
-		cx[i] = px[i] + c->com[i] * cos(phi);
-		cy[i] = py[i] + c->com[i] * sin(phi);
-	}
-	for (int q = 0; J && q < n; q++) {
-		J[2 * q] = -(py[n] - py[q]);
-		J[2 * q + 1] = px[n] - px[q];
-	}
-	if (M) {
-		memset(M, 0, sizeof(double) * (size_t)(n * n));
-		for (int i = 0; i < n; i++)
-			for (int q = 0; q <= i; q++)
-				for (int r = 0; r <= i; r++)
-					M[q + n * r] += c->mass[i] * ((cy[i] - py[q]) * (cy[i] - py[r]) +
-					                              (cx[i] - px[q]) * (cx[i] - px[r])) + c->inertia[i];
-	}
-	for (int i = 0; p && i <= n; i++) {
-		p[2 * i] = px[i];
-		p[2 * i + 1] = py[i];
-	}
-	for (int i = 0; cm && i < n; i++) {
-		cm[2 * i] = cx[i];
-		cm[2 * i + 1] = cy[i];
-	}
-}
-
 static void tip(const ft_chain *c, const double *theta, double x[2])
 {
 	double p[2 * MAXN + 2];
-	dynamics(c, theta, NULL, NULL, p, NULL);
+	test_arm(c, theta, NULL, NULL, p, NULL);
 	x[0] = p[2 * c->n];
 	x[1] = p[2 * c->n + 1];
 }
@@ -86,9 +50,9 @@ static void christoffel_h(const ft_chain *c, const double *theta, const double *
 	for (int k = 0; k < n; k++) {
 		memcpy(th, theta, sizeof(double) * (size_t)n);
 		th[k] = theta[k] + e;
-		dynamics(c, th, NULL, Mp, NULL, NULL);
+		test_arm(c, th, NULL, Mp, NULL, NULL);
 		th[k] = theta[k] - e;
-		dynamics(c, th, NULL, Mm, NULL, NULL);
+		test_arm(c, th, NULL, Mm, NULL, NULL);
 		for (int i = 0; i < n * n; i++)
 			dM[k][i] = (Mp[i] - Mm[i]) / (2 * e);
 	}
@@ -122,7 +86,7 @@ static void test_newton_euler(void **state)
 				theta[i] = uniform(r, -PI, PI);
 				qd[i] = uniform(r, -2, 2);
 			}
-			dynamics(&c, theta, NULL, M, NULL, NULL);
+			test_arm(&c, theta, NULL, M, NULL, NULL);
 			double Mn = mnorm(n, M);
 			/* M's columns: unit accelerations at rest */
 			for (int j = 0; j < n; j++) {
@@ -186,7 +150,7 @@ static double momentum(const ft_chain *c, const double *theta, const double *qd)
 {
 	double p[2 * MAXN + 2], cm[2 * MAXN], L = 0, w = 0;
 
-	dynamics(c, theta, NULL, NULL, p, cm);
+	test_arm(c, theta, NULL, NULL, p, cm);
 	for (int i = 0; i < c->n; i++) {
 		double vx = 0, vy = 0;
 		w += qd[i];
@@ -224,7 +188,7 @@ static void test_conservation(void **state)
 			}
 			gsl_odeiv2_system sys = {free_rhs, NULL, (size_t)(2 * n), &c};
 			gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-3, 1e-13, 1e-13);
-			dynamics(&c, y, NULL, M, NULL, NULL);
+			test_arm(&c, y, NULL, M, NULL, NULL);
 			double e0 = 0, L0 = momentum(&c, y, y + n), Ls = 0;
 			for (int i = 0; i < n; i++)
 				for (int j = 0; j < n; j++)
@@ -235,7 +199,7 @@ static void test_conservation(void **state)
 			for (int step = 1; step <= 6; step++) {
 				assert_int_equal(gsl_odeiv2_driver_apply(d, &T, 0.5 * step, y), GSL_SUCCESS);
 				double e = 0;
-				dynamics(&c, y, NULL, M, NULL, NULL);
+				test_arm(&c, y, NULL, M, NULL, NULL);
 				for (int i = 0; i < n; i++)
 					for (int j = 0; j < n; j++)
 						e += y[n + i] * M[i + n * j] * y[n + j] / 2;
@@ -308,7 +272,7 @@ static void test_swing_at_rest(void **state)
 					theta[i] = uniform(r, -PI, PI);
 				for (int i = 0; i < m; i++)
 					a[i] = uniform(r, -2, 2);
-				dynamics(&c, theta, J, M, NULL, NULL);
+				test_arm(&c, theta, J, M, NULL, NULL);
 				full_solve(n, M, zero, F, a, qdd, tau);
 				assert_int_equal(ft_dyn_swing(&c, theta, zero, F, SJ, bias, a, cq, ctau), FT_OK);
 				double scale = ft_chain_reach(&c) * (1 + mnorm(n, M)) * 1e-9;
@@ -356,7 +320,7 @@ static void test_swing_in_motion(void **state)
 				}
 				for (int i = 0; i < m; i++)
 					a[i] = uniform(r, -2, 2);
-				dynamics(&c, theta, NULL, M, NULL, NULL);
+				test_arm(&c, theta, NULL, M, NULL, NULL);
 				christoffel_h(&c, theta, qd, h);
 				full_solve(n, M, h, F, a, qdd, tau);
 				assert_int_equal(ft_dyn_swing(&c, theta, qd, F, SJ, bias, NULL, NULL, NULL), FT_OK);
@@ -460,7 +424,7 @@ static void test_track(void **state)
 		double rr = hypot(x[0], x[1]), xy[4] = {x[0], x[1], x[0] - 0.2 * x[1] / rr, x[1] + 0.2 * x[0] / rr};
 		ft_path *p = waypoints_path(2, xy, 0.2, 0);
 		double v[2] = {(xy[2] - xy[0]) / p->t[1], (xy[3] - xy[1]) / p->t[1]};
-		dynamics(&c, theta, J, NULL, NULL, NULL);
+		test_arm(&c, theta, J, NULL, NULL, NULL);
 		min_norm_rates(n, J, v, qd);
 		unsigned long F = n == 4 ? 2 : 1UL << 1 | 1UL << 4;
 		ft_swing_opts o = opts(0.001);
@@ -486,8 +450,8 @@ static void test_track(void **state)
 		}
 		/* the test's own energy at the two ends */
 		double M0[MAXN * MAXN], M1[MAXN * MAXN], e0 = 0, e1 = 0;
-		dynamics(&c, buf[0].theta, NULL, M0, NULL, NULL);
-		dynamics(&c, buf[last].theta, NULL, M1, NULL, NULL);
+		test_arm(&c, buf[0].theta, NULL, M0, NULL, NULL);
+		test_arm(&c, buf[last].theta, NULL, M1, NULL, NULL);
 		for (int i = 0; i < n; i++)
 			for (int j = 0; j < n; j++) {
 				e0 += buf[0].thetadot[i] * M0[i + n * j] * buf[0].thetadot[j] / 2;
@@ -578,7 +542,7 @@ static void test_survival_free(void **state)
 	for (long i = 0; i < nt; i++) {
 		double J[2 * MAXN], x[2], v[2], want[MAXN];
 		ft_path_on(p, ft_path_segment(p, times[i]), times[i], x, v);
-		dynamics(&c, th + 3 * i, J, NULL, NULL, NULL);
+		test_arm(&c, th + 3 * i, J, NULL, NULL, NULL);
 		min_norm_rates(3, J, v, want);
 		for (int j = 0; j < 3; j++)
 			assert_close(rates[3 * i + j], want[j], 1e-9);

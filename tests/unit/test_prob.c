@@ -140,33 +140,6 @@ static void test_weights(void **state)
 	gsl_rng_free(r);
 }
 
-/* J (2 x n) and M (n x n), column-major, of chain c at theta, from the
- * link angles (as test_swing.c builds them). */
-static void dynamics(const ft_chain *c, const double *theta, double *J, double *M)
-{
-	int n = c->n;
-	double px[MAXN + 1], py[MAXN + 1], cx[MAXN], cy[MAXN], phi = 0;
-
-	px[0] = py[0] = 0;
-	for (int i = 0; i < n; i++) {
-		phi += theta[i];
-		px[i + 1] = px[i] + c->length[i] * cos(phi);
-		py[i + 1] = py[i] + c->length[i] * sin(phi);
-		cx[i] = px[i] + c->com[i] * cos(phi);
-		cy[i] = py[i] + c->com[i] * sin(phi);
-	}
-	for (int q = 0; q < n; q++) {
-		J[2 * q] = -(py[n] - py[q]);
-		J[2 * q + 1] = px[n] - px[q];
-	}
-	memset(M, 0, sizeof(double) * (size_t)(n * n));
-	for (int i = 0; i < n; i++)
-		for (int q = 0; q <= i; q++)
-			for (int s = 0; s <= i; s++)
-				M[q + n * s] += c->mass[i] * ((cy[i] - py[q]) * (cy[i] - py[s]) +
-				                              (cx[i] - px[q]) * (cx[i] - px[s])) + c->inertia[i];
-}
-
 /* Singular values of the 2 x p matrix X (column-major), dgesvd's. */
 static void svals(int p, const double *X, double s[2])
 {
@@ -278,7 +251,7 @@ static void test_expected(void **state)
 				while (!brute_weights(n, k, c.pfail, mask, count, w));
 				for (int j = 0; j < n; j++)
 					theta[j] = uniform(r, -PI, PI);
-				dynamics(&c, theta, J, M);
+				test_arm(&c, theta, J, M, NULL, NULL);
 				double ref[5] = {0}, mean[5] = {0}, scale[5] = {0};
 				for (int s = 0; s < count; s++) {
 					per_set(n, J, M, mask[s], v[s]);

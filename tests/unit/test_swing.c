@@ -26,33 +26,6 @@
 #define MAXN 8
 #define EPS 0x1p-52
 
-/* J (2 x n, column-major) and M (n x n) of chain c at theta, from the
- * link angles, without the project's kinematics or inertia code. */
-static void dynamics(const ft_chain *c, const double *theta, double *J, double *M)
-{
-	int n = c->n;
-	double px[MAXN + 1], py[MAXN + 1], cx[MAXN], cy[MAXN], phi = 0;
-
-	px[0] = py[0] = 0;
-	for (int i = 0; i < n; i++) {
-		phi += theta[i];
-		px[i + 1] = px[i] + c->length[i] * cos(phi);
-		py[i + 1] = py[i] + c->length[i] * sin(phi);
-		cx[i] = px[i] + c->com[i] * cos(phi);
-		cy[i] = py[i] + c->com[i] * sin(phi);
-	}
-	for (int q = 0; q < n; q++) {
-		J[2 * q] = -(py[n] - py[q]);
-		J[2 * q + 1] = px[n] - px[q];
-	}
-	memset(M, 0, sizeof(double) * (size_t)(n * n));
-	for (int i = 0; i < n; i++)             /* link i moves with joints 0 .. i */
-		for (int q = 0; q <= i; q++)
-			for (int r = 0; r <= i; r++)
-				M[q + n * r] += c->mass[i] * ((cy[i] - py[q]) * (cy[i] - py[r]) +
-				                              (cx[i] - px[q]) * (cx[i] - px[r])) + c->inertia[i];
-}
-
 /* sigma_min of the 2 x p matrix X (column-major), dgesvd's. */
 static double smin(int p, const double *X)
 {
@@ -103,7 +76,7 @@ static void test_full_dynamics(void **state)
 		if (t % 4 == 3)         /* the LAPACK path as well */
 			ft_measure_eval_set_lapack(e, true);
 		assert_int_equal(ft_measure_eval_run(e, theta, &res), FT_OK);
-		dynamics(&c, theta, J, M);
+		test_arm(&c, theta, J, M, NULL, NULL);
 		double Mn = 0;
 		for (int i = 0; i < n * n; i++)
 			Mn = fmax(Mn, fabs(M[i]));

@@ -10,6 +10,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 #include <cmocka.h>
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_rng.h>
@@ -43,6 +44,45 @@ static inline double test_scale(void)
 	const char *s = getenv("FT_TEST_SCALE");
 	double v = s ? atof(s) : 1;
 	return v > 0 ? v : 1;
+}
+
+/* The tests' own kinematics and inertia of chain c at theta, from the link
+ * angles, without the project's code: J (2 x n) and M (n x n), column-major,
+ * the joint positions p (n + 1 points) and the centres of mass cm (n); any
+ * of them may be NULL. */
+static inline void test_arm(const ft_chain *c, const double *theta, double *J, double *M, double *p, double *cm)
+{
+	int n = c->n;
+	double px[FT_MAX_LINKS + 1], py[FT_MAX_LINKS + 1], cx[FT_MAX_LINKS], cy[FT_MAX_LINKS], phi = 0;
+
+	px[0] = py[0] = 0;
+	for (int i = 0; i < n; i++) {
+		phi += theta[i];
+		px[i + 1] = px[i] + c->length[i] * cos(phi);
+		py[i + 1] = py[i] + c->length[i] * sin(phi);
+		cx[i] = px[i] + c->com[i] * cos(phi);
+		cy[i] = py[i] + c->com[i] * sin(phi);
+	}
+	for (int q = 0; J && q < n; q++) {
+		J[2 * q] = -(py[n] - py[q]);
+		J[2 * q + 1] = px[n] - px[q];
+	}
+	if (M) {
+		memset(M, 0, sizeof(double) * (size_t)(n * n));
+		for (int i = 0; i < n; i++)
+			for (int q = 0; q <= i; q++)
+				for (int r = 0; r <= i; r++)
+					M[q + n * r] += c->mass[i] * ((cy[i] - py[q]) * (cy[i] - py[r]) +
+					                              (cx[i] - px[q]) * (cx[i] - px[r])) + c->inertia[i];
+	}
+	for (int i = 0; p && i <= n; i++) {
+		p[2 * i] = px[i];
+		p[2 * i + 1] = py[i];
+	}
+	for (int i = 0; cm && i < n; i++) {
+		cm[2 * i] = cx[i];
+		cm[2 * i + 1] = cy[i];
+	}
 }
 
 /* B := P^-1 B for the q x q matrix P (column-major) and B q x nb, by LU
