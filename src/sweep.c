@@ -161,6 +161,17 @@ static int run_inline(const ft_rows *r, char *buf)
 	return rc;
 }
 
+/* The ring's size in bytes: half the L2 cache, 256 kB to 8 MB. */
+static size_t ring_bytes(void)
+{
+	long l2 = -1;
+#ifdef _SC_LEVEL2_CACHE_SIZE
+	l2 = sysconf(_SC_LEVEL2_CACHE_SIZE);
+#endif
+	size_t b = l2 > 0 ? (size_t)l2 / 2 : (size_t)1 << 20;
+	return b < (size_t)256 << 10 ? (size_t)256 << 10 : b > (size_t)8 << 20 ? (size_t)8 << 20 : b;
+}
+
 /* The rows, their codes as fill and emit give them, or -1 when out of
  * memory. */
 static int rows_run(const ft_rows *r)
@@ -185,10 +196,13 @@ static int rows_run(const ft_rows *r)
 	}
 	/* Rows enough to cover a preempted thread: the scheduler's time slice
 	 * (a few ms) holds up the row that thread has claimed, and the others
-	 * go on computing rows after it meanwhile; 8 MB of them at most, and
-	 * never fewer than 2 threads + 2 (memory stays a constant number of
-	 * rows). */
-	size_t fit = (size_t)8 << 20;
+	 * go on computing rows after it meanwhile.  As many as fit in half the
+	 * processor's L2 cache (1 MB if it does not say), never fewer than
+	 * 2 threads + 2, so memory stays a constant number of rows.  A bigger
+	 * ring made two threads sharing one core (the machine busy) 8 % slower
+	 * than one thread: the rows run ahead went out of the cache before
+	 * they were written. */
+	size_t fit = ring_bytes();
 	long want = (long)(fit / (r->rowcap ? r->rowcap : 1));
 	g.nslot = (int)(want < 2 * threads + 2 ? 2 * threads + 2 : want > 256 ? 256 : want);
 	g.slot = calloc((size_t)g.nslot, sizeof *g.slot);
