@@ -343,6 +343,136 @@ static bool certify(struct cond *k, double qx, double qy, double need, const dou
 	return false;
 }
 
+/* ---- IN for two moving joints: the closed form with error bounds ---- */
+
+/* Is the angle interval [lo, hi] inside joint j's range of k, to 1e-12? */
+static bool angles_inside(const struct cond *k, int j, double lo, double hi)
+{
+	if (is_free(&k->r, j))
+		return true;
+	double w = k->r.hi[j] - k->r.lo[j] - 1e-12, a = fmod(lo - k->r.lo[j] - 1e-12, TWO_PI);
+	if (a < 0)
+		a += TWO_PI;
+	return hi - lo <= w && a + (hi - lo) <= w;
+}
+
+/* [lo, hi] of the quotient of [nlo, nhi] by [dlo, dhi], 0 < dlo <= dhi. */
+static void quot(double nlo, double nhi, double dlo, double dhi, double *lo, double *hi)
+{
+	*lo = fmin(nlo / dlo, nlo / dhi);
+	*hi = fmax(nhi / dlo, nhi / dhi);
+}
+
+/* Every point of the square cell (q, half-side h) reached by the arm of k
+ * with two moving joints u < v, the other joints at k->r.lo (their lock
+ * angles) give or take beta[j] (NULL: exactly)?  The law of cosines decides
+ * each point: with P the pivot of u, A the links from u to v and B those
+ * from v to the tip (both in their own link's frame), the tip is P +
+ * e^(i phi_u) (A + e^(i psi) B), psi the angle from link u to link v; the
+ * point p is reached iff r = |p - P| lies in [|a - b|, a + b] (a = |A|,
+ * b = |B|) and, for one elbow sign s, the joint angles
+ *   theta_v = arg A - arg B + s acos((r^2 - a^2 - b^2) / 2ab) - (locked between)
+ *   theta_u = arg (p - P) - arg A - s acos((a^2 + r^2 - b^2) / 2ar) - (locked before)
+ * lie in their ranges.  Over the cell and the lock angles' box, P moves by
+ * at most sum_{j<u} beta_j (R_j - R_u) (|dP/dtheta_j| = |P - p_j|), A by
+ * sum beta_j (R_j - R_v), B by sum beta_j R_j, p by h sqrt 2; the arguments
+ * by the arcsine of move over length; a, b, r then lie in intervals, and
+ * each formula, monotone in each of them, in the interval their ends give.
+ * The certificate's margin falls linearly toward a fold (a + b - r, the
+ * angles' distance to their limits), where Graves' disc falls with
+ * sigma_min^2 / L: so this certifies the cells along the folds that bound a
+ * failure-tolerant set, which Graves' bound leaves UNKNOWN. */
+static bool closed_in(const struct cond *k, double qx, double qy, double h, const double *beta)
+{
+	if (k->d != 2)
+		return false;
+	const double *l = k->c->length;
+	int n = k->n, u = k->var[0], v = k->var[1];
+	double th[MAXN], bt[MAXN], slack = k->slack + 1e-13 * k->R[0];
+
+	for (int j = 0; j < n; j++) {
+		th[j] = j == u || j == v ? 0 : k->r.lo[j];
+		bt[j] = beta && j != u && j != v ? beta[j] : 0;
+	}
+	double phi = 0, Px = 0, Py = 0, eP = slack, ePhi = 1e-13;
+	for (int i = 0; i < u; i++) {
+		phi += th[i];
+		Px += l[i] * cos(phi);
+		Py += l[i] * sin(phi);
+		eP += bt[i] * (k->R[i] - k->R[u]);
+		ePhi += bt[i];
+	}
+	double t = 0, Ax = 0, Ay = 0, eA = slack, mid = 0, eMid = 1e-13;
+	for (int i = u; i < v; i++) {
+		if (i > u) {
+			t += th[i];
+			mid += th[i];
+			eA += bt[i] * (k->R[i] - k->R[v]);
+			eMid += bt[i];
+		}
+		Ax += l[i] * cos(t);
+		Ay += l[i] * sin(t);
+	}
+	double Bx = 0, By = 0, eB = slack;
+	t = 0;
+	for (int i = v; i < n; i++) {
+		if (i > v) {
+			t += th[i];
+			eB += bt[i] * k->R[i];
+		}
+		Bx += l[i] * cos(t);
+		By += l[i] * sin(t);
+	}
+	double wx = qx - Px, wy = qy - Py, r0 = hypot(wx, wy), a0 = hypot(Ax, Ay), b0 = hypot(Bx, By);
+	double ew = h * SQRT2 + eP;
+	if (!(r0 > ew && a0 > eA && b0 > eB))
+		return false;
+	double rlo = r0 - ew, rhi = r0 + ew, alo = a0 - eA, ahi = a0 + eA, blo = b0 - eB, bhi = b0 + eB;
+	if (!(rlo > fmax(ahi - blo, bhi - alo) && alo + blo > rhi))
+		return false;           /* some point, at some lock angle, outside the annulus */
+	double clo, chi, glo, ghi;
+	quot(rlo * rlo - ahi * ahi - bhi * bhi, rhi * rhi - alo * alo - blo * blo, 2 * alo * blo, 2 * ahi * bhi, &clo,
+	     &chi);
+	quot(alo * alo + rlo * rlo - bhi * bhi, ahi * ahi + rhi * rhi - blo * blo, 2 * alo * rlo, 2 * ahi * rhi, &glo,
+	     &ghi);
+	/* the true cosines are inside [-1, 1]; the intervals may reach past */
+	double qlo = acos(fmin(chi, 1)), qhi = acos(fmax(clo, -1)), gmin = acos(fmin(ghi, 1)),
+	       gmax = acos(fmax(glo, -1));
+	double sw = asin(fmin(ew / r0, 1)), sA = asin(fmin(eA / a0, 1)), sB = asin(fmin(eB / b0, 1));
+	double cv = atan2(Ay, Ax) - atan2(By, Bx) - mid, ev = sA + sB + eMid + 1e-12;
+	double cu = atan2(wy, wx) - atan2(Ay, Ax) - phi, eu = sw + sA + ePhi + 1e-12;
+	for (int sg = 1; sg >= -1; sg -= 2) {
+		double vlo = cv - ev + (sg > 0 ? qlo : -qhi), vhi = cv + ev + (sg > 0 ? qhi : -qlo);
+		double ulo = cu - eu + (sg > 0 ? -gmax : gmin), uhi = cu + eu + (sg > 0 ? -gmin : gmax);
+		if (angles_inside(k, v, vlo, vhi) && angles_inside(k, u, ulo, uhi))
+			return true;
+	}
+	return false;
+}
+
+/* closed_in with two of k's moving joints moving and the others fixed at
+ * th (a configuration inside the ranges, say one reaching the cell's
+ * centre): a sufficient condition for a redundant arm, since a tip the
+ * smaller arm reaches the whole arm reaches.  Every pair is tried. */
+static bool closed_pairs(const struct cond *k, double qx, double qy, double h, const double *th, const double *beta)
+{
+	struct cond two = *k;
+
+	for (int a = 0; a < k->d; a++)
+		for (int b = a + 1; b < k->d; b++) {
+			two.r = k->r;
+			for (int v = 0; v < k->d; v++)
+				if (v != a && v != b)
+					two.r.lo[k->var[v]] = two.r.hi[k->var[v]] = th[k->var[v]];
+			two.d = 2;
+			two.var[0] = k->var[a];
+			two.var[1] = k->var[b];
+			if (closed_in(&two, qx, qy, h, beta))
+				return true;
+		}
+	return false;
+}
+
 /* ---- OUT: branch and bound over boxes of joint angles ---- */
 
 /* Boxes of 2 d doubles: centres then half-widths. */
@@ -581,15 +711,69 @@ static int classify_one(struct grid *g, int depth, double x, double y, double h,
 	bool reached;
 
 	*child = in;
-	if (certify(&g->pre, x, y, h * SQRT2, NULL, th, &cover, &rho, &reached))
+	if (closed_in(&g->pre, x, y, h, NULL) || certify(&g->pre, x, y, h * SQRT2, NULL, th, &cover, &rho, &reached))
 		return CELL_IN;
-	if (reached)
-		return CELL_UNKNOWN;    /* the centre is reachable: not OUT */
+	if (reached)            /* the centre is reachable: not OUT */
+		return g->pre.d > 2 && closed_pairs(&g->pre, x, y, h, th, NULL) ? CELL_IN : CELL_UNKNOWN;
 	return out_cell(g, &g->pre, x, y, h, in, CELL_BUDGET, &g->lists[depth], child);
 }
 
 #define ASTACK 256
 #define PIECES 64
+
+#define CLOSED_BOXES 512
+
+/* closed_pairs about a configuration reaching (x, y) with k's lock angles
+ * at their middle, beta their half-widths. */
+static bool closed_solved(struct cond *k, double x, double y, double h, const double *beta)
+{
+	double th[MAXN], cover, rho;
+	bool reached;
+
+	certify(k, x, y, INFINITY, NULL, th, &cover, &rho, &reached);
+	return reached && closed_pairs(k, x, y, h, th, beta);
+}
+
+/* closed_in for every lock angle of the joints lj[0..K-1] in their
+ * artificial ranges art, over the cell: the lock box bisected along its
+ * widest lever as needed, CLOSED_BOXES boxes at most (a sixteenth of that
+ * for more than two free joints, where each box first solves for a
+ * configuration reaching the centre at its middle lock angles, then tries
+ * closed_pairs about it). */
+static bool closed_failure(struct cond *k, const ft_ranges *art, const int *lj, int K, double x, double y, double h)
+{
+	double stk[ASTACK][2 * MAXN], beta[MAXN] = {0};
+	int top = 1, tried = 0, most = k->d == 2 ? CLOSED_BOXES : CLOSED_BOXES / 16;
+
+	for (int i = 0; i < K; i++) {
+		stk[0][i] = (art->lo[lj[i]] + art->hi[lj[i]]) / 2;
+		stk[0][K + i] = (art->hi[lj[i]] - art->lo[lj[i]]) / 2;
+	}
+	while (top > 0) {
+		double *a = stk[--top], widest = -1;
+		int cut = 0;
+		for (int i = 0; i < K; i++) {
+			k->r.lo[lj[i]] = k->r.hi[lj[i]] = a[i];
+			beta[lj[i]] = a[K + i];
+			if (k->R[lj[i]] * a[K + i] > widest) {
+				widest = k->R[lj[i]] * a[K + i];
+				cut = i;
+			}
+		}
+		if (k->d == 2 ? closed_in(k, x, y, h, beta) : closed_solved(k, x, y, h, beta))
+			continue;
+		if (++tried > most || top + 2 > ASTACK || a[K + cut] < BETA_MIN)
+			return false;
+		double *b = stk[top + 1];
+		memmove(stk[top], a, sizeof(double) * 2 * (size_t)K);   /* a is stk[top] */
+		memcpy(b, stk[top], sizeof(double) * 2 * (size_t)K);
+		stk[top][K + cut] = b[K + cut] = a[K + cut] / 2;
+		stk[top][cut] -= stk[top][K + cut];
+		b[cut] += b[K + cut];
+		top += 2;
+	}
+	return true;
+}
 
 /* Every lock angle of failure set f certified for the cell: CELL_IN; a box
  * of lock angles that fails is cut into as many pieces as the bound's
@@ -606,6 +790,8 @@ static int classify_failure(struct grid *g, int f, double x, double y, double h)
 	for (int j = 0; j < k->n; j++)
 		if (g->masks[f] >> j & 1)
 			lj[K++] = j;
+	if (closed_failure(k, g->art, lj, K, x, y, h))
+		return CELL_IN;
 	for (int i = 0; i < K; i++) {
 		stk[0][i] = (g->art->lo[lj[i]] + g->art->hi[lj[i]]) / 2;
 		stk[0][K + i] = (g->art->hi[lj[i]] - g->art->lo[lj[i]]) / 2;

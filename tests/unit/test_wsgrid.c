@@ -154,6 +154,140 @@ static bool polar_in(double l1, double rmin, double rmax, double a, double b, do
 	return false;
 }
 
+static double brute(const ft_chain *c, const double *lo, const double *hi, double qx, double qy);
+
+/* brute's joint ranges: r's, with joint f (-1: none) at angle a. */
+static void ranges_at(const ft_ranges *r, int n, int f, double a, double *lo, double *hi)
+{
+	for (int j = 0; j < n; j++)
+		lo[j] = r->lo[j], hi[j] = fmin(r->hi[j], r->lo[j] + 2 * PI);
+	if (f >= 0)
+		lo[f] = hi[f] = a;
+}
+
+/* Points of IN cells (a random one in each of up to `want` cells) are
+ * reached by brute force: inside ranges r (f < 0), or for each joint f
+ * locked at `locks` angles across art's range of it, the others in r. */
+static long check_in_cells(const ft_chain *c, const ft_wsg_set *g, const ft_ranges *r, const ft_ranges *art, int locks,
+                           long want, gsl_rng *rng, const char *what)
+{
+	long checked = 0, stride = g->n_in / want + 1, seen = 0;
+	for (long i = 0; i < g->ncells; i++) {
+		const ft_wsg_cell *e = &g->cells[i];
+		if (!e->in || seen++ % stride)
+			continue;
+		double qx = e->x + uniform(rng, -1, 1) * e->h, qy = e->y + uniform(rng, -1, 1) * e->h, lo[FT_MAX_LINKS],
+		       hi[FT_MAX_LINKS];
+		for (int f = art ? 0 : -1; f < (art ? c->n : 0); f++)
+			for (int t = 0; t < (art ? locks : 1); t++) {
+				double a = art ? uniform(rng, art->lo[f], art->hi[f]) : 0, m;
+				ranges_at(r, c->n, f, a, lo, hi);
+				if (!((m = brute(c, lo, hi, qx, qy)) < 1e-9))
+					fail_msg("%s: (%.17g, %.17g) of IN cell (%.17g, %.17g, half-side %g) missed by %g (joint %d "
+					         "locked at %.17g)", what, qx, qy, e->x, e->y, e->h, m, f + 1, a);
+			}
+		checked++;
+	}
+	return checked;
+}
+
+/* The closed-form certificate (two moving joints, lock angles as
+ * intervals) on random arms with random limits on every joint, some
+ * across +-180 degrees: points of IN cells reached by brute force, for the
+ * locked arm, the reachable set (two joints moving at a time) and the
+ * failure-tolerant set at random lock angles; and it is sharp: the paper
+ * arm's optimal tolerant set 2 pi (sqrt 2 - 1) has a lower bound within
+ * 10 % at depth 8 (Graves' bound alone certified no cell there), and a
+ * 4-link arm's within 20 % at depth 7. */
+static void test_closed_cells(void **state)
+{
+	(void)state;
+	gsl_rng *rng = test_rng(23);
+	ft_ws_why why;
+	int joint;
+	ft_wsg_set g;
+	ft_wsg_opts o = {depth(6), true}, o7 = {depth(7), true};
+	int arms = test_scale() < 0.5 ? 2 : 5;
+	long tolerant = 0;
+
+	for (int t = 0; t < arms; t++) {
+		double l[3] = {uniform(rng, 0.5, 1.5), uniform(rng, 0.3, 1.2), uniform(rng, 0.2, 1)};
+		ft_chain c = arm(3, l);
+		for (int j = 0; j < 3; j++) {
+			double w = uniform(rng, 100, 320) * DEG, cen = uniform(rng, -PI, PI);
+			c.limited[j] = true;
+			c.lo[j] = cen - w / 2, c.hi[j] = cen + w / 2;
+		}
+		ft_ranges phys, art;
+		ft_ranges_physical(&c, &phys);
+		int lock = t % 3;
+		double angle = uniform(rng, c.lo[lock], c.hi[lock]);
+		assert_int_equal(ft_wsg_locked(&c, 1, &lock, &angle, &o, &g, &why, &joint), FT_OK);
+		ft_ranges lk = phys;
+		lk.lo[lock] = lk.hi[lock] = angle;
+		check_in_cells(&c, &g, &lk, NULL, 0, 60, rng, "locked");
+		ft_wsg_set_free(&g);
+		assert_int_equal(ft_wsg_reachable(&c, &phys, &o, &g, &why, &joint), FT_OK);
+		assert_true(g.n_in > 0);
+		check_in_cells(&c, &g, &phys, NULL, 0, 25, rng, "reachable");
+		ft_wsg_set_free(&g);
+		/* a tolerant set that is not empty: near-equal links, wide
+		 * physical limits, artificial ones near the paper's optimum */
+		for (int j = 0; j < 3; j++) {
+			c.length[j] = uniform(rng, 0.9, 1.1);
+			c.lo[j] = uniform(rng, -175, -150) * DEG, c.hi[j] = uniform(rng, 150, 175) * DEG;
+		}
+		ft_chain_default_rods(&c);
+		ft_ranges_physical(&c, &phys);
+		art = phys;
+		double a1 = uniform(rng, -20, 20), a2 = uniform(rng, -100, -85), a3 = uniform(rng, -140, -90);
+		art.lo[0] = (a1 - 140) * DEG, art.hi[0] = (a1 + 140) * DEG;
+		art.lo[1] = a2 * DEG, art.hi[1] = (a2 + uniform(rng, 1, 6)) * DEG;
+		art.lo[2] = a3 * DEG, art.hi[2] = (a3 + uniform(rng, 5, 40)) * DEG;
+		assert_int_equal(ft_wsg_tolerant(&c, &art, 1, &o7, &g, &why, &joint), FT_OK);
+		tolerant += check_in_cells(&c, &g, &phys, &art, 3, 15, rng, "tolerant");
+		ft_wsg_set_free(&g);
+	}
+	assert_true(tolerant >= 10 * arms / 2);
+
+	double l1[3] = {1, 1, 1};
+	ft_chain c = arm(3, l1);
+	ft_ranges r, art;
+	ft_ranges_physical(&c, &r);
+	art = r;
+	art.lo[1] = -92.8 * DEG, art.hi[1] = -90 * DEG;
+	art.lo[2] = -134.8 * DEG, art.hi[2] = -90 * DEG;
+	ft_wsg_opts o8 = {depth(8), true};
+	double exact = 2 * PI * (sqrt(2) - 1);
+	assert_int_equal(ft_wsg_tolerant(&c, &art, 1, &o8, &g, &why, &joint), FT_OK);
+	assert_true(g.area.lo <= exact && exact <= g.area.hi);
+	if (!(g.area.lo > (test_scale() < 0.5 ? 0.8 : 0.9) * exact))
+		fail_msg("tolerant lower bound %.6g of %.6g", g.area.lo, exact);
+	check_in_cells(&c, &g, &r, &art, 2, 12, rng, "paper arm, tolerant");
+	ft_wsg_set_free(&g);
+
+	/* 4 links, locked arms of three free joints (two at a time about a
+	 * solved configuration): the annular method's exact area inside the
+	 * bracket, a lower bound within 20 % (0 without), IN points reached */
+	double l4[4] = {1, 1, 1, 1};
+	c = arm(4, l4);
+	ft_ranges_physical(&c, &r);
+	art = r;
+	art.lo[1] = -60 * DEG, art.hi[1] = -30 * DEG;
+	art.lo[2] = art.lo[3] = -100 * DEG, art.hi[2] = art.hi[3] = -60 * DEG;
+	ft_ws_set ann;
+	assert_int_equal(ft_ws_tolerant(&c, &art, 1, &ann, NULL, &why, &joint), FT_OK);
+	assert_true(ann.area.hi - ann.area.lo < 1e-6 && ann.area.lo > 10);
+	ft_wsg_opts o4 = {depth(7), true};
+	assert_int_equal(ft_wsg_tolerant(&c, &art, 1, &o4, &g, &why, &joint), FT_OK);
+	assert_true(g.area.lo <= ann.area.lo && ann.area.hi <= g.area.hi);
+	if (!(g.area.lo > (test_scale() < 0.5 ? 0.6 : 0.8) * ann.area.lo))
+		fail_msg("4 links: tolerant lower bound %.6g of %.6g", g.area.lo, ann.area.lo);
+	check_in_cells(&c, &g, &r, &art, 2, 6, rng, "4 links, tolerant");
+	ft_wsg_set_free(&g);
+	gsl_rng_free(rng);
+}
+
 /* A second algorithm: where joint 1 is free the annular method's areas
  * (closed forms) lie in the cells' brackets, which are reasonably tight. */
 static void test_against_annuli(void **state)
@@ -277,42 +411,42 @@ static void test_point(void **state)
 #define SEEDS 6
 static double brute(const ft_chain *c, const double *lo, const double *hi, double qx, double qy)
 {
-	int n = c->n, g = 64, free_j[FT_MAX_LINKS], nf = 0;
+	int n = c->n, free_j[FT_MAX_LINKS], nf = 0;
 	double th[FT_MAX_LINKS], seed[SEEDS][FT_MAX_LINKS], sd[SEEDS], bd = INFINITY;
 	for (int j = 0; j < n; j++)
 		if (hi[j] > lo[j])
 			free_j[nf++] = j;
-	assert_true(nf == 2);
+	assert_true(nf == 2 || nf == 3);
+	int g = nf == 2 ? 64 : 24, cells = nf == 2 ? (g + 1) * (g + 1) : (g + 1) * (g + 1) * (g + 1);
 	for (int i = 0; i < SEEDS; i++)
 		sd[i] = INFINITY;
 	memcpy(th, lo, sizeof(double) * (size_t)n);
-	for (int a = 0; a <= g; a++)
-		for (int b = 0; b <= g; b++) {
-			double x, y;
-			th[free_j[0]] = lo[free_j[0]] + (hi[free_j[0]] - lo[free_j[0]]) * a / g;
-			th[free_j[1]] = lo[free_j[1]] + (hi[free_j[1]] - lo[free_j[1]]) * b / g;
-			tip(c, th, &x, &y);
-			double d = hypot(x - qx, y - qy);
-			int k = SEEDS;
-			while (k > 0 && d < sd[k - 1]) {
-				if (k < SEEDS) {
-					sd[k] = sd[k - 1];
-					memcpy(seed[k], seed[k - 1], sizeof(double) * (size_t)n);
-				}
-				k--;
-			}
+	for (int e = 0; e < cells; e++) {
+		double x, y;
+		for (int v = 0, rest = e; v < nf; v++, rest /= g + 1)
+			th[free_j[v]] = lo[free_j[v]] + (hi[free_j[v]] - lo[free_j[v]]) * (rest % (g + 1)) / g;
+		tip(c, th, &x, &y);
+		double d = hypot(x - qx, y - qy);
+		int k = SEEDS;
+		while (k > 0 && d < sd[k - 1]) {
 			if (k < SEEDS) {
-				sd[k] = d;
-				memcpy(seed[k], th, sizeof(double) * (size_t)n);
+				sd[k] = sd[k - 1];
+				memcpy(seed[k], seed[k - 1], sizeof(double) * (size_t)n);
 			}
+			k--;
 		}
+		if (k < SEEDS) {
+			sd[k] = d;
+			memcpy(seed[k], th, sizeof(double) * (size_t)n);
+		}
+	}
 	for (int sdi = 0; sdi < SEEDS; sdi++) {
 		double *best = seed[sdi], d = sd[sdi];
 		for (double step = 0.05; step > 1e-12; step /= 2) {
 			bool moved = true;
 			while (moved) {
 				moved = false;
-				for (int v = 0; v < 2; v++)
+				for (int v = 0; v < nf; v++)
 					for (int s = -1; s <= 1; s += 2) {
 						int j = free_j[v];
 						double keep = best[j], x, y;
@@ -484,6 +618,7 @@ int main(void)
 		cmocka_unit_test(test_locked_and_tolerant),
 		cmocka_unit_test(test_mirror),
 		cmocka_unit_test(test_refusals),
+		cmocka_unit_test(test_closed_cells),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
