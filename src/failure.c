@@ -1,10 +1,15 @@
+#include <float.h>
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "ftanalyze/failure.h"
 #include "ftanalyze/simulate.h"
 #include "ftanalyze/workspace.h"
+#include "workspace_impl.h"
+
+static void pivot_distances(const ft_chain *c, int m, double *dlo, double *dhi);
 
 /* The reduced chain's joints are the free ones, f_0 < f_1 < ...: link i
  * runs from joint f_i to joint f_(i+1) (the end effector after the last),
@@ -85,12 +90,353 @@ ft_status ft_failure_lock_set(const ft_chain *c, const double *theta, const int 
 		out->rmin = dmin.lo;
 		out->rmax = dmax.hi;
 	}
+	/* what reaches_local needs that does not depend on the point: the
+	 * pivot (the base if it turns freely, else the first joint after it
+	 * without a limit) and the distances its joints reach about it */
+	out->pivot = 0;
+	out->dlo = out->rmin;
+	out->dhi = out->rmax;
+	if (m > 0 && out->reduced.limited[0]) {
+		while (++out->pivot < m && out->reduced.limited[out->pivot])
+			;
+		pivot_distances(&out->reduced, out->pivot, &out->dlo, &out->dhi);
+	} else if (beyond) {
+		pivot_distances(&out->reduced, 0, &out->dlo, &out->dhi);
+	}
 	return FT_OK;
 }
 
 void ft_failure_lock(const ft_chain *c, const double *theta, int j, ft_locked *out)
 {
 	(void)ft_failure_lock_set(c, theta, &j, 1, out);
+}
+
+#define REACH_TOL 1e-12         /* m */
+
+/* ---- extremes of a distance over a box of joint angles ---- */
+
+/* k links of lengths l[] from the origin, link i at the angle phi_0 + ..
+ * + phi_i, phi_i in [lo_i, lo_i + w_i] (w_i = 0: fixed at lo_i; w_i <= 2
+ * pi), and a point q: g(phi) = |tip(phi) - q|.  The joints var[0..d-1]
+ * (ascending) vary; R[i] = l_i + .. + l_(k-1) bounds |tip - joint i|,
+ * hence |d tip / d phi_i| and |d2 tip / d phi_i d phi_j| (j >= i). */
+struct dbox {
+	int k, d;
+	const double *l;
+	double lo[FT_MAX_LINKS], w[FT_MAX_LINKS], R[FT_MAX_LINKS + 1];
+	int var[FT_MAX_LINKS];
+	double qx, qy, margin;  /* margin: round-off in g */
+};
+
+static void dbox_init(struct dbox *b, int k, const double *l, const double *lo, const double *w, double qx, double qy)
+{
+	b->k = k;
+	b->d = 0;
+	b->l = l;
+	b->qx = qx;
+	b->qy = qy;
+	b->R[k] = 0;
+	for (int i = k - 1; i >= 0; i--)
+		b->R[i] = b->R[i + 1] + l[i];
+	for (int i = 0; i < k; i++) {
+		b->lo[i] = lo[i];
+		b->w[i] = w[i];
+		if (w[i] > 0)
+			b->var[b->d++] = i;
+	}
+	b->margin = 8 * (k + 2) * DBL_EPSILON * (b->R[0] + hypot(qx, qy));
+}
+
+/* The joints' positions less q, P_0 .. P_k: P_k - q is the tip's. */
+static void dbox_positions(const struct dbox *b, const double *phi, double *px, double *py)
+{
+	double a = 0;
+
+	px[0] = -b->qx;
+	py[0] = -b->qy;
+	for (int i = 0; i < b->k; i++) {
+		a += phi[i];
+		px[i + 1] = px[i] + b->l[i] * cos(a);
+		py[i + 1] = py[i] + b->l[i] * sin(a);
+	}
+}
+
+/* g at phi (the box's centre: its varying joints c[], half-widths h[])
+ * and a bound on sense * g over the box (sense +1: g's greatest value,
+ * -1: minus its least).  Two bounds, the better taken: Lipschitz, |g(phi)
+ * - g(c)| <= sum R_a h_a; and second order in the tip, P(phi) = P(c) + J s
+ * + r with |r| <= 1/2 sum_ab R_max(a,b) h_a h_b, so that g lies within the
+ * extremes of the zonotope P(c) + J box, +-|r|.  split: the side whose
+ * share of the bound is largest.  px, py: the positions at c. */
+static double dbox_bound(const struct dbox *b, int sense, double *phi, const double *c, const double *h, double *bound,
+                         int *split, double *px, double *py)
+{
+	double gx[FT_MAX_LINKS], gy[FT_MAX_LINKS], first = 0, rr = 0, most = -1;
+	int k = b->k, d = b->d;
+
+	for (int v = 0; v < d; v++)
+		phi[b->var[v]] = c[v];
+	dbox_positions(b, phi, px, py);
+	double x = px[k], y = py[k], g = hypot(x, y);
+	*split = -1;
+	for (int v = 0; v < d; v++) {
+		int a = b->var[v];
+		double second = 0;
+		gx[v] = -(y - py[a]) * h[v];
+		gy[v] = (x - px[a]) * h[v];
+		first += b->R[a] * h[v];
+		for (int u = 0; u < d; u++)
+			second += b->R[b->var[u > v ? u : v]] * h[u];
+		rr += 0.5 * second * h[v];
+		double share = hypot(gx[v], gy[v]) + second * h[v];
+		if (share > most && h[v] > 1e-15) {
+			most = share;
+			*split = v;
+		}
+	}
+	double z = ft_ws_zonotope_extreme(x, y, gx, gy, d, sense);
+	if (sense > 0)
+		*bound = fmin(g + first, z + rr) + b->margin;
+	else
+		*bound = -fmax(0, fmax(g - first, z - rr) - b->margin);
+	return g;
+}
+
+/* From phi (inside the box), Gauss-Newton steps on the tip towards q,
+ * kept inside the box, each halved until it brings the tip nearer: where
+ * the least of g is 0 (or small) it is found to round-off, which the
+ * bounds alone would reach only through many tiny boxes.  Returns g at the
+ * end, phi updated. */
+static double dbox_descend(const struct dbox *b, double *phi, double g)
+{
+	double px[FT_MAX_LINKS + 1], py[FT_MAX_LINKS + 1], t[FT_MAX_LINKS];
+
+	for (int it = 0; it < 12 && g > 0; it++) {
+		dbox_positions(b, phi, px, py);
+		double x = px[b->k], y = py[b->k], a = 0, bb = 0, c = 0, w0, w1;
+		for (int v = 0; v < b->d; v++) {
+			int j = b->var[v];
+			double u0 = -(y - py[j]), u1 = x - px[j];
+			a += u0 * u0;
+			bb += u0 * u1;
+			c += u1 * u1;
+		}
+		double det = a * c - bb * bb, tr = a + c;
+		if (!(tr > 0))
+			break;
+		if (det > 1e-20 * tr * tr) {            /* (J J^T)^-1 P */
+			w0 = (c * x - bb * y) / det;
+			w1 = (a * y - bb * x) / det;
+		} else {                                /* rank 1 */
+			w0 = (a * x + bb * y) / (tr * tr);
+			w1 = (bb * x + c * y) / (tr * tr);
+		}
+		double r = INFINITY, lam = 1;
+		for (int half = 0; half < 30 && !(r < g); half++, lam /= 2) {
+			bool inside = true;
+			memcpy(t, phi, sizeof(double) * (size_t)b->k);
+			for (int v = 0; v < b->d && inside; v++) {
+				int j = b->var[v];
+				t[j] = phi[j] - lam * (-(y - py[j]) * w0 + (x - px[j]) * w1);
+				inside = t[j] >= b->lo[j] && t[j] <= b->lo[j] + b->w[j];
+			}
+			if (inside) {
+				double qx[FT_MAX_LINKS + 1], qy[FT_MAX_LINKS + 1];
+				dbox_positions(b, t, qx, qy);
+				r = hypot(qx[b->k], qy[b->k]);
+			}
+		}
+		if (!(r < g))
+			break;
+		g = r;
+		memcpy(phi, t, sizeof(double) * (size_t)b->k);
+	}
+	return g;
+}
+
+struct dnode {
+	double ub;
+	int slot;
+};
+
+static void dheap_push(struct dnode *h, long *n, struct dnode x)
+{
+	long i = (*n)++;
+
+	while (i > 0 && h[(i - 1) / 2].ub < x.ub) {
+		h[i] = h[(i - 1) / 2];
+		i = (i - 1) / 2;
+	}
+	h[i] = x;
+}
+
+static struct dnode dheap_pop(struct dnode *h, long *n)
+{
+	struct dnode top = h[0], x = h[--*n];
+	long i = 0;
+
+	for (;;) {
+		long c = 2 * i + 1;
+		if (c >= *n)
+			break;
+		if (c + 1 < *n && h[c + 1].ub > h[c].ub)
+			c++;
+		if (h[c].ub <= x.ub)
+			break;
+		h[i] = h[c];
+		i = c;
+	}
+	if (*n > 0)
+		h[i] = x;
+	return top;
+}
+
+#define DBOX_STEPS 20000L       /* boxes split at most by one search */
+
+enum { DB_BUDGET = -1, DB_MISS = 0, DB_HIT = 1, DB_VALUE = 2 };
+
+/* The greatest value of F = sense * g over the box (sense +1: g's
+ * greatest, -1: minus its least), best first: DB_HIT as soon as a point
+ * has F >= hit, DB_MISS once every box left is bounded below miss (miss >=
+ * hit: then F < miss everywhere), DB_VALUE once the best point found is
+ * within tol of the least upper bound; DB_BUDGET after DBOX_STEPS splits
+ * (or out of memory).  *best: the best F found (-inf if none), *bound: an
+ * upper bound of F over the box (valid whatever the return). */
+static int dbox_search(const struct dbox *b, int sense, double hit, double miss, double tol, double *best,
+                       double *bound)
+{
+	int d = b->d, ret = DB_BUDGET;
+	long cap = 0, nh = 0, nfree = 0, used = 0, steps = 0;
+	double *pool = NULL, phi[FT_MAX_LINKS], px[FT_MAX_LINKS + 1], py[FT_MAX_LINKS + 1], stuck = -INFINITY;
+	struct dnode *heap = NULL;
+	int *free_slot = NULL;
+
+	*best = -INFINITY;
+	*bound = INFINITY;
+	for (int i = 0; i < b->k; i++)
+		phi[i] = b->lo[i];
+	/* the root box in slot 0 of a pool of 2 d doubles a box */
+	cap = 64;
+	pool = malloc(sizeof(double) * 2 * (size_t)(d ? d : 1) * (size_t)cap);
+	heap = malloc(sizeof *heap * (size_t)cap);
+	free_slot = malloc(sizeof *free_slot * (size_t)cap);
+	if (!pool || !heap || !free_slot)
+		goto out;
+	for (int v = 0; v < d; v++) {
+		pool[v] = b->lo[b->var[v]] + b->w[b->var[v]] / 2;
+		pool[d + v] = b->w[b->var[v]] / 2;
+	}
+	used = 1;
+	dheap_push(heap, &nh, (struct dnode){INFINITY, 0});
+	while (nh > 0) {
+		struct dnode nd = dheap_pop(heap, &nh);
+		double *c = pool + (size_t)nd.slot * 2 * (size_t)d, *h = c + d, ub;
+		if (fmax(nd.ub, stuck) < miss) {
+			dheap_push(heap, &nh, nd);
+			ret = DB_MISS;
+			break;
+		}
+		if (fmax(nd.ub, stuck) - *best <= tol) {
+			dheap_push(heap, &nh, nd);
+			ret = DB_VALUE;
+			break;
+		}
+		if (++steps > DBOX_STEPS) {
+			dheap_push(heap, &nh, nd);
+			break;
+		}
+		int split;
+		double g = dbox_bound(b, sense, phi, c, h, &ub, &split, px, py);
+		if (sense * g > *best) {
+			*best = sense * g;
+			if (sense < 0 && *best < hit)
+				*best = fmax(*best, -dbox_descend(b, phi, g));
+		}
+		if (*best >= hit) {
+			ret = DB_HIT;
+			break;
+		}
+		if (ub < miss || ub <= *best) {
+			free_slot[nfree++] = nd.slot;
+			continue;
+		}
+		if (split < 0) {        /* no narrower box to try */
+			stuck = fmax(stuck, ub);
+			free_slot[nfree++] = nd.slot;
+			continue;
+		}
+		if (nfree == 0 && used == cap) {
+			double *p2 = realloc(pool, sizeof(double) * 2 * (size_t)d * (size_t)cap * 2);
+			if (p2)
+				pool = p2;
+			struct dnode *h2 = p2 ? realloc(heap, sizeof *heap * (size_t)cap * 2) : NULL;
+			if (h2)
+				heap = h2;
+			int *f2 = h2 ? realloc(free_slot, sizeof *free_slot * (size_t)cap * 2) : NULL;
+			if (f2)
+				free_slot = f2;
+			if (!f2) {
+				dheap_push(heap, &nh, (struct dnode){ub, nd.slot});
+				break;
+			}
+			cap *= 2;
+			c = pool + (size_t)nd.slot * 2 * (size_t)d;
+			h = c + d;
+		}
+		int slot2 = nfree > 0 ? free_slot[--nfree] : (int)used++;
+		double *c2 = pool + (size_t)slot2 * 2 * (size_t)d, *h2 = c2 + d;
+		memcpy(c2, c, sizeof(double) * 2 * (size_t)d);
+		h[split] /= 2;
+		h2[split] = h[split];
+		c[split] -= h[split];
+		c2[split] += h[split];
+		dheap_push(heap, &nh, (struct dnode){ub, nd.slot});
+		dheap_push(heap, &nh, (struct dnode){ub, slot2});
+	}
+	if (nh == 0 && ret == DB_BUDGET)        /* every box bounded or stuck */
+		ret = stuck < miss ? DB_MISS : stuck - *best <= tol ? DB_VALUE : DB_BUDGET;
+	*bound = stuck;
+	for (long i = 0; i < nh; i++)
+		*bound = fmax(*bound, heap[i].ub);
+	*bound = fmax(*bound, *best);
+out:
+	free(pool);
+	free(heap);
+	free(free_slot);
+	return ret;
+}
+
+/* The distances from joint m of the reduced chain c to its end effector,
+ * joint m's turn aside (link m along the x axis) and joints m + 1 .. on in
+ * their ranges: [*dlo, *dhi] holds them all, each end within a tolerance
+ * far below REACH_TOL of the extreme (closed form when none of them has a
+ * limit; an outer bracket if the search ran out of its budget). */
+static void pivot_distances(const ft_chain *c, int m, double *dlo, double *dhi)
+{
+	double lo[FT_MAX_LINKS], w[FT_MAX_LINKS], sum = 0, big = 0, best, bound;
+	bool limited = false;
+
+	for (int i = m; i < c->n; i++) {
+		sum += c->length[i];
+		big = fmax(big, c->length[i]);
+		limited = limited || (i > m && c->limited[i]);
+	}
+	if (m == c->n || !limited) {
+		*dlo = fmax(0, 2 * big - sum);
+		*dhi = sum;
+		return;
+	}
+	for (int i = m; i < c->n; i++) {
+		lo[i - m] = i == m ? 0 : c->limited[i] ? c->lo[i] : -FT_PI;
+		w[i - m] = i == m ? 0 : c->limited[i] ? c->hi[i] - c->lo[i] : 2 * FT_PI;
+	}
+	struct dbox b;
+	dbox_init(&b, c->n - m, c->length + m, lo, w, 0, 0);
+	double tol = fmax(REACH_TOL / 16, 4 * b.margin);
+	(void)dbox_search(&b, -1, INFINITY, -INFINITY, tol, &best, &bound);
+	*dlo = fmax(0, -bound);
+	(void)dbox_search(&b, 1, INFINITY, -INFINITY, tol, &best, &bound);
+	*dhi = bound;
 }
 
 /* Is angle a within joint j's limits of chain c, to eps radians? */
@@ -104,15 +450,60 @@ static bool within_eps(const ft_chain *c, int j, double a, double eps)
 	return w <= c->hi[j] - c->lo[j] + eps || w >= 2 * FT_PI - eps;
 }
 
-#define REACH_TOL 1e-12         /* m */
+/* The reach of a locked arm with three free joints or more whose base
+ * joint has a limit, at (x, y) about its base.  The joints from the pivot
+ * m (the first after the base without a limit) on reach the annulus
+ * [dlo, dhi] about it wherever it is, so the point is reached when g =
+ * |p - pivot| takes a value in [dlo, dhi] over the box of the joints
+ * before m; g's values form an interval (the box is connected), so that
+ * is g_min <= dhi and g_max >= dlo.  With m = 1 the pivot runs along an
+ * arc and g grows with the angle from the point's direction: closed form.
+ * Otherwise two searches (dbox_search), to tol = REACH_TOL: the least of
+ * g, a point with g <= dhi + 2 tol or a proof that g > dhi + tol
+ * everywhere; then, if that point has g < dlo - 2 tol, the greatest, a
+ * point with g >= dlo - 2 tol or a proof that g < dlo - tol everywhere.
+ * Two points below and above [dlo - 2 tol, dhi + 2 tol] have one inside
+ * between them.  So every point within tol of the reach counts reached,
+ * and none farther than 2 tol; a search out of its budget counts it
+ * reached (the outer bound). */
+static int reaches_pivot(const ft_locked *l, double x, double y)
+{
+	const ft_chain *c = &l->reduced;
+	const double tol = REACH_TOL;
+	int m = l->pivot;
+
+	if (m == 1) {
+		double a = c->length[0], r = hypot(x, y), psi = atan2(y, x), gmin, gmax;
+		double e0 = hypot(x - a * cos(c->lo[0]), y - a * sin(c->lo[0]));
+		double e1 = hypot(x - a * cos(c->hi[0]), y - a * sin(c->hi[0]));
+		gmin = within_eps(c, 0, psi, 0) ? fabs(r - a) : fmin(e0, e1);
+		gmax = within_eps(c, 0, psi + FT_PI, 0) ? r + a : fmax(e0, e1);
+		return gmin <= l->dhi + tol && gmax >= l->dlo - tol;
+	}
+	double lo[FT_MAX_LINKS], w[FT_MAX_LINKS], best, bound;
+	for (int i = 0; i < m; i++) {
+		lo[i] = c->lo[i];
+		w[i] = c->hi[i] - c->lo[i];
+	}
+	struct dbox b;
+	dbox_init(&b, m, c->length, lo, w, x, y);
+	int s = dbox_search(&b, -1, -(l->dhi + 2 * tol), -(l->dhi + tol), -1, &best, &bound);
+	if (s != DB_HIT)
+		return s == DB_BUDGET;
+	if (-best >= l->dlo - 2 * tol || l->dlo - 2 * tol <= 0)
+		return 1;
+	s = dbox_search(&b, 1, l->dlo - 2 * tol, l->dlo - tol, -1, &best, &bound);
+	return s != DB_MISS;
+}
 
 /* Does the locked arm reach (x, y), given relative to its base, to
- * REACH_TOL?  Its reach is the annulus unless its base joint has a limit;
- * then, with one or two free joints, the configurations at the point's
- * distance are found in closed form (the elbow angle +-q from the law of
- * cosines, the base angle from the point's direction) and checked against
- * the limits, each angle to the tolerance its lever arm gives; with more,
- * the annulus is an outer bound (failure refuses that case). */
+ * REACH_TOL?  Its reach is the annulus unless its base joint has a limit
+ * (the annulus's radii, with limits beyond the base, within REACH_TOL / 16
+ * of the extremes: dlo, dhi); then, with one or two free joints, the
+ * configurations at the point's distance are found in closed form (the
+ * elbow angle +-q from the law of cosines, the base angle from the point's
+ * direction) and checked against the limits, each angle to the tolerance
+ * its lever arm gives; with more, reaches_pivot decides. */
 static int reaches_local(const ft_locked *l, double x, double y)
 {
 	const ft_chain *c = &l->reduced;
@@ -120,8 +511,12 @@ static int reaches_local(const ft_locked *l, double x, double y)
 
 	if (r < l->rmin - REACH_TOL || r > l->rmax + REACH_TOL)
 		return 0;
-	if (c->n == 0 || !c->limited[0] || c->n > 2)
-		return 1;       /* the annulus: exact, or (three free joints or more) an outer bound */
+	if (c->n == 0)
+		return 1;
+	if (!c->limited[0])
+		return r >= l->dlo - REACH_TOL && r <= l->dhi + REACH_TOL;
+	if (c->n > 2)
+		return reaches_pivot(l, x, y);
 	double psi = atan2(y, x), e0 = REACH_TOL / fmax(r, REACH_TOL);
 	double a = c->length[0], b = c->n > 1 ? c->length[1] : 0;
 	if (c->n == 1 || b == 0)

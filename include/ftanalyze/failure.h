@@ -25,6 +25,13 @@ typedef struct {
 	ft_chain reduced;               /* its links (masses kept; a merged link's are summed); n may be 0 */
 	double theta[FT_MAX_LINKS];     /* its angles, reproducing the locked configuration */
 	int joint[FT_MAX_LINKS];        /* the chain's joint (0-based) that each of its joints is */
+	/* for ft_failure_reaches: the pivot, 0 when the reduced chain's
+	 * base turns freely, else the first of its joints after the base
+	 * without a limit (n if all have one), and the least and greatest
+	 * distance from it to the end effector over the joints after it
+	 * (within 1e-12 / 16 m of the extremes, outside them) */
+	int pivot;
+	double dlo, dhi;
 } ft_locked;
 
 /* Lock the k joints locked[0 .. k-1] (0-based, distinct, in any order; 0 <=
@@ -37,8 +44,13 @@ void ft_failure_lock(const ft_chain *c, const double *theta, int j, ft_locked *o
 
 /* Does the locked arm reach (x, y), to 1e-12 m?  The annulus when its base
  * joint (the first free one) turns freely; with a limit on it, the part of
- * the annulus its limits allow, exact for one or two free joints (closed
- * forms), the annulus (an outer bound) for more. */
+ * the annulus its limits allow: closed forms for one or two free joints;
+ * for more, the joints from the pivot on reach an annulus about it, and a
+ * branch and bound over the joints before it (closed form for one) decides
+ * whether the pivot's distance from (x, y) meets it.  1 for every point
+ * within 1e-12 m of the reach, 0 for every point farther than 2e-12 m (the
+ * closed forms: to 1e-12 m, each angle checked to its lever arm); a search
+ * that runs out of its budget (20000 boxes) counts the point reached. */
 int ft_failure_reaches(const ft_locked *l, double x, double y);
 
 /* The guaranteed workspace of section VI: is (x, y) in every one of the n
