@@ -141,17 +141,6 @@ static int failure_load(const struct opts *o, cli_robot *robot, struct failure *
 	if ((rc = cli_load_robot(robot, &s->chain)))
 		return rc;
 	n = s->chain.n;
-	/* the first free joint of each locked arm is its base: with a limit
-	 * on it the arm reaches part of its annulus, which ft_failure_reaches
-	 * decides in closed form for one or two free joints only */
-	for (int j = 0; !o->swing.free && j <= k && j < n && n - k > 2; j++)
-		if (s->chain.limited[j]) {
-			ft_error("failure: joint %d has limits, and with %d joint%s locked it can be the base of a locked arm "
-			         "of %d free joints, whose reach failure decides only for one or two free joints: joints 1 "
-			         "to %d must turn freely, or lock %d joints (survival takes any limits)",
-			         j + 1, k, k == 1 ? "" : "s", n - k, k + 1, n - 2);
-			return EXIT_USAGE;
-		}
 	if (k > n - 1) {
 		ft_error("--failures: %d locked joints leave no free joint of the %d (at most %d for this robot)", k, n,
 		         n - 1);

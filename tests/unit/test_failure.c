@@ -973,6 +973,249 @@ static void test_reaches_base_limited(void **state)
 	gsl_rng_free(r);
 }
 
+/* The same for locked arms of 3, 4 and 5 free joints, against the whole
+ * chain with the test's own kinematics: limits on the base and, by
+ * pattern, on no other free joint, on the next one, on all, or at random,
+ * the base's range crossing +-180 degrees in every other trial.  Every tip
+ * of a sampled configuration inside the limits is reached; a random point
+ * is unreachable where a branch and bound on the Lipschitz bound alone
+ * (the tip moves at most R_j |d theta_j|) excludes every box of the free
+ * joints' ranges by 1e-9 m, reachable where Gauss-Newton from one of the
+ * samples nearest to it lands on it (1e-13 m) inside the limits. */
+struct free_box {
+	const ft_chain *c;
+	const double *th;
+	int d, fj[FT_MAX_LINKS];
+	double lo[FT_MAX_LINKS], hi[FT_MAX_LINKS], R[FT_MAX_LINKS];
+};
+
+static void free_tip(const struct free_box *f, const double *t, double *x, double *pos)
+{
+	double th[FT_MAX_LINKS];
+
+	memcpy(th, f->th, sizeof(double) * (size_t)f->c->n);
+	for (int i = 0; i < f->d; i++)
+		th[f->fj[i]] = t[i];
+	double phi = 0;
+	x[0] = x[1] = 0;
+	for (int i = 0; i < f->c->n; i++) {
+		if (pos) {
+			pos[2 * i] = x[0];
+			pos[2 * i + 1] = x[1];
+		}
+		phi += th[i];
+		x[0] += f->c->length[i] * cos(phi);
+		x[1] += f->c->length[i] * sin(phi);
+	}
+}
+
+/* Is every box of the free joints' ranges farther than 1e-9 m from p?
+ * Depth first, at most 400000 boxes (false if undecided). */
+static bool lipschitz_out(const struct free_box *f, const double *p)
+{
+	enum { MAXD = 400 };
+	static double stack[MAXD][2 * FT_MAX_LINKS];
+	int top = 0, d = f->d;
+	long boxes = 0;
+
+	for (int i = 0; i < d; i++) {
+		stack[0][i] = f->lo[i];
+		stack[0][d + i] = f->hi[i];
+	}
+	top = 1;
+	while (top > 0) {
+		double *b = stack[--top], t[FT_MAX_LINKS], x[2], margin = 0, wide = -1;
+		int cut = 0;
+		if (++boxes > 400000)
+			return false;
+		for (int i = 0; i < d; i++) {
+			t[i] = (b[i] + b[d + i]) / 2;
+			double share = f->R[i] * (b[d + i] - b[i]) / 2;
+			margin += share;
+			if (share > wide) {
+				wide = share;
+				cut = i;
+			}
+		}
+		free_tip(f, t, x, NULL);
+		if (hypot(x[0] - p[0], x[1] - p[1]) - margin > 1e-9)
+			continue;
+		if (wide < 1e-7 || top + 2 > MAXD)
+			return false;
+		double *b2 = stack[top + 1], *b1 = stack[top];
+		memcpy(b2, b, sizeof(double) * 2 * (size_t)d);
+		if (b1 != b)
+			memcpy(b1, b, sizeof(double) * 2 * (size_t)d);
+		b1[d + cut] = b2[cut] = t[cut];
+		top += 2;
+	}
+	return true;
+}
+
+/* Gauss-Newton (the least-norm step) from t towards p: true if it lands
+ * within 1e-13 m with every free joint inside its limits. */
+static bool newton_in(const struct free_box *f, double *t, const double *p)
+{
+	double x[2], pos[2 * FT_MAX_LINKS];
+
+	for (int it = 0; it < 40; it++) {
+		free_tip(f, t, x, pos);
+		double ex = p[0] - x[0], ey = p[1] - x[1], a = 0, b = 0, c = 0, ux[FT_MAX_LINKS], uy[FT_MAX_LINKS];
+		if (hypot(ex, ey) < 1e-14)
+			break;
+		for (int i = 0; i < f->d; i++) {
+			int j = f->fj[i];
+			ux[i] = -(x[1] - pos[2 * j + 1]);
+			uy[i] = x[0] - pos[2 * j];
+			a += ux[i] * ux[i];
+			b += ux[i] * uy[i];
+			c += uy[i] * uy[i];
+		}
+		double det = a * c - b * b;
+		if (!(det > 1e-12))
+			return false;
+		double w0 = (c * ex - b * ey) / det, w1 = (a * ey - b * ex) / det;
+		for (int i = 0; i < f->d; i++)
+			t[i] += ux[i] * w0 + uy[i] * w1;
+	}
+	free_tip(f, t, x, NULL);
+	bool in = hypot(x[0] - p[0], x[1] - p[1]) < 1e-13;
+	for (int i = 0; i < f->d; i++)
+		in = in && ft_chain_joint_within(f->c, f->fj[i], t[i]);
+	return in;
+}
+
+static void test_reaches_base_limited_many(void **state)
+{
+	gsl_rng *r = test_rng(48);
+	int decided = 0, points = 0, outs = 0, ins = 0, deep = 0;
+	enum { S = 2000, NEAR = 4 };
+
+	(void)state;
+	for (int trial = 0; trial < 24; trial++) {
+		int d = 3 + trial % 3, pattern = trial / 3 % 4, nl = 1 + trial % 2, n = d + nl;
+		ft_chain c = random_chain(r, n, 1);
+		double th[FT_MAX_LINKS];
+		random_limits(r, &c, 0.5, th);
+		struct free_box f = {.c = &c, .th = th, .d = d};
+		/* the free joints: d of the n at random, in order */
+		bool isfree[FT_MAX_LINKS] = {false};
+		for (int i = 0; i < d; i++) {
+			int j;
+			do
+				j = (int)gsl_rng_uniform_int(r, (unsigned long)n);
+			while (isfree[j]);
+			isfree[j] = true;
+		}
+		int lock[FT_MAX_LINKS], k = 0;
+		for (int j = 0, i = 0; j < n; j++)
+			if (isfree[j])
+				f.fj[i++] = j;
+			else
+				lock[k++] = j;
+		for (int i = 0; i < d; i++) {
+			int j = f.fj[i];
+			bool lim = i == 0 || (pattern == 1 && i == 1) || pattern == 2 ||
+			           (pattern != 2 && i > (pattern == 1) && gsl_rng_uniform(r) < (pattern == 3 ? 0.6 : 0.3));
+			if (pattern == 0 && i == 1)
+				lim = false;
+			double mid = i == 0 && trial % 2 ? PI + uniform(r, -0.4, 0.4) : uniform(r, -PI, PI);
+			double half = uniform(r, 0.4, 2.6);
+			c.limited[j] = lim;
+			c.lo[j] = lim ? mid - half : 0;
+			c.hi[j] = lim ? mid + half : 0;
+			if (c.lo[j] < -2 * PI) {
+				c.lo[j] += 2 * PI;
+				c.hi[j] += 2 * PI;
+			}
+			if (c.hi[j] > 2 * PI) {
+				c.lo[j] -= 2 * PI;
+				c.hi[j] -= 2 * PI;
+			}
+			f.lo[i] = lim ? c.lo[j] : -PI;
+			f.hi[i] = lim ? c.hi[j] : PI;
+			th[j] = uniform(r, f.lo[i], f.hi[i]);
+		}
+		for (int i = d - 1; i >= 0; i--) {
+			f.R[i] = 0;
+			for (int l = f.fj[i]; l < n; l++)
+				f.R[i] += c.length[l];
+		}
+		ft_locked lk;
+		assert_int_equal(ft_failure_lock_set(&c, th, lock, k, &lk), FT_OK);
+		assert_int_equal(lk.reduced.n, d);
+		assert_true(lk.reduced.limited[0]);
+		/* sampled configurations inside the limits are reached */
+		double *tips = malloc(sizeof(double) * 2 * S), *ts = malloc(sizeof(double) * (size_t)(d * S));
+		for (int s = 0; s < S; s++) {
+			for (int i = 0; i < d; i++)
+				ts[s * d + i] = uniform(r, f.lo[i], f.hi[i]);
+			free_tip(&f, ts + s * d, tips + 2 * s, NULL);
+			assert_int_equal(ft_failure_reaches(&lk, tips[2 * s], tips[2 * s + 1]), 1);
+		}
+		/* random points about the base, and points near sampled tips */
+		for (int q = 0; q < 30; q++) {
+			double p[2];
+			if (q < 20) {
+				double rr = uniform(r, 0, 1.05 * f.R[0]), ang = uniform(r, -PI, PI);
+				p[0] = lk.cx + rr * cos(ang);
+				p[1] = lk.cy + rr * sin(ang);
+			} else {
+				int s = (int)gsl_rng_uniform_int(r, S);
+				double ang = uniform(r, -PI, PI), e = 0.05 * f.R[0];
+				p[0] = tips[2 * s] + e * cos(ang);
+				p[1] = tips[2 * s + 1] + e * sin(ang);
+			}
+			points++;
+			if (lipschitz_out(&f, p)) {
+				assert_int_equal(ft_failure_reaches(&lk, p[0], p[1]), 0);
+				decided++;
+				outs++;
+				deep += lk.pivot >= 2;
+				continue;
+			}
+			/* Gauss-Newton from the NEAR nearest samples */
+			int best[NEAR];
+			double bd[NEAR];
+			for (int b = 0; b < NEAR; b++) {
+				best[b] = -1;
+				bd[b] = INFINITY;
+			}
+			for (int s = 0; s < S; s++) {
+				double e = hypot(tips[2 * s] - p[0], tips[2 * s + 1] - p[1]);
+				for (int b = 0; b < NEAR; b++)
+					if (e < bd[b]) {
+						for (int u = NEAR - 1; u > b; u--) {
+							bd[u] = bd[u - 1];
+							best[u] = best[u - 1];
+						}
+						bd[b] = e;
+						best[b] = s;
+						break;
+					}
+			}
+			for (int b = 0; b < NEAR; b++) {
+				double t[FT_MAX_LINKS];
+				memcpy(t, ts + best[b] * d, sizeof(double) * (size_t)d);
+				if (newton_in(&f, t, p)) {
+					assert_int_equal(ft_failure_reaches(&lk, p[0], p[1]), 1);
+					decided++;
+					ins++;
+					deep += lk.pivot >= 2;
+					break;
+				}
+			}
+		}
+		free(tips);
+		free(ts);
+	}
+	print_message("# %d of %d points decided (%d out, %d in; %d with the pivot beyond joint 2)\n", decided, points,
+	              outs, ins, deep);
+	assert_true(decided >= points * 3 / 4);
+	assert_true(outs >= points / 5 && ins >= points / 5 && deep >= points / 4);
+	gsl_rng_free(r);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -991,6 +1234,7 @@ int main(void)
 		cmocka_unit_test(test_track_sets),
 		cmocka_unit_test(test_lock_set_limits),
 		cmocka_unit_test(test_reaches_base_limited),
+		cmocka_unit_test(test_reaches_base_limited_many),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
