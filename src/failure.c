@@ -163,15 +163,21 @@ static void dbox_positions(const struct dbox *b, const double *phi, double *px, 
 
 /* g at phi (the box's centre: its varying joints c[], half-widths h[])
  * and a bound on sense * g over the box (sense +1: g's greatest value,
- * -1: minus its least).  Two bounds, the better taken: Lipschitz, |g(phi)
- * - g(c)| <= sum R_a h_a; and second order in the tip, P(phi) = P(c) + J s
- * + r with |r| <= 1/2 sum_ab R_max(a,b) h_a h_b, so that g lies within the
- * extremes of the zonotope P(c) + J box, +-|r|.  split: the side whose
- * share of the bound is largest.  px, py: the positions at c. */
-static double dbox_bound(const struct dbox *b, int sense, double *phi, const double *c, const double *h, double *bound,
-                         int *split, double *px, double *py)
+ * -1: minus its least), the best of three: Lipschitz, |g(phi) - g(c)| <=
+ * sum R_a h_a (first); second order in f = g^2, whose Hessian is bounded
+ * by 2 (R_a R_b + |P|max R_max(a,b)) (d f / d phi_a = 2 P x (P - P_a)
+ * turned, P the tip less q); and, for the least g, second order in the
+ * tip: P(phi) = P(c) + J s + r with |r| <= rr = 1/2 sum_ab R_max(a,b) h_a
+ * h_b, so g >= u.P(c) - sum |u.J_a| h_a - rr along u = P(c) / |P(c)|
+ * (cheap), and g is at least the zonotope P(c) + J box's distance from 0
+ * less rr (exact for the linear part).  Stops at the first bound below
+ * cut.  split:
+ * the side whose share of the bound is largest (-1 if every side is
+ * tiny, or if the Lipschitz bound sufficed).  px, py: the positions at c. */
+static double dbox_bound(const struct dbox *b, int sense, double cut, double *phi, const double *c, const double *h,
+                         double *bound, int *split, double *px, double *py)
 {
-	double gx[FT_MAX_LINKS], gy[FT_MAX_LINKS], first = 0, rr = 0, most = -1;
+	double gx[FT_MAX_LINKS], gy[FT_MAX_LINKS], first = 0, rr = 0, lin = 0, most = -1;
 	int k = b->k, d = b->d;
 
 	for (int v = 0; v < d; v++)
@@ -179,12 +185,17 @@ static double dbox_bound(const struct dbox *b, int sense, double *phi, const dou
 	dbox_positions(b, phi, px, py);
 	double x = px[k], y = py[k], g = hypot(x, y);
 	*split = -1;
+	for (int v = 0; v < d; v++)
+		first += b->R[b->var[v]] * h[v];
+	*bound = sense > 0 ? g + first + b->margin : -fmax(0, g - first - b->margin);
+	if (*bound < cut)
+		return g;
 	for (int v = 0; v < d; v++) {
 		int a = b->var[v];
 		double second = 0;
 		gx[v] = -(y - py[a]) * h[v];
 		gy[v] = (x - px[a]) * h[v];
-		first += b->R[a] * h[v];
+		lin += 2 * fabs(x * py[a] - y * px[a]) * h[v];
 		for (int u = 0; u < d; u++)
 			second += b->R[b->var[u > v ? u : v]] * h[u];
 		rr += 0.5 * second * h[v];
@@ -194,11 +205,18 @@ static double dbox_bound(const struct dbox *b, int sense, double *phi, const dou
 			*split = v;
 		}
 	}
-	double z = ft_ws_zonotope_extreme(x, y, gx, gy, d, sense);
+	double quad = first * first + 2 * (g + first) * rr, fm = 2 * (g + first) * b->margin;
 	if (sense > 0)
-		*bound = fmin(g + first, z + rr) + b->margin;
+		*bound = fmin(*bound, sqrt(g * g + lin + quad + fm) + b->margin);
 	else
-		*bound = -fmax(0, fmax(g - first, z - rr) - b->margin);
+		*bound = fmin(*bound, -sqrt(fmax(0, g * g - lin - quad - fm)));
+	if (sense < 0 && *bound >= cut && g > 0) {
+		*bound = fmin(*bound, -fmax(0, g - lin / (2 * g) - rr - b->margin));
+		}
+	if (sense < 0 && *bound >= cut && rr < g) {
+		double z = ft_ws_zonotope_extreme(x, y, gx, gy, d, sense);
+		*bound = fmin(*bound, -fmax(0, z - rr - b->margin));
+	}
 	return g;
 }
 
@@ -232,7 +250,7 @@ static double dbox_descend(const struct dbox *b, double *phi, double g)
 			w1 = (bb * x + c * y) / (tr * tr);
 		}
 		double r = INFINITY, lam = 1;
-		for (int half = 0; half < 30 && !(r < g); half++, lam /= 2) {
+		for (int half = 0; half < 8 && !(r < g); half++, lam /= 2) {
 			bool inside = true;
 			memcpy(t, phi, sizeof(double) * (size_t)b->k);
 			for (int v = 0; v < b->d && inside; v++) {
@@ -346,10 +364,11 @@ static int dbox_search(const struct dbox *b, int sense, double hit, double miss,
 			break;
 		}
 		int split;
-		double g = dbox_bound(b, sense, phi, c, h, &ub, &split, px, py);
+		double g = dbox_bound(b, sense, fmax(miss, *best), phi, c, h, &ub, &split, px, py);
 		if (sense * g > *best) {
 			*best = sense * g;
-			if (sense < 0 && *best < hit)
+			/* descend where the box may hold a point nearer than hit */
+			if (sense < 0 && *best < hit && ub >= hit)
 				*best = fmax(*best, -dbox_descend(b, phi, g));
 		}
 		if (*best >= hit) {
@@ -544,11 +563,21 @@ int ft_failure_reaches(const ft_locked *l, double x, double y)
 	return reaches_local(l, x - l->cx, y - l->cy);
 }
 
+/* Does reaches_local search (a limited base, three free joints or more,
+ * a pivot beyond joint 1)? */
+static bool searches(const ft_locked *l)
+{
+	return l->reduced.n > 2 && l->reduced.limited[0] && l->pivot > 1;
+}
+
+/* The arms that decide in closed form first, the searches last: a point
+ * outside some annulus needs none. */
 int ft_failure_guaranteed(const ft_locked *lk, int n, double x, double y)
 {
-	for (int j = 0; j < n; j++)
-		if (!ft_failure_reaches(&lk[j], x, y))
-			return 0;
+	for (int pass = 0; pass < 2; pass++)
+		for (int j = 0; j < n; j++)
+			if (searches(&lk[j]) == (pass == 1) && !ft_failure_reaches(&lk[j], x, y))
+				return 0;
 	return 1;
 }
 

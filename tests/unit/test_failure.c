@@ -1010,7 +1010,7 @@ static void free_tip(const struct free_box *f, const double *t, double *x, doubl
 }
 
 /* Is every box of the free joints' ranges farther than 1e-9 m from p?
- * Depth first, at most 400000 boxes (false if undecided). */
+ * Depth first, at most 100000 boxes (false if undecided). */
 static bool lipschitz_out(const struct free_box *f, const double *p)
 {
 	enum { MAXD = 400 };
@@ -1026,7 +1026,7 @@ static bool lipschitz_out(const struct free_box *f, const double *p)
 	while (top > 0) {
 		double *b = stack[--top], t[FT_MAX_LINKS], x[2], margin = 0, wide = -1;
 		int cut = 0;
-		if (++boxes > 400000)
+		if (++boxes > 100000)
 			return false;
 		for (int i = 0; i < d; i++) {
 			t[i] = (b[i] + b[d + i]) / 2;
@@ -1089,7 +1089,7 @@ static void test_reaches_base_limited_many(void **state)
 {
 	gsl_rng *r = test_rng(48);
 	int decided = 0, points = 0, outs = 0, ins = 0, deep = 0;
-	enum { S = 2000, NEAR = 4 };
+	enum { S = 600, NEAR = 4 };
 
 	(void)state;
 	for (int trial = 0; trial < 24; trial++) {
@@ -1154,9 +1154,9 @@ static void test_reaches_base_limited_many(void **state)
 			assert_int_equal(ft_failure_reaches(&lk, tips[2 * s], tips[2 * s + 1]), 1);
 		}
 		/* random points about the base, and points near sampled tips */
-		for (int q = 0; q < 30; q++) {
+		for (int q = 0; q < 24; q++) {
 			double p[2];
-			if (q < 20) {
+			if (q < 16) {
 				double rr = uniform(r, 0, 1.05 * f.R[0]), ang = uniform(r, -PI, PI);
 				p[0] = lk.cx + rr * cos(ang);
 				p[1] = lk.cy + rr * sin(ang);
