@@ -1097,6 +1097,8 @@ static void test_reaches_base_limited_many(void **state)
 		ft_chain c = random_chain(r, n, 1);
 		double th[FT_MAX_LINKS];
 		random_limits(r, &c, 0.5, th);
+		if (pattern == 0)       /* a short first link, a hole about the pivot */
+			c.length[0] *= 0.3;
 		struct free_box f = {.c = &c, .th = th, .d = d};
 		/* the free joints: d of the n at random, in order */
 		bool isfree[FT_MAX_LINKS] = {false};
@@ -1153,11 +1155,12 @@ static void test_reaches_base_limited_many(void **state)
 			free_tip(&f, ts + s * d, tips + 2 * s, NULL);
 			assert_int_equal(ft_failure_reaches(&lk, tips[2 * s], tips[2 * s + 1]), 1);
 		}
-		/* random points about the base, and points near sampled tips */
-		for (int q = 0; q < 24; q++) {
+		/* random points about the base (the last ones near it, where the
+		 * pivot's farthest point decides), and points near sampled tips */
+		for (int q = 0; q < 28; q++) {
 			double p[2];
-			if (q < 16) {
-				double rr = uniform(r, 0, 1.05 * f.R[0]), ang = uniform(r, -PI, PI);
+			if (q < 16 || q >= 24) {
+				double rr = uniform(r, 0, (q < 16 ? 1.05 : 0.2) * f.R[0]), ang = uniform(r, -PI, PI);
 				p[0] = lk.cx + rr * cos(ang);
 				p[1] = lk.cy + rr * sin(ang);
 			} else {
