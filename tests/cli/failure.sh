@@ -211,6 +211,24 @@ check "--draw with the bases limited: arcs for every locked arm, no full circles
 "$FT" --limits -60:120,-90:90,-,- --lengths 0.4,0.3,0.2,0.1 --masses 4,3,2,1 failure --path "$tmp/p4" --initial $init4 --at 5 --failures 2 >"$tmp/fl4"
 check "4 links, joints 1 and 2 limited, 2 locked at once: every pair analysed" \
 	awk '!/^#/ { n++ } END { exit n != 6 }' "$tmp/fl4"
+# joint 1 limited to [-30, 90] on a 4-link arm, one joint locked: joints 2,
+# 3 or 4 locked leave a locked arm of three free joints whose base has the
+# limit.  Where the rest of the path first leaves its reach (T), checked
+# by brute force over the three free joints (reach-locked4.awk, independent
+# of the tool): 0.2 s before T in reach, 0.2 s after out, and halfway from
+# the failure to T in
+printf 'speed 0.05\npoint %s\npoint 0.1 0.6\npoint -0.5 0.5\npoint -0.7 -0.1\n' "$start4" >"$tmp/p5"
+"$FT" $R4 --limits -30:90,-,-,- failure --path "$tmp/p5" --initial $init4 --at 2 -P 17 >"$tmp/fl5"
+check "joint 1 limited, one joint locked: a row for every joint, each locked arm leaving its reach after the failure" \
+	awk '!/^#/ { n++; if (!($8 > 2)) bad = 1 } END { exit bad || n != 4 }' "$tmp/fl5"
+for J in 2 3 4; do
+	LA=$(awk -v j=$J '$1 == "pinv" && $2 == j { print $3 }' "$tmp/fl5")
+	TJ=$(awk -v j=$J '$1 == "pinv" && $2 == j { print $8 }' "$tmp/fl5")
+	brute4() { awk -v T="$(awk -v t="$TJ" "BEGIN { print $1 }")" -v L=0.4,0.3,0.2,0.1 -v J=$J -v LA="$LA" -v A1=-30 -v B1=90 \
+		-f "$SRC/tests/cli/reach-locked4.awk" "$tmp/p5"; }
+	check "joint $J locked at t = 2, 3 free joints, the base limited: the path leaves the reach at T = $TJ (brute force: in 0.2 s before, out 0.2 s after, in halfway from the failure)" \
+		test "$(brute4 't - 0.2') $(brute4 't + 0.2') $(brute4 '(2 + t) / 2')" = "in out in"
+done
 # --failure-mode free: the failed joint swings free (swing.h).  On the
 # spiral from t = 75 with joint 3 free, resolved acceleration makes the
 # error obey e'' + Kd e' + Kp e = 0 exactly; the arm starts on the path at

@@ -74,9 +74,11 @@ check "simulate stops at a limit: status 1, the joint, the limits and the bracke
 "$FT" --limits -,-90:90,- regions --no-header >"$tmp/rl" 2>"$tmp/rle"
 check "regions takes a robot with limits (tests/cli/regions.sh tests what it makes of them)" \
 	sh -c '[ $0 -eq 0 ] && [ ! -s "$1" ] && [ -s "$2" ]' $? "$tmp/rle" "$tmp/rl"
-fails 2 "$P failure: joint 2 has limits, and with 1 joint locked it can be the base of a locked arm of 3 free joints, whose reach failure decides only for one or two free joints: joints 1 to 2 must turn freely, or lock 2 joints (survival takes any limits)" \
-	"failure refuses a limit on the base of a locked arm of three free joints" \
-	"$FT" --lengths 1,1,1,1 --masses 1,1,1,1 --limits -,-90:90,-,- failure --path "$SRC/tests/cli/spiral-v1.path"
+printf 'speed 0.1\npoint 1 2\npoint 0.5 1.5\n' >"$tmp/fb.path"
+"$FT" --lengths 1,1,1,1 --masses 1,1,1,1 --limits -,-90:90,-,- failure --path "$tmp/fb.path" --initial 0,30,60,60 \
+	--at 1 -o "$tmp/fb" 2>"$tmp/fbe"
+check "failure takes a limit on the base of a locked arm of three free joints (tests/cli/failure.sh checks its reach)" \
+	sh -c '[ $0 -eq 0 ] && [ ! -s "$1" ] && [ "$(grep -vc "^#" "$2")" -eq 4 ]' $? "$tmp/fbe" "$tmp/fb"
 # joint 3 within [-150, 150]: after joint 1 locks at t = 75 the locked
 # arm's pseudoinverse reaches joint 3's limit (a verdict of its own)
 "$FT" --limits -,-,-150:150 failure --path "$SRC/tests/cli/spiral-v1.path" -P 17 >"$tmp/fl"
