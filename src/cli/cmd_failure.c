@@ -3,7 +3,8 @@
  * (or each set of K joints at once) there: the reachable workspace
  * afterwards, the guaranteed workspace, and whether the rest of the path can
  * be tracked (section VI, Fig. 10).  Any chain: the locked arm's annulus is
- * exact for every chain (failure.h).  With --failure-mode free the failed
+ * exact for every chain, and its part a limited base sweeps decided to
+ * 1e-12 m (failure.h).  With --failure-mode free the failed
  * joints swing free instead (swing.h): no annulus, the tracking only. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
@@ -504,16 +505,52 @@ static int failure_free(const struct opts *o, const struct failure *s)
 	return cli_out_close(&out, rc);
 }
 
+/* With three free joints or more and the pivot at joint 2 of the locked
+ * arm (ft_locked): the circles of radii dlo and dhi about the pivot at the
+ * base's two limits, and the arcs the base's range sweeps with the pivot's
+ * annulus straight on and folded back. */
+static void draw_pivot_arcs(FILE *d, int m, const char *label, const ft_locked *k)
+{
+	const ft_chain *c = &k->reduced;
+	double a = c->length[0], lo0 = c->lo[0], hi0 = c->hi[0], rad[2] = {k->dhi, k->dlo};
+
+	for (int r = 0; r < 2; r++) {
+		if (r && (k->dlo <= 1e-9 || k->dlo == k->dhi))
+			continue;       /* no inner circle, or one drawn already */
+		for (int e = 0; e < 2; e++) {
+			for (int i = 0; i <= 360; i++) {
+				double t0 = lo0 + (hi0 - lo0) * i / 360;
+				fprintf(d, "arc %d %s %.10g %.10g\n", m, label, k->cx + a * cos(t0) + rad[r] * cos(t0 + e * FT_PI),
+				        k->cy + a * sin(t0) + rad[r] * sin(t0 + e * FT_PI));
+			}
+			fputc('\n', d);
+		}
+		for (int e = 0; e < 2; e++) {
+			double t0 = e ? hi0 : lo0;
+			for (int i = 0; i <= 360; i++)
+				fprintf(d, "arc %d %s %.10g %.10g\n", m, label, k->cx + a * cos(t0) + rad[r] * cos(i * FT_PI / 180),
+				        k->cy + a * sin(t0) + rad[r] * sin(i * FT_PI / 180));
+			fputc('\n', d);
+		}
+	}
+}
+
 /* The curves that bound the reach of a locked arm whose base joint has a
- * limit (one or two free joints; failure refuses more): the elbow circles
- * at the base's two limits, and the arcs the base's range sweeps with the
- * elbow at its limits, straight and folded (where its range allows). */
+ * limit, with one or two free joints: the elbow circles at the base's two
+ * limits, and the arcs the base's range sweeps with the elbow at its
+ * limits, straight and folded (where its range allows); with more,
+ * draw_pivot_arcs. */
 static void draw_arcs(FILE *d, int m, const char *label, const ft_locked *k)
 {
 	const ft_chain *c = &k->reduced;
 	double a = c->length[0], b = c->n > 1 ? c->length[1] : 0;
 	double lo0 = c->lo[0], hi0 = c->hi[0], lo1 = -FT_PI, hi1 = FT_PI, elbow[4];
 	int ne = 0;
+
+	if (c->n > 2) {
+		draw_pivot_arcs(d, m, label, k);
+		return;
+	}
 
 	if (c->n > 1 && c->limited[1]) {
 		lo1 = c->lo[1];
@@ -572,7 +609,9 @@ static int failure_draw(const struct opts *o, const struct failure *s)
 		for (long q = 0; q < s->nsub; q++) {
 			const ft_locked *k = &s->lk[m][q];
 			cli_set_label(label, sizeof label, s->sets + q * s->k, s->k);
-			if (k->reduced.n > 0 && k->reduced.limited[0]) {
+			/* a limited base: arcs, but with the pivot beyond joint 2
+			 * the circles of the annulus that bounds the reach */
+			if (k->reduced.n > 0 && k->reduced.limited[0] && (k->reduced.n <= 2 || k->pivot == 1)) {
 				draw_arcs(d, m, label, k);
 				continue;
 			}

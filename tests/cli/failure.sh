@@ -218,7 +218,7 @@ check "4 links, joints 1 and 2 limited, 2 locked at once: every pair analysed" \
 # of the tool): 0.2 s before T in reach, 0.2 s after out, and halfway from
 # the failure to T in
 printf 'speed 0.05\npoint %s\npoint 0.1 0.6\npoint -0.5 0.5\npoint -0.7 -0.1\n' "$start4" >"$tmp/p5"
-"$FT" $R4 --limits -30:90,-,-,- failure --path "$tmp/p5" --initial $init4 --at 2 -P 17 >"$tmp/fl5"
+"$FT" $R4 --limits -30:90,-,-,- failure --path "$tmp/p5" --initial $init4 --at 2 -P 17 --draw "$tmp/dl5" >"$tmp/fl5"
 check "joint 1 limited, one joint locked: a row for every joint, each locked arm leaving its reach after the failure" \
 	awk '!/^#/ { n++; if (!($8 > 2)) bad = 1 } END { exit bad || n != 4 }' "$tmp/fl5"
 for J in 2 3 4; do
@@ -228,6 +228,20 @@ for J in 2 3 4; do
 		-f "$SRC/tests/cli/reach-locked4.awk" "$tmp/p5"; }
 	check "joint $J locked at t = 2, 3 free joints, the base limited: the path leaves the reach at T = $TJ (brute force: in 0.2 s before, out 0.2 s after, in halfway from the failure)" \
 		test "$(brute4 't - 0.2') $(brute4 't + 0.2') $(brute4 '(2 + t) / 2')" = "in out in"
+	# where the path leaves the reach it crosses its boundary: on one of the
+	# arcs --draw gives this locked arm (within 2e-4 m of their polylines)
+	awk -v T="$TJ" -v J=$J 'FNR == NR && $1 == "speed" { v = $2 } FNR == NR && $1 == "point" { n++; px[n] = $2; py[n] = $3 }
+		FNR == NR { next }
+		!started { started = 1; for (i = 2; i <= n; i++) s[i] = s[i - 1] + sqrt((px[i] - px[i - 1])^2 + (py[i] - py[i - 1])^2)
+			D = T * v; for (i = 2; i <= n && s[i] < D; i++); f = (D - s[i - 1]) / (s[i] - s[i - 1])
+			X = px[i - 1] + f * (px[i] - px[i - 1]); Y = py[i - 1] + f * (py[i] - py[i - 1]); best = 1e9 }
+		$1 == "arc" && $3 == J { if (prev) { ux = $4 - lx; uy = $5 - ly; l2 = ux * ux + uy * uy
+				f = l2 > 0 ? ((X - lx) * ux + (Y - ly) * uy) / l2 : 0; f = f < 0 ? 0 : f > 1 ? 1 : f
+				e = sqrt((lx + f * ux - X)^2 + (ly + f * uy - Y)^2); if (e < best) best = e }
+			lx = $4; ly = $5; prev = 1; next }
+		{ prev = 0 }
+		END { exit !(best < 2e-4) }' "$tmp/p5" "$tmp/dl5"
+	check "--draw: joint $J locked, the point where the path leaves the reach lies on one of its arcs" test $? -eq 0
 done
 # --failure-mode free: the failed joint swings free (swing.h).  On the
 # spiral from t = 75 with joint 3 free, resolved acceleration makes the
