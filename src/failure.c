@@ -7,7 +7,6 @@
 #include "ftanalyze/failure.h"
 #include "ftanalyze/simulate.h"
 #include "ftanalyze/workspace.h"
-#include "workspace_impl.h"
 
 static void pivot_distances(const ft_chain *c, int m, double *dlo, double *dhi);
 
@@ -161,6 +160,46 @@ static void dbox_positions(const struct dbox *b, const double *phi, double *px, 
 	}
 }
 
+/* The distance from the origin to the zonotope Z = c + sum_a s_a g_a
+ * (|s_a| <= 1), without trigonometry: 0 inside; outside, the least
+ * distance to its edges.  An edge of Z is parallel to some g_a, its outward
+ * normal n perpendicular to g_a: the points c + sum_b sign(n . g_b) g_b +
+ * s g_a over the g_b not parallel to g_a, the parallel ones lengthening it;
+ * the origin is outside exactly when some edge's line n . x = n . c + sum
+ * |n . g_b| has it on its outer side. */
+static double zono_dist(double cx, double cy, const double *gx, const double *gy, int d)
+{
+	double best = INFINITY;
+	bool outside = false;
+
+	for (int a = 0; a < d; a++) {
+		double ga = hypot(gx[a], gy[a]);
+		if (!(ga > 0))
+			continue;
+		double ex = gx[a] / ga, ey = gy[a] / ga;
+		for (int side = -1; side <= 1; side += 2) {
+			double nx = -side * ey, ny = side * ex, mx = cx, my = cy, half = 0;
+			for (int b = 0; b < d; b++) {
+				double dot = nx * gx[b] + ny * gy[b];
+				if (b == a || fabs(dot) <= 1e-15 * hypot(gx[b], gy[b])) {
+					half += fabs(ex * gx[b] + ey * gy[b]);
+				} else {
+					mx += dot > 0 ? gx[b] : -gx[b];
+					my += dot > 0 ? gy[b] : -gy[b];
+				}
+			}
+			if (nx * mx + ny * my < 0)
+				outside = true;
+			/* the origin's distance from the edge m +- half e */
+			double f = fmin(half, fmax(-half, -(mx * ex + my * ey)));
+			best = fmin(best, hypot(mx + f * ex, my + f * ey));
+		}
+	}
+	if (best == INFINITY)           /* no generator: the point c */
+		return hypot(cx, cy);
+	return outside ? best : 0;
+}
+
 /* g at phi (the box's centre: its varying joints c[], half-widths h[])
  * and a bound on sense * g over the box (sense +1: g's greatest value,
  * -1: minus its least), the best of three: Lipschitz, |g(phi) - g(c)| <=
@@ -214,7 +253,7 @@ static double dbox_bound(const struct dbox *b, int sense, double cut, double *ph
 		*bound = fmin(*bound, -fmax(0, g - lin / (2 * g) - rr - b->margin));
 		}
 	if (sense < 0 && *bound >= cut && rr < g) {
-		double z = ft_ws_zonotope_extreme(x, y, gx, gy, d, sense);
+		double z = zono_dist(x, y, gx, gy, d);
 		*bound = fmin(*bound, -fmax(0, z - rr - b->margin));
 	}
 	return g;
@@ -227,42 +266,63 @@ static double dbox_bound(const struct dbox *b, int sense, double cut, double *ph
  * end, phi updated. */
 static double dbox_descend(const struct dbox *b, double *phi, double g)
 {
-	double px[FT_MAX_LINKS + 1], py[FT_MAX_LINKS + 1], t[FT_MAX_LINKS];
+	double px[FT_MAX_LINKS + 1], py[FT_MAX_LINKS + 1], t[FT_MAX_LINKS], step[FT_MAX_LINKS];
 
 	for (int it = 0; it < 12 && g > 0; it++) {
+		bool hold[FT_MAX_LINKS] = {false};
 		dbox_positions(b, phi, px, py);
-		double x = px[b->k], y = py[b->k], a = 0, bb = 0, c = 0, w0, w1;
-		for (int v = 0; v < b->d; v++) {
-			int j = b->var[v];
-			double u0 = -(y - py[j]), u1 = x - px[j];
-			a += u0 * u0;
-			bb += u0 * u1;
-			c += u1 * u1;
+		double x = px[b->k], y = py[b->k];
+		/* the least-norm step of the joints not held; a joint it would
+		 * take out of the box is held where it is, and the step taken
+		 * again without it */
+		for (int left = b->d; left > 0;) {
+			double a = 0, bb = 0, c = 0, w0, w1;
+			for (int v = 0; v < b->d; v++) {
+				int j = b->var[v];
+				if (hold[v])
+					continue;
+				double u0 = -(y - py[j]), u1 = x - px[j];
+				a += u0 * u0;
+				bb += u0 * u1;
+				c += u1 * u1;
+			}
+			double det = a * c - bb * bb, tr = a + c;
+			if (!(tr > 0)) {
+				left = 0;
+				break;
+			}
+			if (det > 1e-20 * tr * tr) {    /* J^T (J J^T)^-1 P */
+				w0 = (c * x - bb * y) / det;
+				w1 = (a * y - bb * x) / det;
+			} else {                        /* rank 1 */
+				w0 = (a * x + bb * y) / (tr * tr);
+				w1 = (bb * x + c * y) / (tr * tr);
+			}
+			bool out = false;
+			for (int v = 0; v < b->d; v++) {
+				int j = b->var[v];
+				step[v] = hold[v] ? 0 : -(y - py[j]) * w0 + (x - px[j]) * w1;
+				double tj = phi[j] - step[v];
+				if (!hold[v] && (tj < b->lo[j] || tj > b->lo[j] + b->w[j])) {
+					hold[v] = true;
+					left--;
+					out = true;
+				}
+			}
+			if (!out)
+				break;
 		}
-		double det = a * c - bb * bb, tr = a + c;
-		if (!(tr > 0))
-			break;
-		if (det > 1e-20 * tr * tr) {            /* (J J^T)^-1 P */
-			w0 = (c * x - bb * y) / det;
-			w1 = (a * y - bb * x) / det;
-		} else {                                /* rank 1 */
-			w0 = (a * x + bb * y) / (tr * tr);
-			w1 = (bb * x + c * y) / (tr * tr);
-		}
+		for (int v = 0; v < b->d; v++)
+			if (hold[v])
+				step[v] = 0;
 		double r = INFINITY, lam = 1;
 		for (int half = 0; half < 8 && !(r < g); half++, lam /= 2) {
-			bool inside = true;
 			memcpy(t, phi, sizeof(double) * (size_t)b->k);
-			for (int v = 0; v < b->d && inside; v++) {
-				int j = b->var[v];
-				t[j] = phi[j] - lam * (-(y - py[j]) * w0 + (x - px[j]) * w1);
-				inside = t[j] >= b->lo[j] && t[j] <= b->lo[j] + b->w[j];
-			}
-			if (inside) {
-				double qx[FT_MAX_LINKS + 1], qy[FT_MAX_LINKS + 1];
-				dbox_positions(b, t, qx, qy);
-				r = hypot(qx[b->k], qy[b->k]);
-			}
+			for (int v = 0; v < b->d; v++)
+				t[b->var[v]] = phi[b->var[v]] - lam * step[v];
+			double qx[FT_MAX_LINKS + 1], qy[FT_MAX_LINKS + 1];
+			dbox_positions(b, t, qx, qy);
+			r = hypot(qx[b->k], qy[b->k]);
 		}
 		if (!(r < g))
 			break;
