@@ -251,7 +251,7 @@ static double dbox_bound(const struct dbox *b, int sense, double cut, double *ph
 		*bound = fmin(*bound, -sqrt(fmax(0, g * g - lin - quad - fm)));
 	if (sense < 0 && *bound >= cut && g > 0) {
 		*bound = fmin(*bound, -fmax(0, g - lin / (2 * g) - rr - b->margin));
-		}
+	}
 	if (sense < 0 && *bound >= cut && rr < g) {
 		double z = zono_dist(x, y, gx, gy, d);
 		*bound = fmin(*bound, -fmax(0, z - rr - b->margin));
