@@ -371,6 +371,7 @@ void ft_measure_eval_free(ft_eval *e)
 	free(e->work);
 	free(e->screen);
 	free(e->weight);
+	free(e->trig);
 	free(e);
 }
 

@@ -15,6 +15,13 @@
  * whose sines are 1e-16, not 0 */
 #define FT_RFM_SINGULAR 4.0
 #define FT_SCREEN_MIN 6         /* failure sets from which the row kernel screens them */
+#define FT_TRIG_BITS 13         /* the row kernel's cache of sines and cosines: 2^13 entries */
+
+/* One entry of that cache: libm's cos and sin of the double whose bits are key. */
+struct ft_trig {
+	unsigned long long key;
+	double c, s;
+};
 
 /* A row kernel: ft_measure_eval_row's work for one instruction set. */
 typedef ft_status (*ft_row_kernel)(ft_eval *e, const double *theta, int j, const double *t,
@@ -41,6 +48,7 @@ struct ft_eval {
 	ft_row_kernel row;      /* the row kernel for this machine, or NULL: one configuration at a time */
 	double *screen;         /* the row kernel's bounds: 2 nsub vectors (aligned to 64 bytes) */
 	double *weight;         /* nsub: ft_measure_weights, with an expected measure wanted */
+	struct ft_trig *trig;   /* the row kernel's cache, made on its first row, or NULL */
 };
 
 #endif

@@ -21,6 +21,7 @@
  * chosen at run time by measure.c. */
 #include <float.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -391,6 +392,42 @@ INLINE vd dfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, const
 	return left_min(e, n, p, J, M, true, Q, E, hi, bad);
 }
 
+/* Sines and cosines through a cache keyed by the angle's bits: libm's own
+ * values, computed once for each angle (the same bits in, the same bits
+ * out), since a sweep meets the same link angles again and again (the
+ * paper's arm, 0.1 degree steps: 13 million configurations, 39505
+ * distinct angles of its last link).  Direct-mapped, 2^FT_TRIG_BITS
+ * entries, each filled at first with the angle +0 and its values; the
+ * index is the top bits of the key times an odd constant (Fibonacci
+ * hashing).  tc NULL: libm every time. */
+static struct ft_trig *trig_cache(ft_eval *e)
+{
+	if (!e->trig && (e->trig = malloc(sizeof *e->trig << FT_TRIG_BITS)))
+		for (int i = 0; i < 1 << FT_TRIG_BITS; i++)
+			e->trig[i] = (struct ft_trig){0, cos(0.0), sin(0.0)};
+	return e->trig;
+}
+
+INLINE void trig(struct ft_trig *tc, double b, double *c, double *s)
+{
+	unsigned long long k;
+
+	if (!tc) {
+		*c = cos(b);
+		*s = sin(b);
+		return;
+	}
+	memcpy(&k, &b, sizeof k);
+	struct ft_trig *t = tc + ((k * 0x9E3779B97F4A7C15ull) >> (64 - FT_TRIG_BITS));
+	if (t->key != k) {
+		t->key = k;
+		t->c = cos(b);
+		t->s = sin(b);
+	}
+	*c = t->c;
+	*s = t->s;
+}
+
 /* The row's fixed part: links 0 .. j-1, as ft_chain_positions has them. */
 struct prefix {
 	double a, x, y;                 /* the angle of link j-1 and the position of joint j */
@@ -400,7 +437,7 @@ struct prefix {
 /* The measures at W configurations, t the angles of joint j: into v[m],
  * and the lanes to do again into *bad. */
 INLINE void group(const ft_eval *e, int n, int p, int j, const struct prefix *pre,
-                  const double *theta, vd t, vd v[FT_NMEASURES], vm *bad)
+                  const double *theta, struct ft_trig *tc, vd t, vd v[FT_NMEASURES], vm *bad)
 {
 	const ft_chain *c = &e->cs;
 	const unsigned want = e->want;
@@ -425,8 +462,10 @@ INLINE void group(const ft_eval *e, int n, int p, int j, const struct prefix *pr
 		/* a joint at 0 leaves the angle as it was, bit for bit: the same sine and cosine */
 		if (i == j || !(same[0] & same[1] & same[2] & same[3]))
 			for (int l = 0; l < W; l++) {
-				ca[l] = cos(b[l]);
-				sa[l] = sin(b[l]);
+				double cl, sl;
+				trig(tc, b[l], &cl, &sl);
+				ca[l] = cl;
+				sa[l] = sl;
 			}
 		a = b;
 		x += c->length[i] * ca;
@@ -524,6 +563,7 @@ INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const
                      long count, double *values, long *done, ft_result *r)
 {
 	struct prefix pre = {0};
+	struct ft_trig *tc = trig_cache(e);
 	double th[MAXN];
 	int wm[FT_NMEASURES], nw = 0;   /* the requested measures: a row stores those only */
 
@@ -547,7 +587,7 @@ INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const
 		vm bad;
 		for (int l = 0; l < W; l++)
 			tv[l] = t[i0 + (l < lanes ? l : lanes - 1)];
-		group(e, n, p, j, &pre, theta, tv, v, &bad);
+		group(e, n, p, j, &pre, theta, tc, tv, v, &bad);
 		for (int l = 0; l < lanes; l++) {
 			double *out = values + (i0 + l) * FT_NMEASURES;
 			if (bad[l]) {
