@@ -15,7 +15,7 @@
  * whose sines are 1e-16, not 0 */
 #define FT_RFM_SINGULAR 4.0
 #define FT_SCREEN_MIN 6         /* failure sets from which the row kernel screens them */
-#define FT_TRIG_BITS 13         /* the row kernel's cache of sines and cosines: 2^13 entries */
+#define FT_TRIG_BITS 15         /* the row kernel's cache of sines and cosines: 2^15 entries */
 
 /* One entry of that cache: libm's cos and sin of the double whose bits are key. */
 struct ft_trig {

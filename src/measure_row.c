@@ -31,6 +31,13 @@
 
 /* Every vector function here is inlined: no vector crosses a call. */
 #pragma GCC diagnostic ignored "-Wpsabi"
+/* Loops of a constant count peeled whole (-O3's -fpeel-loops): the sizes
+ * are constants in row()'s specializations, and -O2 alone keeps many of
+ * these loops (about 40 % more instructions).  No effect on the values:
+ * the operations and their order are the same. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("peel-loops")
+#endif
 
 #ifndef FT_ROW_SUFFIX
 #define FT_ROW_SUFFIX generic
@@ -128,24 +135,32 @@ INLINE void vchol_solve2(int p, vd *A, vd *B, vm *bad)
 	}
 }
 
+/* svals_dyn's work once FM (A, p x p) and FJ^T (X, p x 2) are in place,
+ * d[j] the diagonal of FM. */
+INLINE void vdyn_from(int p, vd *A, vd *X, const vd *d, vd *s0, vd *s1, vm *bad)
+{
+	vchol_solve2(p, A, X, bad);
+	for (int j = 0; j < p; j++)
+		*bad |= A[j + p * j] * A[j + p * j] <= FT_PIVOT_MIN * d[j];
+	vsv2(p, X, X + p, 1, s0, s1, bad);
+}
+
 /* measure.c's svals_dyn on the fast path: the singular values of
  * FM^-1 FJ^T for the p joints keep[]. */
 INLINE void vsvals_dyn(int n, int p, const int *keep, const vd *J, const vd *M, vd *s0, vd *s1,
                        vm *bad)
 {
-	vd A[p * p], X[2 * p];          /* sized by p: arrays once p is a constant */
+	vd A[p * p], X[2 * p], d[p];    /* sized by p: arrays once p is a constant */
 
 	for (int b = 0; b < p; b++) {
 		int kb = keep[b];
 		X[b] = J[2 * kb];
 		X[b + p] = J[2 * kb + 1];
+		d[b] = M[kb * (n + 1)];
 		for (int a = 0; a < p; a++)
 			A[a + p * b] = M[keep[a] + n * kb];
 	}
-	vchol_solve2(p, A, X, bad);
-	for (int j = 0; j < p; j++)
-		*bad |= A[j + p * j] * A[j + p * j] <= FT_PIVOT_MIN * M[keep[j] * (n + 1)];
-	vsv2(p, X, X + p, 1, s0, s1, bad);
+	vdyn_from(p, A, X, d, s0, s1, bad);
 }
 
 /* Subset f's working joints: the table's, or for one locked joint
@@ -392,14 +407,257 @@ INLINE vd dfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, const
 	return left_min(e, n, p, J, M, true, Q, E, hi, bad);
 }
 
+/* Few failure sets (one joint locked, n <= 5: set f locks joint f and
+ * keeps the others in order), where screening every set as above costs
+ * more than it saves.  Each lane takes the minimum over the sets as
+ * all_min does, but computes exactly (set_sigma's arithmetic, lane for
+ * lane) only the sets that can attain it:
+ *
+ * 1. Every set f gets cheap bounds, with no square root or division: a
+ *    2 x 2 symmetric positive semidefinite matrix N_f whose smallest
+ *    eigenvalue lambda_f is an increasing function of the set's exact
+ *    sigma_f (below), det N_f >= lo_f, trace N_f <= th_f, and the mask
+ *    can_f of the lanes where step 3's inequality holds.
+ * 2. Each lane computes exactly the set that looks smallest (the least
+ *    det/trace estimate), its matrix gathered from the lanes' sets with
+ *    vsel, in one vector pass: best = that value.
+ * 3. A set f is ruled out in a lane if B_f(best) < lambda_f, B_f a bound
+ *    with B_f(best) < lambda_f => s1_f > best, s1_f the set's value as the
+ *    exact path computes it (rounding errors included, below).  For a 2 x 2
+ *    N with eigenvalues l1 <= l2 and B >= 0: B^2 < det N = l1 l2 and
+ *    p(B) = B^2 - B trace N + det N = (B - l1) (B - l2) > 0 give B < l1
+ *    (p(B) > 0 leaves B < l1 or B > l2, and B > l2 gives B^2 > l2^2 >=
+ *    det N); with the bounds, B^2 < lo and B max(th - B, 0) < lo are
+ *    enough.  Every bound carries a relative slack of 2^-30 or more (lo
+ *    below, th, B and their terms above: the factors 1 - 2^-30, 1 + 2^-19,
+ *    1 + 2 ETA, the constants over twice what the analysis needs) that
+ *    covers the rounding of the few operations forming and comparing
+ *    them, and TINY any underflow.
+ * 4. While a lane has a set neither computed nor ruled out, the first such
+ *    set of each lane is computed in one more vector pass (the lanes
+ *    without one compute some set and ignore it), best lowered, and the
+ *    rest tested again.
+ *
+ * So every set that a lane did not compute has s1_f > best >= the lane's
+ * minimum over the sets it computed: that minimum is the minimum over all
+ * sets.  On a lane that is not bad every s1_f is finite and >= +0 (sv2's
+ * square roots of sums of squares, its s1 = n0 n1 / s0 with s0 > 0; never
+ * -0 or NaN), so the minimum is one value with one bit pattern whatever
+ * the order the sets are taken in, and ties (equal values, equal bits)
+ * cannot matter: the result is all_min's, bit for bit.  A lane that is
+ * bad is done again by ft_measure_eval_run; a lane must be bad wherever
+ * that fails (a Cholesky pivot of some FM), which the dfm bounds check
+ * for every set (conservatively: a false alarm only costs the redo).  A
+ * set that the scalar path would compute by sv2_scaled (out of sv2's
+ * range) and this path rules out is no exception: sv2_scaled is sv2 of
+ * the matrix scaled by a power of two, exactly, with the same bound.
+ *
+ * sv2's error (linalg_impl.h, rows r0, r1 of the 2 x p matrix A, F =
+ * ||A||_F, u = eps / 2, gamma_k = k u / (1 - k u)): q0, n0, c, d, the
+ * residual e and n1 give the LQ factor L = [n0 0; d n1] of A up to
+ * |n0 - ||r0||| <= gamma_(p+1) F, |d - d*| <= 3 gamma_(p+3) F and |n1 -
+ * ||e*||| <= gamma_(3p+9) F (d*, e* with the exact c; |c| ||r0|| <=
+ * ||r1||); sigma(L*) = sigma(A), so by Weyl sigma_min(L) is within
+ * gamma_(7p+19) F of sigma_min(A), and hp, hq, s0 and s1 = n0 n1 / s0 give
+ * sigma_min(L) to a relative gamma_8 (sums of non-negative terms, and
+ * n0 - n1 rounded once).  So |s1 - sigma_min(A)| <= delta = 16 (p + 4)
+ * eps F, over twice the 3.5 p + 14 eps F of the sum; underflow in the
+ * squares adds at most sqrt(p) 2^-537 while F >= 2^-450 (sv2's range).
+ *
+ * kfm: N = FJ FJ^T, lambda = sigma_min(FJ)^2, trace = the kept squared
+ * column norms tj, det N = the sum of the kept squared 2 x 2 minors
+ * (Cauchy-Binet), each minor rounded to within 2.01 u (|x_a y_b| + |x_b
+ * y_a|) <= 2^-51 (c_a + c_b) (c the squared column norms: 4 times the
+ * bound), so lo = sum max(|minor| - that, 0)^2 (less the slack).  s1 > best where
+ * sigma > best + delta, i.e. lambda > B = (1 + ETA) best^2 + (1 + 1/ETA)
+ * delta^2 (>= (best + delta)^2 for any ETA > 0).
+ *
+ * dfm (p = 2, the 3-link arm): the set's matrix is Y = J_K M_KK^-1 =
+ * Z / D with Z = J_K adj(M_KK) and D = det M_KK (2 x 2, no division),
+ * det Z = m D (m = det J_K).  The exact path solves by Cholesky: its X =
+ * Y^T satisfies (M_KK + dM) X = J_K^T with ||dM|| <= gamma_(3p+1) p
+ * ||M_KK|| <= epsA ||M_KK||, epsA = 16 p eps (Higham, Theorem 10.4 and
+ * ||R^T||R|| <= p ||A||), so while kappa epsA <= 1/2 (kappa <= tM^2 / D,
+ * tM the trace of M_KK) ||X - Y^T|| <= 2 kappa epsA ||Y||_F, and with
+ * sv2's delta on X, s1 >= sigma_min(Y) - (2 kappa epsA + 32 (p + 4) eps)
+ * ||Y||_F.  Times D^2: s1 > best where D sigma_min(Z) > D^2 best + g
+ * ||Z||_F, g = 2 epsA tM^2 + 32 (p + 4) eps D, so N = D^2 Z Z^T, det N =
+ * m^2 D^6, trace N = D^2 ||Z||_F^2, B = (1 + ETA) D^4 best^2 + (1 + 1/ETA)
+ * g^2 ||Z||_F^2, with D within 2^-51 (M_aa M_bb + M_ab^2) of its rounded
+ * value (4 times 2.01 u that), and ||Z||_F^2 <= (1 + 2^-20) its rounded
+ * value + 2^-78 tM^2 tj (each entry of Z within 2.01 u (|x_a| + |x_b|) tM,
+ * |M_ab| < tM / 2; (a + b)^2 <= (1 + 2^-20) a^2 + (1 + 2^20) b^2).
+ * The Cholesky of M_KK (the scalar path's, for every set) succeeds with
+ * its pivots L_jj^2 > FT_PIVOT_MIN M_jj if M_aa, M_bb >= 2^-500 and D >=
+ * 2^-36 (M_aa M_bb + M_ab^2): the second pivot is then >= (D - gamma_5
+ * M_ab^2) / M_aa (1 - u) >= 1e-11 M_bb; a lane failing that test is bad. */
+
+#define ETA 0x1p-21
+#define EPSA(p) (16.0 * (p) * EPS)
+
+INLINE vm vseli(vm m, vm a, vm b) { return (a & m) | (b & ~m); }
+INLINE vm spliti(long long x) { return (vm){x, x, x, x}; }
+
+/* Set pick's (per lane) value, lane by lane set_sigma's: column q of its
+ * matrix is column q of J where pick > q, else column q + 1. */
+INLINE vd pick_sigma(int n, int p, vm pick, const vd *J, const vd *M, bool dyn, vm *bad)
+{
+	vm g[p];
+	vd s0, s1;
+
+	for (int q = 0; q < p; q++)
+		g[q] = pick > spliti(q);
+	if (dyn) {
+		vd A[p * p], X[2 * p], d[p];
+		for (int b = 0; b < p; b++) {
+			X[b] = vsel(g[b], J[2 * b], J[2 * b + 2]);
+			X[b + p] = vsel(g[b], J[2 * b + 1], J[2 * b + 3]);
+			d[b] = vsel(g[b], M[b * (n + 1)], M[(b + 1) * (n + 1)]);
+			for (int a = 0; a < p; a++)
+				A[a + p * b] = vsel(g[a], vsel(g[b], M[a + n * b], M[a + n * (b + 1)]),
+				                    vsel(g[b], M[a + 1 + n * b], M[a + 1 + n * (b + 1)]));
+		}
+		vdyn_from(p, A, X, d, &s0, &s1, bad);
+		return s1;
+	}
+	vd Jr[2 * p];
+	for (int q = 0; q < p; q++) {
+		Jr[2 * q] = vsel(g[q], J[2 * q], J[2 * q + 2]);
+		Jr[2 * q + 1] = vsel(g[q], J[2 * q + 1], J[2 * q + 3]);
+	}
+	vsv2(p, Jr, Jr + 1, 2, &s0, &s1, bad);
+	return s1;
+}
+
+/* The lanes where set f is ruled out by best (step 3 above). */
+INLINE vm ruled_out(vd best, vd lo, vd th, vd al, vd be, vm can)
+{
+	vd B = (1 + 2 * ETA) * al * (best * best) + be + TINY, r = th - B;
+
+	r = vsel(r > splat(0), r, splat(0));
+	return can & (B * B < lo) & (B * r < lo);
+}
+
+#ifdef FT_ROW_STATS
+/* groups of W configurations by [dfm][the number of exact passes] */
+long FT_ROW_NAME(ft_row_passes_, FT_ROW_SUFFIX)[2][FT_SCREEN_MIN + 1];
+#define COUNT_PASSES(dyn, k) (FT_ROW_NAME(ft_row_passes_, FT_ROW_SUFFIX)[dyn][k]++)
+#include <stdio.h>
+__attribute__((destructor)) static void print_passes(void)
+{
+	for (int d = 0; d < 2; d++)
+		for (int k = 1; k <= FT_SCREEN_MIN; k++)
+			if (FT_ROW_NAME(ft_row_passes_, FT_ROW_SUFFIX)[d][k])
+				fprintf(stderr, "%s: %ld groups with %d exact passes\n",
+				        d ? "dfm" : "kfm", FT_ROW_NAME(ft_row_passes_, FT_ROW_SUFFIX)[d][k], k);
+}
+#else
+#define COUNT_PASSES(dyn, k) ((void)0)
+#endif
+
+/* all_min for one locked joint and n sets (n <= 5; dfm with p = 2 only). */
+INLINE vd few_min(int n, int p, const vd *J, const vd *M, bool dyn, vm *bad)
+{
+	vd lo[n], th[n], al[n], be[n], num[n], den[n];
+	vm can[n], done[n];
+
+	vd c[n];                        /* the squared column norms of J */
+
+	for (int q = 0; q < n; q++)
+		c[q] = J[2 * q] * J[2 * q] + J[2 * q + 1] * J[2 * q + 1];
+	if (dyn) {
+		for (int f = 0; f < n; f++) {   /* p = 2, n = 3: K = {a, b} */
+			int a = f == 0, b = f == 2 ? 1 : 2;
+			vd xa = J[2 * a], ya = J[2 * a + 1], xb = J[2 * b], yb = J[2 * b + 1];
+			vd maa = M[a * (n + 1)], mbb = M[b * (n + 1)], mab = M[a + n * b];
+			vd tj = c[a] + c[b], m = xa * yb - xb * ya, ml = vabs(m) - 0x1p-51 * tj;
+			ml = vsel(ml > splat(0), ml, splat(0));
+			vd mm = maa * mbb, m2 = mab * mab, tm = maa + mbb, tm2 = tm * tm;
+			vd pm = mm + m2, d = mm - m2, dlo = d - 0x1p-51 * pm, dhi = d + 0x1p-51 * pm;
+			*bad |= ~(dlo > 0x1p-36 * pm) | ~(maa >= splat(0x1p-500)) | ~(mbb >= splat(0x1p-500));
+			vd z00 = xa * mbb - xb * mab, z01 = xb * maa - xa * mab;
+			vd z10 = ya * mbb - yb * mab, z11 = yb * maa - ya * mab;
+			vd tz = z00 * z00 + z01 * z01 + z10 * z10 + z11 * z11;
+			vd tzh = (1 + 0x1p-19) * tz + 0x1p-77 * (tm2 * tj);
+			vd d3 = dlo * dlo * dlo, dh2 = dhi * dhi, g = (2 * EPSA(p)) * tm2 + (32.0 * (p + 4) * EPS) * dhi;
+			can[f] = (2 * EPSA(p)) * tm2 <= dlo;
+			lo[f] = (ml * ml) * (d3 * d3) * (1 - 0x1p-30) - TINY;
+			th[f] = dh2 * tzh;
+			al[f] = dh2 * dh2;
+			be[f] = ((1 + 1 / ETA) * (1 + 0x1p-20)) * (g * g) * tzh;
+			num[f] = m * m;
+			den[f] = tz;
+		}
+	} else {
+		vd mn[n * n], ml[n * n];
+		for (int a = 0; a < n; a++)
+			for (int b = a + 1; b < n; b++) {
+				vd m = J[2 * a] * J[2 * b + 1] - J[2 * b] * J[2 * a + 1];
+				vd l = vabs(m) - 0x1p-51 * (c[a] + c[b]);
+				l = vsel(l > splat(0), l, splat(0));
+				mn[a + n * b] = m * m;
+				ml[a + n * b] = l * l;
+			}
+		for (int f = 0; f < n; f++) {
+			vd tj = splat(0), dt = splat(0), dl = splat(0);
+			for (int a = 0; a < n; a++) {
+				if (a == f)
+					continue;
+				tj += c[a];
+				for (int b = a + 1; b < n; b++)
+					if (b != f) {
+						dt += mn[a + n * b];
+						dl += ml[a + n * b];
+					}
+			}
+			can[f] = ~spliti(0);
+			lo[f] = dl * (1 - 0x1p-30) - TINY;
+			th[f] = (1 + 0x1p-30) * tj;
+			al[f] = splat(1);
+			be[f] = ((1 + 1 / ETA) * (1 + 0x1p-20) * (16.0 * (p + 4) * EPS) * (16.0 * (p + 4) * EPS)) * tj;
+			num[f] = dt;
+			den[f] = tj;
+		}
+	}
+	/* step 2: the least num / den, the first one of equals */
+	vm pick = spliti(0), act = ~spliti(0);
+	vd bn = num[0], bd = den[0], best = splat(INFINITY);
+	for (int f = 1; f < n; f++) {
+		vm lt = num[f] * bd < bn * den[f];
+		pick = vseli(lt, spliti(f), pick);
+		bn = vsel(lt, num[f], bn);
+		bd = vsel(lt, den[f], bd);
+	}
+	for (int f = 0; f < n; f++)
+		done[f] = spliti(0);
+	for (int pass = 1;; pass++) {
+		vd s1 = pick_sigma(n, p, pick, J, M, dyn, bad);
+		best = vsel(act & (s1 < best), s1, best);
+		for (int f = 0; f < n; f++)
+			done[f] |= act & (pick == spliti(f));
+		act = spliti(0);
+		for (int f = n - 1; f >= 0; f--) {      /* step 4: each lane's first set left */
+			vm left = ~done[f] & ~*bad & ~ruled_out(best, lo[f], th[f], al[f], be[f], can[f]);
+			pick = vseli(left, spliti(f), pick);
+			act |= left;
+		}
+		if (!(act[0] | act[1] | act[2] | act[3])) {
+			COUNT_PASSES(dyn, pass);
+			return best;
+		}
+	}
+}
+
 /* Sines and cosines through a cache keyed by the angle's bits: libm's own
  * values, computed once for each angle (the same bits in, the same bits
  * out), since a sweep meets the same link angles again and again (the
  * paper's arm, 0.1 degree steps: 13 million configurations, 39505
  * distinct angles of its last link).  Direct-mapped, 2^FT_TRIG_BITS
- * entries, each filled at first with the angle +0 and its values; the
- * index is the top bits of the key times an odd constant (Fibonacci
- * hashing).  tc NULL: libm every time. */
+ * entries (768 KiB), each filled at first with the angle +0 and its
+ * values; the index is the top bits of the key times an odd constant
+ * (Fibonacci hashing).  Those 13 million angles miss it 13 % of the time
+ * (2^13 entries: 45 %, 2^17: 3.5 %), a 0.5 degree sweep's 1 %.  tc NULL
+ * (no memory for it): libm every time. */
 static struct ft_trig *trig_cache(ft_eval *e)
 {
 	if (!e->trig && (e->trig = malloc(sizeof *e->trig << FT_TRIG_BITS)))
@@ -514,6 +772,7 @@ INLINE void group(const ft_eval *e, int n, int p, int j, const struct prefix *pr
 	}
 	if (want & 1u << FT_KFM)
 		v[FT_KFM] = nsub >= FT_SCREEN_MIN ? kfm_screened(e, n, p, n - p, J, bad)
+		          : p == n - 1 ? few_min(n, p, J, M, false, bad)
 		          : all_min(e, n, p, nsub, J, M, false, buf, bad);
 	if (want & 1u << FT_KDET) {
 		for (int f = 0; f < nsub; f++) {
@@ -547,6 +806,7 @@ INLINE void group(const ft_eval *e, int n, int p, int j, const struct prefix *pr
 	}
 	if (want & 1u << FT_DFM)
 		v[FT_DFM] = nsub >= FT_SCREEN_MIN ? dfm_screened(e, n, p, n - p, J, M, bad)
+		          : p == 2 && n == 3 ? few_min(n, p, J, M, true, bad)
 		          : all_min(e, n, p, nsub, J, M, true, buf, bad);
 	for (int m = 0; m < FT_NMEASURES; m++) {        /* measure.c's unscale_all */
 		if (!(want & 1u << m) || e->ex[m] == 0)
