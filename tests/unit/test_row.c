@@ -252,6 +252,41 @@ static void test_swing_rows(void **state)
 	gsl_rng_free(r);
 }
 
+/* kfm and dfm over few failure sets (one joint locked, 3 to 5 links),
+ * where the row kernel computes exactly only the sets that can attain the
+ * minimum, one vector pass for each lane's likeliest set, more where
+ * another set is left: equal links and masses (sets that tie, exactly or
+ * to rounding, at symmetric configurations, every pass count), arm()'s
+ * arms (massless links: singular inertia, each Cholesky failing), aligned
+ * and folded links and angles near them (near-singular, nearly equal
+ * sets), with km and dm beside them or alone. */
+static void test_few_sets(void **state)
+{
+	gsl_rng *r = test_rng(74);
+	long total = 0, goal = (long)(2e5 * test_scale());
+	(void)state;
+	while (total < goal) {
+		int n = 3 + (int)gsl_rng_uniform_int(r, gsl_rng_uniform(r) < 0.6 ? 1 : 3);
+		ft_chain c = gsl_rng_uniform(r) < 0.5 ? arm(r, n) : random_chain(r, n, gsl_rng_uniform_int(r, 2));
+		if (gsl_rng_uniform(r) < 0.4) {         /* equal links */
+			for (int i = 1; i < n; i++) {
+				c.length[i] = c.length[0];
+				c.mass[i] = c.mass[0];
+				c.com[i] = c.com[0];
+				c.inertia[i] = c.inertia[0];
+			}
+		}
+		unsigned want = 1u << FT_KFM | 1u << FT_DFM;
+		double u = gsl_rng_uniform(r);
+		if (u < 0.3)
+			want = u < 0.15 ? 1u << FT_KFM : 1u << FT_DFM;
+		else if (u < 0.5)
+			want |= 1u << FT_KM | 1u << FT_DM;
+		total += check_row(r, &c, 1, want, 1 + (long)gsl_rng_uniform_int(r, MAXC), gsl_rng_uniform(r) < 0.02);
+	}
+	gsl_rng_free(r);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -260,6 +295,7 @@ int main(void)
 		cmocka_unit_test(test_row_pieces),
 		cmocka_unit_test(test_rfm_rows),
 		cmocka_unit_test(test_swing_rows),
+		cmocka_unit_test(test_few_sets),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
