@@ -490,7 +490,11 @@ INLINE vd dfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, const
  * The Cholesky of M_KK (the scalar path's, for every set) succeeds with
  * its pivots L_jj^2 > FT_PIVOT_MIN M_jj if M_aa, M_bb >= 2^-500 and D >=
  * 2^-36 (M_aa M_bb + M_ab^2): the second pivot is then >= (D - gamma_5
- * M_ab^2) / M_aa (1 - u) >= 1e-11 M_bb; a lane failing that test is bad. */
+ * M_ab^2) / M_aa (1 - u) >= 1e-11 M_bb; a lane failing that test is bad.
+ * (A set that is ruled out has D > 2 sqrt(1 + 1/ETA) epsA tM^2 > 8e-11
+ * M_aa M_bb already, from B >= (1 + 1/ETA) g^2 ||Z||^2 < lambda_min(N) <=
+ * D^2 ||Z||^2, so the test only keeps the argument independent of the
+ * constants: no test case can tell it is there.) */
 
 #define ETA 0x1p-21
 #define EPSA(p) (16.0 * (p) * EPS)
