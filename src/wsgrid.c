@@ -721,6 +721,34 @@ static int classify_one(struct grid *g, int depth, double x, double y, double h,
 #define ASTACK 256
 #define PIECES 64
 
+/* A box of lock angles for joints lj[0..K-1]: centres a[0..K-1] and
+ * half-widths a[K..2K-1].  lock_root: the artificial ranges' box. */
+static void lock_root(const ft_ranges *art, const int *lj, int K, double *a)
+{
+	for (int i = 0; i < K; i++) {
+		a[i] = (art->lo[lj[i]] + art->hi[lj[i]]) / 2;
+		a[K + i] = (art->hi[lj[i]] - art->lo[lj[i]]) / 2;
+	}
+}
+
+/* Lock k's joints at box a's centres, their half-widths into beta; the
+ * index of the widest lever (reach times half-width), where to cut. */
+static int lock_set(struct cond *k, const int *lj, int K, const double *a, double *beta)
+{
+	double widest = -1;
+	int cut = 0;
+
+	for (int i = 0; i < K; i++) {
+		k->r.lo[lj[i]] = k->r.hi[lj[i]] = a[i];
+		beta[lj[i]] = a[K + i];
+		if (k->R[lj[i]] * a[K + i] > widest) {
+			widest = k->R[lj[i]] * a[K + i];
+			cut = i;
+		}
+	}
+	return cut;
+}
+
 #define CLOSED_BOXES 512
 
 /* closed_pairs about a configuration reaching (x, y) with k's lock angles
@@ -745,21 +773,10 @@ static bool closed_failure(struct cond *k, const ft_ranges *art, const int *lj, 
 	double stk[ASTACK][2 * MAXN], beta[MAXN] = {0};
 	int top = 1, tried = 0, most = k->d == 2 ? CLOSED_BOXES : CLOSED_BOXES / 16;
 
-	for (int i = 0; i < K; i++) {
-		stk[0][i] = (art->lo[lj[i]] + art->hi[lj[i]]) / 2;
-		stk[0][K + i] = (art->hi[lj[i]] - art->lo[lj[i]]) / 2;
-	}
+	lock_root(art, lj, K, stk[0]);
 	while (top > 0) {
-		double *a = stk[--top], widest = -1;
-		int cut = 0;
-		for (int i = 0; i < K; i++) {
-			k->r.lo[lj[i]] = k->r.hi[lj[i]] = a[i];
-			beta[lj[i]] = a[K + i];
-			if (k->R[lj[i]] * a[K + i] > widest) {
-				widest = k->R[lj[i]] * a[K + i];
-				cut = i;
-			}
-		}
+		double *a = stk[--top];
+		int cut = lock_set(k, lj, K, a, beta);
 		if (k->d == 2 ? closed_in(k, x, y, h, beta) : closed_solved(k, x, y, h, beta))
 			continue;
 		if (++tried > most || top + 2 > ASTACK || a[K + cut] < BETA_MIN)
@@ -792,21 +809,10 @@ static int classify_failure(struct grid *g, int f, double x, double y, double h)
 			lj[K++] = j;
 	if (closed_failure(k, g->art, lj, K, x, y, h))
 		return CELL_IN;
-	for (int i = 0; i < K; i++) {
-		stk[0][i] = (g->art->lo[lj[i]] + g->art->hi[lj[i]]) / 2;
-		stk[0][K + i] = (g->art->hi[lj[i]] - g->art->lo[lj[i]]) / 2;
-	}
+	lock_root(g->art, lj, K, stk[0]);
 	while (top > 0) {
-		double *a = stk[--top], widest = 0;
-		int cut = 0;
-		for (int i = 0; i < K; i++) {
-			k->r.lo[lj[i]] = k->r.hi[lj[i]] = a[i];
-			beta[lj[i]] = a[K + i];
-			if (k->R[lj[i]] * a[K + i] > widest) {
-				widest = k->R[lj[i]] * a[K + i];
-				cut = i;
-			}
-		}
+		double *a = stk[--top];
+		int cut = lock_set(k, lj, K, a, beta);
 		if (certify(k, x, y, need, beta, th, &cover, &rho, &reached))
 			continue;
 		if (!reached) {
