@@ -55,7 +55,7 @@ endif
 
 core = static_library('ftcore',
   'src/angle.c', 'src/measure_row.c', 'src/chain.c', 'src/jacobian.c', 'src/inertia.c', 'src/dynamics.c', 'src/linalg.c',
-  'src/measure.c', 'src/sweep.c', 'src/regions.c', 'src/optimum.c', 'src/ascent.c', 'src/gradient.c', 'src/manifold.c', 'src/selfmotion.c', 'src/inverse.c', 'src/path.c', 'src/simulate.c', 'src/failure.c', 'src/swing.c', 'src/survival.c', 'src/workspace.c', 'src/wsgrid.c', 'src/design.c', 'src/io.c', 'src/diag.c', 'src/status.c', presets,
+  'src/measure.c', 'src/sweep.c', 'src/regions.c', 'src/optimum.c', 'src/ascent.c', 'src/gradient.c', 'src/manifold.c', 'src/selfmotion.c', 'src/inverse.c', 'src/path.c', 'src/simulate.c', 'src/failure.c', 'src/swing.c', 'src/survival.c', 'src/workspace.c', 'src/wsopt.c', 'src/wsgrid.c', 'src/design.c', 'src/io.c', 'src/diag.c', 'src/status.c', presets,
   c_args : row_args,
   link_whole : row_libs,
   include_directories : inc,

@@ -1,6 +1,4 @@
 #include <float.h>
-#include <gsl/gsl_multimin.h>
-#include <gsl/gsl_qrng.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -898,58 +896,108 @@ ft_status ft_ws_locked(const ft_chain *c, int k, const int *lock, const double *
 	return st;
 }
 
-/* The constraint of failure set mask on the radii, applied to (in, out). */
-static ft_status constrain(const ft_chain *c, const ft_ranges *art, const ft_ranges *phys, unsigned mask, double tol,
-                           struct rset *in, struct rset *out, bool *exact, ft_ws_why *why, int *joint)
+/* The values a failure set's constraint rests on: over the lock angles,
+ * the greatest least distance and the least greatest one of the arm past
+ * the base (joint 0 free) or past its first free joint j (joint 0 locked),
+ * and then the distance from the base to joint j.  They depend on the
+ * artificial ranges of the joints in the set only. */
+struct cvals {
+	ft_status st;
+	ft_span maxmin, minmax, dmin, dmax;
+	bool exact;
+};
+
+static ft_status constrain_values(const ft_chain *c, const ft_ranges *art, const ft_ranges *phys, unsigned mask,
+                                  double tol, struct cvals *v, ft_ws_why *why, int *joint)
 {
 	struct ext x = {c, 0, c->n, mask, art, phys, tol};
-	ft_span maxmin, minmax;
 	bool ex;
-	ft_status st;
 
+	v->st = FT_OK;
+	v->exact = true;
 	if (!(mask & 1)) {
-		st = extremes(&x, &maxmin, &minmax, &ex);
-		if (st == FT_ENOMEM)
-			return st;
-		both_clip(in, out, maxmin, minmax);
-		*exact = *exact && ex;
-		return st;
+		v->st = extremes(&x, &v->maxmin, &v->minmax, &v->exact);
+		return v->st;
 	}
-	/* joint 0 locks anywhere: the locked arm's base, joint j, lies on a
-	 * circle of radius d about the base, and it reaches an annulus
-	 * [S, U] about it; the circle of radius r lies in that annulus for
-	 * every position of j when r + d <= U and |r - d| >= S */
 	int j = first_free_after(mask, c->n);
 	if (c->limited[j])
 		return *why = FT_WS_LOCKED_BASE, *joint = j, FT_EINVAL;
-	ft_span dmin, dmax;
 	ft_ranges box = *phys;
 	for (int a = 0; a < j; a++) {
 		box.lo[a] = art->lo[a];
 		box.hi[a] = art->hi[a];
 	}
-	st = distance_tol(c, 0, j, &box, tol, &dmin, &dmax, &ex);
+	ft_status st = distance_tol(c, 0, j, &box, tol, &v->dmin, &v->dmax, &ex);
 	if (st == FT_ENOMEM)
 		return st;
-	*exact = *exact && ex;
+	v->exact = ex;
 	x.from = j;
-	ft_status st2 = extremes(&x, &maxmin, &minmax, &ex);
+	ft_status st2 = extremes(&x, &v->maxmin, &v->minmax, &ex);
 	if (st2 == FT_ENOMEM)
 		return st2;
-	*exact = *exact && ex;
-	rset_clip(in, 0, minmax.lo - dmax.hi);
-	rset_clip(out, 0, minmax.hi - dmax.lo);
-	/* the hole is the union over d in [dmin, dmax] of (d - S, d + S):
-	 * (dmin - S, dmax + S) when S > 0, nothing when S = 0 */
-	if (maxmin.hi > 0)
-		rset_cut(in, dmin.lo - maxmin.hi, dmax.hi + maxmin.hi);
-	if (maxmin.lo > 0)
-		rset_cut(out, dmin.hi - maxmin.lo, dmax.lo + maxmin.lo);
-	return st ? st : st2;
+	v->exact = v->exact && ex;
+	v->st = st ? st : st2;
+	return v->st;
 }
 
-static ft_status tolerant_tol(const ft_chain *c, const ft_ranges *art, int K, double tol, ft_ws_set *out,
-                              unsigned *worst, ft_ws_why *why, int *joint)
+/* The constraint of failure set mask on the radii, applied to (in, out). */
+static void constrain_apply(const struct cvals *v, unsigned mask, struct rset *in, struct rset *out, bool *exact)
+{
+	*exact = *exact && v->exact;
+	if (!(mask & 1)) {
+		both_clip(in, out, v->maxmin, v->minmax);
+		return;
+	}
+	/* joint 0 locks anywhere: the locked arm's base, joint j, lies on a
+	 * circle of radius d about the base, and it reaches an annulus
+	 * [S, U] about it; the circle of radius r lies in that annulus for
+	 * every position of j when r + d <= U and |r - d| >= S */
+	rset_clip(in, 0, v->minmax.lo - v->dmax.hi);
+	rset_clip(out, 0, v->minmax.hi - v->dmax.lo);
+	/* the hole is the union over d in [dmin, dmax] of (d - S, d + S):
+	 * (dmin - S, dmax + S) when S > 0, nothing when S = 0 */
+	if (v->maxmin.hi > 0)
+		rset_cut(in, v->dmin.lo - v->maxmin.hi, v->dmax.hi + v->maxmin.hi);
+	if (v->maxmin.lo > 0)
+		rset_cut(out, v->dmin.hi - v->maxmin.lo, v->dmax.lo + v->maxmin.lo);
+}
+
+/* A failure set's values, remembered with the artificial ranges of its
+ * joints and the tolerance they were computed for. */
+struct cache_entry {
+	bool valid;
+	double tol;
+	double lo[FT_MAX_LINKS], hi[FT_MAX_LINKS];
+	struct cvals v;
+};
+
+struct ft_ws_cache {
+	long hits, misses;
+	struct cache_entry e[FT_WS_CACHE_SETS];
+};
+
+ft_ws_cache *ft_ws_cache_new(void) { return calloc(1, sizeof(ft_ws_cache)); }
+
+void ft_ws_cache_free(ft_ws_cache *k) { free(k); }
+
+void ft_ws_cache_stats(const ft_ws_cache *k, long *hits, long *misses)
+{
+	*hits = k->hits;
+	*misses = k->misses;
+}
+
+static bool cache_match(const struct cache_entry *e, const ft_ranges *art, unsigned mask, double tol, int n)
+{
+	if (!e->valid || e->tol != tol)
+		return false;
+	for (int j = 0; j < n; j++)
+		if ((mask >> j & 1) && (e->lo[j] != art->lo[j] || e->hi[j] != art->hi[j]))
+			return false;
+	return true;
+}
+
+ft_status ft_ws_tolerant_at(const ft_chain *c, const ft_ranges *art, int K, double tol, ft_ws_cache *cache,
+                            ft_ws_set *out, unsigned *worst, ft_ws_why *why, int *joint)
 {
 	ft_ranges phys;
 	ft_span dmin, dmax;
@@ -979,21 +1027,38 @@ static ft_status tolerant_tol(const ft_chain *c, const ft_ranges *art, int K, do
 		*worst = 0;
 	/* every K-subset of the joints, in lexicographic order */
 	int idx[FT_MAX_LINKS];
+	long set = 0;
 	for (int i = 0; i < K; i++)
 		idx[i] = i;
-	for (;;) {
+	for (;; set++) {
 		unsigned mask = 0;
 		for (int i = 0; i < K; i++)
 			mask |= 1u << idx[i];
+		struct cvals v;
+		struct cache_entry *e = cache && set < FT_WS_CACHE_SETS ? &cache->e[set] : NULL;
+		if (e && cache_match(e, art, mask, tol, n)) {
+			v = e->v;
+			cache->hits++;
+		} else {
+			st = constrain_values(c, art, &phys, mask, tol, &v, why, joint);
+			if (st == FT_ENOMEM || *why)
+				return st ? st : FT_EINVAL;
+			if (e) {
+				e->valid = true;
+				e->tol = tol;
+				memcpy(e->lo, art->lo, sizeof e->lo);
+				memcpy(e->hi, art->hi, sizeof e->hi);
+				e->v = v;
+				cache->misses++;
+			}
+		}
+		if (v.st)
+			any = v.st;
 		/* the set is the intersection over failure sets: apply this one's
 		 * constraint to the running sets; the pre-failure set alone tells
 		 * which is most restrictive */
 		struct rset a = pin, b = pout;
-		st = constrain(c, art, &phys, mask, tol, &a, &b, &exact, why, joint);
-		if (st == FT_ENOMEM || *why)
-			return st ? st : FT_EINVAL;
-		if (st)
-			any = st;
+		constrain_apply(&v, mask, &a, &b, &exact);
 		if (worst && rset_area(&b) < least) {
 			least = rset_area(&b);
 			*worst = mask;
@@ -1010,129 +1075,5 @@ static ft_status tolerant_tol(const ft_chain *c, const ft_ranges *art, int K, do
 ft_status ft_ws_tolerant(const ft_chain *c, const ft_ranges *art, int K, ft_ws_set *out, unsigned *worst,
                          ft_ws_why *why, int *joint)
 {
-	return tolerant_tol(c, art, K, TOL, out, worst, why, joint);
-}
-
-/* ---- optimal artificial limits ---- */
-
-/* Joints 1 .. n-1, two parameters each, mapped onto ranges inside the
- * physical ones: a free joint gets centre u and width 2 pi sin^2 v, a
- * limited one [a, b] gets lo = a + (b - a) sin^2 u, hi = lo + (b - lo) sin^2 v. */
-struct opt {
-	const ft_chain *c;
-	const ft_ranges *phys;
-	int K;
-	double tol;
-	ft_status st;
-};
-
-static void decode(const struct opt *o, const double *x, ft_ranges *r)
-{
-	*r = *o->phys;
-	for (int j = 1; j < o->c->n; j++) {
-		double u = x[2 * (j - 1)], v = x[2 * (j - 1) + 1], s = sin(v) * sin(v);
-		if (is_free(o->phys, j)) {
-			double w = TWO_PI * s, cen = ft_angle_wrap(u);
-			r->lo[j] = cen - w / 2;
-			r->hi[j] = cen + w / 2;
-		} else {
-			double a = o->phys->lo[j], b = o->phys->hi[j];
-			r->lo[j] = a + (b - a) * sin(u) * sin(u);
-			r->hi[j] = r->lo[j] + (b - r->lo[j]) * s;
-		}
-	}
-}
-
-static double neg_area(const gsl_vector *v, void *ctx)
-{
-	struct opt *o = ctx;
-	ft_ranges r;
-	ft_ws_set s;
-	ft_ws_why why;
-	int joint;
-
-	decode(o, v->data, &r);
-	ft_status st = tolerant_tol(o->c, &r, o->K, o->tol, &s, NULL, &why, &joint);
-	if (st && st != FT_ELIMIT) {
-		o->st = st;
-		return INFINITY;
-	}
-	/* an empty set scores how far its bounds are from meeting, so that
-	 * the simplex climbs towards limits that leave one */
-	return s.area.hi > 0 ? -(s.area.lo + s.area.hi) / 2 : -fmin(s.slack, 0);
-}
-
-static double climb(struct opt *o, double *x, int dim, double step, double size)
-{
-	gsl_multimin_function fn = {neg_area, (size_t)dim, o};
-	gsl_multimin_fminimizer *m = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, (size_t)dim);
-	gsl_vector *v = gsl_vector_alloc((size_t)dim), *ss = gsl_vector_alloc((size_t)dim);
-	double f = INFINITY;
-
-	if (!m || !v || !ss) {
-		o->st = FT_ENOMEM;
-		goto out;
-	}
-	for (int i = 0; i < dim; i++)
-		gsl_vector_set(v, (size_t)i, x[i]);
-	gsl_vector_set_all(ss, step);
-	gsl_multimin_fminimizer_set(m, &fn, v, ss);
-	for (int it = 0; it < 150 * dim; it++) {
-		if (gsl_multimin_fminimizer_iterate(m))
-			break;
-		if (gsl_multimin_fminimizer_size(m) < size)
-			break;
-	}
-	f = m->fval;
-	for (int i = 0; i < dim; i++)
-		x[i] = gsl_vector_get(m->x, (size_t)i);
-out:
-	gsl_multimin_fminimizer_free(m);
-	gsl_vector_free(v);
-	gsl_vector_free(ss);
-	return f;
-}
-
-ft_status ft_ws_optimize(const ft_chain *c, int K, int starts, ft_ranges *best, ft_ws_set *out, ft_ws_why *why,
-                         int *joint)
-{
-	ft_ranges phys;
-	int dim = 2 * (c->n - 1);
-	struct opt o = {c, &phys, K, 1e-7, FT_OK};
-	double x[2 * FT_MAX_LINKS], bx[2 * FT_MAX_LINKS], bf = INFINITY;
-	ft_ws_set s;
-	ft_status st;
-
-	*why = FT_WS_OK;
-	ft_ranges_physical(c, &phys);
-	/* the arm's own checks first, on its physical ranges */
-	if ((st = tolerant_tol(c, &phys, K, 1e-6, &s, NULL, why, joint)) && st != FT_ELIMIT)
-		return st;
-	if (starts < 1)
-		return FT_EINVAL;
-	gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_halton, (unsigned)dim);
-	if (!q)
-		return FT_ENOMEM;
-	for (int k = 0; k < starts && o.st == FT_OK; k++) {
-		double p[2 * FT_MAX_LINKS];
-		gsl_qrng_get(q, p);
-		for (int i = 0; i < dim; i++)
-			x[i] = (i % 2 ? 0.6 : TWO_PI) * p[i] - (i % 2 ? 0 : FT_PI);   /* widths up to 2 pi sin^2 0.6, 115 degrees */
-		double f = climb(&o, x, dim, 0.3, 1e-5);
-		if (f < bf) {
-			bf = f;
-			memcpy(bx, x, sizeof(double) * (size_t)dim);
-		}
-	}
-	gsl_qrng_free(q);
-	if (o.st)
-		return o.st;
-	/* polish the best, at the trial tolerance (1e-7 of the reach: the
-	 * area to about that), then evaluate it at the full one */
-	for (int round = 0; round < 3; round++)
-		climb(&o, bx, dim, 0.05 / (1 << round * 2), 1e-10);
-	if (o.st)
-		return o.st;
-	decode(&o, bx, best);
-	return ft_ws_tolerant(c, best, K, out, NULL, why, joint);
+	return ft_ws_tolerant_at(c, art, K, TOL, NULL, out, worst, why, joint);
 }

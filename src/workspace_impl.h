@@ -22,4 +22,20 @@ double ft_ws_zonotope_extreme(double cx, double cy, const double *gx, const doub
 ft_status ft_ws_lock_box(const ft_chain *c, int k, const int *lock, const double *angles, ft_ranges *box,
                          unsigned *mask, ft_ws_why *why, int *joint);
 
+/* The failure-tolerant workspace as ft_ws_tolerant, at relative tolerance
+ * tol on the radii (ft_ws_tolerant: 1e-10; the optimizer's trials: 1e-7,
+ * whose distance searches also get a smaller budget).  cache (may be NULL,
+ * from ft_ws_cache_new, one per thread) remembers each of the first
+ * FT_WS_CACHE_SETS failure sets' values with the artificial ranges of its
+ * joints, which alone they depend on: a call that changes one joint's
+ * range recomputes only the sets that hold it (and the pre-failure
+ * radii).  The results are the same with or without it. */
+#define FT_WS_CACHE_SETS 256
+typedef struct ft_ws_cache ft_ws_cache;
+ft_ws_cache *ft_ws_cache_new(void);
+void ft_ws_cache_free(ft_ws_cache *k);
+void ft_ws_cache_stats(const ft_ws_cache *k, long *hits, long *misses);
+ft_status ft_ws_tolerant_at(const ft_chain *c, const ft_ranges *art, int K, double tol, ft_ws_cache *cache,
+                            ft_ws_set *out, unsigned *worst, ft_ws_why *why, int *joint);
+
 #endif

@@ -96,9 +96,35 @@ ft_status ft_ws_tolerant(const ft_chain *c, const ft_ranges *art, int K, ft_ws_s
                          ft_ws_why *why, int *joint);
 
 /* Optimal artificial ranges: the ranges of joints 1 .. n-1 (joint 0 free)
- * inside the physical ones that maximize the failure-tolerant area, by a
- * Nelder-Mead multistart from `starts` Sobol points (the best of them
- * polished), deterministic.  best receives the ranges, out the workspace. */
+ * inside the physical ones that maximize the failure-tolerant area, from
+ * `starts` Halton points (deterministic).  The gradient method (the
+ * default; Bader and Maciejewski 2020) climbs on the limits themselves,
+ * projected onto the physical ranges and lo <= hi: central differences of
+ * the area, one-sided ones where they disagree (a kink), an Armijo line
+ * search, and where no coordinate step helps a gradient-sampling step
+ * (Burke, Lewis and Overton 2005: the least-norm point of the hull of the
+ * gradients sampled about the point, by Wolfe's algorithm) with a radius
+ * that shrinks to 1e-6 rad; each start is climbed coarsely, the best ones
+ * polished.  The simplex method is the earlier Nelder-Mead multistart on
+ * sin^2 maps of the ranges (GSL nmsimplex2).  evals receives the area
+ * evaluations made (the failure sets recomputed, with the cache that
+ * finite differences hit, in set_evals). */
+typedef enum {
+	FT_WS_OPT_GRADIENT = 0,
+	FT_WS_OPT_SIMPLEX,
+} ft_ws_opt_method;
+
+typedef struct {
+	int starts;             /* 1 .. */
+	ft_ws_opt_method method;
+	long evals;             /* out: trial areas evaluated */
+	long set_evals;         /* out: failure-set constraints computed (cache misses) */
+} ft_ws_opt;
+
+ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *o, ft_ranges *best, ft_ws_set *out,
+                              ft_ws_why *why, int *joint);
+
+/* ft_ws_optimize_with by the gradient method. */
 ft_status ft_ws_optimize(const ft_chain *c, int K, int starts, ft_ranges *best, ft_ws_set *out, ft_ws_why *why,
                          int *joint);
 

@@ -504,6 +504,87 @@ static void test_optimal_limits(void **state)
 	double mir[4] = {-opt[1], -opt[0], -opt[3], -opt[2]};
 	ft_ws_set t;
 	assert_close(lib_area(mir, 1, &t), area, 1e-9);
+	/* the closed form of the README: 2 pi (sqrt 2 - 1), joint 1 locking
+	 * bounding r by 1 and joints 2 and 3 at -90 (or 90) degrees leaving
+	 * r >= sqrt 2 - 1 */
+	assert_close(area, 2 * PI * (sqrt(2) - 1), 1e-7);
+	/* the simplex method alone: no larger area, more or as many evaluations */
+	ft_ws_opt so = {16, FT_WS_OPT_SIMPLEX, 0, 0}, go = {16, FT_WS_OPT_GRADIENT, 0, 0};
+	ft_ranges b2;
+	ft_ws_set s2;
+	assert_int_equal(ft_ws_optimize_with(&c, 1, &so, &b2, &s2, &why, &joint), FT_OK);
+	assert_int_equal(ft_ws_optimize_with(&c, 1, &go, &b2, &t, &why, &joint), FT_OK);
+	print_message("# simplex %.12g (%ld evaluations), gradient %.12g (%ld)\n", (s2.area.lo + s2.area.hi) / 2,
+	              so.evals, (t.area.lo + t.area.hi) / 2, go.evals);
+	assert_close((t.area.lo + t.area.hi) / 2, area, 1e-12);
+	assert_true(so.evals > 0 && go.evals > 0);
+	assert_true((s2.area.lo + s2.area.hi) / 2 <= area + 1e-9);
+}
+
+/* No change of +-1e-3 rad in any one limit of joints 2..n of best (inside
+ * the physical ranges) raises the area by more than tol. */
+static void assert_local_max(const ft_chain *c, int K, const ft_ranges *best, double area, double tol)
+{
+	ft_ranges phys;
+	ft_ranges_physical(c, &phys);
+	for (int j = 1; j < c->n; j++)
+		for (int end = 0; end < 2; end++)
+			for (int sgn = -1; sgn <= 1; sgn += 2) {
+				ft_ranges r = *best;
+				double *v = end ? &r.hi[j] : &r.lo[j];
+				*v += sgn * 1e-3;
+				if (r.lo[j] > r.hi[j] || r.hi[j] - r.lo[j] > 2 * PI ||
+				    (c->limited[j] && (r.lo[j] < phys.lo[j] || r.hi[j] > phys.hi[j])))
+					continue;
+				ft_ws_set t;
+				ft_ws_why why;
+				int joint;
+				ft_status st = ft_ws_tolerant(c, &r, K, &t, NULL, &why, &joint);
+				assert_true(st == FT_OK || st == FT_ELIMIT);
+				double a = (t.area.lo + t.area.hi) / 2;
+				if (a > area + tol)
+					print_message("# joint %d %s %+g: %.12g > %.12g\n", j + 1, end ? "hi" : "lo", sgn * 1e-3, a,
+					              area);
+				assert_true(a <= area + tol);
+			}
+}
+
+/* 4 links.  Unit links, K = 1: joint 1 locking anywhere leaves links 2-4
+ * reaching [0, 3] about joint 2, 1 m from the base, so r <= 2 and the area
+ * is at most 4 pi, which limits that keep the arm from folding reach.
+ * Unit links, K = 2: a local maximum in every limit, and its mirror image
+ * (the arm is symmetric under reflection: limits [-hi, -lo]) gives the
+ * same area. */
+static void test_optimal_limits_4link(void **state)
+{
+	ft_chain c = paper_arm(1.0 / 3);
+	ft_ranges best;
+	ft_ws_set s;
+	ft_ws_why why;
+	int joint;
+	(void)state;
+	c.n = 4;
+	c.length[3] = 1;
+	c.mass[3] = c.mass[0];
+	assert_int_equal(ft_ws_optimize(&c, 1, 2, &best, &s, &why, &joint), FT_OK);
+	print_message("# 4 unit links, K = 1: %.12g\n", (s.area.lo + s.area.hi) / 2);
+	assert_close((s.area.lo + s.area.hi) / 2, 4 * PI, 1e-7);
+	ft_ws_opt o = {16, FT_WS_OPT_GRADIENT, 0, 0};
+	ft_status st = ft_ws_optimize_with(&c, 2, &o, &best, &s, &why, &joint);
+	assert_true(st == FT_OK || st == FT_ELIMIT);
+	double area = (s.area.lo + s.area.hi) / 2;
+	print_message("# 4 unit links, K = 2: %.12g, %ld evaluations\n", area, o.evals);
+	assert_true(area > 0.1);
+	assert_local_max(&c, 2, &best, area, 1e-7 * area);
+	ft_ranges mir = best;
+	for (int j = 1; j < 4; j++) {
+		mir.lo[j] = -best.hi[j];
+		mir.hi[j] = -best.lo[j];
+	}
+	ft_ws_set t;
+	st = ft_ws_tolerant(&c, &mir, 2, &t, NULL, &why, &joint);
+	assert_true(st == FT_OK || st == FT_ELIMIT);
+	assert_close((t.area.lo + t.area.hi) / 2, area, 1e-9 * area);
 }
 
 static void test_refusals(void **state)
@@ -574,6 +655,7 @@ int main(void)
 		cmocka_unit_test(test_tolerant_sampled),
 		cmocka_unit_test(test_tolerant_nested_and_k2),
 		cmocka_unit_test(test_optimal_limits),
+		cmocka_unit_test(test_optimal_limits_4link),
 		cmocka_unit_test(test_refusals),
 		cmocka_unit_test(test_locked),
 	};

@@ -1,0 +1,519 @@
+/* wsopt: the artificial joint limits that make the failure-tolerant area
+ * largest (workspace.h), by a projected gradient ascent on the limits
+ * themselves or by the earlier Nelder-Mead on sin^2 maps of them. */
+#include <float.h>
+#include <gsl/gsl_multimin.h>
+#include <gsl/gsl_qrng.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "ascent_impl.h"
+#include "ftanalyze/angle.h"
+#include "ftanalyze/workspace.h"
+#include "workspace_impl.h"
+
+#define TWO_PI (2 * FT_PI)
+#define TRIAL_TOL 1e-7          /* the trial areas' tolerance on the radii, relative to the reach */
+#define MAX_DIM (2 * (FT_MAX_LINKS - 1))
+
+static bool is_free(const ft_ranges *r, int j) { return r->hi[j] - r->lo[j] >= TWO_PI * (1 - 1e-15); }
+
+struct opt {
+	const ft_chain *c;
+	ft_ranges phys;
+	int K, n, dim;
+	double tol;
+	ft_ws_cache *cache;
+	ft_status st;
+	long evals;
+};
+
+/* The figure climbed: the middle of the trial area's bracket, or for an
+ * empty set how far its bounds are from meeting (negative), so that a
+ * climb finds its way to limits that leave one.  -inf on a failure (o->st). */
+static double score(struct opt *o, const ft_ranges *r)
+{
+	ft_ws_set s;
+	ft_ws_why why;
+	int joint;
+
+	if (o->st)
+		return -INFINITY;
+	o->evals++;
+	ft_status st = ft_ws_tolerant_at(o->c, r, o->K, o->tol, o->cache, &s, NULL, &why, &joint);
+	if (st && st != FT_ELIMIT) {
+		o->st = st;
+		return -INFINITY;
+	}
+	return s.area.hi > 0 ? (s.area.lo + s.area.hi) / 2 : fmin(s.slack, 0);
+}
+
+/* ---- the gradient method: x = (lo_1, hi_1, .., lo_{n-1}, hi_{n-1}) ---- */
+
+static void to_ranges(const struct opt *o, const double *x, ft_ranges *r)
+{
+	*r = o->phys;
+	for (int j = 1; j < o->n; j++) {
+		r->lo[j] = x[2 * (j - 1)];
+		r->hi[j] = x[2 * (j - 1) + 1];
+	}
+}
+
+static double fx(struct opt *o, const double *x)
+{
+	ft_ranges r;
+
+	to_ranges(o, x, &r);
+	return score(o, &r);
+}
+
+/* Is joint j's pair (lo, hi) allowed: a <= lo <= hi <= b for a limited
+ * joint, 0 <= hi - lo <= 2 pi for a free one? */
+static bool pair_ok(const struct opt *o, int j, double lo, double hi)
+{
+	if (is_free(&o->phys, j))
+		return lo <= hi && hi - lo <= TWO_PI;
+	return o->phys.lo[j] <= lo && lo <= hi && hi <= o->phys.hi[j];
+}
+
+/* The nearest allowed x (Euclidean, joint by joint): a free joint keeps
+ * its centre; a limited one's pair goes to the nearest point of the
+ * triangle a <= lo <= hi <= b, on one of its three sides. */
+static void project(const struct opt *o, double *x)
+{
+	for (int j = 1; j < o->n; j++) {
+		double *p = x + 2 * (j - 1), lo = p[0], hi = p[1];
+		if (pair_ok(o, j, lo, hi))
+			continue;
+		if (is_free(&o->phys, j)) {
+			double m = (lo + hi) / 2, w = fmin(fmax(hi - lo, 0), TWO_PI);
+			p[0] = m - w / 2;
+			p[1] = w == 0 ? p[0] : m + w / 2;
+			continue;
+		}
+		double a = o->phys.lo[j], b = o->phys.hi[j], t = fmin(fmax((lo + hi) / 2, a), b);
+		double cand[3][2] = {{a, fmin(fmax(hi, a), b)}, {fmin(fmax(lo, a), b), b}, {t, t}}, best = INFINITY;
+		for (int k = 0; k < 3; k++) {
+			double d = hypot(cand[k][0] - lo, cand[k][1] - hi);
+			if (d < best) {
+				best = d;
+				p[0] = cand[k][0];
+				p[1] = cand[k][1];
+			}
+		}
+	}
+}
+
+/* g projected onto the cone of directions that keep x allowed to first
+ * order (the constraints within 1e-12 of binding): per joint, g itself,
+ * or its projection onto one binding side, or 0, whichever is nearest. */
+static void tangent(const struct opt *o, const double *x, double *g)
+{
+	for (int j = 1; j < o->n; j++) {
+		double lo = x[2 * (j - 1)], hi = x[2 * (j - 1) + 1], *d = g + 2 * (j - 1);
+		double nrm[3][2];
+		int na = 0;
+		const double e = 1e-12;
+		if (is_free(&o->phys, j)) {
+			if (hi - lo <= e)
+				nrm[na][0] = 1, nrm[na++][1] = -1;
+			if (hi - lo >= TWO_PI - e)
+				nrm[na][0] = -1, nrm[na++][1] = 1;
+		} else {
+			if (lo - o->phys.lo[j] <= e)
+				nrm[na][0] = -1, nrm[na++][1] = 0;
+			if (o->phys.hi[j] - hi <= e)
+				nrm[na][0] = 0, nrm[na++][1] = 1;
+			if (hi - lo <= e)
+				nrm[na][0] = 1, nrm[na++][1] = -1;
+		}
+		double cand[4][2], bx = 0, by = 0, best = INFINITY;
+		int nc = 0;
+		cand[nc][0] = d[0], cand[nc++][1] = d[1];
+		for (int k = 0; k < na; k++) {
+			double s = (nrm[k][0] * d[0] + nrm[k][1] * d[1]) / (nrm[k][0] * nrm[k][0] + nrm[k][1] * nrm[k][1]);
+			cand[nc][0] = d[0] - s * nrm[k][0];
+			cand[nc++][1] = d[1] - s * nrm[k][1];
+		}
+		cand[nc][0] = cand[nc][1] = 0;
+		nc++;
+		for (int k = 0; k < nc; k++) {
+			bool ok = true;
+			for (int m = 0; m < na; m++)
+				ok = ok && nrm[m][0] * cand[k][0] + nrm[m][1] * cand[k][1] <= 1e-14 * (fabs(d[0]) + fabs(d[1]));
+			double dist = hypot(cand[k][0] - d[0], cand[k][1] - d[1]);
+			if (ok && dist < best) {
+				best = dist;
+				bx = cand[k][0];
+				by = cand[k][1];
+			}
+		}
+		d[0] = bx;
+		d[1] = by;
+	}
+}
+
+/* Differences of step h in each coordinate at x (f = its score): the
+ * one-sided slopes up (forward) and dn (backward), where the step stays
+ * allowed (else NAN).  rule (may be NULL) receives, per coordinate, the
+ * central difference where the two agree, else the steeper of the two
+ * one-sided ascents (0 at a maximum's kink), the forward or backward one
+ * alone where only it is allowed; grad (may be NULL) the central
+ * difference, or the one-sided one where only it is allowed, or 0.
+ * *kinks: the coordinates whose slopes disagree. */
+static void slopes(struct opt *o, const double *x, double f, double h, double *rule, double *grad, int *kinks)
+{
+	double y[MAX_DIM];
+	/* the slopes differ by more than the trial areas' round-off can make
+	 * them: about 1e-9 of the area, over the step */
+	double noise = 4e-9 * (1 + fabs(f)) / h;
+
+	*kinks = 0;
+	for (int i = 0; i < o->dim; i++) {
+		int j = i / 2 + 1;
+		double up = NAN, dn = NAN;
+		memcpy(y, x, sizeof(double) * (size_t)o->dim);
+		y[i] = x[i] + h;
+		if (pair_ok(o, j, y[i & ~1], y[i | 1]))
+			up = (fx(o, y) - f) / h;
+		y[i] = x[i] - h;
+		if (pair_ok(o, j, y[i & ~1], y[i | 1]))
+			dn = (f - fx(o, y)) / h;
+		double r, g;
+		if (!isnan(up) && !isnan(dn)) {
+			g = (up + dn) / 2;
+			if (fabs(up - dn) <= 0.02 * (fabs(up) + fabs(dn)) + noise) {
+				r = g;
+			} else {
+				double rise = fmax(up, 0), fall = fmax(-dn, 0);
+				r = rise >= fall ? rise : -fall;
+				++*kinks;
+			}
+		} else if (!isnan(up)) {
+			g = up;
+			r = fmax(up, 0);
+		} else if (!isnan(dn)) {
+			g = dn;
+			r = fmin(dn, 0);
+		} else {
+			g = r = 0;
+		}
+		if (rule)
+			rule[i] = r;
+		if (grad)
+			grad[i] = g;
+	}
+}
+
+static double norm(const double *v, int d)
+{
+	double s = 0;
+	for (int i = 0; i < d; i++)
+		s += v[i] * v[i];
+	return sqrt(s);
+}
+
+/* Along the arc P(x + t d) from t = *t (halved down to a step of
+ * min_step): the first point where f rises by at least c (g . (x_t - x))
+ * (g = d; the Armijo condition) and, with gs (gradient sampling), by
+ * c t |d|^2 at least.  x, *f and *t updated on success (t doubled for the
+ * next search). */
+static bool line_search(struct opt *o, double *x, double *f, const double *d, double *t, double min_step, bool gs)
+{
+	double y[MAX_DIM], dn = norm(d, o->dim);
+
+	for (double s = *t; s * dn >= min_step; s /= 2) {
+		double dot = 0, moved = 0;
+		for (int i = 0; i < o->dim; i++)
+			y[i] = x[i] + s * d[i];
+		project(o, y);
+		for (int i = 0; i < o->dim; i++) {
+			dot += d[i] * (y[i] - x[i]);
+			moved = fmax(moved, fabs(y[i] - x[i]));
+		}
+		if (moved == 0)
+			return false;
+		double fy = fx(o, y), need = gs ? 1e-4 * s * dn * dn : 1e-4 * dot;
+		if (o->st)
+			return false;
+		if (fy > *f + fmax(need, 0) && fy > *f + 1e-12 * (1 + fabs(*f))) {
+			memcpy(x, y, sizeof(double) * (size_t)o->dim);
+			*f = fy;
+			*t = 2 * s;
+			return true;
+		}
+	}
+	return false;
+}
+
+/* A gradient-sampling step at radius eps: the gradients at x and at
+ * dim + 1 points sampled in the box of half-width eps about it (Halton,
+ * deterministic), each projected onto x's tangent cone; the least-norm
+ * point p of their hull (Wolfe); a line search along p from a step of eps.
+ * Returns 1 on a rise, 0 if p is 0 to tolerance or no step rises, -1 if
+ * the dimension is beyond the hull solver. */
+static int sample_step(struct opt *o, double *x, double *f, double eps, double h, gsl_qrng *q)
+{
+	int d = o->dim, m = d + 2, kinks;
+	double G[(MAX_DIM + 2) * MAX_DIM], lambda[MAX_DIM + 2], p[MAX_DIM], y[MAX_DIM], u[MAX_DIM];
+
+	if (d > 32 || m > FT_ASCENT_MAX_PIECES)
+		return -1;
+	slopes(o, x, *f, h, NULL, G, &kinks);
+	tangent(o, x, G);
+	for (int k = 1; k < m; k++) {
+		gsl_qrng_get(q, u);
+		for (int i = 0; i < d; i++)
+			y[i] = x[i] + eps * (2 * u[i] - 1);
+		project(o, y);
+		slopes(o, y, fx(o, y), h, NULL, G + k * d, &kinks);
+		tangent(o, x, G + k * d);
+		if (o->st)
+			return 0;
+	}
+	if (!ft_ascent_min_norm(G, m, d, lambda, p))
+		return -1;
+	double pn = norm(p, d);
+	if (!(pn > 1e-9 * (1 + fabs(*f))))
+		return 0;
+	double t = eps / pn;
+	return line_search(o, x, f, p, &t, 1e-3 * eps, true);
+}
+
+/* Climb from x: coordinate-rule steps while one rises, gradient-sampling
+ * steps where none does, the radius shrinking tenfold from eps0 to
+ * eps_min at each failure; at most max_iter line searches.  Returns f. */
+static double climb_gradient(struct opt *o, double *x, double eps0, double eps_min, int max_iter)
+{
+	double f = fx(o, x), r[MAX_DIM], t = INFINITY, eps = eps0;
+	gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_halton, (unsigned)o->dim);
+	int kinks;
+
+	if (!q) {
+		o->st = FT_ENOMEM;
+		return -INFINITY;
+	}
+	for (int it = 0; it < max_iter && !o->st; it++) {
+		double h = fmin(1e-5, eps / 10);
+		slopes(o, x, f, h, r, NULL, &kinks);
+		tangent(o, x, r);
+		double rn = norm(r, o->dim);
+		if (rn > 1e-9 * (1 + fabs(f)) && kinks == 0) {
+			if (!(t * rn <= 0.5))
+				t = 0.1 / rn;   /* a first step of 0.1 rad, and never more than 0.5 */
+			if (line_search(o, x, &f, r, &t, 1e-9, false))
+				continue;
+		}
+		int s = sample_step(o, x, &f, eps, h, q);
+		if (s > 0) {
+			t = INFINITY;
+			eps = fmin(2 * eps, eps0);
+			continue;
+		}
+		if (s < 0 || (eps /= 10) < eps_min)
+			break;
+	}
+	gsl_qrng_free(q);
+	/* first-order stationary is not a maximum where the area has a
+	 * plateau or a convex kink: a compass search over single limits, steps
+	 * 1e-2 down to 1e-5 rad, takes the rises that remain, on areas at
+	 * the full tolerance (the trial one's error can hide them) */
+	double keep = o->tol;
+	o->tol = 1e-10;
+	f = fx(o, x);
+	for (double step = 1e-2; step >= 1e-5 && !o->st; step /= 10)
+		for (bool moved = true; moved && !o->st;) {
+			moved = false;
+			for (int i = 0; i < o->dim; i++)
+				for (int sg = -1; sg <= 1; sg += 2) {
+					double y[MAX_DIM];
+					memcpy(y, x, sizeof(double) * (size_t)o->dim);
+					y[i] += sg * step;
+					if (!pair_ok(o, i / 2 + 1, y[i & ~1], y[i | 1]))
+						continue;
+					double fy = fx(o, y);
+					if (fy > f + 1e-12 * (1 + fabs(f))) {
+						memcpy(x, y, sizeof(double) * (size_t)o->dim);
+						f = fy;
+						moved = true;
+					}
+				}
+		}
+	o->tol = keep;
+	return f;
+}
+
+/* ---- the simplex method: joints 1 .. n-1, two parameters each, mapped
+ * onto ranges inside the physical ones: a free joint gets centre u and
+ * width 2 pi sin^2 v, a limited one [a, b] gets lo = a + (b - a) sin^2 u,
+ * hi = lo + (b - lo) sin^2 v ---- */
+
+static void decode(const struct opt *o, const double *x, ft_ranges *r)
+{
+	*r = o->phys;
+	for (int j = 1; j < o->n; j++) {
+		double u = x[2 * (j - 1)], v = x[2 * (j - 1) + 1], s = sin(v) * sin(v);
+		if (is_free(&o->phys, j)) {
+			double w = TWO_PI * s, cen = ft_angle_wrap(u);
+			r->lo[j] = cen - w / 2;
+			r->hi[j] = cen + w / 2;
+		} else {
+			double a = o->phys.lo[j], b = o->phys.hi[j];
+			r->lo[j] = a + (b - a) * sin(u) * sin(u);
+			r->hi[j] = r->lo[j] + (b - r->lo[j]) * s;
+		}
+	}
+}
+
+static double neg_area(const gsl_vector *v, void *ctx)
+{
+	struct opt *o = ctx;
+	ft_ranges r;
+
+	decode(o, v->data, &r);
+	double f = score(o, &r);
+	return o->st ? INFINITY : -f;
+}
+
+static double climb_simplex(struct opt *o, double *x, double step, double size)
+{
+	int dim = o->dim;
+	gsl_multimin_function fn = {neg_area, (size_t)dim, o};
+	gsl_multimin_fminimizer *m = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, (size_t)dim);
+	gsl_vector *v = gsl_vector_alloc((size_t)dim), *ss = gsl_vector_alloc((size_t)dim);
+	double f = INFINITY;
+
+	if (!m || !v || !ss) {
+		o->st = FT_ENOMEM;
+		goto out;
+	}
+	for (int i = 0; i < dim; i++)
+		gsl_vector_set(v, (size_t)i, x[i]);
+	gsl_vector_set_all(ss, step);
+	gsl_multimin_fminimizer_set(m, &fn, v, ss);
+	for (int it = 0; it < 150 * dim; it++) {
+		if (gsl_multimin_fminimizer_iterate(m))
+			break;
+		if (gsl_multimin_fminimizer_size(m) < size)
+			break;
+	}
+	f = m->fval;
+	for (int i = 0; i < dim; i++)
+		x[i] = gsl_vector_get(m->x, (size_t)i);
+out:
+	gsl_multimin_fminimizer_free(m);
+	gsl_vector_free(v);
+	gsl_vector_free(ss);
+	return -f;
+}
+
+/* ---- the multistart ---- */
+
+/* Start k's parameters from Halton point p: u in [-pi, pi], v in [0, 0.6]
+ * (widths up to 2 pi sin^2 0.6, 115 degrees). */
+static void start_point(const struct opt *o, const double *p, double *x)
+{
+	for (int i = 0; i < o->dim; i++)
+		x[i] = (i % 2 ? 0.6 : TWO_PI) * p[i] - (i % 2 ? 0 : FT_PI);
+}
+
+/* The simplex's parameters x as the gradient method's limits. */
+static void to_limits(const struct opt *o, const double *x, double *lim)
+{
+	ft_ranges r;
+
+	decode(o, x, &r);
+	for (int j = 1; j < o->n; j++) {
+		lim[2 * (j - 1)] = r.lo[j];
+		lim[2 * (j - 1) + 1] = r.hi[j];
+	}
+	project(o, lim);
+}
+
+/* The limits as ranges, a free joint's about a centre in [-pi, pi). */
+static void limits_ranges(const struct opt *o, const double *lim, ft_ranges *r)
+{
+	to_ranges(o, lim, r);
+	for (int j = 1; j < o->n; j++)
+		if (is_free(&o->phys, j) && !is_free(r, j)) {
+			double cen = (r->lo[j] + r->hi[j]) / 2, w = r->hi[j] - r->lo[j], c2 = ft_angle_wrap(cen);
+			if (c2 != cen) {
+				r->lo[j] = c2 - w / 2;
+				r->hi[j] = w == 0 ? r->lo[j] : c2 + w / 2;
+			}
+		}
+}
+
+ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_ranges *best, ft_ws_set *out,
+                              ft_ws_why *why, int *joint)
+{
+	struct opt o = {c, {{0}, {0}}, K, c->n, 2 * (c->n - 1), TRIAL_TOL, NULL, FT_OK, 0};
+	double x[MAX_DIM], bx[MAX_DIM], bf = -INFINITY;
+	bool grad = opt->method == FT_WS_OPT_GRADIENT;
+	ft_ws_set s;
+	ft_status st;
+	long hits = 0, misses = 0;
+
+	*why = FT_WS_OK;
+	opt->evals = opt->set_evals = 0;
+	ft_ranges_physical(c, &o.phys);
+	/* the arm's own checks first, on its physical ranges */
+	if ((st = ft_ws_tolerant_at(c, &o.phys, K, 1e-6, NULL, &s, NULL, why, joint)) && st != FT_ELIMIT)
+		return st;
+	if (opt->starts < 1 || (!grad && opt->method != FT_WS_OPT_SIMPLEX))
+		return FT_EINVAL;
+	gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_halton, (unsigned)o.dim);
+	o.cache = ft_ws_cache_new();
+	if (!q || !o.cache) {
+		gsl_qrng_free(q);
+		ft_ws_cache_free(o.cache);
+		return FT_ENOMEM;
+	}
+	/* the starts: the simplex to a size of 1e-5 (it explores: a local
+	 * climb from each start finds smaller areas on the arms tried) */
+	for (int k = 0; k < opt->starts && o.st == FT_OK; k++) {
+		double p[MAX_DIM];
+		gsl_qrng_get(q, p);
+		start_point(&o, p, x);
+		double f = climb_simplex(&o, x, 0.3, 1e-5);
+		if (f > bf) {
+			bf = f;
+			memcpy(bx, x, sizeof x);
+		}
+	}
+	gsl_qrng_free(q);
+	/* the best polished by the simplex, restarted with shrinking steps */
+	for (int round = 0; round < 3 && !o.st; round++)
+		climb_simplex(&o, bx, 0.05 / (1 << round * 2), 1e-10);
+	decode(&o, bx, best);
+	if (grad && !o.st) {
+		/* then by the gradient method, on the limits themselves; kept
+		 * if its area, evaluated in full, is larger */
+		double lim[MAX_DIM];
+		ft_ranges r;
+		to_limits(&o, bx, lim);
+		climb_gradient(&o, lim, 1e-3, 1e-6, 400 * o.dim);
+		limits_ranges(&o, lim, &r);
+		if (!o.st && (st = ft_ws_tolerant(c, best, K, out, NULL, why, joint)) && st != FT_ELIMIT)
+			o.st = st;
+		ft_ws_set t;
+		if (!o.st && (st = ft_ws_tolerant(c, &r, K, &t, NULL, why, joint)) && st != FT_ELIMIT)
+			o.st = st;
+		if (!o.st && t.area.lo + t.area.hi > out->area.lo + out->area.hi)
+			*best = r;
+	}
+	ft_ws_cache_stats(o.cache, &hits, &misses);
+	ft_ws_cache_free(o.cache);
+	opt->evals = o.evals;
+	opt->set_evals = misses;
+	if (o.st)
+		return o.st;
+	return ft_ws_tolerant(c, best, K, out, NULL, why, joint);
+}
+
+ft_status ft_ws_optimize(const ft_chain *c, int K, int starts, ft_ranges *best, ft_ws_set *out, ft_ws_why *why,
+                         int *joint)
+{
+	ft_ws_opt o = {starts, FT_WS_OPT_GRADIENT, 0, 0};
+	return ft_ws_optimize_with(c, K, &o, best, out, why, joint);
+}
