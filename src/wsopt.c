@@ -5,6 +5,7 @@
 #include <gsl/gsl_multimin.h>
 #include <gsl/gsl_qrng.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include "ascent_impl.h"
@@ -317,10 +318,17 @@ static double climb_gradient(struct opt *o, double *x, double eps0, double eps_m
 	/* first-order stationary is not a maximum where the area has a
 	 * plateau or a convex kink: a compass search over single limits, steps
 	 * 1e-2 down to 1e-5 rad, takes the rises that remain, on areas at
-	 * the full tolerance (the trial one's error can hide them) */
+	 * the full tolerance (the trial one's error can hide them) where no
+	 * joint 2..n has physical limits (else a full area takes seconds: at
+	 * the trial tolerance) */
 	double keep = o->tol;
-	o->tol = 1e-10;
-	f = fx(o, x);
+	bool limited = false;
+	for (int j = 1; j < o->n; j++)
+		limited = limited || !is_free(&o->phys, j);
+	if (!limited) {
+		o->tol = 1e-10;
+		f = fx(o, x);
+	}
 	for (double step = 1e-2; step >= 1e-5 && !o->st; step /= 10)
 		for (bool moved = true; moved && !o->st;) {
 			moved = false;
@@ -444,11 +452,58 @@ static void limits_ranges(const struct opt *o, const double *lim, ft_ranges *r)
 		}
 }
 
+/* The starts, shared by the threads: each takes the next index, climbs
+ * with its own state (cache, counters) and files the result under the
+ * index, so that the best (the first of the largest) does not depend on
+ * the number of threads. */
+struct starts {
+	const struct opt *proto;
+	const double *points;   /* count x dim Halton points */
+	int count, next;
+	double *x, *f;          /* count x dim, count */
+	long evals, sets;
+	ft_status st;
+	pthread_mutex_t lock;
+};
+
+static void *start_worker(void *arg)
+{
+	struct starts *S = arg;
+	struct opt o = *S->proto;
+	long hits = 0, misses = 0;
+
+	o.cache = ft_ws_cache_new();
+	if (!o.cache)
+		o.st = FT_ENOMEM;
+	for (;;) {
+		pthread_mutex_lock(&S->lock);
+		int k = S->st || o.st ? S->count : S->next++;
+		pthread_mutex_unlock(&S->lock);
+		if (k >= S->count)
+			break;
+		double *x = S->x + (size_t)k * (size_t)o.dim;
+		start_point(&o, S->points + (size_t)k * (size_t)o.dim, x);
+		S->f[k] = climb_simplex(&o, x, 0.3, 1e-5);
+	}
+	if (o.cache)
+		ft_ws_cache_stats(o.cache, &hits, &misses);
+	ft_ws_cache_free(o.cache);
+	pthread_mutex_lock(&S->lock);
+	S->evals += o.evals;
+	S->sets += misses;
+	if (o.st && !S->st)
+		S->st = o.st;
+	pthread_mutex_unlock(&S->lock);
+	return NULL;
+}
+
+#define MAX_THREADS 64
+
 ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_ranges *best, ft_ws_set *out,
                               ft_ws_why *why, int *joint)
 {
 	struct opt o = {c, {{0}, {0}}, K, c->n, 2 * (c->n - 1), TRIAL_TOL, NULL, FT_OK, 0};
-	double x[MAX_DIM], bx[MAX_DIM], bf = -INFINITY;
+	double bx[MAX_DIM], bf = -INFINITY;
 	bool grad = opt->method == FT_WS_OPT_GRADIENT;
 	ft_ws_set s;
 	ft_status st;
@@ -462,26 +517,44 @@ ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_range
 		return st;
 	if (opt->starts < 1 || (!grad && opt->method != FT_WS_OPT_SIMPLEX))
 		return FT_EINVAL;
+	/* the starts: the simplex to a size of 1e-5 (it explores: a local
+	 * climb from each start finds smaller areas on the arms tried) */
+	struct starts S = {&o, NULL, opt->starts, 0, NULL, NULL, 0, 0, FT_OK, PTHREAD_MUTEX_INITIALIZER};
+	double *pts = malloc(sizeof(double) * (size_t)opt->starts * (size_t)o.dim);
+	S.x = malloc(sizeof(double) * (size_t)opt->starts * (size_t)o.dim);
+	S.f = malloc(sizeof(double) * (size_t)opt->starts);
 	gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_halton, (unsigned)o.dim);
 	o.cache = ft_ws_cache_new();
-	if (!q || !o.cache) {
+	if (!pts || !S.x || !S.f || !q || !o.cache) {
+		free(pts);
+		free(S.x);
+		free(S.f);
 		gsl_qrng_free(q);
 		ft_ws_cache_free(o.cache);
 		return FT_ENOMEM;
 	}
-	/* the starts: the simplex to a size of 1e-5 (it explores: a local
-	 * climb from each start finds smaller areas on the arms tried) */
-	for (int k = 0; k < opt->starts && o.st == FT_OK; k++) {
-		double p[MAX_DIM];
-		gsl_qrng_get(q, p);
-		start_point(&o, p, x);
-		double f = climb_simplex(&o, x, 0.3, 1e-5);
-		if (f > bf) {
-			bf = f;
-			memcpy(bx, x, sizeof x);
-		}
-	}
+	for (int k = 0; k < opt->starts; k++)
+		gsl_qrng_get(q, pts + (size_t)k * (size_t)o.dim);
 	gsl_qrng_free(q);
+	S.points = pts;
+	int threads = opt->threads < 1 ? 1 : opt->threads > MAX_THREADS ? MAX_THREADS : opt->threads, started = 0;
+	pthread_t tid[MAX_THREADS];
+	for (int t = 1; t < threads && t < opt->starts; t++)
+		if (pthread_create(&tid[started], NULL, start_worker, &S) == 0)
+			started++;
+	start_worker(&S);
+	for (int t = 0; t < started; t++)
+		pthread_join(tid[t], NULL);
+	o.st = S.st;
+	o.evals = S.evals;
+	for (int k = 0; k < opt->starts && !o.st; k++)
+		if (S.f[k] > bf) {
+			bf = S.f[k];
+			memcpy(bx, S.x + (size_t)k * (size_t)o.dim, sizeof(double) * (size_t)o.dim);
+		}
+	free(pts);
+	free(S.x);
+	free(S.f);
 	/* the best polished by the simplex, restarted with shrinking steps */
 	for (int round = 0; round < 3 && !o.st; round++)
 		climb_simplex(&o, bx, 0.05 / (1 << round * 2), 1e-10);
@@ -505,7 +578,7 @@ ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_range
 	ft_ws_cache_stats(o.cache, &hits, &misses);
 	ft_ws_cache_free(o.cache);
 	opt->evals = o.evals;
-	opt->set_evals = misses;
+	opt->set_evals = misses + S.sets;
 	if (o.st)
 		return o.st;
 	return ft_ws_tolerant(c, best, K, out, NULL, why, joint);
@@ -514,6 +587,6 @@ ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_range
 ft_status ft_ws_optimize(const ft_chain *c, int K, int starts, ft_ranges *best, ft_ws_set *out, ft_ws_why *why,
                          int *joint)
 {
-	ft_ws_opt o = {starts, FT_WS_OPT_GRADIENT, 0, 0};
+	ft_ws_opt o = {starts, FT_WS_OPT_GRADIENT, 1, 0, 0};
 	return ft_ws_optimize_with(c, K, &o, best, out, why, joint);
 }

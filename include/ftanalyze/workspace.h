@@ -97,18 +97,21 @@ ft_status ft_ws_tolerant(const ft_chain *c, const ft_ranges *art, int K, ft_ws_s
 
 /* Optimal artificial ranges: the ranges of joints 1 .. n-1 (joint 0 free)
  * inside the physical ones that maximize the failure-tolerant area, from
- * `starts` Halton points (deterministic).  The gradient method (the
- * default; Bader and Maciejewski 2020) climbs on the limits themselves,
- * projected onto the physical ranges and lo <= hi: central differences of
- * the area, one-sided ones where they disagree (a kink), an Armijo line
- * search, and where no coordinate step helps a gradient-sampling step
+ * `starts` Halton points (deterministic).  Both methods explore with a
+ * Nelder-Mead multistart (GSL nmsimplex2) on sin^2 maps of the ranges and
+ * polish the best with restarted simplices; the gradient method (the
+ * default; Bader and Maciejewski 2020) then climbs from there on the
+ * limits themselves, projected onto the physical ranges and lo <= hi:
+ * central differences of the area, where the one-sided ones disagree (a
+ * kink) the steeper one-sided ascent, an Armijo line search along the
+ * projected path; where that gives no rise, a gradient-sampling step
  * (Burke, Lewis and Overton 2005: the least-norm point of the hull of the
- * gradients sampled about the point, by Wolfe's algorithm) with a radius
- * that shrinks to 1e-6 rad; each start is climbed coarsely, the best ones
- * polished.  The simplex method is the earlier Nelder-Mead multistart on
- * sin^2 maps of the ranges (GSL nmsimplex2).  evals receives the area
- * evaluations made (the failure sets recomputed, with the cache that
- * finite differences hit, in set_evals). */
+ * gradients sampled about the point, by Wolfe's algorithm, ascent_impl.h)
+ * with a radius that shrinks to 1e-6 rad; last a compass search over
+ * single limits (steps 1e-2 .. 1e-5 rad), at the full tolerance where no
+ * joint 2..n is limited.  Its point replaces the simplex's if its area is
+ * larger.  Trial areas have a tolerance of 1e-7 of the reach.
+ * ft_ws_optimize: one thread. */
 typedef enum {
 	FT_WS_OPT_GRADIENT = 0,
 	FT_WS_OPT_SIMPLEX,
@@ -117,14 +120,18 @@ typedef enum {
 typedef struct {
 	int starts;             /* 1 .. */
 	ft_ws_opt_method method;
+	int threads;            /* the starts on this many threads (< 1: one); the
+	                         * result is the same for any number */
 	long evals;             /* out: trial areas evaluated */
-	long set_evals;         /* out: failure-set constraints computed (cache misses) */
+	long set_evals;         /* out: failure sets' radii computed (the others came
+	                         * from a cache keyed by their joints' ranges, one per
+	                         * thread: this count depends on threads) */
 } ft_ws_opt;
 
 ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *o, ft_ranges *best, ft_ws_set *out,
                               ft_ws_why *why, int *joint);
 
-/* ft_ws_optimize_with by the gradient method. */
+/* ft_ws_optimize_with by the gradient method, on one thread. */
 ft_status ft_ws_optimize(const ft_chain *c, int K, int starts, ft_ranges *best, ft_ws_set *out, ft_ws_why *why,
                          int *joint);
 

@@ -13,6 +13,7 @@
 #include "columns.h"
 #include "ftanalyze/diag.h"
 #include "ftanalyze/io.h"
+#include "ftanalyze/sweep.h"
 #include "ftanalyze/workspace.h"
 #include "ftanalyze/wsgrid.h"
 
@@ -33,6 +34,9 @@ void cmd_workspace_usage(FILE *f)
 	      "      --optimize        find the artificial limits that maximize the\n"
 	      "                        failure-tolerant area (instead of --artificial)\n"
 	      "      --starts N        the optimizer's starting points, 1 to 100000 (default 16)\n"
+	      "      --optimizer M     gradient (default: the simplex's best polished by a\n"
+	      "                        projected gradient ascent) or simplex (Nelder-Mead only)\n"
+	      "  -T, --threads N       threads for the optimizer's starts (default: every processor)\n"
 	      "  -k, --failures K      K joints lock at once, 1 to n - 2 (default 1)\n"
 	      "      --lock J@A,..     also the workspace after joints J lock at angles A (degrees)\n"
 	      "      --boundary FILE   the boundary circles (cells: the IN and UNKNOWN cells), for gnuplot\n"
@@ -47,15 +51,16 @@ void cmd_workspace_usage(FILE *f)
 	      "  -h, --help            this help\n", f);
 }
 
-enum { OPT_ARTIFICIAL = OPT_CMD_FIRST, OPT_OPTIMIZE, OPT_STARTS, OPT_LOCK, OPT_BOUNDARY, OPT_METHOD, OPT_DEPTH };
+enum { OPT_ARTIFICIAL = OPT_CMD_FIRST, OPT_OPTIMIZE, OPT_STARTS, OPT_LOCK, OPT_BOUNDARY, OPT_METHOD, OPT_DEPTH, OPT_OPTIMIZER };
 enum { METHOD_AUTO, METHOD_ANNULI, METHOD_GRID };
 
 struct opts {
 	cli_cols cols;
 	const char *artificial, *lock, *boundary;
-	bool optimize;
-	long starts, depth;
+	bool optimize, optimizer_given;
+	long starts, depth, threads;
 	int method;
+	ft_ws_opt_method optimizer;
 };
 
 static int take(void *ctx, int opt, const char *arg)
@@ -67,8 +72,17 @@ static int take(void *ctx, int opt, const char *arg)
 	case OPT_OPTIMIZE: o->optimize = true; return 0;
 	case OPT_STARTS: return cli_parse_int("--starts", arg, 1, 100000, &o->starts) ? EXIT_USAGE : 0;
 	case OPT_LOCK: o->lock = arg; return 0;
+	case 'T': return cli_parse_int("--threads", arg, 1, 64, &o->threads) ? EXIT_USAGE : 0;
 	case OPT_BOUNDARY: o->boundary = arg; return 0;
 	case OPT_DEPTH: return cli_parse_int("--depth", arg, 1, FT_WSG_DEPTH_MAX, &o->depth) ? EXIT_USAGE : 0;
+	case OPT_OPTIMIZER:
+		o->optimizer_given = true;
+		if (!strcmp(arg, "gradient") || !strcmp(arg, "simplex")) {
+			o->optimizer = arg[0] == 'g' ? FT_WS_OPT_GRADIENT : FT_WS_OPT_SIMPLEX;
+			return 0;
+		}
+		ft_error("--optimizer: '%s' is not gradient or simplex", arg);
+		return EXIT_USAGE;
 	case OPT_METHOD:
 		if (!strcmp(arg, "auto") || !strcmp(arg, "annuli") || !strcmp(arg, "grid")) {
 			o->method = arg[0] == 'a' ? (arg[1] == 'u' ? METHOD_AUTO : METHOD_ANNULI) : METHOD_GRID;
@@ -404,6 +418,8 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 		{"artificial", required_argument, NULL, OPT_ARTIFICIAL},
 		{"optimize", no_argument, NULL, OPT_OPTIMIZE},
 		{"starts", required_argument, NULL, OPT_STARTS},
+		{"optimizer", required_argument, NULL, OPT_OPTIMIZER},
+		{"threads", required_argument, NULL, 'T'},
 		{"failures", required_argument, NULL, 'k'},
 		{"lock", required_argument, NULL, OPT_LOCK},
 		{"boundary", required_argument, NULL, OPT_BOUNDARY},
@@ -411,7 +427,7 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 		{"depth", required_argument, NULL, OPT_DEPTH},
 		CLI_OPT_FORMAT, CLI_OPT_PROVENANCE, CLI_OPT_PRECISION, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
 	};
-	static const cli_command cmd = {"workspace", ":k:f:P:o:h", lo, cmd_workspace_usage, false, NULL};
+	static const cli_command cmd = {"workspace", ":k:T:f:P:o:h", lo, cmd_workspace_usage, false, NULL};
 	struct opts o = {.starts = 16, .depth = FT_WSG_DEPTH_DEFAULT};
 	ft_chain c;
 	ft_ranges art, phys;
@@ -427,6 +443,10 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 		return rc;
 	if ((rc = cli_cols_side_output(&o.cols, "--boundary", o.boundary)))
 		return rc;
+	if (o.optimizer_given && !o.optimize) {
+		ft_error("workspace: --optimizer chooses --optimize's method: give --optimize too");
+		return EXIT_USAGE;
+	}
 	if (o.optimize && o.artificial) {
 		ft_error("workspace: --optimize finds the artificial limits: give it or --artificial, not both");
 		return EXIT_USAGE;
@@ -458,8 +478,9 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 	st = ft_ws_reachable(&c, &phys, &reach, &why, &joint);
 	if ((rc = ws_failed(st, why, joint, &c, K)))
 		return rc;
+	ft_ws_opt oo = {(int)o.starts, o.optimizer, o.threads ? (int)o.threads : ft_sweep_processors(), 0, 0};
 	if (o.optimize) {
-		st = ft_ws_optimize(&c, K, (int)o.starts, &art, &tol, &why, &joint);
+		st = ft_ws_optimize_with(&c, K, &oo, &art, &tol, &why, &joint);
 		if ((rc = ws_failed(st, why, joint, &c, K)))
 			return rc;
 	}
@@ -486,6 +507,11 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 		fputs("# artificial limits (degrees; - for the physical range):", f);
 		range_text(f, &art, &phys, c.n);
 		fprintf(f, "%s\n", o.optimize ? " (optimal, --optimize)" : "");
+		if (o.optimize)
+			fprintf(f, "# optimizer: %s from %d Halton starts; %ld trial areas evaluated\n",
+			        oo.method == FT_WS_OPT_SIMPLEX ? "Nelder-Mead simplex (GSL nmsimplex2) on sin^2 maps of the ranges" :
+			        "Nelder-Mead simplex multistart, its best polished by a projected gradient ascent on the limits "
+			        "(gradient sampling at kinks, a compass search last)", oo.starts, oo.evals);
 		fprintf(f, "# %d joint%s lock%s at once (%ld failure sets), anywhere inside their artificial ranges; joint 1 "
 		        "turns freely, so each workspace is a union of annuli\n", K, K == 1 ? "" : "s", K == 1 ? "s" : "",
 		        ft_measure_subset_count(c.n, K));

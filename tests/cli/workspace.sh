@@ -52,6 +52,21 @@ a1=$(awk '$1 == "tolerant" { print $7 }' "$tmp/o"); a2=$(awk '$1 == "tolerant" {
 awk -v a="$a1" -v b="$a2" 'BEGIN { exit !(a > 2.6 && (a - b)^2 < 1e-16) }'
 check "the optimal limits ($lim) read back give the same area ($a1)" test $? -eq 0
 
+grep -q '^# optimizer: Nelder-Mead simplex multistart, its best polished by a projected gradient ascent on the limits (gradient sampling at kinks, a compass search last) from 16 Halton starts; [0-9]* trial areas evaluated$' "$tmp/o"
+check "--optimize: the header names the optimizer and counts its evaluations" test $? -eq 0
+# the simplex alone reaches no larger area; the closed form 2 pi (sqrt 2 - 1) bounds both
+"$FT" workspace --optimize --optimizer simplex -P 17 >"$tmp/os"
+check "--optimizer simplex runs" test $? -eq 0
+a3=$(awk '$1 == "tolerant" { print $7 }' "$tmp/os")
+awk -v g="$a1" -v s="$a3" 'BEGIN { w = 2 * atan2(0, -1) * (sqrt(2) - 1); exit !(s <= g + 1e-12 && (g - w)^2 < 1e-16 && (s - w)^2 < 1e-14) }'
+check "--optimizer simplex: area $a3 <= the gradient method's $a1, both 2 pi (sqrt 2 - 1) to 1e-7 and 1e-8" test $? -eq 0
+"$FT" workspace --optimize -P 17 -T 1 >"$tmp/o1"
+cmp -s "$tmp/o1" "$tmp/o"
+check "--optimize -T 1: the same bytes as on every processor" test $? -eq 0
+fails 2 "$P --optimizer: 'newton' is not gradient or simplex" "--optimizer: bad" "$FT" workspace --optimize --optimizer newton
+fails 2 "$P workspace: --optimizer chooses --optimize's method: give --optimize too" "--optimizer without --optimize" \
+	"$FT" workspace --optimizer simplex
+
 # csv and the boundary circles
 "$FT" workspace --artificial -,90:105,90:115 -f csv --boundary "$tmp/b" >"$tmp/c"
 awk -F, 'NR == 1 { if ($0 != "set,annulus,centre_x,centre_y,r_in,r_out,area,area_error") bad = 1; next }

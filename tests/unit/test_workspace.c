@@ -509,14 +509,15 @@ static void test_optimal_limits(void **state)
 	 * r >= sqrt 2 - 1 */
 	assert_close(area, 2 * PI * (sqrt(2) - 1), 1e-7);
 	/* the simplex method alone: no larger area, more or as many evaluations */
-	ft_ws_opt so = {16, FT_WS_OPT_SIMPLEX, 0, 0}, go = {16, FT_WS_OPT_GRADIENT, 0, 0};
+	ft_ws_opt so = {16, FT_WS_OPT_SIMPLEX, 1, 0, 0}, go = {16, FT_WS_OPT_GRADIENT, 3, 0, 0};
 	ft_ranges b2;
 	ft_ws_set s2;
 	assert_int_equal(ft_ws_optimize_with(&c, 1, &so, &b2, &s2, &why, &joint), FT_OK);
 	assert_int_equal(ft_ws_optimize_with(&c, 1, &go, &b2, &t, &why, &joint), FT_OK);
 	print_message("# simplex %.12g (%ld evaluations), gradient %.12g (%ld)\n", (s2.area.lo + s2.area.hi) / 2,
 	              so.evals, (t.area.lo + t.area.hi) / 2, go.evals);
-	assert_close((t.area.lo + t.area.hi) / 2, area, 1e-12);
+	/* on 3 threads: the same area as on one */
+	assert_true((t.area.lo + t.area.hi) / 2 == area);
 	assert_true(so.evals > 0 && go.evals > 0);
 	assert_true((s2.area.lo + s2.area.hi) / 2 <= area + 1e-9);
 }
@@ -569,7 +570,7 @@ static void test_optimal_limits_4link(void **state)
 	assert_int_equal(ft_ws_optimize(&c, 1, 2, &best, &s, &why, &joint), FT_OK);
 	print_message("# 4 unit links, K = 1: %.12g\n", (s.area.lo + s.area.hi) / 2);
 	assert_close((s.area.lo + s.area.hi) / 2, 4 * PI, 1e-7);
-	ft_ws_opt o = {16, FT_WS_OPT_GRADIENT, 0, 0};
+	ft_ws_opt o = {16, FT_WS_OPT_GRADIENT, 2, 0, 0};
 	ft_status st = ft_ws_optimize_with(&c, 2, &o, &best, &s, &why, &joint);
 	assert_true(st == FT_OK || st == FT_ELIMIT);
 	double area = (s.area.lo + s.area.hi) / 2;
