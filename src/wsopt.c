@@ -156,12 +156,11 @@ static void tangent(const struct opt *o, const double *x, double *g)
 
 /* Differences of step h in each coordinate at x (f = its score): the
  * one-sided slopes up (forward) and dn (backward), where the step stays
- * allowed (else NAN).  rule (may be NULL) receives, per coordinate, the
- * central difference where the two agree, else the steeper of the two
- * one-sided ascents (0 at a maximum's kink), the forward or backward one
- * alone where only it is allowed; grad (may be NULL) the central
- * difference, or the one-sided one where only it is allowed, or 0.
- * *kinks: the coordinates whose slopes disagree. */
+ * allowed (else NAN).  grad (may be NULL) receives, per coordinate, the
+ * central difference, or the one-sided one where only it is allowed, or
+ * 0; rule (may be NULL) the same but 0 where a one-sided slope alone
+ * descends (an ascent direction inside the ranges).  *kinks: the
+ * coordinates whose two slopes disagree by more than 2 % and round-off. */
 static void slopes(struct opt *o, const double *x, double f, double h, double *rule, double *grad, int *kinks)
 {
 	double y[MAX_DIM];
@@ -182,14 +181,9 @@ static void slopes(struct opt *o, const double *x, double f, double h, double *r
 			dn = (f - fx(o, y)) / h;
 		double r, g;
 		if (!isnan(up) && !isnan(dn)) {
-			g = (up + dn) / 2;
-			if (fabs(up - dn) <= 0.02 * (fabs(up) + fabs(dn)) + noise) {
-				r = g;
-			} else {
-				double rise = fmax(up, 0), fall = fmax(-dn, 0);
-				r = rise >= fall ? rise : -fall;
+			r = g = (up + dn) / 2;
+			if (fabs(up - dn) > 0.02 * (fabs(up) + fabs(dn)) + noise)
 				++*kinks;
-			}
 		} else if (!isnan(up)) {
 			g = up;
 			r = fmax(up, 0);
@@ -281,9 +275,14 @@ static int sample_step(struct opt *o, double *x, double *f, double eps, double h
 	return line_search(o, x, f, p, &t, 1e-3 * eps, true);
 }
 
-/* Climb from x: coordinate-rule steps while one rises, gradient-sampling
- * steps where none does, the radius shrinking tenfold from eps0 to
- * eps_min at each failure; at most max_iter line searches.  Returns f. */
+/* Climb from x: projected gradient steps (central differences) where no
+ * coordinate shows a kink (one-sided differences that disagree), else, or
+ * where the line search finds no rise, gradient-sampling steps, whose
+ * radius doubles after a rise (to eps0 at most) and shrinks tenfold after
+ * a failure, down to eps_min; at most max_iter steps; then the compass
+ * search.  (Stepping along the one-sided ascents at kinks, coordinate by
+ * coordinate, zigzagged along the ridges where radii tie: on four unit
+ * links, K = 2, it ended at a third less area.)  Returns f. */
 static double climb_gradient(struct opt *o, double *x, double eps0, double eps_min, int max_iter)
 {
 	double f = fx(o, x), r[MAX_DIM], t = INFINITY, eps = eps0;

@@ -102,9 +102,9 @@ ft_status ft_ws_tolerant(const ft_chain *c, const ft_ranges *art, int K, ft_ws_s
  * polish the best with restarted simplices; the gradient method (the
  * default; Bader and Maciejewski 2020) then climbs from there on the
  * limits themselves, projected onto the physical ranges and lo <= hi:
- * central differences of the area, where the one-sided ones disagree (a
- * kink) the steeper one-sided ascent, an Armijo line search along the
- * projected path; where that gives no rise, a gradient-sampling step
+ * central differences of the area and an Armijo line search along the
+ * projected path; where the one-sided differences disagree (a kink) or
+ * that gives no rise, a gradient-sampling step
  * (Burke, Lewis and Overton 2005: the least-norm point of the hull of the
  * gradients sampled about the point, by Wolfe's algorithm, ascent_impl.h)
  * with a radius that shrinks to 1e-6 rad; last a compass search over
