@@ -15,6 +15,7 @@
 
 #define TWO_PI (2 * FT_PI)
 #define TRIAL_TOL 1e-7          /* the trial areas' tolerance on the radii, relative to the reach */
+#define EXPLORE_TOL 1e-5        /* the starts' where some joint 2..n is limited (gradient method) */
 #define MAX_DIM (2 * (FT_MAX_LINKS - 1))
 
 static bool is_free(const ft_ranges *r, int j) { return r->hi[j] - r->lo[j] >= TWO_PI * (1 - 1e-15); }
@@ -517,8 +518,17 @@ ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_range
 	if (opt->starts < 1 || (!grad && opt->method != FT_WS_OPT_SIMPLEX))
 		return FT_EINVAL;
 	/* the starts: the simplex to a size of 1e-5 (it explores: a local
-	 * climb from each start finds smaller areas on the arms tried) */
-	struct starts S = {&o, NULL, opt->starts, 0, NULL, NULL, 0, 0, FT_OK, PTHREAD_MUTEX_INITIALIZER};
+	 * climb from each start finds smaller areas on the arms tried); for
+	 * the gradient method where some joint 2..n is limited, whose trial
+	 * areas (a branch and bound over the lock angles around one over the
+	 * joints) cost tens of milliseconds, at a tolerance of 1e-5 */
+	bool limited = false;
+	for (int j = 1; j < o.n; j++)
+		limited = limited || !is_free(&o.phys, j);
+	struct opt explore = o;
+	if (grad && limited)
+		explore.tol = EXPLORE_TOL;
+	struct starts S = {&explore, NULL, opt->starts, 0, NULL, NULL, 0, 0, FT_OK, PTHREAD_MUTEX_INITIALIZER};
 	double *pts = malloc(sizeof(double) * (size_t)opt->starts * (size_t)o.dim);
 	S.x = malloc(sizeof(double) * (size_t)opt->starts * (size_t)o.dim);
 	S.f = malloc(sizeof(double) * (size_t)opt->starts);
