@@ -67,6 +67,26 @@ fails 2 "$P --optimizer: 'newton' is not gradient or simplex" "--optimizer: bad"
 fails 2 "$P workspace: --optimizer chooses --optimize's method: give --optimize too" "--optimizer without --optimize" \
 	"$FT" workspace --optimizer simplex
 
+# a physical limit on joint 3 (the lock-angle branch and bound): the optimum
+# read back is a local maximum, no change of 1e-3 rad in one limit raising
+# its area by more than 1e-7 of it
+"$FT" --limits -,-,-150:150 workspace --optimize --starts 2 -P 17 >"$tmp/ol"
+check "--optimize with joint 3 limited runs" test $? -eq 0
+set -- $(sed -n 's/^# artificial limits (degrees; - for the physical range): \(.*\) (optimal, --optimize)$/\1/p' "$tmp/ol")
+al=$(awk '$1 == "tolerant" { s += $7 } END { printf "%.17g", s }' "$tmp/ol")
+bad=0 tried=0
+for i in 1 2 3 4; do
+	for sg in -1 1; do
+		art=$(echo "$2 $3" | awk -v i=$i -v sg=$sg '{ split($1 ":" $2, v, ":"); v[i] += sg * 0.001 * 180 / atan2(0, -1)
+			if (v[1] > v[2] || v[3] > v[4] || v[3] < -150 || v[4] > 150) print "skip"; else printf "-,%.17g:%.17g,%.17g:%.17g", v[1], v[2], v[3], v[4] }')
+		[ "$art" = skip ] && continue
+		a=$("$FT" --limits -,-,-150:150 workspace --artificial "$art" -P 17 | awk '$1 == "tolerant" { s += $7 } END { printf "%.17g", s }')
+		awk -v a="$a" -v b="$al" 'BEGIN { exit !(a <= b * (1 + 1e-7)) }' || bad=1
+		tried=$((tried + 1))
+	done
+done
+check "--optimize with joint 3 limited: area $al > 0.4, a local maximum ($tried changes of 1e-3 rad)" test $bad -eq 0 -a $tried -ge 4 -a "$(awk -v a="$al" 'BEGIN { print (a > 0.4) }')" -eq 1
+
 # csv and the boundary circles
 "$FT" workspace --artificial -,90:105,90:115 -f csv --boundary "$tmp/b" >"$tmp/c"
 awk -F, 'NR == 1 { if ($0 != "set,annulus,centre_x,centre_y,r_in,r_out,area,area_error") bad = 1; next }
