@@ -110,7 +110,10 @@ ft_status ft_ws_tolerant(const ft_chain *c, const ft_ranges *art, int K, ft_ws_s
  * with a radius that shrinks to 1e-6 rad; last a compass search over
  * single limits (steps 1e-2 .. 1e-5 rad), at the full tolerance where no
  * joint 2..n is limited.  Its point replaces the simplex's if its area is
- * larger.  Trial areas have a tolerance of 1e-7 of the reach.
+ * larger.  Trial areas have a tolerance of 1e-7 of the reach (the
+ * gradient method's starts 1e-5 where a joint 2..n is limited: each trial
+ * area there is a branch and bound over lock angles around one over the
+ * joints).
  * ft_ws_optimize: one thread. */
 typedef enum {
 	FT_WS_OPT_GRADIENT = 0,
