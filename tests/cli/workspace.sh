@@ -52,6 +52,41 @@ a1=$(awk '$1 == "tolerant" { print $7 }' "$tmp/o"); a2=$(awk '$1 == "tolerant" {
 awk -v a="$a1" -v b="$a2" 'BEGIN { exit !(a > 2.6 && (a - b)^2 < 1e-16) }'
 check "the optimal limits ($lim) read back give the same area ($a1)" test $? -eq 0
 
+grep -q '^# optimizer: Nelder-Mead simplex multistart, its best polished by a projected gradient ascent on the limits (gradient sampling at kinks, a compass search last) from 16 Halton starts; [0-9]* trial areas evaluated$' "$tmp/o"
+check "--optimize: the header names the optimizer and counts its evaluations" test $? -eq 0
+# the simplex alone reaches no larger area; the closed form 2 pi (sqrt 2 - 1) bounds both
+"$FT" workspace --optimize --optimizer simplex -P 17 >"$tmp/os"
+check "--optimizer simplex runs" test $? -eq 0
+a3=$(awk '$1 == "tolerant" { print $7 }' "$tmp/os")
+awk -v g="$a1" -v s="$a3" 'BEGIN { w = 2 * atan2(0, -1) * (sqrt(2) - 1); exit !(s <= g + 1e-12 && (g - w)^2 < 1e-16 && (s - w)^2 < 1e-14) }'
+check "--optimizer simplex: area $a3 <= the gradient method's $a1, both 2 pi (sqrt 2 - 1) to 1e-7 and 1e-8" test $? -eq 0
+"$FT" workspace --optimize -P 17 -T 1 >"$tmp/o1"
+cmp -s "$tmp/o1" "$tmp/o"
+check "--optimize -T 1: the same bytes as on every processor" test $? -eq 0
+fails 2 "$P --optimizer: 'newton' is not gradient or simplex" "--optimizer: bad" "$FT" workspace --optimize --optimizer newton
+fails 2 "$P workspace: --optimizer chooses --optimize's method: give --optimize too" "--optimizer without --optimize" \
+	"$FT" workspace --optimizer simplex
+
+# a physical limit on joint 3 (the lock-angle branch and bound): the optimum
+# read back is a local maximum, no change of 1e-3 rad in one limit raising
+# its area by more than 1e-7 of it
+"$FT" --limits -,-,-150:150 workspace --optimize --starts 2 -P 17 >"$tmp/ol"
+check "--optimize with joint 3 limited runs" test $? -eq 0
+set -- $(sed -n 's/^# artificial limits (degrees; - for the physical range): \(.*\) (optimal, --optimize)$/\1/p' "$tmp/ol")
+al=$(awk '$1 == "tolerant" { s += $7 } END { printf "%.17g", s }' "$tmp/ol")
+bad=0 tried=0
+for i in 1 2 3 4; do
+	for sg in -1 1; do
+		art=$(echo "$2 $3" | awk -v i=$i -v sg=$sg '{ split($1 ":" $2, v, ":"); v[i] += sg * 0.001 * 180 / atan2(0, -1)
+			if (v[1] > v[2] || v[3] > v[4] || v[3] < -150 || v[4] > 150) print "skip"; else printf "-,%.17g:%.17g,%.17g:%.17g", v[1], v[2], v[3], v[4] }')
+		[ "$art" = skip ] && continue
+		a=$("$FT" --limits -,-,-150:150 workspace --artificial "$art" -P 17 | awk '$1 == "tolerant" { s += $7 } END { printf "%.17g", s }')
+		awk -v a="$a" -v b="$al" 'BEGIN { exit !(a <= b * (1 + 1e-7)) }' || bad=1
+		tried=$((tried + 1))
+	done
+done
+check "--optimize with joint 3 limited: area $al > 0.4, a local maximum ($tried changes of 1e-3 rad)" test $bad -eq 0 -a $tried -ge 4 -a "$(awk -v a="$al" 'BEGIN { print (a > 0.4) }')" -eq 1
+
 # csv and the boundary circles
 "$FT" workspace --artificial -,90:105,90:115 -f csv --boundary "$tmp/b" >"$tmp/c"
 awk -F, 'NR == 1 { if ($0 != "set,annulus,centre_x,centre_y,r_in,r_out,area,area_error") bad = 1; next }
