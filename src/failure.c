@@ -7,6 +7,7 @@
 #include "ftanalyze/failure.h"
 #include "ftanalyze/simulate.h"
 #include "ftanalyze/workspace.h"
+#include "workspace_impl.h"
 
 static void pivot_distances(const ft_chain *c, int m, double *dlo, double *dhi);
 
@@ -332,43 +333,6 @@ static double dbox_descend(const struct dbox *b, double *phi, double g)
 	return g;
 }
 
-struct dnode {
-	double ub;
-	int slot;
-};
-
-static void dheap_push(struct dnode *h, long *n, struct dnode x)
-{
-	long i = (*n)++;
-
-	while (i > 0 && h[(i - 1) / 2].ub < x.ub) {
-		h[i] = h[(i - 1) / 2];
-		i = (i - 1) / 2;
-	}
-	h[i] = x;
-}
-
-static struct dnode dheap_pop(struct dnode *h, long *n)
-{
-	struct dnode top = h[0], x = h[--*n];
-	long i = 0;
-
-	for (;;) {
-		long c = 2 * i + 1;
-		if (c >= *n)
-			break;
-		if (c + 1 < *n && h[c + 1].ub > h[c].ub)
-			c++;
-		if (h[c].ub <= x.ub)
-			break;
-		h[i] = h[c];
-		i = c;
-	}
-	if (*n > 0)
-		h[i] = x;
-	return top;
-}
-
 #define DBOX_STEPS 20000L       /* boxes split at most by one search */
 
 enum { DB_BUDGET = -1, DB_MISS = 0, DB_HIT = 1, DB_VALUE = 2 };
@@ -386,7 +350,7 @@ static int dbox_search(const struct dbox *b, int sense, double hit, double miss,
 	int d = b->d, ret = DB_BUDGET;
 	long cap = 0, nh = 0, nfree = 0, used = 0, steps = 0;
 	double *pool = NULL, phi[FT_MAX_LINKS], px[FT_MAX_LINKS + 1], py[FT_MAX_LINKS + 1], stuck = -INFINITY;
-	struct dnode *heap = NULL;
+	ft_bb_node *heap = NULL;
 	int *free_slot = NULL;
 
 	*best = -INFINITY;
@@ -405,22 +369,22 @@ static int dbox_search(const struct dbox *b, int sense, double hit, double miss,
 		pool[d + v] = b->w[b->var[v]] / 2;
 	}
 	used = 1;
-	dheap_push(heap, &nh, (struct dnode){INFINITY, 0});
+	ft_bb_push(heap, &nh, (ft_bb_node){INFINITY, 0});
 	while (nh > 0) {
-		struct dnode nd = dheap_pop(heap, &nh);
+		ft_bb_node nd = ft_bb_pop(heap, &nh);
 		double *c = pool + (size_t)nd.slot * 2 * (size_t)d, *h = c + d, ub;
 		if (fmax(nd.ub, stuck) < miss) {
-			dheap_push(heap, &nh, nd);
+			ft_bb_push(heap, &nh, nd);
 			ret = DB_MISS;
 			break;
 		}
 		if (fmax(nd.ub, stuck) - *best <= tol) {
-			dheap_push(heap, &nh, nd);
+			ft_bb_push(heap, &nh, nd);
 			ret = DB_VALUE;
 			break;
 		}
 		if (++steps > DBOX_STEPS) {
-			dheap_push(heap, &nh, nd);
+			ft_bb_push(heap, &nh, nd);
 			break;
 		}
 		int split;
@@ -448,14 +412,14 @@ static int dbox_search(const struct dbox *b, int sense, double hit, double miss,
 			double *p2 = realloc(pool, sizeof(double) * 2 * (size_t)d * (size_t)cap * 2);
 			if (p2)
 				pool = p2;
-			struct dnode *h2 = p2 ? realloc(heap, sizeof *heap * (size_t)cap * 2) : NULL;
+			ft_bb_node *h2 = p2 ? realloc(heap, sizeof *heap * (size_t)cap * 2) : NULL;
 			if (h2)
 				heap = h2;
 			int *f2 = h2 ? realloc(free_slot, sizeof *free_slot * (size_t)cap * 2) : NULL;
 			if (f2)
 				free_slot = f2;
 			if (!f2) {
-				dheap_push(heap, &nh, (struct dnode){ub, nd.slot});
+				ft_bb_push(heap, &nh, (ft_bb_node){ub, nd.slot});
 				break;
 			}
 			cap *= 2;
@@ -469,8 +433,8 @@ static int dbox_search(const struct dbox *b, int sense, double hit, double miss,
 		h2[split] = h[split];
 		c[split] -= h[split];
 		c2[split] += h[split];
-		dheap_push(heap, &nh, (struct dnode){ub, nd.slot});
-		dheap_push(heap, &nh, (struct dnode){ub, slot2});
+		ft_bb_push(heap, &nh, (ft_bb_node){ub, nd.slot});
+		ft_bb_push(heap, &nh, (ft_bb_node){ub, slot2});
 	}
 	if (nh == 0 && ret == DB_BUDGET)        /* every box bounded or stuck */
 		ret = stuck < miss ? DB_MISS : stuck - *best <= tol ? DB_VALUE : DB_BUDGET;

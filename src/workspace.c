@@ -264,41 +264,6 @@ static void split_box(double *pool, int d, int from, int to, int cut)
 	c2[cut] += h[cut];
 }
 
-struct node {
-	double ub;
-	int slot;
-};
-
-static void heap_push(struct node *h, long *n, struct node x)
-{
-	long i = (*n)++;
-	while (i > 0 && h[(i - 1) / 2].ub < x.ub) {
-		h[i] = h[(i - 1) / 2];
-		i = (i - 1) / 2;
-	}
-	h[i] = x;
-}
-
-static struct node heap_pop(struct node *h, long *n)
-{
-	struct node top = h[0], x = h[--*n];
-	long i = 0;
-	for (;;) {
-		long c = 2 * i + 1;
-		if (c >= *n)
-			break;
-		if (c + 1 < *n && h[c + 1].ub > h[c].ub)
-			c++;
-		if (h[c].ub <= x.ub)
-			break;
-		h[i] = h[c];
-		i = c;
-	}
-	if (*n > 0)
-		h[i] = x;
-	return top;
-}
-
 #define MAX_BOXES (1L << 16)
 #define MAX_STEPS 400000L
 
@@ -311,7 +276,7 @@ static ft_status dist_bb(const struct dist *s, const ft_ranges *box, int sense, 
 	int d = s->d;
 	long cap = 256;         /* boxes allocated, doubled as needed up to MAX_BOXES */
 	double *pool = malloc(sizeof(double) * 2 * (size_t)d * (size_t)cap + 1);
-	struct node *heap = malloc(sizeof *heap * (size_t)cap);
+	ft_bb_node *heap = malloc(sizeof *heap * (size_t)cap);
 	int *free_slot = malloc(sizeof(int) * (size_t)cap);
 	long nh = 0, nfree = 0, used = 0, steps = 0;
 	double th[FT_MAX_LINKS] = {0}, g[FT_MAX_LINKS], best = -INFINITY, floor_ub = -INFINITY;
@@ -336,10 +301,10 @@ static ft_status dist_bb(const struct dist *s, const ft_ranges *box, int sense, 
 			h[v] = w / 2;
 		}
 		used = 1;
-		heap_push(heap, &nh, (struct node){INFINITY, 0});
+		ft_bb_push(heap, &nh, (ft_bb_node){INFINITY, 0});
 	}
 	while (nh > 0) {
-		struct node nd = heap_pop(heap, &nh);
+		ft_bb_node nd = ft_bb_pop(heap, &nh);
 		double *c = pool + (size_t)nd.slot * 2 * (size_t)d, *h = c + d;
 		/* stop when the bracket in distance is narrow enough */
 		double ub = fmax(nd.ub, floor_ub);
@@ -347,7 +312,7 @@ static ft_status dist_bb(const struct dist *s, const ft_ranges *box, int sense, 
 			double a = sense > 0 ? sqrt(fmax(best, 0)) : sqrt(fmax(-ub, 0));
 			double b = sense > 0 ? sqrt(fmax(ub, 0)) : best_rho;
 			if (b - a <= tol || (sense < 0 && b <= tol)) {
-				heap_push(heap, &nh, nd);
+				ft_bb_push(heap, &nh, nd);
 				break;
 			}
 		}
@@ -356,7 +321,7 @@ static ft_status dist_bb(const struct dist *s, const ft_ranges *box, int sense, 
 			continue;
 		}
 		if (++steps > max_steps) {
-			heap_push(heap, &nh, nd);
+			ft_bb_push(heap, &nh, nd);
 			st = FT_ELIMIT;
 			break;
 		}
@@ -427,7 +392,7 @@ static ft_status dist_bb(const struct dist *s, const ft_ranges *box, int sense, 
 			double *p2 = realloc(pool, sizeof(double) * 2 * (size_t)d * (size_t)cap * 2 + 1);
 			if (p2)
 				pool = p2;
-			struct node *h2 = p2 ? realloc(heap, sizeof *heap * (size_t)cap * 2) : NULL;
+			ft_bb_node *h2 = p2 ? realloc(heap, sizeof *heap * (size_t)cap * 2) : NULL;
 			if (h2)
 				heap = h2;
 			int *f2 = h2 ? realloc(free_slot, sizeof(int) * (size_t)cap * 2) : NULL;
@@ -446,13 +411,13 @@ static ft_status dist_bb(const struct dist *s, const ft_ranges *box, int sense, 
 		else if (used < cap)
 			slot2 = (int)used++;
 		else {
-			heap_push(heap, &nh, (struct node){bound, nd.slot});
+			ft_bb_push(heap, &nh, (ft_bb_node){bound, nd.slot});
 			st = FT_ELIMIT;
 			break;
 		}
 		split_box(pool, d, nd.slot, slot2, cut);
-		heap_push(heap, &nh, (struct node){bound, nd.slot});
-		heap_push(heap, &nh, (struct node){bound, slot2});
+		ft_bb_push(heap, &nh, (ft_bb_node){bound, nd.slot});
+		ft_bb_push(heap, &nh, (ft_bb_node){bound, slot2});
 	}
 	double ub = floor_ub;
 	for (long i = 0; i < nh; i++)
@@ -622,7 +587,7 @@ static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minma
 	/* two searches: sense 0 for max dmin, 1 for min dmax (as max of -dmax) */
 	for (int sense = 0; sense < 2; sense++) {
 		double *pool = malloc(sizeof(double) * 2 * (size_t)(d ? d : 1) * CAP);
-		struct node *heap = malloc(sizeof *heap * CAP);
+		ft_bb_node *heap = malloc(sizeof *heap * CAP);
 		long nh = 0, used = 1, steps = 0;
 		double best = -INFINITY;
 		if (!pool || !heap) {
@@ -636,16 +601,16 @@ static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minma
 			pool[v] = x->art->lo[a] + w / 2;
 			pool[d + v] = w / 2;
 		}
-		heap_push(heap, &nh, (struct node){INFINITY, 0});
+		ft_bb_push(heap, &nh, (ft_bb_node){INFINITY, 0});
 		while (nh > 0) {
-			struct node nd = heap_pop(heap, &nh);
+			ft_bb_node nd = ft_bb_pop(heap, &nh);
 			double *cc = pool + (size_t)nd.slot * 2 * (size_t)d, *h = cc + d;
 			if (nd.ub - best <= 10 * x->tol * R[x->from]) {
-				heap_push(heap, &nh, nd);
+				ft_bb_push(heap, &nh, nd);
 				break;
 			}
 			if (++steps > CAP / 2 || used >= CAP) {
-				heap_push(heap, &nh, nd);
+				ft_bb_push(heap, &nh, nd);
 				st = FT_ELIMIT;
 				break;
 			}
@@ -674,8 +639,8 @@ static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minma
 			if (bound <= best)
 				continue;
 			split_box(pool, d, nd.slot, (int)used, cut);
-			heap_push(heap, &nh, (struct node){bound, nd.slot});
-			heap_push(heap, &nh, (struct node){bound, (int)used++});
+			ft_bb_push(heap, &nh, (ft_bb_node){bound, nd.slot});
+			ft_bb_push(heap, &nh, (ft_bb_node){bound, (int)used++});
 		}
 		double ub = best;
 		for (long i = 0; i < nh; i++)

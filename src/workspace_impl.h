@@ -38,4 +38,45 @@ void ft_ws_cache_stats(const ft_ws_cache *k, long *hits, long *misses);
 ft_status ft_ws_tolerant_at(const ft_chain *c, const ft_ranges *art, int K, double tol, ft_ws_cache *cache,
                             ft_ws_set *out, unsigned *worst, ft_ws_why *why, int *joint);
 
+/* A max-heap of branch-and-bound boxes by their upper bound ub (slot: the
+ * box's place in the caller's pool), for the searches of workspace.c and
+ * failure.c.  Written here, not taken from a library: neither GSL nor libc
+ * has a priority queue. */
+typedef struct {
+	double ub;
+	int slot;
+} ft_bb_node;
+
+static inline void ft_bb_push(ft_bb_node *h, long *n, ft_bb_node x)
+{
+	long i = (*n)++;
+
+	while (i > 0 && h[(i - 1) / 2].ub < x.ub) {
+		h[i] = h[(i - 1) / 2];
+		i = (i - 1) / 2;
+	}
+	h[i] = x;
+}
+
+static inline ft_bb_node ft_bb_pop(ft_bb_node *h, long *n)
+{
+	ft_bb_node top = h[0], x = h[--*n];
+	long i = 0;
+
+	for (;;) {
+		long c = 2 * i + 1;
+		if (c >= *n)
+			break;
+		if (c + 1 < *n && h[c + 1].ub > h[c].ub)
+			c++;
+		if (h[c].ub <= x.ub)
+			break;
+		h[i] = h[c];
+		i = c;
+	}
+	if (*n > 0)
+		h[i] = x;
+	return top;
+}
+
 #endif
