@@ -161,6 +161,34 @@ static int run_inline(const ft_rows *r, char *buf)
 	return rc;
 }
 
+/* With as many threads as processors to run on, thread q (the calling
+ * thread is the last) is bound to the q-th of them for the run, *saved the
+ * calling thread's processors before.  Unbound, the scheduler often put
+ * both threads of a 2-thread run on one core beside a CPU-bound process
+ * on the other, for the whole run: two threads then did less than one.
+ * Bound, the other process shares a core with one thread, and the run has
+ * one and a half cores.  False (nothing bound) with fewer threads. */
+static bool bind_threads(int threads, cpu_set_t *saved, int *cpu)
+{
+	int n = 0;
+
+	if (sched_getaffinity(0, sizeof *saved, saved) != 0 || CPU_COUNT(saved) != threads)
+		return false;
+	for (int c = 0; c < CPU_SETSIZE && n < threads; c++)
+		if (CPU_ISSET(c, saved))
+			cpu[n++] = c;
+	return n == threads;
+}
+
+static void bind_to(pthread_t t, int c)
+{
+	cpu_set_t one;
+
+	CPU_ZERO(&one);
+	CPU_SET(c, &one);
+	(void)pthread_setaffinity_np(t, sizeof one, &one);     /* a hint: failing, the run is only slower */
+}
+
 /* The ring's size in bytes: half the L2 cache, 256 kB to 8 MB. */
 static size_t ring_bytes(void)
 {
@@ -226,6 +254,14 @@ static int rows_run(const ft_rows *r)
 	for (int q = 0; q < threads - 1; q++)
 		if (pthread_create(&tid[q], NULL, worker, &g) == 0)
 			started++;
+	cpu_set_t saved;
+	int cpu[CPU_SETSIZE];
+	bool bound = started == threads - 1 && threads <= CPU_SETSIZE && bind_threads(threads, &saved, cpu);
+	if (bound) {
+		for (int q = 0; q < started; q++)
+			bind_to(tid[q], cpu[q]);
+		bind_to(pthread_self(), cpu[threads - 1]);
+	}
 	/* The calling thread writes the rows in order as they complete, and
 	 * computes one itself whenever the next to write is not ready and the
 	 * ring has room: threads in all, none idle while rows remain.  When
@@ -287,6 +323,8 @@ static int rows_run(const ft_rows *r)
 	pthread_mutex_unlock(&g.lock);
 	for (int q = 0; q < started; q++)
 		pthread_join(tid[q], NULL);
+	if (bound)
+		(void)pthread_setaffinity_np(pthread_self(), sizeof saved, &saved);
 	pthread_cond_destroy(&g.room);
 	pthread_cond_destroy(&g.ready);
 	pthread_mutex_destroy(&g.lock);
