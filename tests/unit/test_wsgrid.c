@@ -206,7 +206,7 @@ static void test_closed_cells(void **state)
 	ft_ws_why why;
 	int joint;
 	ft_wsg_set g;
-	ft_wsg_opts o = {depth(6), true}, o7 = {depth(7), true};
+	ft_wsg_opts o = {depth(6), true}, o7 = {7, true};   /* 7 always: the tolerant sets are thin */
 	int arms = test_scale() < 0.5 ? 2 : 5;
 	long tolerant = 0;
 
