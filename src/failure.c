@@ -427,12 +427,7 @@ static int dbox_search(const struct dbox *b, int sense, double hit, double miss,
 			h = c + d;
 		}
 		int slot2 = nfree > 0 ? free_slot[--nfree] : (int)used++;
-		double *c2 = pool + (size_t)slot2 * 2 * (size_t)d, *h2 = c2 + d;
-		memcpy(c2, c, sizeof(double) * 2 * (size_t)d);
-		h[split] /= 2;
-		h2[split] = h[split];
-		c[split] -= h[split];
-		c2[split] += h[split];
+		ft_bb_split(pool, d, nd.slot, slot2, split);
 		ft_bb_push(heap, &nh, (ft_bb_node){ub, nd.slot});
 		ft_bb_push(heap, &nh, (ft_bb_node){ub, slot2});
 	}

@@ -250,20 +250,6 @@ double ft_ws_zonotope_extreme(double cx, double cy, const double *gx, const doub
 	return best;
 }
 
-/* Halve box `from` (centre and half-widths, d each, at pool slot from)
- * along side cut into itself and slot to. */
-static void split_box(double *pool, int d, int from, int to, int cut)
-{
-	double *c = pool + (size_t)from * 2 * (size_t)d, *h = c + d;
-	double *c2 = pool + (size_t)to * 2 * (size_t)d, *h2 = c2 + d;
-
-	memcpy(c2, c, sizeof(double) * 2 * (size_t)d);
-	h[cut] /= 2;
-	h2[cut] = h[cut];
-	c[cut] -= h[cut];
-	c2[cut] += h[cut];
-}
-
 #define MAX_BOXES (1L << 16)
 #define MAX_STEPS 400000L
 
@@ -415,7 +401,7 @@ static ft_status dist_bb(const struct dist *s, const ft_ranges *box, int sense, 
 			st = FT_ELIMIT;
 			break;
 		}
-		split_box(pool, d, nd.slot, slot2, cut);
+		ft_bb_split(pool, d, nd.slot, slot2, cut);
 		ft_bb_push(heap, &nh, (ft_bb_node){bound, nd.slot});
 		ft_bb_push(heap, &nh, (ft_bb_node){bound, slot2});
 	}
@@ -638,7 +624,7 @@ static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minma
 			double bound = val_hi + lip;
 			if (bound <= best)
 				continue;
-			split_box(pool, d, nd.slot, (int)used, cut);
+			ft_bb_split(pool, d, nd.slot, (int)used, cut);
 			ft_bb_push(heap, &nh, (ft_bb_node){bound, nd.slot});
 			ft_bb_push(heap, &nh, (ft_bb_node){bound, (int)used++});
 		}

@@ -2,6 +2,7 @@
 #ifndef FTANALYZE_WORKSPACE_IMPL_H
 #define FTANALYZE_WORKSPACE_IMPL_H
 
+#include <string.h>
 #include "ftanalyze/chain.h"
 #include "ftanalyze/workspace.h"
 
@@ -77,6 +78,20 @@ static inline ft_bb_node ft_bb_pop(ft_bb_node *h, long *n)
 	if (*n > 0)
 		h[i] = x;
 	return top;
+}
+
+/* Halve box `from` of pool (boxes of d centres then d half-widths) along
+ * side cut, into itself and slot to. */
+static inline void ft_bb_split(double *pool, int d, int from, int to, int cut)
+{
+	double *c = pool + (size_t)from * 2 * (size_t)d, *h = c + d;
+	double *c2 = pool + (size_t)to * 2 * (size_t)d, *h2 = c2 + d;
+
+	memcpy(c2, c, sizeof(double) * 2 * (size_t)d);
+	h[cut] /= 2;
+	h2[cut] = h[cut];
+	c[cut] -= h[cut];
+	c2[cut] += h[cut];
 }
 
 #endif
