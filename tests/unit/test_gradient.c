@@ -53,6 +53,38 @@ static double least_set(const ft_chain *c, ft_measure_id m, int k, const double 
 	return least;
 }
 
+/* ft_grad_direction at th, held to the end effector (free_: not): the
+ * direction d is in J's null space when held, and a step of 1e-7 along
+ * d / |d| raises the measure by |d|^2 to first order (the quotient is the
+ * directional derivative of the minimum to O(1e-7)).  1 when d is not 0. */
+static int direction_rises(const ft_chain *c, ft_grad *g, ft_eval *e, ft_measure_id m, const double *th, bool free_)
+{
+	int n = c->n, r;
+	double t[FT_MAX_LINKS], J[2 * FT_MAX_LINKS], Q[2 * FT_MAX_LINKS], d[FT_MAX_LINKS], f;
+
+	ft_jacobian(c, th, J);
+	ft_grad_row_basis(n, J, Q, &r);
+	assert_int_equal(r, 2);
+	assert_int_equal(ft_grad_direction(g, th, Q, free_ ? 0 : 2, d, &f), FT_OK);
+	double dd = 0, jd[2] = {0, 0}, jn = 0;
+	for (int i = 0; i < n; i++) {
+		dd += d[i] * d[i];
+		jd[0] += J[2 * i] * d[i];
+		jd[1] += J[2 * i + 1] * d[i];
+		jn += J[2 * i] * J[2 * i] + J[2 * i + 1] * J[2 * i + 1];
+	}
+	if (!free_)
+		assert_true(hypot(jd[0], jd[1]) <= 1e-13 * sqrt(jn * dd) + 1e-300);
+	if (!(dd > 0))
+		return 0;
+	double h = 1e-7 / sqrt(dd);
+	for (int i = 0; i < n; i++)
+		t[i] = th[i] + h * d[i];
+	double rise = (measure_at(e, m, t, -1) - f) / h;
+	assert_true(rise >= (1 - 1e-3) * dd - 1e-6 * f);
+	return 1;
+}
+
 /* issue 16's measures, every piece, n = 2 .. 8 and K = 1 .. 3 where
  * defined (K <= n - 2: none for n = 2), random chains, random
  * configurations, random failure probabilities: the analytic gradient
@@ -157,33 +189,10 @@ static void test_new_direction(void **state)
 			assert_int_equal(ft_grad_create(&c, m, k, &g), FT_OK);
 			assert_int_equal(ft_measure_eval_create(&c, k, 1u << m, &e), FT_OK);
 			for (int trial = 0; trial < 4; trial++) {
-				double th[FT_MAX_LINKS], t[FT_MAX_LINKS], J[2 * FT_MAX_LINKS], Q[2 * FT_MAX_LINKS], d[FT_MAX_LINKS];
-				double f;
-				int r;
+				double th[FT_MAX_LINKS];
 				for (int i = 0; i < n; i++)
 					th[i] = uniform(rng, -PI, PI);
-				ft_jacobian(&c, th, J);
-				ft_grad_row_basis(n, J, Q, &r);
-				assert_int_equal(r, 2);
-				bool free_ = trial == 3;
-				assert_int_equal(ft_grad_direction(g, th, Q, free_ ? 0 : 2, d, &f), FT_OK);
-				double dd = 0, jd[2] = {0, 0}, jn = 0;
-				for (int i = 0; i < n; i++) {
-					dd += d[i] * d[i];
-					jd[0] += J[2 * i] * d[i];
-					jd[1] += J[2 * i + 1] * d[i];
-					jn += J[2 * i] * J[2 * i] + J[2 * i + 1] * J[2 * i + 1];
-				}
-				if (!free_)
-					assert_true(hypot(jd[0], jd[1]) <= 1e-13 * sqrt(jn * dd) + 1e-300);
-				if (!(dd > 0))
-					continue;
-				double h = 1e-7 / sqrt(dd);
-				for (int i = 0; i < n; i++)
-					t[i] = th[i] + h * d[i];
-				double rise = (measure_at(e, m, t, -1) - f) / h;
-				assert_true(rise >= (1 - 1e-3) * dd - 1e-6 * f);
-				rose++;
+				rose += direction_rises(&c, g, e, m, th, trial % 4 == 3);
 			}
 			ft_grad_free(g);
 			ft_measure_eval_free(e);
@@ -310,35 +319,10 @@ static void test_direction(void **state)
 			assert_int_equal(ft_grad_create(&c, m, k, &g), FT_OK);
 			assert_int_equal(ft_measure_eval_create(&c, k, 1u << m, &e), FT_OK);
 			for (int trial = 0; trial < 8; trial++) {
-				double th[FT_MAX_LINKS], t[FT_MAX_LINKS], J[2 * FT_MAX_LINKS], Q[2 * FT_MAX_LINKS], d[FT_MAX_LINKS];
-				double f;
-				int r;
+				double th[FT_MAX_LINKS];
 				for (int i = 0; i < n; i++)
 					th[i] = uniform(rng, -PI, PI);
-				ft_jacobian(&c, th, J);
-				ft_grad_row_basis(n, J, Q, &r);
-				assert_int_equal(r, 2);
-				bool free_ = trial % 4 == 3;
-				assert_int_equal(ft_grad_direction(g, th, Q, free_ ? 0 : 2, d, &f), FT_OK);
-				double dd = 0, jd[2] = {0, 0}, jn = 0;
-				for (int i = 0; i < n; i++) {
-					dd += d[i] * d[i];
-					jd[0] += J[2 * i] * d[i];
-					jd[1] += J[2 * i + 1] * d[i];
-					jn += J[2 * i] * J[2 * i] + J[2 * i + 1] * J[2 * i + 1];
-				}
-				if (!free_)
-					assert_true(hypot(jd[0], jd[1]) <= 1e-13 * sqrt(jn * dd) + 1e-300);
-				if (!(dd > 0))
-					continue;
-				/* a step of 1e-7 along d / |d|: the quotient is the
-				 * directional derivative of the minimum to O(1e-7) */
-				double h = 1e-7 / sqrt(dd);
-				for (int i = 0; i < n; i++)
-					t[i] = th[i] + h * d[i];
-				double rise = (measure_at(e, m, t, -1) - f) / h;
-				assert_true(rise >= (1 - 1e-3) * dd - 1e-6 * f);
-				rose++;
+				rose += direction_rises(&c, g, e, m, th, trial % 4 == 3);
 			}
 			ft_grad_free(g);
 			ft_measure_eval_free(e);
