@@ -19,6 +19,7 @@
 #define TOP_STARTS 200          /* the multistart refines the best this many starts, */
 #define POOL_GLOBAL 4096        /* and the heads of clusters among the best this many */
 #define POOL_LOCAL 16384        /* (with --local) */
+#define STALL_ITER 500          /* Nelder-Mead iterations without a rise that end a round */
 
 typedef struct {
 	ft_eval *e;
@@ -100,7 +101,12 @@ long ft_optimum_scan_default(int d)
 
 /* Nelder-Mead from x with initial step h, restarted rounds - 1 times with
  * steps h/100, h/1e4, .. from where it stopped, each round until the
- * simplex is smaller than tol; x receives the best point. */
+ * simplex is smaller than tol or its best vertex has not risen in
+ * STALL_ITER iterations; x receives the best point.  (At a kink of a
+ * minimum of pieces the values across the simplex fall to round-off and
+ * it stops shrinking: on the paper's arm 148 of 540 rounds ran to 20000
+ * iterations without rising after the 200th.  Converging rounds rise at
+ * least every 110 iterations there.) */
 static double simplex_rounds(objective *o, int d, double *x, double h, int rounds, double tol)
 {
 	gsl_multimin_function fn = {neg, (size_t)d, o};
@@ -116,11 +122,16 @@ static double simplex_rounds(objective *o, int d, double *x, double h, int round
 		gsl_vector_set_all(step, h);
 		if (gsl_multimin_fminimizer_set(s, &fn, v, step) != GSL_SUCCESS)
 			break;
-		for (int it = 0; it < 20000; it++) {
+		double top = -INFINITY;
+		for (int it = 0, last = 0; it < 20000 && it - last < STALL_ITER; it++) {
 			if (gsl_multimin_fminimizer_iterate(s) != GSL_SUCCESS)
 				break;
 			if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(s), tol) == GSL_SUCCESS)
 				break;
+			if (-s->fval > top) {
+				top = -s->fval;
+				last = it;
+			}
 		}
 		if (-s->fval >= best) {
 			best = -s->fval;
@@ -872,16 +883,21 @@ static int by_start(const void *pa, const void *pb)
 	return a->i < b->i ? -1 : a->i > b->i;
 }
 
-/* Euclidean distance on the torus. */
-static double torus_euclid(int d, const double *a, const double *b)
+/* Are a and b, points of [-pi, pi)^d, nearer than sqrt(r2) on the torus
+ * (Euclidean)?  (Each coordinate's difference, in (-2 pi, 2 pi), is at
+ * |t| or 2 pi - |t| round the circle; the sum stops once it reaches r2:
+ * the clustering below compares every pair of up to 4096 starts.) */
+static bool torus_near(int d, const double *a, const double *b, double r2)
 {
 	double s = 0;
 
-	for (int i = 0; i < d; i++) {
-		double t = ft_angle_wrap(a[i] - b[i]);
+	for (int i = 0; i < d && s < r2; i++) {
+		double t = fabs(a[i] - b[i]);
+		if (t > TWO_PI / 2)
+			t = TWO_PI - t;
 		s += t * t;
 	}
-	return sqrt(s);
+	return s < r2;
 }
 
 /* The multistart path (optimum.h): N Sobol points, the best 200 and the
@@ -935,7 +951,7 @@ static ft_status multistart(objective *o, const ft_ascent *a, long N, bool local
 		if (!head) {
 			head = true;
 			for (long p2 = 0; p2 < p && head; p2++)
-				head = torus_euclid(d, X + S[p].i * d, X + S[p2].i * d) >= r;
+				head = !torus_near(d, X + S[p].i * d, X + S[p2].i * d, r * r);
 		}
 		if (head)
 			chosen[nchosen++] = S[p].i;
