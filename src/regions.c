@@ -81,6 +81,14 @@ static bool clear(ft_regions *g, double u0, double u1, double d0, double d1)
 
 	long budget = 4096;     /* a segment along a singular line would need 2^depth */
 
+	/* A start within round-off of a singular line (the inverse's maxima at
+	 * theta2 = pi) cannot be certified: the bisection would prove nothing
+	 * (|d(0)| >= |d(m)| - lip m > margin for any interval it clears) and
+	 * spend the whole budget getting there. */
+	const double *d = dets(g, u0, u1);
+	for (int f = 0; f < g->nf; f++)
+		if (fabs(d[f]) <= margin)
+			return false;
 	stack[top][0] = 0;
 	stack[top][1] = 1;
 	top++;
@@ -89,7 +97,7 @@ static bool clear(ft_regions *g, double u0, double u1, double d0, double d1)
 			return false;   /* so close to a singular line for so long: not joined */
 		top--;
 		double s0 = stack[top][0], s1 = stack[top][1], m = (s0 + s1) / 2;
-		const double *d = dets(g, u0 + m * d0, u1 + m * d1);
+		d = dets(g, u0 + m * d0, u1 + m * d1);
 		bool ok = true;
 		for (int f = 0; f < g->nf; f++) {
 			double lip = g->slope[f][0] * fabs(d0) + g->slope[f][1] * fabs(d1);
