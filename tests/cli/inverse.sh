@@ -122,10 +122,11 @@ for r in 0.1 0.5 0.9; do
 	awk -v r=$r -v g="$grid" '!/^#/ && $1 == r { found = 1; if ($5 < g - 1e-12) bad = 1 } END { exit bad || !found }' "$tmp/inv4" || bad=1
 done
 check "4 links: each row beats every point of a 1-degree grid of its manifold" test $bad -eq 0
-"$FT" $A4 inverse -P 17 >"$tmp/inv4full"
-grep -q '^# r theta2 theta3 theta4 kfm region ties$' "$tmp/inv4full"
+# (a table of 100 radii, its header read here, read back by --table below)
+"$FT" $A4 inverse --radii 0:0.99:0.01 -P 17 >"$tmp/t4"
+grep -q '^# r theta2 theta3 theta4 kfm region ties$' "$tmp/t4"
 check "4 links: the column names r theta2 theta3 theta4 kfm region ties" test $? -eq 0
-awk '/^# jump between r = / { n++ } END { exit n < 1 }' "$tmp/inv4full"
+awk '/^# jump between r = / { n++ } END { exit n < 1 }' "$tmp/t4"
 check "4 links: the jumps of the best maximum to another branch are reported" test $? -eq 0
 # the branch through a start: continuous, never above the global best
 "$FT" $A4 inverse --radii 0.3:0.9:0.02 --start=-90,-30,-30 -P 17 --no-header >"$tmp/br"
@@ -136,7 +137,6 @@ check "--start: the branch followed moves under 10 degrees per 0.02 m" test $? -
 grep -v '^#' "$tmp/br" | paste -d' ' - "$tmp/gl" | awk '{ if ($5 > $12 + 1e-12) bad = 1 } END { exit bad }'
 check "--start: the branch is nowhere above the global best" test $? -eq 0
 # --point and a 4-link table read back
-"$FT" $A4 inverse --radii 0:0.99:0.01 -P 17 --no-header >"$tmp/t4"
 "$FT" $A4 inverse --point 0.3,0.2 --table "$tmp/t4" -P 17 --no-header >"$tmp/p4"
 awk '{ pi = atan2(0, -1); a = $3 * pi / 180; b = a + $4 * pi / 180; c = b + $5 * pi / 180; d = c + $6 * pi / 180
 	x = 0.4 * cos(a) + 0.3 * cos(b) + 0.2 * cos(c) + 0.1 * cos(d); y = 0.4 * sin(a) + 0.3 * sin(b) + 0.2 * sin(c) + 0.1 * sin(d)
@@ -155,8 +155,8 @@ fails 2 "$P --start: 2 angles for a robot of 4 joints: give theta2 .. theta4" \
 	"--start with too few angles" "$FT" $A4 inverse --start 10,20
 fails 2 "$P inverse: a robot of 2 links has no redundancy: its configurations at a radius are two elbows, not a manifold to optimize over" \
 	"a 2-link arm" "$FT" --lengths 1,1 --masses 1,1 inverse -m km
-fails 1 "$P $tmp/inv4full:7: a table for a 4-link arm (its columns r theta2 .. theta4); this robot has 5" \
-	"a 4-link table for a 5-link arm" "$FT" --lengths 1,1,1,1,1 --masses 1,1,1,1,1 inverse --point 1,0 --table "$tmp/inv4full"
+fails 1 "$P $tmp/t4:7: a table for a 4-link arm (its columns r theta2 .. theta4); this robot has 5" \
+	"a 4-link table for a 5-link arm" "$FT" --lengths 1,1,1,1,1 --masses 1,1,1,1,1 inverse --point 1,0 --table "$tmp/t4"
 
 # joint limits: every row inside them (awk's own test) and on its curve
 # (awk's forward kinematics, theta1 = 0 for the end effector on the x axis:
