@@ -101,11 +101,88 @@ int ft_linalg_chol_solve(int n, double *A, int nrhs, double *B)
 	return lapack.potrs(LAPACK_COL_MAJOR, 'L', n, nrhs, A, n, B, n);
 }
 
+/* The Euclidean norm of x[0], x[stride], .. (k of them): the plain sum of
+ * squares, and where that overflows or underflows, scaled by the largest. */
+static double norm_strided(int k, const double *x, int stride)
+{
+	double s = 0, big = 0;
+
+	for (int i = 0; i < k; i++)
+		s += x[i * stride] * x[i * stride];
+	if (s > 1e-280 && s < 1e280)
+		return sqrt(s);
+	for (int i = 0; i < k; i++)
+		big = fmax(big, fabs(x[i * stride]));
+	if (!(big > 0) || !isfinite(big))
+		return big;
+	s = 0;
+	for (int i = 0; i < k; i++)
+		s += (x[i * stride] / big) * (x[i * stride] / big);
+	return big * sqrt(s);
+}
+
+/* A Householder reflection as dlarfg makes it: for (alpha, x) (k values of
+ * x at stride), H (alpha, x) = (beta, 0) with H = I - tau v v^T, v = (1,
+ * x / (alpha - beta)); x receives v's tail, the return is beta, *tau tau
+ * (0: H = I, when x is 0). */
+static double reflect(double alpha, int k, double *x, int stride, double *tau)
+{
+	double xn = norm_strided(k, x, stride);
+
+	if (xn == 0) {
+		*tau = 0;
+		return alpha;
+	}
+	double beta = -copysign(hypot(alpha, xn), alpha), scale = 1 / (alpha - beta);
+	*tau = (beta - alpha) / beta;
+	for (int i = 0; i < k; i++)
+		x[i * stride] *= scale;
+	return beta;
+}
+
+/* Written here, not called from LAPACK: dgels on a 2 x 3 matrix spends
+ * about 30,000 instructions in its dispatch (ilaenv, lsame, the workspace
+ * query) around some 100 of arithmetic, and simulate, failure and survival
+ * call it at every step of their integrators (82 % of a survival run).
+ * The algorithm is dgels's for 2 x n: the LQ factorization J = [L 0] Q by
+ * two Householder reflections from the right (dgelqf), L y = b (dtrtrs,
+ * which reports an exactly zero diagonal element), x = Q^T [y; 0]. */
 int ft_linalg_min_norm(int n, double *J, double *b)
 {
-	if (!ft_linalg_lapack(NULL))
-		return FT_LINALG_NO_LAPACK;
-	return lapack.gels(LAPACK_COL_MAJOR, 'N', 2, n, 1, J, 2, b, n);
+	double t1, t2;
+
+	if (n < 2)
+		return -1;
+	/* row 0 (J[0], J[2], ..) to (l00, 0, ..): v1 = (1, J[2], J[4], ..) */
+	double l00 = reflect(J[0], n - 1, J + 2, 2, &t1);
+	/* row 1 times H1 */
+	double w = J[1];
+	for (int j = 1; j < n; j++)
+		w += J[2 * j + 1] * J[2 * j];
+	w *= t1;
+	J[1] -= w;
+	for (int j = 1; j < n; j++)
+		J[2 * j + 1] -= w * J[2 * j];
+	/* its tail (J[3], J[5], ..) to (l11, 0, ..): v2 = (1, J[5], J[7], ..) */
+	double l10 = J[1], l11 = reflect(J[3], n - 2, J + 5, 2, &t2);
+	if (l00 == 0)
+		return 1;
+	if (l11 == 0)
+		return 2;
+	double y0 = b[0] / l00, y1 = (b[1] - l10 * y0) / l11;
+	/* x = H1 H2 (y0, y1, 0, ..) */
+	b[0] = y0;
+	b[1] = y1 * (1 - t2);
+	for (int j = 2; j < n; j++)
+		b[j] = -t2 * y1 * J[2 * j + 1];
+	double d = b[0];
+	for (int j = 1; j < n; j++)
+		d += J[2 * j] * b[j];
+	d *= t1;
+	b[0] -= d;
+	for (int j = 1; j < n; j++)
+		b[j] -= d * J[2 * j];
+	return 0;
 }
 
 void ft_linalg_select_columns(int m, const double *A, int lda, const int *keep, int p, double *B)

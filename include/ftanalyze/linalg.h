@@ -14,9 +14,12 @@
 bool ft_linalg_lapack(const char **why);
 bool ft_linalg_lapack_version(int *major, int *minor, int *patch);
 
-/* The minimum-norm solution of J x = b for the 2 x n J (destroyed) by
- * dgels: b holds n values, w in its first two on entry, x on return.
- * LAPACK's info: 0, > 0 if J is rank deficient, or FT_LINALG_NO_LAPACK. */
+/* The minimum-norm solution of J x = b for the 2 x n J (n >= 2;
+ * destroyed), by dgels's algorithm (an LQ factorization by Householder
+ * reflections) without LAPACK: b holds n values, the right-hand side in its
+ * first two on entry, x on return.  dgels's info: 0, 1 or 2 if the
+ * triangular factor's diagonal element of that row is exactly 0 (J rank
+ * deficient), -1 if n < 2. */
 int ft_linalg_min_norm(int n, double *J, double *b);
 
 /* Singular values, descending, of the m x n matrix A (lda >= m) by dgesvd.

@@ -4,6 +4,7 @@
 #include <gsl/gsl_linalg.h>
 #include "testutil.h"
 #include "ftanalyze/linalg.h"
+#include "testlapack.h"
 
 /* dgesvd on a 2 x 2 against the closed form, on random matrices over twelve
  * decades of scale and on nearly singular ones (rank one plus 1e-16..1e-4). */
@@ -279,6 +280,116 @@ static void test_select(void **state)
 	assert_true(B[0] == 3 && B[1] == 4 && B[2] == 7 && B[3] == 8);
 }
 
+/* ft_linalg_min_norm (by hand) on random 2 x n matrices, n = 2..32, over
+ * twelve decades of scale, half of them nearly rank one (1e-16..1e-2 off):
+ * against LAPACK's dgels on the same system, within 1e-13 times the
+ * condition number sigma1 / sigma2 (dgesvd's), and independently of
+ * LAPACK: the residual J x - b within 1e-14 ||J|| ||x|| + 1e-14 ||b||
+ * (backward stability), and x in the row space of J (a minimum-norm
+ * solution is J^T lambda: its part orthogonal to both rows, by
+ * Gram-Schmidt in long double, within 1e-13 cond ||x||, the plane of the
+ * rows itself known to about 1e-16 cond).  Exactly rank-deficient systems
+ * give dgels's info. */
+static void test_min_norm(void **state)
+{
+	gsl_rng *r = test_rng(9);
+	double work[1024];
+	int cases = (int)(200000 * test_scale());
+	(void)state;
+	setup(NULL);
+	for (int t = 0; t < cases; t++) {
+		int n = 2 + t % 31;
+		double J[64], A[64], B[64], x[32], y[32], s[2], scale = pow(10, uniform(r, -6, 6));
+		double u0 = uniform(r, -1, 1), u1 = uniform(r, -1, 1);
+		double eps = t % 2 ? pow(10, uniform(r, -16, -2)) : 1;
+		for (int j = 0; j < n; j++) {
+			double v = uniform(r, -1, 1);
+			J[2 * j] = scale * ((t % 2 ? u0 * v : 0) + eps * uniform(r, -1, 1));
+			J[2 * j + 1] = scale * ((t % 2 ? u1 * v : 0) + eps * uniform(r, -1, 1));
+		}
+		x[0] = uniform(r, -1, 1);
+		x[1] = uniform(r, -1, 1);
+		memcpy(y, x, sizeof y);
+		memcpy(A, J, sizeof A);
+		memcpy(B, J, sizeof B);
+		assert_int_equal(ft_linalg_svd_values(2, n, B, 2, s, work, ft_linalg_svd_lwork(2, n)), 0);
+		if (!(s[1] > 1e-15 * s[0]))
+			continue;       /* numerically rank one: dgels's answer is noise too */
+		double cond = s[0] / s[1], b[2] = {x[0], x[1]};
+		assert_int_equal(ft_linalg_min_norm(n, A, x), 0);
+		double xn = 0, res = 0;
+		for (int j = 0; j < n; j++)
+			xn += x[j] * x[j];
+		xn = sqrt(xn);
+		for (int i = 0; i < 2; i++) {
+			double v = -b[i];
+			for (int j = 0; j < n; j++)
+				v += J[2 * j + i] * x[j];
+			res = fmax(res, fabs(v));
+		}
+		assert_true(res <= 1e-14 * s[0] * xn + 1e-14 * hypot(b[0], b[1]));
+		/* Gram-Schmidt of the rows, then x minus its projection */
+		long double q0[32], q1[32], n0 = 0, d = 0, n1 = 0, p0 = 0, p1 = 0, perp = 0;
+		for (int j = 0; j < n; j++)
+			n0 += (long double)J[2 * j] * J[2 * j];
+		for (int j = 0; j < n; j++)
+			q0[j] = J[2 * j] / sqrtl(n0);
+		for (int j = 0; j < n; j++)
+			d += q0[j] * J[2 * j + 1];
+		for (int j = 0; j < n; j++)
+			q1[j] = J[2 * j + 1] - d * q0[j];
+		for (int j = 0; j < n; j++)
+			n1 += q1[j] * q1[j];
+		for (int j = 0; j < n; j++)
+			q1[j] /= sqrtl(n1);
+		for (int j = 0; j < n; j++) {
+			p0 += q0[j] * x[j];
+			p1 += q1[j] * x[j];
+		}
+		for (int j = 0; j < n; j++) {
+			long double e = x[j] - p0 * q0[j] - p1 * q1[j];
+			perp += e * e;
+		}
+		assert_true(sqrtl(perp) <= 1e-13L * cond * xn);
+		if (gels) {
+			memcpy(A, J, sizeof A);
+			assert_int_equal(gels(LAPACK_COL_MAJOR, 'N', 2, n, 1, A, 2, y, n), 0);
+			for (int j = 0; j < n; j++)
+				if (!(fabs(x[j] - y[j]) <= 1e-13 * cond * xn)) {
+					print_error("case %d, n %d, cond %.3g: x[%d] %.17g, dgels %.17g\n", t, n, cond, j, x[j], y[j]);
+					fail();
+				}
+		}
+	}
+	/* rank deficient: a zero first row (info 1), a second row a multiple of
+	 * the first (info 2, the reflection leaves exactly 0 for a power of
+	 * two), and the largest and smallest scales against the scaling law
+	 * x(2^k J, 2^k b) = x(J, b) */
+	double Z[6] = {0, 1, 0, 2, 0, 3}, w[3] = {1, 1, 0};
+	assert_int_equal(ft_linalg_min_norm(3, Z, w), 1);
+	double R[6] = {1, 2, 0, 0, 0, 0}, v[3] = {1, 1, 0};
+	assert_int_equal(ft_linalg_min_norm(3, R, v), 2);
+	if (gels) {
+		double Z2[6] = {0, 1, 0, 2, 0, 3}, R2[6] = {1, 2, 0, 0, 0, 0}, w2[3] = {1, 1, 0}, v2[3] = {1, 1, 0};
+		assert_int_equal(gels(LAPACK_COL_MAJOR, 'N', 2, 3, 1, Z2, 2, w2, 3), 1);
+		assert_int_equal(gels(LAPACK_COL_MAJOR, 'N', 2, 3, 1, R2, 2, v2, 3), 2);
+	}
+	for (int k = -1000; k <= 1000; k += 250) {
+		double S[6] = {1, 0.5, -2, 3, 0.25, 1}, T[6], bs[3] = {1, -2, 0}, bt[3];
+		for (int i = 0; i < 6; i++)
+			T[i] = ldexp(S[i], k);
+		bt[0] = ldexp(bs[0], k);
+		bt[1] = ldexp(bs[1], k);
+		assert_int_equal(ft_linalg_min_norm(3, S, bs), 0);
+		assert_int_equal(ft_linalg_min_norm(3, T, bt), 0);
+		for (int j = 0; j < 3; j++)
+			assert_true(fabs(bt[j] - bs[j]) <= 1e-15 * fabs(bs[j]) + 1e-300);
+	}
+	double one[2] = {1, 1}, ob[2] = {1, 0};
+	assert_int_equal(ft_linalg_min_norm(1, one, ob), -1);
+	gsl_rng_free(r);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -290,6 +401,7 @@ int main(void)
 		cmocka_unit_test(test_chol_solve),
 		cmocka_unit_test(test_chol_not_spd),
 		cmocka_unit_test(test_select),
+		cmocka_unit_test(test_min_norm),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
