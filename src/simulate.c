@@ -29,11 +29,9 @@ ft_status ft_simulate_free_rates(const ft_chain *c, const double *theta, unsigne
 			return FT_ESINGULAR;
 		b[0] = (F[0] * w[0] + F[1] * w[1]) / ff;
 	} else {
-		/* J theta-dot = w, underdetermined: dgels gives the minimum-norm
-		 * solution through an LQ factorization, which is J+ w */
+		/* J theta-dot = w, underdetermined: the minimum-norm solution
+		 * through an LQ factorization (dgels's), which is J+ w */
 		int info = ft_linalg_min_norm(m, F, b);
-		if (info == FT_LINALG_NO_LAPACK)
-			return FT_ELAPACK;
 		if (info != 0)
 			return FT_ESINGULAR;    /* J is rank deficient: dgels's info > 0 */
 	}

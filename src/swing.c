@@ -37,7 +37,7 @@ static ft_status accel(const struct swing *s, double t, const double *y, double 
 	const ft_chain *c = s->c;
 	int n = c->n, m = s->healthy;
 	double SJ[2 * FT_MAX_LINKS], bias[2], J[2 * FT_MAX_LINKS], xd[2], vd[2], v[2] = {0, 0}, sv[2];
-	double b[FT_MAX_LINKS] = {0}, qa[FT_MAX_LINKS];     /* dgels reads all n of b */
+	double b[FT_MAX_LINKS] = {0}, qa[FT_MAX_LINKS];     /* ft_linalg_min_norm writes all n of b */
 	const double *qd = y + n;
 	ft_status st = ft_dyn_swing(c, y, qd, s->failed, SJ, bias, NULL, NULL, NULL);
 
@@ -61,10 +61,8 @@ static ft_status accel(const struct swing *s, double t, const double *y, double 
 			return FT_ESINGULAR;
 		qa[0] = (SJ[0] * b[0] + SJ[1] * b[1]) / ss;
 	} else {
-		/* SJ_F theta''_a = b, underdetermined: dgels's minimum norm */
+		/* SJ_F theta''_a = b, underdetermined: the minimum norm (dgels's LQ) */
 		int info = ft_linalg_min_norm(m, SJ, b);
-		if (info == FT_LINALG_NO_LAPACK)
-			return FT_ELAPACK;
 		if (info != 0)
 			return FT_ESINGULAR;
 		memcpy(qa, b, sizeof(double) * (size_t)m);

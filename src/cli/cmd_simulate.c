@@ -13,7 +13,6 @@
 #include "ftanalyze/inverse.h"
 #include "ftanalyze/io.h"
 #include "ftanalyze/jacobian.h"
-#include "ftanalyze/linalg.h"
 #include "ftanalyze/path.h"
 #include "ftanalyze/selfmotion.h"
 #include "ftanalyze/simulate.h"
@@ -334,12 +333,7 @@ static int sim_check(const struct opts *o)
 		ft_error("--null-gain goes with --method gradient");
 		return EXIT_USAGE;
 	}
-	const char *no;
 	bool pinv = o->pinv || o->nlocks;       /* the pseudoinverse runs, if only after a lock */
-	if (pinv && !ft_linalg_lapack(&no)) {
-		ft_error("simulate: the pseudoinverse needs LAPACK, which cannot be loaded: %s", no);
-		return EXIT_DATA;
-	}
 	/* the tracking error decays as exp(-K t): stiff for rk8pd, which is
 	 * explicit and takes steps of at most about 5 / K */
 	/* the null-space climb is as stiff as K_n times the measure's

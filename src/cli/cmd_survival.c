@@ -16,7 +16,6 @@
 #include "ftanalyze/gradient.h"
 #include "ftanalyze/inverse.h"
 #include "ftanalyze/io.h"
-#include "ftanalyze/linalg.h"
 #include "ftanalyze/path.h"
 #include "ftanalyze/simulate.h"
 #include "ftanalyze/survival.h"
@@ -215,7 +214,6 @@ static int take(void *ctx, int opt, const char *arg)
  * status, after a message. */
 static int survival_check(const struct opts *o)
 {
-	const char *no;
 	int rc;
 
 	if (!o->pathfile) {
@@ -238,10 +236,6 @@ static int survival_check(const struct opts *o)
 		return EXIT_USAGE;
 	if ((rc = cli_cols_side_output(&o->cols, "--map", o->mapfile)))
 		return rc;
-	if (!ft_linalg_lapack(&no)) {
-		ft_error("survival: the locked arm's pseudoinverse needs LAPACK, which cannot be loaded: %s", no);
-		return EXIT_DATA;
-	}
 	return 0;
 }
 

@@ -234,12 +234,12 @@ fails 2 "$P --radii: longer than 4095 characters" "a radius range over 4095 char
 rm -f "$tmp/at" "$tmp/sm"
 
 # LAPACK is opened on first use: one that cannot be opened stops --lapack
-# and the pseudoinverse with dlopen's message, and leaves the fast path be
+# with dlopen's message, and leaves the fast path and the pseudoinverse be
 none=$tmp/no-such-lapacke.so
 fails 1 "$P --lapack: LAPACK cannot be loaded: $none: cannot open shared object file: No such file or directory" \
 	"--lapack without a loadable LAPACK" env FTANALYZE_LAPACKE="$none" "$FT" sweep --lapack
-fails 1 "$P simulate: the pseudoinverse needs LAPACK, which cannot be loaded: $none: cannot open shared object file: No such file or directory" \
-	"simulate's pseudoinverse without a loadable LAPACK" env FTANALYZE_LAPACKE="$none" "$FT" simulate --path "$SRC/data/paths/spiral.path"
+check "simulate's pseudoinverse without a loadable LAPACK (its 2 x n solve is the project's)" \
+	env FTANALYZE_LAPACKE="$none" "$FT" simulate --path "$SRC/data/paths/spiral.path"
 check "the fast path without a loadable LAPACK" env FTANALYZE_LAPACKE="$none" "$FT" sweep --step 30
 env FTANALYZE_LAPACKE="$none" "$FT" --version >"$tmp/v"
 if grep -q '^ftanalyze .* (LAPACK not found, GSL ' "$tmp/v"; then ok "--version without a loadable LAPACK"; else not_ok "--version without a loadable LAPACK" "$tmp/v"; fi
