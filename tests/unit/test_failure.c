@@ -979,7 +979,11 @@ static void test_reaches_base_limited(void **state)
  * the base's range crossing +-180 degrees in every other trial.  Every tip
  * of a sampled configuration inside the limits is reached; a random point
  * is unreachable where a branch and bound on the Lipschitz bound alone
- * (the tip moves at most R_j |d theta_j|) excludes every box of the free
+ * (the tip moves at most |p - p_j| |d theta_j| for joint j, |p - p_j| at
+ * most R_j, the links' lengths from j on, and at most its value at the
+ * box's centre plus R_k w_k over the joints k after j, the box's
+ * half-widths w: the joints before j turn p - p_j without changing its
+ * length) excludes every box of the free
  * joints' ranges by 1e-9 m, reachable where Gauss-Newton from one of the
  * samples nearest to it lands on it (1e-13 m) inside the limits. */
 struct free_box {
@@ -1010,7 +1014,7 @@ static void free_tip(const struct free_box *f, const double *t, double *x, doubl
 }
 
 /* Is every box of the free joints' ranges farther than 1e-9 m from p?
- * Depth first, at most 100000 boxes (false if undecided). */
+ * Depth first, at most 20000 boxes (false if undecided). */
 static bool lipschitz_out(const struct free_box *f, const double *p)
 {
 	enum { MAXD = 400 };
@@ -1024,20 +1028,27 @@ static bool lipschitz_out(const struct free_box *f, const double *p)
 	}
 	top = 1;
 	while (top > 0) {
-		double *b = stack[--top], t[FT_MAX_LINKS], x[2], margin = 0, wide = -1;
+		double *b = stack[--top], t[FT_MAX_LINKS], x[2], pos[2 * FT_MAX_LINKS], margin = 0, wide = -1, after = 0;
 		int cut = 0;
-		if (++boxes > 100000)
+		if (++boxes > 20000)
 			return false;
-		for (int i = 0; i < d; i++) {
+		for (int i = 0; i < d; i++)
 			t[i] = (b[i] + b[d + i]) / 2;
-			double share = f->R[i] * (b[d + i] - b[i]) / 2;
+		free_tip(f, t, x, pos);
+		/* |p - p_j| over the box: at the centre, plus what the joints
+		 * after j can change of it (those before j turn it rigidly) */
+		for (int i = d - 1; i >= 0; i--) {
+			int j = f->fj[i];
+			double w = (b[d + i] - b[i]) / 2;
+			double lever = fmin(f->R[i], hypot(x[0] - pos[2 * j], x[1] - pos[2 * j + 1]) + after);
+			double share = lever * w;
 			margin += share;
+			after += f->R[i] * w;
 			if (share > wide) {
 				wide = share;
 				cut = i;
 			}
 		}
-		free_tip(f, t, x, NULL);
 		if (hypot(x[0] - p[0], x[1] - p[1]) - margin > 1e-9)
 			continue;
 		if (wide < 1e-7 || top + 2 > MAXD)
