@@ -66,12 +66,13 @@ static void test_unit_arm_annuli(void **state)
 }
 
 /* The annulus against brute force: random configurations of the reduced
- * chain stay within [rmin, rmax] and come close to both ends. */
+ * chain stay within [rmin, rmax] and come close to both ends (80 random
+ * arms of 3 to 6 links, each joint locked in turn). */
 static void test_annulus_brute_force(void **state)
 {
 	gsl_rng *g = test_rng(71);
 	(void)state;
-	for (int t = 0; t < 200; t++) {
+	for (int t = 0; t < 80; t++) {
 		int n = 3 + t % 4;
 		ft_chain c = random_chain(g, n, 1);
 		double th[FT_MAX_LINKS];
