@@ -330,11 +330,20 @@ static bool simplex(chart *ch, double *theta, double *f, double h)
 		gsl_vector_set_all(step, h);
 		if (gsl_multimin_fminimizer_set(s, &fn, v, step) != GSL_SUCCESS)
 			break;
-		for (int it = 0; it < 400 * d + 400; it++) {
+		/* also ended by 500 iterations without a rise: at a kink the
+		 * simplex's values fall to round-off and it stops shrinking (785
+		 * of 2362 rounds of the unit test ran to the cap that way, their
+		 * last rise at most 176 iterations after the one before) */
+		double top = -INFINITY;
+		for (int it = 0, last = 0; it < 400 * d + 400 && it - last < 500; it++) {
 			if (gsl_multimin_fminimizer_iterate(s) != GSL_SUCCESS)
 				break;
 			if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(s), 1e-10) == GSL_SUCCESS)
 				break;
+			if (-s->fval > top) {
+				top = -s->fval;
+				last = it;
+			}
 		}
 		double t[MAXN];
 		if (-s->fval > *f && chart_point(ch, s->x->data, t)) {
@@ -741,15 +750,23 @@ static int by_start(const void *pa, const void *pb)
 	return a->f > b->f ? -1 : a->f < b->f ? 1 : 0;
 }
 
-static double param_distance(int d, const double *a, const double *b)
+/* Are the starts' parameters a and b nearer than rho on the torus?  Their
+ * differences lie in (-2 pi, 2 pi) (a range is at most 2 pi wide), where
+ * remainder(t, 2 pi) is t or t -+ 2 pi, the latter exact by Sterbenz's
+ * lemma: |t| or 2 pi - |t| are the same numbers, without the division.
+ * The sum stops once clearly past rho^2: the clustering compares every
+ * pair of starts (tens of thousands with --local). */
+static bool param_near(int d, const double *a, const double *b, double rho)
 {
-	double s = 0;
+	double s = 0, past = rho * rho * (1 + 1e-9);
 
-	for (int i = 0; i < d; i++) {
-		double t = remainder(a[i] - b[i], 2 * PI);
+	for (int i = 0; i < d && s <= past; i++) {
+		double t = fabs(a[i] - b[i]);
+		if (t > PI)
+			t = 2 * PI - t;
 		s += t * t;
 	}
-	return sqrt(s);
+	return sqrt(s) < rho;
 }
 
 /* Append pk to out->peak (room entries, doubled when full): false if out
@@ -847,7 +864,7 @@ static ft_status search(ft_eval *e, ft_measure_id m, const double x[2], const ft
 		if (!(s[i].f > 0) && i > 0)
 			break;          /* the measure is 0 (singular) from here on */
 		for (long j = 0; j < i && !near; j++)
-			near = s[j].sigma == s[i].sigma && s[j].f > s[i].f && param_distance(d, s[i].u, s[j].u) < rho;
+			near = s[j].sigma == s[i].sigma && s[j].f > s[i].f && param_near(d, s[i].u, s[j].u, rho);
 		if (near)
 			continue;
 		double t[MAXN], f = s[i].f;
