@@ -107,9 +107,11 @@ fails 2 "$P --shard: 'x' is not K/N" "malformed shard" "$FT" sweep --shard x
 fails 2 "$P --shard: 400 shards for 361 rows of theta2" "more shards than rows" "$FT" sweep --shard 1/400
 
 # interrupted: no output file, no temporary file, the conventional status
+# (killed once its temporary file is there: the sweep itself would run for minutes)
+running() { i=0; while [ $i -lt 1000 ] && ! ls -a "$tmp" | grep -q "^$1\.tmp\."; do sleep 0.02; i=$((i + 1)); done; }
 "$FT" sweep -s 0.02 -f binary -o "$tmp/big.bin" &
 pid=$!
-sleep 1
+running big.bin
 kill -TERM $pid
 wait $pid
 rc=$?
@@ -118,7 +120,7 @@ check "... leaving neither the output nor its temporary file" test -z "$(ls "$tm
 # (env --default-signal: sh starts a background job with SIGINT ignored)
 env --default-signal "$FT" sweep -s 0.02 -f binary -o "$tmp/big2.bin" &
 pid=$!
-sleep 1
+running big2.bin
 kill -INT $pid
 wait $pid
 rc=$?
