@@ -27,3 +27,16 @@ double ft_angle_wrap(double t)
 	t = fmod(t + PI, 2 * PI);
 	return (t < 0 ? t + 2 * PI : t) - PI;
 }
+
+bool ft_torus_near(int d, const double *a, const double *b, double r)
+{
+	double s = 0, past = r * r * (1 + 1e-9);
+
+	for (int i = 0; i < d && s <= past; i++) {
+		double t = fabs(a[i] - b[i]);
+		if (t > PI)
+			t = 2 * PI - t;
+		s += t * t;
+	}
+	return sqrt(s) < r;
+}

@@ -7,6 +7,7 @@
 #include <gsl/gsl_qrng.h>
 #include <gsl/gsl_sf_gamma.h>
 #include "ascent_impl.h"
+#include "ftanalyze/angle.h"
 #include "ftanalyze/gradient.h"
 #include "ftanalyze/inertia.h"
 #include "ftanalyze/jacobian.h"
@@ -750,25 +751,6 @@ static int by_start(const void *pa, const void *pb)
 	return a->f > b->f ? -1 : a->f < b->f ? 1 : 0;
 }
 
-/* Are the starts' parameters a and b nearer than rho on the torus?  Their
- * differences lie in (-2 pi, 2 pi) (a range is at most 2 pi wide), where
- * remainder(t, 2 pi) is t or t -+ 2 pi, the latter exact by Sterbenz's
- * lemma: |t| or 2 pi - |t| are the same numbers, without the division.
- * The sum stops once clearly past rho^2: the clustering compares every
- * pair of starts (tens of thousands with --local). */
-static bool param_near(int d, const double *a, const double *b, double rho)
-{
-	double s = 0, past = rho * rho * (1 + 1e-9);
-
-	for (int i = 0; i < d && s <= past; i++) {
-		double t = fabs(a[i] - b[i]);
-		if (t > PI)
-			t = 2 * PI - t;
-		s += t * t;
-	}
-	return sqrt(s) < rho;
-}
-
 /* Append pk to out->peak (room entries, doubled when full): false if out
  * of memory. */
 static bool append(ft_manifold_peaks *out, int *room, const ft_peak *pk)
@@ -864,7 +846,7 @@ static ft_status search(ft_eval *e, ft_measure_id m, const double x[2], const ft
 		if (!(s[i].f > 0) && i > 0)
 			break;          /* the measure is 0 (singular) from here on */
 		for (long j = 0; j < i && !near; j++)
-			near = s[j].sigma == s[i].sigma && s[j].f > s[i].f && param_near(d, s[i].u, s[j].u, rho);
+			near = s[j].sigma == s[i].sigma && s[j].f > s[i].f && ft_torus_near(d, s[i].u, s[j].u, rho);     /* (a range is at most 2 pi wide) */
 		if (near)
 			continue;
 		double t[MAXN], f = s[i].f;

@@ -7,6 +7,7 @@
 #include <gsl/gsl_multiroots.h>
 #include <gsl/gsl_qrng.h>
 #include "ascent_impl.h"
+#include "ftanalyze/angle.h"
 #include "ftanalyze/inertia.h"
 #include "ftanalyze/jacobian.h"
 #include "ftanalyze/linalg.h"
@@ -883,24 +884,6 @@ static int by_start(const void *pa, const void *pb)
 	return a->i < b->i ? -1 : a->i > b->i;
 }
 
-/* Are a and b, points of [-pi, pi)^d, nearer than r on the torus
- * (Euclidean)?  Each coordinate's difference t, in (-2 pi, 2 pi), is |t|
- * or 2 pi - |t| round the circle (exact, as remainder's, by Sterbenz's
- * lemma); the sum stops once it is clearly past r^2 (the clustering below
- * compares every pair of up to 4096 starts). */
-static bool torus_near(int d, const double *a, const double *b, double r)
-{
-	double s = 0, past = r * r * (1 + 1e-9);
-
-	for (int i = 0; i < d && s <= past; i++) {
-		double t = fabs(a[i] - b[i]);
-		if (t > TWO_PI / 2)
-			t = TWO_PI - t;
-		s += t * t;
-	}
-	return sqrt(s) < r;
-}
-
 /* The multistart path (optimum.h): N Sobol points, the best 200 and the
  * heads of clusters among the best 4096 (16384 if local) refined. */
 static ft_status multistart(objective *o, const ft_ascent *a, long N, bool local, int threads,
@@ -952,7 +935,7 @@ static ft_status multistart(objective *o, const ft_ascent *a, long N, bool local
 		if (!head) {
 			head = true;
 			for (long p2 = 0; p2 < p && head; p2++)
-				head = !torus_near(d, X + S[p].i * d, X + S[p2].i * d, r);
+				head = !ft_torus_near(d, X + S[p].i * d, X + S[p2].i * d, r);
 		}
 		if (head)
 			chosen[nchosen++] = S[p].i;

@@ -23,4 +23,12 @@ double ft_angle_from_deg(double deg);
 double ft_angle_reduce(double rad);
 double ft_angle_to_rad(double x, bool radians);
 
+/* Are a and b (d angles each, every a[i] - b[i] in (-2 pi, 2 pi), as for
+ * two points of one box of width at most 2 pi) nearer than r on the torus,
+ * Euclidean?  Each difference t counts as |t| or 2 pi - |t|, the same
+ * number as remainder(t, 2 pi)'s magnitude (exact by Sterbenz's lemma),
+ * without the division; the sum stops once clearly past r^2.  (The
+ * multistarts' clustering compares every pair of thousands of starts.) */
+bool ft_torus_near(int d, const double *a, const double *b, double r);
+
 #endif

@@ -594,6 +594,31 @@ static void test_angle_reduction(void **state)
 	gsl_rng_free(r);
 }
 
+/* ft_torus_near against the distance by remainder (the definition): the
+ * same verdict on random pairs in boxes up to 2 pi wide, 1 to 31
+ * dimensions, radii about the distance itself (within 1e-9 of it too, where
+ * the early stop must not decide), and differences of exactly +-pi. */
+static void test_torus_near(void **state)
+{
+	gsl_rng *r = test_rng(39);
+	(void)state;
+	for (int t = 0; t < 200000; t++) {
+		int d = 1 + t % 31;
+		double a[32], b[32], s = 0, lo = uniform(r, -2 * PI, 0), w = uniform(r, 0, 2 * PI);
+		for (int i = 0; i < d; i++) {
+			a[i] = lo + w * gsl_rng_uniform(r);
+			b[i] = t % 97 == 0 && i == 0 ? a[i] + (t % 2 ? PI : -PI) : lo + w * gsl_rng_uniform(r);
+			double u = remainder(a[i] - b[i], 2 * PI);
+			s += u * u;
+		}
+		double dist = sqrt(s), rad = t % 3 == 0 ? dist * (1 + uniform(r, -1e-9, 1e-9)) : dist * uniform(r, 0.2, 2);
+		if (t % 5 == 0)
+			rad = dist;     /* not nearer than its own distance */
+		assert_int_equal(ft_torus_near(d, a, b, rad), dist < rad);
+	}
+	gsl_rng_free(r);
+}
+
 /* Tolerances relative to the matrix norms (here about 1) for measures at
  * two angles that are equal mod 360 degrees but round differently: the
  * measures to 2e-15 (the rounding of a rotated arm's Jacobian is a few
@@ -671,6 +696,7 @@ int main(void)
 		BOTH(test_unit_scaling_squares),
 		BOTH(test_extreme_robots),
 		BOTH(test_angle_reduction),
+		cmocka_unit_test(test_torus_near),
 		BOTH(test_huge_angles),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
