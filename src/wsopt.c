@@ -16,10 +16,13 @@
 #define TWO_PI (2 * FT_PI)
 #define TRIAL_TOL 1e-7          /* the trial areas' tolerance on the radii, relative to the reach */
 #define EXPLORE_TOL 1e-5        /* the starts' where some joint 2..n is limited (gradient method) */
-#define MAX_DIM (2 * (FT_MAX_LINKS - 1))
+#define MAX_DIM (2 * FT_MAX_LINKS)
 
 static bool is_free(const ft_ranges *r, int j) { return r->hi[j] - r->lo[j] >= TWO_PI * (1 - 1e-15); }
 
+/* The search: x holds (lo_j, hi_j) for joints first .. n-1 (dim = 2 (n -
+ * first)); eval the figure climbed at ranges r (score on the annuli,
+ * cell_score on the cells). */
 struct opt {
 	const ft_chain *c;
 	ft_ranges phys;
@@ -28,6 +31,11 @@ struct opt {
 	ft_ws_cache *cache;
 	ft_status st;
 	long evals;
+	int first;
+	double (*eval)(struct opt *o, const ft_ranges *r);
+	int depth;              /* the cells' depth */
+	bool lower;             /* the cells' figure: area(IN), else the bracket's middle */
+	int iters;              /* a simplex's iterations at most (0: 150 dim) */
 };
 
 /* The figure climbed: the middle of the trial area's bracket, or for an
@@ -50,14 +58,14 @@ static double score(struct opt *o, const ft_ranges *r)
 	return s.area.hi > 0 ? (s.area.lo + s.area.hi) / 2 : fmin(s.slack, 0);
 }
 
-/* ---- the gradient method: x = (lo_1, hi_1, .., lo_{n-1}, hi_{n-1}) ---- */
+/* ---- the gradient method: x = (lo_f, hi_f, .., lo_{n-1}, hi_{n-1}), f = first ---- */
 
 static void to_ranges(const struct opt *o, const double *x, ft_ranges *r)
 {
 	*r = o->phys;
-	for (int j = 1; j < o->n; j++) {
-		r->lo[j] = x[2 * (j - 1)];
-		r->hi[j] = x[2 * (j - 1) + 1];
+	for (int j = o->first; j < o->n; j++) {
+		r->lo[j] = x[2 * (j - o->first)];
+		r->hi[j] = x[2 * (j - o->first) + 1];
 	}
 }
 
@@ -66,7 +74,7 @@ static double fx(struct opt *o, const double *x)
 	ft_ranges r;
 
 	to_ranges(o, x, &r);
-	return score(o, &r);
+	return o->eval(o, &r);
 }
 
 /* Is joint j's pair (lo, hi) allowed: a <= lo <= hi <= b for a limited
@@ -83,8 +91,8 @@ static bool pair_ok(const struct opt *o, int j, double lo, double hi)
  * triangle a <= lo <= hi <= b, on one of its three sides. */
 static void project(const struct opt *o, double *x)
 {
-	for (int j = 1; j < o->n; j++) {
-		double *p = x + 2 * (j - 1), lo = p[0], hi = p[1];
+	for (int j = o->first; j < o->n; j++) {
+		double *p = x + 2 * (j - o->first), lo = p[0], hi = p[1];
 		if (pair_ok(o, j, lo, hi))
 			continue;
 		if (is_free(&o->phys, j)) {
@@ -111,8 +119,8 @@ static void project(const struct opt *o, double *x)
  * or its projection onto one binding side, or 0, whichever is nearest. */
 static void tangent(const struct opt *o, const double *x, double *g)
 {
-	for (int j = 1; j < o->n; j++) {
-		double lo = x[2 * (j - 1)], hi = x[2 * (j - 1) + 1], *d = g + 2 * (j - 1);
+	for (int j = o->first; j < o->n; j++) {
+		double lo = x[2 * (j - o->first)], hi = x[2 * (j - o->first) + 1], *d = g + 2 * (j - o->first);
 		double nrm[3][2];
 		int na = 0;
 		const double e = 1e-12;
@@ -171,7 +179,7 @@ static void slopes(struct opt *o, const double *x, double f, double h, double *r
 
 	*kinks = 0;
 	for (int i = 0; i < o->dim; i++) {
-		int j = i / 2 + 1;
+		int j = i / 2 + o->first;
 		double up = NAN, dn = NAN;
 		memcpy(y, x, sizeof(double) * (size_t)o->dim);
 		y[i] = x[i] + h;
@@ -276,6 +284,32 @@ static int sample_step(struct opt *o, double *x, double *f, double eps, double h
 	return line_search(o, x, f, p, &t, 1e-3 * eps, true);
 }
 
+/* A compass search over single limits from x (f its figure): steps of
+ * step0, tenfold smaller down to step_min, each taking the rises it finds
+ * until none is left.  x updated; returns f. */
+static double compass(struct opt *o, double *x, double f, double step0, double step_min)
+{
+	for (double step = step0; step >= step_min && !o->st; step /= 10)
+		for (bool moved = true; moved && !o->st;) {
+			moved = false;
+			for (int i = 0; i < o->dim; i++)
+				for (int sg = -1; sg <= 1; sg += 2) {
+					double y[MAX_DIM];
+					memcpy(y, x, sizeof(double) * (size_t)o->dim);
+					y[i] += sg * step;
+					if (!pair_ok(o, i / 2 + o->first, y[i & ~1], y[i | 1]))
+						continue;
+					double fy = fx(o, y);
+					if (fy > f + 1e-12 * (1 + fabs(f))) {
+						memcpy(x, y, sizeof(double) * (size_t)o->dim);
+						f = fy;
+						moved = true;
+					}
+				}
+		}
+	return f;
+}
+
 /* Climb from x: projected gradient steps (central differences) where no
  * coordinate shows a kink (one-sided differences that disagree), else, or
  * where the line search finds no rise, gradient-sampling steps, whose
@@ -329,24 +363,7 @@ static double climb_gradient(struct opt *o, double *x, double eps0, double eps_m
 		o->tol = 1e-10;
 		f = fx(o, x);
 	}
-	for (double step = 1e-2; step >= 1e-5 && !o->st; step /= 10)
-		for (bool moved = true; moved && !o->st;) {
-			moved = false;
-			for (int i = 0; i < o->dim; i++)
-				for (int sg = -1; sg <= 1; sg += 2) {
-					double y[MAX_DIM];
-					memcpy(y, x, sizeof(double) * (size_t)o->dim);
-					y[i] += sg * step;
-					if (!pair_ok(o, i / 2 + 1, y[i & ~1], y[i | 1]))
-						continue;
-					double fy = fx(o, y);
-					if (fy > f + 1e-12 * (1 + fabs(f))) {
-						memcpy(x, y, sizeof(double) * (size_t)o->dim);
-						f = fy;
-						moved = true;
-					}
-				}
-		}
+	f = compass(o, x, f, 1e-2, 1e-5);
 	o->tol = keep;
 	return f;
 }
@@ -359,8 +376,8 @@ static double climb_gradient(struct opt *o, double *x, double eps0, double eps_m
 static void decode(const struct opt *o, const double *x, ft_ranges *r)
 {
 	*r = o->phys;
-	for (int j = 1; j < o->n; j++) {
-		double u = x[2 * (j - 1)], v = x[2 * (j - 1) + 1], s = sin(v) * sin(v);
+	for (int j = o->first; j < o->n; j++) {
+		double u = x[2 * (j - o->first)], v = x[2 * (j - o->first) + 1], s = sin(v) * sin(v);
 		if (is_free(&o->phys, j)) {
 			double w = TWO_PI * s, cen = ft_angle_wrap(u);
 			r->lo[j] = cen - w / 2;
@@ -379,7 +396,7 @@ static double neg_area(const gsl_vector *v, void *ctx)
 	ft_ranges r;
 
 	decode(o, v->data, &r);
-	double f = score(o, &r);
+	double f = o->eval(o, &r);
 	return o->st ? INFINITY : -f;
 }
 
@@ -399,7 +416,7 @@ static double climb_simplex(struct opt *o, double *x, double step, double size)
 		gsl_vector_set(v, (size_t)i, x[i]);
 	gsl_vector_set_all(ss, step);
 	gsl_multimin_fminimizer_set(m, &fn, v, ss);
-	for (int it = 0; it < 150 * dim; it++) {
+	for (int it = 0; it < (o->iters ? o->iters : 150 * dim); it++) {
 		if (gsl_multimin_fminimizer_iterate(m))
 			break;
 		if (gsl_multimin_fminimizer_size(m) < size)
@@ -431,9 +448,9 @@ static void to_limits(const struct opt *o, const double *x, double *lim)
 	ft_ranges r;
 
 	decode(o, x, &r);
-	for (int j = 1; j < o->n; j++) {
-		lim[2 * (j - 1)] = r.lo[j];
-		lim[2 * (j - 1) + 1] = r.hi[j];
+	for (int j = o->first; j < o->n; j++) {
+		lim[2 * (j - o->first)] = r.lo[j];
+		lim[2 * (j - o->first) + 1] = r.hi[j];
 	}
 	project(o, lim);
 }
@@ -442,7 +459,7 @@ static void to_limits(const struct opt *o, const double *x, double *lim)
 static void limits_ranges(const struct opt *o, const double *lim, ft_ranges *r)
 {
 	to_ranges(o, lim, r);
-	for (int j = 1; j < o->n; j++)
+	for (int j = o->first; j < o->n; j++)
 		if (is_free(&o->phys, j) && !is_free(r, j)) {
 			double cen = (r->lo[j] + r->hi[j]) / 2, w = r->hi[j] - r->lo[j], c2 = ft_angle_wrap(cen);
 			if (c2 != cen) {
@@ -499,15 +516,60 @@ static void *start_worker(void *arg)
 
 #define MAX_THREADS 64
 
+/* The simplex from `starts` Halton points on `threads` threads, as proto
+ * climbs: the best's parameters into bx (the first of the largest
+ * figures), the trial figures evaluated into *evals, the failure sets'
+ * radii computed into *sets. */
+static ft_status multistart(const struct opt *proto, int starts, int threads, double *bx, long *evals, long *sets)
+{
+	int dim = proto->dim;
+	struct starts S = {proto, NULL, starts, 0, NULL, NULL, 0, 0, FT_OK, PTHREAD_MUTEX_INITIALIZER};
+	double *pts = malloc(sizeof(double) * (size_t)starts * (size_t)dim), bf = -INFINITY;
+	S.x = malloc(sizeof(double) * (size_t)starts * (size_t)dim);
+	S.f = malloc(sizeof(double) * (size_t)starts);
+	gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_halton, (unsigned)dim);
+	if (!pts || !S.x || !S.f || !q) {
+		free(pts);
+		free(S.x);
+		free(S.f);
+		gsl_qrng_free(q);
+		return FT_ENOMEM;
+	}
+	for (int k = 0; k < starts; k++)
+		gsl_qrng_get(q, pts + (size_t)k * (size_t)dim);
+	gsl_qrng_free(q);
+	S.points = pts;
+	threads = threads < 1 ? 1 : threads > MAX_THREADS ? MAX_THREADS : threads;
+	int started = 0;
+	pthread_t tid[MAX_THREADS];
+	for (int t = 1; t < threads && t < starts; t++)
+		if (pthread_create(&tid[started], NULL, start_worker, &S) == 0)
+			started++;
+	start_worker(&S);
+	for (int t = 0; t < started; t++)
+		pthread_join(tid[t], NULL);
+	for (int k = 0; k < starts && !S.st; k++)
+		if (S.f[k] > bf) {
+			bf = S.f[k];
+			memcpy(bx, S.x + (size_t)k * (size_t)dim, sizeof(double) * (size_t)dim);
+		}
+	free(pts);
+	free(S.x);
+	free(S.f);
+	*evals += S.evals;
+	*sets += S.sets;
+	return S.st;
+}
+
 ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_ranges *best, ft_ws_set *out,
                               ft_ws_why *why, int *joint)
 {
-	struct opt o = {c, {{0}, {0}}, K, c->n, 2 * (c->n - 1), TRIAL_TOL, NULL, FT_OK, 0};
-	double bx[MAX_DIM], bf = -INFINITY;
+	struct opt o = {c, {{0}, {0}}, K, c->n, 2 * (c->n - 1), TRIAL_TOL, NULL, FT_OK, 0, 1, score, 0, false, 0};
+	double bx[MAX_DIM];
 	bool grad = opt->method == FT_WS_OPT_GRADIENT;
 	ft_ws_set s;
 	ft_status st;
-	long hits = 0, misses = 0;
+	long hits = 0, misses = 0, sets = 0;
 
 	*why = FT_WS_OK;
 	opt->evals = opt->set_evals = 0;
@@ -528,42 +590,10 @@ ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_range
 	struct opt explore = o;
 	if (grad && limited)
 		explore.tol = EXPLORE_TOL;
-	struct starts S = {&explore, NULL, opt->starts, 0, NULL, NULL, 0, 0, FT_OK, PTHREAD_MUTEX_INITIALIZER};
-	double *pts = malloc(sizeof(double) * (size_t)opt->starts * (size_t)o.dim);
-	S.x = malloc(sizeof(double) * (size_t)opt->starts * (size_t)o.dim);
-	S.f = malloc(sizeof(double) * (size_t)opt->starts);
-	gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_halton, (unsigned)o.dim);
 	o.cache = ft_ws_cache_new();
-	if (!pts || !S.x || !S.f || !q || !o.cache) {
-		free(pts);
-		free(S.x);
-		free(S.f);
-		gsl_qrng_free(q);
-		ft_ws_cache_free(o.cache);
+	if (!o.cache)
 		return FT_ENOMEM;
-	}
-	for (int k = 0; k < opt->starts; k++)
-		gsl_qrng_get(q, pts + (size_t)k * (size_t)o.dim);
-	gsl_qrng_free(q);
-	S.points = pts;
-	int threads = opt->threads < 1 ? 1 : opt->threads > MAX_THREADS ? MAX_THREADS : opt->threads, started = 0;
-	pthread_t tid[MAX_THREADS];
-	for (int t = 1; t < threads && t < opt->starts; t++)
-		if (pthread_create(&tid[started], NULL, start_worker, &S) == 0)
-			started++;
-	start_worker(&S);
-	for (int t = 0; t < started; t++)
-		pthread_join(tid[t], NULL);
-	o.st = S.st;
-	o.evals = S.evals;
-	for (int k = 0; k < opt->starts && !o.st; k++)
-		if (S.f[k] > bf) {
-			bf = S.f[k];
-			memcpy(bx, S.x + (size_t)k * (size_t)o.dim, sizeof(double) * (size_t)o.dim);
-		}
-	free(pts);
-	free(S.x);
-	free(S.f);
+	o.st = multistart(&explore, opt->starts, opt->threads, bx, &o.evals, &sets);
 	/* the best polished by the simplex, restarted with shrinking steps */
 	for (int round = 0; round < 3 && !o.st; round++)
 		climb_simplex(&o, bx, 0.05 / (1 << round * 2), 1e-10);
@@ -587,7 +617,7 @@ ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_range
 	ft_ws_cache_stats(o.cache, &hits, &misses);
 	ft_ws_cache_free(o.cache);
 	opt->evals = o.evals;
-	opt->set_evals = misses + S.sets;
+	opt->set_evals = misses + sets;
 	if (o.st)
 		return o.st;
 	return ft_ws_tolerant(c, best, K, out, NULL, why, joint);
