@@ -6,11 +6,13 @@
 #include <gsl/gsl_qrng.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "ascent_impl.h"
 #include "ftanalyze/angle.h"
 #include "ftanalyze/workspace.h"
+#include "ftanalyze/wsgrid.h"
 #include "workspace_impl.h"
 
 #define TWO_PI (2 * FT_PI)
@@ -20,8 +22,9 @@
 
 static bool is_free(const ft_ranges *r, int j) { return r->hi[j] - r->lo[j] >= TWO_PI * (1 - 1e-15); }
 
-/* The search: x holds (lo_j, hi_j) for joints first .. n-1 (dim = 2 (n -
- * first)); eval the figure climbed at ranges r (score on the annuli,
+/* The search: x holds (lo_j, hi_j) for the joints j = jt[0 .. nj-1]
+ * (dim = 2 nj), the others at their physical ranges; eval the figure
+ * climbed at ranges r (score on the annuli,
  * cell_score on the cells). */
 struct opt {
 	const ft_chain *c;
@@ -31,11 +34,13 @@ struct opt {
 	ft_ws_cache *cache;
 	ft_status st;
 	long evals;
-	int first;
+	int nj, jt[FT_MAX_LINKS];
 	double (*eval)(struct opt *o, const ft_ranges *r);
 	int depth;              /* the cells' depth */
 	bool lower;             /* the cells' figure: area(IN), else the bracket's middle */
 	int iters;              /* a simplex's iterations at most (0: 150 dim) */
+	double vmax;            /* the starts' v in [0, vmax] */
+	double size;            /* the starts' simplices stop at this size */
 };
 
 /* The figure climbed: the middle of the trial area's bracket, or for an
@@ -58,14 +63,24 @@ static double score(struct opt *o, const ft_ranges *r)
 	return s.area.hi > 0 ? (s.area.lo + s.area.hi) / 2 : fmin(s.slack, 0);
 }
 
-/* ---- the gradient method: x = (lo_f, hi_f, .., lo_{n-1}, hi_{n-1}), f = first ---- */
+/* The joints not in mask hold (bit j: joint j) as the search's. */
+static void opt_joints(struct opt *o, unsigned hold)
+{
+	o->nj = 0;
+	for (int j = 0; j < o->n; j++)
+		if (!(hold >> j & 1))
+			o->jt[o->nj++] = j;
+	o->dim = 2 * o->nj;
+}
+
+/* ---- the gradient method: x = (lo_j, hi_j) for j = jt[0], jt[1], .. ---- */
 
 static void to_ranges(const struct opt *o, const double *x, ft_ranges *r)
 {
 	*r = o->phys;
-	for (int j = o->first; j < o->n; j++) {
-		r->lo[j] = x[2 * (j - o->first)];
-		r->hi[j] = x[2 * (j - o->first) + 1];
+	for (int v = 0; v < o->nj; v++) {
+		r->lo[o->jt[v]] = x[2 * v];
+		r->hi[o->jt[v]] = x[2 * v + 1];
 	}
 }
 
@@ -91,8 +106,9 @@ static bool pair_ok(const struct opt *o, int j, double lo, double hi)
  * triangle a <= lo <= hi <= b, on one of its three sides. */
 static void project(const struct opt *o, double *x)
 {
-	for (int j = o->first; j < o->n; j++) {
-		double *p = x + 2 * (j - o->first), lo = p[0], hi = p[1];
+	for (int v = 0; v < o->nj; v++) {
+		int j = o->jt[v];
+		double *p = x + 2 * v, lo = p[0], hi = p[1];
 		if (pair_ok(o, j, lo, hi))
 			continue;
 		if (is_free(&o->phys, j)) {
@@ -119,8 +135,9 @@ static void project(const struct opt *o, double *x)
  * or its projection onto one binding side, or 0, whichever is nearest. */
 static void tangent(const struct opt *o, const double *x, double *g)
 {
-	for (int j = o->first; j < o->n; j++) {
-		double lo = x[2 * (j - o->first)], hi = x[2 * (j - o->first) + 1], *d = g + 2 * (j - o->first);
+	for (int v = 0; v < o->nj; v++) {
+		int j = o->jt[v];
+		double lo = x[2 * v], hi = x[2 * v + 1], *d = g + 2 * v;
 		double nrm[3][2];
 		int na = 0;
 		const double e = 1e-12;
@@ -179,7 +196,7 @@ static void slopes(struct opt *o, const double *x, double f, double h, double *r
 
 	*kinks = 0;
 	for (int i = 0; i < o->dim; i++) {
-		int j = i / 2 + o->first;
+		int j = o->jt[i / 2];
 		double up = NAN, dn = NAN;
 		memcpy(y, x, sizeof(double) * (size_t)o->dim);
 		y[i] = x[i] + h;
@@ -297,7 +314,7 @@ static double compass(struct opt *o, double *x, double f, double step0, double s
 					double y[MAX_DIM];
 					memcpy(y, x, sizeof(double) * (size_t)o->dim);
 					y[i] += sg * step;
-					if (!pair_ok(o, i / 2 + o->first, y[i & ~1], y[i | 1]))
+					if (!pair_ok(o, o->jt[i / 2], y[i & ~1], y[i | 1]))
 						continue;
 					double fy = fx(o, y);
 					if (fy > f + 1e-12 * (1 + fabs(f))) {
@@ -376,8 +393,9 @@ static double climb_gradient(struct opt *o, double *x, double eps0, double eps_m
 static void decode(const struct opt *o, const double *x, ft_ranges *r)
 {
 	*r = o->phys;
-	for (int j = o->first; j < o->n; j++) {
-		double u = x[2 * (j - o->first)], v = x[2 * (j - o->first) + 1], s = sin(v) * sin(v);
+	for (int k = 0; k < o->nj; k++) {
+		int j = o->jt[k];
+		double u = x[2 * k], v = x[2 * k + 1], s = sin(v) * sin(v);
 		if (is_free(&o->phys, j)) {
 			double w = TWO_PI * s, cen = ft_angle_wrap(u);
 			r->lo[j] = cen - w / 2;
@@ -439,7 +457,7 @@ out:
 static void start_point(const struct opt *o, const double *p, double *x)
 {
 	for (int i = 0; i < o->dim; i++)
-		x[i] = (i % 2 ? 0.6 : TWO_PI) * p[i] - (i % 2 ? 0 : FT_PI);
+		x[i] = (i % 2 ? o->vmax : TWO_PI) * p[i] - (i % 2 ? 0 : FT_PI);
 }
 
 /* The simplex's parameters x as the gradient method's limits. */
@@ -448,9 +466,9 @@ static void to_limits(const struct opt *o, const double *x, double *lim)
 	ft_ranges r;
 
 	decode(o, x, &r);
-	for (int j = o->first; j < o->n; j++) {
-		lim[2 * (j - o->first)] = r.lo[j];
-		lim[2 * (j - o->first) + 1] = r.hi[j];
+	for (int v = 0; v < o->nj; v++) {
+		lim[2 * v] = r.lo[o->jt[v]];
+		lim[2 * v + 1] = r.hi[o->jt[v]];
 	}
 	project(o, lim);
 }
@@ -459,7 +477,8 @@ static void to_limits(const struct opt *o, const double *x, double *lim)
 static void limits_ranges(const struct opt *o, const double *lim, ft_ranges *r)
 {
 	to_ranges(o, lim, r);
-	for (int j = o->first; j < o->n; j++)
+	for (int v = 0; v < o->nj; v++) {
+		int j = o->jt[v];
 		if (is_free(&o->phys, j) && !is_free(r, j)) {
 			double cen = (r->lo[j] + r->hi[j]) / 2, w = r->hi[j] - r->lo[j], c2 = ft_angle_wrap(cen);
 			if (c2 != cen) {
@@ -467,6 +486,7 @@ static void limits_ranges(const struct opt *o, const double *lim, ft_ranges *r)
 				r->hi[j] = w == 0 ? r->lo[j] : c2 + w / 2;
 			}
 		}
+	}
 }
 
 /* The starts, shared by the threads: each takes the next index, climbs
@@ -500,7 +520,7 @@ static void *start_worker(void *arg)
 			break;
 		double *x = S->x + (size_t)k * (size_t)o.dim;
 		start_point(&o, S->points + (size_t)k * (size_t)o.dim, x);
-		S->f[k] = climb_simplex(&o, x, 0.3, 1e-5);
+		S->f[k] = climb_simplex(&o, x, 0.3, o.size);
 	}
 	if (o.cache)
 		ft_ws_cache_stats(o.cache, &hits, &misses);
@@ -564,7 +584,7 @@ static ft_status multistart(const struct opt *proto, int starts, int threads, do
 ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_ranges *best, ft_ws_set *out,
                               ft_ws_why *why, int *joint)
 {
-	struct opt o = {c, {{0}, {0}}, K, c->n, 2 * (c->n - 1), TRIAL_TOL, NULL, FT_OK, 0, 1, score, 0, false, 0};
+	struct opt o = {.c = c, .K = K, .n = c->n, .tol = TRIAL_TOL, .eval = score, .vmax = 0.6, .size = 1e-5};
 	double bx[MAX_DIM];
 	bool grad = opt->method == FT_WS_OPT_GRADIENT;
 	ft_ws_set s;
@@ -574,6 +594,7 @@ ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_range
 	*why = FT_WS_OK;
 	opt->evals = opt->set_evals = 0;
 	ft_ranges_physical(c, &o.phys);
+	opt_joints(&o, 1);
 	/* the arm's own checks first, on its physical ranges */
 	if ((st = ft_ws_tolerant_at(c, &o.phys, K, 1e-6, NULL, &s, NULL, why, joint)) && st != FT_ELIMIT)
 		return st;
@@ -628,4 +649,79 @@ ft_status ft_ws_optimize(const ft_chain *c, int K, int starts, ft_ranges *best, 
 {
 	ft_ws_opt o = {starts, FT_WS_OPT_GRADIENT, 1, 0, 0};
 	return ft_ws_optimize_with(c, K, &o, best, out, why, joint);
+}
+
+/* ---- on the cells (wsgrid.h) ---- */
+
+/* The figure on the cells at o->depth: area(IN) or the bracket's middle;
+ * -inf on a failure (o->st). */
+static double cell_score(struct opt *o, const ft_ranges *r)
+{
+	ft_wsg_opts go = {o->depth, false};
+	ft_wsg_set s;
+	ft_ws_why why;
+	int joint;
+
+	if (o->st)
+		return -INFINITY;
+	o->evals++;
+	ft_status st = ft_wsg_tolerant(o->c, r, o->K, &go, &s, &why, &joint);
+	if (st) {
+		o->st = st;
+		return -INFINITY;
+	}
+	return o->lower ? s.area.lo : (s.area.lo + s.area.hi) / 2;
+}
+
+static int knob(const char *name, int def)
+{
+	const char *v = getenv(name);
+	return v ? atoi(v) : def;
+}
+
+ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *opt, const ft_wsg_opts *go, unsigned hold,
+                          ft_ranges *best, ft_wsg_set *out, ft_ws_why *why, int *joint)
+{
+	struct opt o = {.c = c, .K = K, .n = c->n, .eval = cell_score, .vmax = 0.6, .size = 1e-5};
+	ft_wsg_opts check = {1, false};
+	double bx[MAX_DIM], lim[MAX_DIM];
+	long sets = 0;
+	ft_status st;
+
+	*why = FT_WS_OK;
+	memset(out, 0, sizeof *out);
+	opt->evals = opt->set_evals = 0;
+	ft_ranges_physical(c, &o.phys);
+	opt_joints(&o, hold);
+	if ((st = ft_wsg_tolerant(c, &o.phys, K, &check, out, why, joint)))
+		return st;
+	if (opt->starts < 1 || (opt->method != FT_WS_OPT_GRADIENT && opt->method != FT_WS_OPT_SIMPLEX) ||
+	    go->depth < 1 || go->depth > FT_WSG_DEPTH_MAX)
+		return FT_EINVAL;
+	struct opt explore = o;
+	explore.depth = knob("FT_CE", 5);
+	explore.iters = knob("FT_CI", 30) * o.dim;
+	explore.lower = knob("FT_CEL", 1);
+	explore.vmax = knob("FT_CV", 60) * 0.01;
+	explore.size = knob("FT_CZ", 10) * 1e-3;
+	st = multistart(&explore, opt->starts, opt->threads, bx, &o.evals, &sets);
+	if (getenv("FT_CDBG")) fprintf(stderr, "explore %ld evals\n", o.evals);
+	if (!st) {
+		o.depth = knob("FT_CP", 6);
+		o.lower = knob("FT_CL", 0);
+		o.iters = explore.iters;
+		for (int round = 0; round < knob("FT_CR", 2) && !o.st; round++)
+			climb_simplex(&o, bx, 0.1 / (1 << round * 2), 1e-3);
+		if (getenv("FT_CDBG")) fprintf(stderr, "simplex polish %ld evals\n", o.evals);
+		to_limits(&o, bx, lim);
+		if (opt->method == FT_WS_OPT_GRADIENT && !o.st)
+			compass(&o, lim, fx(&o, lim), knob("FT_CS", 100) * 1e-3, knob("FT_CSM", 10) * 1e-3);
+		limits_ranges(&o, lim, best);
+		if (getenv("FT_CDBG")) fprintf(stderr, "compass %ld evals\n", o.evals);
+		st = o.st;
+	}
+	opt->evals = o.evals;
+	if (st)
+		return st;
+	return ft_wsg_tolerant(c, best, K, go, out, why, joint);
 }

@@ -120,4 +120,12 @@ ft_status ft_wsg_locked(const ft_chain *c, int k, const int *lock, const double 
 ft_status ft_wsg_tolerant(const ft_chain *c, const ft_ranges *art, int K, const ft_wsg_opts *o, ft_wsg_set *out,
                           ft_ws_why *why, int *joint);
 
+/* Optimal artificial ranges on the cells: the ranges of every joint (joint
+ * 0 too) inside the physical ones that maximize a figure of the
+ * failure-tolerant cells, as ft_ws_optimize_with (o: the starts, the
+ * method and threads, the same result for any number; evals out, set_evals
+ * 0).  out: the failure-tolerant set at the best ranges at go's depth. */
+ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *o, const ft_wsg_opts *go, unsigned hold,
+                          ft_ranges *best, ft_wsg_set *out, ft_ws_why *why, int *joint);
+
 #endif
