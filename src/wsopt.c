@@ -6,7 +6,6 @@
 #include <gsl/gsl_qrng.h>
 #include <math.h>
 #include <pthread.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "ascent_impl.h"
@@ -37,10 +36,11 @@ struct opt {
 	int nj, jt[FT_MAX_LINKS];
 	double (*eval)(struct opt *o, const ft_ranges *r);
 	int depth;              /* the cells' depth */
-	bool lower;             /* the cells' figure: area(IN), else the bracket's middle */
 	int iters;              /* a simplex's iterations at most (0: 150 dim) */
 	double vmax;            /* the starts' v in [0, vmax] */
 	double size;            /* the starts' simplices stop at this size */
+	int screen;             /* > 0: the starts the first points of that many
+	                         * whose figure is positive (multistart) */
 };
 
 /* The figure climbed: the middle of the trial area's bracket, or for an
@@ -501,6 +501,7 @@ struct starts {
 	long evals, sets;
 	ft_status st;
 	pthread_mutex_t lock;
+	bool screen;            /* f: the figure at the points, no climb */
 };
 
 static void *start_worker(void *arg)
@@ -520,7 +521,13 @@ static void *start_worker(void *arg)
 			break;
 		double *x = S->x + (size_t)k * (size_t)o.dim;
 		start_point(&o, S->points + (size_t)k * (size_t)o.dim, x);
-		S->f[k] = climb_simplex(&o, x, 0.3, o.size);
+		if (S->screen) {
+			ft_ranges r;
+			decode(&o, x, &r);
+			S->f[k] = o.eval(&o, &r);
+		} else {
+			S->f[k] = climb_simplex(&o, x, 0.3, o.size);
+		}
 	}
 	if (o.cache)
 		ft_ws_cache_stats(o.cache, &hits, &misses);
@@ -540,34 +547,101 @@ static void *start_worker(void *arg)
  * climbs: the best's parameters into bx (the first of the largest
  * figures), the trial figures evaluated into *evals, the failure sets'
  * radii computed into *sets. */
-static ft_status multistart(const struct opt *proto, int starts, int threads, double *bx, long *evals, long *sets)
+static ft_status run_starts(struct starts *S, int threads)
 {
+	threads = threads < 1 ? 1 : threads > MAX_THREADS ? MAX_THREADS : threads;
+	int started = 0;
+	pthread_t tid[MAX_THREADS];
+	for (int t = 1; t < threads && t < S->count - S->next; t++)
+		if (pthread_create(&tid[started], NULL, start_worker, S) == 0)
+			started++;
+	start_worker(S);
+	for (int t = 0; t < started; t++)
+		pthread_join(tid[t], NULL);
+	return S->st;
+}
+
+static ft_status multistart(const struct opt *proto, int starts, int threads, const double *given, double *bx,
+                            long *evals, long *sets);
+
+/* multistart from the first `starts` of proto->screen Halton points whose
+ * figure is positive, screened in index order (rounds of max(starts, 16)
+ * points; the others, in order, where too few are), so that a climb does
+ * not start on a plateau of empty sets, and the choice does not depend on
+ * the number of threads. */
+static ft_status screened(const struct opt *proto, int starts, int threads, double *bx, long *evals, long *sets)
+{
+	int dim = proto->dim, cap = proto->screen > starts ? proto->screen : starts, done = 0, live = 0;
+	int round = starts > 16 ? starts : 16;
+	struct starts S = {proto, NULL, 0, 0, NULL, NULL, 0, 0, FT_OK, PTHREAD_MUTEX_INITIALIZER, true};
+	double *pts = malloc(sizeof(double) * (size_t)cap * (size_t)dim);
+	int *pick = malloc(sizeof(int) * (size_t)cap);
+	S.x = malloc(sizeof(double) * (size_t)cap * (size_t)dim);
+	S.f = malloc(sizeof(double) * (size_t)cap);
+	gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_halton, (unsigned)dim);
+	ft_status st = FT_OK;
+
+	if (!pts || !pick || !S.x || !S.f || !q) {
+		st = FT_ENOMEM;
+		goto out;
+	}
+	for (int k = 0; k < cap; k++)
+		gsl_qrng_get(q, pts + (size_t)k * (size_t)dim);
+	S.points = pts;
+	while (done < cap && live < starts && !st) {
+		S.next = done;
+		S.count = done + round < cap ? done + round : cap;
+		st = run_starts(&S, threads);
+		for (int k = done; k < S.count; k++)
+			live += S.f[k] > 0;
+		done = S.count;
+	}
+	*evals += S.evals;
+	*sets += S.sets;
+	if (st)
+		goto out;
+	int n = 0;
+	for (int pass = 0; pass < 2; pass++)
+		for (int k = 0; k < cap && n < starts; k++)
+			if ((k < done && S.f[k] > 0) == (pass == 0))
+				pick[n++] = k;
+	for (int i = 0; i < n; i++)   /* S.x holds the picked points now */
+		memcpy(S.x + (size_t)i * (size_t)dim, pts + (size_t)pick[i] * (size_t)dim, sizeof(double) * (size_t)dim);
+	struct opt climb = *proto;
+	climb.screen = 0;
+	st = multistart(&climb, starts, threads, S.x, bx, evals, sets);
+out:
+	free(pts);
+	free(pick);
+	free(S.x);
+	free(S.f);
+	gsl_qrng_free(q);
+	return st;
+}
+
+static ft_status multistart(const struct opt *proto, int starts, int threads, const double *given, double *bx,
+                            long *evals, long *sets)
+{
+	if (proto->screen > 0)
+		return screened(proto, starts, threads, bx, evals, sets);
 	int dim = proto->dim;
-	struct starts S = {proto, NULL, starts, 0, NULL, NULL, 0, 0, FT_OK, PTHREAD_MUTEX_INITIALIZER};
-	double *pts = malloc(sizeof(double) * (size_t)starts * (size_t)dim), bf = -INFINITY;
+	struct starts S = {proto, NULL, starts, 0, NULL, NULL, 0, 0, FT_OK, PTHREAD_MUTEX_INITIALIZER, false};
+	double *pts = given ? NULL : malloc(sizeof(double) * (size_t)starts * (size_t)dim), bf = -INFINITY;
 	S.x = malloc(sizeof(double) * (size_t)starts * (size_t)dim);
 	S.f = malloc(sizeof(double) * (size_t)starts);
-	gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_halton, (unsigned)dim);
-	if (!pts || !S.x || !S.f || !q) {
+	gsl_qrng *q = given ? NULL : gsl_qrng_alloc(gsl_qrng_halton, (unsigned)dim);
+	if ((!given && (!pts || !q)) || !S.x || !S.f) {
 		free(pts);
 		free(S.x);
 		free(S.f);
 		gsl_qrng_free(q);
 		return FT_ENOMEM;
 	}
-	for (int k = 0; k < starts; k++)
+	for (int k = 0; k < starts && !given; k++)
 		gsl_qrng_get(q, pts + (size_t)k * (size_t)dim);
 	gsl_qrng_free(q);
-	S.points = pts;
-	threads = threads < 1 ? 1 : threads > MAX_THREADS ? MAX_THREADS : threads;
-	int started = 0;
-	pthread_t tid[MAX_THREADS];
-	for (int t = 1; t < threads && t < starts; t++)
-		if (pthread_create(&tid[started], NULL, start_worker, &S) == 0)
-			started++;
-	start_worker(&S);
-	for (int t = 0; t < started; t++)
-		pthread_join(tid[t], NULL);
+	S.points = given ? given : pts;
+	run_starts(&S, threads);
 	for (int k = 0; k < starts && !S.st; k++)
 		if (S.f[k] > bf) {
 			bf = S.f[k];
@@ -614,7 +688,7 @@ ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_range
 	o.cache = ft_ws_cache_new();
 	if (!o.cache)
 		return FT_ENOMEM;
-	o.st = multistart(&explore, opt->starts, opt->threads, bx, &o.evals, &sets);
+	o.st = multistart(&explore, opt->starts, opt->threads, NULL, bx, &o.evals, &sets);
 	/* the best polished by the simplex, restarted with shrinking steps */
 	for (int round = 0; round < 3 && !o.st; round++)
 		climb_simplex(&o, bx, 0.05 / (1 << round * 2), 1e-10);
@@ -653,8 +727,10 @@ ft_status ft_ws_optimize(const ft_chain *c, int K, int starts, ft_ranges *best, 
 
 /* ---- on the cells (wsgrid.h) ---- */
 
-/* The figure on the cells at o->depth: area(IN) or the bracket's middle;
- * -inf on a failure (o->st). */
+/* The figure on the cells at o->depth: the certified lower bound area(IN)
+ * (the bracket's middle rewards UNKNOWN cells: climbing it from coarse
+ * depths led to wide limits with no IN cell at depth 8); -inf on a
+ * failure (o->st). */
 static double cell_score(struct opt *o, const ft_ranges *r)
 {
 	ft_wsg_opts go = {o->depth, false};
@@ -670,16 +746,10 @@ static double cell_score(struct opt *o, const ft_ranges *r)
 		o->st = st;
 		return -INFINITY;
 	}
-	return o->lower ? s.area.lo : (s.area.lo + s.area.hi) / 2;
+	return s.area.lo;
 }
 
-static int knob(const char *name, int def)
-{
-	const char *v = getenv(name);
-	return v ? atoi(v) : def;
-}
-
-ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *opt, const ft_wsg_opts *go, unsigned hold,
+ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *opt, const ft_wsg_opts *go, const ft_wsg_search *plan,
                           ft_ranges *best, ft_wsg_set *out, ft_ws_why *why, int *joint)
 {
 	struct opt o = {.c = c, .K = K, .n = c->n, .eval = cell_score, .vmax = 0.6, .size = 1e-5};
@@ -692,32 +762,34 @@ ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *opt, const ft_wsg
 	memset(out, 0, sizeof *out);
 	opt->evals = opt->set_evals = 0;
 	ft_ranges_physical(c, &o.phys);
-	opt_joints(&o, hold);
+	opt_joints(&o, plan->hold);
 	if ((st = ft_wsg_tolerant(c, &o.phys, K, &check, out, why, joint)))
 		return st;
 	if (opt->starts < 1 || (opt->method != FT_WS_OPT_GRADIENT && opt->method != FT_WS_OPT_SIMPLEX) ||
-	    go->depth < 1 || go->depth > FT_WSG_DEPTH_MAX)
+	    go->depth < 1 || go->depth > FT_WSG_DEPTH_MAX || plan->explore < 1 || plan->explore > FT_WSG_DEPTH_MAX ||
+	    plan->polish < 1 || plan->polish > FT_WSG_DEPTH_MAX || o.nj == 0)
 		return FT_EINVAL;
+	/* the starts: the simplex on area(IN) at the coarse depth, from the
+	 * first points with IN cells, 10 dim iterations at most and to a size
+	 * of 1e-2 (a finer polish is the next depth's); starts wider than the
+	 * annuli's would be costlier (more UNKNOWN cells to classify) */
 	struct opt explore = o;
-	explore.depth = knob("FT_CE", 5);
-	explore.iters = knob("FT_CI", 30) * o.dim;
-	explore.lower = knob("FT_CEL", 1);
-	explore.vmax = knob("FT_CV", 60) * 0.01;
-	explore.size = knob("FT_CZ", 10) * 1e-3;
-	st = multistart(&explore, opt->starts, opt->threads, bx, &o.evals, &sets);
-	if (getenv("FT_CDBG")) fprintf(stderr, "explore %ld evals\n", o.evals);
+	explore.depth = plan->explore;
+	explore.iters = 10 * o.dim;
+	explore.size = 1e-2;
+	explore.screen = opt->starts > 8 ? 8 * opt->starts : 64;
+	st = multistart(&explore, opt->starts, opt->threads, NULL, bx, &o.evals, &sets);
 	if (!st) {
-		o.depth = knob("FT_CP", 6);
-		o.lower = knob("FT_CL", 0);
+		/* the best polished at the finer depth: two restarted simplices,
+		 * then the compass search, steps 0.1 and 0.01 rad */
+		o.depth = plan->polish;
 		o.iters = explore.iters;
-		for (int round = 0; round < knob("FT_CR", 2) && !o.st; round++)
+		for (int round = 0; round < 2 && !o.st; round++)
 			climb_simplex(&o, bx, 0.1 / (1 << round * 2), 1e-3);
-		if (getenv("FT_CDBG")) fprintf(stderr, "simplex polish %ld evals\n", o.evals);
 		to_limits(&o, bx, lim);
 		if (opt->method == FT_WS_OPT_GRADIENT && !o.st)
-			compass(&o, lim, fx(&o, lim), knob("FT_CS", 100) * 1e-3, knob("FT_CSM", 10) * 1e-3);
+			compass(&o, lim, fx(&o, lim), 0.1, 0.01);
 		limits_ranges(&o, lim, best);
-		if (getenv("FT_CDBG")) fprintf(stderr, "compass %ld evals\n", o.evals);
 		st = o.st;
 	}
 	opt->evals = o.evals;

@@ -120,12 +120,25 @@ ft_status ft_wsg_locked(const ft_chain *c, int k, const int *lock, const double 
 ft_status ft_wsg_tolerant(const ft_chain *c, const ft_ranges *art, int K, const ft_wsg_opts *o, ft_wsg_set *out,
                           ft_ws_why *why, int *joint);
 
-/* Optimal artificial ranges on the cells: the ranges of every joint (joint
- * 0 too) inside the physical ones that maximize a figure of the
- * failure-tolerant cells, as ft_ws_optimize_with (o: the starts, the
- * method and threads, the same result for any number; evals out, set_evals
- * 0).  out: the failure-tolerant set at the best ranges at go's depth. */
-ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *o, const ft_wsg_opts *go, unsigned hold,
+/* Optimal artificial ranges on the cells: the ranges of the joints not in
+ * s->hold (bit j: joint j, kept at its physical range; joint 0 too)
+ * inside the physical ones that maximize area(IN) of the failure-tolerant
+ * cells, coarse to fine: o->starts Halton starts climbed by the simplex
+ * at depth s->explore, the best polished at depth s->polish (restarted
+ * simplices, then for the gradient method a compass search, steps 0.1 and
+ * 0.01 rad: the figure is a staircase in the limits, finite differences
+ * are 0 or jumps).  Deterministic, the same for any o->threads; o->evals
+ * out, o->set_evals 0.  out: the failure-tolerant cells at the best
+ * ranges at go's depth.  The optimum is over the figure at s->polish, not
+ * certified. */
+typedef struct {
+	int explore, polish;    /* 1 .. FT_WSG_DEPTH_MAX */
+	unsigned hold;
+} ft_wsg_search;
+
+#define FT_WSG_SEARCH_DEFAULT {6, 7, 0}
+
+ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *o, const ft_wsg_opts *go, const ft_wsg_search *s,
                           ft_ranges *best, ft_wsg_set *out, ft_ws_why *why, int *joint);
 
 #endif

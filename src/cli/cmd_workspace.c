@@ -314,19 +314,24 @@ static void grid_cells(FILE *d, const char *name, const ft_wsg_set *s)
 		        s->cells[i].y, s->cells[i].h);
 }
 
-/* The sets as certified cells (wsgrid.h): one row each. */
-static int grid_run(const struct opts *o, const ft_chain *c, const ft_ranges *art, const ft_ranges *phys, int K,
-                    const int *locks, const double *angles, int nlock)
+/* The sets as certified cells (wsgrid.h): one row each; with --optimize
+ * (oo not NULL) at the optimal limits, found first into *art. */
+static int grid_run(const struct opts *o, const ft_chain *c, ft_ranges *art, const ft_ranges *phys, int K,
+                    const int *locks, const double *angles, int nlock, ft_ws_opt *oo)
 {
 	ft_wsg_opts go = {(int)o->depth, o->boundary != NULL};
 	ft_wsg_set set[4];
 	const char *name[4] = {"reachable", "prefailure", "locked", "tolerant"};
 	ft_ws_why why;
 	int joint = -1, rc = 0;
-	ft_status st;
+	ft_status st = FT_OK;
 
 	memset(set, 0, sizeof set);
-	st = ft_wsg_reachable(c, phys, &go, &set[0], &why, &joint);
+	ft_wsg_search plan = FT_WSG_SEARCH_DEFAULT;
+	if (oo)
+		st = ft_wsg_optimize(c, K, oo, &go, &plan, art, &set[3], &why, &joint);
+	if (!st)
+		st = ft_wsg_reachable(c, phys, &go, &set[0], &why, &joint);
 	bool same = true;
 	for (int j = 0; j < c->n; j++)
 		same = same && art->lo[j] == phys->lo[j] && art->hi[j] == phys->hi[j];
@@ -346,7 +351,7 @@ static int grid_run(const struct opts *o, const ft_chain *c, const ft_ranges *ar
 	}
 	if (!st && nlock)
 		st = ft_wsg_locked(c, nlock, locks, angles, &go, &set[2], &why, &joint);
-	if (!st)
+	if (!st && !oo)
 		st = ft_wsg_tolerant(c, art, K, &go, &set[3], &why, &joint);
 	if (st && (rc = ws_failed(st, why, joint, c, K)) == 0)
 		rc = EXIT_DATA;
@@ -364,7 +369,15 @@ static int grid_run(const struct opts *o, const ft_chain *c, const ft_ranges *ar
 		cli_print_robot_header(f, c);
 		fputs("# artificial limits (degrees; - for the physical range):", f);
 		range_text(f, art, phys, c->n);
-		fputc('\n', f);
+		fprintf(f, "%s\n", oo ? " (optimal, --optimize)" : "");
+		if (oo)
+			fprintf(f, "# optimizer: on the cells, every joint's limits: a Nelder-Mead simplex multistart on sin^2 "
+			        "maps of the ranges, maximizing area(IN) at depth %d, its best polished at depth %d%s, from %d "
+			        "Halton starts; %ld trial sets evaluated; optimal for that figure as far as the search "
+			        "found, not certified: the rows below certify these limits' sets at depth %d\n",
+			        plan.explore, plan.polish,
+			        oo->method == FT_WS_OPT_SIMPLEX ? " by restarted simplices" :
+			        " by restarted simplices and a compass search", oo->starts, oo->evals, set[0].depth);
 		fprintf(f, "# %d joint%s lock%s at once (%ld failure sets), anywhere inside their artificial ranges\n", K,
 		        K == 1 ? "" : "s", K == 1 ? "s" : "", ft_measure_subset_count(c->n, K));
 		if (nlock) {
@@ -466,13 +479,8 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 	if (o.lock && (rc = parse_lock(o.lock, &c, locks, angles, &nlock)))
 		return rc;
 	if (o.method == METHOD_GRID || (o.method == METHOD_AUTO && !annuli_apply(&c, &art, K, locks, nlock))) {
-		if (o.optimize) {
-			ft_error("workspace: --optimize needs the annular method (joint 1 turning freely, physically, and no "
-			         "physical limit on the first free joint after a locked joint 1): the certified cells are too "
-			         "slow for the optimizer's thousands of evaluations");
-			return EXIT_USAGE;
-		}
-		return grid_run(&o, &c, &art, &phys, K, locks, angles, nlock);
+		ft_ws_opt go = {(int)o.starts, o.optimizer, o.threads ? (int)o.threads : ft_sweep_processors(), 0, 0};
+		return grid_run(&o, &c, &art, &phys, K, locks, angles, nlock, o.optimize ? &go : NULL);
 	}
 	/* each status read after its call: the order of a call's arguments is unspecified */
 	st = ft_ws_reachable(&c, &phys, &reach, &why, &joint);
