@@ -543,10 +543,10 @@ static void *start_worker(void *arg)
 
 #define MAX_THREADS 64
 
-/* The simplex from `starts` Halton points on `threads` threads, as proto
- * climbs: the best's parameters into bx (the first of the largest
- * figures), the trial figures evaluated into *evals, the failure sets'
- * radii computed into *sets. */
+/* The simplex from `starts` Halton points (or given[], starts x dim) on
+ * `threads` threads, as proto climbs: the best's parameters into bx (the
+ * first of the largest figures) and its figure into *bf, the trial figures
+ * evaluated added to *evals, the failure sets' radii computed to *sets. */
 static ft_status run_starts(struct starts *S, int threads)
 {
 	threads = threads < 1 ? 1 : threads > MAX_THREADS ? MAX_THREADS : threads;
@@ -562,14 +562,15 @@ static ft_status run_starts(struct starts *S, int threads)
 }
 
 static ft_status multistart(const struct opt *proto, int starts, int threads, const double *given, double *bx,
-                            long *evals, long *sets);
+                            double *bf, long *evals, long *sets);
 
 /* multistart from the first `starts` of proto->screen Halton points whose
  * figure is positive, screened in index order (rounds of max(starts, 16)
  * points; the others, in order, where too few are), so that a climb does
  * not start on a plateau of empty sets, and the choice does not depend on
  * the number of threads. */
-static ft_status screened(const struct opt *proto, int starts, int threads, double *bx, long *evals, long *sets)
+static ft_status screened(const struct opt *proto, int starts, int threads, double *bx, double *bf, long *evals,
+                          long *sets)
 {
 	int dim = proto->dim, cap = proto->screen > starts ? proto->screen : starts, done = 0, live = 0;
 	int round = starts > 16 ? starts : 16;
@@ -609,7 +610,7 @@ static ft_status screened(const struct opt *proto, int starts, int threads, doub
 		memcpy(S.x + (size_t)i * (size_t)dim, pts + (size_t)pick[i] * (size_t)dim, sizeof(double) * (size_t)dim);
 	struct opt climb = *proto;
 	climb.screen = 0;
-	st = multistart(&climb, starts, threads, S.x, bx, evals, sets);
+	st = multistart(&climb, starts, threads, S.x, bx, bf, evals, sets);
 out:
 	free(pts);
 	free(pick);
@@ -620,13 +621,13 @@ out:
 }
 
 static ft_status multistart(const struct opt *proto, int starts, int threads, const double *given, double *bx,
-                            long *evals, long *sets)
+                            double *bf, long *evals, long *sets)
 {
 	if (proto->screen > 0)
-		return screened(proto, starts, threads, bx, evals, sets);
+		return screened(proto, starts, threads, bx, bf, evals, sets);
 	int dim = proto->dim;
 	struct starts S = {proto, NULL, starts, 0, NULL, NULL, 0, 0, FT_OK, PTHREAD_MUTEX_INITIALIZER, false};
-	double *pts = given ? NULL : malloc(sizeof(double) * (size_t)starts * (size_t)dim), bf = -INFINITY;
+	double *pts = given ? NULL : malloc(sizeof(double) * (size_t)starts * (size_t)dim);
 	S.x = malloc(sizeof(double) * (size_t)starts * (size_t)dim);
 	S.f = malloc(sizeof(double) * (size_t)starts);
 	gsl_qrng *q = given ? NULL : gsl_qrng_alloc(gsl_qrng_halton, (unsigned)dim);
@@ -642,9 +643,10 @@ static ft_status multistart(const struct opt *proto, int starts, int threads, co
 	gsl_qrng_free(q);
 	S.points = given ? given : pts;
 	run_starts(&S, threads);
+	*bf = -INFINITY;
 	for (int k = 0; k < starts && !S.st; k++)
-		if (S.f[k] > bf) {
-			bf = S.f[k];
+		if (S.f[k] > *bf) {
+			*bf = S.f[k];
 			memcpy(bx, S.x + (size_t)k * (size_t)dim, sizeof(double) * (size_t)dim);
 		}
 	free(pts);
@@ -688,7 +690,8 @@ ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_range
 	o.cache = ft_ws_cache_new();
 	if (!o.cache)
 		return FT_ENOMEM;
-	o.st = multistart(&explore, opt->starts, opt->threads, NULL, bx, &o.evals, &sets);
+	double bf;
+	o.st = multistart(&explore, opt->starts, opt->threads, NULL, bx, &bf, &o.evals, &sets);
 	/* the best polished by the simplex, restarted with shrinking steps */
 	for (int round = 0; round < 3 && !o.st; round++)
 		climb_simplex(&o, bx, 0.05 / (1 << round * 2), 1e-10);
@@ -749,7 +752,7 @@ static double cell_score(struct opt *o, const ft_ranges *r)
 	return s.area.lo;
 }
 
-ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *opt, const ft_wsg_opts *go, const ft_wsg_search *plan,
+ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *opt, const ft_wsg_opts *go, ft_wsg_search *plan,
                           ft_ranges *best, ft_wsg_set *out, ft_ws_why *why, int *joint)
 {
 	struct opt o = {.c = c, .K = K, .n = c->n, .eval = cell_score, .vmax = 0.6, .size = 1e-5};
@@ -774,11 +777,17 @@ ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *opt, const ft_wsg
 	 * of 1e-2 (a finer polish is the next depth's); starts wider than the
 	 * annuli's would be costlier (more UNKNOWN cells to classify) */
 	struct opt explore = o;
-	explore.depth = plan->explore;
 	explore.iters = 10 * o.dim;
 	explore.size = 1e-2;
 	explore.screen = opt->starts > 8 ? 8 * opt->starts : 64;
-	st = multistart(&explore, opt->starts, opt->threads, NULL, bx, &o.evals, &sets);
+	/* no start with an IN cell: again a level finer, to the polish's */
+	double bf = 0;
+	for (plan->explored = plan->explore;; plan->explored++) {
+		explore.depth = plan->explored;
+		st = multistart(&explore, opt->starts, opt->threads, NULL, bx, &bf, &o.evals, &sets);
+		if (st || bf > 0 || plan->explored >= plan->polish)
+			break;
+	}
 	if (!st) {
 		/* the best polished at the finer depth: two restarted simplices,
 		 * then the compass search, steps 0.1 and 0.01 rad */

@@ -134,11 +134,11 @@ ft_status ft_wsg_tolerant(const ft_chain *c, const ft_ranges *art, int K, const 
 typedef struct {
 	int explore, polish;    /* 1 .. FT_WSG_DEPTH_MAX */
 	unsigned hold;
+	int explored;           /* out: the starts' depth, explore or, where no
+	                         * start there had an IN cell, finer up to polish */
 } ft_wsg_search;
 
-#define FT_WSG_SEARCH_DEFAULT {6, 7, 0}
-
-ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *o, const ft_wsg_opts *go, const ft_wsg_search *s,
+ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *o, const ft_wsg_opts *go, ft_wsg_search *s,
                           ft_ranges *best, ft_wsg_set *out, ft_ws_why *why, int *joint);
 
 #endif

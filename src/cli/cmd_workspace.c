@@ -327,7 +327,9 @@ static int grid_run(const struct opts *o, const ft_chain *c, ft_ranges *art, con
 	ft_status st = FT_OK;
 
 	memset(set, 0, sizeof set);
-	ft_wsg_search plan = FT_WSG_SEARCH_DEFAULT;
+	/* coarse to fine: the starts two levels coarser than the rows, the
+	 * polish one (the defaults 6 and 7: tens of seconds on a 3-link arm) */
+	ft_wsg_search plan = {go.depth > 2 ? go.depth - 2 : 1, go.depth > 1 ? go.depth - 1 : 1, 0, 0};
 	if (oo)
 		st = ft_wsg_optimize(c, K, oo, &go, &plan, art, &set[3], &why, &joint);
 	if (!st)
@@ -375,7 +377,7 @@ static int grid_run(const struct opts *o, const ft_chain *c, ft_ranges *art, con
 			        "maps of the ranges, maximizing area(IN) at depth %d, its best polished at depth %d%s, from %d "
 			        "Halton starts; %ld trial sets evaluated; optimal for that figure as far as the search "
 			        "found, not certified: the rows below certify these limits' sets at depth %d\n",
-			        plan.explore, plan.polish,
+			        plan.explored, plan.polish,
 			        oo->method == FT_WS_OPT_SIMPLEX ? " by restarted simplices" :
 			        " by restarted simplices and a compass search", oo->starts, oo->evals, set[0].depth);
 		fprintf(f, "# %d joint%s lock%s at once (%ld failure sets), anywhere inside their artificial ranges\n", K,
