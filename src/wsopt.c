@@ -766,8 +766,13 @@ ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *opt, const ft_wsg
 	opt->evals = opt->set_evals = 0;
 	ft_ranges_physical(c, &o.phys);
 	opt_joints(&o, plan->hold);
-	if ((st = ft_wsg_tolerant(c, &o.phys, K, &check, out, why, joint)))
+	plan->kept_start = false;
+	if ((st = ft_wsg_tolerant(c, plan->start ? plan->start : &o.phys, K, &check, out, why, joint)))
 		return st;
+	if (plan->start)
+		for (int j = 0; j < c->n; j++)
+			if ((plan->hold >> j & 1) && (plan->start->lo[j] != o.phys.lo[j] || plan->start->hi[j] != o.phys.hi[j]))
+				return FT_EINVAL;
 	if (opt->starts < 1 || (opt->method != FT_WS_OPT_GRADIENT && opt->method != FT_WS_OPT_SIMPLEX) ||
 	    go->depth < 1 || go->depth > FT_WSG_DEPTH_MAX || plan->explore < 1 || plan->explore > FT_WSG_DEPTH_MAX ||
 	    plan->polish < 1 || plan->polish > FT_WSG_DEPTH_MAX || o.nj == 0)
@@ -796,13 +801,43 @@ ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *opt, const ft_wsg
 		for (int round = 0; round < 2 && !o.st; round++)
 			climb_simplex(&o, bx, 0.1 / (1 << round * 2), 1e-3);
 		to_limits(&o, bx, lim);
+		double f = fx(&o, lim);
 		if (opt->method == FT_WS_OPT_GRADIENT && !o.st)
-			compass(&o, lim, fx(&o, lim), 0.1, 0.01);
+			f = compass(&o, lim, f, 0.1, 0.01);
+		if (plan->start && !o.st) {
+			/* the caller's start, polished by the compass search alone */
+			double sl[MAX_DIM];
+			for (int v = 0; v < o.nj; v++) {
+				sl[2 * v] = plan->start->lo[o.jt[v]];
+				sl[2 * v + 1] = plan->start->hi[o.jt[v]];
+			}
+			double fs = fx(&o, sl);
+			if (opt->method == FT_WS_OPT_GRADIENT && !o.st)
+				fs = compass(&o, sl, fs, 0.1, 0.01);
+			if (fs > f)
+				memcpy(lim, sl, sizeof(double) * (size_t)o.dim);
+		}
 		limits_ranges(&o, lim, best);
 		st = o.st;
 	}
 	opt->evals = o.evals;
 	if (st)
 		return st;
-	return ft_wsg_tolerant(c, best, K, go, out, why, joint);
+	if ((st = ft_wsg_tolerant(c, best, K, go, out, why, joint)) || !plan->start)
+		return st;
+	/* never less certified than the start, at the rows' depth */
+	ft_wsg_set t;
+	if ((st = ft_wsg_tolerant(c, plan->start, K, go, &t, why, joint))) {
+		ft_wsg_set_free(out);
+		return st;
+	}
+	if (t.area.lo > out->area.lo) {
+		ft_wsg_set_free(out);
+		*out = t;
+		*best = *plan->start;
+		plan->kept_start = true;
+	} else {
+		ft_wsg_set_free(&t);
+	}
+	return FT_OK;
 }

@@ -134,8 +134,13 @@ ft_status ft_wsg_tolerant(const ft_chain *c, const ft_ranges *art, int K, const 
 typedef struct {
 	int explore, polish;    /* 1 .. FT_WSG_DEPTH_MAX */
 	unsigned hold;
+	const ft_ranges *start; /* NULL, or ranges inside the physical ones (held
+	                         * joints at theirs) also polished (the compass
+	                         * search), and kept where at go's depth their
+	                         * area(IN) is larger than the search's */
 	int explored;           /* out: the starts' depth, explore or, where no
 	                         * start there had an IN cell, finer up to polish */
+	bool kept_start;        /* out: the start kept */
 } ft_wsg_search;
 
 ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *o, const ft_wsg_opts *go, ft_wsg_search *s,

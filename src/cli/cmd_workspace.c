@@ -329,7 +329,10 @@ static int grid_run(const struct opts *o, const ft_chain *c, ft_ranges *art, con
 	memset(set, 0, sizeof set);
 	/* coarse to fine: the starts two levels coarser than the rows, the
 	 * polish one (the defaults 6 and 7: tens of seconds on a 3-link arm) */
-	ft_wsg_search plan = {go.depth > 2 ? go.depth - 2 : 1, go.depth > 1 ? go.depth - 1 : 1, 0, 0};
+	ft_wsg_search plan = {go.depth > 2 ? go.depth - 2 : 1, go.depth > 1 ? go.depth - 1 : 1, 0, NULL, 0, false};
+	ft_ranges start = *art;
+	if (oo && o->artificial)
+		plan.start = &start;
 	if (oo)
 		st = ft_wsg_optimize(c, K, oo, &go, &plan, art, &set[3], &why, &joint);
 	if (!st)
@@ -376,10 +379,12 @@ static int grid_run(const struct opts *o, const ft_chain *c, ft_ranges *art, con
 			fprintf(f, "# optimizer: on the cells, every joint's limits: a Nelder-Mead simplex multistart on sin^2 "
 			        "maps of the ranges, maximizing area(IN) at depth %d, its best polished at depth %d%s, from %d "
 			        "Halton starts; %ld trial sets evaluated; optimal for that figure as far as the search "
-			        "found, not certified: the rows below certify these limits' sets at depth %d\n",
+			        "found, not certified: the rows below certify these limits' sets at depth %d%s\n",
 			        plan.explored, plan.polish,
 			        oo->method == FT_WS_OPT_SIMPLEX ? " by restarted simplices" :
-			        " by restarted simplices and a compass search", oo->starts, oo->evals, set[0].depth);
+			        " by restarted simplices and a compass search", oo->starts, oo->evals, set[0].depth,
+			        !plan.start ? "" : plan.kept_start ? "; the --artificial start kept (the search certified less)" :
+			        "; --artificial a start too");
 		fprintf(f, "# %d joint%s lock%s at once (%ld failure sets), anywhere inside their artificial ranges\n", K,
 		        K == 1 ? "" : "s", K == 1 ? "s" : "", ft_measure_subset_count(c->n, K));
 		if (nlock) {
@@ -462,10 +467,6 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 		ft_error("workspace: --optimizer chooses --optimize's method: give --optimize too");
 		return EXIT_USAGE;
 	}
-	if (o.optimize && o.artificial) {
-		ft_error("workspace: --optimize finds the artificial limits: give it or --artificial, not both");
-		return EXIT_USAGE;
-	}
 	if ((rc = cli_load_robot(robot, &c)))
 		return rc;
 	if (c.n < 3) {
@@ -483,6 +484,11 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 	if (o.method == METHOD_GRID || (o.method == METHOD_AUTO && !annuli_apply(&c, &art, K, locks, nlock))) {
 		ft_ws_opt go = {(int)o.starts, o.optimizer, o.threads ? (int)o.threads : ft_sweep_processors(), 0, 0};
 		return grid_run(&o, &c, &art, &phys, K, locks, angles, nlock, o.optimize ? &go : NULL);
+	}
+	if (o.optimize && o.artificial) {
+		ft_error("workspace: --optimize finds the artificial limits: give it or --artificial, not both (on the "
+		         "annuli; on the certified cells --artificial is a start)");
+		return EXIT_USAGE;
 	}
 	/* each status read after its call: the order of a call's arguments is unspecified */
 	st = ft_ws_reachable(&c, &phys, &reach, &why, &joint);

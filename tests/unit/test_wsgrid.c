@@ -540,6 +540,103 @@ static void test_locked_and_tolerant(void **state)
 	gsl_rng_free(rng);
 }
 
+/* The optimizer on the cells (ft_wsg_optimize), (a): joint 1 physically in
+ * [-179.9, 179.9] degrees and held there, the paper arm (K = 1).  Where joint
+ * 1 turns freely the largest failure-tolerant area is 2 pi (sqrt 2 - 1)
+ * (closed form: joint 1 locking anywhere leaves |p| <= 1, joint 2 or 3
+ * locking at alpha leaves r >= |2 cos(alpha / 2) - 1|, whose least worst
+ * case over a range with an annulus left is sqrt 2 - 1); the 0.2 degree gap
+ * adds a sliver of O(gap) angle and O(gap^2) radius, below 1e-6.  So no
+ * certified lower bound exceeds 2.6026 + 1e-3.  And the search finds limits
+ * near the optimum: a lower bound of 2 or more at depth 7 (the optimum's own
+ * limits -, 90:105, 90:115 certify 2.24 there: the method's resolution, not
+ * the search, bounds what can be asked) and an upper bound of 2.5 or more. */
+static void test_optimize_free_base(void **state)
+{
+	(void)state;
+	ft_chain c = paper_arm(1);
+	c.limited[0] = true;
+	c.lo[0] = -179.9 * DEG, c.hi[0] = 179.9 * DEG;
+	ft_ws_opt o = {1, FT_WS_OPT_GRADIENT, 2, 0, 0};
+	ft_wsg_opts go = {7, false};
+	ft_wsg_search plan = {.explore = 5, .polish = 6, .hold = 1};
+	ft_ranges best, phys;
+	ft_wsg_set g;
+	ft_ws_why why;
+	int joint;
+	double opt = 2 * PI * (sqrt(2) - 1);
+
+	assert_int_equal(ft_wsg_optimize(&c, 1, &o, &go, &plan, &best, &g, &why, &joint), FT_OK);
+	ft_ranges_physical(&c, &phys);
+	assert_true(best.lo[0] == phys.lo[0] && best.hi[0] == phys.hi[0]);
+	if (!(g.area.lo <= opt + 1e-3 && g.area.lo >= 2 && g.area.hi >= 2.5))
+		fail_msg("the bracket [%.17g, %.17g] at depth 7: want a lower bound in [2, %.17g], an upper >= 2.5",
+		         g.area.lo, g.area.hi, opt + 1e-3);
+	assert_true(o.evals > 0 && plan.explored >= 5 && plan.explored <= 6);
+	/* every joint held: nothing to search */
+	plan.hold = 7;
+	assert_int_equal(ft_wsg_optimize(&c, 1, &o, &go, &plan, &best, &g, &why, &joint), FT_EINVAL);
+}
+
+/* (b) Joint 1 limited to [-60, 60], joint 3 to [-150, 150] (the arm of
+ * test_locked_and_tolerant): points of the optimum's IN cells are reached
+ * by brute force before a failure (every joint in the optimal ranges) and
+ * after each joint locks at sampled angles of its optimal range; the
+ * optimum's lower bound is no less than at the physical ranges or at the
+ * start given, the hand-chosen limits of test_locked_and_tolerant, at the
+ * same depth; and
+ * (c) the same ranges, bracket and count of evaluations on 1 and 3 threads. */
+static void test_optimize_limited_base(void **state)
+{
+	(void)state;
+	double l[3] = {1, 0.8, 0.6};
+	ft_chain c = arm(3, l);
+	c.limited[0] = true;
+	c.lo[0] = -60 * DEG, c.hi[0] = 60 * DEG;
+	c.limited[2] = true;
+	c.lo[2] = -150 * DEG, c.hi[2] = 150 * DEG;
+	ft_ws_opt o = {2, FT_WS_OPT_GRADIENT, 2, 0, 0};
+	ft_wsg_opts go = {6, true};
+	ft_ranges best, phys, hand;
+	ft_wsg_search plan = {.explore = 4, .polish = 5, .start = &hand};
+	ft_wsg_set g, h;
+	ft_ws_why why;
+	int joint;
+	gsl_rng *rng = test_rng(11);
+
+	ft_ranges_physical(&c, &phys);
+	hand = phys;
+	hand.lo[0] = -20 * DEG, hand.hi[0] = 20 * DEG;
+	hand.lo[1] = -30 * DEG, hand.hi[1] = 30 * DEG;
+	hand.lo[2] = -90 * DEG, hand.hi[2] = 90 * DEG;
+	assert_int_equal(ft_wsg_optimize(&c, 1, &o, &go, &plan, &best, &g, &why, &joint), FT_OK);
+	assert_true(ft_ranges_inside(&best, &phys, 3, &joint));
+	assert_true(g.n_in > 0);
+	long pre = check_in_cells(&c, &g, &best, NULL, 0, 8, rng, "optimum, before a failure");
+	long post = check_in_cells(&c, &g, &phys, &best, 3, 6, rng, "optimum, after a failure");
+	assert_true(pre > 0 && post > 0);
+	ft_wsg_opts bare = {6, false};
+	for (int k = 0; k < 2; k++) {
+		assert_int_equal(ft_wsg_tolerant(&c, k ? &hand : &phys, 1, &bare, &h, &why, &joint), FT_OK);
+		if (!(g.area.lo >= h.area.lo))
+			fail_msg("the optimum's lower bound %.17g < %.17g at the %s limits", g.area.lo, h.area.lo,
+			         k ? "hand-chosen" : "physical");
+	}
+	/* (c) on 1 and 3 threads (above: 2) */
+	for (int t = 1; t <= 3; t += 2) {
+		ft_ranges bt;
+		ft_wsg_set gt;
+		ft_ws_opt ot = {2, FT_WS_OPT_GRADIENT, t, 0, 0};
+		ft_wsg_opts gob = {6, false};
+		ft_wsg_search pt = {.explore = 4, .polish = 5, .start = &hand};
+		assert_int_equal(ft_wsg_optimize(&c, 1, &ot, &gob, &pt, &bt, &gt, &why, &joint), FT_OK);
+		assert_memory_equal(&bt, &best, sizeof bt);
+		assert_true(gt.area.lo == g.area.lo && gt.area.hi == g.area.hi && ot.evals == o.evals);
+	}
+	ft_wsg_set_free(&g);
+	gsl_rng_free(rng);
+}
+
 /* A symmetric arm with symmetric ranges: the mirror of an IN cell is no OUT
  * cell (it is reachable), and the IN areas above and below the x axis
  * agree to the unknown area. */
@@ -619,6 +716,8 @@ int main(void)
 		cmocka_unit_test(test_mirror),
 		cmocka_unit_test(test_refusals),
 		cmocka_unit_test(test_closed_cells),
+		cmocka_unit_test(test_optimize_free_base),
+		cmocka_unit_test(test_optimize_limited_base),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
