@@ -127,8 +127,29 @@ printf 'name limited\nlength 1 0.8 0.6\nmass 1 1 1\nlimits -60:60 - -150:150\n' 
 check "a robot file with joint 1 limited, --lock: runs" test $? -eq 0
 grep -q '^locked' "$tmp/g3"
 check "a robot file with joint 1 limited, --lock: the locked row" test $? -eq 0
-fails 2 "$P workspace: --optimize needs the annular method (joint 1 turning freely, physically, and no physical limit on the first free joint after a locked joint 1): the certified cells are too slow for the optimizer's thousands of evaluations" \
-	"--optimize with joint 1 limited: refused" "$FT" --limits 0:90,-,- workspace --optimize
+# --optimize on the cells (joint 1 limited), coarse (--depth 6: the search
+# at depths 4 and 5) from the start -20:20,-30:30,-90:90: the header says
+# what was optimized and that it is not certified; the limits found, read
+# back through --artificial, give the same tolerant row (the rows certify
+# these limits); they are inside the physical range 0:90 of joint 1; the
+# certified lower bound is no less than the start's; -T 1 and -T 2 agree
+"$FT" --limits -60:60,-,-150:150 --lengths 1,0.8,0.6 workspace --depth 6 --artificial -20:20,-30:30,-90:90 -P 17 >"$tmp/gs"
+"$FT" --limits -60:60,-,-150:150 --lengths 1,0.8,0.6 workspace --optimize --starts 2 --depth 6 --artificial -20:20,-30:30,-90:90 -P 17 -T 2 >"$tmp/go"
+check "--optimize on the cells runs" test $? -eq 0
+grep -q '^# optimizer: on the cells, every joint.s limits: .*maximizing area(IN) at depth [45], its best polished at depth 5 .* from 2 Halton starts; [0-9]* trial sets evaluated; optimal for that figure as far as the search found, not certified: the rows below certify these limits. sets at depth 6; ' "$tmp/go"
+check "--optimize on the cells: the header names the figure, the depths and that it is not certified" test $? -eq 0
+lim=$(sed -n 's/^# artificial limits (degrees; - for the physical range): \(.*\) (optimal, --optimize)$/\1/p' "$tmp/go" | tr ' ' ',')
+"$FT" --limits -60:60,-,-150:150 --lengths 1,0.8,0.6 workspace --depth 6 --artificial "$lim" -P 17 >"$tmp/gb"
+grep '^tolerant' "$tmp/go" >"$tmp/t1"; grep '^tolerant' "$tmp/gb" >"$tmp/t2"
+cmp -s "$tmp/t1" "$tmp/t2"
+check "--optimize on the cells: the limits ($lim) read back give the same tolerant row" test $? -eq 0
+echo "$lim" | awk -F, '{ split($1, a, ":"); exit !(NF == 3 && a[1] >= -60 && a[2] <= 60 && a[1] <= a[2]) }'
+check "--optimize on the cells: joint 1's limits inside its physical -60:60" test $? -eq 0
+awk 'FNR == 1 { f++ } $1 == "tolerant" { lo[f] = $4 } END { exit !(lo[2] >= lo[1] && lo[2] > 0) }' "$tmp/gs" "$tmp/go"
+check "--optimize on the cells: the certified lower bound no less than the start's" test $? -eq 0
+"$FT" --limits -60:60,-,-150:150 --lengths 1,0.8,0.6 workspace --optimize --starts 2 --depth 6 --artificial -20:20,-30:30,-90:90 -P 17 -T 1 >"$tmp/go1"
+cmp -s "$tmp/go" "$tmp/go1"
+check "--optimize on the cells -T 1: the same bytes as -T 2" test $? -eq 0
 fails 2 "$P --method: 'fast' is not annuli, grid or auto" "--method: bad" "$FT" workspace --method fast
 fails 2 "$P --depth: 15 is out of range [1, 14]" "--depth: too deep" "$FT" workspace --depth 15
 fails 2 "$P workspace: joint 1 has limits (physical or --artificial): the workspace is computed for arms whose first joint turns freely, where every workspace is a union of annuli about the base" \
@@ -141,8 +162,8 @@ fails 2 "$P --failures: 2 joints locked of 3 leave no workspace of area (1 to 1 
 	"K = 2 on 3 links: refused" "$FT" workspace -k 2
 fails 2 "$P workspace: when joint 1 locks, joint 2 becomes the locked arm's base, and it has physical limits: that workspace is not an annulus, which this command does not compute yet" \
 	"joint 2 limited, --method annuli: refused" "$FT" --limits -,-90:90,- workspace --method annuli
-fails 2 "$P workspace: --optimize finds the artificial limits: give it or --artificial, not both" \
-	"--optimize with --artificial" "$FT" workspace --optimize --artificial -,-,-
+fails 2 "$P workspace: --optimize finds the artificial limits: give it or --artificial, not both (on the annuli; on the certified cells --artificial is a start)" \
+	"--optimize with --artificial on the annuli" "$FT" workspace --optimize --artificial -,-,-
 fails 2 "$P --artificial: 2 values but the robot has 3 joints" "--artificial: too few" "$FT" workspace --artificial -,-
 fails 2 "$P --artificial: joint 2: 'x' is not LO:HI (degrees) or - (no limit)" "--artificial: not a range" \
 	"$FT" workspace --artificial -,x,-
