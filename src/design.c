@@ -4,6 +4,7 @@
 #include "ftanalyze/design.h"
 #include "ftanalyze/measure.h"
 #include "ftanalyze/optimum.h"
+#include "ftanalyze/wsgrid.h"
 
 static const char *const names[FT_DESIGN_NFIGURES] = {"area", "kfm", "dfm", "mean-kfm"};
 
@@ -86,12 +87,43 @@ static ft_status mean_kfm(const ft_chain *c, int K, double *value)
 	return st;
 }
 
-ft_status ft_design_eval(const ft_chain *c, ft_design_figure f, int K, int starts, double *value, ft_ranges *limits)
+bool ft_design_area_cells(const ft_chain *c, int K)
+{
+	for (int j = 0; j <= K && j < c->n; j++)
+		if (c->limited[j])
+			return true;
+	return false;
+}
+
+/* The area on the cells (ft_design_eval). */
+static ft_status area_cells(const ft_chain *c, int K, int starts, int depth, double *value, ft_ranges *limits)
+{
+	ft_ranges best;
+	ft_wsg_set s;
+	ft_ws_why why;
+	int joint;
+	ft_ws_opt o = {starts, FT_WS_OPT_GRADIENT, 1, 0, 0};
+	ft_wsg_opts go = {depth, false};
+	ft_wsg_search plan = {depth > 2 ? depth - 2 : 1, depth > 1 ? depth - 1 : 1, 0, NULL, 0, false};
+	ft_status st = ft_wsg_optimize(c, K, &o, &go, &plan, &best, &s, &why, &joint);
+
+	if (st)
+		return st;
+	*value = s.area.lo;
+	if (limits)
+		*limits = best;
+	return FT_OK;
+}
+
+ft_status ft_design_eval(const ft_chain *c, ft_design_figure f, int K, int starts, int depth, double *value,
+                         ft_ranges *limits)
 {
 	ft_status st;
 
 	switch (f) {
 	case FT_DESIGN_AREA: {
+		if (ft_design_area_cells(c, K))
+			return area_cells(c, K, starts, depth, value, limits);
 		ft_ranges best;
 		ft_ws_set s;
 		ft_ws_why why;

@@ -29,7 +29,18 @@ void ft_design_candidate(int n, int N, long i, int *p);
 
 /* The figure of candidate chain c (its lengths set, masses as the caller
  * wants them) for K failures: the area search with `starts` starting
- * points (limits, may be NULL, receives the optimal ones). */
-ft_status ft_design_eval(const ft_chain *c, ft_design_figure f, int K, int starts, double *value, ft_ranges *limits);
+ * points (limits, may be NULL, receives the optimal ones).  Where the
+ * annuli do not apply (ft_design_area_cells) the area is the certified
+ * lower bound area(IN) of the failure-tolerant cells at depth `depth` (1
+ * .. FT_WSG_DEPTH_MAX) for limits of every joint optimized on the cells
+ * (ft_wsg_optimize, searching at depths depth - 2 and depth - 1, one
+ * thread); depth is not used elsewhere. */
+ft_status ft_design_eval(const ft_chain *c, ft_design_figure f, int K, int starts, int depth, double *value,
+                         ft_ranges *limits);
+
+/* Does the area of chain c for K failures come from the cells: joint 1
+ * physically limited, or one of joints 2 .. K + 1 (the first free joint
+ * after a locked joint 1)? */
+bool ft_design_area_cells(const ft_chain *c, int K);
 
 #endif

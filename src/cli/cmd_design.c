@@ -8,6 +8,7 @@
 #include "columns.h"
 #include "ftanalyze/design.h"
 #include "ftanalyze/diag.h"
+#include "ftanalyze/wsgrid.h"
 
 void cmd_design_usage(FILE *f)
 {
@@ -25,6 +26,10 @@ void cmd_design_usage(FILE *f)
 	      "      --divisions N     N, n to 1000 (default 12)\n"
 	      "  -k, --failures K      K joints locked at once (default 1)\n"
 	      "      --starts N        the area's optimizer starts, 1 to 100000 (default 16)\n"
+	      "      --depth D         where joint 1 (or a joint 2..K+1) is limited the area is\n"
+	      "                        the certified lower bound of the failure-tolerant cells\n"
+	      "                        at quadtree depth D, 3 to 14 (default 7; the limits\n"
+	      "                        searched at D - 2 and D - 1, seconds a candidate)\n"
 	      "      --fixed-masses    keep the robot's masses (default: proportional to the\n"
 	      "                        lengths, the robot's total mass, thin rods)\n"
 	      "      --shard K/N       only the K-th of N contiguous parts of the candidates\n"
@@ -34,12 +39,12 @@ void cmd_design_usage(FILE *f)
 	      "  -h, --help            this help\n", f);
 }
 
-enum { OPT_FIGURE = OPT_CMD_FIRST, OPT_DIVISIONS, OPT_STARTS, OPT_FIXED, OPT_SHARD, OPT_MERGE };
+enum { OPT_FIGURE = OPT_CMD_FIRST, OPT_DIVISIONS, OPT_STARTS, OPT_FIXED, OPT_SHARD, OPT_MERGE, OPT_DEPTH };
 
 struct opts {
 	cli_cols cols;
 	ft_design_figure figure;
-	long divisions, starts, shard, nshards;
+	long divisions, starts, shard, nshards, depth;
 	bool fixed, merge;
 };
 
@@ -60,6 +65,7 @@ static int take(void *ctx, int opt, const char *arg)
 	case OPT_DIVISIONS: return cli_parse_int("--divisions", arg, 1, 1000, &o->divisions) ? EXIT_USAGE : 0;
 	case OPT_STARTS: return cli_parse_int("--starts", arg, 1, 100000, &o->starts) ? EXIT_USAGE : 0;
 	case OPT_FIXED: o->fixed = true; return 0;
+	case OPT_DEPTH: return cli_parse_int("--depth", arg, 3, FT_WSG_DEPTH_MAX, &o->depth) ? EXIT_USAGE : 0;
 	case OPT_MERGE: o->merge = true; return 0;
 	case OPT_SHARD: {
 		char k[32];
@@ -180,7 +186,7 @@ static int design_run(const struct opts *o, cli_robot *robot)
 		}
 		c.com_given = c.inertia_given = false;
 		ft_chain_default_rods(&c);
-		ft_status st = ft_design_eval(&c, o->figure, o->cols.k, (int)o->starts, &v, NULL);
+		ft_status st = ft_design_eval(&c, o->figure, o->cols.k, (int)o->starts, (int)o->depth, &v, NULL);
 		if (st) {
 			ft_error("design: candidate %ld: %s", i, ft_strerror(st));
 			rc = EXIT_DATA;
@@ -208,12 +214,20 @@ static int design_run(const struct opts *o, cli_robot *robot)
 		} else {
 			fprintf(f, "# ftanalyze %s design\n", FTANALYZE_VERSION);
 			cli_print_robot_header(f, &base);
+			bool cells = o->figure == FT_DESIGN_AREA && ft_design_area_cells(&base, o->cols.k);
 			if (o->figure == FT_DESIGN_AREA)
 				snprintf(starts, sizeof starts, " (%ld optimizer starts)", o->starts);
 			fprintf(f, "# design: %d links of total reach %.17g m, %s; figure %s%s, %d joint%s locked at once; "
 			        "%ld candidates (%ld divisions)\n", n, reach,
 			        o->fixed ? "the robot's masses" : "masses proportional to the lengths (thin rods)", fig, starts,
 			        o->cols.k, o->cols.k == 1 ? "" : "s", count, N);
+			if (cells)
+				fprintf(f, "# area: a physical limit on joint 1 or on joint%s %d%s, so the certified lower bound "
+				        "area(IN) of the failure-tolerant cells at depth %ld, for every joint's limits optimized on the "
+				        "cells at depths %ld and %ld (as workspace --optimize --depth %ld; optimal as far as the search "
+				        "found, not certified)\n", o->cols.k > 1 ? "s 2 to" : "", o->cols.k + 1,
+				        o->cols.k > 1 ? "" : " (the base after joint 1 locks)", o->depth, o->depth - 2, o->depth - 1,
+				        o->depth);
 			fputs("# candidate", f);
 			for (int j = 0; j < n; j++)
 				fprintf(f, " l%d", j + 1);
@@ -357,12 +371,13 @@ int cmd_design(int argc, char **argv, cli_robot *robot)
 		{"failures", required_argument, NULL, 'k'},
 		{"starts", required_argument, NULL, OPT_STARTS},
 		{"fixed-masses", no_argument, NULL, OPT_FIXED},
+		{"depth", required_argument, NULL, OPT_DEPTH},
 		{"shard", required_argument, NULL, OPT_SHARD},
 		{"merge", no_argument, NULL, OPT_MERGE},
 		CLI_OPT_PRECISION, CLI_OPT_OUTPUT, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"design", ":k:P:o:h", lo, cmd_design_usage, true, NULL};
-	struct opts o = {.divisions = 12, .starts = 16};
+	struct opts o = {.divisions = 12, .starts = 16, .depth = 7};
 	int rc;
 
 	cli_cols_init(&o.cols, "km", 10, false);

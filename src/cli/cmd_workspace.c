@@ -33,7 +33,8 @@ void cmd_workspace_usage(FILE *f)
 	      "                        physical range) per joint, comma-separated (default: -)\n"
 	      "      --optimize        find the artificial limits that maximize the\n"
 	      "                        failure-tolerant area (instead of --artificial)\n"
-	      "      --starts N        the optimizer's starting points, 1 to 100000 (default 16)\n"
+	      "      --starts N        the optimizer's starting points, 1 to 100000 (default 16;\n"
+	      "                        8 on the cells)\n"
 	      "      --optimizer M     gradient (default: the simplex's best polished by a\n"
 	      "                        projected gradient ascent) or simplex (Nelder-Mead only)\n"
 	      "  -T, --threads N       threads for the optimizer's starts (default: every processor)\n"
@@ -448,7 +449,7 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 		CLI_OPT_FORMAT, CLI_OPT_PROVENANCE, CLI_OPT_PRECISION, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"workspace", ":k:T:f:P:o:h", lo, cmd_workspace_usage, false, NULL};
-	struct opts o = {.starts = 16, .depth = FT_WSG_DEPTH_DEFAULT};
+	struct opts o = {.depth = FT_WSG_DEPTH_DEFAULT};
 	ft_chain c;
 	ft_ranges art, phys;
 	ft_ws_set reach, pre, tol, lk;
@@ -482,7 +483,10 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 	if (o.lock && (rc = parse_lock(o.lock, &c, locks, angles, &nlock)))
 		return rc;
 	if (o.method == METHOD_GRID || (o.method == METHOD_AUTO && !annuli_apply(&c, &art, K, locks, nlock))) {
-		ft_ws_opt go = {(int)o.starts, o.optimizer, o.threads ? (int)o.threads : ft_sweep_processors(), 0, 0};
+		/* 8 starts by default on the cells: each trial set there costs tens of
+		 * milliseconds at depth 6 */
+		ft_ws_opt go = {o.starts ? (int)o.starts : 8, o.optimizer, o.threads ? (int)o.threads : ft_sweep_processors(), 0,
+		                0};
 		return grid_run(&o, &c, &art, &phys, K, locks, angles, nlock, o.optimize ? &go : NULL);
 	}
 	if (o.optimize && o.artificial) {
@@ -494,7 +498,8 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 	st = ft_ws_reachable(&c, &phys, &reach, &why, &joint);
 	if ((rc = ws_failed(st, why, joint, &c, K)))
 		return rc;
-	ft_ws_opt oo = {(int)o.starts, o.optimizer, o.threads ? (int)o.threads : ft_sweep_processors(), 0, 0};
+	ft_ws_opt oo = {o.starts ? (int)o.starts : 16, o.optimizer, o.threads ? (int)o.threads : ft_sweep_processors(), 0,
+	                0};
 	if (o.optimize) {
 		st = ft_ws_optimize_with(&c, K, &oo, &art, &tol, &why, &joint);
 		if ((rc = ws_failed(st, why, joint, &c, K)))
