@@ -40,6 +40,22 @@ check "three shards merged, in any order, give the single run's bytes" cmp "$tmp
 "$FT" design --merge "$tmp/s2" "$tmp/s1" "$tmp/s3" -o "$tmp/m2"
 check "and with -o" cmp "$tmp/d" "$tmp/m2"
 
+# area where joint 1 is limited: the cells' certified lower bound (coarse:
+# --depth 6, one start), the header says so, each value is what workspace
+# --optimize finds for those lengths with the same depth and start, and the
+# shards merge into the single run's bytes
+"$FT" --limits -60:60,-,- design --divisions 4 --starts 1 --depth 6 -P 17 >"$tmp/dc"
+check "design --figure area with joint 1 limited runs" test $? -eq 0
+grep -q '^# area: a physical limit on joint 1 or on joint 2 (the base after joint 1 locks), so the certified lower bound area(IN) of the failure-tolerant cells at depth 6, ' "$tmp/dc"
+check "design on the cells: the header says what the area is" test $? -eq 0
+w=$("$FT" --limits -60:60,-,- --lengths 0.75,1.5,0.75 workspace --optimize --starts 1 --depth 6 -T 1 -P 17 | awk '$1 == "tolerant" { print $4 }')
+awk -v w="$w" '$1 == 1 { if ($5 != w) bad = 1; n++ } END { exit bad || n != 1 }' "$tmp/dc"
+check "design on the cells: candidate 1's area is workspace --optimize's lower bound ($w)" test $? -eq 0
+for s in 1 2 3; do "$FT" --limits -60:60,-,- design --divisions 4 --starts 1 --depth 6 -P 17 --shard $s/3 >"$tmp/c$s" || echo fail; done
+"$FT" design --merge "$tmp/c2" "$tmp/c3" "$tmp/c1" >"$tmp/cm"
+check "design on the cells: three shards merged give the single run's bytes" cmp "$tmp/dc" "$tmp/cm"
+fails 2 "$P --depth: 2 is out of range [3, 14]" "design --depth: too coarse" "$FT" design --depth 2
+
 fails 1 "$P --merge: 7 of 10 candidates (candidate 3 is missing): give every shard" "a shard missing" \
 	"$FT" design --merge "$tmp/s1" "$tmp/s3"
 fails 1 "$P $tmp/s1:6: candidate 0 given twice" "a shard twice" "$FT" design --merge "$tmp/s1" "$tmp/s1"
