@@ -336,6 +336,27 @@ static int grid_run(const struct opts *o, const ft_chain *c, ft_ranges *art, con
 		plan.start = &start;
 	if (oo)
 		st = ft_wsg_optimize(c, K, oo, &go, &plan, art, &set[3], &why, &joint);
+	if (oo && !st) {
+		/* the rows for the limits as printed: read back through
+		 * --artificial they give these bytes (a cell may turn at the 11th
+		 * digit) */
+		char text[4096];
+		FILE *m = fmemopen(text, sizeof text, "w");
+		ft_ranges r;
+		if (!m)
+			return ft_error("workspace: out of memory"), EXIT_DATA;
+		range_text(m, art, phys, c->n);
+		fclose(m);
+		for (char *t = text; *t; t++)
+			*t = *t == ' ' ? ',' : *t;
+		if (parse_artificial(text + 1, c, &r))
+			return EXIT_DATA;
+		if (memcmp(&r, art, sizeof r)) {
+			*art = r;
+			ft_wsg_set_free(&set[3]);
+			st = ft_wsg_tolerant(c, art, K, &go, &set[3], &why, &joint);
+		}
+	}
 	if (!st)
 		st = ft_wsg_reachable(c, phys, &go, &set[0], &why, &joint);
 	bool same = true;

@@ -150,6 +150,13 @@ check "--optimize on the cells: the certified lower bound no less than the start
 "$FT" --limits -60:60,-,-150:150 --lengths 1,0.8,0.6 workspace --optimize --starts 2 --depth 6 --artificial -20:20,-30:30,-90:90 -P 17 -T 1 >"$tmp/go1"
 cmp -s "$tmp/go" "$tmp/go1"
 check "--optimize on the cells -T 1: the same bytes as -T 2" test $? -eq 0
+# without a start (the search's own limits), read back likewise
+"$FT" --limits 0:90,-,- workspace --optimize --starts 2 --depth 6 -P 17 -T 2 >"$tmp/gn"
+lim=$(sed -n 's/^# artificial limits (degrees; - for the physical range): \(.*\) (optimal, --optimize)$/\1/p' "$tmp/gn" | tr ' ' ',')
+"$FT" --limits 0:90,-,- workspace --depth 6 --artificial "$lim" -P 17 >"$tmp/gnb"
+grep '^tolerant' "$tmp/gn" >"$tmp/t1"; grep '^tolerant' "$tmp/gnb" >"$tmp/t2"
+cmp -s "$tmp/t1" "$tmp/t2" && ! grep -q -e '--artificial' "$tmp/gn"
+check "--optimize on the cells, no start: the limits found ($lim) read back give the same tolerant row" test $? -eq 0
 fails 2 "$P --method: 'fast' is not annuli, grid or auto" "--method: bad" "$FT" workspace --method fast
 fails 2 "$P --depth: 15 is out of range [1, 14]" "--depth: too deep" "$FT" workspace --depth 15
 fails 2 "$P workspace: joint 1 has limits (physical or --artificial): the workspace is computed for arms whose first joint turns freely, where every workspace is a union of annuli about the base" \

@@ -573,6 +573,10 @@ static void test_optimize_free_base(void **state)
 		fail_msg("the bracket [%.17g, %.17g] at depth 7: want a lower bound in [2, %.17g], an upper >= 2.5",
 		         g.area.lo, g.area.hi, opt + 1e-3);
 	assert_true(o.evals > 0 && plan.explored >= 5 && plan.explored <= 6);
+	/* the bracket is the limits' own */
+	ft_wsg_set h;
+	assert_int_equal(ft_wsg_tolerant(&c, &best, 1, &go, &h, &why, &joint), FT_OK);
+	assert_true(h.area.lo == g.area.lo && h.area.hi == g.area.hi);
 	/* every joint held: nothing to search */
 	plan.hold = 7;
 	assert_int_equal(ft_wsg_optimize(&c, 1, &o, &go, &plan, &best, &g, &why, &joint), FT_EINVAL);
