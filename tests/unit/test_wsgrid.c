@@ -626,17 +626,19 @@ static void test_optimize_limited_base(void **state)
 			fail_msg("the optimum's lower bound %.17g < %.17g at the %s limits", g.area.lo, h.area.lo,
 			         k ? "hand-chosen" : "physical");
 	}
-	/* (c) on 1 and 3 threads (above: 2) */
-	for (int t = 1; t <= 3; t += 2) {
-		ft_ranges bt;
-		ft_wsg_set gt;
-		ft_ws_opt ot = {2, FT_WS_OPT_GRADIENT, t, 0, 0};
+	/* (c) without the start (the search's own limits) on 1 and 3 threads */
+	ft_ranges bt[2];
+	ft_wsg_set gt[2];
+	long evals[2];
+	for (int t = 0; t < 2; t++) {
+		ft_ws_opt ot = {2, FT_WS_OPT_GRADIENT, 1 + 2 * t, 0, 0};
 		ft_wsg_opts gob = {6, false};
-		ft_wsg_search pt = {.explore = 4, .polish = 5, .start = &hand};
-		assert_int_equal(ft_wsg_optimize(&c, 1, &ot, &gob, &pt, &bt, &gt, &why, &joint), FT_OK);
-		assert_memory_equal(&bt, &best, sizeof bt);
-		assert_true(gt.area.lo == g.area.lo && gt.area.hi == g.area.hi && ot.evals == o.evals);
+		ft_wsg_search pt = {.explore = 4, .polish = 5};
+		assert_int_equal(ft_wsg_optimize(&c, 1, &ot, &gob, &pt, &bt[t], &gt[t], &why, &joint), FT_OK);
+		evals[t] = ot.evals;
 	}
+	assert_memory_equal(&bt[0], &bt[1], sizeof bt[0]);
+	assert_true(gt[0].area.lo == gt[1].area.lo && gt[0].area.hi == gt[1].area.hi && evals[0] == evals[1]);
 	ft_wsg_set_free(&g);
 	gsl_rng_free(rng);
 }
