@@ -1,6 +1,8 @@
 /* wsopt: the artificial joint limits that make the failure-tolerant area
  * largest (workspace.h), by a projected gradient ascent on the limits
- * themselves or by the earlier Nelder-Mead on sin^2 maps of them. */
+ * themselves or by the earlier Nelder-Mead on sin^2 maps of them; and on
+ * the certified cells (wsgrid.h), the same multistart and compass search
+ * on area(IN), coarse to fine. */
 #include <float.h>
 #include <gsl/gsl_multimin.h>
 #include <gsl/gsl_qrng.h>
@@ -37,7 +39,6 @@ struct opt {
 	double (*eval)(struct opt *o, const ft_ranges *r);
 	int depth;              /* the cells' depth */
 	int iters;              /* a simplex's iterations at most (0: 150 dim) */
-	double vmax;            /* the starts' v in [0, vmax] */
 	double size;            /* the starts' simplices stop at this size */
 	int screen;             /* > 0: the starts the first points of that many
 	                         * whose figure is positive (multistart) */
@@ -457,7 +458,7 @@ out:
 static void start_point(const struct opt *o, const double *p, double *x)
 {
 	for (int i = 0; i < o->dim; i++)
-		x[i] = (i % 2 ? o->vmax : TWO_PI) * p[i] - (i % 2 ? 0 : FT_PI);
+		x[i] = (i % 2 ? 0.6 : TWO_PI) * p[i] - (i % 2 ? 0 : FT_PI);
 }
 
 /* The simplex's parameters x as the gradient method's limits. */
@@ -660,7 +661,7 @@ static ft_status multistart(const struct opt *proto, int starts, int threads, co
 ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_ranges *best, ft_ws_set *out,
                               ft_ws_why *why, int *joint)
 {
-	struct opt o = {.c = c, .K = K, .n = c->n, .tol = TRIAL_TOL, .eval = score, .vmax = 0.6, .size = 1e-5};
+	struct opt o = {.c = c, .K = K, .n = c->n, .tol = TRIAL_TOL, .eval = score, .size = 1e-5};
 	double bx[MAX_DIM];
 	bool grad = opt->method == FT_WS_OPT_GRADIENT;
 	ft_ws_set s;
@@ -755,7 +756,7 @@ static double cell_score(struct opt *o, const ft_ranges *r)
 ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *opt, const ft_wsg_opts *go, ft_wsg_search *plan,
                           ft_ranges *best, ft_wsg_set *out, ft_ws_why *why, int *joint)
 {
-	struct opt o = {.c = c, .K = K, .n = c->n, .eval = cell_score, .vmax = 0.6, .size = 1e-5};
+	struct opt o = {.c = c, .K = K, .n = c->n, .eval = cell_score};
 	ft_wsg_opts check = {1, false};
 	double bx[MAX_DIM], lim[MAX_DIM];
 	long sets = 0;
@@ -778,11 +779,12 @@ ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *opt, const ft_wsg
 	    plan->polish < 1 || plan->polish > FT_WSG_DEPTH_MAX || o.nj == 0)
 		return FT_EINVAL;
 	/* the starts: the simplex on area(IN) at the coarse depth, from the
-	 * first points with IN cells, 10 dim iterations at most and to a size
-	 * of 1e-2 (a finer polish is the next depth's); starts wider than the
-	 * annuli's would be costlier (more UNKNOWN cells to classify) */
+	 * first points with IN cells, 5 dim iterations at most (10 dim cost
+	 * 1.2 to 1.7 times as much for the same bounds to 2 %, on three arms)
+	 * and to a size of 1e-2 (a finer polish is the next depth's); starts
+	 * wider than the annuli's would be costlier (more UNKNOWN cells) */
 	struct opt explore = o;
-	explore.iters = 10 * o.dim;
+	explore.iters = 5 * o.dim;
 	explore.size = 1e-2;
 	explore.screen = opt->starts > 8 ? 8 * opt->starts : 64;
 	/* no start with an IN cell: again a level finer, to the polish's */
@@ -794,8 +796,9 @@ ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *opt, const ft_wsg
 			break;
 	}
 	if (!st) {
-		/* the best polished at the finer depth: two restarted simplices,
-		 * then the compass search, steps 0.1 and 0.01 rad */
+		/* the best polished at the finer depth: two restarted simplices
+		 * (5 dim iterations each), then the compass search, steps 0.1 and
+		 * 0.01 rad */
 		o.depth = plan->polish;
 		o.iters = explore.iters;
 		for (int round = 0; round < 2 && !o.st; round++)

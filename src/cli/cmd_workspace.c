@@ -4,7 +4,7 @@
  * bracketed; with --optimize the artificial limits that make the
  * failure-tolerant area largest (workspace.h).  Where joint 1 is limited
  * (or joint 1 locks before a limited joint) the annuli do not apply and
- * the sets come as certified cells instead (wsgrid.h). */
+ * the sets come as certified cells instead (wsgrid.h), --optimize too. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdlib.h>
@@ -32,7 +32,9 @@ void cmd_workspace_usage(FILE *f)
 	      "      --artificial L    artificial limits, one LO:HI (degrees, LO <= HI) or - (the\n"
 	      "                        physical range) per joint, comma-separated (default: -)\n"
 	      "      --optimize        find the artificial limits that maximize the\n"
-	      "                        failure-tolerant area (instead of --artificial)\n"
+	      "                        failure-tolerant area (instead of --artificial; on the\n"
+	      "                        cells every joint's, for area(IN) at depth D - 1, the\n"
+	      "                        rows at D, and --artificial is a start)\n"
 	      "      --starts N        the optimizer's starting points, 1 to 100000 (default 16;\n"
 	      "                        8 on the cells)\n"
 	      "      --optimizer M     gradient (default: the simplex's best polished by a\n"
