@@ -550,7 +550,9 @@ static void test_locked_and_tolerant(void **state)
  * certified lower bound exceeds 2.6026 + 1e-3.  And the search finds limits
  * near the optimum: a lower bound of 2 or more at depth 7 (the optimum's own
  * limits -, 90:105, 90:115 certify 2.24 there: the method's resolution, not
- * the search, bounds what can be asked) and an upper bound of 2.5 or more. */
+ * the search, bounds what can be asked) and an upper bound of 2.5 or more.
+ * (The search is asked to start at depth 4, where no start has an IN cell,
+ * so that it screens again at 5.) */
 static void test_optimize_free_base(void **state)
 {
 	(void)state;
@@ -559,7 +561,7 @@ static void test_optimize_free_base(void **state)
 	c.lo[0] = -179.9 * DEG, c.hi[0] = 179.9 * DEG;
 	ft_ws_opt o = {1, FT_WS_OPT_GRADIENT, 2, 0, 0};
 	ft_wsg_opts go = {7, false};
-	ft_wsg_search plan = {.explore = 5, .polish = 6, .hold = 1};
+	ft_wsg_search plan = {.explore = 4, .polish = 6, .hold = 1};
 	ft_ranges best, phys;
 	ft_wsg_set g;
 	ft_ws_why why;
@@ -572,7 +574,8 @@ static void test_optimize_free_base(void **state)
 	if (!(g.area.lo <= opt + 1e-3 && g.area.lo >= 2 && g.area.hi >= 2.5))
 		fail_msg("the bracket [%.17g, %.17g] at depth 7: want a lower bound in [2, %.17g], an upper >= 2.5",
 		         g.area.lo, g.area.hi, opt + 1e-3);
-	assert_true(o.evals > 0 && plan.explored >= 5 && plan.explored <= 6);
+	/* no start has an IN cell at depth 4: the screening went on at 5 */
+	assert_true(o.evals > 0 && plan.explored == 5);
 	/* the bracket is the limits' own */
 	ft_wsg_set h;
 	assert_int_equal(ft_wsg_tolerant(&c, &best, 1, &go, &h, &why, &joint), FT_OK);
