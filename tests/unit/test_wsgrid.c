@@ -585,6 +585,39 @@ static void test_optimize_free_base(void **state)
 	assert_int_equal(ft_wsg_optimize(&c, 1, &o, &go, &plan, &best, &g, &why, &joint), FT_EINVAL);
 }
 
+/* Why the free joint's 2 pi (sqrt 2 - 1) bounds the search above only with
+ * joint 1 held: a joint 1 that may lock only in a sector leaves more than
+ * |p| <= 1.  Limits from a trial search (joint 1 in [-179.11, -132.83]):
+ * the cells certify more than 2.6026 + 0.3 at depth 7, and points of their
+ * IN cells are reached by brute force before a failure and after each
+ * joint locks at sampled angles. */
+static void test_sector_beats_free(void **state)
+{
+	(void)state;
+	ft_chain c = paper_arm(1);
+	c.limited[0] = true;
+	c.lo[0] = -179.9 * DEG, c.hi[0] = 179.9 * DEG;
+	ft_ranges phys, art;
+	ft_wsg_opts o = {7, true};
+	ft_wsg_set g;
+	ft_ws_why why;
+	int joint;
+	gsl_rng *rng = test_rng(3);
+
+	ft_ranges_physical(&c, &phys);
+	art = phys;
+	art.lo[0] = -179.11 * DEG, art.hi[0] = -132.83 * DEG;
+	art.lo[1] = -110.64 * DEG, art.hi[1] = 103.11 * DEG;
+	art.lo[2] = -112.18 * DEG, art.hi[2] = 112.07 * DEG;
+	assert_int_equal(ft_wsg_tolerant(&c, &art, 1, &o, &g, &why, &joint), FT_OK);
+	if (!(g.area.lo > 2 * PI * (sqrt(2) - 1) + 0.3))
+		fail_msg("the sector's lower bound %.17g", g.area.lo);
+	assert_true(check_in_cells(&c, &g, &art, NULL, 0, 12, rng, "sector, before a failure") > 0);
+	assert_true(check_in_cells(&c, &g, &phys, &art, 4, 12, rng, "sector, after a failure") > 0);
+	ft_wsg_set_free(&g);
+	gsl_rng_free(rng);
+}
+
 /* (b) Joint 1 limited to [-60, 60], joint 3 to [-150, 150] (the arm of
  * test_locked_and_tolerant): points of the optimum's IN cells are reached
  * by brute force before a failure (every joint in the optimal ranges) and
@@ -725,6 +758,7 @@ int main(void)
 		cmocka_unit_test(test_mirror),
 		cmocka_unit_test(test_refusals),
 		cmocka_unit_test(test_closed_cells),
+		cmocka_unit_test(test_sector_beats_free),
 		cmocka_unit_test(test_optimize_free_base),
 		cmocka_unit_test(test_optimize_limited_base),
 	};
