@@ -1,6 +1,8 @@
 /* wsopt: the artificial joint limits that make the failure-tolerant area
  * largest (workspace.h), by a projected gradient ascent on the limits
- * themselves or by the earlier Nelder-Mead on sin^2 maps of them. */
+ * themselves or by the earlier Nelder-Mead on sin^2 maps of them; and on
+ * the certified cells (wsgrid.h), the same multistart and compass search
+ * on area(IN), coarse to fine. */
 #include <float.h>
 #include <gsl/gsl_multimin.h>
 #include <gsl/gsl_qrng.h>
@@ -11,15 +13,20 @@
 #include "ascent_impl.h"
 #include "ftanalyze/angle.h"
 #include "ftanalyze/workspace.h"
+#include "ftanalyze/wsgrid.h"
 #include "workspace_impl.h"
 
 #define TWO_PI (2 * FT_PI)
 #define TRIAL_TOL 1e-7          /* the trial areas' tolerance on the radii, relative to the reach */
 #define EXPLORE_TOL 1e-5        /* the starts' where some joint 2..n is limited (gradient method) */
-#define MAX_DIM (2 * (FT_MAX_LINKS - 1))
+#define MAX_DIM (2 * FT_MAX_LINKS)
 
 static bool is_free(const ft_ranges *r, int j) { return r->hi[j] - r->lo[j] >= TWO_PI * (1 - 1e-15); }
 
+/* The search: x holds (lo_j, hi_j) for the joints j = jt[0 .. nj-1]
+ * (dim = 2 nj), the others at their physical ranges; eval the figure
+ * climbed at ranges r (score on the annuli,
+ * cell_score on the cells). */
 struct opt {
 	const ft_chain *c;
 	ft_ranges phys;
@@ -28,6 +35,13 @@ struct opt {
 	ft_ws_cache *cache;
 	ft_status st;
 	long evals;
+	int nj, jt[FT_MAX_LINKS];
+	double (*eval)(struct opt *o, const ft_ranges *r);
+	int depth;              /* the cells' depth */
+	int iters;              /* a simplex's iterations at most (0: 150 dim) */
+	double size;            /* the starts' simplices stop at this size */
+	int screen;             /* > 0: the starts the first points of that many
+	                         * whose figure is positive (multistart) */
 };
 
 /* The figure climbed: the middle of the trial area's bracket, or for an
@@ -50,14 +64,24 @@ static double score(struct opt *o, const ft_ranges *r)
 	return s.area.hi > 0 ? (s.area.lo + s.area.hi) / 2 : fmin(s.slack, 0);
 }
 
-/* ---- the gradient method: x = (lo_1, hi_1, .., lo_{n-1}, hi_{n-1}) ---- */
+/* The joints not in mask hold (bit j: joint j) as the search's. */
+static void opt_joints(struct opt *o, unsigned hold)
+{
+	o->nj = 0;
+	for (int j = 0; j < o->n; j++)
+		if (!(hold >> j & 1))
+			o->jt[o->nj++] = j;
+	o->dim = 2 * o->nj;
+}
+
+/* ---- the gradient method: x = (lo_j, hi_j) for j = jt[0], jt[1], .. ---- */
 
 static void to_ranges(const struct opt *o, const double *x, ft_ranges *r)
 {
 	*r = o->phys;
-	for (int j = 1; j < o->n; j++) {
-		r->lo[j] = x[2 * (j - 1)];
-		r->hi[j] = x[2 * (j - 1) + 1];
+	for (int v = 0; v < o->nj; v++) {
+		r->lo[o->jt[v]] = x[2 * v];
+		r->hi[o->jt[v]] = x[2 * v + 1];
 	}
 }
 
@@ -66,7 +90,7 @@ static double fx(struct opt *o, const double *x)
 	ft_ranges r;
 
 	to_ranges(o, x, &r);
-	return score(o, &r);
+	return o->eval(o, &r);
 }
 
 /* Is joint j's pair (lo, hi) allowed: a <= lo <= hi <= b for a limited
@@ -83,8 +107,9 @@ static bool pair_ok(const struct opt *o, int j, double lo, double hi)
  * triangle a <= lo <= hi <= b, on one of its three sides. */
 static void project(const struct opt *o, double *x)
 {
-	for (int j = 1; j < o->n; j++) {
-		double *p = x + 2 * (j - 1), lo = p[0], hi = p[1];
+	for (int v = 0; v < o->nj; v++) {
+		int j = o->jt[v];
+		double *p = x + 2 * v, lo = p[0], hi = p[1];
 		if (pair_ok(o, j, lo, hi))
 			continue;
 		if (is_free(&o->phys, j)) {
@@ -111,8 +136,9 @@ static void project(const struct opt *o, double *x)
  * or its projection onto one binding side, or 0, whichever is nearest. */
 static void tangent(const struct opt *o, const double *x, double *g)
 {
-	for (int j = 1; j < o->n; j++) {
-		double lo = x[2 * (j - 1)], hi = x[2 * (j - 1) + 1], *d = g + 2 * (j - 1);
+	for (int v = 0; v < o->nj; v++) {
+		int j = o->jt[v];
+		double lo = x[2 * v], hi = x[2 * v + 1], *d = g + 2 * v;
 		double nrm[3][2];
 		int na = 0;
 		const double e = 1e-12;
@@ -171,7 +197,7 @@ static void slopes(struct opt *o, const double *x, double f, double h, double *r
 
 	*kinks = 0;
 	for (int i = 0; i < o->dim; i++) {
-		int j = i / 2 + 1;
+		int j = o->jt[i / 2];
 		double up = NAN, dn = NAN;
 		memcpy(y, x, sizeof(double) * (size_t)o->dim);
 		y[i] = x[i] + h;
@@ -276,6 +302,32 @@ static int sample_step(struct opt *o, double *x, double *f, double eps, double h
 	return line_search(o, x, f, p, &t, 1e-3 * eps, true);
 }
 
+/* A compass search over single limits from x (f its figure): steps of
+ * step0, tenfold smaller down to step_min, each taking the rises it finds
+ * until none is left.  x updated; returns f. */
+static double compass(struct opt *o, double *x, double f, double step0, double step_min)
+{
+	for (double step = step0; step >= step_min && !o->st; step /= 10)
+		for (bool moved = true; moved && !o->st;) {
+			moved = false;
+			for (int i = 0; i < o->dim; i++)
+				for (int sg = -1; sg <= 1; sg += 2) {
+					double y[MAX_DIM];
+					memcpy(y, x, sizeof(double) * (size_t)o->dim);
+					y[i] += sg * step;
+					if (!pair_ok(o, o->jt[i / 2], y[i & ~1], y[i | 1]))
+						continue;
+					double fy = fx(o, y);
+					if (fy > f + 1e-12 * (1 + fabs(f))) {
+						memcpy(x, y, sizeof(double) * (size_t)o->dim);
+						f = fy;
+						moved = true;
+					}
+				}
+		}
+	return f;
+}
+
 /* Climb from x: projected gradient steps (central differences) where no
  * coordinate shows a kink (one-sided differences that disagree), else, or
  * where the line search finds no rise, gradient-sampling steps, whose
@@ -329,24 +381,7 @@ static double climb_gradient(struct opt *o, double *x, double eps0, double eps_m
 		o->tol = 1e-10;
 		f = fx(o, x);
 	}
-	for (double step = 1e-2; step >= 1e-5 && !o->st; step /= 10)
-		for (bool moved = true; moved && !o->st;) {
-			moved = false;
-			for (int i = 0; i < o->dim; i++)
-				for (int sg = -1; sg <= 1; sg += 2) {
-					double y[MAX_DIM];
-					memcpy(y, x, sizeof(double) * (size_t)o->dim);
-					y[i] += sg * step;
-					if (!pair_ok(o, i / 2 + 1, y[i & ~1], y[i | 1]))
-						continue;
-					double fy = fx(o, y);
-					if (fy > f + 1e-12 * (1 + fabs(f))) {
-						memcpy(x, y, sizeof(double) * (size_t)o->dim);
-						f = fy;
-						moved = true;
-					}
-				}
-		}
+	f = compass(o, x, f, 1e-2, 1e-5);
 	o->tol = keep;
 	return f;
 }
@@ -359,8 +394,9 @@ static double climb_gradient(struct opt *o, double *x, double eps0, double eps_m
 static void decode(const struct opt *o, const double *x, ft_ranges *r)
 {
 	*r = o->phys;
-	for (int j = 1; j < o->n; j++) {
-		double u = x[2 * (j - 1)], v = x[2 * (j - 1) + 1], s = sin(v) * sin(v);
+	for (int k = 0; k < o->nj; k++) {
+		int j = o->jt[k];
+		double u = x[2 * k], v = x[2 * k + 1], s = sin(v) * sin(v);
 		if (is_free(&o->phys, j)) {
 			double w = TWO_PI * s, cen = ft_angle_wrap(u);
 			r->lo[j] = cen - w / 2;
@@ -379,7 +415,7 @@ static double neg_area(const gsl_vector *v, void *ctx)
 	ft_ranges r;
 
 	decode(o, v->data, &r);
-	double f = score(o, &r);
+	double f = o->eval(o, &r);
 	return o->st ? INFINITY : -f;
 }
 
@@ -399,7 +435,7 @@ static double climb_simplex(struct opt *o, double *x, double step, double size)
 		gsl_vector_set(v, (size_t)i, x[i]);
 	gsl_vector_set_all(ss, step);
 	gsl_multimin_fminimizer_set(m, &fn, v, ss);
-	for (int it = 0; it < 150 * dim; it++) {
+	for (int it = 0; it < (o->iters ? o->iters : 150 * dim); it++) {
 		if (gsl_multimin_fminimizer_iterate(m))
 			break;
 		if (gsl_multimin_fminimizer_size(m) < size)
@@ -431,9 +467,9 @@ static void to_limits(const struct opt *o, const double *x, double *lim)
 	ft_ranges r;
 
 	decode(o, x, &r);
-	for (int j = 1; j < o->n; j++) {
-		lim[2 * (j - 1)] = r.lo[j];
-		lim[2 * (j - 1) + 1] = r.hi[j];
+	for (int v = 0; v < o->nj; v++) {
+		lim[2 * v] = r.lo[o->jt[v]];
+		lim[2 * v + 1] = r.hi[o->jt[v]];
 	}
 	project(o, lim);
 }
@@ -442,7 +478,8 @@ static void to_limits(const struct opt *o, const double *x, double *lim)
 static void limits_ranges(const struct opt *o, const double *lim, ft_ranges *r)
 {
 	to_ranges(o, lim, r);
-	for (int j = 1; j < o->n; j++)
+	for (int v = 0; v < o->nj; v++) {
+		int j = o->jt[v];
 		if (is_free(&o->phys, j) && !is_free(r, j)) {
 			double cen = (r->lo[j] + r->hi[j]) / 2, w = r->hi[j] - r->lo[j], c2 = ft_angle_wrap(cen);
 			if (c2 != cen) {
@@ -450,6 +487,7 @@ static void limits_ranges(const struct opt *o, const double *lim, ft_ranges *r)
 				r->hi[j] = w == 0 ? r->lo[j] : c2 + w / 2;
 			}
 		}
+	}
 }
 
 /* The starts, shared by the threads: each takes the next index, climbs
@@ -464,6 +502,7 @@ struct starts {
 	long evals, sets;
 	ft_status st;
 	pthread_mutex_t lock;
+	bool screen;            /* f: the figure at the points, no climb */
 };
 
 static void *start_worker(void *arg)
@@ -483,7 +522,13 @@ static void *start_worker(void *arg)
 			break;
 		double *x = S->x + (size_t)k * (size_t)o.dim;
 		start_point(&o, S->points + (size_t)k * (size_t)o.dim, x);
-		S->f[k] = climb_simplex(&o, x, 0.3, 1e-5);
+		if (S->screen) {
+			ft_ranges r;
+			decode(&o, x, &r);
+			S->f[k] = o.eval(&o, &r);
+		} else {
+			S->f[k] = climb_simplex(&o, x, 0.3, o.size);
+		}
 	}
 	if (o.cache)
 		ft_ws_cache_stats(o.cache, &hits, &misses);
@@ -499,19 +544,134 @@ static void *start_worker(void *arg)
 
 #define MAX_THREADS 64
 
+/* The simplex from `starts` Halton points (or given[], starts x dim) on
+ * `threads` threads, as proto climbs: the best's parameters into bx (the
+ * first of the largest figures) and its figure into *bf, the trial figures
+ * evaluated added to *evals, the failure sets' radii computed to *sets. */
+static ft_status run_starts(struct starts *S, int threads)
+{
+	threads = threads < 1 ? 1 : threads > MAX_THREADS ? MAX_THREADS : threads;
+	int started = 0;
+	pthread_t tid[MAX_THREADS];
+	for (int t = 1; t < threads && t < S->count - S->next; t++)
+		if (pthread_create(&tid[started], NULL, start_worker, S) == 0)
+			started++;
+	start_worker(S);
+	for (int t = 0; t < started; t++)
+		pthread_join(tid[t], NULL);
+	return S->st;
+}
+
+static ft_status multistart(const struct opt *proto, int starts, int threads, const double *given, double *bx,
+                            double *bf, long *evals, long *sets);
+
+/* multistart from the first `starts` of proto->screen Halton points whose
+ * figure is positive, screened in index order (rounds of max(starts, 16)
+ * points; the others, in order, where too few are), so that a climb does
+ * not start on a plateau of empty sets, and the choice does not depend on
+ * the number of threads. */
+static ft_status screened(const struct opt *proto, int starts, int threads, double *bx, double *bf, long *evals,
+                          long *sets)
+{
+	int dim = proto->dim, cap = proto->screen > starts ? proto->screen : starts, done = 0, live = 0;
+	int round = starts > 16 ? starts : 16;
+	struct starts S = {proto, NULL, 0, 0, NULL, NULL, 0, 0, FT_OK, PTHREAD_MUTEX_INITIALIZER, true};
+	double *pts = malloc(sizeof(double) * (size_t)cap * (size_t)dim);
+	int *pick = malloc(sizeof(int) * (size_t)cap);
+	S.x = malloc(sizeof(double) * (size_t)cap * (size_t)dim);
+	S.f = malloc(sizeof(double) * (size_t)cap);
+	gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_halton, (unsigned)dim);
+	ft_status st = FT_OK;
+
+	if (!pts || !pick || !S.x || !S.f || !q) {
+		st = FT_ENOMEM;
+		goto out;
+	}
+	for (int k = 0; k < cap; k++)
+		gsl_qrng_get(q, pts + (size_t)k * (size_t)dim);
+	S.points = pts;
+	while (done < cap && live < starts && !st) {
+		S.next = done;
+		S.count = done + round < cap ? done + round : cap;
+		st = run_starts(&S, threads);
+		for (int k = done; k < S.count; k++)
+			live += S.f[k] > 0;
+		done = S.count;
+	}
+	*evals += S.evals;
+	*sets += S.sets;
+	if (st)
+		goto out;
+	int n = 0;
+	for (int pass = 0; pass < 2; pass++)
+		for (int k = 0; k < cap && n < starts; k++)
+			if ((k < done && S.f[k] > 0) == (pass == 0))
+				pick[n++] = k;
+	for (int i = 0; i < n; i++)   /* S.x holds the picked points now */
+		memcpy(S.x + (size_t)i * (size_t)dim, pts + (size_t)pick[i] * (size_t)dim, sizeof(double) * (size_t)dim);
+	struct opt climb = *proto;
+	climb.screen = 0;
+	st = multistart(&climb, starts, threads, S.x, bx, bf, evals, sets);
+out:
+	free(pts);
+	free(pick);
+	free(S.x);
+	free(S.f);
+	gsl_qrng_free(q);
+	return st;
+}
+
+static ft_status multistart(const struct opt *proto, int starts, int threads, const double *given, double *bx,
+                            double *bf, long *evals, long *sets)
+{
+	if (proto->screen > 0)
+		return screened(proto, starts, threads, bx, bf, evals, sets);
+	int dim = proto->dim;
+	struct starts S = {proto, NULL, starts, 0, NULL, NULL, 0, 0, FT_OK, PTHREAD_MUTEX_INITIALIZER, false};
+	double *pts = given ? NULL : malloc(sizeof(double) * (size_t)starts * (size_t)dim);
+	S.x = malloc(sizeof(double) * (size_t)starts * (size_t)dim);
+	S.f = malloc(sizeof(double) * (size_t)starts);
+	gsl_qrng *q = given ? NULL : gsl_qrng_alloc(gsl_qrng_halton, (unsigned)dim);
+	if ((!given && (!pts || !q)) || !S.x || !S.f) {
+		free(pts);
+		free(S.x);
+		free(S.f);
+		gsl_qrng_free(q);
+		return FT_ENOMEM;
+	}
+	for (int k = 0; k < starts && !given; k++)
+		gsl_qrng_get(q, pts + (size_t)k * (size_t)dim);
+	gsl_qrng_free(q);
+	S.points = given ? given : pts;
+	run_starts(&S, threads);
+	*bf = -INFINITY;
+	for (int k = 0; k < starts && !S.st; k++)
+		if (S.f[k] > *bf) {
+			*bf = S.f[k];
+			memcpy(bx, S.x + (size_t)k * (size_t)dim, sizeof(double) * (size_t)dim);
+		}
+	free(pts);
+	free(S.x);
+	free(S.f);
+	*evals += S.evals;
+	*sets += S.sets;
+	return S.st;
+}
+
 ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_ranges *best, ft_ws_set *out,
                               ft_ws_why *why, int *joint)
 {
-	struct opt o = {c, {{0}, {0}}, K, c->n, 2 * (c->n - 1), TRIAL_TOL, NULL, FT_OK, 0};
-	double bx[MAX_DIM], bf = -INFINITY;
+	struct opt o = {.c = c, .K = K, .n = c->n, .tol = TRIAL_TOL, .eval = score, .size = 1e-5};
+	double bx[MAX_DIM];
 	bool grad = opt->method == FT_WS_OPT_GRADIENT;
 	ft_ws_set s;
 	ft_status st;
-	long hits = 0, misses = 0;
+	long hits = 0, misses = 0, sets = 0;
 
 	*why = FT_WS_OK;
 	opt->evals = opt->set_evals = 0;
 	ft_ranges_physical(c, &o.phys);
+	opt_joints(&o, 1);
 	/* the arm's own checks first, on its physical ranges */
 	if ((st = ft_ws_tolerant_at(c, &o.phys, K, 1e-6, NULL, &s, NULL, why, joint)) && st != FT_ELIMIT)
 		return st;
@@ -528,42 +688,11 @@ ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_range
 	struct opt explore = o;
 	if (grad && limited)
 		explore.tol = EXPLORE_TOL;
-	struct starts S = {&explore, NULL, opt->starts, 0, NULL, NULL, 0, 0, FT_OK, PTHREAD_MUTEX_INITIALIZER};
-	double *pts = malloc(sizeof(double) * (size_t)opt->starts * (size_t)o.dim);
-	S.x = malloc(sizeof(double) * (size_t)opt->starts * (size_t)o.dim);
-	S.f = malloc(sizeof(double) * (size_t)opt->starts);
-	gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_halton, (unsigned)o.dim);
 	o.cache = ft_ws_cache_new();
-	if (!pts || !S.x || !S.f || !q || !o.cache) {
-		free(pts);
-		free(S.x);
-		free(S.f);
-		gsl_qrng_free(q);
-		ft_ws_cache_free(o.cache);
+	if (!o.cache)
 		return FT_ENOMEM;
-	}
-	for (int k = 0; k < opt->starts; k++)
-		gsl_qrng_get(q, pts + (size_t)k * (size_t)o.dim);
-	gsl_qrng_free(q);
-	S.points = pts;
-	int threads = opt->threads < 1 ? 1 : opt->threads > MAX_THREADS ? MAX_THREADS : opt->threads, started = 0;
-	pthread_t tid[MAX_THREADS];
-	for (int t = 1; t < threads && t < opt->starts; t++)
-		if (pthread_create(&tid[started], NULL, start_worker, &S) == 0)
-			started++;
-	start_worker(&S);
-	for (int t = 0; t < started; t++)
-		pthread_join(tid[t], NULL);
-	o.st = S.st;
-	o.evals = S.evals;
-	for (int k = 0; k < opt->starts && !o.st; k++)
-		if (S.f[k] > bf) {
-			bf = S.f[k];
-			memcpy(bx, S.x + (size_t)k * (size_t)o.dim, sizeof(double) * (size_t)o.dim);
-		}
-	free(pts);
-	free(S.x);
-	free(S.f);
+	double bf;
+	o.st = multistart(&explore, opt->starts, opt->threads, NULL, bx, &bf, &o.evals, &sets);
 	/* the best polished by the simplex, restarted with shrinking steps */
 	for (int round = 0; round < 3 && !o.st; round++)
 		climb_simplex(&o, bx, 0.05 / (1 << round * 2), 1e-10);
@@ -587,7 +716,7 @@ ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_range
 	ft_ws_cache_stats(o.cache, &hits, &misses);
 	ft_ws_cache_free(o.cache);
 	opt->evals = o.evals;
-	opt->set_evals = misses + S.sets;
+	opt->set_evals = misses + sets;
 	if (o.st)
 		return o.st;
 	return ft_ws_tolerant(c, best, K, out, NULL, why, joint);
@@ -598,4 +727,120 @@ ft_status ft_ws_optimize(const ft_chain *c, int K, int starts, ft_ranges *best, 
 {
 	ft_ws_opt o = {starts, FT_WS_OPT_GRADIENT, 1, 0, 0};
 	return ft_ws_optimize_with(c, K, &o, best, out, why, joint);
+}
+
+/* ---- on the cells (wsgrid.h) ---- */
+
+/* The figure on the cells at o->depth: the certified lower bound area(IN)
+ * (the bracket's middle rewards UNKNOWN cells: climbing it from coarse
+ * depths led to wide limits with no IN cell at depth 8); -inf on a
+ * failure (o->st). */
+static double cell_score(struct opt *o, const ft_ranges *r)
+{
+	ft_wsg_opts go = {o->depth, false};
+	ft_wsg_set s;
+	ft_ws_why why;
+	int joint;
+
+	if (o->st)
+		return -INFINITY;
+	o->evals++;
+	ft_status st = ft_wsg_tolerant(o->c, r, o->K, &go, &s, &why, &joint);
+	if (st) {
+		o->st = st;
+		return -INFINITY;
+	}
+	return s.area.lo;
+}
+
+ft_status ft_wsg_optimize(const ft_chain *c, int K, ft_ws_opt *opt, const ft_wsg_opts *go, ft_wsg_search *plan,
+                          ft_ranges *best, ft_wsg_set *out, ft_ws_why *why, int *joint)
+{
+	struct opt o = {.c = c, .K = K, .n = c->n, .eval = cell_score};
+	ft_wsg_opts check = {1, false};
+	double bx[MAX_DIM], lim[MAX_DIM];
+	long sets = 0;
+	ft_status st;
+
+	*why = FT_WS_OK;
+	memset(out, 0, sizeof *out);
+	opt->evals = opt->set_evals = 0;
+	ft_ranges_physical(c, &o.phys);
+	opt_joints(&o, plan->hold);
+	plan->kept_start = false;
+	if ((st = ft_wsg_tolerant(c, plan->start ? plan->start : &o.phys, K, &check, out, why, joint)))
+		return st;
+	if (plan->start)
+		for (int j = 0; j < c->n; j++)
+			if ((plan->hold >> j & 1) && (plan->start->lo[j] != o.phys.lo[j] || plan->start->hi[j] != o.phys.hi[j]))
+				return FT_EINVAL;
+	if (opt->starts < 1 || (opt->method != FT_WS_OPT_GRADIENT && opt->method != FT_WS_OPT_SIMPLEX) ||
+	    go->depth < 1 || go->depth > FT_WSG_DEPTH_MAX || plan->explore < 1 || plan->explore > FT_WSG_DEPTH_MAX ||
+	    plan->polish < 1 || plan->polish > FT_WSG_DEPTH_MAX || o.nj == 0)
+		return FT_EINVAL;
+	/* the starts: the simplex on area(IN) at the coarse depth, from the
+	 * first points with IN cells, 5 dim iterations at most (10 dim cost
+	 * 1.2 to 1.7 times as much for the same bounds to 2 %, on three arms)
+	 * and to a size of 1e-2 (a finer polish is the next depth's); starts
+	 * wider than the annuli's would be costlier (more UNKNOWN cells) */
+	struct opt explore = o;
+	explore.iters = 5 * o.dim;
+	explore.size = 1e-2;
+	explore.screen = opt->starts > 8 ? 8 * opt->starts : 64;
+	/* no start with an IN cell: again a level finer, to the polish's */
+	double bf = 0;
+	for (plan->explored = plan->explore;; plan->explored++) {
+		explore.depth = plan->explored;
+		st = multistart(&explore, opt->starts, opt->threads, NULL, bx, &bf, &o.evals, &sets);
+		if (st || bf > 0 || plan->explored >= plan->polish)
+			break;
+	}
+	if (!st) {
+		/* the best polished at the finer depth: two restarted simplices
+		 * (5 dim iterations each), then the compass search, steps 0.1 and
+		 * 0.01 rad */
+		o.depth = plan->polish;
+		o.iters = explore.iters;
+		for (int round = 0; round < 2 && !o.st; round++)
+			climb_simplex(&o, bx, 0.1 / (1 << round * 2), 1e-3);
+		to_limits(&o, bx, lim);
+		double f = fx(&o, lim);
+		if (opt->method == FT_WS_OPT_GRADIENT && !o.st)
+			f = compass(&o, lim, f, 0.1, 0.01);
+		if (plan->start && !o.st) {
+			/* the caller's start, polished by the compass search alone */
+			double sl[MAX_DIM];
+			for (int v = 0; v < o.nj; v++) {
+				sl[2 * v] = plan->start->lo[o.jt[v]];
+				sl[2 * v + 1] = plan->start->hi[o.jt[v]];
+			}
+			double fs = fx(&o, sl);
+			if (opt->method == FT_WS_OPT_GRADIENT && !o.st)
+				fs = compass(&o, sl, fs, 0.1, 0.01);
+			if (fs > f)
+				memcpy(lim, sl, sizeof(double) * (size_t)o.dim);
+		}
+		limits_ranges(&o, lim, best);
+		st = o.st;
+	}
+	opt->evals = o.evals;
+	if (st)
+		return st;
+	if ((st = ft_wsg_tolerant(c, best, K, go, out, why, joint)) || !plan->start)
+		return st;
+	/* never less certified than the start, at the rows' depth */
+	ft_wsg_set t;
+	if ((st = ft_wsg_tolerant(c, plan->start, K, go, &t, why, joint))) {
+		ft_wsg_set_free(out);
+		return st;
+	}
+	if (t.area.lo > out->area.lo) {
+		ft_wsg_set_free(out);
+		*out = t;
+		*best = *plan->start;
+		plan->kept_start = true;
+	} else {
+		ft_wsg_set_free(&t);
+	}
+	return FT_OK;
 }

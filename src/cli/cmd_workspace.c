@@ -4,7 +4,7 @@
  * bracketed; with --optimize the artificial limits that make the
  * failure-tolerant area largest (workspace.h).  Where joint 1 is limited
  * (or joint 1 locks before a limited joint) the annuli do not apply and
- * the sets come as certified cells instead (wsgrid.h). */
+ * the sets come as certified cells instead (wsgrid.h), --optimize too. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdlib.h>
@@ -32,8 +32,11 @@ void cmd_workspace_usage(FILE *f)
 	      "      --artificial L    artificial limits, one LO:HI (degrees, LO <= HI) or - (the\n"
 	      "                        physical range) per joint, comma-separated (default: -)\n"
 	      "      --optimize        find the artificial limits that maximize the\n"
-	      "                        failure-tolerant area (instead of --artificial)\n"
-	      "      --starts N        the optimizer's starting points, 1 to 100000 (default 16)\n"
+	      "                        failure-tolerant area (instead of --artificial; on the\n"
+	      "                        cells every joint's, for area(IN) at depth D - 1, the\n"
+	      "                        rows at D, and --artificial is a start)\n"
+	      "      --starts N        the optimizer's starting points, 1 to 100000 (default 16;\n"
+	      "                        8 on the cells)\n"
 	      "      --optimizer M     gradient (default: the simplex's best polished by a\n"
 	      "                        projected gradient ascent) or simplex (Nelder-Mead only)\n"
 	      "  -T, --threads N       threads for the optimizer's starts (default: every processor)\n"
@@ -314,19 +317,50 @@ static void grid_cells(FILE *d, const char *name, const ft_wsg_set *s)
 		        s->cells[i].y, s->cells[i].h);
 }
 
-/* The sets as certified cells (wsgrid.h): one row each. */
-static int grid_run(const struct opts *o, const ft_chain *c, const ft_ranges *art, const ft_ranges *phys, int K,
-                    const int *locks, const double *angles, int nlock)
+/* The sets as certified cells (wsgrid.h): one row each; with --optimize
+ * (oo not NULL) at the optimal limits, found first into *art. */
+static int grid_run(const struct opts *o, const ft_chain *c, ft_ranges *art, const ft_ranges *phys, int K,
+                    const int *locks, const double *angles, int nlock, ft_ws_opt *oo)
 {
 	ft_wsg_opts go = {(int)o->depth, o->boundary != NULL};
 	ft_wsg_set set[4];
 	const char *name[4] = {"reachable", "prefailure", "locked", "tolerant"};
 	ft_ws_why why;
 	int joint = -1, rc = 0;
-	ft_status st;
+	ft_status st = FT_OK;
 
 	memset(set, 0, sizeof set);
-	st = ft_wsg_reachable(c, phys, &go, &set[0], &why, &joint);
+	/* coarse to fine: the starts two levels coarser than the rows, the
+	 * polish one (the defaults 6 and 7: tens of seconds on a 3-link arm) */
+	ft_wsg_search plan = {go.depth > 2 ? go.depth - 2 : 1, go.depth > 1 ? go.depth - 1 : 1, 0, NULL, 0, false};
+	ft_ranges start = *art;
+	if (oo && o->artificial)
+		plan.start = &start;
+	if (oo)
+		st = ft_wsg_optimize(c, K, oo, &go, &plan, art, &set[3], &why, &joint);
+	if (oo && !st) {
+		/* the rows for the limits as printed: read back through
+		 * --artificial they give these bytes (a cell may turn at the 11th
+		 * digit) */
+		char text[4096];
+		FILE *m = fmemopen(text, sizeof text, "w");
+		ft_ranges r;
+		if (!m)
+			return ft_error("workspace: out of memory"), EXIT_DATA;
+		range_text(m, art, phys, c->n);
+		fclose(m);
+		for (char *t = text; *t; t++)
+			*t = *t == ' ' ? ',' : *t;
+		if (parse_artificial(text + 1, c, &r))
+			return EXIT_DATA;
+		if (memcmp(&r, art, sizeof r)) {
+			*art = r;
+			ft_wsg_set_free(&set[3]);
+			st = ft_wsg_tolerant(c, art, K, &go, &set[3], &why, &joint);
+		}
+	}
+	if (!st)
+		st = ft_wsg_reachable(c, phys, &go, &set[0], &why, &joint);
 	bool same = true;
 	for (int j = 0; j < c->n; j++)
 		same = same && art->lo[j] == phys->lo[j] && art->hi[j] == phys->hi[j];
@@ -346,7 +380,7 @@ static int grid_run(const struct opts *o, const ft_chain *c, const ft_ranges *ar
 	}
 	if (!st && nlock)
 		st = ft_wsg_locked(c, nlock, locks, angles, &go, &set[2], &why, &joint);
-	if (!st)
+	if (!st && !oo)
 		st = ft_wsg_tolerant(c, art, K, &go, &set[3], &why, &joint);
 	if (st && (rc = ws_failed(st, why, joint, c, K)) == 0)
 		rc = EXIT_DATA;
@@ -364,7 +398,17 @@ static int grid_run(const struct opts *o, const ft_chain *c, const ft_ranges *ar
 		cli_print_robot_header(f, c);
 		fputs("# artificial limits (degrees; - for the physical range):", f);
 		range_text(f, art, phys, c->n);
-		fputc('\n', f);
+		fprintf(f, "%s\n", oo ? " (optimal, --optimize)" : "");
+		if (oo)
+			fprintf(f, "# optimizer: on the cells, every joint's limits: a Nelder-Mead simplex multistart on sin^2 "
+			        "maps of the ranges, maximizing area(IN) at depth %d, its best polished at depth %d%s, from %d "
+			        "Halton starts; %ld trial sets evaluated; optimal for that figure as far as the search "
+			        "found, not certified: the rows below certify these limits' sets at depth %d%s\n",
+			        plan.explored, plan.polish,
+			        oo->method == FT_WS_OPT_SIMPLEX ? " by restarted simplices" :
+			        " by restarted simplices and a compass search", oo->starts, oo->evals, set[0].depth,
+			        !plan.start ? "" : plan.kept_start ? "; the --artificial start kept (the search certified less)" :
+			        "; --artificial a start too");
 		fprintf(f, "# %d joint%s lock%s at once (%ld failure sets), anywhere inside their artificial ranges\n", K,
 		        K == 1 ? "" : "s", K == 1 ? "s" : "", ft_measure_subset_count(c->n, K));
 		if (nlock) {
@@ -428,7 +472,7 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 		CLI_OPT_FORMAT, CLI_OPT_PROVENANCE, CLI_OPT_PRECISION, CLI_OPT_OUTPUT, CLI_OPT_NO_HEADER, CLI_OPT_END,
 	};
 	static const cli_command cmd = {"workspace", ":k:T:f:P:o:h", lo, cmd_workspace_usage, false, NULL};
-	struct opts o = {.starts = 16, .depth = FT_WSG_DEPTH_DEFAULT};
+	struct opts o = {.depth = FT_WSG_DEPTH_DEFAULT};
 	ft_chain c;
 	ft_ranges art, phys;
 	ft_ws_set reach, pre, tol, lk;
@@ -447,10 +491,6 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 		ft_error("workspace: --optimizer chooses --optimize's method: give --optimize too");
 		return EXIT_USAGE;
 	}
-	if (o.optimize && o.artificial) {
-		ft_error("workspace: --optimize finds the artificial limits: give it or --artificial, not both");
-		return EXIT_USAGE;
-	}
 	if ((rc = cli_load_robot(robot, &c)))
 		return rc;
 	if (c.n < 3) {
@@ -466,19 +506,23 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 	if (o.lock && (rc = parse_lock(o.lock, &c, locks, angles, &nlock)))
 		return rc;
 	if (o.method == METHOD_GRID || (o.method == METHOD_AUTO && !annuli_apply(&c, &art, K, locks, nlock))) {
-		if (o.optimize) {
-			ft_error("workspace: --optimize needs the annular method (joint 1 turning freely, physically, and no "
-			         "physical limit on the first free joint after a locked joint 1): the certified cells are too "
-			         "slow for the optimizer's thousands of evaluations");
-			return EXIT_USAGE;
-		}
-		return grid_run(&o, &c, &art, &phys, K, locks, angles, nlock);
+		/* 8 starts by default on the cells: each trial set there costs tens of
+		 * milliseconds at depth 6 */
+		ft_ws_opt go = {o.starts ? (int)o.starts : 8, o.optimizer, o.threads ? (int)o.threads : ft_sweep_processors(), 0,
+		                0};
+		return grid_run(&o, &c, &art, &phys, K, locks, angles, nlock, o.optimize ? &go : NULL);
+	}
+	if (o.optimize && o.artificial) {
+		ft_error("workspace: --optimize finds the artificial limits: give it or --artificial, not both (on the "
+		         "annuli; on the certified cells --artificial is a start)");
+		return EXIT_USAGE;
 	}
 	/* each status read after its call: the order of a call's arguments is unspecified */
 	st = ft_ws_reachable(&c, &phys, &reach, &why, &joint);
 	if ((rc = ws_failed(st, why, joint, &c, K)))
 		return rc;
-	ft_ws_opt oo = {(int)o.starts, o.optimizer, o.threads ? (int)o.threads : ft_sweep_processors(), 0, 0};
+	ft_ws_opt oo = {o.starts ? (int)o.starts : 16, o.optimizer, o.threads ? (int)o.threads : ft_sweep_processors(), 0,
+	                0};
 	if (o.optimize) {
 		st = ft_ws_optimize_with(&c, K, &oo, &art, &tol, &why, &joint);
 		if ((rc = ws_failed(st, why, joint, &c, K)))
