@@ -209,43 +209,68 @@ static double dist_zero(const struct dist *s, const ft_ranges *box, double *th, 
  * sense +1, its greatest norm, max over u of u.c + sum |u.g_a|.  Between
  * the directions where some u.g_a changes sign either is u.w for one w,
  * greatest at w / |w| or at the arc's ends (workspace_impl.h). */
+/* A monotone stand-in for the angle of (x, y), in [0, 4) (the "diamond
+ * angle"): orders directions as atan2 would, without its cost. */
+static double pseudo_angle(double x, double y)
+{
+	double t = x / (fabs(x) + fabs(y));
+
+	return y >= 0 ? 1 - t : 3 + t;
+}
+
 double ft_ws_zonotope_extreme(double cx, double cy, const double *gx, const double *gy, int d, int sense)
 {
-	double ang[2 * FT_WS_ZONO_MAX], best = 0;
+	/* the unit normals +-perp(g_a) / |g_a|, sorted by angle: the arcs'
+	 * ends (no trigonometry: this runs at every box of the branch and
+	 * bounds, where atan2, cos and sin took a third of the time) */
+	double ux[2 * FT_WS_ZONO_MAX], uy[2 * FT_WS_ZONO_MAX], key[2 * FT_WS_ZONO_MAX], best = 0;
 	int na = 0;
 
 	for (int a = 0; a < d; a++) {
-		if (gx[a] == 0 && gy[a] == 0)
+		double n = hypot(gx[a], gy[a]);
+		if (n == 0)
 			continue;
-		double t = atan2(gx[a], -gy[a]);      /* u perpendicular to g_a */
-		ang[na++] = t;
-		ang[na++] = t > 0 ? t - FT_PI : t + FT_PI;
+		for (int sg = 1; sg >= -1; sg -= 2) {
+			double x = -sg * gy[a] / n, y = sg * gx[a] / n, k = pseudo_angle(x, y);
+			int j = na++;
+			for (; j > 0 && key[j - 1] > k; j--) {  /* insertion: at most 2 FT_WS_ZONO_MAX */
+				key[j] = key[j - 1];
+				ux[j] = ux[j - 1];
+				uy[j] = uy[j - 1];
+			}
+			key[j] = k;
+			ux[j] = x;
+			uy[j] = y;
+		}
 	}
 	if (na == 0)
 		return hypot(cx, cy);
-	/* sort (insertion: at most 62) */
-	for (int i = 1; i < na; i++)
-		for (int j = i; j > 0 && ang[j] < ang[j - 1]; j--) {
-			double t = ang[j];
-			ang[j] = ang[j - 1];
-			ang[j - 1] = t;
-		}
 	for (int i = 0; i < na; i++) {
-		double t0 = ang[i], t1 = i + 1 < na ? ang[i + 1] : ang[0] + 2 * FT_PI, tm = (t0 + t1) / 2;
-		double ux = cos(tm), uy = sin(tm), wx = cx, wy = cy;
+		int i1 = i + 1 < na ? i + 1 : 0;
+		double x0 = ux[i], y0 = uy[i], x1 = ux[i1], y1 = uy[i1];
+		double cr = x0 * y1 - y0 * x1, dt = x0 * x1 + y0 * y1, mx, my;
+		/* the arc's middle direction: the ends' sum (an arc under half
+		 * the circle, of no length included), or the normal of a half
+		 * circle (the generators all of one direction) */
+		if (cr > 0 || dt > 0) {
+			mx = x0 + x1;
+			my = y0 + y1;
+		} else {
+			mx = -y0;
+			my = x0;
+		}
+		double wx = cx, wy = cy;
 		for (int a = 0; a < d; a++) {
-			double sg = ux * gx[a] + uy * gy[a] >= 0 ? 1 : -1;
+			double sg = mx * gx[a] + my * gy[a] >= 0 ? 1 : -1;
 			wx += sense * sg * gx[a];
 			wy += sense * sg * gy[a];
 		}
 		/* u.w on the arc: at w / |w| if it lies inside, else at the ends */
-		double tw = atan2(wy, wx);
-		while (tw < t0)
-			tw += 2 * FT_PI;
-		if (tw <= t1)
+		bool inside = x0 * wy - y0 * wx >= 0 && ((cr <= 0 && dt <= 0) || wx * y1 - wy * x1 >= 0);
+		if (inside)
 			best = fmax(best, hypot(wx, wy));
-		best = fmax(best, cos(t0) * wx + sin(t0) * wy);
-		best = fmax(best, cos(t1) * wx + sin(t1) * wy);
+		best = fmax(best, x0 * wx + y0 * wy);
+		best = fmax(best, x1 * wx + y1 * wy);
 	}
 	return best;
 }

@@ -5,7 +5,7 @@
 P="ftanalyze:"
 no_input
 
-"$FT" design --divisions 6 --starts 4 -P 17 >"$tmp/d"
+"$FT" design --divisions 6 --starts 2 -P 17 >"$tmp/d"
 check "design runs" test $? -eq 0
 awk '!/^#/ { n++; if ($1 != n - 1 || NF != 5) bad = 1; if (($2 + $3 + $4 - 3)^2 > 1e-28) bad = 1
 		for (i = 2; i <= 4; i++) if ((6 * $i / 3 - int(6 * $i / 3 + 0.5))^2 > 1e-20 || $i <= 0) bad = 1

@@ -4,6 +4,7 @@
  * search and small changes. */
 #include <string.h>
 #include "testutil.h"
+#include "../../src/workspace_impl.h"
 #include "ftanalyze/workspace.h"
 
 /* |tip| from joint `from` with link `from` along x, the test's own forward
@@ -113,6 +114,88 @@ static void test_distance_sampled(void **state)
 		else
 			assert_true(mn.hi <= 1e-6 * L);
 		assert_true(mx.hi - mx.lo <= 1e-9 * L);
+	}
+	gsl_rng_free(r);
+}
+
+/* ft_ws_zonotope_extreme against brute force on random zonotopes of 1 to
+ * 10 generators (some parallel, some zero, the centre inside or out): the
+ * greatest norm is the greatest over the 2^d vertices; the distance from
+ * the origin is 0 when the origin is inside (the vertex hull's winding),
+ * else the least distance to the segments between the hull's consecutive
+ * vertices (the hull from every vertex, by Andrew's monotone chain). */
+static int by_xy(const void *pa, const void *pb)
+{
+	const double *a = pa, *b = pb;
+
+	return a[0] < b[0] ? -1 : a[0] > b[0] ? 1 : a[1] < b[1] ? -1 : a[1] > b[1];
+}
+
+static double cross3(const double *o, const double *a, const double *b)
+{
+	return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+
+static void test_zonotope_extreme(void **state)
+{
+	gsl_rng *r = test_rng(16);
+	static double v[1024][2], hull[2048][2];
+	(void)state;
+	for (int t = 0; t < 3000; t++) {
+		int d = 1 + t % 10, nv = 1 << d;
+		double gx[FT_WS_ZONO_MAX], gy[FT_WS_ZONO_MAX], cx = uniform(r, -3, 3), cy = uniform(r, -3, 3);
+		for (int a = 0; a < d; a++) {
+			gx[a] = uniform(r, -1, 1);
+			gy[a] = uniform(r, -1, 1);
+			if (t % 7 == 0 && a > 0) {      /* parallel to the one before */
+				double k = uniform(r, -2, 2);
+				gx[a] = k * gx[a - 1];
+				gy[a] = k * gy[a - 1];
+			}
+			if (t % 11 == 0 && a == d - 1)
+				gx[a] = gy[a] = 0;
+		}
+		double far = 0;
+		for (int m = 0; m < nv; m++) {
+			v[m][0] = cx;
+			v[m][1] = cy;
+			for (int a = 0; a < d; a++) {
+				double sg = m >> a & 1 ? 1 : -1;
+				v[m][0] += sg * gx[a];
+				v[m][1] += sg * gy[a];
+			}
+			far = fmax(far, hypot(v[m][0], v[m][1]));
+		}
+		assert_close(ft_ws_zonotope_extreme(cx, cy, gx, gy, d, 1), far, 1e-12 * (1 + far));
+		/* the convex hull of the vertices, counterclockwise */
+		qsort(v, (size_t)nv, sizeof v[0], by_xy);
+		int k = 0;
+		for (int i = 0; i < nv; i++) {
+			while (k >= 2 && cross3(hull[k - 2], hull[k - 1], v[i]) <= 0)
+				k--;
+			memcpy(hull[k++], v[i], sizeof v[i]);
+		}
+		for (int i = nv - 2, lo = k + 1; i >= 0; i--) {
+			while (k >= lo && cross3(hull[k - 2], hull[k - 1], v[i]) <= 0)
+				k--;
+			memcpy(hull[k++], v[i], sizeof v[i]);
+		}
+		k--;    /* the last point is the first */
+		double o[2] = {0, 0}, dist = INFINITY;
+		bool in = k >= 3;
+		for (int i = 0; i < k; i++) {
+			const double *a = hull[i], *b = hull[(i + 1) % k];
+			in = in && cross3(a, b, o) >= 0;
+			double ex = b[0] - a[0], ey = b[1] - a[1], len2 = ex * ex + ey * ey;
+			double u = len2 > 0 ? fmax(0, fmin(1, -(a[0] * ex + a[1] * ey) / len2)) : 0;
+			dist = fmin(dist, hypot(a[0] + u * ex, a[1] + u * ey));
+		}
+		if (k < 2)
+			dist = hypot(hull[0][0], hull[0][1]);
+		double want = in ? 0 : dist, got = ft_ws_zonotope_extreme(cx, cy, gx, gy, d, -1);
+		if (!(fabs(got - want) <= 1e-12 * (1 + far)))
+			fail_msg("case %d, %d generators: distance %.17g, brute force %.17g%s", t, d, got, want,
+			         in ? " (inside)" : "");
 	}
 	gsl_rng_free(r);
 }
@@ -651,6 +734,7 @@ int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_distance_sampled),
+		cmocka_unit_test(test_zonotope_extreme),
 		cmocka_unit_test(test_distance_closed_forms),
 		cmocka_unit_test(test_tolerant_unit_arm),
 		cmocka_unit_test(test_tolerant_sampled),
