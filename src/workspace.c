@@ -265,12 +265,13 @@ double ft_ws_zonotope_extreme(double cx, double cy, const double *gx, const doub
 			wx += sense * sg * gx[a];
 			wy += sense * sg * gy[a];
 		}
-		/* u.w on the arc: at w / |w| if it lies inside, else at the ends */
+		/* u.w on the arc: at w / |w| if it lies inside, else at an end
+		 * (the support function is continuous: the arc's far end is the
+		 * next one's near end, with the same value there) */
 		bool inside = x0 * wy - y0 * wx >= 0 && ((cr <= 0 && dt <= 0) || wx * y1 - wy * x1 >= 0);
 		if (inside)
 			best = fmax(best, hypot(wx, wy));
 		best = fmax(best, x0 * wx + y0 * wy);
-		best = fmax(best, x1 * wx + y1 * wy);
 	}
 	return best;
 }
