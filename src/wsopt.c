@@ -391,19 +391,28 @@ static double climb_gradient(struct opt *o, double *x, double eps0, double eps_m
  * width 2 pi sin^2 v, a limited one [a, b] gets lo = a + (b - a) sin^2 u,
  * hi = lo + (b - lo) sin^2 v ---- */
 
+/* sin^2 x, with what is within 1e-14 of 0 or 1 made so: a limit the
+ * simplex drove onto a bound is that bound, not 1e-30 degrees off it. */
+static double sin2(double x)
+{
+	double s = sin(x) * sin(x);
+
+	return s < 1e-14 ? 0 : s > 1 - 1e-14 ? 1 : s;
+}
+
 static void decode(const struct opt *o, const double *x, ft_ranges *r)
 {
 	*r = o->phys;
 	for (int k = 0; k < o->nj; k++) {
 		int j = o->jt[k];
-		double u = x[2 * k], v = x[2 * k + 1], s = sin(v) * sin(v);
+		double u = x[2 * k], v = x[2 * k + 1], s = sin2(v);
 		if (is_free(&o->phys, j)) {
 			double w = TWO_PI * s, cen = ft_angle_wrap(u);
 			r->lo[j] = cen - w / 2;
 			r->hi[j] = cen + w / 2;
 		} else {
 			double a = o->phys.lo[j], b = o->phys.hi[j];
-			r->lo[j] = a + (b - a) * sin(u) * sin(u);
+			r->lo[j] = a + (b - a) * sin2(u);
 			r->hi[j] = r->lo[j] + (b - r->lo[j]) * s;
 		}
 	}
