@@ -18,6 +18,6 @@ check "--quiet: no progress, even after --progress" test ! -s "$tmp/q"
 check "stderr not a terminal: nothing" test ! -s "$tmp/e"
 "$FT" sweep -s 0.2 -f binary >/dev/null --progress 2>"$tmp/e"
 check "--progress: shown even when stderr is a file" grep -q 'rows/s' "$tmp/e"
-"$FT" inverse --radii 0:3:0.005 >/dev/null --progress 2>"$tmp/e"
+"$FT" inverse --radii 0:3:0.01 >/dev/null --progress 2>"$tmp/e"
 check "inverse shows its progress in radii" grep -q 'radii/s' "$tmp/e"
 done_testing
