@@ -341,6 +341,15 @@ static bool grid_peak(const double *v, long P, int d, long p, const long *stride
 
 	for (int i = 0; i < d; i++)
 		idx[i] = (p / stride[i]) % P;
+	/* the neighbours along the axes first: most points fall there, before
+	 * the 3^d - 1 of the whole cube */
+	for (int i = 0; i < d; i++) {
+		for (int s = -1; s <= 1; s += 2) {
+			long q = p + (((idx[i] + s + P) % P) - idx[i]) * stride[i];
+			if (v[q] > v[p])
+				return false;
+		}
+	}
 	if (full) {
 		long nb = 1;
 		for (int i = 0; i < d; i++)
@@ -354,14 +363,6 @@ static bool grid_peak(const double *v, long P, int d, long p, const long *stride
 				q += ((idx[i] + off + P) % P) * stride[i];
 			}
 			if (!self && v[q] > v[p])
-				return false;
-		}
-		return true;
-	}
-	for (int i = 0; i < d; i++) {
-		for (int s = -1; s <= 1; s += 2) {
-			long q = p + (((idx[i] + s + P) % P) - idx[i]) * stride[i];
-			if (v[q] > v[p])
 				return false;
 		}
 	}
