@@ -36,6 +36,14 @@ static ft_chain arm(int n, const double *l)
 	return c;
 }
 
+/* Joint j of c limited to [lo, hi] degrees. */
+static void limit(ft_chain *c, int j, double lo, double hi)
+{
+	c->limited[j] = true;
+	c->lo[j] = lo * DEG;
+	c->hi[j] = hi * DEG;
+}
+
 /* Is (x, y) in a leaf that is not OUT?  A bitmap of the finest cells. */
 struct map {
 	int side;
@@ -336,8 +344,7 @@ static void test_base_limited_polar(void **state)
 	(void)state;
 	double l[3] = {1, 0.8, 0.6};
 	ft_chain c = arm(3, l);
-	c.limited[0] = true;
-	c.lo[0] = -20 * DEG, c.hi[0] = 70 * DEG;
+	limit(&c, 0, -20, 70);
 	ft_ranges r;
 	ft_wsg_set g;
 	ft_ws_why why;
@@ -385,8 +392,7 @@ static void test_point(void **state)
 	ft_ranges r;
 	ft_wsg_point p;
 
-	c.limited[0] = true;
-	c.lo[0] = -20 * DEG, c.hi[0] = 70 * DEG;
+	limit(&c, 0, -20, 70);
 	ft_ranges_physical(&c, &r);
 	assert_int_equal(ft_wsg_point_classify(&c, &r, 1.2, 0.9, NULL, &p), FT_OK);
 	assert_int_equal(p.verdict, FT_WSG_REACHABLE);
@@ -474,10 +480,8 @@ static void test_locked_and_tolerant(void **state)
 	(void)state;
 	double l[3] = {1, 0.8, 0.6};
 	ft_chain c = arm(3, l);
-	c.limited[0] = true;
-	c.lo[0] = -60 * DEG, c.hi[0] = 60 * DEG;
-	c.limited[2] = true;
-	c.lo[2] = -150 * DEG, c.hi[2] = 150 * DEG;
+	limit(&c, 0, -60, 60);
+	limit(&c, 2, -150, 150);
 	ft_ranges phys, art;
 	ft_wsg_set g;
 	ft_ws_why why;
@@ -557,8 +561,7 @@ static void test_optimize_free_base(void **state)
 {
 	(void)state;
 	ft_chain c = paper_arm(1);
-	c.limited[0] = true;
-	c.lo[0] = -179.9 * DEG, c.hi[0] = 179.9 * DEG;
+	limit(&c, 0, -179.9, 179.9);
 	ft_ws_opt o = {1, FT_WS_OPT_GRADIENT, 2, 0, 0};
 	ft_wsg_opts go = {7, false};
 	ft_wsg_search plan = {.explore = 4, .polish = 6, .hold = 1};
@@ -595,8 +598,7 @@ static void test_sector_beats_free(void **state)
 {
 	(void)state;
 	ft_chain c = paper_arm(1);
-	c.limited[0] = true;
-	c.lo[0] = -179.9 * DEG, c.hi[0] = 179.9 * DEG;
+	limit(&c, 0, -179.9, 179.9);
 	ft_ranges phys, art;
 	ft_wsg_opts o = {7, true};
 	ft_wsg_set g;
@@ -631,10 +633,8 @@ static void test_optimize_limited_base(void **state)
 	(void)state;
 	double l[3] = {1, 0.8, 0.6};
 	ft_chain c = arm(3, l);
-	c.limited[0] = true;
-	c.lo[0] = -60 * DEG, c.hi[0] = 60 * DEG;
-	c.limited[2] = true;
-	c.lo[2] = -150 * DEG, c.hi[2] = 150 * DEG;
+	limit(&c, 0, -60, 60);
+	limit(&c, 2, -150, 150);
 	ft_ws_opt o = {2, FT_WS_OPT_GRADIENT, 2, 0, 0};
 	ft_wsg_opts go = {6, true};
 	ft_ranges best, phys, hand;
@@ -687,10 +687,8 @@ static void test_mirror(void **state)
 	(void)state;
 	double l[3] = {1, 0.7, 0.5};
 	ft_chain c = arm(3, l);
-	c.limited[0] = true;
-	c.lo[0] = -45 * DEG, c.hi[0] = 45 * DEG;
-	c.limited[2] = true;
-	c.lo[2] = -100 * DEG, c.hi[2] = 100 * DEG;
+	limit(&c, 0, -45, 45);
+	limit(&c, 2, -100, 100);
 	ft_ranges phys;
 	ft_wsg_set g;
 	ft_ws_why why;
@@ -734,8 +732,7 @@ static void test_refusals(void **state)
 	assert_int_equal(ft_wsg_reachable(&c, &r, &bad, &g, &why, &joint), FT_EINVAL);
 	assert_int_equal(ft_wsg_tolerant(&c, &r, 2, &o, &g, &why, &joint), FT_EINVAL);
 	assert_int_equal(why, FT_WS_K_RANGE);
-	c.limited[2] = true;
-	c.lo[2] = -30 * DEG, c.hi[2] = 30 * DEG;
+	limit(&c, 2, -30, 30);
 	ft_ranges_physical(&c, &r);
 	art = r;
 	art.lo[2] = 0, art.hi[2] = 40 * DEG;
