@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <math.h>
 #include <pthread.h>
+#include <gsl/gsl_cblas.h>
 #include <lapacke.h>    /* the prototypes: LAPACK itself is loaded on first use */
 #include "ftanalyze/linalg.h"
 #include "linalg_impl.h"
@@ -18,8 +19,6 @@ static struct {
 	lapack_int (*potrf)(int, char, lapack_int, double *, lapack_int);
 	lapack_int (*potrs)(int, char, lapack_int, lapack_int, const double *, lapack_int, double *,
 	                    lapack_int);
-	lapack_int (*gels)(int, char, lapack_int, lapack_int, lapack_int, double *, lapack_int,
-	                   double *, lapack_int);
 	void (*ilaver)(lapack_int *, lapack_int *, lapack_int *);
 	char why[256];
 	bool ok;
@@ -47,8 +46,7 @@ static void lapack_load(void)
 		return;
 	}
 	lapack.ok = sym(h, "LAPACKE_dgesvd_work", &lapack.gesvd) && sym(h, "LAPACKE_dpotrf_work", &lapack.potrf) &&
-	            sym(h, "LAPACKE_dpotrs_work", &lapack.potrs) && sym(h, "LAPACKE_dgels", &lapack.gels) &&
-	            sym(h, "LAPACKE_ilaver", &lapack.ilaver);
+	            sym(h, "LAPACKE_dpotrs_work", &lapack.potrs) && sym(h, "LAPACKE_ilaver", &lapack.ilaver);
 	if (!lapack.ok) {
 		e = dlerror();
 		snprintf(lapack.why, sizeof lapack.why, "%s", e ? e : FT_LAPACKE_SONAME ": a symbol is missing");
@@ -101,33 +99,13 @@ int ft_linalg_chol_solve(int n, double *A, int nrhs, double *B)
 	return lapack.potrs(LAPACK_COL_MAJOR, 'L', n, nrhs, A, n, B, n);
 }
 
-/* The Euclidean norm of x[0], x[stride], .. (k of them): the plain sum of
- * squares, and where that overflows or underflows, scaled by the largest. */
-static double norm_strided(int k, const double *x, int stride)
-{
-	double s = 0, big = 0;
-
-	for (int i = 0; i < k; i++)
-		s += x[i * stride] * x[i * stride];
-	if (s > 1e-280 && s < 1e280)
-		return sqrt(s);
-	for (int i = 0; i < k; i++)
-		big = fmax(big, fabs(x[i * stride]));
-	if (!(big > 0) || !isfinite(big))
-		return big;
-	s = 0;
-	for (int i = 0; i < k; i++)
-		s += (x[i * stride] / big) * (x[i * stride] / big);
-	return big * sqrt(s);
-}
-
 /* A Householder reflection as dlarfg makes it: for (alpha, x) (k values of
  * x at stride), H (alpha, x) = (beta, 0) with H = I - tau v v^T, v = (1,
  * x / (alpha - beta)); x receives v's tail, the return is beta, *tau tau
  * (0: H = I, when x is 0). */
 static double reflect(double alpha, int k, double *x, int stride, double *tau)
 {
-	double xn = norm_strided(k, x, stride);
+	double xn = cblas_dnrm2(k, x, stride);     /* GSL's CBLAS, scaled against overflow */
 
 	if (xn == 0) {
 		*tau = 0;
