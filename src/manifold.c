@@ -7,6 +7,7 @@
 #include <gsl/gsl_qrng.h>
 #include <gsl/gsl_sf_gamma.h>
 #include "ascent_impl.h"
+#include "simplex_impl.h"
 #include "ftanalyze/angle.h"
 #include "ftanalyze/gradient.h"
 #include "ftanalyze/inertia.h"
@@ -331,21 +332,7 @@ static bool simplex(chart *ch, double *theta, double *f, double h)
 		gsl_vector_set_all(step, h);
 		if (gsl_multimin_fminimizer_set(s, &fn, v, step) != GSL_SUCCESS)
 			break;
-		/* also ended by 500 iterations without a rise: at a kink the
-		 * simplex's values fall to round-off and it stops shrinking (785
-		 * of 2362 rounds of the unit test ran to the cap that way, their
-		 * last rise at most 176 iterations after the one before) */
-		double top = -INFINITY;
-		for (int it = 0, last = 0; it < 400 * d + 400 && it - last < 500; it++) {
-			if (gsl_multimin_fminimizer_iterate(s) != GSL_SUCCESS)
-				break;
-			if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(s), 1e-10) == GSL_SUCCESS)
-				break;
-			if (-s->fval > top) {
-				top = -s->fval;
-				last = it;
-			}
-		}
+		ft_simplex_round(s, 400 * d + 400, 1e-10);     /* (ends a stalled round too) */
 		double t[MAXN];
 		if (-s->fval > *f && chart_point(ch, s->x->data, t)) {
 			*f = -s->fval;

@@ -7,6 +7,7 @@
 #include <gsl/gsl_multiroots.h>
 #include <gsl/gsl_qrng.h>
 #include "ascent_impl.h"
+#include "simplex_impl.h"
 #include "ftanalyze/angle.h"
 #include "ftanalyze/inertia.h"
 #include "ftanalyze/jacobian.h"
@@ -20,7 +21,6 @@
 #define TOP_STARTS 200          /* the multistart refines the best this many starts, */
 #define POOL_GLOBAL 4096        /* and the heads of clusters among the best this many */
 #define POOL_LOCAL 16384        /* (with --local) */
-#define STALL_ITER 500          /* Nelder-Mead iterations without a rise that end a round */
 
 typedef struct {
 	ft_eval *e;
@@ -102,12 +102,8 @@ long ft_optimum_scan_default(int d)
 
 /* Nelder-Mead from x with initial step h, restarted rounds - 1 times with
  * steps h/100, h/1e4, .. from where it stopped, each round until the
- * simplex is smaller than tol or its best vertex has not risen in
- * STALL_ITER iterations; x receives the best point.  (At a kink of a
- * minimum of pieces the values across the simplex fall to round-off and
- * it stops shrinking: on the paper's arm 148 of 540 rounds ran to 20000
- * iterations without rising after the 200th.  Converging rounds rise at
- * least every 110 iterations there.) */
+ * simplex is smaller than tol or it stalls (simplex_impl.h); x receives
+ * the best point. */
 static double simplex_rounds(objective *o, int d, double *x, double h, int rounds, double tol)
 {
 	gsl_multimin_function fn = {neg, (size_t)d, o};
@@ -123,17 +119,7 @@ static double simplex_rounds(objective *o, int d, double *x, double h, int round
 		gsl_vector_set_all(step, h);
 		if (gsl_multimin_fminimizer_set(s, &fn, v, step) != GSL_SUCCESS)
 			break;
-		double top = -INFINITY;
-		for (int it = 0, last = 0; it < 20000 && it - last < STALL_ITER; it++) {
-			if (gsl_multimin_fminimizer_iterate(s) != GSL_SUCCESS)
-				break;
-			if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(s), tol) == GSL_SUCCESS)
-				break;
-			if (-s->fval > top) {
-				top = -s->fval;
-				last = it;
-			}
-		}
+		ft_simplex_round(s, 20000, tol);
 		if (-s->fval >= best) {
 			best = -s->fval;
 			for (int i = 0; i < d; i++)
