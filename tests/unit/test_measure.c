@@ -550,8 +550,13 @@ static void test_extreme_robots(void **state)
 	}
 	ft_eval *a = new_eval(&pm, 1, WIDE), *b = new_eval(&pmb, 1, WIDE);
 	ft_result ra = run(a, th), rb = run(b, th);
-	assert_rel(rb.value[FT_DM], ra.value[FT_DM] * 1e-200, 1e-15, 0);
-	assert_rel(rb.value[FT_DFM], ra.value[FT_DFM] * 1e-200, 1e-15, 0);
+	/* (a few ulps: 1e-200 is no power of 2, so the two robots' matrices
+	 * are scaled copies only to round-off, and the LAPACK path's last
+	 * bits depend on the machine's BLAS kernel: OpenBLAS's AMD Zen
+	 * kernels gave 4.7 ulps here where the Intel Haswell ones gave less
+	 * than 4.5) */
+	assert_rel(rb.value[FT_DM], ra.value[FT_DM] * 1e-200, 4e-15, 0);
+	assert_rel(rb.value[FT_DFM], ra.value[FT_DFM] * 1e-200, 4e-15, 0);
 	assert_rel(rb.value[FT_KM], sqrt(1.5) * 1e200, 1e-15, 0);
 	ft_measure_eval_free(a);
 	ft_measure_eval_free(b);
