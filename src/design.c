@@ -102,7 +102,7 @@ static ft_status area_cells(const ft_chain *c, int K, int starts, int depth, dou
 	ft_wsg_set s;
 	ft_ws_why why;
 	int joint;
-	ft_ws_opt o = {starts, FT_WS_OPT_GRADIENT, 1, 0, 0};
+	ft_ws_opt o = {.starts = starts, .method = FT_WS_OPT_GRADIENT, .threads = 1};
 	ft_wsg_opts go = {depth, false};
 	ft_wsg_search plan = {depth > 2 ? depth - 2 : 1, depth > 1 ? depth - 1 : 1, 0, NULL, 0, false};
 	ft_status st = ft_wsg_optimize(c, K, &o, &go, &plan, &best, &s, &why, &joint);

@@ -50,6 +50,7 @@ struct dist {
 	double hb[FT_MAX_LINKS * FT_MAX_LINKS];  /* bounds on |d2 g / d theta_a d theta_b| */
 	double hp[FT_MAX_LINKS * FT_MAX_LINKS];  /* bounds on |d2 p_to / d theta_a d theta_b| */
 	double margin, pmargin;                 /* round-off in g and in p_to */
+	double R[FT_MAX_LINKS + 1];             /* the links beyond each joint */
 };
 
 static void dist_positions(const struct dist *s, const double *th, double *px, double *py)
@@ -100,6 +101,7 @@ static void dist_setup(struct dist *s, const double *l, int from, int to, const 
 	for (int i = to - 1; i >= from; i--)
 		R[i] = R[i + 1] + l[i];
 	L = R[from];
+	memcpy(s->R, R, sizeof s->R);
 	/* d2 g = 2 (dp/da . dp/db + p . d2p/da db), |dp/da| <= R_a and
 	 * |d2p/da db| <= R_max(a, b) */
 	for (int u = 0; u < s->d; u++)
@@ -139,6 +141,50 @@ static bool dist_closed(const double *l, int from, int to, const ft_ranges *box,
 	}
 	*dmax = sum;
 	*dmin = fmax(0, 2 * big - sum);
+	return true;
+}
+
+/* The greatest distance in closed form where the joints that move can line
+ * the rigid segments between them up: the triangle inequality bounds |p_to|
+ * by the sum of the segments' lengths m_s, and it is reached when each
+ * moving joint's range holds the angle that puts its segment in line with
+ * the one before.  (A segment: the links from one moving joint to the next,
+ * the locked joints between at their angles; none folded to length 0,
+ * which unfold removes first.)  False, for the branch and bound, where some
+ * range excludes that angle. */
+static bool dist_aligned(const double *l, int from, int to, const ft_ranges *box, ft_span *dmax)
+{
+	double vx = l[from], vy = 0, psi = 0, sum = 0, prev_dir = 0, prev_psi = 0;
+	int lead = -1;  /* the moving joint that starts the current segment (-1: the first) */
+
+	for (int a = from + 1; a <= to; a++) {
+		if (a < to && is_locked(box, a)) {
+			psi += box->lo[a];
+			vx += l[a] * cos(psi);
+			vy += l[a] * sin(psi);
+			continue;
+		}
+		double m = hypot(vx, vy), dir = atan2(vy, vx);
+		if (lead >= 0) {
+			/* the joint angle that turns this segment into line with
+			 * the last: prev_dir = prev_psi + theta + dir */
+			double w = fmin(box->hi[lead] - box->lo[lead], TWO_PI);
+			double t = prev_dir - prev_psi - dir - box->lo[lead];
+			t -= TWO_PI * floor(t / TWO_PI);
+			if (!(t <= w + 1e-12 || t >= TWO_PI - 1e-12))
+				return false;
+		}
+		sum += m;
+		if (a == to)
+			break;
+		lead = a;
+		prev_dir = dir;
+		prev_psi = psi;
+		vx = l[a];
+		vy = 0;
+		psi = 0;
+	}
+	dmax->lo = dmax->hi = sum;
 	return true;
 }
 
@@ -276,6 +322,117 @@ double ft_ws_zonotope_extreme(double cx, double cy, const double *gx, const doub
 	return best;
 }
 
+/* A second bound on max over the box of sense (g(c + s) - g(c)), from
+ * g's own Hessian H at the centre and a bound on its third derivatives:
+ * where the hb bound charges every second-order term at its worst, this
+ * one is exact to third order, and so prunes the boxes about a maximum
+ * inside the box or on a face.  With G = sense grad g, Q = sense H:
+ * - the joints I whose one-dimensional maximum of G_v s + Q_vv s^2 / 2
+ *   lies inside their side, and which make -Q_II positive definite, get
+ *   the unconstrained maximum G_I^T (-Q_II)^-1 G_I / 2 (no less than the
+ *   box's); the others B each their one-dimensional maximum;
+ * - the cross terms between them, |Q_vw| h_v h_w;
+ * - the third-order remainder, |d3 g / du dv dw| <= 2 (R_m(uv) R_w +
+ *   R_m(uw) R_v + R_m(vw) R_u + L R_m(uvw)) (R_m: the links beyond the
+ *   latest joint of them; d2 p = -(p - p_m), d3 p = -J (p - p_m)), summed
+ *   in O(d) by prefix sums of h over the joints in order.
+ * d2 g / da db = 2 ((p - p_a) . (p - p_b) - p . (p - p_m)). */
+static double hess_bound(const struct dist *s, const double *px, const double *py, const double *grad,
+                         const double *h, int sense)
+{
+	enum { IMAX = 12 };
+	int d = s->d, in[FT_MAX_LINKS], ni = 0;
+	double x = px[s->to], y = py[s->to], Q[FT_MAX_LINKS * FT_MAX_LINKS], one[FT_MAX_LINKS];
+	double L = s->R[s->from], total = 0;
+
+	for (int u = 0; u < d; u++)
+		for (int v = u; v < d; v++) {
+			int a = s->var[u], b = s->var[v];      /* a <= b: the later is b */
+			double q = 2 * ((x - px[a]) * (x - px[b]) + (y - py[a]) * (y - py[b]) - x * (x - px[b]) -
+			                y * (y - py[b]));
+			Q[u * d + v] = Q[v * d + u] = sense * q;
+		}
+	/* each joint's own maximum, and which are inside */
+	for (int v = 0; v < d; v++) {
+		double G = sense * grad[v], q = Q[v * d + v];
+		if (q < 0 && fabs(G) < -q * h[v]) {
+			one[v] = G * G / (-2 * q);
+			in[ni++] = v;
+		} else {
+			one[v] = fabs(G) * h[v] + 0.5 * q * h[v] * h[v];
+		}
+	}
+	/* the inner ones together, where -Q_II is positive definite
+	 * (Cholesky, with a margin on its pivots) */
+	bool joint_in = false;
+	if (ni >= 2 && ni <= IMAX) {
+		double A[IMAX * IMAX], z[IMAX], big = 0;
+		for (int i = 0; i < ni; i++) {
+			for (int k = 0; k < ni; k++)
+				A[i * ni + k] = -Q[in[i] * d + in[k]];
+			big = fmax(big, A[i * ni + i]);
+		}
+		joint_in = true;
+		for (int k = 0; k < ni && joint_in; k++) {
+			for (int j = 0; j < k; j++)
+				A[k * ni + k] -= A[k * ni + j] * A[k * ni + j];
+			if (!(A[k * ni + k] > 1e-6 * big)) {
+				joint_in = false;
+				break;
+			}
+			A[k * ni + k] = sqrt(A[k * ni + k]);
+			for (int i = k + 1; i < ni; i++) {
+				for (int j = 0; j < k; j++)
+					A[i * ni + k] -= A[i * ni + j] * A[k * ni + j];
+				A[i * ni + k] /= A[k * ni + k];
+			}
+		}
+		if (joint_in) {
+			/* G^T A^-1 G = |L^-1 G|^2 */
+			double qq = 0, sep = 0;
+			for (int i = 0; i < ni; i++) {
+				double t = sense * grad[in[i]];
+				for (int j = 0; j < i; j++)
+					t -= A[i * ni + j] * z[j];
+				z[i] = t / A[i * ni + i];
+				qq += z[i] * z[i];
+			}
+			/* kept only where it beats the separable bound */
+			for (int i = 0; i < ni; i++) {
+				sep += one[in[i]];
+				for (int k = 0; k < ni; k++)
+					if (k != i)
+						sep += 0.5 * fabs(Q[in[i] * d + in[k]]) * h[in[i]] * h[in[k]];
+			}
+			qq = 0.5 * qq * (1 + 1e-6);
+			joint_in = qq < sep;
+			if (joint_in)
+				total += qq;
+		}
+	}
+	bool inner[FT_MAX_LINKS] = {false};
+	if (joint_in)
+		for (int i = 0; i < ni; i++)
+			inner[in[i]] = true;
+	for (int v = 0; v < d; v++) {
+		if (!inner[v])
+			total += one[v];
+		for (int w = 0; w < d; w++)
+			if (w != v && !(inner[v] && inner[w]))
+				total += 0.5 * fabs(Q[v * d + w]) * h[v] * h[w];
+	}
+	/* the third order */
+	double S = 0, q2 = 0, q3 = 0, rh = 0;
+	for (int v = 0; v < d; v++) {
+		double R = s->R[s->var[v]], S1 = S + h[v];
+		q2 += R * (S1 * S1 - S * S);
+		q3 += R * (S1 * S1 * S1 - S * S * S);
+		rh += R * h[v];
+		S = S1;
+	}
+	return total + (3 * q2 * rh + L * q3) / 3;
+}
+
 #define MAX_BOXES (1L << 16)
 #define MAX_STEPS 400000L
 
@@ -283,7 +440,7 @@ double ft_ws_zonotope_extreme(double cx, double cy, const double *gx, const doub
  * bracket [best found, least upper bound]; the bracket in distance is
  * narrowed to tol. */
 static ft_status dist_bb(const struct dist *s, const ft_ranges *box, int sense, double tol, long max_steps, double *lo_f,
-                         double *hi_f)
+                         double *hi_f, double *argmin)
 {
 	int d = s->d;
 	long cap = 256;         /* boxes allocated, doubled as needed up to MAX_BOXES */
@@ -353,6 +510,8 @@ static ft_status dist_bb(const struct dist *s, const ft_ranges *box, int sense, 
 		}
 		if (f > best && sense < 0) {
 			double r = dist_zero(s, box, th, px, py);
+			if (argmin && r < best_rho)
+				memcpy(argmin, th, sizeof th);
 			best_rho = fmin(best_rho, r);
 			best = fmax(best, -r * r);
 		}
@@ -362,7 +521,7 @@ static ft_status dist_bb(const struct dist *s, const ft_ranges *box, int sense, 
 		best = fmax(best, sense * dist_eval(s, th, NULL));
 		if (sense < 0)
 			best_rho = fmin(best_rho, sqrt(fmax(-best, 0)));
-		double bound = f + delta;
+		double bound = fmin(f + delta, f + s->margin + hess_bound(s, px, py, g, h, sense));
 		if (sense < 0) {
 			/* second order in the vector: p = p(c) + J s + r with
 			 * |r| <= 1/2 sum h_a h_b R_max(a, b), so |p| >= dist(0,
@@ -446,17 +605,109 @@ static ft_status dist_bb(const struct dist *s, const ft_ranges *box, int sense, 
 	return st;
 }
 
+/* The least and greatest distance from joint `from` to `to` over the box,
+ * as brackets; either may be NULL, not wanted.  argmin (may be NULL):
+ * where the search for the least distance found it, dmin->hi there to
+ * round-off; untouched where a closed form gave it. */
+/* The chain from..to without its folded segments (length 0 to round-off
+ * between two moving joints: see dist_aligned): the joints on either side
+ * of one become a joint whose range is the sum of theirs and of the bend
+ * between (a folded first or last segment takes its joint with it: the
+ * distance does not depend on it).  The two joints turn the rest as one,
+ * so the branch and bound has no direction it cannot narrow.  Returns
+ * false where nothing is folded; else the reduced chain's links in
+ * c2->length[0 .. c2->n - 1], its box (joints 1 ..) and *zero, the folded
+ * lengths, which the distances may differ by. */
+static bool unfold(const double *l, int from, int to, const ft_ranges *box, ft_chain *c2, ft_ranges *b2, double *zero)
+{
+	double vx = l[from], vy = 0, psi = 0, L = 0, t_lo = 0, t_w = 0;
+	int start = from, m = 0;
+	bool any = false, first = true;
+
+	for (int i = from; i < to; i++)
+		L += l[i];
+	*zero = 0;
+	for (int a = from + 1; a <= to; a++) {
+		if (a < to && is_locked(box, a)) {
+			psi += box->lo[a];
+			vx += l[a] * cos(psi);
+			vy += l[a] * sin(psi);
+			continue;
+		}
+		/* the segment of links start .. a - 1 */
+		double len = hypot(vx, vy);
+		if (len <= 1e-12 * L) {
+			any = true;
+			*zero += len;
+			if (!first) {
+				t_lo += psi;
+			} else {
+				t_lo = 0;       /* a folded first segment: its joint does not count */
+				t_w = 0;
+			}
+		} else {
+			if (!first) {
+				/* the joint before it: the sum of the ranges crossed */
+				b2->lo[m] = t_lo;
+				b2->hi[m] = t_w >= TWO_PI ? t_lo + TWO_PI : t_lo + t_w;
+			}
+			for (int i = start; i < a; i++) {
+				if (i > start)
+					b2->lo[m] = b2->hi[m] = box->lo[i];
+				c2->length[m++] = l[i];
+			}
+			first = false;
+			t_lo = t_w = 0;
+		}
+		if (a == to)
+			break;
+		if (!first) {
+			t_lo += box->lo[a];
+			t_w += fmin(box->hi[a] - box->lo[a], TWO_PI);
+		}
+		start = a;
+		vx = l[a];
+		vy = 0;
+		psi = 0;
+	}
+	c2->n = m;
+	return any;
+}
+
 static ft_status distance_tol(const ft_chain *c, int from, int to, const ft_ranges *box, double tol, ft_span *dmin,
-                              ft_span *dmax, bool *exact)
+                              ft_span *dmax, bool *exact, double *argmin)
 {
 	double a, b, L = 0;
 
 	for (int i = from; i < to; i++)
 		L += c->length[i];
+	ft_chain c2;
+	ft_ranges b2;
+	double zero;
+	if (unfold(c->length, from, to, box, &c2, &b2, &zero)) {
+		ft_status st = FT_OK;
+		ft_span mn = {0, 0}, mx = {0, 0};
+		if (c2.n > 0)
+			st = distance_tol(&c2, 0, c2.n, &b2, tol * L / ft_chain_reach(&c2), &mn, &mx, exact, NULL);
+		if (st == FT_ENOMEM)
+			return st;
+		*exact = *exact && zero == 0;
+		if (dmin) {
+			dmin->lo = fmax(mn.lo - zero, 0);
+			dmin->hi = mn.hi + zero;
+		}
+		if (dmax) {
+			dmax->lo = fmax(mx.lo - zero, 0);
+			dmax->hi = mx.hi + zero;
+		}
+		return st;
+	}
 	if (dist_closed(c->length, from, to, box, &a, &b)) {
 		/* exact to round-off: a degenerate bracket */
-		dmin->lo = dmin->hi = a;
-		dmax->lo = dmax->hi = b;
+		if (dmin)
+			dmin->lo = dmin->hi = a;
+		if (dmax)
+			dmax->lo = dmax->hi = b;
 		*exact = true;
 		return FT_OK;
 	}
@@ -467,16 +718,22 @@ static ft_status distance_tol(const ft_chain *c, int from, int to, const ft_rang
 	/* the optimizer's coarse tolerance comes with a smaller budget: its
 	 * trial limits need the area roughly, the result is evaluated again */
 	long steps = tol > 1e-9 ? MAX_STEPS / 200 : MAX_STEPS;
-	ft_status st1 = dist_bb(&s, box, 1, tol * L, steps, &lo, &hi);
-	if (st1 == FT_ENOMEM)
-		return st1;
-	dmax->lo = sqrt(fmax(lo, 0));
-	dmax->hi = sqrt(fmax(hi, 0));
-	ft_status st2 = dist_bb(&s, box, -1, tol * L, steps, &lo, &hi);
-	if (st2 == FT_ENOMEM)
-		return st2;
-	dmin->lo = sqrt(fmax(-hi, 0));
-	dmin->hi = sqrt(fmax(-lo, 0));
+	ft_status st1 = FT_OK, st2 = FT_OK;
+	if (!dmax) {
+	} else if (!dist_aligned(c->length, from, to, box, dmax)) {
+		st1 = dist_bb(&s, box, 1, tol * L, steps, &lo, &hi, NULL);
+		if (st1 == FT_ENOMEM)
+			return st1;
+		dmax->lo = sqrt(fmax(lo, 0));
+		dmax->hi = sqrt(fmax(hi, 0));
+	}
+	if (dmin) {
+		st2 = dist_bb(&s, box, -1, tol * L, steps, &lo, &hi, argmin);
+		if (st2 == FT_ENOMEM)
+			return st2;
+		dmin->lo = sqrt(fmax(-hi, 0));
+		dmin->hi = sqrt(fmax(-lo, 0));
+	}
 	return st1 ? st1 : st2;
 }
 
@@ -487,7 +744,7 @@ ft_status ft_ws_distance(const ft_chain *c, int from, int to, const ft_ranges *b
 {
 	if (from < 0 || to > c->n || from >= to)
 		return FT_EINVAL;
-	return distance_tol(c, from, to, box, TOL, dmin, dmax, exact);
+	return distance_tol(c, from, to, box, TOL, dmin, dmax, exact, NULL);
 }
 
 /* ---- the extremes over lock angles ---- */
@@ -501,6 +758,7 @@ struct ext {
 	unsigned mask;
 	const ft_ranges *art, *phys;
 	double tol;
+	struct memo **memo;     /* the failure set's, in ft_ws_cache; may be NULL */
 };
 
 /* Interval arithmetic for max(0, 2 max m - sum m) over segments with
@@ -545,7 +803,7 @@ static ft_status ext_segments(const struct ext *x, ft_span *maxmin, ft_span *min
 	start[ns] = x->to;
 	for (int s = 0; s < ns; s++) {
 		bool ex;
-		ft_status t = distance_tol(x->c, start[s], start[s + 1], &box, x->tol, &len[s][0], &len[s][1], &ex);
+		ft_status t = distance_tol(x->c, start[s], start[s + 1], &box, x->tol, &len[s][0], &len[s][1], &ex, NULL);
 		if (t == FT_ENOMEM)
 			return t;
 		if (t)
@@ -571,14 +829,261 @@ static ft_status ext_segments(const struct ext *x, ft_span *maxmin, ft_span *min
 	return st;
 }
 
+/* Whether the chain from..to comes back to joint `from` (distance 0) at
+ * every lock angle of a box: joints var[0..d-1] locked within h[v] of
+ * box->lo (where box locks them), the other joints in the box.  th: a
+ * configuration of the box (the lock joints at its centre) with the end
+ * near joint `from`.  A proof by Banach's fixed point theorem: with J0 the
+ * 2 x m Jacobian of p_to in the m moving joints at th, of full rank, and
+ * at each lock angle alpha, G(w) = w - p(alpha, th + J0^+ w) contracts the
+ * disc |w| <= r into itself, so p = 0 at its fixed point, inside the
+ * joints' ranges.  The bounds: |d2 p / du dv| <= R_max(u, v) (the links
+ * beyond the later joint), so |dp/d alpha_v| <= R_v and |G(0)| <= e =
+ * |p(th)| + sum R_v h_v; |DG| = |(J0 - J) J0^+| <= |J - J0|_F / sigma_min
+ * = q, the columns' change from the angles' change (|dtheta_u| <= n_u r,
+ * n_u the norm of J0^+'s row u).  With r = 2 e, q <= 1/2 suffices. */
+bool ft_ws_zero_everywhere(const double *l, int from, int to, const ft_ranges *box, const int *var, int d,
+                           const double *h, const double *th)
+{
+	double px[FT_MAX_LINKS + 1], py[FT_MAX_LINKS + 1], R[FT_MAX_LINKS + 1] = {0}, phi = 0;
+	double jx[FT_MAX_LINKS], jy[FT_MAX_LINKS], nu[FT_MAX_LINKS];
+	int mv[FT_MAX_LINKS], m = 0;
+
+	for (int i = to - 1; i >= from; i--)
+		R[i] = R[i + 1] + l[i];
+	px[from] = py[from] = 0;
+	for (int i = from; i < to; i++) {
+		if (i > from)
+			phi += th[i];
+		px[i + 1] = px[i] + l[i] * cos(phi);
+		py[i + 1] = py[i] + l[i] * sin(phi);
+	}
+	double x = px[to], y = py[to], L = R[from], a = 0, b = 0, c = 0;
+	for (int u = from + 1; u < to; u++)
+		if (!is_locked(box, u)) {
+			jx[m] = -(y - py[u]);
+			jy[m] = x - px[u];
+			a += jx[m] * jx[m];
+			b += jx[m] * jy[m];
+			c += jy[m] * jy[m];
+			mv[m++] = u;
+		}
+	/* A = J0 J0^T: its least eigenvalue, sigma_min^2 */
+	double det = a * c - b * b, lmax = 0.5 * (a + c + hypot(a - c, 2 * b));
+	if (m < 2 || !(det > 1e-12 * L * L * L * L))
+		return false;
+	double lmin = det / lmax, beta = (1 + 1e-9) / sqrt(lmin);
+	/* the rows of J0^+ = J0^T A^-1 */
+	for (int k = 0; k < m; k++)
+		nu[k] = hypot(c * jx[k] - b * jy[k], a * jy[k] - b * jx[k]) / det * (1 + 1e-9);
+	double round = 8 * (to - from + 2) * DBL_EPSILON * L, e = hypot(x, y) + round;
+	for (int v = 0; v < d; v++)
+		e += R[var[v]] * h[v];
+	double r = 2 * e, sq = 0;
+	for (int k = 0; k < m; k++) {
+		int u = mv[k];
+		double cu = 0;
+		for (int k2 = 0; k2 < m; k2++)
+			cu += R[u > mv[k2] ? u : mv[k2]] * nu[k2] * r;
+		for (int v = 0; v < d; v++)
+			cu += R[u > var[v] ? u : var[v]] * h[v];
+		sq += cu * cu;
+	}
+	double q = beta * (sqrt(sq) + round * m);
+	if (!(q <= 0.5))
+		return false;
+	for (int k = 0; k < m; k++) {
+		int u = mv[k];
+		if (!is_free(box, u) && !(th[u] - nu[k] * r >= box->lo[u] && th[u] + nu[k] * r <= box->hi[u]))
+			return false;
+	}
+	return true;
+}
+
+/* The distances at lock angles already met, for ext_nested: its search
+ * runs on the same tree of lock-angle boxes whatever the artificial range
+ * (the tree of the physical one), so the optimizer's trials, which move
+ * the range a little, meet the same box centres again.  One per failure
+ * set and thread (in ft_ws_cache); an open-addressing hash table keyed by
+ * the centre's bits, cleared when full or when the tolerance changes.
+ * Written here: neither GSL nor libc has a hash table of doubles. */
+struct memo {
+	double tol;
+	int d, nth;             /* key length; the chain's angles kept */
+	long cap, count;
+	unsigned char *flag;    /* per slot: MEMO_* bits */
+	double *data;           /* per slot: key[d], dmin lo hi, dmax lo hi, th[nth] */
+};
+
+enum { MEMO_USED = 1, MEMO_MIN = 2, MEMO_MAX = 4, MEMO_ARG = 8, MEMO_MIN_LIMIT = 16, MEMO_MAX_LIMIT = 32 };
+#define MEMO_MAX_CAP (1L << 15)
+
+static void memo_free(struct memo *m)
+{
+	if (m) {
+		free(m->flag);
+		free(m->data);
+		free(m);
+	}
+}
+
+static int memo_stride(const struct memo *m) { return m->d + 4 + m->nth; }
+
+static unsigned long memo_hash(const double *key, int d)
+{
+	unsigned long h = 0x9e3779b97f4a7c15ul;
+
+	for (int v = 0; v < d; v++) {
+		unsigned long b;
+		memcpy(&b, &key[v], sizeof b);
+		h ^= b + 0x9e3779b97f4a7c15ul + (h << 6) + (h >> 2);
+		h *= 0xbf58476d1ce4e5b9ul;
+		h ^= h >> 31;
+	}
+	return h;
+}
+
+/* The slot of key: where it is, or the empty one where it goes; -1 if the
+ * table has no room (then nothing is kept). */
+static long memo_slot(struct memo *m, const double *key)
+{
+	if (m->count * 10 >= m->cap * 7) {
+		long cap = m->cap < MEMO_MAX_CAP ? m->cap * 2 : m->cap;
+		unsigned char *f = calloc((size_t)cap, 1);
+		double *dt = malloc(sizeof(double) * (size_t)cap * (size_t)memo_stride(m));
+		if (!f || !dt) {
+			free(f);
+			free(dt);
+			return -1;
+		}
+		long count = 0;
+		int st = memo_stride(m);
+		if (cap > m->cap)       /* grown: the entries move; at the cap: cleared */
+			for (long i = 0; i < m->cap; i++) {
+				if (!(m->flag[i] & MEMO_USED))
+					continue;
+				long k = (long)(memo_hash(m->data + i * st, m->d) & (unsigned long)(cap - 1));
+				while (f[k])
+					k = (k + 1) & (cap - 1);
+				f[k] = m->flag[i];
+				memcpy(dt + k * st, m->data + i * st, sizeof(double) * (size_t)st);
+				count++;
+			}
+		free(m->flag);
+		free(m->data);
+		m->flag = f;
+		m->data = dt;
+		m->cap = cap;
+		m->count = count;
+	}
+	long k = (long)(memo_hash(key, m->d) & (unsigned long)(m->cap - 1));
+	while (m->flag[k] & MEMO_USED) {
+		if (!memcmp(m->data + k * memo_stride(m), key, sizeof(double) * (size_t)m->d))
+			return k;
+		k = (k + 1) & (m->cap - 1);
+	}
+	return k;
+}
+
+/* A memo for ext_nested on x (d lock angles), made or reset as needed; NULL
+ * without one (out of memory: the search runs without). */
+static struct memo *memo_for(struct memo **mp, int d, int nth, double tol)
+{
+	struct memo *m = *mp;
+
+	if (m && (m->d != d || m->nth != nth || m->tol != tol)) {
+		memo_free(m);
+		m = *mp = NULL;
+	}
+	if (!m) {
+		m = calloc(1, sizeof *m);
+		if (!m)
+			return NULL;
+		m->d = d;
+		m->nth = nth;
+		m->tol = tol;
+		m->cap = 256;
+		m->flag = calloc((size_t)m->cap, 1);
+		m->data = malloc(sizeof(double) * (size_t)m->cap * (size_t)memo_stride(m));
+		if (!m->flag || !m->data) {
+			memo_free(m);
+			return NULL;
+		}
+		*mp = m;
+	}
+	return m;
+}
+
+/* The least (want_min) or greatest distance of x's chain with its lock
+ * joints var[0..d-1] at alpha, through the memo (may be NULL); th: the
+ * least one's argmin, th[x->from] NaN where there is none. */
+static ft_status nested_at(const struct ext *x, struct memo *m, ft_ranges *box, const int *var, int d,
+                           const double *alpha, bool want_min, ft_span *val, double *th)
+{
+	int from = x->from, nth = x->to - from - 1;
+	long k = -1;
+	double *slot = NULL;
+
+	th[from] = NAN;
+	if (m && (k = memo_slot(m, alpha)) >= 0) {
+		slot = m->data + k * memo_stride(m);
+		unsigned char f = m->flag[k];
+		if (f & (want_min ? MEMO_MIN : MEMO_MAX)) {
+			val->lo = slot[m->d + (want_min ? 0 : 2)];
+			val->hi = slot[m->d + (want_min ? 1 : 3)];
+			if (want_min && (f & MEMO_ARG)) {
+				memcpy(th + from + 1, slot + m->d + 4, sizeof(double) * (size_t)nth);
+				th[from] = 0;
+			}
+			return f & (want_min ? MEMO_MIN_LIMIT : MEMO_MAX_LIMIT) ? FT_ELIMIT : FT_OK;
+		}
+	}
+	bool ex;
+	for (int v = 0; v < d; v++)
+		box->lo[var[v]] = box->hi[var[v]] = alpha[v];
+	ft_status st = distance_tol(x->c, from, x->to, box, x->tol, want_min ? val : NULL, want_min ? NULL : val, &ex,
+	                            want_min ? th : NULL);
+	if (st == FT_ENOMEM || !slot)
+		return st;
+	if (!(m->flag[k] & MEMO_USED)) {
+		m->count++;
+		memcpy(slot, alpha, sizeof(double) * (size_t)d);
+	}
+	m->flag[k] |= MEMO_USED | (want_min ? MEMO_MIN : MEMO_MAX);
+	if (st)
+		m->flag[k] |= want_min ? MEMO_MIN_LIMIT : MEMO_MAX_LIMIT;
+	slot[m->d + (want_min ? 0 : 2)] = val->lo;
+	slot[m->d + (want_min ? 1 : 3)] = val->hi;
+	if (want_min && !isnan(th[from])) {
+		memcpy(slot + m->d + 4, th + from + 1, sizeof(double) * (size_t)nth);
+		m->flag[k] |= MEMO_ARG;
+	}
+	return st;
+}
+
 /* Some joint not locked has a physical limit: a Lipschitz branch and bound
  * over the lock angles, each distance moving at most R_a |d alpha_a| (R_a
- * the links beyond joint a), the inner extremes from ft_ws_distance. */
+ * the links beyond joint a), the inner extremes from the distance searches.
+ * Its boxes are those of the lock joints' physical ranges halved again and
+ * again (the same tree for every artificial range: see struct memo); a box
+ * counts while it meets the artificial ranges, and its centre's value
+ * counts toward the best only inside them (the ranges' corners too). */
+static bool query_meets(int d, const double *cc, const double *h, const double *ql, const double *qw,
+                        const double *per)
+{
+	for (int v = 0; v < d; v++) {
+		double t = cc[v] - ql[v], t2 = t + per[v];
+		if (!(t + h[v] >= 0 && t - h[v] <= qw[v]) && !(per[v] > 0 && t2 + h[v] >= 0 && t2 - h[v] <= qw[v]))
+			return false;
+	}
+	return true;
+}
+
 static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minmax)
 {
 	enum { CAP = 4096 };
 	int var[FT_MAX_LINKS], d = 0;
-	double R[FT_MAX_LINKS + 1] = {0};
+	double R[FT_MAX_LINKS + 1] = {0}, ql[FT_MAX_LINKS], qw[FT_MAX_LINKS], per[FT_MAX_LINKS];
 	const ft_chain *c = x->c;
 	ft_ranges box = *x->phys;
 	ft_status st = FT_OK;
@@ -594,23 +1099,58 @@ static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minma
 		}
 	if (d == 0) {
 		bool ex;
-		return distance_tol(c, x->from, x->to, &box, x->tol, maxmin, minmax, &ex);
+		return distance_tol(c, x->from, x->to, &box, x->tol, maxmin, minmax, &ex, NULL);
 	}
+	/* the query, each lock joint's artificial range [ql, ql + qw], moved
+	 * by whole turns to start in the tree's root, the physical range
+	 * [lo, lo + min(width, 2 pi)]; per: 2 pi where the joint turns freely
+	 * (the query may then run past the root's end and on from its start),
+	 * else 0 */
+	for (int v = 0; v < d; v++) {
+		int a = var[v];
+		double plo = x->phys->lo[a];
+		qw[v] = fmin(x->art->hi[a] - x->art->lo[a], TWO_PI);
+		per[v] = is_free(x->phys, a) ? TWO_PI : 0;
+		ql[v] = x->art->lo[a];
+		if (per[v] > 0)
+			ql[v] = plo + (ql[v] - plo - TWO_PI * floor((ql[v] - plo) / TWO_PI));
+		else if (ql[v] < plo - 1e-9 || ql[v] > plo + TWO_PI - 1e-9)
+			/* inside the physical range up to whole turns (ft_ranges_inside) */
+			ql[v] -= TWO_PI * floor((ql[v] - plo + 1e-9) / TWO_PI);
+	}
+	struct memo *m = x->memo ? memo_for(x->memo, d, x->to - x->from - 1, x->tol) : NULL;
 	/* two searches: sense 0 for max dmin, 1 for min dmax (as max of -dmax) */
 	for (int sense = 0; sense < 2; sense++) {
-		double *pool = malloc(sizeof(double) * 2 * (size_t)(d ? d : 1) * CAP);
+		double *pool = malloc(sizeof(double) * 2 * (size_t)d * CAP);
 		ft_bb_node *heap = malloc(sizeof *heap * CAP);
 		long nh = 0, used = 1, steps = 0;
-		double best = -INFINITY;
+		double best = -INFINITY, th[FT_MAX_LINKS];
+		ft_span val;
 		if (!pool || !heap) {
 			free(pool);
 			free(heap);
 			return FT_ENOMEM;
 		}
+		/* the best to start: the query's corners (up to 8), or its centre */
+		int nc = d <= 3 ? 1 << d : 1;
+		for (int k = 0; k < nc; k++) {
+			double al[FT_MAX_LINKS];
+			for (int v = 0; v < d; v++)
+				al[v] = ql[v] + (d <= 3 ? (k >> v & 1) * qw[v] : qw[v] / 2);
+			ft_status t = nested_at(x, NULL, &box, var, d, al, !sense, &val, th);
+			if (t == FT_ENOMEM) {
+				free(pool);
+				free(heap);
+				return t;
+			}
+			if (t)
+				st = t;
+			best = fmax(best, sense ? -val.hi : val.lo);
+		}
 		for (int v = 0; v < d; v++) {
 			int a = var[v];
-			double w = fmin(x->art->hi[a] - x->art->lo[a], TWO_PI);
-			pool[v] = x->art->lo[a] + w / 2;
+			double w = fmin(x->phys->hi[a] - x->phys->lo[a], TWO_PI);
+			pool[v] = x->phys->lo[a] + w / 2;
 			pool[d + v] = w / 2;
 		}
 		ft_bb_push(heap, &nh, (ft_bb_node){INFINITY, 0});
@@ -621,16 +1161,18 @@ static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minma
 				ft_bb_push(heap, &nh, nd);
 				break;
 			}
+			/* the centre counts toward the best only inside the query */
+			bool inside = true;
+			for (int v = 0; v < d; v++) {
+				double t = cc[v] - ql[v], t2 = t + per[v];
+				inside = inside && ((t >= 0 && t <= qw[v]) || (per[v] > 0 && t2 >= 0 && t2 <= qw[v]));
+			}
 			if (++steps > CAP / 2 || used >= CAP) {
 				ft_bb_push(heap, &nh, nd);
 				st = FT_ELIMIT;
 				break;
 			}
-			ft_span dmin, dmax;
-			bool ex;
-			for (int v = 0; v < d; v++)
-				box.lo[var[v]] = box.hi[var[v]] = cc[v];
-			ft_status t = distance_tol(c, x->from, x->to, &box, x->tol, &dmin, &dmax, &ex);
+			ft_status t = nested_at(x, m, &box, var, d, cc, !sense, &val, th);
 			if (t == FT_ENOMEM) {
 				free(pool);
 				free(heap);
@@ -638,7 +1180,7 @@ static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minma
 			}
 			if (t)
 				st = t;
-			double val_lo = sense ? -dmax.hi : dmin.lo, val_hi = sense ? -dmax.lo : dmin.hi;
+			double val_lo = sense ? -val.hi : val.lo, val_hi = sense ? -val.lo : val.hi;
 			double lip = 0;
 			int cut = -1;
 			for (int v = 0; v < d; v++) {
@@ -646,13 +1188,27 @@ static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minma
 				if (cut < 0 || R[var[v]] * h[v] > R[var[cut]] * h[cut])
 					cut = v;
 			}
-			best = fmax(best, val_lo);
+			if (inside)
+				best = fmax(best, val_lo);
 			double bound = val_hi + lip;
+			/* the least distance 0 all over the box: max dmin there is 0 */
+			if (!sense && val.lo == 0 && !isnan(th[x->from])) {
+				for (int v = 0; v < d; v++)
+					box.lo[var[v]] = box.hi[var[v]] = cc[v];
+				if (ft_ws_zero_everywhere(c->length, x->from, x->to, &box, var, d, h, th))
+					bound = 0;
+			}
 			if (bound <= best)
 				continue;
-			ft_bb_split(pool, d, nd.slot, (int)used, cut);
-			ft_bb_push(heap, &nh, (ft_bb_node){bound, nd.slot});
-			ft_bb_push(heap, &nh, (ft_bb_node){bound, (int)used++});
+			/* the halves that meet the query */
+			int s2 = (int)used++;
+			ft_bb_split(pool, d, nd.slot, s2, cut);
+			for (int k = 0; k < 2; k++) {
+				int sl = k ? s2 : nd.slot;
+				double *c2 = pool + (size_t)sl * 2 * (size_t)d;
+				if (query_meets(d, c2, c2 + d, ql, qw, per))
+					ft_bb_push(heap, &nh, (ft_bb_node){bound, sl});
+			}
 		}
 		double ub = best;
 		for (long i = 0; i < nh; i++)
@@ -885,9 +1441,9 @@ struct cvals {
 };
 
 static ft_status constrain_values(const ft_chain *c, const ft_ranges *art, const ft_ranges *phys, unsigned mask,
-                                  double tol, struct cvals *v, ft_ws_why *why, int *joint)
+                                  double tol, struct memo **memo, struct cvals *v, ft_ws_why *why, int *joint)
 {
-	struct ext x = {c, 0, c->n, mask, art, phys, tol};
+	struct ext x = {c, 0, c->n, mask, art, phys, tol, memo};
 	bool ex;
 
 	v->st = FT_OK;
@@ -904,7 +1460,7 @@ static ft_status constrain_values(const ft_chain *c, const ft_ranges *art, const
 		box.lo[a] = art->lo[a];
 		box.hi[a] = art->hi[a];
 	}
-	ft_status st = distance_tol(c, 0, j, &box, tol, &v->dmin, &v->dmax, &ex);
+	ft_status st = distance_tol(c, 0, j, &box, tol, &v->dmin, &v->dmax, &ex, NULL);
 	if (st == FT_ENOMEM)
 		return st;
 	v->exact = ex;
@@ -946,6 +1502,7 @@ struct cache_entry {
 	double tol;
 	double lo[FT_MAX_LINKS], hi[FT_MAX_LINKS];
 	struct cvals v;
+	struct memo *memo;      /* the set's lock-angle distances, whatever its ranges */
 };
 
 struct ft_ws_cache {
@@ -955,7 +1512,13 @@ struct ft_ws_cache {
 
 ft_ws_cache *ft_ws_cache_new(void) { return calloc(1, sizeof(ft_ws_cache)); }
 
-void ft_ws_cache_free(ft_ws_cache *k) { free(k); }
+void ft_ws_cache_free(ft_ws_cache *k)
+{
+	if (k)
+		for (int i = 0; i < FT_WS_CACHE_SETS; i++)
+			memo_free(k->e[i].memo);
+	free(k);
+}
 
 void ft_ws_cache_stats(const ft_ws_cache *k, long *hits, long *misses)
 {
@@ -992,7 +1555,7 @@ ft_status ft_ws_tolerant_at(const ft_chain *c, const ft_ranges *art, int K, doub
 	ft_ranges_physical(c, &phys);
 	if (!ft_ranges_inside(art, &phys, n, joint))
 		return *why = FT_WS_OUTSIDE, FT_EINVAL;
-	st = distance_tol(c, 0, n, art, tol, &dmin, &dmax, &exact);
+	st = distance_tol(c, 0, n, art, tol, &dmin, &dmax, &exact, NULL);
 	if (st == FT_ENOMEM)
 		return st;
 	any = st;
@@ -1017,7 +1580,7 @@ ft_status ft_ws_tolerant_at(const ft_chain *c, const ft_ranges *art, int K, doub
 			v = e->v;
 			cache->hits++;
 		} else {
-			st = constrain_values(c, art, &phys, mask, tol, &v, why, joint);
+			st = constrain_values(c, art, &phys, mask, tol, e ? &e->memo : NULL, &v, why, joint);
 			if (st == FT_ENOMEM || *why)
 				return st ? st : FT_EINVAL;
 			if (e) {

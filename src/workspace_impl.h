@@ -15,6 +15,15 @@
  * greatest norm. */
 double ft_ws_zonotope_extreme(double cx, double cy, const double *gx, const double *gy, int d, int sense);
 
+/* Whether the chain of links l[from .. to-1] brings its end back to joint
+ * `from` at every angle of joints var[0..d-1] within h[v] of box->lo[var]
+ * (box locks them there), the other joints anywhere in the box: a proof
+ * from th, a configuration of the box (the var joints at box->lo) with
+ * the end near joint `from` (workspace.c).  False: no proof, not a
+ * disproof. */
+bool ft_ws_zero_everywhere(const double *l, int from, int to, const ft_ranges *box, const int *var, int d,
+                           const double *h, const double *th);
+
 /* The box of ft_ws_locked and ft_wsg_locked: the physical ranges, joints
  * lock[0..k-1] locked at angles[] (*mask their bits).  FT_OK; FT_EINVAL
  * for a joint out of range or given twice, or with *why FT_WS_OUTSIDE

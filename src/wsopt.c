@@ -42,6 +42,7 @@ struct opt {
 	double size;            /* the starts' simplices stop at this size */
 	int screen;             /* > 0: the starts the first points of that many
 	                         * whose figure is positive (multistart) */
+	bool fine;              /* the last compass search to 1e-9 rad, pairs too */
 };
 
 /* The figure climbed: the middle of the trial area's bracket, or for an
@@ -310,20 +311,32 @@ static double compass(struct opt *o, double *x, double f, double step0, double s
 	for (double step = step0; step >= step_min && !o->st; step /= 10)
 		for (bool moved = true; moved && !o->st;) {
 			moved = false;
-			for (int i = 0; i < o->dim; i++)
-				for (int sg = -1; sg <= 1; sg += 2) {
-					double y[MAX_DIM];
-					memcpy(y, x, sizeof(double) * (size_t)o->dim);
-					y[i] += sg * step;
-					if (!pair_ok(o, o->jt[i / 2], y[i & ~1], y[i | 1]))
-						continue;
-					double fy = fx(o, y);
-					if (fy > f + 1e-12 * (1 + fabs(f))) {
-						memcpy(x, y, sizeof(double) * (size_t)o->dim);
-						f = fy;
-						moved = true;
-					}
-				}
+			/* one limit at a time; where none rises and o->fine, two
+			 * together (on arms of up to 5 links: the ridges where two
+			 * radii tie, as at the paper arm's optimum, rise only
+			 * along a diagonal) */
+			for (int pass = 0; pass < 2 && !moved && !o->st; pass++) {
+				if (pass == 1 && (!o->fine || o->dim > 8))
+					break;
+				for (int i = 0; i < o->dim; i++)
+					for (int k = pass ? i + 1 : i; k < (pass ? o->dim : i + 1); k++)
+						for (int sg = 0; sg < (pass ? 4 : 2); sg++) {
+							double y[MAX_DIM];
+							memcpy(y, x, sizeof(double) * (size_t)o->dim);
+							y[i] += (sg & 1 ? 1 : -1) * step;
+							if (pass)
+								y[k] += (sg & 2 ? 1 : -1) * step;
+							if (!pair_ok(o, o->jt[i / 2], y[i & ~1], y[i | 1]) ||
+							    !pair_ok(o, o->jt[k / 2], y[k & ~1], y[k | 1]))
+								continue;
+							double fy = fx(o, y);
+							if (fy > f + 1e-12 * (1 + fabs(f))) {
+								memcpy(x, y, sizeof(double) * (size_t)o->dim);
+								f = fy;
+								moved = true;
+							}
+						}
+			}
 		}
 	return f;
 }
@@ -381,7 +394,7 @@ static double climb_gradient(struct opt *o, double *x, double eps0, double eps_m
 		o->tol = 1e-10;
 		f = fx(o, x);
 	}
-	f = compass(o, x, f, 1e-2, 1e-5);
+	f = compass(o, x, f, 1e-2, o->fine && !limited ? 1e-9 : 1e-5);
 	o->tol = keep;
 	return f;
 }
@@ -670,7 +683,7 @@ static ft_status multistart(const struct opt *proto, int starts, int threads, co
 ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_ranges *best, ft_ws_set *out,
                               ft_ws_why *why, int *joint)
 {
-	struct opt o = {.c = c, .K = K, .n = c->n, .tol = TRIAL_TOL, .eval = score, .size = 1e-5};
+	struct opt o = {.c = c, .K = K, .n = c->n, .tol = TRIAL_TOL, .eval = score, .size = 1e-5, .fine = opt->fine};
 	double bx[MAX_DIM];
 	bool grad = opt->method == FT_WS_OPT_GRADIENT;
 	ft_ws_set s;
@@ -734,7 +747,7 @@ ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *opt, ft_range
 ft_status ft_ws_optimize(const ft_chain *c, int K, int starts, ft_ranges *best, ft_ws_set *out, ft_ws_why *why,
                          int *joint)
 {
-	ft_ws_opt o = {starts, FT_WS_OPT_GRADIENT, 1, 0, 0};
+	ft_ws_opt o = {.starts = starts, .method = FT_WS_OPT_GRADIENT, .threads = 1};
 	return ft_ws_optimize_with(c, K, &o, best, out, why, joint);
 }
 

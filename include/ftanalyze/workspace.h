@@ -109,7 +109,11 @@ ft_status ft_ws_tolerant(const ft_chain *c, const ft_ranges *art, int K, ft_ws_s
  * gradients sampled about the point, by Wolfe's algorithm, ascent_impl.h)
  * with a radius that shrinks to 1e-6 rad; last a compass search over
  * single limits (steps 1e-2 .. 1e-5 rad), at the full tolerance where no
- * joint 2..n is limited.  Its point replaces the simplex's if its area is
+ * joint 2..n is limited; with fine (and no joint 2..n limited) on to
+ * steps of 1e-9 rad, and where no single limit rises, pairs of them on
+ * arms of up to 5 links (a kink where two radii tie rises only along a
+ * diagonal: the paper arm's optimum is one), for some 8 times its
+ * evaluations.  Its point replaces the simplex's if its area is
  * larger.  Trial areas have a tolerance of 1e-7 of the reach (the
  * gradient method's starts 1e-5 where a joint 2..n is limited: each trial
  * area there is a branch and bound over lock angles around one over the
@@ -129,6 +133,7 @@ typedef struct {
 	long set_evals;         /* out: failure sets' radii computed (the others came
 	                         * from a cache keyed by their joints' ranges, one per
 	                         * thread: this count depends on threads) */
+	bool fine;              /* the last compass search finer (see above) */
 } ft_ws_opt;
 
 ft_status ft_ws_optimize_with(const ft_chain *c, int K, ft_ws_opt *o, ft_ranges *best, ft_ws_set *out,

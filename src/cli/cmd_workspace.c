@@ -508,8 +508,8 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 	if (o.method == METHOD_GRID || (o.method == METHOD_AUTO && !annuli_apply(&c, &art, K, locks, nlock))) {
 		/* 8 starts by default on the cells: each trial set there costs tens of
 		 * milliseconds at depth 6 */
-		ft_ws_opt go = {o.starts ? (int)o.starts : 8, o.optimizer, o.threads ? (int)o.threads : ft_sweep_processors(), 0,
-		                0};
+		ft_ws_opt go = {.starts = o.starts ? (int)o.starts : 8, .method = o.optimizer,
+		                .threads = o.threads ? (int)o.threads : ft_sweep_processors()};
 		return grid_run(&o, &c, &art, &phys, K, locks, angles, nlock, o.optimize ? &go : NULL);
 	}
 	if (o.optimize && o.artificial) {
@@ -521,8 +521,8 @@ int cmd_workspace(int argc, char **argv, cli_robot *robot)
 	st = ft_ws_reachable(&c, &phys, &reach, &why, &joint);
 	if ((rc = ws_failed(st, why, joint, &c, K)))
 		return rc;
-	ft_ws_opt oo = {o.starts ? (int)o.starts : 16, o.optimizer, o.threads ? (int)o.threads : ft_sweep_processors(), 0,
-	                0};
+	ft_ws_opt oo = {.starts = o.starts ? (int)o.starts : 16, .method = o.optimizer,
+	                .threads = o.threads ? (int)o.threads : ft_sweep_processors(), .fine = true};
 	if (o.optimize) {
 		st = ft_ws_optimize_with(&c, K, &oo, &art, &tol, &why, &joint);
 		if ((rc = ws_failed(st, why, joint, &c, K)))

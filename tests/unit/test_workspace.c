@@ -60,6 +60,53 @@ static double polish(const ft_chain *c, int from, int to, const ft_ranges *b, do
 	return sense * f;
 }
 
+/* ft_ws_distance over box b of chain c against 20000 samples, each
+ * extreme polished by the test's compass search: no sample beyond the
+ * brackets, and (where the search narrowed them) the polished extremes at
+ * them to 1e-7 of the reach. */
+static ft_status check_distance(gsl_rng *r, const ft_chain *cp, const ft_ranges *bp)
+{
+	ft_chain c = *cp;
+	ft_ranges b = *bp;
+	int n = c.n;
+	ft_span mn, mx;
+	bool exact;
+	ft_status st = ft_ws_distance(&c, 0, n, &b, &mn, &mx, &exact);
+	/* up to 4 links the search always narrows the brackets to
+	 * 1e-9 L; beyond, it may stop at its budget (FT_ELIMIT) with
+	 * wider ones, still holding every sample */
+	assert_true(st == FT_OK || (n > 4 && st == FT_ELIMIT));
+	assert_true(mn.lo <= mn.hi && mx.lo <= mx.hi);
+	double smin = INFINITY, smax = 0, th[FT_MAX_LINKS] = {0}, bmin[FT_MAX_LINKS], bmax[FT_MAX_LINKS];
+	for (int s = 0; s < 20000; s++) {
+		for (int j = 1; j < n; j++)
+			th[j] = in_box(r, &b, j);
+		double d = tipdist(&c, 0, n, th);
+		if (d < smin) {
+			smin = d;
+			memcpy(bmin, th, sizeof th);
+		}
+		if (d > smax) {
+			smax = d;
+			memcpy(bmax, th, sizeof th);
+		}
+	}
+	double pmax = polish(&c, 0, n, &b, bmax, 1), pmin = polish(&c, 0, n, &b, bmin, -1);
+	double L = ft_chain_reach(&c);
+	/* no sample beyond the brackets, and the polished extremes at them */
+	assert_true(pmax <= mx.hi + 1e-12 * L);
+	assert_true(pmin >= mn.lo - 1e-12 * L);
+	if (st != FT_OK)
+		return st;
+	assert_close(pmax, mx.hi, 1e-7 * L);
+	if (pmin > 1e-6 * L)
+		assert_close(pmin, mn.lo, 1e-7 * L);
+	else
+		assert_true(mn.hi <= 1e-6 * L);
+	assert_true(mx.hi - mx.lo <= 1e-9 * L);
+	return st;
+}
+
 static void test_distance_sampled(void **state)
 {
 	gsl_rng *r = test_rng(11);
@@ -79,42 +126,189 @@ static void test_distance_sampled(void **state)
 				b.hi[j] = cen + w / 2;
 			}
 		}
-		ft_span mn, mx;
-		bool exact;
-		ft_status st = ft_ws_distance(&c, 0, n, &b, &mn, &mx, &exact);
-		/* up to 4 links the search always narrows the brackets to
-		 * 1e-9 L; beyond, it may stop at its budget (FT_ELIMIT) with
-		 * wider ones, still holding every sample */
-		assert_true(st == FT_OK || (n > 4 && st == FT_ELIMIT));
-		assert_true(mn.lo <= mn.hi && mx.lo <= mx.hi);
-		double smin = INFINITY, smax = 0, th[FT_MAX_LINKS] = {0}, bmin[FT_MAX_LINKS], bmax[FT_MAX_LINKS];
-		for (int s = 0; s < 20000; s++) {
-			for (int j = 1; j < n; j++)
-				th[j] = in_box(r, &b, j);
-			double d = tipdist(&c, 0, n, th);
-			if (d < smin) {
-				smin = d;
-				memcpy(bmin, th, sizeof th);
-			}
-			if (d > smax) {
-				smax = d;
-				memcpy(bmax, th, sizeof th);
+		check_distance(r, &c, &b);
+	}
+	gsl_rng_free(r);
+}
+
+/* Folded segments: equal links with the joint between locked at +-180
+ * degrees (a segment of length 0 to round-off, whose direction is
+ * round-off: the greatest distance's closed form leaves it out), the other
+ * joints locked, limited or free; and ranges that hold the angle lining
+ * the segments up or just miss it.  (The two joints about a folded segment
+ * turn the rest as one: a direction the branch and bound could not narrow
+ * until unfold merged them; it stopped at its budget on 19 of these
+ * boxes, 4-link ones among them, and now on 4, of 6 and 7 links, as any
+ * box of over 4 links may.) */
+static void test_distance_folded(void **state)
+{
+	gsl_rng *r = test_rng(23);
+	(void)state;
+	int folded = 0, limited = 0;
+	for (int trial = 0; trial < 60; trial++) {
+		int n = 4 + trial % 4;
+		ft_chain c = random_chain(r, n, 1);
+		ft_ranges b;
+		ft_ranges_physical(&c, &b);
+		for (int j = 1; j < n; j++) {
+			int kind = (int)gsl_rng_uniform_int(r, 4);
+			double cen = uniform(r, -PI, PI), w = uniform(r, 0.1, 5);
+			if (kind == 0) {
+				c.length[j] = c.length[j - 1];
+				b.lo[j] = b.hi[j] = gsl_rng_uniform(r) < 0.5 ? PI : -PI;
+				folded++;
+			} else if (kind == 1) {
+				b.lo[j] = cen - w / 2;
+				b.hi[j] = cen + w / 2;
+			} else if (kind == 2) {
+				/* lining up needs 0 here (links straight on): a range
+				 * ending at 0 or just short of it */
+				b.lo[j] = -w;
+				b.hi[j] = gsl_rng_uniform(r) < 0.5 ? 0 : -1e-3;
 			}
 		}
-		double pmax = polish(&c, 0, n, &b, bmax, 1), pmin = polish(&c, 0, n, &b, bmin, -1);
-		double L = ft_chain_reach(&c);
-		/* no sample beyond the brackets, and the polished extremes at them */
-		assert_true(pmax <= mx.hi + 1e-12 * L);
-		assert_true(pmin >= mn.lo - 1e-12 * L);
-		if (st != FT_OK)
-			continue;
-		assert_close(pmax, mx.hi, 1e-7 * L);
-		if (pmin > 1e-6 * L)
-			assert_close(pmin, mn.lo, 1e-7 * L);
-		else
-			assert_true(mn.hi <= 1e-6 * L);
-		assert_true(mx.hi - mx.lo <= 1e-9 * L);
+		limited += check_distance(r, &c, &b) != FT_OK;
 	}
+	print_message("# folded: %d of 60 boxes at the search's budget\n", limited);
+	assert_true(folded > 20);
+	gsl_rng_free(r);
+}
+
+/* The test's tip p (from joint 0, link 0 along x) and, for the joints
+ * mv[0..m-1], its Jacobian's columns. */
+static void tip_jac(const ft_chain *c, const double *th, const int *mv, int m, double *p, double *jx, double *jy)
+{
+	double x[FT_MAX_LINKS + 1] = {0}, y[FT_MAX_LINKS + 1] = {0}, phi = 0;
+	for (int i = 0; i < c->n; i++) {
+		if (i > 0)
+			phi += th[i];
+		x[i + 1] = x[i] + c->length[i] * cos(phi);
+		y[i + 1] = y[i] + c->length[i] * sin(phi);
+	}
+	p[0] = x[c->n];
+	p[1] = y[c->n];
+	for (int k = 0; k < m; k++) {
+		jx[k] = -(p[1] - y[mv[k]]);
+		jy[k] = p[0] - x[mv[k]];
+	}
+}
+
+/* ft_ws_zero_everywhere's proofs checked by finding the zeros: random
+ * chains of 4 to 7 links, one or two lock joints at random angles with
+ * boxes of half-widths 1e-3 to 0.3 rad about them, the other joints free
+ * or limited; a configuration with the tip at the base found by the
+ * test's Gauss-Newton, and where the proof holds, at 24 lock angles of the
+ * box (its corners among them) Gauss-Newton from there finds a zero
+ * inside the joints' ranges.  The proof must hold for half the boxes of
+ * half-widths up to 1e-2 (a proof that never holds passes the first
+ * check), and be refused for some boxes where Gauss-Newton finds no zero
+ * at some lock angle (so that a proof always given would fail it). */
+static void test_zero_everywhere(void **state)
+{
+	gsl_rng *r = test_rng(29);
+	(void)state;
+	int tried_small = 0, proved_small = 0, proved = 0, refused_without = 0;
+	for (int trial = 0; trial < 4000 && (proved < 150 || refused_without < 10); trial++) {
+		int n = 4 + trial % 4, d = 1 + (trial / 4) % 2, var[2], mv[FT_MAX_LINKS], m = 0;
+		ft_chain c = random_chain(r, n, 1);
+		ft_ranges b;
+		ft_ranges_physical(&c, &b);
+		var[0] = 1 + (int)gsl_rng_uniform_int(r, (unsigned long)(n - 1));
+		var[1] = var[0];
+		while (d == 2 && var[1] == var[0])
+			var[1] = 1 + (int)gsl_rng_uniform_int(r, (unsigned long)(n - 1));
+		double hs[4] = {1e-3, 1e-2, 0.05, 0.3}, h[2];
+		for (int j = 1; j < n; j++) {
+			bool lock = j == var[0] || (d == 2 && j == var[1]);
+			double cen = uniform(r, -PI, PI), w = uniform(r, 2, 6);
+			if (lock) {
+				b.lo[j] = b.hi[j] = cen;
+			} else if (gsl_rng_uniform(r) < 0.5) {
+				b.lo[j] = cen - w / 2;
+				b.hi[j] = cen + w / 2;
+			}
+			if (!lock)
+				mv[m++] = j;
+		}
+		for (int v = 0; v < d; v++)
+			h[v] = hs[gsl_rng_uniform_int(r, 4)];
+		/* a zero, by Gauss-Newton from a random point of the box */
+		double th[FT_MAX_LINKS] = {0}, p[2], jx[FT_MAX_LINKS], jy[FT_MAX_LINKS], L = ft_chain_reach(&c);
+		for (int j = 1; j < n; j++)
+			th[j] = in_box(r, &b, j);
+		bool found = false;
+		for (int it = 0; it < 60 && !found; it++) {
+			tip_jac(&c, th, mv, m, p, jx, jy);
+			if (hypot(p[0], p[1]) <= 1e-14 * L)
+				found = true;
+			double a = 0, bb = 0, cc = 0;
+			for (int k = 0; k < m; k++) {
+				a += jx[k] * jx[k];
+				bb += jx[k] * jy[k];
+				cc += jy[k] * jy[k];
+			}
+			double det = a * cc - bb * bb;
+			if (!(det > 1e-12))
+				break;
+			double w0 = (cc * p[0] - bb * p[1]) / det, w1 = (a * p[1] - bb * p[0]) / det;
+			for (int k = 0; k < m; k++) {
+				int j = mv[k];
+				th[j] -= jx[k] * w0 + jy[k] * w1;
+				double wj = fmin(b.hi[j] - b.lo[j], 2 * PI);
+				th[j] = fmin(fmax(th[j], b.lo[j]), b.lo[j] + wj);
+			}
+		}
+		if (!found)
+			continue;
+		bool ok = ft_ws_zero_everywhere(c.length, 0, n, &b, var, d, h, th);
+		if (h[0] <= 1e-2 && (d == 1 || h[1] <= 1e-2)) {
+			tried_small++;
+			proved_small += ok;
+		}
+		/* the lock angles tried: the corners, then random */
+		bool every = true;
+		for (int k = 0; k < 24; k++) {
+			double t2[FT_MAX_LINKS];
+			memcpy(t2, th, sizeof t2);
+			for (int v = 0; v < d; v++)
+				t2[var[v]] = b.lo[var[v]] + (k < 4 ? ((k >> v & 1) ? h[v] : -h[v]) : uniform(r, -h[v], h[v]));
+			bool zero = false;
+			for (int it = 0; it < 50 && !zero; it++) {
+				tip_jac(&c, t2, mv, m, p, jx, jy);
+				if (hypot(p[0], p[1]) <= 1e-12 * L)
+					zero = true;
+				double a = 0, bb = 0, cc = 0;
+				for (int q = 0; q < m; q++) {
+					a += jx[q] * jx[q];
+					bb += jx[q] * jy[q];
+					cc += jy[q] * jy[q];
+				}
+				double det = a * cc - bb * bb;
+				if (!(det > 0))
+					break;
+				double w0 = (cc * p[0] - bb * p[1]) / det, w1 = (a * p[1] - bb * p[0]) / det;
+				for (int q = 0; q < m; q++)
+					t2[mv[q]] -= jx[q] * w0 + jy[q] * w1;
+			}
+			/* inside the ranges (a free joint anywhere) */
+			for (int q = 0; q < m && zero; q++) {
+				int j = mv[q];
+				zero = b.hi[j] - b.lo[j] >= 2 * PI || (t2[j] >= b.lo[j] - 1e-12 && t2[j] <= b.hi[j] + 1e-12);
+			}
+			if (ok && !zero)
+				print_message("# no zero found: n %d, d %d, h %g, corner %d\n", n, d, h[0], k);
+			if (ok)
+				assert_true(zero);
+			every = every && zero;
+		}
+		proved += ok;
+		refused_without += !ok && !every;
+	}
+	print_message("# zero_everywhere: %d proofs; %d of %d small boxes; %d refused where a zero was missing\n", proved,
+	              proved_small, tried_small, refused_without);
+	assert_true(proved >= 150);
+	assert_true(proved_small * 2 >= tried_small);
+	assert_true(refused_without >= 10);
 	gsl_rng_free(r);
 }
 
@@ -492,6 +686,70 @@ static double sampled_area(const ft_chain *c, const ft_ranges *art, const ft_ran
 	return area;
 }
 
+/* ft_ws_tolerant_at with a cache (the failure sets' values, and the
+ * distances at lock angles met before) gives the bytes it gives without:
+ * a sequence of artificial ranges as an optimizer's trials make them (a
+ * limit moved at a time, by up to a degree, and now and then all of them),
+ * on arms whose sets need the lock-angle search (a joint 2..n physically
+ * limited): 4 links and K = 1, 5 links and K = 1 and 2 (joint 4 limited:
+ * where joint 1 and 2 lock, the annuli need the next joint free). */
+static void test_cache_same(void **state)
+{
+	gsl_rng *r = test_rng(31);
+	(void)state;
+	for (int arm = 0; arm < 3; arm++) {
+		ft_chain c = paper_arm(1.0 / 3);
+		c.n = arm ? 5 : 4;
+		for (int i = 0; i < c.n; i++)
+			c.length[i] = arm ? 1 : 0.5 + 0.25 * i;
+		int K = arm == 2 ? 2 : 1, lim = arm == 2 ? 3 : 2;
+		c.limited[lim] = true;
+		c.lo[lim] = -150 * DEG;
+		c.hi[lim] = 150 * DEG;
+		ft_ranges phys, art;
+		ft_ranges_physical(&c, &phys);
+		art = phys;
+		for (int j = 1; j < c.n; j++) {
+			double cen = uniform(r, -40, 40) * DEG;
+			art.lo[j] = cen - 20 * DEG;
+			art.hi[j] = cen + 20 * DEG;
+		}
+		ft_ws_cache *cache = ft_ws_cache_new();
+		assert_non_null(cache);
+		int trials = arm == 2 ? 6 : 12;
+		for (int t = 0; t < trials; t++) {
+			ft_ws_set with, without;
+			ft_ws_why w1, w2;
+			int j1 = 0, j2 = 0;
+			memset(&with, 0, sizeof with);
+			memset(&without, 0, sizeof without);
+			ft_status s1 = ft_ws_tolerant_at(&c, &art, K, 1e-7, cache, &with, NULL, &w1, &j1);
+			ft_status s2 = ft_ws_tolerant_at(&c, &art, K, 1e-7, NULL, &without, NULL, &w2, &j2);
+			assert_int_equal(s1, s2);
+			assert_true(s1 == FT_OK || s1 == FT_ELIMIT);
+			assert_memory_equal(&with, &without, sizeof with);
+			/* the next trial */
+			if (t % 4 == 3) {
+				for (int j = 1; j < c.n; j++) {
+					double m = uniform(r, -1, 1) * DEG;
+					art.lo[j] += m;
+					art.hi[j] += m;
+				}
+			} else {
+				int j = 1 + (int)gsl_rng_uniform_int(r, (unsigned long)(c.n - 1));
+				if (gsl_rng_uniform(r) < 0.5)
+					art.lo[j] += uniform(r, -1, 1) * DEG;
+				else
+					art.hi[j] += uniform(r, -1, 1) * DEG;
+			}
+		}
+		long hits, misses;
+		ft_ws_cache_stats(cache, &hits, &misses);
+		assert_true(hits > 0);
+		ft_ws_cache_free(cache);
+	}
+	gsl_rng_free(r);
+}
 /* Physical limits on joints that stay free (the nested search), and K = 2
  * with joints 1 and 2 locking together (the locked arm's base then moves
  * with joint 2's angle), against the sampled definition. */
@@ -592,7 +850,7 @@ static void test_optimal_limits(void **state)
 	 * r >= sqrt 2 - 1 */
 	assert_close(area, 2 * PI * (sqrt(2) - 1), 1e-7);
 	/* the simplex method alone: no larger area, more or as many evaluations */
-	ft_ws_opt so = {16, FT_WS_OPT_SIMPLEX, 1, 0, 0}, go = {16, FT_WS_OPT_GRADIENT, 3, 0, 0};
+	ft_ws_opt so = {.starts = 16, .method = FT_WS_OPT_SIMPLEX, .threads = 1}, go = {.starts = 16, .method = FT_WS_OPT_GRADIENT, .threads = 3};
 	ft_ranges b2;
 	ft_ws_set s2;
 	assert_int_equal(ft_ws_optimize_with(&c, 1, &so, &b2, &s2, &why, &joint), FT_OK);
@@ -653,7 +911,7 @@ static void test_optimal_limits_4link(void **state)
 	assert_int_equal(ft_ws_optimize(&c, 1, 2, &best, &s, &why, &joint), FT_OK);
 	print_message("# 4 unit links, K = 1: %.12g\n", (s.area.lo + s.area.hi) / 2);
 	assert_close((s.area.lo + s.area.hi) / 2, 4 * PI, 1e-7);
-	ft_ws_opt o = {16, FT_WS_OPT_GRADIENT, 2, 0, 0};
+	ft_ws_opt o = {.starts = 16, .method = FT_WS_OPT_GRADIENT, .threads = 2};
 	ft_status st = ft_ws_optimize_with(&c, 2, &o, &best, &s, &why, &joint);
 	assert_true(st == FT_OK || st == FT_ELIMIT);
 	double area = (s.area.lo + s.area.hi) / 2;
@@ -734,6 +992,9 @@ int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_distance_sampled),
+		cmocka_unit_test(test_distance_folded),
+		cmocka_unit_test(test_zero_everywhere),
+		cmocka_unit_test(test_cache_same),
 		cmocka_unit_test(test_zonotope_extreme),
 		cmocka_unit_test(test_distance_closed_forms),
 		cmocka_unit_test(test_tolerant_unit_arm),

@@ -562,7 +562,7 @@ static void test_optimize_free_base(void **state)
 	(void)state;
 	ft_chain c = paper_arm(1);
 	limit(&c, 0, -179.9, 179.9);
-	ft_ws_opt o = {1, FT_WS_OPT_GRADIENT, 2, 0, 0};
+	ft_ws_opt o = {.starts = 1, .method = FT_WS_OPT_GRADIENT, .threads = 2};
 	ft_wsg_opts go = {7, false};
 	ft_wsg_search plan = {.explore = 4, .polish = 6, .hold = 1};
 	ft_ranges best, phys;
@@ -635,7 +635,7 @@ static void test_optimize_limited_base(void **state)
 	ft_chain c = arm(3, l);
 	limit(&c, 0, -60, 60);
 	limit(&c, 2, -150, 150);
-	ft_ws_opt o = {2, FT_WS_OPT_GRADIENT, 2, 0, 0};
+	ft_ws_opt o = {.starts = 2, .method = FT_WS_OPT_GRADIENT, .threads = 2};
 	ft_wsg_opts go = {6, true};
 	ft_ranges best, phys, hand;
 	ft_wsg_search plan = {.explore = 4, .polish = 5, .start = &hand};
@@ -667,7 +667,7 @@ static void test_optimize_limited_base(void **state)
 	ft_wsg_set gt[2];
 	long evals[2];
 	for (int t = 0; t < 2; t++) {
-		ft_ws_opt ot = {2, FT_WS_OPT_GRADIENT, 1 + 2 * t, 0, 0};
+		ft_ws_opt ot = {.starts = 2, .method = FT_WS_OPT_GRADIENT, .threads = 1 + 2 * t};
 		ft_wsg_opts gob = {6, false};
 		ft_wsg_search pt = {.explore = 4, .polish = 5};
 		assert_int_equal(ft_wsg_optimize(&c, 1, &ot, &gob, &pt, &bt[t], &gt[t], &why, &joint), FT_OK);
