@@ -915,7 +915,12 @@ struct memo {
 	double *data;           /* per slot: key[d], dmin lo hi, dmax lo hi, th[nth] */
 };
 
-enum { MEMO_USED = 1, MEMO_MIN = 2, MEMO_MAX = 4, MEMO_ARG = 8, MEMO_MIN_LIMIT = 16, MEMO_MAX_LIMIT = 32 };
+/* (MEMO_ZERO*: ft_ws_zero_everywhere on the tree's box about the centre,
+ * tried and held; a centre belongs to one box of the tree) */
+enum {
+	MEMO_USED = 1, MEMO_MIN = 2, MEMO_MAX = 4, MEMO_ARG = 8, MEMO_MIN_LIMIT = 16, MEMO_MAX_LIMIT = 32,
+	MEMO_ZERO_TRIED = 64, MEMO_ZERO = 128
+};
 #define MEMO_MAX_CAP (1L << 15)
 
 static void memo_free(struct memo *m)
@@ -1016,16 +1021,19 @@ static struct memo *memo_for(struct memo **mp, int d, int nth, double tol)
 
 /* The least (want_min) or greatest distance of x's chain with its lock
  * joints var[0..d-1] at alpha, through the memo (may be NULL); th: the
- * least one's argmin, th[x->from] NaN where there is none. */
+ * least one's argmin, th[x->from] NaN where there is none; *where: the
+ * memo's slot, -1 for none. */
 static ft_status nested_at(const struct ext *x, struct memo *m, ft_ranges *box, const int *var, int d,
-                           const double *alpha, bool want_min, ft_span *val, double *th)
+                           const double *alpha, bool want_min, ft_span *val, double *th, long *where)
 {
 	int from = x->from, nth = x->to - from - 1;
 	long k = -1;
 	double *slot = NULL;
 
 	th[from] = NAN;
+	*where = -1;
 	if (m && (k = memo_slot(m, alpha)) >= 0) {
+		*where = k;
 		slot = m->data + k * memo_stride(m);
 		unsigned char f = m->flag[k];
 		if (f & (want_min ? MEMO_MIN : MEMO_MAX)) {
@@ -1137,7 +1145,8 @@ static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minma
 			double al[FT_MAX_LINKS];
 			for (int v = 0; v < d; v++)
 				al[v] = ql[v] + (d <= 3 ? (k >> v & 1) * qw[v] : qw[v] / 2);
-			ft_status t = nested_at(x, NULL, &box, var, d, al, !sense, &val, th);
+			long where;
+			ft_status t = nested_at(x, NULL, &box, var, d, al, !sense, &val, th, &where);
 			if (t == FT_ENOMEM) {
 				free(pool);
 				free(heap);
@@ -1172,7 +1181,8 @@ static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minma
 				st = FT_ELIMIT;
 				break;
 			}
-			ft_status t = nested_at(x, m, &box, var, d, cc, !sense, &val, th);
+			long where;
+			ft_status t = nested_at(x, m, &box, var, d, cc, !sense, &val, th, &where);
 			if (t == FT_ENOMEM) {
 				free(pool);
 				free(heap);
@@ -1193,10 +1203,18 @@ static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minma
 			double bound = val_hi + lip;
 			/* the least distance 0 all over the box: max dmin there is 0 */
 			if (!sense && val.lo == 0 && !isnan(th[x->from])) {
-				for (int v = 0; v < d; v++)
-					box.lo[var[v]] = box.hi[var[v]] = cc[v];
-				if (ft_ws_zero_everywhere(c->length, x->from, x->to, &box, var, d, h, th))
+				unsigned char *f = where >= 0 ? &m->flag[where] : NULL;
+				if (!f || !(*f & MEMO_ZERO_TRIED)) {
+					for (int v = 0; v < d; v++)
+						box.lo[var[v]] = box.hi[var[v]] = cc[v];
+					bool z = ft_ws_zero_everywhere(c->length, x->from, x->to, &box, var, d, h, th);
+					if (f)
+						*f |= MEMO_ZERO_TRIED | (z ? MEMO_ZERO : 0);
+					if (z)
+						bound = 0;
+				} else if (*f & MEMO_ZERO) {
 					bound = 0;
+				}
 			}
 			if (bound <= best)
 				continue;
