@@ -174,13 +174,14 @@ static void test_distance_folded(void **state)
 	gsl_rng_free(r);
 }
 
-/* The test's tip p (from joint 0, link 0 along x) and, for the joints
- * mv[0..m-1], its Jacobian's columns. */
-static void tip_jac(const ft_chain *c, const double *th, const int *mv, int m, double *p, double *jx, double *jy)
+/* The test's tip p (from joint `from`, link `from` along x) and, for the
+ * joints mv[0..m-1], its Jacobian's columns. */
+static void tip_jac_from(const ft_chain *c, int from, const double *th, const int *mv, int m, double *p, double *jx,
+                         double *jy)
 {
 	double x[FT_MAX_LINKS + 1] = {0}, y[FT_MAX_LINKS + 1] = {0}, phi = 0;
-	for (int i = 0; i < c->n; i++) {
-		if (i > 0)
+	for (int i = from; i < c->n; i++) {
+		if (i > from)
 			phi += th[i];
 		x[i + 1] = x[i] + c->length[i] * cos(phi);
 		y[i + 1] = y[i] + c->length[i] * sin(phi);
@@ -191,6 +192,47 @@ static void tip_jac(const ft_chain *c, const double *th, const int *mv, int m, d
 		jx[k] = -(p[1] - y[mv[k]]);
 		jy[k] = p[0] - x[mv[k]];
 	}
+}
+
+static void tip_jac(const ft_chain *c, const double *th, const int *mv, int m, double *p, double *jx, double *jy)
+{
+	tip_jac_from(c, 0, th, mv, m, p, jx, jy);
+}
+
+/* The test's Gauss-Newton for a zero of the tip (from joint `from`) in the
+ * joints of b that move, from th, each step's angles clamped into b: true
+ * if |tip| <= 1e-13 of the reach there (th updated). */
+static bool gn_zero(const ft_chain *c, int from, const ft_ranges *b, double *th)
+{
+	int mv[FT_MAX_LINKS], m = 0;
+	double p[2], jx[FT_MAX_LINKS], jy[FT_MAX_LINKS], L = 0;
+	for (int j = from; j < c->n; j++)
+		L += c->length[j];
+	for (int j = from + 1; j < c->n; j++)
+		if (b->hi[j] > b->lo[j])
+			mv[m++] = j;
+	for (int it = 0; it < 60; it++) {
+		tip_jac_from(c, from, th, mv, m, p, jx, jy);
+		if (hypot(p[0], p[1]) <= 1e-13 * L)
+			return true;
+		double a = 0, bb = 0, cc = 0;
+		for (int k = 0; k < m; k++) {
+			a += jx[k] * jx[k];
+			bb += jx[k] * jy[k];
+			cc += jy[k] * jy[k];
+		}
+		double det = a * cc - bb * bb;
+		if (!(det > 1e-12))
+			return false;
+		double w0 = (cc * p[0] - bb * p[1]) / det, w1 = (a * p[1] - bb * p[0]) / det;
+		for (int k = 0; k < m; k++) {
+			int j = mv[k];
+			th[j] -= jx[k] * w0 + jy[k] * w1;
+			double wj = fmin(b->hi[j] - b->lo[j], 2 * PI);
+			th[j] = fmin(fmax(th[j], b->lo[j]), b->lo[j] + wj);
+		}
+	}
+	return false;
 }
 
 /* ft_ws_zero_everywhere's proofs checked by finding the zeros: random
@@ -236,29 +278,7 @@ static void test_zero_everywhere(void **state)
 		double th[FT_MAX_LINKS] = {0}, p[2], jx[FT_MAX_LINKS], jy[FT_MAX_LINKS], L = ft_chain_reach(&c);
 		for (int j = 1; j < n; j++)
 			th[j] = in_box(r, &b, j);
-		bool found = false;
-		for (int it = 0; it < 60 && !found; it++) {
-			tip_jac(&c, th, mv, m, p, jx, jy);
-			if (hypot(p[0], p[1]) <= 1e-14 * L)
-				found = true;
-			double a = 0, bb = 0, cc = 0;
-			for (int k = 0; k < m; k++) {
-				a += jx[k] * jx[k];
-				bb += jx[k] * jy[k];
-				cc += jy[k] * jy[k];
-			}
-			double det = a * cc - bb * bb;
-			if (!(det > 1e-12))
-				break;
-			double w0 = (cc * p[0] - bb * p[1]) / det, w1 = (a * p[1] - bb * p[0]) / det;
-			for (int k = 0; k < m; k++) {
-				int j = mv[k];
-				th[j] -= jx[k] * w0 + jy[k] * w1;
-				double wj = fmin(b.hi[j] - b.lo[j], 2 * PI);
-				th[j] = fmin(fmax(th[j], b.lo[j]), b.lo[j] + wj);
-			}
-		}
-		if (!found)
+		if (!gn_zero(&c, 0, &b, th))
 			continue;
 		bool ok = ft_ws_zero_everywhere(c.length, 0, n, &b, var, d, h, th);
 		if (h[0] <= 1e-2 && (d == 1 || h[1] <= 1e-2)) {
@@ -596,13 +616,29 @@ static void test_tolerant_sampled(void **state)
 static double sampled_area(const ft_chain *c, const ft_ranges *art, const ft_ranges *phys, int K, gsl_rng *r)
 {
 	int n = c->n;
-	double lo = INFINITY, hi = 0, th[FT_MAX_LINKS] = {0};
+	double lo = INFINITY, hi = 0, th[FT_MAX_LINKS] = {0}, blo[FT_MAX_LINKS] = {0}, bhi[FT_MAX_LINKS] = {0};
 	for (int t = 0; t < 30000; t++) {
 		for (int j = 1; j < n; j++)
 			th[j] = in_box_ends(r, art, j);
 		double d = tipdist(c, 0, n, th);
-		lo = fmin(lo, d);
-		hi = fmax(hi, d);
+		if (d < lo) {
+			lo = d;
+			memcpy(blo, th, sizeof blo);
+		}
+		if (d > hi) {
+			hi = d;
+			memcpy(bhi, th, sizeof bhi);
+		}
+	}
+	/* polished (the least distance of a 5-link box, 0 inside it, came
+	 * out 0.14 sampled) */
+	lo = polish(c, 0, n, art, blo, -1);
+	hi = polish(c, 0, n, art, bhi, 1);
+	for (int t = 0; t < 20 && lo > 0; t++) {
+		for (int j = 1; j < n; j++)
+			th[j] = in_box(r, art, j);
+		if (gn_zero(c, 0, art, th))
+			lo = 0;
 	}
 	double cut_lo = INFINITY, cut_hi = -INFINITY;  /* the union of the holes */
 	int idx[FT_MAX_LINKS];
@@ -648,6 +684,17 @@ static double sampled_area(const ft_chain *c, const ft_ranges *art, const ft_ran
 			}
 			/* the best samples polished, the locked joints held */
 			smin = polish(c, first, n, &b, tmin, -1);
+			/* and a zero by Gauss-Newton from 20 random points, where
+			 * the polish stalls in a thin region of zeros */
+			for (int t = 0; t < 20 && smin > 0; t++) {
+				double tz[FT_MAX_LINKS];
+				memcpy(tz, th, sizeof tz);
+				for (int j = first + 1; j < n; j++)
+					if (!(mask >> j & 1))
+						tz[j] = in_box(r, phys, j);
+				if (gn_zero(c, first, &b, tz))
+					smin = 0;
+			}
 			smax = polish(c, first, n, &b, tmax, 1);
 			if (first == 0) {
 				lo = fmax(lo, smin);
@@ -783,6 +830,29 @@ static void test_tolerant_nested_and_k2(void **state)
 	assert_false(s.exact);
 	double want = sampled_area(&c, &art, &phys, 1, r);
 	print_message("# nested: area [%.9g, %.9g], sampled %.9g; [%.9g, %.9g]\n", s.area.lo, s.area.hi, want, s.a[0].rin.lo, s.a[0].rout.lo);
+	assert_true(want > 0.1);
+	assert_close((s.area.lo + s.area.hi) / 2, want, 1e-6 * want);
+	/* 5 links, joints 3 and 5 physically limited, K = 1 (the lock-angle
+	 * search of every set, its proofs of a zero least distance) */
+	c.n = 5;
+	double len5[5] = {1, 0.8, 0.6, 0.5, 0.4};
+	for (int i = 0; i < 5; i++)
+		c.length[i] = len5[i];
+	c.limited[4] = true;
+	c.lo[2] = c.lo[4] = -100 * DEG;
+	c.hi[2] = c.hi[4] = 100 * DEG;
+	ft_ranges_physical(&c, &phys);
+	art = phys;
+	/* near the optimum workspace --optimize finds: two annuli */
+	double alo[5] = {0, -130, -30, -150, -11.2}, ahi[5] = {0, -100, 0, -70, -10.4};
+	for (int j = 1; j < 5; j++) {
+		art.lo[j] = alo[j] * DEG;
+		art.hi[j] = ahi[j] * DEG;
+	}
+	st = ft_ws_tolerant(&c, &art, 1, &s, NULL, &why, &joint);
+	assert_true(st == FT_OK || st == FT_ELIMIT);
+	want = sampled_area(&c, &art, &phys, 1, r);
+	print_message("# 5 links: area [%.9g, %.9g], sampled %.9g, %d annuli\n", s.area.lo, s.area.hi, want, s.count);
 	assert_true(want > 0.1);
 	assert_close((s.area.lo + s.area.hi) / 2, want, 1e-6 * want);
 	/* 6 unit links, K = 2, joints 2-6 in [40, 80] degrees (near the
