@@ -299,7 +299,9 @@ static void test_min_norm(void **state)
 	setup(NULL);
 	for (int t = 0; t < cases; t++) {
 		int n = 2 + t % 31;
-		double J[64], A[64], B[64], x[32], y[32], s[2], scale = pow(10, uniform(r, -6, 6));
+		/* (zeroed: dgels reads b's n entries, and LAPACKE's NaN check
+		 * failed it with -8 on uninitialized ones under ASan) */
+		double J[64] = {0}, A[64], B[64], x[32] = {0}, y[32], s[2], scale = pow(10, uniform(r, -6, 6));
 		double u0 = uniform(r, -1, 1), u1 = uniform(r, -1, 1);
 		double eps = t % 2 ? pow(10, uniform(r, -16, -2)) : 1;
 		for (int j = 0; j < n; j++) {

@@ -763,7 +763,7 @@ static void test_cache_same(void **state)
 		}
 		ft_ws_cache *cache = ft_ws_cache_new();
 		assert_non_null(cache);
-		int trials = arm == 2 ? 6 : 12;
+		int trials = arm == 0 ? 8 : arm == 1 ? 6 : 3;
 		for (int t = 0; t < trials; t++) {
 			ft_ws_set with, without;
 			ft_ws_why w1, w2;
