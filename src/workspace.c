@@ -521,7 +521,9 @@ static ft_status dist_bb(const struct dist *s, const ft_ranges *box, int sense, 
 		best = fmax(best, sense * dist_eval(s, th, NULL));
 		if (sense < 0)
 			best_rho = fmin(best_rho, sqrt(fmax(-best, 0)));
-		double bound = fmin(f + delta, f + s->margin + hess_bound(s, px, py, g, h, sense));
+		double bound = f + delta;
+		if (d >= 3)     /* (in one or two dimensions it pruned no more than it cost) */
+			bound = fmin(bound, f + s->margin + hess_bound(s, px, py, g, h, sense));
 		if (sense < 0) {
 			/* second order in the vector: p = p(c) + J s + r with
 			 * |r| <= 1/2 sum h_a h_b R_max(a, b), so |p| >= dist(0,

@@ -738,17 +738,18 @@ static double sampled_area(const ft_chain *c, const ft_ranges *art, const ft_ran
  * a sequence of artificial ranges as an optimizer's trials make them (a
  * limit moved at a time, by up to a degree, and now and then all of them),
  * on arms whose sets need the lock-angle search (a joint 2..n physically
- * limited): 4 links and K = 1, 5 links and K = 1 and 2 (joint 4 limited:
- * where joint 1 and 2 lock, the annuli need the next joint free). */
+ * limited): 4 links and K = 1 and 2, 5 links and K = 1 (with K = 2 joint
+ * 4 limited: where joints 1 and 2 lock, the annuli need the next joint
+ * free). */
 static void test_cache_same(void **state)
 {
 	gsl_rng *r = test_rng(31);
 	(void)state;
 	for (int arm = 0; arm < 3; arm++) {
 		ft_chain c = paper_arm(1.0 / 3);
-		c.n = arm ? 5 : 4;
+		c.n = arm == 1 ? 5 : 4;
 		for (int i = 0; i < c.n; i++)
-			c.length[i] = arm ? 1 : 0.5 + 0.25 * i;
+			c.length[i] = arm == 1 ? 1 : 0.5 + 0.25 * i;
 		int K = arm == 2 ? 2 : 1, lim = arm == 2 ? 3 : 2;
 		c.limited[lim] = true;
 		c.lo[lim] = -150 * DEG;
@@ -763,7 +764,7 @@ static void test_cache_same(void **state)
 		}
 		ft_ws_cache *cache = ft_ws_cache_new();
 		assert_non_null(cache);
-		int trials = arm == 0 ? 8 : arm == 1 ? 6 : 3;
+		int trials = arm == 1 ? 6 : 8;
 		for (int t = 0; t < trials; t++) {
 			ft_ws_set with, without;
 			ft_ws_why w1, w2;
