@@ -114,17 +114,15 @@ static void dist_setup(struct dist *s, const double *l, int from, int to, const 
 	s->pmargin = 8 * (to - from + 2) * DBL_EPSILON * L;
 }
 
-/* The closed form when every joint between is locked or free: the rigid
- * segments between free joints, m_s, reach [max(0, 2 max m - sum m), sum m]. */
-static bool dist_closed(const double *l, int from, int to, const ft_ranges *box, double *dmin, double *dmax)
+/* The rigid segments between the joints that are not locked, m_s, reach
+ * [max(0, 2 max m - sum m), sum m] with those joints free: the closed form
+ * where they are (dist_closed), else bounds (limits only narrow it). */
+static void dist_free(const double *l, int from, int to, const ft_ranges *box, double *dmin, double *dmax)
 {
 	double vx = l[from], vy = 0, psi = 0, sum = 0, big = 0;
 
-	for (int a = from + 1; a < to; a++)
-		if (!is_locked(box, a) && !is_free(box, a))
-			return false;
 	for (int a = from + 1; a <= to; a++) {
-		if (a == to || is_free(box, a)) {
+		if (a == to || !is_locked(box, a)) {
 			double m = hypot(vx, vy);
 			sum += m;
 			big = fmax(big, m);
@@ -141,6 +139,14 @@ static bool dist_closed(const double *l, int from, int to, const ft_ranges *box,
 	}
 	*dmax = sum;
 	*dmin = fmax(0, 2 * big - sum);
+}
+
+static bool dist_closed(const double *l, int from, int to, const ft_ranges *box, double *dmin, double *dmax)
+{
+	for (int a = from + 1; a < to; a++)
+		if (!is_locked(box, a) && !is_free(box, a))
+			return false;
+	dist_free(l, from, to, box, dmin, dmax);
 	return true;
 }
 
@@ -736,6 +742,16 @@ static ft_status distance_tol(const ft_chain *c, int from, int to, const ft_rang
 		dmin->lo = sqrt(fmax(-hi, 0));
 		dmin->hi = sqrt(fmax(-lo, 0));
 	}
+	/* a search stopped at its budget may bound less well than the free
+	 * segments do (on 8 links it gave a greatest distance above the
+	 * reach) */
+	dist_free(c->length, from, to, box, &a, &b);
+	a *= 1 - 8 * (to - from + 2) * DBL_EPSILON;     /* (their round-off) */
+	b *= 1 + 8 * (to - from + 2) * DBL_EPSILON;
+	if (dmax && b < dmax->hi)
+		dmax->hi = fmax(b, dmax->lo);
+	if (dmin && a > dmin->lo)
+		dmin->lo = fmin(a, dmin->hi);
 	return st1 ? st1 : st2;
 }
 

@@ -39,7 +39,10 @@ ft_status ft_ws_lock_box(const ft_chain *c, int k, const int *lock, const double
  * FT_WS_CACHE_SETS failure sets' values with the artificial ranges of its
  * joints, which alone they depend on: a call that changes one joint's
  * range recomputes only the sets that hold it (and the pre-failure
- * radii).  The results are the same with or without it. */
+ * radii); and, for the sets whose lock-angle search runs (a joint they
+ * leave free is physically limited), the distances at the centres of the
+ * search's boxes, which do not depend on the ranges.  The results are the
+ * same with or without it. */
 #define FT_WS_CACHE_SETS 256
 typedef struct ft_ws_cache ft_ws_cache;
 ft_ws_cache *ft_ws_cache_new(void);

@@ -267,7 +267,7 @@ static double graves(const struct cond *k, const double *th, const double *beta,
 
 	fk(k, th, px, py);
 	for (double cap = 1; cap > 0.05; cap /= 2) {
-		double r, g = graves_scaled(k, th, px, py, beta, cap, &r);
+		double r = 0, g = graves_scaled(k, th, px, py, beta, cap, &r);
 		if (g > best) {
 			best = g;
 			*rho = r * cap;
