@@ -1146,17 +1146,14 @@ static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minma
 	}
 	struct memo *m = x->memo ? memo_for(x->memo, d, x->to - x->from - 1, x->tol) : NULL;
 	/* two searches: sense 0 for max dmin, 1 for min dmax (as max of -dmax) */
-	for (int sense = 0; sense < 2; sense++) {
-		double *pool = malloc(sizeof(double) * 2 * (size_t)d * CAP);
-		ft_bb_node *heap = malloc(sizeof *heap * CAP);
+	double *pool = malloc(sizeof(double) * 2 * (size_t)d * CAP);
+	ft_bb_node *heap = malloc(sizeof *heap * CAP);
+	if (!pool || !heap)
+		st = FT_ENOMEM;
+	for (int sense = 0; sense < 2 && st != FT_ENOMEM; sense++) {
 		long nh = 0, used = 1, steps = 0;
 		double best = -INFINITY, th[FT_MAX_LINKS];
 		ft_span val;
-		if (!pool || !heap) {
-			free(pool);
-			free(heap);
-			return FT_ENOMEM;
-		}
 		/* the best to start: the query's corners (up to 8), or its centre */
 		int nc = d <= 3 ? 1 << d : 1;
 		for (int k = 0; k < nc; k++) {
@@ -1165,13 +1162,10 @@ static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minma
 				al[v] = ql[v] + (d <= 3 ? (k >> v & 1) * qw[v] : qw[v] / 2);
 			long where;
 			ft_status t = nested_at(x, NULL, &box, var, d, al, !sense, &val, th, &where);
-			if (t == FT_ENOMEM) {
-				free(pool);
-				free(heap);
-				return t;
-			}
 			if (t)
 				st = t;
+			if (t == FT_ENOMEM)
+				break;
 			best = fmax(best, sense ? -val.hi : val.lo);
 		}
 		for (int v = 0; v < d; v++) {
@@ -1181,7 +1175,7 @@ static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minma
 			pool[d + v] = w / 2;
 		}
 		ft_bb_push(heap, &nh, (ft_bb_node){INFINITY, 0});
-		while (nh > 0) {
+		while (nh > 0 && st != FT_ENOMEM) {
 			ft_bb_node nd = ft_bb_pop(heap, &nh);
 			double *cc = pool + (size_t)nd.slot * 2 * (size_t)d, *h = cc + d;
 			if (nd.ub - best <= 10 * x->tol * R[x->from]) {
@@ -1201,13 +1195,10 @@ static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minma
 			}
 			long where;
 			ft_status t = nested_at(x, m, &box, var, d, cc, !sense, &val, th, &where);
-			if (t == FT_ENOMEM) {
-				free(pool);
-				free(heap);
-				return t;
-			}
 			if (t)
 				st = t;
+			if (t == FT_ENOMEM)
+				break;
 			double val_lo = sense ? -val.hi : val.lo, val_hi = sense ? -val.lo : val.hi;
 			double lip = 0;
 			int cut = -1;
@@ -1256,9 +1247,9 @@ static ft_status ext_nested(const struct ext *x, ft_span *maxmin, ft_span *minma
 			minmax->lo = -ub;
 			minmax->hi = -best;
 		}
-		free(pool);
-		free(heap);
 	}
+	free(pool);
+	free(heap);
 	return st;
 }
 

@@ -107,25 +107,42 @@ static ft_status check_distance(gsl_rng *r, const ft_chain *cp, const ft_ranges 
 	return st;
 }
 
+/* A random chain of n links and a box for it: each joint locked, limited
+ * or free; with fold, also equal links with the joint between locked at
+ * +-180 degrees (counted in *folded) and ranges ending at or just short of
+ * 0 (the angle that lines two links up). */
+static void random_box(gsl_rng *r, int n, bool fold, ft_chain *c, ft_ranges *b, int *folded)
+{
+	*c = random_chain(r, n, 1);
+	ft_ranges_physical(c, b);
+	for (int j = 1; j < n; j++) {
+		int kind = (int)gsl_rng_uniform_int(r, fold ? 4 : 3);
+		double cen = uniform(r, -PI, PI), w = uniform(r, 0.1, 5);
+		if (kind == 0 && fold) {
+			c->length[j] = c->length[j - 1];
+			b->lo[j] = b->hi[j] = gsl_rng_uniform(r) < 0.5 ? PI : -PI;
+			++*folded;
+		} else if (kind == 0) {
+			b->lo[j] = b->hi[j] = cen;
+		} else if (kind == 1) {
+			b->lo[j] = cen - w / 2;
+			b->hi[j] = cen + w / 2;
+		} else if (kind == 2 && fold) {
+			b->lo[j] = -w;
+			b->hi[j] = gsl_rng_uniform(r) < 0.5 ? 0 : -1e-3;
+		}
+	}
+}
+
 static void test_distance_sampled(void **state)
 {
 	gsl_rng *r = test_rng(11);
 	(void)state;
 	for (int trial = 0; trial < 60; trial++) {
-		int n = 3 + trial % 4;
-		ft_chain c = random_chain(r, n, 1);
+		ft_chain c;
 		ft_ranges b;
-		ft_ranges_physical(&c, &b);
-		for (int j = 1; j < n; j++) {
-			int kind = (int)gsl_rng_uniform_int(r, 3);
-			double cen = uniform(r, -PI, PI), w = uniform(r, 0.1, 5);
-			if (kind == 0)
-				b.lo[j] = b.hi[j] = cen;
-			else if (kind == 1) {
-				b.lo[j] = cen - w / 2;
-				b.hi[j] = cen + w / 2;
-			}
-		}
+		int folded = 0;
+		random_box(r, 3 + trial % 4, false, &c, &b, &folded);
 		check_distance(r, &c, &b);
 	}
 	gsl_rng_free(r);
@@ -146,27 +163,9 @@ static void test_distance_folded(void **state)
 	(void)state;
 	int folded = 0, limited = 0;
 	for (int trial = 0; trial < 60; trial++) {
-		int n = 4 + trial % 4;
-		ft_chain c = random_chain(r, n, 1);
+		ft_chain c;
 		ft_ranges b;
-		ft_ranges_physical(&c, &b);
-		for (int j = 1; j < n; j++) {
-			int kind = (int)gsl_rng_uniform_int(r, 4);
-			double cen = uniform(r, -PI, PI), w = uniform(r, 0.1, 5);
-			if (kind == 0) {
-				c.length[j] = c.length[j - 1];
-				b.lo[j] = b.hi[j] = gsl_rng_uniform(r) < 0.5 ? PI : -PI;
-				folded++;
-			} else if (kind == 1) {
-				b.lo[j] = cen - w / 2;
-				b.hi[j] = cen + w / 2;
-			} else if (kind == 2) {
-				/* lining up needs 0 here (links straight on): a range
-				 * ending at 0 or just short of it */
-				b.lo[j] = -w;
-				b.hi[j] = gsl_rng_uniform(r) < 0.5 ? 0 : -1e-3;
-			}
-		}
+		random_box(r, 4 + trial % 4, true, &c, &b, &folded);
 		limited += check_distance(r, &c, &b) != FT_OK;
 	}
 	print_message("# folded: %d of 60 boxes at the search's budget\n", limited);
