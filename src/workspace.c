@@ -114,28 +114,51 @@ static void dist_setup(struct dist *s, const double *l, int from, int to, const 
 	s->pmargin = 8 * (to - from + 2) * DBL_EPSILON * L;
 }
 
-/* The rigid segments between the joints that are not locked, m_s, reach
- * [max(0, 2 max m - sum m), sum m] with those joints free: the closed form
- * where they are (dist_closed), else bounds (limits only narrow it). */
-static void dist_free(const double *l, int from, int to, const ft_ranges *box, double *dmin, double *dmax)
+/* The rigid segments between the joints that are not locked: links start
+ * .. end - 1 (the locked joints between at their angles), the vector
+ * (x, y) from joint start to joint end with link start along x, and psi,
+ * the angle of link end - 1 to link start.  Returns their count. */
+struct seg {
+	int start, end;
+	double x, y, psi;
+};
+
+static int segments(const double *l, int from, int to, const ft_ranges *box, struct seg *sg)
 {
-	double vx = l[from], vy = 0, psi = 0, sum = 0, big = 0;
+	double vx = l[from], vy = 0, psi = 0;
+	int start = from, ns = 0;
 
 	for (int a = from + 1; a <= to; a++) {
-		if (a == to || !is_locked(box, a)) {
-			double m = hypot(vx, vy);
-			sum += m;
-			big = fmax(big, m);
-			if (a == to)
-				break;
-			vx = l[a];
-			vy = 0;
-			psi = 0;
-		} else {
+		if (a < to && is_locked(box, a)) {
 			psi += box->lo[a];
 			vx += l[a] * cos(psi);
 			vy += l[a] * sin(psi);
+			continue;
 		}
+		sg[ns++] = (struct seg){start, a, vx, vy, psi};
+		start = a;
+		if (a < to) {
+			vx = l[a];
+			vy = 0;
+			psi = 0;
+		}
+	}
+	return ns;
+}
+
+/* The segments, m_s long, reach [max(0, 2 max m - sum m), sum m] with the
+ * joints between them free: the closed form where they are (dist_closed),
+ * else bounds (limits only narrow it). */
+static void dist_free(const double *l, int from, int to, const ft_ranges *box, double *dmin, double *dmax)
+{
+	struct seg sg[FT_MAX_LINKS];
+	int ns = segments(l, from, to, box, sg);
+	double sum = 0, big = 0;
+
+	for (int k = 0; k < ns; k++) {
+		double m = hypot(sg[k].x, sg[k].y);
+		sum += m;
+		big = fmax(big, m);
 	}
 	*dmax = sum;
 	*dmin = fmax(0, 2 * big - sum);
@@ -160,35 +183,24 @@ static bool dist_closed(const double *l, int from, int to, const ft_ranges *box,
  * range excludes that angle. */
 static bool dist_aligned(const double *l, int from, int to, const ft_ranges *box, ft_span *dmax)
 {
-	double vx = l[from], vy = 0, psi = 0, sum = 0, prev_dir = 0, prev_psi = 0;
-	int lead = -1;  /* the moving joint that starts the current segment (-1: the first) */
+	struct seg sg[FT_MAX_LINKS];
+	int ns = segments(l, from, to, box, sg);
+	double sum = 0, prev_dir = 0;
 
-	for (int a = from + 1; a <= to; a++) {
-		if (a < to && is_locked(box, a)) {
-			psi += box->lo[a];
-			vx += l[a] * cos(psi);
-			vy += l[a] * sin(psi);
-			continue;
-		}
-		double m = hypot(vx, vy), dir = atan2(vy, vx);
-		if (lead >= 0) {
-			/* the joint angle that turns this segment into line with
-			 * the last: prev_dir = prev_psi + theta + dir */
-			double w = fmin(box->hi[lead] - box->lo[lead], TWO_PI);
-			double t = prev_dir - prev_psi - dir - box->lo[lead];
+	for (int k = 0; k < ns; k++) {
+		double dir = atan2(sg[k].y, sg[k].x);
+		if (k > 0) {
+			/* the angle of the joint between that turns this segment
+			 * into line with the last: prev_dir = psi_prev + theta + dir */
+			int a = sg[k].start;
+			double w = fmin(box->hi[a] - box->lo[a], TWO_PI);
+			double t = prev_dir - sg[k - 1].psi - dir - box->lo[a];
 			t -= TWO_PI * floor(t / TWO_PI);
 			if (!(t <= w + 1e-12 || t >= TWO_PI - 1e-12))
 				return false;
 		}
-		sum += m;
-		if (a == to)
-			break;
-		lead = a;
+		sum += hypot(sg[k].x, sg[k].y);
 		prev_dir = dir;
-		prev_psi = psi;
-		vx = l[a];
-		vy = 0;
-		psi = 0;
 	}
 	dmax->lo = dmax->hi = sum;
 	return true;
@@ -628,55 +640,42 @@ static ft_status dist_bb(const struct dist *s, const ft_ranges *box, int sense, 
  * lengths, which the distances may differ by. */
 static bool unfold(const double *l, int from, int to, const ft_ranges *box, ft_chain *c2, ft_ranges *b2, double *zero)
 {
-	double vx = l[from], vy = 0, psi = 0, L = 0, t_lo = 0, t_w = 0;
-	int start = from, m = 0;
+	struct seg sg[FT_MAX_LINKS];
+	int ns = segments(l, from, to, box, sg), m = 0;
+	double L = 0, t_lo = 0, t_w = 0;
 	bool any = false, first = true;
 
 	for (int i = from; i < to; i++)
 		L += l[i];
 	*zero = 0;
-	for (int a = from + 1; a <= to; a++) {
-		if (a < to && is_locked(box, a)) {
-			psi += box->lo[a];
-			vx += l[a] * cos(psi);
-			vy += l[a] * sin(psi);
-			continue;
-		}
-		/* the segment of links start .. a - 1 */
-		double len = hypot(vx, vy);
-		if (len <= 1e-12 * L) {
-			any = true;
-			*zero += len;
-			if (!first) {
-				t_lo += psi;
-			} else {
-				t_lo = 0;       /* a folded first segment: its joint does not count */
-				t_w = 0;
-			}
-		} else {
-			if (!first) {
-				/* the joint before it: the sum of the ranges crossed */
-				b2->lo[m] = t_lo;
-				b2->hi[m] = t_w >= TWO_PI ? t_lo + TWO_PI : t_lo + t_w;
-			}
-			for (int i = start; i < a; i++) {
-				if (i > start)
-					b2->lo[m] = b2->hi[m] = box->lo[i];
-				c2->length[m++] = l[i];
-			}
-			first = false;
-			t_lo = t_w = 0;
-		}
-		if (a == to)
-			break;
-		if (!first) {
+	for (int k = 0; k < ns; k++) {
+		int a = sg[k].start;
+		if (k > 0 && !first) {          /* the joint before the segment */
 			t_lo += box->lo[a];
 			t_w += fmin(box->hi[a] - box->lo[a], TWO_PI);
 		}
-		start = a;
-		vx = l[a];
-		vy = 0;
-		psi = 0;
+		double len = hypot(sg[k].x, sg[k].y);
+		if (len <= 1e-12 * L) {
+			any = true;
+			*zero += len;
+			if (!first)
+				t_lo += sg[k].psi;
+			else
+				t_lo = t_w = 0; /* a folded first segment: its joint does not count */
+			continue;
+		}
+		if (!first) {
+			/* the joint before it: the sum of the ranges crossed */
+			b2->lo[m] = t_lo;
+			b2->hi[m] = t_w >= TWO_PI ? t_lo + TWO_PI : t_lo + t_w;
+		}
+		for (int i = a; i < sg[k].end; i++) {
+			if (i > a)
+				b2->lo[m] = b2->hi[m] = box->lo[i];
+			c2->length[m++] = l[i];
+		}
+		first = false;
+		t_lo = t_w = 0;
 	}
 	c2->n = m;
 	return any;
