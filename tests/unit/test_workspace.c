@@ -21,6 +21,20 @@ static double tipdist(const ft_chain *c, int from, int to, const double *th)
 	return hypot(x, y);
 }
 
+/* The least and greatest d met so far, and where: lo, *arg_lo, hi, *arg_hi
+ * (FT_MAX_LINKS angles each). */
+static void keep_extremes(double d, const double *th, double *lo, double *arg_lo, double *hi, double *arg_hi)
+{
+	if (d < *lo) {
+		*lo = d;
+		memcpy(arg_lo, th, sizeof(double) * FT_MAX_LINKS);
+	}
+	if (d > *hi) {
+		*hi = d;
+		memcpy(arg_hi, th, sizeof(double) * FT_MAX_LINKS);
+	}
+}
+
 /* In the box, an end a third of the time each (extremes of distances over
  * boxes are often at corners, which uniform samples reach slowly). */
 static double in_box_ends(gsl_rng *r, const ft_ranges *b, int j)
@@ -82,14 +96,7 @@ static ft_status check_distance(gsl_rng *r, const ft_chain *cp, const ft_ranges 
 		for (int j = 1; j < n; j++)
 			th[j] = in_box(r, &b, j);
 		double d = tipdist(&c, 0, n, th);
-		if (d < smin) {
-			smin = d;
-			memcpy(bmin, th, sizeof th);
-		}
-		if (d > smax) {
-			smax = d;
-			memcpy(bmax, th, sizeof th);
-		}
+		keep_extremes(d, th, &smin, bmin, &smax, bmax);
 	}
 	double pmax = polish(&c, 0, n, &b, bmax, 1), pmin = polish(&c, 0, n, &b, bmin, -1);
 	double L = ft_chain_reach(&c);
@@ -476,20 +483,13 @@ static double unit_arm_area(const double *lim, int grid, double *rlo, double *rh
 			lo = fmax(lo, fabs(m - 1));
 			hi = fmin(hi, m + 1);
 		}
-	double th[3] = {0}, pmin = INFINITY, pmax = 0, best_lo[3] = {0}, best_hi[3] = {0};
+	double th[FT_MAX_LINKS] = {0}, pmin = INFINITY, pmax = 0, best_lo[FT_MAX_LINKS] = {0}, best_hi[FT_MAX_LINKS] = {0};
 	for (int i = 0; i <= grid; i++)
 		for (int k = 0; k <= grid; k++) {
 			th[1] = lim[0] + (lim[1] - lim[0]) * i / grid;
 			th[2] = lim[2] + (lim[3] - lim[2]) * k / grid;
 			double d = tipdist(&c, 0, 3, th);
-			if (d < pmin) {
-				pmin = d;
-				memcpy(best_lo, th, sizeof th);
-			}
-			if (d > pmax) {
-				pmax = d;
-				memcpy(best_hi, th, sizeof th);
-			}
+			keep_extremes(d, th, &pmin, best_lo, &pmax, best_hi);
 		}
 	pmin = polish(&c, 0, 3, &b, best_lo, -1);
 	pmax = polish(&c, 0, 3, &b, best_hi, 1);
@@ -620,14 +620,7 @@ static double sampled_area(const ft_chain *c, const ft_ranges *art, const ft_ran
 		for (int j = 1; j < n; j++)
 			th[j] = in_box_ends(r, art, j);
 		double d = tipdist(c, 0, n, th);
-		if (d < lo) {
-			lo = d;
-			memcpy(blo, th, sizeof blo);
-		}
-		if (d > hi) {
-			hi = d;
-			memcpy(bhi, th, sizeof bhi);
-		}
+		keep_extremes(d, th, &lo, blo, &hi, bhi);
 	}
 	/* polished (the least distance of a 5-link box, 0 inside it, came
 	 * out 0.14 sampled) */
@@ -672,14 +665,7 @@ static double sampled_area(const ft_chain *c, const ft_ranges *art, const ft_ran
 					if (!(mask >> j & 1))
 						th[j] = in_box_ends(r, phys, j);
 				double d = tipdist(c, first, n, th);
-				if (d < smin) {
-					smin = d;
-					memcpy(tmin, th, sizeof tmin);
-				}
-				if (d > smax) {
-					smax = d;
-					memcpy(tmax, th, sizeof tmax);
-				}
+				keep_extremes(d, th, &smin, tmin, &smax, tmax);
 			}
 			/* the best samples polished, the locked joints held */
 			smin = polish(c, first, n, &b, tmin, -1);
