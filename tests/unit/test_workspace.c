@@ -182,7 +182,7 @@ static void test_distance_folded(void **state)
 
 /* The test's tip p (from joint `from`, link `from` along x) and, for the
  * joints mv[0..m-1], its Jacobian's columns. */
-static void tip_jac_from(const ft_chain *c, int from, const double *th, const int *mv, int m, double *p, double *jx,
+static void tip_jac(const ft_chain *c, int from, const double *th, const int *mv, int m, double *p, double *jx,
                          double *jy)
 {
 	double x[FT_MAX_LINKS + 1] = {0}, y[FT_MAX_LINKS + 1] = {0}, phi = 0;
@@ -200,15 +200,10 @@ static void tip_jac_from(const ft_chain *c, int from, const double *th, const in
 	}
 }
 
-static void tip_jac(const ft_chain *c, const double *th, const int *mv, int m, double *p, double *jx, double *jy)
-{
-	tip_jac_from(c, 0, th, mv, m, p, jx, jy);
-}
-
 /* The test's Gauss-Newton for a zero of the tip (from joint `from`) in the
- * joints of b that move, from th, each step's angles clamped into b: true
- * if |tip| <= 1e-13 of the reach there (th updated). */
-static bool gn_zero(const ft_chain *c, int from, const ft_ranges *b, double *th)
+ * joints of b that move (hi > lo), from th, each step's angles clamped into
+ * b where clamp: true if |tip| <= tol of the reach there (th updated). */
+static bool gn_zero(const ft_chain *c, int from, const ft_ranges *b, double *th, bool clamp, double tol)
 {
 	int mv[FT_MAX_LINKS], m = 0;
 	double p[2], jx[FT_MAX_LINKS], jy[FT_MAX_LINKS], L = 0;
@@ -218,8 +213,8 @@ static bool gn_zero(const ft_chain *c, int from, const ft_ranges *b, double *th)
 		if (b->hi[j] > b->lo[j])
 			mv[m++] = j;
 	for (int it = 0; it < 60; it++) {
-		tip_jac_from(c, from, th, mv, m, p, jx, jy);
-		if (hypot(p[0], p[1]) <= 1e-13 * L)
+		tip_jac(c, from, th, mv, m, p, jx, jy);
+		if (hypot(p[0], p[1]) <= tol * L)
 			return true;
 		double a = 0, bb = 0, cc = 0;
 		for (int k = 0; k < m; k++) {
@@ -235,7 +230,8 @@ static bool gn_zero(const ft_chain *c, int from, const ft_ranges *b, double *th)
 			int j = mv[k];
 			th[j] -= jx[k] * w0 + jy[k] * w1;
 			double wj = fmin(b->hi[j] - b->lo[j], 2 * PI);
-			th[j] = fmin(fmax(th[j], b->lo[j]), b->lo[j] + wj);
+			if (clamp)
+				th[j] = fmin(fmax(th[j], b->lo[j]), b->lo[j] + wj);
 		}
 	}
 	return false;
@@ -281,10 +277,10 @@ static void test_zero_everywhere(void **state)
 		for (int v = 0; v < d; v++)
 			h[v] = hs[gsl_rng_uniform_int(r, 4)];
 		/* a zero, by Gauss-Newton from a random point of the box */
-		double th[FT_MAX_LINKS] = {0}, p[2], jx[FT_MAX_LINKS], jy[FT_MAX_LINKS], L = ft_chain_reach(&c);
+		double th[FT_MAX_LINKS] = {0};
 		for (int j = 1; j < n; j++)
 			th[j] = in_box(r, &b, j);
-		if (!gn_zero(&c, 0, &b, th))
+		if (!gn_zero(&c, 0, &b, th, true, 1e-13))
 			continue;
 		bool ok = ft_ws_zero_everywhere(c.length, 0, n, &b, var, d, h, th);
 		if (h[0] <= 1e-2 && (d == 1 || h[1] <= 1e-2)) {
@@ -298,24 +294,7 @@ static void test_zero_everywhere(void **state)
 			memcpy(t2, th, sizeof t2);
 			for (int v = 0; v < d; v++)
 				t2[var[v]] = b.lo[var[v]] + (k < 4 ? ((k >> v & 1) ? h[v] : -h[v]) : uniform(r, -h[v], h[v]));
-			bool zero = false;
-			for (int it = 0; it < 50 && !zero; it++) {
-				tip_jac(&c, t2, mv, m, p, jx, jy);
-				if (hypot(p[0], p[1]) <= 1e-12 * L)
-					zero = true;
-				double a = 0, bb = 0, cc = 0;
-				for (int q = 0; q < m; q++) {
-					a += jx[q] * jx[q];
-					bb += jx[q] * jy[q];
-					cc += jy[q] * jy[q];
-				}
-				double det = a * cc - bb * bb;
-				if (!(det > 0))
-					break;
-				double w0 = (cc * p[0] - bb * p[1]) / det, w1 = (a * p[1] - bb * p[0]) / det;
-				for (int q = 0; q < m; q++)
-					t2[mv[q]] -= jx[q] * w0 + jy[q] * w1;
-			}
+			bool zero = gn_zero(&c, 0, &b, t2, false, 1e-12);
 			/* inside the ranges (a free joint anywhere) */
 			for (int q = 0; q < m && zero; q++) {
 				int j = mv[q];
@@ -629,7 +608,7 @@ static double sampled_area(const ft_chain *c, const ft_ranges *art, const ft_ran
 	for (int t = 0; t < 20 && lo > 0; t++) {
 		for (int j = 1; j < n; j++)
 			th[j] = in_box(r, art, j);
-		if (gn_zero(c, 0, art, th))
+		if (gn_zero(c, 0, art, th, true, 1e-13))
 			lo = 0;
 	}
 	double cut_lo = INFINITY, cut_hi = -INFINITY;  /* the union of the holes */
@@ -677,7 +656,7 @@ static double sampled_area(const ft_chain *c, const ft_ranges *art, const ft_ran
 				for (int j = first + 1; j < n; j++)
 					if (!(mask >> j & 1))
 						tz[j] = in_box(r, phys, j);
-				if (gn_zero(c, first, &b, tz))
+				if (gn_zero(c, first, &b, tz, true, 1e-13))
 					smin = 0;
 			}
 			smax = polish(c, first, n, &b, tmax, 1);
