@@ -765,6 +765,22 @@ static void test_cache_same(void **state)
 /* Physical limits on joints that stay free (the nested search), and K = 2
  * with joints 1 and 2 locking together (the locked arm's base then moves
  * with joint 2's angle), against the sampled definition. */
+/* ft_ws_tolerant against sampled_area, to 1e-6 of it, which must exceed
+ * least (a set the test did not mean to be empty); *s the set. */
+static void against_sampled(const char *what, const ft_chain *c, const ft_ranges *art, const ft_ranges *phys, int K,
+                            double least, gsl_rng *r, ft_ws_set *s)
+{
+	ft_ws_why why;
+	int joint;
+	ft_status st = ft_ws_tolerant(c, art, K, s, NULL, &why, &joint);
+	assert_true(st == FT_OK || st == FT_ELIMIT);
+	double want = sampled_area(c, art, phys, K, r);
+	print_message("# %s: area [%.9g, %.9g], sampled %.9g, %d annuli, the first [%.9g, %.9g]\n", what, s->area.lo,
+	              s->area.hi, want, s->count, s->a[0].rin.lo, s->a[0].rout.lo);
+	assert_true(want > least);
+	assert_close((s->area.lo + s->area.hi) / 2, want, 1e-6 * want);
+}
+
 static void test_tolerant_nested_and_k2(void **state)
 {
 	gsl_rng *r = test_rng(15);
@@ -788,15 +804,8 @@ static void test_tolerant_nested_and_k2(void **state)
 	art.lo[3] = -100 * DEG;
 	art.hi[3] = -70 * DEG;
 	ft_ws_set s;
-	ft_ws_why why;
-	int joint;
-	ft_status st = ft_ws_tolerant(&c, &art, 1, &s, NULL, &why, &joint);
-	assert_true(st == FT_OK || st == FT_ELIMIT);
+	against_sampled("nested", &c, &art, &phys, 1, 0.1, r, &s);
 	assert_false(s.exact);
-	double want = sampled_area(&c, &art, &phys, 1, r);
-	print_message("# nested: area [%.9g, %.9g], sampled %.9g; [%.9g, %.9g]\n", s.area.lo, s.area.hi, want, s.a[0].rin.lo, s.a[0].rout.lo);
-	assert_true(want > 0.1);
-	assert_close((s.area.lo + s.area.hi) / 2, want, 1e-6 * want);
 	/* 5 links, joints 3 and 5 physically limited, K = 1 (the lock-angle
 	 * search of every set, its proofs of a zero least distance) */
 	c.n = 5;
@@ -814,12 +823,8 @@ static void test_tolerant_nested_and_k2(void **state)
 		art.lo[j] = alo[j] * DEG;
 		art.hi[j] = ahi[j] * DEG;
 	}
-	st = ft_ws_tolerant(&c, &art, 1, &s, NULL, &why, &joint);
-	assert_true(st == FT_OK || st == FT_ELIMIT);
-	want = sampled_area(&c, &art, &phys, 1, r);
-	print_message("# 5 links: area [%.9g, %.9g], sampled %.9g, %d annuli\n", s.area.lo, s.area.hi, want, s.count);
-	assert_true(want > 0.1);
-	assert_close((s.area.lo + s.area.hi) / 2, want, 1e-6 * want);
+	against_sampled("5 links", &c, &art, &phys, 1, 0.1, r, &s);
+	assert_int_equal(s.count, 2);
 	/* 6 unit links, K = 2, joints 2-6 in [40, 80] degrees (near the
 	 * closed hexagon), no physical limits */
 	c = paper_arm(1.0 / 3);
@@ -832,12 +837,7 @@ static void test_tolerant_nested_and_k2(void **state)
 		art.lo[j] = 40 * DEG;
 		art.hi[j] = 80 * DEG;
 	}
-	st = ft_ws_tolerant(&c, &art, 2, &s, NULL, &why, &joint);
-	assert_true(st == FT_OK || st == FT_ELIMIT);
-	want = sampled_area(&c, &art, &phys, 2, r);
-	print_message("# k = 2: area [%.9g, %.9g], sampled %.9g, %d annuli\n", s.area.lo, s.area.hi, want, s.count);
-	assert_true(want > 1);
-	assert_close((s.area.lo + s.area.hi) / 2, want, 1e-6 * want);
+	against_sampled("k = 2", &c, &art, &phys, 2, 1, r, &s);
 	gsl_rng_free(r);
 }
 
