@@ -149,10 +149,8 @@ static int segments(const double *l, int from, int to, const ft_ranges *box, str
 /* The segments, m_s long, reach [max(0, 2 max m - sum m), sum m] with the
  * joints between them free: the closed form where they are (dist_closed),
  * else bounds (limits only narrow it). */
-static void dist_free(const double *l, int from, int to, const ft_ranges *box, double *dmin, double *dmax)
+static void dist_free(const struct seg *sg, int ns, double *dmin, double *dmax)
 {
-	struct seg sg[FT_MAX_LINKS];
-	int ns = segments(l, from, to, box, sg);
 	double sum = 0, big = 0;
 
 	for (int k = 0; k < ns; k++) {
@@ -164,12 +162,13 @@ static void dist_free(const double *l, int from, int to, const ft_ranges *box, d
 	*dmin = fmax(0, 2 * big - sum);
 }
 
-static bool dist_closed(const double *l, int from, int to, const ft_ranges *box, double *dmin, double *dmax)
+static bool dist_closed(int from, int to, const ft_ranges *box, const struct seg *sg, int ns, double *dmin,
+                        double *dmax)
 {
 	for (int a = from + 1; a < to; a++)
 		if (!is_locked(box, a) && !is_free(box, a))
 			return false;
-	dist_free(l, from, to, box, dmin, dmax);
+	dist_free(sg, ns, dmin, dmax);
 	return true;
 }
 
@@ -181,10 +180,8 @@ static bool dist_closed(const double *l, int from, int to, const ft_ranges *box,
  * the locked joints between at their angles; none folded to length 0,
  * which unfold removes first.)  False, for the branch and bound, where some
  * range excludes that angle. */
-static bool dist_aligned(const double *l, int from, int to, const ft_ranges *box, ft_span *dmax)
+static bool dist_aligned(const ft_ranges *box, const struct seg *sg, int ns, ft_span *dmax)
 {
-	struct seg sg[FT_MAX_LINKS];
-	int ns = segments(l, from, to, box, sg);
 	double sum = 0, prev_dir = 0;
 
 	for (int k = 0; k < ns; k++) {
@@ -638,10 +635,10 @@ static ft_status dist_bb(const struct dist *s, const ft_ranges *box, int sense, 
  * false where nothing is folded; else the reduced chain's links in
  * c2->length[0 .. c2->n - 1], its box (joints 1 ..) and *zero, the folded
  * lengths, which the distances may differ by. */
-static bool unfold(const double *l, int from, int to, const ft_ranges *box, ft_chain *c2, ft_ranges *b2, double *zero)
+static bool unfold(const double *l, int from, int to, const ft_ranges *box, const struct seg *sg, int ns, ft_chain *c2,
+                   ft_ranges *b2, double *zero)
 {
-	struct seg sg[FT_MAX_LINKS];
-	int ns = segments(l, from, to, box, sg), m = 0;
+	int m = 0;
 	double L = 0, t_lo = 0, t_w = 0;
 	bool any = false, first = true;
 
@@ -688,10 +685,13 @@ static ft_status distance_tol(const ft_chain *c, int from, int to, const ft_rang
 
 	for (int i = from; i < to; i++)
 		L += c->length[i];
+	/* the segments, once for the closed forms, unfold and the bounds */
+	struct seg sg[FT_MAX_LINKS];
+	int ns = segments(c->length, from, to, box, sg);
 	ft_chain c2;
 	ft_ranges b2;
 	double zero;
-	if (unfold(c->length, from, to, box, &c2, &b2, &zero)) {
+	if (unfold(c->length, from, to, box, sg, ns, &c2, &b2, &zero)) {
 		ft_status st = FT_OK;
 		ft_span mn = {0, 0}, mx = {0, 0};
 		if (c2.n > 0)
@@ -709,7 +709,7 @@ static ft_status distance_tol(const ft_chain *c, int from, int to, const ft_rang
 		}
 		return st;
 	}
-	if (dist_closed(c->length, from, to, box, &a, &b)) {
+	if (dist_closed(from, to, box, sg, ns, &a, &b)) {
 		/* exact to round-off: a degenerate bracket */
 		if (dmin)
 			dmin->lo = dmin->hi = a;
@@ -726,8 +726,7 @@ static ft_status distance_tol(const ft_chain *c, int from, int to, const ft_rang
 	 * trial limits need the area roughly, the result is evaluated again */
 	long steps = tol > 1e-9 ? MAX_STEPS / 200 : MAX_STEPS;
 	ft_status st1 = FT_OK, st2 = FT_OK;
-	if (!dmax) {
-	} else if (!dist_aligned(c->length, from, to, box, dmax)) {
+	if (dmax && !dist_aligned(box, sg, ns, dmax)) {
 		st1 = dist_bb(&s, box, 1, tol * L, steps, &lo, &hi, NULL);
 		if (st1 == FT_ENOMEM)
 			return st1;
@@ -744,7 +743,7 @@ static ft_status distance_tol(const ft_chain *c, int from, int to, const ft_rang
 	/* a search stopped at its budget may bound less well than the free
 	 * segments do (on 8 links it gave a greatest distance above the
 	 * reach) */
-	dist_free(c->length, from, to, box, &a, &b);
+	dist_free(sg, ns, &a, &b);
 	a *= 1 - 8 * (to - from + 2) * DBL_EPSILON;     /* (their round-off) */
 	b *= 1 + 8 * (to - from + 2) * DBL_EPSILON;
 	if (dmax && b < dmax->hi)
