@@ -303,40 +303,46 @@ static int sample_step(struct opt *o, double *x, double *f, double eps, double h
 	return line_search(o, x, f, p, &t, 1e-3 * eps, true);
 }
 
-/* A compass search over single limits from x (f its figure): steps of
- * step0, tenfold smaller down to step_min, each taking the rises it finds
- * until none is left.  x updated; returns f. */
+/* x moved by di along limit i and dk along limit k (dk 0: i alone), if
+ * the limits stay allowed and the figure rises: true, x and *f updated. */
+static bool compass_try(struct opt *o, double *x, double *f, int i, double di, int k, double dk)
+{
+	double y[MAX_DIM];
+
+	memcpy(y, x, sizeof(double) * (size_t)o->dim);
+	y[i] += di;
+	y[k] += dk;
+	if (!pair_ok(o, o->jt[i / 2], y[i & ~1], y[i | 1]) || !pair_ok(o, o->jt[k / 2], y[k & ~1], y[k | 1]))
+		return false;
+	double fy = fx(o, y);
+	if (!(fy > *f + 1e-12 * (1 + fabs(*f))))
+		return false;
+	memcpy(x, y, sizeof(double) * (size_t)o->dim);
+	*f = fy;
+	return true;
+}
+
+/* A compass search from x (f its figure): steps of step0, tenfold smaller
+ * down to step_min, each taking the rises it finds until none is left;
+ * one limit at a time, and where none rises and o->fine, two together (on
+ * arms of up to 5 links: the ridges where two radii tie, as at the paper
+ * arm's optimum, rise only along a diagonal).  x updated; returns f. */
 static double compass(struct opt *o, double *x, double f, double step0, double step_min)
 {
+	bool pairs = o->fine && o->dim <= 8;
+
 	for (double step = step0; step >= step_min && !o->st; step /= 10)
 		for (bool moved = true; moved && !o->st;) {
 			moved = false;
-			/* one limit at a time; where none rises and o->fine, two
-			 * together (on arms of up to 5 links: the ridges where two
-			 * radii tie, as at the paper arm's optimum, rise only
-			 * along a diagonal) */
-			for (int pass = 0; pass < 2 && !moved && !o->st; pass++) {
-				if (pass == 1 && (!o->fine || o->dim > 8))
-					break;
-				for (int i = 0; i < o->dim; i++)
-					for (int k = pass ? i + 1 : i; k < (pass ? o->dim : i + 1); k++)
-						for (int sg = 0; sg < (pass ? 4 : 2); sg++) {
-							double y[MAX_DIM];
-							memcpy(y, x, sizeof(double) * (size_t)o->dim);
-							y[i] += (sg & 1 ? 1 : -1) * step;
-							if (pass)
-								y[k] += (sg & 2 ? 1 : -1) * step;
-							if (!pair_ok(o, o->jt[i / 2], y[i & ~1], y[i | 1]) ||
-							    !pair_ok(o, o->jt[k / 2], y[k & ~1], y[k | 1]))
-								continue;
-							double fy = fx(o, y);
-							if (fy > f + 1e-12 * (1 + fabs(f))) {
-								memcpy(x, y, sizeof(double) * (size_t)o->dim);
-								f = fy;
-								moved = true;
-							}
-						}
-			}
+			for (int i = 0; i < o->dim; i++)
+				for (int sg = -1; sg <= 1; sg += 2)
+					moved |= compass_try(o, x, &f, i, sg * step, i, 0);
+			bool single = moved;
+			for (int i = 0; pairs && !single && i < o->dim; i++)
+				for (int k = i + 1; k < o->dim; k++)
+					for (int sg = 0; sg < 4; sg++)
+						moved |= compass_try(o, x, &f, i, (sg & 1 ? 1 : -1) * step, k,
+						                     (sg & 2 ? 1 : -1) * step);
 		}
 	return f;
 }
