@@ -829,11 +829,7 @@ INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const
 	struct prefix pre = {0};
 	struct ft_trig *tc = trig_cache(e);
 	double th[MAXN];
-	int wm[FT_NMEASURES], nw = 0;   /* the requested measures: a row stores those only */
 
-	for (int m = 0; m < FT_NMEASURES; m++)
-		if (e->want & 1u << m)
-			wm[nw++] = m;
 	memcpy(th, theta, sizeof(double) * (size_t)n);
 	for (int i = 0; i < j; i++) {   /* ft_chain_positions up to joint j */
 		pre.a += theta[i];
@@ -852,6 +848,8 @@ INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const
 		for (int l = 0; l < W; l++)
 			tv[l] = t[i0 + (l < lanes ? l : lanes - 1)];
 		group(e, n, p, j, &pre, theta, tc, tv, v, &bad);
+		/* each of the FT_NMEASURES stored once (a memset of them first
+		 * took 7 % of a sweep's time, in rep stos) */
 		for (int l = 0; l < lanes; l++) {
 			double *out = values + (i0 + l) * FT_NMEASURES;
 			if (bad[l]) {
@@ -862,9 +860,8 @@ INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const
 					return st;
 				}
 			}
-			memset(out, 0, sizeof(double) * FT_NMEASURES);
-			for (int k = 0; k < nw; k++)
-				out[wm[k]] = bad[l] ? r->value[wm[k]] : v[wm[k]][l];
+			for (int m = 0; m < FT_NMEASURES; m++)
+				out[m] = !(e->want & 1u << m) ? 0 : bad[l] ? r->value[m] : v[m][l];
 		}
 	}
 	*done = count;
