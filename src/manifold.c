@@ -51,15 +51,16 @@ static double tol_of(const ft_chain *c)
 static bool correct(const ft_chain *c, const double *J0, const double x[2], double tol, double *t)
 {
 	int n = c->n;
-	double J[2 * MAXN], e[2];
+	double J[2 * MAXN];
 
 	for (int it = 0; it < 40; it++) {
-		ft_chain_end(c, t, e);
-		double f0 = e[0] - x[0], f1 = e[1] - x[1];
+		double pos[2 * MAXN + 2];
+		ft_chain_positions(c, t, pos, NULL);    /* the tip and J from one pass */
+		double f0 = pos[2 * n] - x[0], f1 = pos[2 * n + 1] - x[1];
 		if (hypot(f0, f1) <= tol)
 			return true;
 		/* A = J(t) J0^T, 2 x 2 */
-		ft_jacobian(c, t, J);
+		ft_jacobian_from(c, pos, J);
 		double a = 0, b = 0, cc = 0, dd = 0;
 		for (int j = 0; j < n; j++) {
 			a += J[2 * j] * J0[2 * j];
