@@ -104,7 +104,9 @@ static long check_row(gsl_rng *r, const ft_chain *c, int k, unsigned want, long 
 			break;
 		}
 		for (int m = 0; m < FT_NMEASURES; m++)
-			if ((want & 1u << m) && !same_bits(v[i * FT_NMEASURES + m], ro.value[m])) {
+			if (!(want & 1u << m))          /* the measures not requested: +0, as documented */
+				assert_true(same_bits(v[i * FT_NMEASURES + m], 0.0));
+			else if (!same_bits(v[i * FT_NMEASURES + m], ro.value[m])) {
 				print_error("n %d k %d joint %d point %ld: %s %.17g in the row, %.17g alone\n",
 				            n, k, j, i, ft_measure_name(m), v[i * FT_NMEASURES + m], ro.value[m]);
 				for (int q = 0; q < n; q++)
