@@ -1,9 +1,10 @@
 unit_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP'})
 # the longest tests start first (seconds on the project's machine), so that a
 # parallel run does not end waiting on one of them
-first = {'optimum' : 18, 'cli-optimum' : 10, 'manifold' : 8, 'cli-inverse' : 7, 'row' : 5, 'cli-survival' : 5, 'workspace' : 3,
-         'cli-outputs' : 5, 'cli-figures' : 4, 'cli-plot' : 4, 'number' : 5, 'cli-failure' : 3, 'cli-simulate' : 4, 'failure' : 5,
-         'survival' : 3, 'cli-sweep' : 3, 'selfmotion' : 3, 'cli-design' : 2, 'cli-csv' : 2, 'cli-regions' : 2, 'measure' : 2, 'wsgrid' : 2}
+first = {'optimum' : 11, 'row' : 11, 'manifold' : 9, 'cli-optimum' : 8, 'workspace' : 8, 'wsgrid' : 7, 'cli-inverse' : 7,
+         'cli-figures' : 6, 'number' : 6, 'failure' : 5, 'cli-plot' : 5, 'cli-failure' : 5, 'selfmotion' : 4, 'cli-workspace' : 4,
+         'cli-outputs' : 4, 'measure' : 3, 'cli-survival' : 3, 'cli-design' : 3, 'linalg' : 3, 'cli-regions' : 3, 'cli-simulate' : 3,
+         'cli-progress' : 3, 'ascent' : 2, 'cli-sweep' : 2, 'survival' : 1, 'cli-selfmotion' : 1, 'cli-robot' : 1, 'cli-csv' : 1}
 
 foreach t : ['ascent', 'gradient', 'io', 'linalg', 'kinematics', 'inertia', 'measure', 'optimum', 'selfmotion', 'simulate', 'failure', 'sweep', 'inverse', 'path', 'row', 'manifold', 'workspace', 'rfm', 'wsgrid', 'swing', 'prob', 'dynamics']
   exe = executable('test_' + t, 'unit/test_' + t + '.c',

@@ -162,7 +162,7 @@ rc=$?
 check "a file-size limit: SIGXFSZ, status 153, no file" sh -c '[ "$0" -eq 153 ] && [ -z "$(ls -A "$1")" ]' $rc "$tmp/fsize"
 
 # an inherited "ignore" is respected: the run goes on to the end
-SHORT="sweep -s 0.1 -m km --lapack -T 1 --no-header -R -180:-165,-180:180"
+SHORT="sweep -s 0.1 -m km --lapack -T 1 --no-header -R -180:-174,-180:180"   # about 0.25 s
 "$FT" $SHORT >"$tmp/short.want"
 for spec in "HUP:nohup" "HUP:trap '' HUP;" "INT:trap '' INT;"; do
 	sig=${spec%%:*} how=${spec#*:}
