@@ -848,8 +848,11 @@ INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const
 		for (int l = 0; l < W; l++)
 			tv[l] = t[i0 + (l < lanes ? l : lanes - 1)];
 		group(e, n, p, j, &pre, theta, tc, tv, v, &bad);
-		/* each of the FT_NMEASURES stored once (a memset of them first
-		 * took 7 % of a sweep's time, in rep stos) */
+		/* each of the FT_NMEASURES stored once, 0 where not requested (a
+		 * memset of them first took 7 % of a sweep's time, in rep stos) */
+		for (int m = 0; m < FT_NMEASURES; m++)
+			if (!(e->want & 1u << m))
+				v[m] = splat(0);
 		for (int l = 0; l < lanes; l++) {
 			double *out = values + (i0 + l) * FT_NMEASURES;
 			if (bad[l]) {
@@ -859,9 +862,12 @@ INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const
 					*done = i0 + l;
 					return st;
 				}
+				for (int m = 0; m < FT_NMEASURES; m++)
+					if (e->want & 1u << m)
+						v[m][l] = r->value[m];
 			}
 			for (int m = 0; m < FT_NMEASURES; m++)
-				out[m] = !(e->want & 1u << m) ? 0 : bad[l] ? r->value[m] : v[m][l];
+				out[m] = v[m][l];
 		}
 	}
 	*done = count;
@@ -878,12 +884,16 @@ ft_status FT_ROW_NAME(ft_measure_row_, FT_ROW_SUFFIX)(ft_eval *e, const double *
 {
 	int n = e->cs.n, p = n - (e->k ? e->k : 1);     /* p is used only with a fault measure */
 
-	/* the usual arms, one joint locked, with every size a constant; then any other */
+	/* the usual arms, one joint locked, and 8 links with two locked (28
+	 * sets: the screening's loops unrolled there take a third fewer
+	 * instructions), with every size a constant; then any other */
 	if (n == 3 && p == 2)
 		return row(e, 3, 2, theta, j, t, count, values, done, r);
 	if (n == 4 && p == 3)
 		return row(e, 4, 3, theta, j, t, count, values, done, r);
 	if (n == 2)
 		return row(e, 2, 1, theta, j, t, count, values, done, r);
+	if (n == 8 && p == 6)
+		return row(e, 8, 6, theta, j, t, count, values, done, r);
 	return row(e, n, p, theta, j, t, count, values, done, r);
 }
