@@ -417,8 +417,16 @@ static int gfill(void *state, long i, char *buf, size_t *len)
 	theta[g->axis[0]] = ft_angle_to_rad(a, g->radians);
 	if (s->row_start)
 		p += s->row_start(w->user, i, a, p);
+	bool chunks = s->points && !s->each && !s->end && !limited;     /* a chunk at a time */
+
 	for (long j0 = 0; j0 < cols && st == FT_OK; j0 += CHUNK) {
 		long n = cols - j0 < CHUNK ? cols - j0 : CHUNK, done = n;
+		if (chunks) {
+			st = ft_measure_eval_row(w->e, theta, g->axis[1], w->t + j0, n, w->v, &done, &r);
+			p += s->points(w->user, j0, done, a, w->b + j0, w->v, p);
+			j = j0 + done;
+			continue;
+		}
 		if (!s->each) {
 			st = ft_measure_eval_row(w->e, theta, g->axis[1], w->t + j0, n, w->v, &done, &r);
 			for (int m = 0; m < FT_NMEASURES; m++) {        /* the values only */

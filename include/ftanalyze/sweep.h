@@ -85,7 +85,11 @@ typedef struct {
  * row.  write(arg, i, buf, len) gets each row in order and returns 0 to go
  * on.  A point that fails stops the sweep after the points before it.
  * Unless each is set, a row is evaluated by ft_measure_eval_row and r has
- * only its values (each[] NULL, worst[] -1).
+ * only its values (each[] NULL, worst[] -1).  points, if set, takes the
+ * place of point where neither end, each nor a joint limit applies:
+ * points(state, j0, n, a, b, v, p) writes the n inner points j0 ..
+ * j0 + n - 1 at once, b their inner values and v their measures in
+ * ft_measure_eval_row's layout, as n calls of point would.
  *
  * Returns FT_OK; a point's status, with *fail saying where; FT_ENOMEM; or
  * FT_ESTOPPED when write asked to stop. */
@@ -112,6 +116,7 @@ typedef struct {
 	size_t (*row_end)(void *state, char *p);
 	int (*write)(void *arg, long i, const char *buf, size_t len);
 	void *arg;
+	size_t (*points)(void *state, long j0, long n, double a, const double *b, const double *v, char *p);
 } ft_grid_sweep;
 
 ft_status ft_sweep_grid_run(const ft_grid_sweep *s, ft_grid_failure *fail);

@@ -238,6 +238,25 @@ static size_t fmt_point(void *state, long j, double a, double b, const double x[
 	return (size_t)(q - p);
 }
 
+/* fmt_point's binary records for n points at once (ft_grid_sweep's
+ * points): the same bytes, without a call and an ft_result per point. */
+static size_t fmt_points(void *state, long j0, long n, double a, const double *b, const double *v,
+                         char *p)
+{
+	const struct fmt *w = state;
+	const int nm = w->c->nmeasures, *ms = w->c->measure;
+	double *out = (double *)(void *)p;
+
+	(void)j0;
+	for (long j = 0; j < n; j++, v += FT_NMEASURES) {
+		*out++ = a;
+		*out++ = b[j];
+		for (int i = 0; i < nm; i++)
+			*out++ = v[ms[i]];
+	}
+	return (size_t)n * w->record;
+}
+
 static size_t fmt_row_end(void *state, char *p)
 {
 	const struct fmt *w = state;
@@ -294,7 +313,8 @@ static int sweep(FILE *out, const cli_cols *c, const ft_chain *chain, const stru
 	}
 	f->inner = inner;
 	ft_grid_sweep s = {g, c->k, c->want, c->lapack, c->end, c->per_failure, first, last, threads, rowcap,
-	                   fmt_start, free, fmt_row_start, fmt_point, fmt_row_end, sink_write, &u};
+	                   fmt_start, free, fmt_row_start, fmt_point, fmt_row_end, sink_write, &u,
+	                   c->format == CLI_BINARY && !c->per_failure && !c->end ? fmt_points : NULL};
 	cli_progress_start(&u.prog, c->progress, "sweep", "rows", last - first);
 	ft_status st = ft_sweep_grid_run(&s, &fail);
 	cli_progress_end(&u.prog);

@@ -289,6 +289,26 @@ static size_t gpoint(void *state, long j, double a, double b, const double x[2],
 	return (size_t)sprintf(p, " %ld:%.3f,%.3f:%.17g:%.3f", j, a, b, r->value[FT_KFM], x[0]);
 }
 
+/* gpoint without the end effector, and the same for a chunk of points
+ * (ft_grid_sweep's points): they must give the same bytes */
+static size_t vpoint(void *state, long j, double a, double b, const double x[2],
+                     const ft_result *r, char *p)
+{
+	(void)state;
+	(void)x;
+	return (size_t)sprintf(p, " %ld:%.3f,%.3f:%.17g:%.17g", j, a, b, r->value[FT_KFM], r->value[FT_DM]);
+}
+
+static size_t vpoints(void *state, long j0, long n, double a, const double *b, const double *v, char *p)
+{
+	size_t len = 0;
+
+	(void)state;
+	for (long j = 0; j < n; j++, v += FT_NMEASURES)
+		len += (size_t)sprintf(p + len, " %ld:%.3f,%.3f:%.17g:%.17g", j0 + j, a, b[j], v[FT_KFM], v[FT_DM]);
+	return len;
+}
+
 static size_t rend(void *state, char *p)
 {
 	(void)state;
@@ -327,7 +347,7 @@ static void test_grid_sweep(void **state)
 	g.at[0] = 0.25;
 	for (int q = 0; q < 4; q++) {
 		ft_grid_sweep s = {&g, 1, 1u << FT_KFM, false, true, false, 2, 30, q + 1, 64 * 80,
-		                   NULL, NULL, rstart, gpoint, rend, gwrite, &t[q]};
+		                   NULL, NULL, rstart, gpoint, rend, gwrite, &t[q], NULL};
 		t[q] = (struct text){malloc(1 << 20), 0, 0};
 		assert_int_equal(ft_sweep_grid_run(&s, &fail), FT_OK);
 		assert_int_equal(t[q].rows, 28);
@@ -364,6 +384,43 @@ static void test_grid_sweep(void **state)
 		free(t[q].buf);
 }
 
+/* A chunk at a time (points) and a point at a time: the same bytes, on
+ * 1 to 3 threads, in rows of several chunks; point alone where a joint
+ * limit applies. */
+static void test_grid_sweep_points(void **state)
+{
+	ft_chain c;
+	ft_grid g = {.chain = &c, .axis = {1, 2}};
+	ft_grid_failure fail;
+
+	(void)state;
+	assert_int_equal(ft_robot_preset("paper", &c), 0);
+	ft_sweep_axis_by_step(&g.ax[0], -180, 180, 30);
+	ft_sweep_axis_by_step(&g.ax[1], -180, 180, 0.5);      /* 721 points: 3 chunks a row */
+	for (int limited = 0; limited < 2; limited++) {
+		c.limited[2] = limited;
+		c.lo[2] = -2;
+		c.hi[2] = 2;
+		struct text want = {malloc(1 << 22), 0, 0};
+		ft_grid_sweep s = {&g, 1, 1u << FT_KFM | 1u << FT_DM, false, false, false, 0, 13, 1, 64 * 800,
+		                   NULL, NULL, rstart, vpoint, rend, gwrite, &want, NULL};
+		assert_int_equal(ft_sweep_grid_run(&s, &fail), FT_OK);
+		assert_int_equal(want.rows, 13);
+		for (int q = 1; q <= 3; q++) {
+			struct text t = {malloc(1 << 22), 0, 0};
+			s.threads = q;
+			s.arg = &t;
+			s.points = vpoints;
+			assert_int_equal(ft_sweep_grid_run(&s, &fail), FT_OK);
+			assert_true(t.len == want.len && memcmp(t.buf, want.buf, want.len) == 0);
+			free(t.buf);
+		}
+		if (limited)    /* NaN outside the limits, from point */
+			assert_non_null(strstr(want.buf, ":nan:nan"));
+		free(want.buf);
+	}
+}
+
 /* A massless last link: M is singular everywhere, so the first point of
  * the first row fails, and nothing of that row but its opening is written. */
 static void test_grid_sweep_failure(void **state)
@@ -377,10 +434,10 @@ static void test_grid_sweep_failure(void **state)
 	c.mass[2] = c.inertia[2] = 0;
 	ft_sweep_axis_by_step(&g.ax[0], 0, 90, 10);
 	ft_sweep_axis_by_step(&g.ax[1], 0, 90, 10);
-	for (int q = 1; q <= 3; q++) {
+	for (int q = 1; q <= 6; q++) {  /* point, then points, on 1 to 3 threads */
 		struct text t = {malloc(1 << 16), 0, 0};
-		ft_grid_sweep s = {&g, 1, 1u << FT_DM, false, false, false, 3, 10, q, 64 * 20,
-		                   NULL, NULL, rstart, gpoint, rend, gwrite, &t};
+		ft_grid_sweep s = {&g, 1, 1u << FT_DM, false, false, false, 3, 10, (q - 1) % 3 + 1, 64 * 20,
+		                   NULL, NULL, rstart, gpoint, rend, gwrite, &t, q > 3 ? vpoints : NULL};
 		assert_int_equal(ft_sweep_grid_run(&s, &fail), FT_EINERTIA);
 		assert_true(fail.row == 3 && fail.col == 0 && fail.st == FT_EINERTIA);
 		assert_int_equal(fail.bad_joint, 3);
@@ -400,6 +457,7 @@ int main(void)
 		cmocka_unit_test(test_rows_stop),
 		cmocka_unit_test(test_rows_no_memory),
 		cmocka_unit_test(test_grid_sweep),
+		cmocka_unit_test(test_grid_sweep_points),
 		cmocka_unit_test(test_grid_sweep_failure),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
