@@ -445,6 +445,26 @@ static void test_grid_sweep_failure(void **state)
 		assert_true(t.len == strlen("[3 30]") && memcmp(t.buf, "[3 30]", t.len) == 0);
 		free(t.buf);
 	}
+	/* links of 1e154 m: manip overflows at theta2 = -120, theta3 = 0 (the
+	 * 7th point of row 2), not at the folded points before it; point and
+	 * points stop there alike */
+	for (int i = 0; i < 3; i++)
+		c.length[i] = 1e154;
+	c.mass[2] = 1;
+	ft_sweep_axis_by_step(&g.ax[0], -180, 180, 30);
+	ft_sweep_axis_by_step(&g.ax[1], -180, 180, 30);
+	struct text t[2];
+	for (int q = 0; q < 2; q++) {
+		t[q] = (struct text){malloc(1 << 16), 0, 0};
+		ft_grid_sweep s = {&g, 1, 1u << FT_MANIP, false, false, false, 0, 13, 2, 64 * 20,
+		                   NULL, NULL, rstart, vpoint, rend, gwrite, &t[q], q ? vpoints : NULL};
+		assert_int_equal(ft_sweep_grid_run(&s, &fail), FT_ERANGE);
+		assert_true(fail.row == 2 && fail.col == 6 && fail.st == FT_ERANGE);
+		assert_int_equal(t[q].rows, 3);
+	}
+	assert_true(t[0].len == t[1].len && memcmp(t[0].buf, t[1].buf, t[0].len) == 0);
+	free(t[0].buf);
+	free(t[1].buf);
 }
 
 int main(void)
