@@ -670,6 +670,14 @@ static struct ft_trig *trig_cache(ft_eval *e)
 	return e->trig;
 }
 
+INLINE struct ft_trig *trig_slot(struct ft_trig *tc, double b)
+{
+	unsigned long long k;
+
+	memcpy(&k, &b, sizeof k);
+	return tc + ((k * 0x9E3779B97F4A7C15ull) >> (64 - FT_TRIG_BITS));
+}
+
 INLINE void trig(struct ft_trig *tc, double b, double *c, double *s)
 {
 	unsigned long long k;
@@ -680,7 +688,7 @@ INLINE void trig(struct ft_trig *tc, double b, double *c, double *s)
 		return;
 	}
 	memcpy(&k, &b, sizeof k);
-	struct ft_trig *t = tc + ((k * 0x9E3779B97F4A7C15ull) >> (64 - FT_TRIG_BITS));
+	struct ft_trig *t = trig_slot(tc, b);
 	if (t->key != k) {
 		t->key = k;
 		t->c = cos(b);
@@ -847,6 +855,14 @@ INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const
 		vm bad;
 		for (int l = 0; l < W; l++)
 			tv[l] = t[i0 + (l < lanes ? l : lanes - 1)];
+		/* the next group's entries of the cache on their way (its link
+		 * angles as group() forms them): the cache is larger than L2 */
+		for (long i = i0 + W; tc && i < i0 + 2 * W && i < count; i++) {
+			double b = pre.a + t[i];
+			__builtin_prefetch(trig_slot(tc, b));
+			for (int q = j + 1; q < n; q++)
+				__builtin_prefetch(trig_slot(tc, b += theta[q]));
+		}
 		group(e, n, p, j, &pre, theta, tc, tv, v, &bad);
 		/* each of the FT_NMEASURES stored once, 0 where not requested (a
 		 * memset of them first took 7 % of a sweep's time, in rep stos) */
