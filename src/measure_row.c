@@ -698,10 +698,13 @@ INLINE void trig(struct ft_trig *tc, double b, double *c, double *s)
 	*s = t->s;
 }
 
-/* The row's fixed part: links 0 .. j-1, as ft_chain_positions has them. */
+/* The row's fixed part: links 0 .. j-1, as ft_chain_positions has them,
+ * and the lists of measures to unscale and to leave 0. */
 struct prefix {
 	double a, x, y;                 /* the angle of link j-1 and the position of joint j */
 	double pos[2 * MAXN + 2], dir[2 * MAXN];
+	int scaled[FT_NMEASURES], nscaled;      /* requested, with e->ex[m] != 0 */
+	int unwanted[FT_NMEASURES], nunwanted;  /* not requested */
 };
 
 /* The measures at W configurations, t the angles of joint j: into v[m],
@@ -820,9 +823,8 @@ INLINE void group(const ft_eval *e, int n, int p, int j, const struct prefix *pr
 		v[FT_DFM] = nsub >= FT_SCREEN_MIN ? dfm_screened(e, n, p, n - p, J, M, bad)
 		          : p == 2 && n == 3 ? few_min(n, p, J, M, true, bad)
 		          : all_min(e, n, p, nsub, J, M, true, buf, bad);
-	for (int m = 0; m < FT_NMEASURES; m++) {        /* measure.c's unscale_all */
-		if (!(want & 1u << m) || e->ex[m] == 0)
-			continue;
+	for (int q = 0; q < pre->nscaled; q++) {         /* measure.c's unscale_all */
+		int m = pre->scaled[q];
 		vd s = v[m], r = s * e->fx[m];
 		*bad |= (~not_finite(s) & (vabs(r) == splat(INFINITY))) | ((r == splat(0)) & (s != splat(0)));
 		v[m] = r;
@@ -838,6 +840,11 @@ INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const
 	struct ft_trig *tc = trig_cache(e);
 	double th[MAXN];
 
+	for (int m = 0; m < FT_NMEASURES; m++)
+		if (!(e->want & 1u << m))
+			pre.unwanted[pre.nunwanted++] = m;
+		else if (e->ex[m] != 0)
+			pre.scaled[pre.nscaled++] = m;
 	memcpy(th, theta, sizeof(double) * (size_t)n);
 	for (int i = 0; i < j; i++) {   /* ft_chain_positions up to joint j */
 		pre.a += theta[i];
@@ -866,9 +873,8 @@ INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const
 		group(e, n, p, j, &pre, theta, tc, tv, v, &bad);
 		/* each of the FT_NMEASURES stored once, 0 where not requested (a
 		 * memset of them first took 7 % of a sweep's time, in rep stos) */
-		for (int m = 0; m < FT_NMEASURES; m++)
-			if (!(e->want & 1u << m))
-				v[m] = splat(0);
+		for (int q = 0; q < pre.nunwanted; q++)
+			v[pre.unwanted[q]] = splat(0);
 		for (int l = 0; l < lanes; l++) {
 			double *out = values + (i0 + l) * FT_NMEASURES;
 			if (bad[l]) {
