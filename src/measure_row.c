@@ -860,8 +860,11 @@ INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const
 		int lanes = count - i0 < W ? (int)(count - i0) : W;
 		vd tv, v[FT_NMEASURES];
 		vm bad;
-		for (int l = 0; l < W; l++)
-			tv[l] = t[i0 + (l < lanes ? l : lanes - 1)];
+		if (lanes == W)
+			memcpy(&tv, t + i0, sizeof tv);
+		else
+			for (int l = 0; l < W; l++)
+				tv[l] = t[i0 + (l < lanes ? l : lanes - 1)];
 		/* the next group's entries of the cache on their way (its link
 		 * angles as group() forms them): the cache is larger than L2 */
 		for (long i = i0 + W; tc && i < i0 + 2 * W && i < count; i++) {
