@@ -909,16 +909,15 @@ ft_status FT_ROW_NAME(ft_measure_row_, FT_ROW_SUFFIX)(ft_eval *e, const double *
 {
 	int n = e->cs.n, p = n - (e->k ? e->k : 1);     /* p is used only with a fault measure */
 
-	/* the usual arms, one joint locked, and 8 links with two locked (28
-	 * sets: the screening's loops unrolled there take a third fewer
-	 * instructions), with every size a constant; then any other */
+	/* the usual arms, one joint locked, with every size a constant; then
+	 * any other.  (8 links with two locked as constants took a third fewer
+	 * instructions for dfm, but more than doubled this file's compile time,
+	 * which LTO pays again in every executable.) */
 	if (n == 3 && p == 2)
 		return row(e, 3, 2, theta, j, t, count, values, done, r);
 	if (n == 4 && p == 3)
 		return row(e, 4, 3, theta, j, t, count, values, done, r);
 	if (n == 2)
 		return row(e, 2, 1, theta, j, t, count, values, done, r);
-	if (n == 8 && p == 6)
-		return row(e, 8, 6, theta, j, t, count, values, done, r);
 	return row(e, n, p, theta, j, t, count, values, done, r);
 }
