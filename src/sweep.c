@@ -421,18 +421,17 @@ static int gfill(void *state, long i, char *buf, size_t *len)
 
 	for (long j0 = 0; j0 < cols && st == FT_OK; j0 += CHUNK) {
 		long n = cols - j0 < CHUNK ? cols - j0 : CHUNK, done = n;
-		if (chunks) {
-			st = ft_measure_eval_row(w->e, theta, g->axis[1], w->t + j0, n, w->v, &done, &r);
-			p += s->points(w->user, j0, done, a, w->b + j0, w->v, p);
-			j = j0 + done;
-			continue;
-		}
 		if (!s->each) {
 			st = ft_measure_eval_row(w->e, theta, g->axis[1], w->t + j0, n, w->v, &done, &r);
 			for (int m = 0; m < FT_NMEASURES; m++) {        /* the values only */
 				r.each[m] = NULL;
 				r.worst[m] = -1;
 			}
+		}
+		if (chunks) {
+			p += s->points(w->user, j0, done, a, w->b + j0, w->v, p);
+			j = j0 + done;
+			continue;
 		}
 		for (j = j0; j < j0 + done; j++) {
 			theta[g->axis[1]] = w->t[j];
