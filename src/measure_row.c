@@ -670,25 +670,28 @@ static struct ft_trig *trig_cache(ft_eval *e)
 	return e->trig;
 }
 
-INLINE struct ft_trig *trig_slot(struct ft_trig *tc, double b)
+INLINE unsigned long long trig_key(double b)
 {
 	unsigned long long k;
 
 	memcpy(&k, &b, sizeof k);
+	return k;
+}
+
+INLINE struct ft_trig *trig_slot(struct ft_trig *tc, unsigned long long k)
+{
 	return tc + ((k * 0x9E3779B97F4A7C15ull) >> (64 - FT_TRIG_BITS));
 }
 
 INLINE void trig(struct ft_trig *tc, double b, double *c, double *s)
 {
-	unsigned long long k;
-
 	if (!tc) {
 		*c = cos(b);
 		*s = sin(b);
 		return;
 	}
-	memcpy(&k, &b, sizeof k);
-	struct ft_trig *t = trig_slot(tc, b);
+	unsigned long long k = trig_key(b);
+	struct ft_trig *t = trig_slot(tc, k);
 	if (t->key != k) {
 		t->key = k;
 		t->c = cos(b);
@@ -869,9 +872,9 @@ INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const
 		 * angles as group() forms them): the cache is larger than L2 */
 		for (long i = i0 + W; tc && i < i0 + 2 * W && i < count; i++) {
 			double b = pre.a + t[i];
-			__builtin_prefetch(trig_slot(tc, b));
+			__builtin_prefetch(trig_slot(tc, trig_key(b)));
 			for (int q = j + 1; q < n; q++)
-				__builtin_prefetch(trig_slot(tc, b += theta[q]));
+				__builtin_prefetch(trig_slot(tc, trig_key(b += theta[q])));
 		}
 		group(e, n, p, j, &pre, theta, tc, tv, v, &bad);
 		/* each of the FT_NMEASURES stored once, 0 where not requested (a
