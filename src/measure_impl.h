@@ -8,7 +8,7 @@
 
 #define MAXN FT_MAX_LINKS
 #define FT_PIVOT_MIN 1e-12
-#define FT_ROW_LANES 4          /* configurations per vector in measure_row.c */
+#define FT_ROW_LANES 8          /* configurations per step of measure_row.c (two vectors of 4) */
 /* rfm is NaN where sqrt(det J J^T) <= FT_RFM_SINGULAR n eps ||J||_F^2: J
  * singular to the minors' own round-off (a few eps ||J||^2 each), where
  * their ratios are noise, e.g. at links aligned by angles of 180 degrees,

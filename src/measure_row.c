@@ -71,96 +71,140 @@ INLINE vd vsqrt(vd x)
 
 INLINE vm not_finite(vd x) { return ~(vabs(x) <= splat(INFINITY)); }
 
-INLINE vd vdot(int p, const vd *a, const vd *b, int stride)
-{
-	vd s = splat(0);
+/* Two groups of W configurations go through the kernel together, each
+ * statement done for the one and then the other (FORG), so that their
+ * chains of dependent operations (a Cholesky factor's square roots and
+ * divisions, sv2's) overlap in the processor: one group's chain alone,
+ * longer than the processor's window of instructions, kept it waiting on
+ * each result.  Each group's operations are those of one group alone, so
+ * the values are the same.  Measured (one thread, the builds in turn):
+ * 1.2 to 1.3 times faster for 5, 6 and 8 links (the general code), 1.26
+ * for the 8-link arm's dfm with two joints locked, 2 to 4 % for the
+ * paper's arm, whose code with every size a constant overlapped much of
+ * it already.  Three groups were slower than two (the registers spill). */
+#define G 2
+#define FORG for (int g = 0; g < G; g++)
+typedef vd vg[G];               /* a vector per group */
+typedef vm mg[G];
 
-	for (int j = 0; j < p; j++)
-		s += a[j * stride] * b[j * stride];
-	return s;
+INLINE bool any(const mg m)
+{
+	vm o = m[0];
+
+	for (int g = 1; g < G; g++)
+		o |= m[g];
+	return o[0] | o[1] | o[2] | o[3];
 }
 
-/* linalg.c's sv2 lane by lane; *bad gets the lanes it would rescale. */
-INLINE void vsv2(int p, const vd *r0, const vd *r1, int stride, vd *s0, vd *s1, vm *bad)
+INLINE void vdot(int p, const vg *a, const vg *b, int stride, vg s)
 {
-	vd q0 = vdot(p, r0, r0, stride), q1 = vdot(p, r1, r1, stride);
-	vm ok = (q0 <= splat(SV2_QMAX)) & (q1 <= splat(SV2_QMAX)) &
-	        ((q0 >= splat(SV2_QMIN)) | (q1 >= splat(SV2_QMIN)));
-	vm swap = q1 > q0;
-	vd q = vsel(swap, q1, q0), n0 = vsqrt(q), n1 = splat(0);
-	vd c = vdot(p, r0, r1, stride) / q, d = c * n0;       /* a*b == b*a: the swap cannot matter */
+	FORG s[g] = splat(0);
+	for (int j = 0; j < p; j++)
+		FORG s[g] += a[j * stride][g] * b[j * stride][g];
+}
 
-	for (int j = 0; j < p; j++) {
-		vd a = r0[j * stride], b = r1[j * stride];
-		vd e = vsel(swap, a, b) - c * vsel(swap, b, a);
-		n1 += e * e;
+/* linalg.c's sv2 lane by lane; bad gets the lanes it would rescale. */
+INLINE void vsv2(int p, const vg *r0, const vg *r1, int stride, vg s0, vg s1, mg bad)
+{
+	vg q0, q1, x, q, n0, n1, c, d;
+	mg ok, swap;
+
+	vdot(p, r0, r0, stride, q0);
+	vdot(p, r1, r1, stride, q1);
+	vdot(p, r0, r1, stride, x);
+	FORG {
+		ok[g] = (q0[g] <= splat(SV2_QMAX)) & (q1[g] <= splat(SV2_QMAX)) &
+		        ((q0[g] >= splat(SV2_QMIN)) | (q1[g] >= splat(SV2_QMIN)));
+		swap[g] = q1[g] > q0[g];
+		q[g] = vsel(swap[g], q1[g], q0[g]);
+		n0[g] = vsqrt(q[g]);
+		n1[g] = splat(0);
+		c[g] = x[g] / q[g];     /* a*b == b*a: the swap cannot matter */
+		d[g] = c[g] * n0[g];
 	}
-	n1 = vsqrt(n1);
-	vd hp = vsqrt((n0 + n1) * (n0 + n1) + d * d), hq = vsqrt((n0 - n1) * (n0 - n1) + d * d);
-	*s0 = (hp + hq) / 2;
-	*s1 = n0 * n1 / *s0;
-	*bad |= ~ok;
+	for (int j = 0; j < p; j++)
+		FORG {
+			vd a = r0[j * stride][g], b = r1[j * stride][g];
+			vd e = vsel(swap[g], a, b) - c[g] * vsel(swap[g], b, a);
+			n1[g] += e * e;
+		}
+	FORG {
+		n1[g] = vsqrt(n1[g]);
+		vd hp = vsqrt((n0[g] + n1[g]) * (n0[g] + n1[g]) + d[g] * d[g]);
+		vd hq = vsqrt((n0[g] - n1[g]) * (n0[g] - n1[g]) + d[g] * d[g]);
+		s0[g] = (hp + hq) / 2;
+		s1[g] = n0[g] * n1[g] / s0[g];
+		bad[g] |= ~ok[g];
+	}
 }
 
 /* linalg.c's chol_solve2 lane by lane; the lanes whose pivot is not
- * positive go to *bad (their values are then meaningless). */
-INLINE void vchol_solve2(int p, vd *A, vd *B, vm *bad)
+ * positive go to bad (their values are then meaningless). */
+INLINE void vchol_solve2(int p, vg *A, vg *B, mg bad)
 {
 	for (int j = 0; j < p; j++) {
-		vd djj = A[j + p * j];
+		vg djj;
+		FORG djj[g] = A[j + p * j][g];
 		for (int k = 0; k < j; k++)
-			djj -= A[j + p * k] * A[j + p * k];
-		*bad |= ~(djj > splat(0));
-		djj = vsqrt(djj);
-		A[j + p * j] = djj;
+			FORG djj[g] -= A[j + p * k][g] * A[j + p * k][g];
+		FORG {
+			bad[g] |= ~(djj[g] > splat(0));
+			djj[g] = vsqrt(djj[g]);
+			A[j + p * j][g] = djj[g];
+		}
 		for (int i = j + 1; i < p; i++) {
-			vd v = A[i + p * j];
+			vg v;
+			FORG v[g] = A[i + p * j][g];
 			for (int k = 0; k < j; k++)
-				v -= A[i + p * k] * A[j + p * k];
-			A[i + p * j] = v / djj;
+				FORG v[g] -= A[i + p * k][g] * A[j + p * k][g];
+			FORG A[i + p * j][g] = v[g] / djj[g];
 		}
 	}
 	for (int c = 0; c < 2; c++) {
-		vd *b = B + p * c;
+		vg *b = B + p * c;
 		for (int i = 0; i < p; i++) {
-			vd v = b[i];
+			vg v;
+			FORG v[g] = b[i][g];
 			for (int k = 0; k < i; k++)
-				v -= A[i + p * k] * b[k];
-			b[i] = v / A[i + p * i];
+				FORG v[g] -= A[i + p * k][g] * b[k][g];
+			FORG b[i][g] = v[g] / A[i + p * i][g];
 		}
 		for (int i = p - 1; i >= 0; i--) {
-			vd v = b[i];
+			vg v;
+			FORG v[g] = b[i][g];
 			for (int k = i + 1; k < p; k++)
-				v -= A[k + p * i] * b[k];
-			b[i] = v / A[i + p * i];
+				FORG v[g] -= A[k + p * i][g] * b[k][g];
+			FORG b[i][g] = v[g] / A[i + p * i][g];
 		}
 	}
 }
 
 /* svals_dyn's work once FM (A, p x p) and FJ^T (X, p x 2) are in place,
  * d[j] the diagonal of FM. */
-INLINE void vdyn_from(int p, vd *A, vd *X, const vd *d, vd *s0, vd *s1, vm *bad)
+INLINE void vdyn_from(int p, vg *A, vg *X, const vg *d, vg s0, vg s1, mg bad)
 {
 	vchol_solve2(p, A, X, bad);
 	for (int j = 0; j < p; j++)
-		*bad |= A[j + p * j] * A[j + p * j] <= FT_PIVOT_MIN * d[j];
+		FORG bad[g] |= A[j + p * j][g] * A[j + p * j][g] <= FT_PIVOT_MIN * d[j][g];
 	vsv2(p, X, X + p, 1, s0, s1, bad);
 }
 
 /* measure.c's svals_dyn on the fast path: the singular values of
  * FM^-1 FJ^T for the p joints keep[]. */
-INLINE void vsvals_dyn(int n, int p, const int *keep, const vd *J, const vd *M, vd *s0, vd *s1,
-                       vm *bad)
+INLINE void vsvals_dyn(int n, int p, const int *keep, const vg *J, const vg *M, vg s0, vg s1,
+                       mg bad)
 {
-	vd A[p * p], X[2 * p], d[p];    /* sized by p: arrays once p is a constant */
+	vg A[p * p], X[2 * p], d[p];    /* sized by p: arrays once p is a constant */
 
 	for (int b = 0; b < p; b++) {
 		int kb = keep[b];
-		X[b] = J[2 * kb];
-		X[b + p] = J[2 * kb + 1];
-		d[b] = M[kb * (n + 1)];
+		FORG {
+			X[b][g] = J[2 * kb][g];
+			X[b + p][g] = J[2 * kb + 1][g];
+			d[b][g] = M[kb * (n + 1)][g];
+		}
 		for (int a = 0; a < p; a++)
-			A[a + p * b] = M[keep[a] + n * kb];
+			FORG A[a + p * b][g] = M[keep[a] + n * kb][g];
 	}
 	vdyn_from(p, A, X, d, s0, s1, bad);
 }
@@ -176,36 +220,35 @@ INLINE const int *working(const ft_eval *e, int n, int p, int f, int *buf)
 	return buf;
 }
 
-/* Failure set keep's sigma_min exactly as measure.c computes it: sv2 of
- * the kept columns of J (kfm), or svals_dyn (dfm). */
-INLINE vd set_sigma(int n, int p, const int *keep, const vd *J, const vd *M, bool dyn, vm *bad)
+/* Failure set keep's sigma_min (into s1) exactly as measure.c computes
+ * it: sv2 of the kept columns of J (kfm), or svals_dyn (dfm). */
+INLINE void set_sigma(int n, int p, const int *keep, const vg *J, const vg *M, bool dyn, mg bad,
+                      vg s1)
 {
-	vd s0, s1, Jr[2 * p];
+	vg s0, Jr[2 * p];
 
 	if (dyn) {
-		vsvals_dyn(n, p, keep, J, M, &s0, &s1, bad);
-		return s1;
+		vsvals_dyn(n, p, keep, J, M, s0, s1, bad);
+		return;
 	}
-	for (int q = 0; q < p; q++) {
-		Jr[2 * q] = J[2 * keep[q]];
-		Jr[2 * q + 1] = J[2 * keep[q] + 1];
-	}
-	vsv2(p, Jr, Jr + 1, 2, &s0, &s1, bad);
-	return s1;
+	for (int q = 0; q < p; q++)
+		FORG {
+			Jr[2 * q][g] = J[2 * keep[q]][g];
+			Jr[2 * q + 1][g] = J[2 * keep[q] + 1][g];
+		}
+	vsv2(p, Jr, Jr + 1, 2, s0, s1, bad);
 }
 
 /* The minimum of set_sigma over all nsub sets, the first one first (as
  * measure.c's set_min takes it). */
-INLINE vd all_min(const ft_eval *e, int n, int p, int nsub, const vd *J, const vd *M, bool dyn,
-                  int *buf, vm *bad)
+INLINE void all_min(const ft_eval *e, int n, int p, int nsub, const vg *J, const vg *M, bool dyn,
+                    int *buf, mg bad, vg best)
 {
-	vd best = splat(0);
-
 	for (int f = 0; f < nsub; f++) {
-		vd s1 = set_sigma(n, p, working(e, n, p, f, buf), J, M, dyn, bad);
-		best = f == 0 ? s1 : vsel(s1 < best, s1, best);
+		vg s1;
+		set_sigma(n, p, working(e, n, p, f, buf), J, M, dyn, bad, s1);
+		FORG best[g] = f == 0 ? s1[g] : vsel(s1[g] < best[g], s1[g], best[g]);
 	}
-	return best;
 }
 
 /* Screening the failure sets, for many of them (FT_SCREEN_MIN or more).
@@ -233,19 +276,19 @@ INLINE vd lambda_min(vd a, vd b, vd c, vd *tr)
 
 /* The exact minimum over the sets the screen leaves: those with
  * Q[f] - E[f] <= hi (E NULL: Q[f] <= hi), a NaN estimate among them. */
-INLINE vd left_min(const ft_eval *e, int n, int p, const vd *J, const vd *M, bool dyn, const vd *Q,
-                   const vd *E, vd hi, vm *bad)
+INLINE void left_min(const ft_eval *e, int n, int p, const vg *J, const vg *M, bool dyn,
+                     const vg *Q, const vg *E, const vg hi, mg bad, vg best)
 {
-	vd best = splat(INFINITY);
-
+	FORG best[g] = splat(INFINITY);
 	for (int f = 0; f < e->nsub; f++) {
-		vm cand = ~((E ? Q[f] - E[f] : Q[f]) > hi);
-		if (!(cand[0] | cand[1] | cand[2] | cand[3]))
+		mg cand;
+		vg s1;
+		FORG cand[g] = ~((E ? Q[f][g] - E[f][g] : Q[f][g]) > hi[g]);
+		if (!any(cand))
 			continue;
-		vd s1 = set_sigma(n, p, e->keep + f * p, J, M, dyn, bad);
-		best = vsel(cand & (s1 < best), s1, best);
+		set_sigma(n, p, e->keep + f * p, J, M, dyn, bad, s1);
+		FORG best[g] = vsel(cand[g] & (s1[g] < best[g]), s1[g], best[g]);
 	}
-	return best;
 }
 
 /* kfm: Q from the Gram matrix of J less the locked columns' squares:
@@ -253,32 +296,38 @@ INLINE vd left_min(const ft_eval *e, int n, int p, const vd *J, const vd *M, boo
  * lambda_min's own), and sv2's error in sigma_min^2 a few ulps of the
  * set's trace; so with one bound E = c eps T for every set, the sets left
  * are those with Q <= min Q + 2 E. */
-INLINE vd kfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, vm *bad)
+INLINE void kfm_screened(const ft_eval *e, int n, int p, int k, const vg *J, mg bad, vg best)
 {
-	vd *Q = (vd *)(void *)e->screen, xx[n], xy[n], yy[n], qmin = splat(INFINITY);
-	vd ga = splat(0), gb = splat(0), gc = splat(0), tr;
+	vg *Q = (vg *)(void *)e->screen, xx[n], xy[n], yy[n], qmin, ga, gb, gc, hi;
 
-	for (int q = 0; q < n; q++) {
-		xx[q] = J[2 * q] * J[2 * q];
-		xy[q] = J[2 * q] * J[2 * q + 1];
-		yy[q] = J[2 * q + 1] * J[2 * q + 1];
-		ga += xx[q];
-		gb += xy[q];
-		gc += yy[q];
+	FORG {
+		qmin[g] = splat(INFINITY);
+		ga[g] = gb[g] = gc[g] = splat(0);
 	}
+	for (int q = 0; q < n; q++)
+		FORG {
+			xx[q][g] = J[2 * q][g] * J[2 * q][g];
+			xy[q][g] = J[2 * q][g] * J[2 * q + 1][g];
+			yy[q][g] = J[2 * q + 1][g] * J[2 * q + 1][g];
+			ga[g] += xx[q][g];
+			gb[g] += xy[q][g];
+			gc[g] += yy[q][g];
+		}
 	for (int f = 0; f < e->nsub; f++) {
 		const int *F = e->locked + f * k;
-		vd a = ga, b = gb, c = gc;
-		for (int r = 0; r < k; r++) {
-			a -= xx[F[r]];
-			b -= xy[F[r]];
-			c -= yy[F[r]];
+		FORG {
+			vd a = ga[g], b = gb[g], c = gc[g], tr;
+			for (int r = 0; r < k; r++) {
+				a -= xx[F[r]][g];
+				b -= xy[F[r]][g];
+				c -= yy[F[r]][g];
+			}
+			Q[f][g] = lambda_min(a, b, c, &tr);
+			qmin[g] = vsel(Q[f][g] < qmin[g], Q[f][g], qmin[g]);
 		}
-		Q[f] = lambda_min(a, b, c, &tr);
-		qmin = vsel(Q[f] < qmin, Q[f], qmin);
 	}
-	vd hi = qmin + (ga + gc) * (2 * 16.0 * (n + 4) * EPS) + TINY;
-	return left_min(e, n, p, J, NULL, false, Q, NULL, hi, bad);
+	FORG hi[g] = qmin[g] + (ga[g] + gc[g]) * (2 * 16.0 * (n + 4) * EPS) + TINY;
+	left_min(e, n, p, J, NULL, false, Q, NULL, hi, bad, best);
 }
 
 /* dfm: with W = M^-1 and X = J W, the set's matrix J_K (M_KK)^-1 is
@@ -290,213 +339,160 @@ INLINE vd kfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, vm *b
  * (1 + ||H||_F)^2 (a generous constant), |Q - sigma_min^2| <= 2 ||Y||_F
  * delta + delta^2, and the exact path's own error, a few ulps of tr times
  * cond(M_KK) <= kappa, is added.  Cholesky of M: a lane whose pivot fails
- * goes to *bad. */
-INLINE vd dfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, const vd *M, vm *bad)
+ * goes to bad.  (Its loops have FORG inside, around each statement.) */
+INLINE void dfm_screened(const ft_eval *e, int n, int p, int k, const vg *J, const vg *M, mg bad,
+                         vg best)
 {
-	vd *Q = (vd *)(void *)e->screen, *E = Q + e->nsub, hi = splat(INFINITY);
-	vd L[n * n], Wm[n * n], X[2 * n], rd[n];
-	vd nm = splat(0), nw = splat(0), nj = splat(0);
+	vg *Q = (vg *)(void *)e->screen, *E = Q + e->nsub, hi;
+	vg L[n * n], Wm[n * n], X[2 * n], rd[n];
+	vg nm, nw, nj, nx, kappa, scale;
 
+	FORG {
+		hi[g] = splat(INFINITY);
+		nm[g] = nw[g] = nj[g] = nx[g] = splat(0);
+	}
 	for (int j = 0; j < n; j++) {           /* L L^T = M, lower triangle */
-		vd d = M[j + n * j];
+		vg d;
+		FORG d[g] = M[j + n * j][g];
 		for (int q = 0; q < j; q++)
-			d -= L[j + n * q] * L[j + n * q];
-		*bad |= ~(d > splat(0));
-		d = vsqrt(d);
-		L[j + n * j] = d;
-		rd[j] = 1 / d;
+			FORG d[g] -= L[j + n * q][g] * L[j + n * q][g];
+		FORG {
+			bad[g] |= ~(d[g] > splat(0));
+			d[g] = vsqrt(d[g]);
+			L[j + n * j][g] = d[g];
+			rd[j][g] = 1 / d[g];
+		}
 		for (int i = j + 1; i < n; i++) {
-			vd v = M[i + n * j];
+			vg v;
+			FORG v[g] = M[i + n * j][g];
 			for (int q = 0; q < j; q++)
-				v -= L[i + n * q] * L[j + n * q];
-			L[i + n * j] = v * rd[j];
+				FORG v[g] -= L[i + n * q][g] * L[j + n * q][g];
+			FORG L[i + n * j][g] = v[g] * rd[j][g];
 		}
 	}
 	for (int c = 0; c < n; c++) {           /* W = M^-1, column c: L L^T w = e_c */
-		vd *w = Wm + n * c;
+		vg *w = Wm + n * c;
 		for (int i = 0; i < n; i++) {
-			vd v = splat(i == c);
+			vg v;
+			FORG v[g] = splat(i == c);
 			for (int q = c; q < i; q++)
-				v -= L[i + n * q] * w[q];
-			w[i] = i < c ? splat(0) : v * rd[i];
+				FORG v[g] -= L[i + n * q][g] * w[q][g];
+			FORG w[i][g] = i < c ? splat(0) : v[g] * rd[i][g];
 		}
 		for (int i = n - 1; i >= 0; i--) {
-			vd v = w[i];
+			vg v;
+			FORG v[g] = w[i][g];
 			for (int q = i + 1; q < n; q++)
-				v -= L[q + n * i] * w[q];
-			w[i] = v * rd[i];
+				FORG v[g] -= L[q + n * i][g] * w[q][g];
+			FORG w[i][g] = v[g] * rd[i][g];
 		}
 	}
-	for (int i = 0; i < n * n; i++) {
-		nm += M[i] * M[i];
-		nw += Wm[i] * Wm[i];
-	}
+	for (int i = 0; i < n * n; i++)
+		FORG {
+			nm[g] += M[i][g] * M[i][g];
+			nw[g] += Wm[i][g] * Wm[i][g];
+		}
 	for (int q = 0; q < n; q++) {           /* X = J W */
-		vd x = splat(0), y = splat(0);
-		for (int i = 0; i < n; i++) {
-			x += J[2 * i] * Wm[i + n * q];
-			y += J[2 * i + 1] * Wm[i + n * q];
+		vg x, y;
+		FORG x[g] = y[g] = splat(0);
+		for (int i = 0; i < n; i++)
+			FORG {
+				x[g] += J[2 * i][g] * Wm[i + n * q][g];
+				y[g] += J[2 * i + 1][g] * Wm[i + n * q][g];
+			}
+		FORG {
+			X[2 * q][g] = x[g];
+			X[2 * q + 1][g] = y[g];
+			nj[g] += J[2 * q][g] * J[2 * q][g] + J[2 * q + 1][g] * J[2 * q + 1][g];
 		}
-		X[2 * q] = x;
-		X[2 * q + 1] = y;
-		nj += J[2 * q] * J[2 * q] + J[2 * q + 1] * J[2 * q + 1];
 	}
-	nm = vsqrt(nm);
-	nw = vsqrt(nw);
-	vd kappa = nm * nw, scale = 32.0 * n * EPS * kappa * vsqrt(nj) * nw;
-	*bad |= not_finite(scale);
-	vd G[k * k], H[k * p], nx = splat(0);
+	FORG {
+		nm[g] = vsqrt(nm[g]);
+		nw[g] = vsqrt(nw[g]);
+		kappa[g] = nm[g] * nw[g];
+		scale[g] = 32.0 * n * EPS * kappa[g] * vsqrt(nj[g]) * nw[g];
+		bad[g] |= not_finite(scale[g]);
+	}
+	vg Gm[k * k], H[k * p];
 	for (int q = 0; q < 2 * n; q++)
-		nx += X[q] * X[q];
-	nx = vsqrt(nx);
+		FORG nx[g] += X[q][g] * X[q][g];
+	FORG nx[g] = vsqrt(nx[g]);
 	for (int f = 0; f < e->nsub; f++) {
 		const int *F = e->locked + f * k, *K = e->keep + f * p;
-		vd a = splat(0), b = splat(0), c = splat(0), g = splat(0), tr;
+		vg a, b, c, gh;
+		FORG a[g] = b[g] = c[g] = gh[g] = splat(0);
 		for (int r = 0; r < k; r++) {
 			for (int q = 0; q < k; q++)
-				G[r + k * q] = Wm[F[r] + n * F[q]];
+				FORG Gm[r + k * q][g] = Wm[F[r] + n * F[q]][g];
 			for (int q = 0; q < p; q++)
-				H[r + k * q] = Wm[F[r] + n * K[q]];
+				FORG H[r + k * q][g] = Wm[F[r] + n * K[q]][g];
 		}
 		if (k == 1) {                   /* H = W_fK / w_ff */
-			vd piv = 1 / G[0];
+			vg piv;
+			FORG piv[g] = 1 / Gm[0][g];
 			for (int q = 0; q < p; q++)
-				H[q] *= piv;
+				FORG H[q][g] *= piv[g];
 		} else if (k == 2) {            /* H = W_FF^-1 W_FK by the adjugate */
-			vd piv = 1 / (G[0] * G[3] - G[1] * G[1]);
-			for (int q = 0; q < p; q++) {
-				vd h0 = H[2 * q], h1 = H[2 * q + 1];
-				H[2 * q] = (G[3] * h0 - G[1] * h1) * piv;
-				H[2 * q + 1] = (G[0] * h1 - G[1] * h0) * piv;
-			}
+			vg piv;
+			FORG piv[g] = 1 / (Gm[0][g] * Gm[3][g] - Gm[1][g] * Gm[1][g]);
+			for (int q = 0; q < p; q++)
+				FORG {
+					vd h0 = H[2 * q][g], h1 = H[2 * q + 1][g];
+					H[2 * q][g] = (Gm[3][g] * h0 - Gm[1][g] * h1) * piv[g];
+					H[2 * q + 1][g] = (Gm[0][g] * h1 - Gm[1][g] * h0) * piv[g];
+				}
 		} else {                        /* Gauss-Jordan on the s.p.d. W_FF */
 			for (int q = 0; q < k; q++) {
-				vd piv = 1 / G[q + k * q];
+				vg piv;
+				FORG piv[g] = 1 / Gm[q + k * q][g];
 				for (int r = 0; r < k; r++) {
 					if (r == q)
 						continue;
-					vd m = G[r + k * q] * piv;
+					vg m;
+					FORG m[g] = Gm[r + k * q][g] * piv[g];
 					for (int cc = q; cc < k; cc++)
-						G[r + k * cc] -= m * G[q + k * cc];
+						FORG Gm[r + k * cc][g] -= m[g] * Gm[q + k * cc][g];
 					for (int cc = 0; cc < p; cc++)
-						H[r + k * cc] -= m * H[q + k * cc];
+						FORG H[r + k * cc][g] -= m[g] * H[q + k * cc][g];
 				}
 			}
 			for (int r = 0; r < k; r++) {
-				vd piv = 1 / G[r + k * r];
+				vg piv;
+				FORG piv[g] = 1 / Gm[r + k * r][g];
 				for (int cc = 0; cc < p; cc++)
-					H[r + k * cc] *= piv;
+					FORG H[r + k * cc][g] *= piv[g];
 			}
 		}
 		for (int q = 0; q < p; q++) {
-			vd x = X[2 * K[q]], y = X[2 * K[q] + 1];
-			for (int r = 0; r < k; r++) {
-				x -= X[2 * F[r]] * H[r + k * q];
-				y -= X[2 * F[r] + 1] * H[r + k * q];
-				g += H[r + k * q] * H[r + k * q];
+			vg x, y;
+			FORG {
+				x[g] = X[2 * K[q]][g];
+				y[g] = X[2 * K[q] + 1][g];
 			}
-			a += x * x;
-			b += x * y;
-			c += y * y;
+			for (int r = 0; r < k; r++)
+				FORG {
+					x[g] -= X[2 * F[r]][g] * H[r + k * q][g];
+					y[g] -= X[2 * F[r] + 1][g] * H[r + k * q][g];
+					gh[g] += H[r + k * q][g] * H[r + k * q][g];
+				}
+			FORG {
+				a[g] += x[g] * x[g];
+				b[g] += x[g] * y[g];
+				c[g] += y[g] * y[g];
+			}
 		}
-		/* with g = ||H||_F^2, no square root: (1 + ||H||)^2 <= 2 (1 + g), and
-		 * sqrt(tr) = ||Y||_F <= ||X||_F (1 + ||H||) <= ||X||_F (3 + g) / 2 */
-		vd delta = scale * 2 * (1 + g);
-		Q[f] = lambda_min(a, b, c, &tr);
-		E[f] = nx * (3 + g) * delta + delta * delta + tr * (16.0 * (p + 4) * EPS) * kappa + TINY;
-		hi = vsel(Q[f] + E[f] < hi, Q[f] + E[f], hi);
+		/* with gh = ||H||_F^2, no square root: (1 + ||H||)^2 <= 2 (1 + gh), and
+		 * sqrt(tr) = ||Y||_F <= ||X||_F (1 + ||H||) <= ||X||_F (3 + gh) / 2 */
+		FORG {
+			vd delta = scale[g] * 2 * (1 + gh[g]), tr;
+			Q[f][g] = lambda_min(a[g], b[g], c[g], &tr);
+			E[f][g] = nx[g] * (3 + gh[g]) * delta + delta * delta +
+			          tr * (16.0 * (p + 4) * EPS) * kappa[g] + TINY;
+			hi[g] = vsel(Q[f][g] + E[f][g] < hi[g], Q[f][g] + E[f][g], hi[g]);
+		}
 	}
-	return left_min(e, n, p, J, M, true, Q, E, hi, bad);
+	left_min(e, n, p, J, M, true, Q, E, hi, bad, best);
 }
-
-/* Few failure sets (one joint locked, n <= 5: set f locks joint f and
- * keeps the others in order), where screening every set as above costs
- * more than it saves.  Each lane takes the minimum over the sets as
- * all_min does, but computes exactly (set_sigma's arithmetic, lane for
- * lane) only the sets that can attain it:
- *
- * 1. Every set f gets cheap bounds, with no square root or division: a
- *    2 x 2 symmetric positive semidefinite matrix N_f whose smallest
- *    eigenvalue lambda_f is an increasing function of the set's exact
- *    sigma_f (below), det N_f >= lo_f, trace N_f <= th_f, and the mask
- *    can_f of the lanes where step 3's inequality holds.
- * 2. Each lane computes exactly the set that looks smallest (the least
- *    det/trace estimate), its matrix gathered from the lanes' sets with
- *    vsel, in one vector pass: best = that value.
- * 3. A set f is ruled out in a lane if B_f(best) < lambda_f, B_f a bound
- *    with B_f(best) < lambda_f => s1_f > best, s1_f the set's value as the
- *    exact path computes it (rounding errors included, below).  For a 2 x 2
- *    N with eigenvalues l1 <= l2 and B >= 0: B^2 < det N = l1 l2 and
- *    p(B) = B^2 - B trace N + det N = (B - l1) (B - l2) > 0 give B < l1
- *    (p(B) > 0 leaves B < l1 or B > l2, and B > l2 gives B^2 > l2^2 >=
- *    det N); with the bounds, B^2 < lo and B max(th - B, 0) < lo are
- *    enough.  Every bound carries a relative slack of 2^-30 or more (lo
- *    below, th, B and their terms above: the factors 1 - 2^-30, 1 + 2^-19,
- *    1 + 2 ETA, the constants over twice what the analysis needs) that
- *    covers the rounding of the few operations forming and comparing
- *    them, and TINY any underflow.
- * 4. While a lane has a set neither computed nor ruled out, the first such
- *    set of each lane is computed in one more vector pass (the lanes
- *    without one compute some set and ignore it), best lowered, and the
- *    rest tested again.
- *
- * So every set that a lane did not compute has s1_f > best >= the lane's
- * minimum over the sets it computed: that minimum is the minimum over all
- * sets.  On a lane that is not bad every s1_f is finite and >= +0 (sv2's
- * square roots of sums of squares, its s1 = n0 n1 / s0 with s0 > 0; never
- * -0 or NaN), so the minimum is one value with one bit pattern whatever
- * the order the sets are taken in, and ties (equal values, equal bits)
- * cannot matter: the result is all_min's, bit for bit.  A lane that is
- * bad is done again by ft_measure_eval_run; a lane must be bad wherever
- * that fails (a Cholesky pivot of some FM), which the dfm bounds check
- * for every set (conservatively: a false alarm only costs the redo).  A
- * set that the scalar path would compute by sv2_scaled (out of sv2's
- * range) and this path rules out is no exception: sv2_scaled is sv2 of
- * the matrix scaled by a power of two, exactly, with the same bound.
- *
- * sv2's error (linalg_impl.h, rows r0, r1 of the 2 x p matrix A, F =
- * ||A||_F, u = eps / 2, gamma_k = k u / (1 - k u)): q0, n0, c, d, the
- * residual e and n1 give the LQ factor L = [n0 0; d n1] of A up to
- * |n0 - ||r0||| <= gamma_(p+1) F, |d - d*| <= 3 gamma_(p+3) F and |n1 -
- * ||e*||| <= gamma_(3p+9) F (d*, e* with the exact c; |c| ||r0|| <=
- * ||r1||); sigma(L*) = sigma(A), so by Weyl sigma_min(L) is within
- * gamma_(7p+19) F of sigma_min(A), and hp, hq, s0 and s1 = n0 n1 / s0 give
- * sigma_min(L) to a relative gamma_8 (sums of non-negative terms, and
- * n0 - n1 rounded once).  So |s1 - sigma_min(A)| <= delta = 16 (p + 4)
- * eps F, over twice the 3.5 p + 14 eps F of the sum; underflow in the
- * squares adds at most sqrt(p) 2^-537 while F >= 2^-450 (sv2's range).
- *
- * kfm: N = FJ FJ^T, lambda = sigma_min(FJ)^2, trace = the kept squared
- * column norms tj, det N = the sum of the kept squared 2 x 2 minors
- * (Cauchy-Binet), each minor rounded to within 2.01 u (|x_a y_b| + |x_b
- * y_a|) <= 2^-51 (c_a + c_b) (c the squared column norms: 4 times the
- * bound), so lo = sum max(|minor| - that, 0)^2 (less the slack).  s1 > best where
- * sigma > best + delta, i.e. lambda > B = (1 + ETA) best^2 + (1 + 1/ETA)
- * delta^2 (>= (best + delta)^2 for any ETA > 0).
- *
- * dfm (p = 2, the 3-link arm): the set's matrix is Y = J_K M_KK^-1 =
- * Z / D with Z = J_K adj(M_KK) and D = det M_KK (2 x 2, no division),
- * det Z = m D (m = det J_K).  The exact path solves by Cholesky: its X =
- * Y^T satisfies (M_KK + dM) X = J_K^T with ||dM|| <= gamma_(3p+1) p
- * ||M_KK|| <= epsA ||M_KK||, epsA = 16 p eps (Higham, Theorem 10.4 and
- * ||R^T||R|| <= p ||A||), so while kappa epsA <= 1/2 (kappa <= tM^2 / D,
- * tM the trace of M_KK) ||X - Y^T|| <= 2 kappa epsA ||Y||_F, and with
- * sv2's delta on X, s1 >= sigma_min(Y) - (2 kappa epsA + 32 (p + 4) eps)
- * ||Y||_F.  Times D^2: s1 > best where D sigma_min(Z) > D^2 best + g
- * ||Z||_F, g = 2 epsA tM^2 + 32 (p + 4) eps D, so N = D^2 Z Z^T, det N =
- * m^2 D^6, trace N = D^2 ||Z||_F^2, B = (1 + ETA) D^4 best^2 + (1 + 1/ETA)
- * g^2 ||Z||_F^2, with D within 2^-51 (M_aa M_bb + M_ab^2) of its rounded
- * value (4 times 2.01 u that), and ||Z||_F^2 <= (1 + 2^-20) its rounded
- * value + 2^-78 tM^2 tj (each entry of Z within 2.01 u (|x_a| + |x_b|) tM,
- * |M_ab| < tM / 2; (a + b)^2 <= (1 + 2^-20) a^2 + (1 + 2^20) b^2).
- * The Cholesky of M_KK (the scalar path's, for every set) succeeds with
- * its pivots L_jj^2 > FT_PIVOT_MIN M_jj if M_aa, M_bb >= 2^-500 and D >=
- * 2^-36 (M_aa M_bb + M_ab^2): the second pivot is then >= (D - gamma_5
- * M_ab^2) / M_aa (1 - u) >= 1e-11 M_bb; a lane failing that test is bad.
- * (A set that is ruled out has D > 2 sqrt(1 + 1/ETA) epsA tM^2 > 8e-11
- * M_aa M_bb already, from B >= (1 + 1/ETA) g^2 ||Z||^2 < lambda_min(N) <=
- * D^2 ||Z||^2, so the test only keeps the argument independent of the
- * constants: no test case can tell it is there.) */
 
 #define ETA 0x1p-21
 #define EPSA(p) (16.0 * (p) * EPS)
@@ -504,35 +500,39 @@ INLINE vd dfm_screened(const ft_eval *e, int n, int p, int k, const vd *J, const
 INLINE vm vseli(vm m, vm a, vm b) { return (a & m) | (b & ~m); }
 INLINE vm spliti(long long x) { return (vm){x, x, x, x}; }
 
-/* Set pick's (per lane) value, lane by lane set_sigma's: column q of its
- * matrix is column q of J where pick > q, else column q + 1. */
-INLINE vd pick_sigma(int n, int p, vm pick, const vd *J, const vd *M, bool dyn, vm *bad)
+/* Set pick's (per lane) value, lane by lane set_sigma's (into s1):
+ * column q of its matrix is column q of J where pick > q, else column
+ * q + 1. */
+INLINE void pick_sigma(int n, int p, const mg pick, const vg *J, const vg *M, bool dyn, mg bad,
+                       vg s1)
 {
-	vm g[p];
-	vd s0, s1;
+	mg gq[p];
+	vg s0;
 
 	for (int q = 0; q < p; q++)
-		g[q] = pick > spliti(q);
+		FORG gq[q][g] = pick[g] > spliti(q);
 	if (dyn) {
-		vd A[p * p], X[2 * p], d[p];
-		for (int b = 0; b < p; b++) {
-			X[b] = vsel(g[b], J[2 * b], J[2 * b + 2]);
-			X[b + p] = vsel(g[b], J[2 * b + 1], J[2 * b + 3]);
-			d[b] = vsel(g[b], M[b * (n + 1)], M[(b + 1) * (n + 1)]);
-			for (int a = 0; a < p; a++)
-				A[a + p * b] = vsel(g[a], vsel(g[b], M[a + n * b], M[a + n * (b + 1)]),
-				                    vsel(g[b], M[a + 1 + n * b], M[a + 1 + n * (b + 1)]));
+		vg A[p * p], X[2 * p], d[p];
+		for (int b = 0; b < p; b++)
+			FORG {
+				vm gb = gq[b][g];
+				X[b][g] = vsel(gb, J[2 * b][g], J[2 * b + 2][g]);
+				X[b + p][g] = vsel(gb, J[2 * b + 1][g], J[2 * b + 3][g]);
+				d[b][g] = vsel(gb, M[b * (n + 1)][g], M[(b + 1) * (n + 1)][g]);
+				for (int a = 0; a < p; a++)
+					A[a + p * b][g] = vsel(gq[a][g], vsel(gb, M[a + n * b][g], M[a + n * (b + 1)][g]),
+					                       vsel(gb, M[a + 1 + n * b][g], M[a + 1 + n * (b + 1)][g]));
+			}
+		vdyn_from(p, A, X, d, s0, s1, bad);
+		return;
+	}
+	vg Jr[2 * p];
+	for (int q = 0; q < p; q++)
+		FORG {
+			Jr[2 * q][g] = vsel(gq[q][g], J[2 * q][g], J[2 * q + 2][g]);
+			Jr[2 * q + 1][g] = vsel(gq[q][g], J[2 * q + 1][g], J[2 * q + 3][g]);
 		}
-		vdyn_from(p, A, X, d, &s0, &s1, bad);
-		return s1;
-	}
-	vd Jr[2 * p];
-	for (int q = 0; q < p; q++) {
-		Jr[2 * q] = vsel(g[q], J[2 * q], J[2 * q + 2]);
-		Jr[2 * q + 1] = vsel(g[q], J[2 * q + 1], J[2 * q + 3]);
-	}
-	vsv2(p, Jr, Jr + 1, 2, &s0, &s1, bad);
-	return s1;
+	vsv2(p, Jr, Jr + 1, 2, s0, s1, bad);
 }
 
 /* The lanes where set f is ruled out by best (step 3 above). */
@@ -561,95 +561,111 @@ __attribute__((destructor)) static void print_passes(void)
 #define COUNT_PASSES(dyn, k) ((void)0)
 #endif
 
-/* all_min for one locked joint and n sets (n <= 5; dfm with p = 2 only). */
-INLINE vd few_min(int n, int p, const vd *J, const vd *M, bool dyn, vm *bad)
+/* all_min for one locked joint and n sets (n <= 5; dfm with p = 2 only),
+ * into best.  The two groups take their passes together: a group whose
+ * lanes are all done takes part in the other's with no lane active. */
+INLINE void few_min(int n, int p, const vg *J, const vg *M, bool dyn, mg bad, vg best)
 {
-	vd lo[n], th[n], al[n], be[n], num[n], den[n];
-	vm can[n], done[n];
+	vg lo[n], th[n], al[n], be[n], num[n], den[n];
+	mg can[n], done[n];
 
-	vd c[n];                        /* the squared column norms of J */
+	vg c[n];                        /* the squared column norms of J */
 
 	for (int q = 0; q < n; q++)
-		c[q] = J[2 * q] * J[2 * q] + J[2 * q + 1] * J[2 * q + 1];
+		FORG c[q][g] = J[2 * q][g] * J[2 * q][g] + J[2 * q + 1][g] * J[2 * q + 1][g];
 	if (dyn) {
-		for (int f = 0; f < n; f++) {   /* p = 2, n = 3: K = {a, b} */
-			int a = f == 0, b = f == 2 ? 1 : 2;
-			vd xa = J[2 * a], ya = J[2 * a + 1], xb = J[2 * b], yb = J[2 * b + 1];
-			vd maa = M[a * (n + 1)], mbb = M[b * (n + 1)], mab = M[a + n * b];
-			vd tj = c[a] + c[b], m = xa * yb - xb * ya, ml = vabs(m) - 0x1p-51 * tj;
-			ml = vsel(ml > splat(0), ml, splat(0));
-			vd mm = maa * mbb, m2 = mab * mab, tm = maa + mbb, tm2 = tm * tm;
-			vd pm = mm + m2, d = mm - m2, dlo = d - 0x1p-51 * pm, dhi = d + 0x1p-51 * pm;
-			*bad |= ~(dlo > 0x1p-36 * pm) | ~(maa >= splat(0x1p-500)) | ~(mbb >= splat(0x1p-500));
-			vd z00 = xa * mbb - xb * mab, z01 = xb * maa - xa * mab;
-			vd z10 = ya * mbb - yb * mab, z11 = yb * maa - ya * mab;
-			vd tz = z00 * z00 + z01 * z01 + z10 * z10 + z11 * z11;
-			vd tzh = (1 + 0x1p-19) * tz + 0x1p-77 * (tm2 * tj);
-			vd d3 = dlo * dlo * dlo, dh2 = dhi * dhi, g = (2 * EPSA(p)) * tm2 + (32.0 * (p + 4) * EPS) * dhi;
-			can[f] = (2 * EPSA(p)) * tm2 <= dlo;
-			lo[f] = (ml * ml) * (d3 * d3) * (1 - 0x1p-30) - TINY;
-			th[f] = dh2 * tzh;
-			al[f] = dh2 * dh2;
-			be[f] = ((1 + 1 / ETA) * (1 + 0x1p-20)) * (g * g) * tzh;
-			num[f] = m * m;
-			den[f] = tz;
-		}
+		for (int f = 0; f < n; f++)     /* p = 2, n = 3: K = {a, b} */
+			FORG {
+				int a = f == 0, b = f == 2 ? 1 : 2;
+				vd xa = J[2 * a][g], ya = J[2 * a + 1][g], xb = J[2 * b][g], yb = J[2 * b + 1][g];
+				vd maa = M[a * (n + 1)][g], mbb = M[b * (n + 1)][g], mab = M[a + n * b][g];
+				vd tj = c[a][g] + c[b][g], m = xa * yb - xb * ya, ml = vabs(m) - 0x1p-51 * tj;
+				ml = vsel(ml > splat(0), ml, splat(0));
+				vd mm = maa * mbb, m2 = mab * mab, tm = maa + mbb, tm2 = tm * tm;
+				vd pm = mm + m2, d = mm - m2, dlo = d - 0x1p-51 * pm, dhi = d + 0x1p-51 * pm;
+				bad[g] |= ~(dlo > 0x1p-36 * pm) | ~(maa >= splat(0x1p-500)) | ~(mbb >= splat(0x1p-500));
+				vd z00 = xa * mbb - xb * mab, z01 = xb * maa - xa * mab;
+				vd z10 = ya * mbb - yb * mab, z11 = yb * maa - ya * mab;
+				vd tz = z00 * z00 + z01 * z01 + z10 * z10 + z11 * z11;
+				vd tzh = (1 + 0x1p-19) * tz + 0x1p-77 * (tm2 * tj);
+				vd d3 = dlo * dlo * dlo, dh2 = dhi * dhi;
+				vd gg = (2 * EPSA(p)) * tm2 + (32.0 * (p + 4) * EPS) * dhi;
+				can[f][g] = (2 * EPSA(p)) * tm2 <= dlo;
+				lo[f][g] = (ml * ml) * (d3 * d3) * (1 - 0x1p-30) - TINY;
+				th[f][g] = dh2 * tzh;
+				al[f][g] = dh2 * dh2;
+				be[f][g] = ((1 + 1 / ETA) * (1 + 0x1p-20)) * (gg * gg) * tzh;
+				num[f][g] = m * m;
+				den[f][g] = tz;
+			}
 	} else {
-		vd mn[n * n], ml[n * n];
+		vg mn[n * n], ml[n * n];
 		for (int a = 0; a < n; a++)
-			for (int b = a + 1; b < n; b++) {
-				vd m = J[2 * a] * J[2 * b + 1] - J[2 * b] * J[2 * a + 1];
-				vd l = vabs(m) - 0x1p-51 * (c[a] + c[b]);
-				l = vsel(l > splat(0), l, splat(0));
-				mn[a + n * b] = m * m;
-				ml[a + n * b] = l * l;
+			for (int b = a + 1; b < n; b++)
+				FORG {
+					vd m = J[2 * a][g] * J[2 * b + 1][g] - J[2 * b][g] * J[2 * a + 1][g];
+					vd l = vabs(m) - 0x1p-51 * (c[a][g] + c[b][g]);
+					l = vsel(l > splat(0), l, splat(0));
+					mn[a + n * b][g] = m * m;
+					ml[a + n * b][g] = l * l;
+				}
+		for (int f = 0; f < n; f++)
+			FORG {
+				vd tj = splat(0), dt = splat(0), dl = splat(0);
+				for (int a = 0; a < n; a++) {
+					if (a == f)
+						continue;
+					tj += c[a][g];
+					for (int b = a + 1; b < n; b++)
+						if (b != f) {
+							dt += mn[a + n * b][g];
+							dl += ml[a + n * b][g];
+						}
+				}
+				can[f][g] = ~spliti(0);
+				lo[f][g] = dl * (1 - 0x1p-30) - TINY;
+				th[f][g] = (1 + 0x1p-30) * tj;
+				al[f][g] = splat(1);
+				be[f][g] = ((1 + 1 / ETA) * (1 + 0x1p-20) * (16.0 * (p + 4) * EPS) *
+				            (16.0 * (p + 4) * EPS)) * tj;
+				num[f][g] = dt;
+				den[f][g] = tj;
 			}
-		for (int f = 0; f < n; f++) {
-			vd tj = splat(0), dt = splat(0), dl = splat(0);
-			for (int a = 0; a < n; a++) {
-				if (a == f)
-					continue;
-				tj += c[a];
-				for (int b = a + 1; b < n; b++)
-					if (b != f) {
-						dt += mn[a + n * b];
-						dl += ml[a + n * b];
-					}
-			}
-			can[f] = ~spliti(0);
-			lo[f] = dl * (1 - 0x1p-30) - TINY;
-			th[f] = (1 + 0x1p-30) * tj;
-			al[f] = splat(1);
-			be[f] = ((1 + 1 / ETA) * (1 + 0x1p-20) * (16.0 * (p + 4) * EPS) * (16.0 * (p + 4) * EPS)) * tj;
-			num[f] = dt;
-			den[f] = tj;
-		}
 	}
 	/* step 2: the least num / den, the first one of equals */
-	vm pick = spliti(0), act = ~spliti(0);
-	vd bn = num[0], bd = den[0], best = splat(INFINITY);
-	for (int f = 1; f < n; f++) {
-		vm lt = num[f] * bd < bn * den[f];
-		pick = vseli(lt, spliti(f), pick);
-		bn = vsel(lt, num[f], bn);
-		bd = vsel(lt, den[f], bd);
+	mg pick, act;
+	FORG {
+		vd bn = num[0][g], bd = den[0][g];
+		pick[g] = spliti(0);
+		act[g] = ~spliti(0);
+		best[g] = splat(INFINITY);
+		for (int f = 1; f < n; f++) {
+			vm lt = num[f][g] * bd < bn * den[f][g];
+			pick[g] = vseli(lt, spliti(f), pick[g]);
+			bn = vsel(lt, num[f][g], bn);
+			bd = vsel(lt, den[f][g], bd);
+		}
 	}
 	for (int f = 0; f < n; f++)
-		done[f] = spliti(0);
+		FORG done[f][g] = spliti(0);
 	for (int pass = 1;; pass++) {
-		vd s1 = pick_sigma(n, p, pick, J, M, dyn, bad);
-		best = vsel(act & (s1 < best), s1, best);
-		for (int f = 0; f < n; f++)
-			done[f] |= act & (pick == spliti(f));
-		act = spliti(0);
-		for (int f = n - 1; f >= 0; f--) {      /* step 4: each lane's first set left */
-			vm left = ~done[f] & ~*bad & ~ruled_out(best, lo[f], th[f], al[f], be[f], can[f]);
-			pick = vseli(left, spliti(f), pick);
-			act |= left;
+		vg s1;
+		pick_sigma(n, p, pick, J, M, dyn, bad, s1);
+		FORG {
+			best[g] = vsel(act[g] & (s1[g] < best[g]), s1[g], best[g]);
+			for (int f = 0; f < n; f++)
+				done[f][g] |= act[g] & (pick[g] == spliti(f));
+			act[g] = spliti(0);
+			for (int f = n - 1; f >= 0; f--) {      /* step 4: each lane's first set left */
+				vm left = ~done[f][g] & ~bad[g] &
+				          ~ruled_out(best[g], lo[f][g], th[f][g], al[f][g], be[f][g], can[f][g]);
+				pick[g] = vseli(left, spliti(f), pick[g]);
+				act[g] |= left;
+			}
 		}
-		if (!(act[0] | act[1] | act[2] | act[3])) {
+		if (!any(act)) {
 			COUNT_PASSES(dyn, pass);
-			return best;
+			return;
 		}
 	}
 }
@@ -712,127 +728,155 @@ struct prefix {
 	int unwanted[FT_NMEASURES], nunwanted;  /* not requested */
 };
 
-/* The measures at W configurations, t the angles of joint j: into v[m],
- * and the lanes to do again into *bad. */
+/* The measures at G groups of W configurations, t the angles of joint j:
+ * into v[m], and the lanes to do again into bad. */
 INLINE void group(const ft_eval *e, int n, int p, int j, const struct prefix *pre,
-                  const double *theta, struct ft_trig *tc, vd t, vd v[FT_NMEASURES], vm *bad)
+                  const double *theta, struct ft_trig *tc, const vg t, vg v[FT_NMEASURES], mg bad)
 {
 	const ft_chain *c = &e->cs;
 	const unsigned want = e->want;
 	const unsigned dyn = 1u << FT_DM | 1u << FT_DMANIP | 1u << FT_DCOND;
-	vd pos[2 * n + 2], dir[2 * n], J[2 * n], M[n * n];
-	vd a = splat(pre->a), x = splat(pre->x), y = splat(pre->y), s0, s1;
+	vg pos[2 * n + 2], dir[2 * n], J[2 * n], M[n * n], s0, s1;
 	int nsub = p == n - 1 ? n : e->nsub, all[n], buf[p];
 
-	*bad = not_finite(t);
-	for (int i = 0; i < j; i++) {
-		pos[2 * i] = splat(pre->pos[2 * i]);
-		pos[2 * i + 1] = splat(pre->pos[2 * i + 1]);
-		dir[2 * i] = splat(pre->dir[2 * i]);
-		dir[2 * i + 1] = splat(pre->dir[2 * i + 1]);
-	}
-	pos[2 * j] = x;
-	pos[2 * j + 1] = y;
-	vd ca = splat(0), sa = splat(0);
-	for (int i = j; i < n; i++) {
-		vd b = a + (i == j ? t : splat(theta[i]));
-		vm same = (vm)b == (vm)a;
-		/* a joint at 0 leaves the angle as it was, bit for bit: the same sine and cosine */
-		if (i == j || !(same[0] & same[1] & same[2] & same[3]))
-			for (int l = 0; l < W; l++) {
-				double cl, sl;
-				trig(tc, b[l], &cl, &sl);
-				ca[l] = cl;
-				sa[l] = sl;
-			}
-		a = b;
-		x += c->length[i] * ca;
-		y += c->length[i] * sa;
-		pos[2 * i + 2] = x;
-		pos[2 * i + 3] = y;
-		dir[2 * i] = ca;
-		dir[2 * i + 1] = sa;
-	}
-	for (int q = 0; q < n; q++) {   /* ft_jacobian_from */
-		J[2 * q] = -(pos[2 * n + 1] - pos[2 * q + 1]);
-		J[2 * q + 1] = pos[2 * n] - pos[2 * q];
-	}
-	if (want & (dyn | 1u << FT_DFM)) {      /* ft_inertia_from */
-		vd cx[n], cy[n];
-		for (int i = 0; i < n; i++) {
-			cx[i] = pos[2 * i] + c->com[i] * dir[2 * i];
-			cy[i] = pos[2 * i + 1] + c->com[i] * dir[2 * i + 1];
+	FORG {
+		vd a = splat(pre->a), x = splat(pre->x), y = splat(pre->y);
+		bad[g] = not_finite(t[g]);
+		for (int i = 0; i < j; i++) {
+			pos[2 * i][g] = splat(pre->pos[2 * i]);
+			pos[2 * i + 1][g] = splat(pre->pos[2 * i + 1]);
+			dir[2 * i][g] = splat(pre->dir[2 * i]);
+			dir[2 * i + 1][g] = splat(pre->dir[2 * i + 1]);
 		}
+		pos[2 * j][g] = x;
+		pos[2 * j + 1][g] = y;
+		vd ca = splat(0), sa = splat(0);
+		for (int i = j; i < n; i++) {
+			vd b = a + (i == j ? t[g] : splat(theta[i]));
+			vm same = (vm)b == (vm)a;
+			/* a joint at 0 leaves the angle as it was, bit for bit: the same sine and cosine */
+			if (i == j || !(same[0] & same[1] & same[2] & same[3]))
+				for (int l = 0; l < W; l++) {
+					double cl, sl;
+					trig(tc, b[l], &cl, &sl);
+					ca[l] = cl;
+					sa[l] = sl;
+				}
+			a = b;
+			x += c->length[i] * ca;
+			y += c->length[i] * sa;
+			pos[2 * i + 2][g] = x;
+			pos[2 * i + 3][g] = y;
+			dir[2 * i][g] = ca;
+			dir[2 * i + 1][g] = sa;
+		}
+	}
+	for (int q = 0; q < n; q++)     /* ft_jacobian_from */
+		FORG {
+			J[2 * q][g] = -(pos[2 * n + 1][g] - pos[2 * q + 1][g]);
+			J[2 * q + 1][g] = pos[2 * n][g] - pos[2 * q][g];
+		}
+	if (want & (dyn | 1u << FT_DFM)) {      /* ft_inertia_from */
+		vg cx[n], cy[n];
+		for (int i = 0; i < n; i++)
+			FORG {
+				cx[i][g] = pos[2 * i][g] + c->com[i] * dir[2 * i][g];
+				cy[i][g] = pos[2 * i + 1][g] + c->com[i] * dir[2 * i + 1][g];
+			}
 		for (int q = 0; q < n; q++)
 			for (int k = q; k < n; k++) {
-				vd s = splat(0);
-				for (int i = k; i < n; i++) {
-					vd dxj = cx[i] - pos[2 * q], dyj = cy[i] - pos[2 * q + 1];
-					vd dxk = cx[i] - pos[2 * k], dyk = cy[i] - pos[2 * k + 1];
-					s += c->mass[i] * (dxj * dxk + dyj * dyk) + c->inertia[i];
-				}
-				M[q + n * k] = M[k + n * q] = s;
+				vg s;
+				FORG s[g] = splat(0);
+				for (int i = k; i < n; i++)
+					FORG {
+						vd dxj = cx[i][g] - pos[2 * q][g], dyj = cy[i][g] - pos[2 * q + 1][g];
+						vd dxk = cx[i][g] - pos[2 * k][g], dyk = cy[i][g] - pos[2 * k + 1][g];
+						s[g] += c->mass[i] * (dxj * dxk + dyj * dyk) + c->inertia[i];
+					}
+				FORG M[q + n * k][g] = M[k + n * q][g] = s[g];
 			}
 	}
 	if (want & (1u << FT_KM | 1u << FT_MANIP | 1u << FT_COND)) {
-		vsv2(n, J, J + 1, 2, &s0, &s1, bad);
-		v[FT_KM] = s1;
-		v[FT_MANIP] = s0 * s1;
-		if (want & 1u << FT_COND)       /* a division: only when asked for */
-			v[FT_COND] = vsel(s1 > splat(0), s0 / s1, splat(INFINITY));
+		vsv2(n, J, J + 1, 2, s0, s1, bad);
+		FORG {
+			v[FT_KM][g] = s1[g];
+			v[FT_MANIP][g] = s0[g] * s1[g];
+			if (want & 1u << FT_COND)       /* a division: only when asked for */
+				v[FT_COND][g] = vsel(s1[g] > splat(0), s0[g] / s1[g], splat(INFINITY));
+		}
 	}
 	if (want & dyn) {
 		for (int q = 0; q < n; q++)
 			all[q] = q;
-		vsvals_dyn(n, n, all, J, M, &s0, &s1, bad);
-		v[FT_DM] = s1;
-		v[FT_DMANIP] = s0 * s1;
-		if (want & 1u << FT_DCOND)
-			v[FT_DCOND] = vsel(s1 > splat(0), s0 / s1, splat(INFINITY));
+		vsvals_dyn(n, n, all, J, M, s0, s1, bad);
+		FORG {
+			v[FT_DM][g] = s1[g];
+			v[FT_DMANIP][g] = s0[g] * s1[g];
+			if (want & 1u << FT_DCOND)
+				v[FT_DCOND][g] = vsel(s1[g] > splat(0), s0[g] / s1[g], splat(INFINITY));
+		}
 	}
-	if (want & 1u << FT_KFM)
-		v[FT_KFM] = nsub >= FT_SCREEN_MIN ? kfm_screened(e, n, p, n - p, J, bad)
-		          : p == n - 1 ? few_min(n, p, J, M, false, bad)
-		          : all_min(e, n, p, nsub, J, M, false, buf, bad);
+	if (want & 1u << FT_KFM) {
+		if (nsub >= FT_SCREEN_MIN)
+			kfm_screened(e, n, p, n - p, J, bad, v[FT_KFM]);
+		else if (p == n - 1)
+			few_min(n, p, J, M, false, bad, v[FT_KFM]);
+		else
+			all_min(e, n, p, nsub, J, M, false, buf, bad, v[FT_KFM]);
+	}
 	if (p == 2 && (want & 1u << FT_KDET)) {  /* FJ square: ft_measure_eval_create asks it */
 		for (int f = 0; f < nsub; f++) {
 			const int *keep = working(e, n, p, f, buf);
-			const vd *u = J + 2 * keep[0], *w = J + 2 * keep[1];
-			vd d = vabs(u[0] * w[1] - w[0] * u[1]);
-			v[FT_KDET] = f == 0 ? d : vsel(d < v[FT_KDET], d, v[FT_KDET]);
+			FORG {
+				vd u0 = J[2 * keep[0]][g], u1 = J[2 * keep[0] + 1][g];
+				vd w0 = J[2 * keep[1]][g], w1 = J[2 * keep[1] + 1][g];
+				vd d = vabs(u0 * w1 - w0 * u1);
+				v[FT_KDET][g] = f == 0 ? d : vsel(d < v[FT_KDET][g], d, v[FT_KDET][g]);
+			}
 		}
 	}
 	if (want & 1u << FT_RFM) {          /* measure.c's rfm_run */
-		vd m2[n * n], all = splat(0), tr = splat(0);
+		vg m2[n * n], sum, tr, floor;
+		mg live;
+		FORG sum[g] = tr[g] = splat(0);
 		for (int q = 0; q < n; q++)
-			tr += J[2 * q] * J[2 * q] + J[2 * q + 1] * J[2 * q + 1];
-		vd floor = FT_RFM_SINGULAR * n * DBL_EPSILON * tr;
+			FORG tr[g] += J[2 * q][g] * J[2 * q][g] + J[2 * q + 1][g] * J[2 * q + 1][g];
+		FORG floor[g] = FT_RFM_SINGULAR * n * DBL_EPSILON * tr[g];
 		for (int i = 0; i < n; i++)
-			for (int q = i + 1; q < n; q++) {
-				vd d = J[2 * i] * J[2 * q + 1] - J[2 * q] * J[2 * i + 1];
-				m2[i * n + q] = d * d;
-				all += m2[i * n + q];
-			}
-		vm live = all > floor * floor;
+			for (int q = i + 1; q < n; q++)
+				FORG {
+					vd d = J[2 * i][g] * J[2 * q + 1][g] - J[2 * q][g] * J[2 * i + 1][g];
+					m2[i * n + q][g] = d * d;
+					sum[g] += m2[i * n + q][g];
+				}
+		FORG live[g] = sum[g] > floor[g] * floor[g];
 		for (int f = 0; f < nsub; f++) {
 			const int *keep = working(e, n, p, f, buf);
-			vd kept = splat(0);
-			for (int a = 0; a < p; a++)
-				for (int b = a + 1; b < p; b++)
-					kept += m2[keep[a] * n + keep[b]];
-			vd rho = vsel(live, vsqrt(kept / all), splat(NAN));
-			v[FT_RFM] = f == 0 ? rho : vsel(rho < v[FT_RFM], rho, v[FT_RFM]);
+			FORG {
+				vd kept = splat(0);
+				for (int a = 0; a < p; a++)
+					for (int b = a + 1; b < p; b++)
+						kept += m2[keep[a] * n + keep[b]][g];
+				vd rho = vsel(live[g], vsqrt(kept / sum[g]), splat(NAN));
+				v[FT_RFM][g] = f == 0 ? rho : vsel(rho < v[FT_RFM][g], rho, v[FT_RFM][g]);
+			}
 		}
 	}
-	if (want & 1u << FT_DFM)
-		v[FT_DFM] = nsub >= FT_SCREEN_MIN ? dfm_screened(e, n, p, n - p, J, M, bad)
-		          : p == 2 && n == 3 ? few_min(n, p, J, M, true, bad)
-		          : all_min(e, n, p, nsub, J, M, true, buf, bad);
+	if (want & 1u << FT_DFM) {
+		if (nsub >= FT_SCREEN_MIN)
+			dfm_screened(e, n, p, n - p, J, M, bad, v[FT_DFM]);
+		else if (p == 2 && n == 3)
+			few_min(n, p, J, M, true, bad, v[FT_DFM]);
+		else
+			all_min(e, n, p, nsub, J, M, true, buf, bad, v[FT_DFM]);
+	}
 	for (int q = 0; q < pre->nscaled; q++) {         /* measure.c's unscale_all */
 		int m = pre->scaled[q];
-		vd s = v[m], r = s * e->fx[m];
-		*bad |= (~not_finite(s) & (vabs(r) == splat(INFINITY))) | ((r == splat(0)) & (s != splat(0)));
-		v[m] = r;
+		FORG {
+			vd s = v[m][g], r = s * e->fx[m];
+			bad[g] |= (~not_finite(s) & (vabs(r) == splat(INFINITY))) | ((r == splat(0)) & (s != splat(0)));
+			v[m][g] = r;
+		}
 	}
 }
 
@@ -861,31 +905,32 @@ INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const
 		pre.dir[2 * i] = ca;
 		pre.dir[2 * i + 1] = sa;
 	}
-	for (long i0 = 0; i0 < count; i0 += W) {
-		int lanes = count - i0 < W ? (int)(count - i0) : W;
-		vd tv, v[FT_NMEASURES];
-		vm bad;
-		if (lanes == W)
-			memcpy(&tv, t + i0, sizeof tv);
-		else
-			for (int l = 0; l < W; l++)
-				tv[l] = t[i0 + (l < lanes ? l : lanes - 1)];
-		/* the next group's entries of the cache on their way (its link
+	for (long i0 = 0; i0 < count; i0 += G * W) {
+		long lanes = count - i0 < G * W ? count - i0 : G * W;
+		vg tv, v[FT_NMEASURES];
+		mg bad;
+		if (lanes == G * W)
+			memcpy(tv, t + i0, sizeof tv);
+		else            /* the last configuration again in the lanes past the row */
+			FORG for (int l = 0; l < W; l++)
+				tv[g][l] = t[i0 + (W * g + l < lanes ? W * g + l : lanes - 1)];
+		/* the next step's entries of the cache on their way (its link
 		 * angles as group() forms them): the cache is larger than L2 */
-		for (long i = i0 + W; tc && i < i0 + 2 * W && i < count; i++) {
+		for (long i = i0 + G * W; tc && i < i0 + 2 * G * W && i < count; i++) {
 			double b = pre.a + t[i];
 			__builtin_prefetch(trig_slot(tc, trig_key(b)));
 			for (int q = j + 1; q < n; q++)
 				__builtin_prefetch(trig_slot(tc, trig_key(b += theta[q])));
 		}
-		group(e, n, p, j, &pre, theta, tc, tv, v, &bad);
+		group(e, n, p, j, &pre, theta, tc, tv, v, bad);
 		/* each of the FT_NMEASURES stored once, 0 where not requested (a
 		 * memset of them first took 7 % of a sweep's time, in rep stos) */
 		for (int q = 0; q < pre.nunwanted; q++)
-			v[pre.unwanted[q]] = splat(0);
+			FORG v[pre.unwanted[q]][g] = splat(0);
 		for (int l = 0; l < lanes; l++) {
 			double *out = values + (i0 + l) * FT_NMEASURES;
-			if (bad[l]) {
+			int g = l / W, lw = l % W;
+			if (bad[g][lw]) {
 				th[j] = t[i0 + l];
 				ft_status st = ft_measure_eval_run(e, th, r);
 				if (st != FT_OK) {
@@ -894,10 +939,10 @@ INLINE ft_status row(ft_eval *e, int n, int p, const double *theta, int j, const
 				}
 				for (int m = 0; m < FT_NMEASURES; m++)
 					if (e->want & 1u << m)
-						v[m][l] = r->value[m];
+						v[m][g][lw] = r->value[m];
 			}
 			for (int m = 0; m < FT_NMEASURES; m++)
-				out[m] = v[m][l];
+				out[m] = v[m][g][lw];
 		}
 	}
 	*done = count;
