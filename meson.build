@@ -53,11 +53,13 @@ cli_inc = include_directories('src/cli')
 # The row kernel once more for AVX2 on x86-64, chosen at run time.  Not in
 # a sanitizer build: there the baseline kernel runs on every machine, so
 # that on one with AVX2 the test suite runs both (the plain build the AVX2
-# one), and the kernel, the longest file to compile (a minute under the
-# sanitizers), is compiled once.  In the fuzz build, whose harnesses
-# (parsers) evaluate no measure, it is compiled without its
-# specializations too (two minutes per copy before, instrumented).
-row_args = fuzz_opt.allowed() ? ['-DFT_ROW_GENERIC_ONLY'] : []
+# one), and the kernel, the longest file to compile, is compiled once.
+# Under the sanitizers (and in the fuzz build, whose harnesses evaluate no
+# measure) it is compiled without its specializations: the general code
+# takes every arm through the same paths, with sizes that are variables,
+# and instrumented the specializations took two minutes to compile, most
+# of the sanitizer build's time.
+row_args = fuzz_opt.allowed() or get_option('b_sanitize') != 'none' ? ['-DFT_ROW_GENERIC_ONLY'] : []
 row_libs = []
 if host_machine.cpu_family() == 'x86_64' and cc.has_argument('-mavx2') and get_option('b_sanitize') == 'none'
   row_args += ['-DFT_ROW_AVX2']

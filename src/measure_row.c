@@ -962,8 +962,8 @@ ft_status FT_ROW_NAME(ft_measure_row_, FT_ROW_SUFFIX)(ft_eval *e, const double *
 	/* the usual arms, one joint locked, with every size a constant; then
 	 * any other.  (8 links with two locked as constants took a third fewer
 	 * instructions for dfm, but more than doubled this file's compile time.)
-	 * FT_ROW_GENERIC_ONLY (the fuzz build, whose harnesses evaluate no
-	 * measure) keeps the general case alone, a quarter of the code. */
+	 * FT_ROW_GENERIC_ONLY (the sanitizer and fuzz builds, meson.build)
+	 * keeps the general case alone, a quarter of the code. */
 #ifndef FT_ROW_GENERIC_ONLY
 	if (n == 3 && p == 2)
 		return row(e, 3, 2, theta, j, t, count, values, done, r);
