@@ -116,7 +116,7 @@ static double orthogonalize(int n, const double *Q, int have, double *v)
  * deficient. */
 static bool null_space(int n, const double *J0, double *N)
 {
-	double Q[MAXN * (MAXN + 2)];    /* the basis so far, row space first */
+	double Q[MAXN * (MAXN + 2)] = {0};      /* the basis so far, row space first (= {0}: GCC 12 saw a read before the first write) */
 	int have = 0;
 	bool used[MAXN] = {false};
 

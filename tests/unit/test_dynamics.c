@@ -35,7 +35,7 @@
 
 static void tip(const ft_chain *c, const double *theta, double x[2])
 {
-	double p[2 * MAXN + 2];
+	double p[2 * MAXN + 2] = {0};  /* (GCC 12 cannot see test_arm fill it) */
 	test_arm(c, theta, NULL, NULL, p, NULL);
 	x[0] = p[2 * c->n];
 	x[1] = p[2 * c->n + 1];
