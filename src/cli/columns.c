@@ -247,12 +247,18 @@ size_t cli_cols_text(char *buf, const cli_cols *c, const ft_eval *e, const doubl
 	char sep = cli_cols_sep(c), *p = buf;
 
 	if (c->end) {
-		p = put(p, c, sep, x[0]);
-		p = put(p, c, sep, x[1]);
+		p += cli_number_g_pair(p, sep, x[0] + 0.0, x[1] + 0.0, c->precision);
 		p = put(p, c, sep, hypot(x[0], x[1]));
 	}
 	for (int i = 0; i < c->nmeasures; i++) {
 		int m = c->measure[i];
+		if (i + 1 < c->nmeasures && !expanded(c, m) && !expanded(c, c->measure[i + 1])) {
+			/* two plain columns at once (+ 0.0: no "-0") */
+			p += cli_number_g_pair(p, sep, r->value[m] + 0.0, r->value[c->measure[i + 1]] + 0.0,
+			                       c->precision);
+			i++;
+			continue;
+		}
 		p = put(p, c, sep, r->value[m]);
 		if (expanded(c, m)) {
 			for (int s = 0; s < ft_measure_eval_nsubsets(e); s++)

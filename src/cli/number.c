@@ -305,6 +305,31 @@ size_t cli_number_g_room(char *buf, double v, int precision)
 {
 	return number_g(buf, v, precision, 1);
 }
+
+/* Both numbers' digits first, then both layouts: the two chains of
+ * multiplications, independent, overlap in the processor (about 10 %
+ * faster than one number after the other, tests/bench/bench_number.c). */
+size_t cli_number_g_pair(char *buf, char sep, double v0, double v1, int precision)
+{
+	uint64_t m0 = 0, m1 = 0, d0 = 0, d1 = 0;
+	int e0 = 0, e1 = 0, x0 = 0, x1 = 0, P = precision;
+	size_t neg0, neg1;
+	int k0 = decode(v0, &m0, &e0, &neg0), k1 = decode(v1, &m1, &e1, &neg1);
+	char *p = buf;
+
+	/* (| rather than ||: both tests at once, no branch between them) */
+	if ((k0 != 1) | (k1 != 1) | (P < 1) | (P > 17) ||
+	    (round_digits(m0, e0, P, 0, &d0, &x0) | round_digits(m1, e1, P, 0, &d1, &x1))) {
+		*p++ = sep;             /* a zero, infinity or NaN, a precision out of range, a near tie */
+		p += number_g(p, v0, P, 1);
+		*p++ = sep;
+		return (size_t)(p - buf) + number_g(p, v1, P, 1);
+	}
+	*p++ = sep;
+	p += layout(p, neg0, d0, x0, P, 1);
+	*p++ = sep;
+	return (size_t)(p - buf) + layout(p, neg1, d1, x1, P, 1);
+}
 #else
 size_t cli_number_g(char *buf, double v, int precision)
 {
@@ -314,5 +339,15 @@ size_t cli_number_g(char *buf, double v, int precision)
 size_t cli_number_g_room(char *buf, double v, int precision)
 {
 	return fallback(buf, v, precision);
+}
+
+size_t cli_number_g_pair(char *buf, char sep, double v0, double v1, int precision)
+{
+	size_t n0;
+
+	buf[0] = sep;
+	n0 = 1 + fallback(buf + 1, v0, precision);
+	buf[n0] = sep;
+	return n0 + 1 + fallback(buf + n0 + 1, v1, precision);
 }
 #endif

@@ -21,4 +21,12 @@ size_t cli_number_g(char *buf, double v, int precision);
  * (tests/bench/bench_number.c). */
 size_t cli_number_g_room(char *buf, double v, int precision);
 
+/* sep, v0, sep, v1 into buf: the same bytes and length as
+ *   buf[0] = sep; n = 1 + cli_number_g_room(buf + 1, v0, precision);
+ *   buf[n] = sep; n += 1 + cli_number_g_room(buf + n + 1, v1, precision);
+ * with the same room (CLI_NUMBER_ROOM bytes from where each number
+ * starts), about 10 % faster: the two numbers' digits are worked out
+ * together. */
+size_t cli_number_g_pair(char *buf, char sep, double v0, double v1, int precision);
+
 #endif

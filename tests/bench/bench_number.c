@@ -1,5 +1,5 @@
-/* Nanoseconds per number for cli_number_g, cli_number_g_room and
- * strfromd, side by side, each writing numbers one after another along a
+/* Nanoseconds per number for cli_number_g, cli_number_g_room,
+ * cli_number_g_pair (two numbers a call) and strfromd, side by side, each writing numbers one after another along a
  * line as a text sweep does, at %.10g and %.17g, on magnitudes 10^-17..10^3 (log-uniform, either
  * sign) and on random finite bit patterns; the median of 9 passes over
  * 2^20 values.  Prints figures; asserts nothing (meson test --benchmark). */
@@ -67,17 +67,34 @@ static double pass(format_fn *f, const double *v, int precision, size_t *sink)
 	return (now() - t0) * 1e9 / N;
 }
 
+/* The same with cli_number_g_pair, two numbers a call (f NULL). */
+static double pass_pairs(format_fn *f, const double *v, int precision, size_t *sink)
+{
+	static char line[4096 + 2 * CLI_NUMBER_ROOM];
+	size_t at = 0;
+	double t0 = now();
+
+	(void)f;
+	for (int i = 0; i < N; i += 2) {
+		at += cli_number_g_pair(line + at, ' ', v[i], v[i + 1], precision);
+		if (at > 4096 - 64)
+			at = 0;
+	}
+	*sink += at + (unsigned char)line[0];
+	return (now() - t0) * 1e9 / N;
+}
+
 /* Medians over RUNS passes of each of the NF functions, taking turns so
  * that a busy spell of the machine weighs on all alike. */
-#define NF 3
+#define NF 4
 static void compare(const double *v, int precision, double med[NF], size_t *sink)
 {
-	format_fn *const fn[NF] = {cli_number_g, cli_number_g_room, via_strfromd};
+	format_fn *const fn[NF] = {cli_number_g, cli_number_g_room, NULL, via_strfromd};
 	double t[NF][RUNS];
 
 	for (int run = 0; run < RUNS; run++)
 		for (int k = 0; k < NF; k++)
-			t[k][run] = pass(fn[k], v, precision, sink);
+			t[k][run] = (fn[k] ? pass : pass_pairs)(fn[k], v, precision, sink);
 	for (int k = 0; k < NF; k++) {
 		qsort(t[k], RUNS, sizeof t[k][0], cmp);
 		med[k] = t[k][RUNS / 2];
@@ -105,15 +122,15 @@ int main(void)
 		} while (!isfinite(*w));
 	}
 	printf("ns per number, median of %d passes over %d values\n", RUNS, N);
-	printf("  %-34s %12s %17s %10s %8s\n", "values", "cli_number_g", "cli_number_g_room",
-	       "strfromd", "speed-up (room)");
+	printf("  %-28s %12s %17s %17s %9s %s\n", "values", "cli_number_g", "cli_number_g_room",
+	       "cli_number_g_pair", "strfromd", "speed-up: g, room, pair");
 	for (int set = 0; set < 2; set++) {
 		for (int p = 10; p <= 17; p += 7) {
 			double t[NF];
 			compare(v + set * N, p, t, &sink);
-			printf("  %%.%dg, %-28s %12.1f %17.1f %10.1f %7.1fx (%.1fx)\n", p,
-			       set ? "random bit patterns" : "|v| in 1e-17..1e3", t[0], t[1], t[2],
-			       t[2] / t[0], t[2] / t[1]);
+			printf("  %%.%dg, %-22s %12.1f %17.1f %17.1f %9.1f %.1fx, %.1fx, %.1fx\n", p,
+			       set ? "random bit patterns" : "|v| in 1e-17..1e3", t[0], t[1], t[2], t[3],
+			       t[3] / t[0], t[3] / t[1], t[3] / t[2]);
 		}
 	}
 	fprintf(stderr, "(checksum %zu)\n", sink);

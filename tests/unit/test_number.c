@@ -1,4 +1,5 @@
-/* cli_number_g and cli_number_g_room against glibc's snprintf "%.*g",
+/* cli_number_g, cli_number_g_room and cli_number_g_pair (each number
+ * with the one checked before it) against glibc's snprintf "%.*g",
  * byte for byte, at every precision 1..17: special values, powers of ten
  * and the rounding boundaries next to them, exact ties, decimals next to
  * ties, and random bit patterns, subnormals, integers and table-like
@@ -46,12 +47,33 @@ static double from_bits(uint64_t b)
 	return v;
 }
 
+/* cli_number_g_pair(u, v): the bytes of snprintf " %.*g %.*g", nothing
+ * written before the buffer nor from CLI_NUMBER_ROOM bytes past the second
+ * number's start on. */
+static void check_pair(double u, double v, int p)
+{
+	char want[128], room[1 + 2 * CLI_NUMBER_ROOM + 16];
+	int n = snprintf(want, sizeof want, " %.*g %.*g", p, u, p, v);
+	int n0 = snprintf(NULL, 0, " %.*g", p, u);
+
+	memset(room, 0x55, sizeof room);
+	size_t len = cli_number_g_pair(room + 1, ' ', u, v, p);
+	int bad = len != (size_t)n || memcmp(room + 1, want, (size_t)n) != 0 || room[0] != 0x55;
+	for (size_t i = 1 + (size_t)n0 + 1 + CLI_NUMBER_ROOM; i < sizeof room && !bad; i++)
+		bad = room[i] != 0x55;
+	if (bad && failures++ < 20)
+		print_error("%a, %a at %%.%dg, cli_number_g_pair: \"%.*s\" (%zu), want \"%s\"\n", u, v, p,
+		            (int)len, room + 1, len, want);
+}
+
 /* One number at one precision: the bytes and length of snprintf, nothing
  * written after the NUL, and at %.17g the same double read back; then
  * cli_number_g_room: the same bytes, nothing written before the buffer nor
- * from CLI_NUMBER_ROOM bytes on. */
+ * from CLI_NUMBER_ROOM bytes on; then cli_number_g_pair, after the number
+ * checked before (any kind of number after any other). */
 static void check(double v, int p)
 {
+	static double prev = 1;
 	char want[64], got[40], room[1 + CLI_NUMBER_ROOM + 16];
 	int n = snprintf(want, sizeof want, "%.*g", p, v);
 
@@ -72,6 +94,8 @@ static void check(double v, int p)
 	if (bad && failures++ < 20)
 		print_error("%a at %%.%dg, cli_number_g_room: \"%.32s\" (%zu), want \"%s\"\n", v, p,
 		            room + 1, len, want);
+	check_pair(prev, v, p);
+	prev = v;
 }
 
 static void check_all_precisions(double v)
@@ -118,6 +142,15 @@ static void test_special(void **state)
 			if ((strcmp(got, want) || len != strlen(want)) && failures++ < 20)
 				print_error("%a at %%.%dg: \"%s\", want \"%s\"\n", vals[i], others[j],
 				            got, want);
+			/* and as a pair's second number after the one before */
+			char pw[2 * CLI_NUMBER_ROOM], pg[2 * CLI_NUMBER_ROOM];
+			double u = vals[i ? i - 1 : 0];
+			snprintf(pg, 32, "%.*g", others[j], u);
+			snprintf(pw, sizeof pw, " %.31s %.31s", pg, want);
+			len = cli_number_g_pair(pg, ' ', u, vals[i], others[j]);
+			if ((len != strlen(pw) || memcmp(pg, pw, len)) && failures++ < 20)
+				print_error("%a, %a at %%.%dg, cli_number_g_pair: \"%.*s\", want \"%s\"\n", u,
+				            vals[i], others[j], (int)len, pg, pw);
 		}
 	}
 	assert_int_equal(failures, 0);
