@@ -60,6 +60,9 @@ cli_inc = include_directories('src/cli')
 # and instrumented the specializations took two minutes to compile, most
 # of the sanitizer build's time.
 row_args = fuzz_opt.allowed() or get_option('b_sanitize') != 'none' ? ['-DFT_ROW_GENERIC_ONLY'] : []
+if fuzz_opt.allowed()
+  row_args += ['-DFT_ROW_GROUPS=1']     # one group of four a step (measure_row.c): clang took 3 minutes over two
+endif
 row_libs = []
 if host_machine.cpu_family() == 'x86_64' and cc.has_argument('-mavx2') and get_option('b_sanitize') == 'none'
   row_args += ['-DFT_ROW_AVX2']

@@ -81,8 +81,14 @@ INLINE vm not_finite(vd x) { return ~(vabs(x) <= splat(INFINITY)); }
  * 1.2 to 1.3 times faster for 5, 6 and 8 links (the general code), 1.26
  * for the 8-link arm's dfm with two joints locked, 2 to 4 % for the
  * paper's arm, whose code with every size a constant overlapped much of
- * it already.  Three groups were slower than two (the registers spill). */
-#define G 2
+ * it already.  Three groups were slower than two (the registers spill).
+ * FT_ROW_GROUPS=1 (the fuzz build, meson.build) makes it one group: clang
+ * with the sanitizers took six times as long to compile two. */
+#ifndef FT_ROW_GROUPS
+#define FT_ROW_GROUPS 2
+#endif
+#define G FT_ROW_GROUPS
+_Static_assert(G * W <= FT_ROW_LANES, "the screen's room (measure.c) holds FT_ROW_LANES lanes");
 #define FORG for (int g = 0; g < G; g++)
 typedef vd vg[G];               /* a vector per group */
 typedef vm mg[G];
