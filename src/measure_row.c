@@ -77,11 +77,14 @@ INLINE vm not_finite(vd x) { return ~(vabs(x) <= splat(INFINITY)); }
  * divisions, sv2's) overlap in the processor: one group's chain alone,
  * longer than the processor's window of instructions, kept it waiting on
  * each result.  Each group's operations are those of one group alone, so
- * the values are the same.  Measured (one thread, the builds in turn):
+ * the values are the same.  Measured (one thread, the two kernels built
+ * alike, without LTO, and run in turn):
  * 1.2 to 1.3 times faster for 5, 6 and 8 links (the general code), 1.26
  * for the 8-link arm's dfm with two joints locked, 2 to 4 % for the
  * paper's arm, whose code with every size a constant overlapped much of
- * it already.  Three groups were slower than two (the registers spill).
+ * it already, and 5 % slower for the 8-link kfm with 28 screened sets (a
+ * set is computed exactly where any of eight lanes needs it, not four).
+ * Three groups were slower than two (the registers spill).
  * FT_ROW_GROUPS=1 (the fuzz build, meson.build) makes it one group: clang
  * with the sanitizers took six times as long to compile two. */
 #ifndef FT_ROW_GROUPS
