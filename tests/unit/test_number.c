@@ -47,19 +47,19 @@ static double from_bits(uint64_t b)
 	return v;
 }
 
-/* cli_number_g_pair(u, v): the bytes of snprintf " %.*g %.*g", nothing
- * written before the buffer nor from CLI_NUMBER_ROOM bytes past the second
- * number's start on. */
-static void check_pair(double u, double v, int p)
+/* cli_number_g_pair(u, v): the bytes of snprintf " %.*g %.*g" (us and vs,
+ * snprintf's "%.*g" of each, already made), nothing written before the
+ * buffer nor from CLI_NUMBER_ROOM bytes past the second number's start on. */
+static void check_pair(double u, const char *us, double v, const char *vs, int p)
 {
 	char want[128], room[1 + 2 * CLI_NUMBER_ROOM + 16];
-	int n = snprintf(want, sizeof want, " %.*g %.*g", p, u, p, v);
-	int n0 = snprintf(NULL, 0, " %.*g", p, u);
+	int n = snprintf(want, sizeof want, " %s %s", us, vs);
+	size_t n0 = 1 + strlen(us);
 
 	memset(room, 0x55, sizeof room);
 	size_t len = cli_number_g_pair(room + 1, ' ', u, v, p);
 	int bad = len != (size_t)n || memcmp(room + 1, want, (size_t)n) != 0 || room[0] != 0x55;
-	for (size_t i = 1 + (size_t)n0 + 1 + CLI_NUMBER_ROOM; i < sizeof room && !bad; i++)
+	for (size_t i = 1 + n0 + 1 + CLI_NUMBER_ROOM; i < sizeof room && !bad; i++)
 		bad = room[i] != 0x55;
 	if (bad && failures++ < 20)
 		print_error("%a, %a at %%.%dg, cli_number_g_pair: \"%.*s\" (%zu), want \"%s\"\n", u, v, p,
@@ -70,11 +70,14 @@ static void check_pair(double u, double v, int p)
  * written after the NUL, and at %.17g the same double read back; then
  * cli_number_g_room: the same bytes, nothing written before the buffer nor
  * from CLI_NUMBER_ROOM bytes on; then cli_number_g_pair, after the number
- * checked before (any kind of number after any other). */
+ * checked before at the same precision (any kind of number after any
+ * other), whose snprintf text is kept. */
 static void check(double v, int p)
 {
-	static double prev = 1;
+	static double prev[18];
+	static char prev_want[18][64];
 	char want[64], got[40], room[1 + CLI_NUMBER_ROOM + 16];
+	assert_true(p >= 1 && p <= 17);
 	int n = snprintf(want, sizeof want, "%.*g", p, v);
 
 	memset(got, 0x55, sizeof got);
@@ -94,8 +97,13 @@ static void check(double v, int p)
 	if (bad && failures++ < 20)
 		print_error("%a at %%.%dg, cli_number_g_room: \"%.32s\" (%zu), want \"%s\"\n", v, p,
 		            room + 1, len, want);
-	check_pair(prev, v, p);
-	prev = v;
+	if (!prev_want[p][0]) {         /* the first at this precision: after itself */
+		prev[p] = v;
+		memcpy(prev_want[p], want, sizeof want);
+	}
+	check_pair(prev[p], prev_want[p], v, want, p);
+	prev[p] = v;
+	memcpy(prev_want[p], want, sizeof want);
 }
 
 static void check_all_precisions(double v)
