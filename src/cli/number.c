@@ -45,6 +45,17 @@ static size_t fallback(char *buf, double v, int precision)
 	return strlen(buf);
 }
 
+/* cli_number_g_pair one number after the other, as number.h has it. */
+static size_t apart(char *buf, char sep, double v0, double v1, int precision)
+{
+	size_t n = 1;
+
+	buf[0] = sep;
+	n += cli_number_g_room(buf + 1, v0, precision);
+	buf[n] = sep;
+	return n + 1 + cli_number_g_room(buf + n + 1, v1, precision);
+}
+
 #if FAST
 /* Whether 2 m 2^e2 10^k is an odd integer: m 2^e2 10^k lies exactly half
  * way between two integers. */
@@ -319,12 +330,8 @@ size_t cli_number_g_pair(char *buf, char sep, double v0, double v1, int precisio
 
 	/* (| rather than ||: both tests at once, no branch between them) */
 	if ((k0 != 1) | (k1 != 1) | (P < 1) | (P > 17) ||
-	    (round_digits(m0, e0, P, 0, &d0, &x0) | round_digits(m1, e1, P, 0, &d1, &x1))) {
-		*p++ = sep;             /* a zero, infinity or NaN, a precision out of range, a near tie */
-		p += number_g(p, v0, P, 1);
-		*p++ = sep;
-		return (size_t)(p - buf) + number_g(p, v1, P, 1);
-	}
+	    (round_digits(m0, e0, P, 0, &d0, &x0) | round_digits(m1, e1, P, 0, &d1, &x1)))
+		return apart(buf, sep, v0, v1, P);      /* a zero, infinity or NaN, a precision out of range, a near tie */
 	*p++ = sep;
 	p += layout(p, neg0, d0, x0, P, 1);
 	*p++ = sep;
@@ -343,11 +350,6 @@ size_t cli_number_g_room(char *buf, double v, int precision)
 
 size_t cli_number_g_pair(char *buf, char sep, double v0, double v1, int precision)
 {
-	size_t n0;
-
-	buf[0] = sep;
-	n0 = 1 + fallback(buf + 1, v0, precision);
-	buf[n0] = sep;
-	return n0 + 1 + fallback(buf + n0 + 1, v1, precision);
+	return apart(buf, sep, v0, v1, precision);
 }
 #endif
